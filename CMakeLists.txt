@@ -1,0 +1,94 @@
+cmake_minimum_required(VERSION 3.25)
+project(tofguard LANGUAGES CXX VERSION 0.1.0)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(TOFGUARD_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TOFGUARD_BUILD_BENCH "Build the Google Benchmark kernels" ON)
+set(TOFGUARD_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
+
+add_compile_options(-Wall -Wextra)
+if(TOFGUARD_SANITIZE)
+  add_compile_options(-fsanitize=${TOFGUARD_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${TOFGUARD_SANITIZE})
+endif()
+
+find_package(TBB REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+# The embedded default robot and scene: `tofguard run` with no files runs on these.
+function(tofguard_embed out_var name file)
+  file(READ "${file}" content)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${file}")
+  set(${out_var} "inline constexpr const char* ${name} = R\"tofguard_embed(${content})tofguard_embed\";\n" PARENT_SCOPE)
+endfunction()
+tofguard_embed(embed_robot kDefaultRobotYaml "${CMAKE_SOURCE_DIR}/config/robots/default.yaml")
+tofguard_embed(embed_scene kDefaultSceneYaml "${CMAKE_SOURCE_DIR}/config/scenes/default.yaml")
+file(CONFIGURE OUTPUT "${CMAKE_BINARY_DIR}/generated/engine/embedded_config.h"
+     CONTENT "// Generated from config/ by CMake. Do not edit.\n#pragma once\nnamespace tofguard::engine {\n${embed_robot}${embed_scene}}  // namespace tofguard::engine\n")
+
+# Data types, robot model and strict YAML reading: the vocabulary every layer shares.
+add_library(tofguard_core STATIC
+  engine/robot_model.cpp
+  engine/yaml_reader.cpp)
+target_include_directories(tofguard_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(tofguard_core PUBLIC Eigen3::Eigen opencv_core yaml-cpp)
+
+file(GLOB nodes_sources CONFIGURE_DEPENDS nodes/*.cpp)
+add_library(tofguard_nodes STATIC ${nodes_sources} engine/robot_model.h)
+target_link_libraries(tofguard_nodes PUBLIC tofguard_core opencv_imgproc)
+
+file(GLOB hw_sources CONFIGURE_DEPENDS hw/*.cpp)
+add_library(tofguard_hw STATIC ${hw_sources} engine/robot_model.h)
+target_link_libraries(tofguard_hw PUBLIC tofguard_core)
+
+file(GLOB engine_sources CONFIGURE_DEPENDS engine/*.cpp)
+list(REMOVE_ITEM engine_sources
+  ${CMAKE_SOURCE_DIR}/engine/robot_model.cpp
+  ${CMAKE_SOURCE_DIR}/engine/yaml_reader.cpp
+  ${CMAKE_SOURCE_DIR}/engine/main.cpp)
+add_library(tofguard_engine STATIC ${engine_sources} engine/types.h)
+target_link_libraries(tofguard_engine PUBLIC tofguard_nodes tofguard_hw TBB::tbb
+                      nlohmann_json::nlohmann_json CLI11::CLI11)
+
+add_executable(tofguard engine/main.cpp)
+target_link_libraries(tofguard PRIVATE tofguard_engine)
+
+if(TOFGUARD_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # One test binary per layer, linked against that layer only.
+  foreach(area engine nodes hw)
+    file(GLOB test_sources CONFIGURE_DEPENDS tests/${area}/*_test.cpp)
+    if(test_sources)
+      add_executable(tests_${area} ${test_sources})
+      target_link_libraries(tests_${area} PRIVATE tofguard_${area} GTest::gtest_main GTest::gmock)
+      target_compile_definitions(tests_${area} PRIVATE TOFGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+      gtest_discover_tests(tests_${area} DISCOVERY_TIMEOUT 60)
+    endif()
+  endforeach()
+  if(TARGET tests_engine)
+    target_compile_definitions(tests_engine PRIVATE TOFGUARD_BINARY="$<TARGET_FILE:tofguard>")
+    add_dependencies(tests_engine tofguard)
+  endif()
+endif()
+
+if(TOFGUARD_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB bench_sources CONFIGURE_DEPENDS bench/*_bench.cpp)
+  if(bench_sources)
+    add_executable(tofguard_kernels_bench ${bench_sources})
+    target_link_libraries(tofguard_kernels_bench PRIVATE tofguard_engine benchmark::benchmark_main)
+  endif()
+endif()

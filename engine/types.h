@@ -1,0 +1,105 @@
+// The messages that flow through tofguard: camera frames, laser scans, per-camera results,
+// ground truth and the virtual scan. Plain data, SI units, REP-103 frames, REP-117 ranges
+// (NaN = no reading could be made, +inf = no return within range).
+//
+// These types are the shared vocabulary of nodes/, hw/, engine/ and monitor/; they live in
+// the root namespace `tofguard` so that none of those layers has to name another.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace tofguard {
+
+inline constexpr double kSpeedOfLight_mps = 299792458.0;
+inline constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+inline constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// Unambiguous range of a continuous-wave ToF camera, L = c / (2 f_mod) (SPEC eq. 3.2/3.3).
+constexpr double UnambiguousRange(double modulation_hz) {
+  return kSpeedOfLight_mps / (2.0 * modulation_hz);
+}
+
+// Bits of TofFrame::flags.
+enum FrameFlag : uint32_t {
+  kFrameExposureOverlap = 1u << 0,  // another camera's exposure overlapped this one's
+  kFrameSaturated = 1u << 1,        // at least one pixel saturated
+};
+
+// One depth frame of one ToF camera. Images are W x H as the sensor delivers them (after
+// the SDK's mirroring). distance_m is the radial distance along each pixel's ray.
+struct TofFrame {
+  int sensor_id = -1;
+  uint64_t cycle = 0;
+  int64_t trigger_ns = 0;         // trigger edge, sensor clock
+  int64_t exposure_start_ns = 0;  // first phase image starts
+  int64_t exposure_end_ns = 0;    // last phase image ends
+  int64_t ready_ns = 0;           // frame read out, ready signal high
+  double integration_s = 0.0;     // per phase image
+  uint32_t flags = 0;
+  cv::Mat_<float> distance_m;  // NaN = no reading
+  cv::Mat_<float> amplitude;   // raw sensor units (> 0 for a reading)
+  cv::Mat_<float> intensity;   // raw sensor units: signal plus ambient light
+};
+
+// One scan of the horizontal 2D laser scanner, beam i at angle_min_rad + i * angle_increment_rad
+// in the laser frame (REP-103, counter-clockwise; beam 0 on the right).
+struct LaserScan {
+  uint64_t cycle = 0;
+  int64_t stamp_ns = 0;
+  float angle_min_rad = 0.0f;
+  float angle_increment_rad = 0.0f;
+  float range_max_m = 0.0f;
+  std::vector<float> ranges_m;  // +inf = no return within range_max_m, NaN = invalid reading
+};
+
+// Per-pixel classification (SPEC §3 steps 3-5).
+enum class PixelClass : uint8_t {
+  kNoReturn = 0,    // no reading (NaN distance)
+  kUnreliable = 1,  // dL above threshold, not used
+  kFloor = 2,
+  kObstacle = 3,  // above the floor: projected at its measured point
+  kNegative = 4,  // reads beyond the floor (a drop): virtual obstacle at the expected floor point
+};
+inline constexpr int kPixelClassCount = 5;
+
+// Output of one camera's processing chain for one cycle.
+struct CameraResult {
+  int sensor_id = -1;
+  uint64_t cycle = 0;
+  cv::Mat_<float> dl_m;                // range uncertainty per pixel (eq. 4.2)
+  cv::Mat_<uint8_t> classes;           // PixelClass per pixel
+  std::vector<float> beam_range_m;     // nearest ToF obstacle per laser beam, +inf = none
+  std::array<int, kPixelClassCount> class_count{};  // pixels per PixelClass
+};
+
+// Ground truth of the simulator for one cycle: per laser beam, the range from the laser
+// origin to the nearest real hazard (+inf = none visible to any sensor).
+struct GroundTruth {
+  bool valid = false;
+  std::vector<float> hazard_range_m;
+};
+
+// Which sensor determined a beam of the merged scan.
+enum class BeamSource : uint8_t { kNone = 0, kLaser = 1, kCamera0 = 2, kCamera1 = 3 };
+
+// The virtual laser scan handed to the planner: per beam the laser's reading and the nearest
+// ToF obstacle, plus the merged min-range view a plain-scan consumer reads.
+struct VirtualScan {
+  uint64_t cycle = 0;
+  int64_t stamp_ns = 0;  // laser stamp of this cycle, sensor clock
+  float angle_min_rad = 0.0f;
+  float angle_increment_rad = 0.0f;
+  float range_max_m = 0.0f;
+  std::vector<float> laser_range_m;   // as scanned (+inf = no return)
+  std::vector<float> tof_range_m;     // nearest ToF obstacle over all cameras, +inf = none
+  std::vector<int8_t> tof_sensor;     // sensor id that gave tof_range_m, -1 = none
+  std::vector<float> range_m;         // min(laser, tof), the plain scan
+  std::vector<BeamSource> source;     // who won range_m
+};
+
+}  // namespace tofguard

@@ -1,0 +1,221 @@
+#include "engine/yaml_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace tofguard {
+
+std::string ReadTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot open file");
+  std::ostringstream out;
+  out << in.rdbuf();
+  if (in.bad()) throw ConfigError(path + ": read error");
+  return out.str();
+}
+
+YAML::Node ParseYaml(const std::string& text, const std::string& source) {
+  try {
+    YAML::Node node = YAML::Load(text);
+    if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
+    if (!node.IsMap()) throw ConfigError(source + ":1: the document must be a mapping of keys");
+    return node;
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
+                      e.msg);
+  }
+}
+
+YAML::Node LoadYamlFile(const std::string& path) { return ParseYaml(ReadTextFile(path), path); }
+
+YamlMap::YamlMap(const YAML::Node& node, std::string source, std::string path)
+    : node_(node), source_(std::move(source)), path_(std::move(path)) {
+  if (node_ && !node_.IsNull() && !node_.IsMap()) Fail("", "expected a mapping of keys");
+}
+
+std::string YamlMap::KeyPath(const std::string& key) const {
+  if (key.empty()) return path_.empty() ? "(top level)" : path_;
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+int YamlMap::LineOf(const YAML::Node& node) const {
+  const YAML::Mark mark = node.Mark();
+  return mark.is_null() ? 0 : mark.line + 1;
+}
+
+void YamlMap::Fail(const std::string& key, const std::string& problem) const {
+  int line = 0;
+  if (node_ && node_.IsMap()) {
+    line = LineOf(node_);
+    if (!key.empty()) {
+      for (const auto& kv : node_) {
+        if (kv.first.Scalar() == key) line = LineOf(kv.first);
+      }
+    }
+  }
+  std::string where = source_;
+  if (line > 0) where += ":" + std::to_string(line);
+  throw ConfigError(where + ": " + KeyPath(key) + ": " + problem);
+}
+
+bool YamlMap::Has(const std::string& key) const {
+  return node_ && node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+}
+
+YAML::Node YamlMap::Value(const std::string& key) {
+  read_.push_back(key);
+  if (!node_ || !node_.IsMap()) return YAML::Node();
+  return node_[key];
+}
+
+namespace {
+
+bool ParseDouble(const YAML::Node& n, double* out) {
+  if (!n.IsScalar()) return false;
+  const std::string& s = n.Scalar();
+  if (s == ".inf" || s == "inf") {
+    *out = INFINITY;
+    return true;
+  }
+  try {
+    size_t used = 0;
+    *out = std::stod(s, &used);
+    return used == s.size();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+std::string Describe(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+double YamlMap::Double(const std::string& key, double fallback, double min, double max) {
+  const YAML::Node n = Value(key);
+  if (!n.IsDefined() || n.IsNull()) return fallback;
+  double v = 0.0;
+  if (!ParseDouble(n, &v)) Fail(key, "expected a number, got " + Describe(n));
+  if (!(v >= min && v <= max)) {
+    Fail(key, "value " + Num(v) + " is out of range [" + Num(min) + ", " + Num(max) + "]");
+  }
+  return v;
+}
+
+double YamlMap::RequiredDouble(const std::string& key, double min, double max) {
+  if (!Has(key)) Fail(key, "missing required key");
+  return Double(key, 0.0, min, max);
+}
+
+int YamlMap::Int(const std::string& key, int fallback, int min, int max) {
+  const YAML::Node n = Value(key);
+  if (!n.IsDefined() || n.IsNull()) return fallback;
+  double v = 0.0;
+  if (!ParseDouble(n, &v) || v != std::floor(v)) {
+    Fail(key, "expected an integer, got " + Describe(n));
+  }
+  if (!(v >= min && v <= max)) {
+    Fail(key, "value " + Num(v) + " is out of range [" + Num(min) + ", " + Num(max) + "]");
+  }
+  return static_cast<int>(v);
+}
+
+bool YamlMap::Bool(const std::string& key, bool fallback) {
+  const YAML::Node n = Value(key);
+  if (!n.IsDefined() || n.IsNull()) return fallback;
+  if (n.IsScalar()) {
+    const std::string& s = n.Scalar();
+    if (s == "true" || s == "yes" || s == "on") return true;
+    if (s == "false" || s == "no" || s == "off") return false;
+  }
+  Fail(key, "expected true or false, got " + Describe(n));
+}
+
+std::string YamlMap::String(const std::string& key, const std::string& fallback) {
+  const YAML::Node n = Value(key);
+  if (!n.IsDefined() || n.IsNull()) return fallback;
+  if (!n.IsScalar()) Fail(key, "expected a string, got " + Describe(n));
+  return n.Scalar();
+}
+
+std::string YamlMap::Choice(const std::string& key, const std::string& fallback,
+                            const std::vector<std::string>& allowed) {
+  const std::string s = String(key, fallback);
+  if (std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    Fail(key, "'" + s + "' is not one of: " + list);
+  }
+  return s;
+}
+
+double YamlMap::AngleDeg(const std::string& key, double fallback_rad, double min_deg,
+                         double max_deg) {
+  return Double(key, fallback_rad * 180.0 / M_PI, min_deg, max_deg) * M_PI / 180.0;
+}
+
+std::vector<double> YamlMap::Doubles(const std::string& key, size_t count, double min,
+                                     double max) {
+  const YAML::Node n = Value(key);
+  if (!n.IsDefined() || n.IsNull()) Fail(key, "missing required key");
+  if (!n.IsSequence() || n.size() != count) {
+    Fail(key, "expected a list of " + std::to_string(count) + " numbers, got " + Describe(n));
+  }
+  std::vector<double> out;
+  for (const auto& item : n) {
+    double v = 0.0;
+    if (!ParseDouble(item, &v)) Fail(key, "expected a number, got " + Describe(item));
+    if (!(v >= min && v <= max)) {
+      Fail(key, "value " + Num(v) + " is out of range [" + Num(min) + ", " + Num(max) + "]");
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+YamlMap YamlMap::Map(const std::string& key) {
+  const YAML::Node n = Value(key);
+  if (n.IsDefined() && !n.IsNull() && !n.IsMap()) {
+    Fail(key, "expected a mapping of keys, got " + Describe(n));
+  }
+  return YamlMap(n.IsDefined() ? n : YAML::Node(), source_, KeyPath(key));
+}
+
+std::vector<YamlMap> YamlMap::MapList(const std::string& key) {
+  const YAML::Node n = Value(key);
+  std::vector<YamlMap> out;
+  if (!n.IsDefined() || n.IsNull()) return out;
+  if (!n.IsSequence()) Fail(key, "expected a list, got " + Describe(n));
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string path = KeyPath(key) + "[" + std::to_string(i) + "]";
+    if (!n[i].IsMap()) {
+      YamlMap(YAML::Node(), source_, path).Fail("", "expected a mapping of keys");
+    }
+    out.emplace_back(n[i], source_, path);
+  }
+  return out;
+}
+
+void YamlMap::Finish() const {
+  if (!node_ || !node_.IsMap()) return;
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.Scalar();
+    if (std::find(read_.begin(), read_.end(), key) == read_.end()) {
+      Fail(key, "unknown key");
+    }
+  }
+}
+
+}  // namespace tofguard

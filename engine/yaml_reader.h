@@ -1,0 +1,71 @@
+// Strict reading of YAML configuration: every key must be known, every value typed and in
+// range. Errors name the file, the line, the key path and the problem, e.g.
+//   robot.yaml:12: cameras[0].mount.z_m: expected a number, got 'abc'
+// Used by the robot config, scenes and presets alike, so they fail the same way.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+namespace tofguard {
+
+// A configuration or input error a person can act on. what() is the complete message.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Parses a YAML document; `source` names it in errors (a path or "<embedded default>").
+YAML::Node ParseYaml(const std::string& text, const std::string& source);
+// Reads and parses a file; a missing or unreadable file is a ConfigError.
+YAML::Node LoadYamlFile(const std::string& path);
+std::string ReadTextFile(const std::string& path);
+
+// A view of one YAML mapping that records which keys were read. Finish() rejects the rest,
+// so a misspelled key is an error, never silently ignored.
+class YamlMap {
+ public:
+  YamlMap(const YAML::Node& node, std::string source, std::string path);
+
+  bool Has(const std::string& key) const;
+
+  double Double(const std::string& key, double fallback, double min, double max);
+  double RequiredDouble(const std::string& key, double min, double max);
+  int Int(const std::string& key, int fallback, int min, int max);
+  bool Bool(const std::string& key, bool fallback);
+  std::string String(const std::string& key, const std::string& fallback);
+  // One of `allowed`; the error lists them.
+  std::string Choice(const std::string& key, const std::string& fallback,
+                     const std::vector<std::string>& allowed);
+  // Angles are written in degrees in files (keys end in _deg); returned in radians.
+  double AngleDeg(const std::string& key, double fallback_rad, double min_deg, double max_deg);
+  std::vector<double> Doubles(const std::string& key, size_t count, double min, double max);
+
+  // Nested mapping; an absent key gives an empty mapping (all defaults).
+  YamlMap Map(const std::string& key);
+  // A sequence of mappings; an absent key gives an empty list.
+  std::vector<YamlMap> MapList(const std::string& key);
+
+  // Throws for every key present but never read.
+  void Finish() const;
+
+  // An error at this mapping (or at `key` in it), in the standard format.
+  [[noreturn]] void Fail(const std::string& key, const std::string& problem) const;
+  const std::string& source() const { return source_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  YAML::Node Value(const std::string& key);
+  std::string KeyPath(const std::string& key) const;
+  int LineOf(const YAML::Node& node) const;
+
+  YAML::Node node_;
+  std::string source_;
+  std::string path_;
+  std::vector<std::string> read_;
+};
+
+}  // namespace tofguard

@@ -1,0 +1,60 @@
+// Sensor interfaces. Every device has a simulated twin (hw/sim_*), an in-memory replay
+// (hw/memory_sensors.h) and, in later work, recorded-replay and real drivers; the engine only
+// sees these interfaces and cannot tell them apart.
+#pragma once
+
+#include <cstdint>
+
+#include "engine/robot_model.h"
+#include "engine/types.h"
+
+namespace tofguard::hw {
+
+enum class TriggerMode {
+  kChained,      // camera B's trigger is camera A's ready signal (SPEC §2)
+  kFreeRunning,  // both cameras triggered by the cycle clock at once
+};
+
+// When one camera's frame of one cycle was triggered, exposed and read out, on the sensor
+// clock (nanoseconds since the run started).
+struct ExposureTiming {
+  int64_t trigger_ns = 0;
+  int64_t exposure_start_ns = 0;
+  int64_t exposure_end_ns = 0;
+  int64_t ready_ns = 0;
+  bool overlap = false;  // another camera's exposure overlapped [start, end]
+};
+
+// A time-of-flight camera (PMD O3 class).
+// Not thread-safe: one acquisition at a time (the engine calls it from a serial node).
+class TofCamera {
+ public:
+  virtual ~TofCamera() = default;
+  virtual const CameraConfig& config() const = 0;
+  // Integration time per phase image, seconds; applies from the next frame.
+  virtual void SetIntegrationTime(double seconds) = 0;
+  virtual void SetFrameRate(double hz) = 0;
+  virtual void SetTriggerMode(TriggerMode mode) = 0;
+  // Delivers the frame of `cycle` exposed with `timing` into *frame. The frame's images are
+  // reused between calls (no allocation once sized). Returns false if the camera delivered
+  // no frame.
+  virtual bool Acquire(uint64_t cycle, const ExposureTiming& timing, TofFrame* frame) = 0;
+};
+
+// A horizontal 2D laser scanner. Not thread-safe.
+class LaserScanner {
+ public:
+  virtual ~LaserScanner() = default;
+  virtual const LaserConfig& config() const = 0;
+  // Delivers the scan of `cycle` stamped `stamp_ns` into *scan (buffers reused).
+  virtual bool Acquire(uint64_t cycle, int64_t stamp_ns, LaserScan* scan) = 0;
+};
+
+// Ground truth for scoring: the simulator knows the scene. Not thread-safe.
+class TruthSource {
+ public:
+  virtual ~TruthSource() = default;
+  virtual void Fill(uint64_t cycle, GroundTruth* truth) = 0;
+};
+
+}  // namespace tofguard::hw

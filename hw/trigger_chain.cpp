@@ -1,0 +1,79 @@
+#include "hw/trigger_chain.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tofguard::hw {
+
+namespace {
+
+int64_t ToNs(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
+
+bool Overlaps(const ExposureTiming& a, const ExposureTiming& b) {
+  return a.exposure_start_ns < b.exposure_end_ns && b.exposure_start_ns < a.exposure_end_ns;
+}
+
+}  // namespace
+
+std::string TriggerOptions::Validate() const {
+  if (!(trigger_delay_s >= 0.0 && trigger_delay_s < 0.1)) return "trigger_delay_s out of [0, 0.1)";
+  if (!(phase_readout_s >= 0.0 && phase_readout_s < 0.1)) return "phase_readout_s out of [0, 0.1)";
+  if (!(readout_s >= 0.0 && readout_s < 1.0)) return "readout_s out of [0, 1)";
+  if (!(laser_offset_s >= 0.0 && laser_offset_s < 1.0)) return "laser_offset_s out of [0, 1)";
+  return "";
+}
+
+int64_t CycleTiming::complete_ns() const {
+  return std::max({camera[0].ready_ns, camera[1].ready_ns, laser_stamp_ns});
+}
+
+TriggerChain::TriggerChain(const TriggerOptions& options, double rate_hz,
+                           const std::array<double, 2>& integration_s)
+    : options_(options), period_s_(1.0 / rate_hz), integration_s_(integration_s) {}
+
+ExposureTiming TriggerChain::Expose(int64_t trigger_ns, double integration_s) const {
+  ExposureTiming t;
+  t.trigger_ns = trigger_ns;
+  t.exposure_start_ns = trigger_ns + ToNs(options_.trigger_delay_s);
+  t.exposure_end_ns =
+      t.exposure_start_ns + ToNs(4.0 * integration_s + 3.0 * options_.phase_readout_s);
+  t.ready_ns = t.exposure_end_ns + ToNs(options_.readout_s);
+  return t;
+}
+
+CycleTiming TriggerChain::RawTiming(uint64_t cycle) const {
+  CycleTiming c;
+  c.start_ns = ToNs(static_cast<double>(cycle) * period_s_);
+  c.camera[0] = Expose(c.start_ns, integration_s_[0]);
+  const int64_t trigger_b =
+      options_.mode == TriggerMode::kChained ? c.camera[0].ready_ns : c.start_ns;
+  c.camera[1] = Expose(trigger_b, integration_s_[1]);
+  c.laser_stamp_ns = c.start_ns + ToNs(options_.laser_offset_s);
+  return c;
+}
+
+CycleTiming TriggerChain::Timing(uint64_t cycle) const {
+  CycleTiming c = RawTiming(cycle);
+  // Camera i is disturbed by the other camera's exposures of this and the neighbouring cycles.
+  const CycleTiming next = RawTiming(cycle + 1);
+  const CycleTiming prev = cycle > 0 ? RawTiming(cycle - 1) : c;
+  for (int i = 0; i < 2; ++i) {
+    const int other = 1 - i;
+    bool overlap = Overlaps(c.camera[i], c.camera[other]) ||
+                   Overlaps(c.camera[i], next.camera[other]);
+    if (cycle > 0) overlap = overlap || Overlaps(c.camera[i], prev.camera[other]);
+    c.camera[i].overlap = overlap;
+  }
+  return c;
+}
+
+double TriggerChain::MaxInterferenceFreeRate() const {
+  if (options_.mode == TriggerMode::kFreeRunning) return 0.0;
+  // The next cycle's A exposure must start after this cycle's B exposure ended.
+  const ExposureTiming a = Expose(0, integration_s_[0]);
+  const ExposureTiming b = Expose(a.ready_ns, integration_s_[1]);
+  const double min_period_s = b.exposure_end_ns * 1e-9 - options_.trigger_delay_s;
+  return 1.0 / min_period_s;
+}
+
+}  // namespace tofguard::hw

@@ -1,0 +1,41 @@
+// Floor classification by distance (SPEC §3 steps 3-5, thesis 4.5.5.1): each pixel's measured
+// range d_M is compared with the range d_T at which its ray meets the floor plane the robot
+// stands on, using the relative deviation dd = |d_T - d_M| / d_T (eq. 4.5). Pure, thread-safe.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "engine/types.h"
+#include "nodes/uncertainty.h"
+
+namespace tofguard::nodes {
+
+struct FloorOptions {
+  double threshold = 0.07;  // relative deviation above which a pixel is not floor (thesis 7-12 %)
+
+  static constexpr double kMinThreshold = 0.005;
+  static constexpr double kMaxThreshold = 0.5;
+  std::string Validate() const;
+};
+
+// Classifies every pixel into *classes (PixelClass values, sized like distance_m), in this
+// order of precedence:
+//   - NaN distance                                   -> kNoReturn
+//   - d_M > d_T * (1 + threshold), reliable or not   -> kNegative (looks past an edge into a
+//     drop; kept even when unreliable, for safety, thesis 5.1.1)
+//   - dL > uncertainty.threshold_m                   -> kUnreliable
+//   - dd <= threshold                                -> kFloor
+//   - otherwise (d_M < d_T * (1 - threshold), or d_T = +inf: the ray never meets the floor,
+//     so whatever it sees stands above it)           -> kObstacle
+// Returns the number of pixels per class, indexed by PixelClass.
+std::array<int, kPixelClassCount> ClassifyFloorSimple(const cv::Mat_<float>& distance_m,
+                                                      const cv::Mat_<float>& dl_m,
+                                                      const cv::Mat_<float>& floor_range_m,
+                                                      const FloorOptions& floor,
+                                                      const UncertaintyOptions& uncertainty,
+                                                      cv::Mat_<uint8_t>* classes);
+
+}  // namespace tofguard::nodes

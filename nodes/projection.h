@@ -1,0 +1,49 @@
+// Projection of a camera's obstacle pixels into the laser's scan plane and reduction to the
+// nearest point per laser beam (SPEC §3 steps 5-7, thesis 4.5.6-4.5.7, eqs. 4.6-4.14, in
+// REP-103 frames). Pure, thread-safe.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "engine/robot_model.h"
+#include "engine/types.h"
+
+namespace tofguard::nodes {
+
+// The laser's beams as seen from the base frame.
+struct BeamGeometry {
+  double origin_x_m = 0.0;  // laser origin in the base frame
+  double origin_y_m = 0.0;
+  double yaw_rad = 0.0;  // laser frame yaw in the base frame
+  double angle_min_rad = 0.0;
+  double angle_increment_rad = 0.0;
+  int beams = 0;
+  double range_max_m = 0.0;
+
+  static BeamGeometry FromLaser(const LaserConfig& laser);
+  // Beam index nearest to a laser-frame angle, or -1 outside the scan.
+  int BeamIndex(double angle_rad) const;
+};
+
+struct ProjectionOptions {
+  // Points above this height (base frame) cannot hit the robot and are not projected.
+  double max_height_m = 0.6;
+
+  std::string Validate() const;
+};
+
+// Fills *beam_range_m (resized to beams.beams, every entry reset to +inf first) with, per beam,
+// the smallest laser-frame range of the projected points:
+//   - kObstacle pixels at their measured point, origin + ray * distance_m;
+//   - kNegative pixels at their expected floor point, origin + ray * floor_range_m (the edge of
+//     the drop, not the far measured point; thesis Fig. 4.18).
+// Other classes are not projected. Points outside the scan's angular range, beyond
+// range_max_m or above max_height_m are dropped.
+void ProjectToBeams(const cv::Mat_<float>& distance_m, const cv::Mat_<uint8_t>& classes,
+                    const PixelGeometry& geometry, const BeamGeometry& beams,
+                    const ProjectionOptions& options, std::vector<float>* beam_range_m);
+
+}  // namespace tofguard::nodes
