@@ -1,1 +1,109 @@
-int main() { return 0; }
+// tofguard command line. Bad arguments or configuration exit with status 2 and one message
+// naming the file, the key and the problem.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "engine/bench.h"
+#include "engine/run.h"
+#include "engine/yaml_reader.h"
+
+namespace {
+
+constexpr int kUsageError = 2;
+
+std::vector<std::pair<int, int>> ParseSizes(const std::vector<std::string>& sizes) {
+  std::vector<std::pair<int, int>> out;
+  for (const std::string& s : sizes) {
+    int w = 0;
+    int h = 0;
+    char extra = 0;
+    if (std::sscanf(s.c_str(), "%dx%d%c", &w, &h, &extra) != 2 || w < 2 || h < 2 || w > 4096 ||
+        h > 4096) {
+      throw tofguard::ConfigError("--sizes: '" + s + "' is not WIDTHxHEIGHT (2..4096)");
+    }
+    out.emplace_back(w, h);
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "tofguard: 3D collision avoidance from two tilted time-of-flight cameras and a 2D laser.\n"
+      "Merges obstacles, drops and the laser scan into one virtual laser scan per cycle."};
+  app.require_subcommand(1);
+
+  tofguard::engine::RunOptions run;
+  CLI::App* run_cmd = app.add_subcommand(
+      "run", "Run the engine headless on the simulated robot and print a summary");
+  run_cmd->add_option("--config", run.config_path, "Robot config YAML (default: embedded)")
+      ->check(CLI::ExistingFile);
+  run_cmd->add_option("--scene", run.scene_path, "Scene YAML (default: embedded default scene)")
+      ->check(CLI::ExistingFile);
+  run_cmd->add_option("--cycles", run.cycles, "Number of cycles to run")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}))
+      ->capture_default_str();
+  run_cmd->add_flag("--realtime", run.realtime,
+                    "Pace cycles at the configured rate on the wall clock (default: as fast as "
+                    "the engine goes, on the simulated clock)");
+  run_cmd->add_option("--threads", run.threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 256));
+  run_cmd->add_option("--json", run.json_path, "Write the summary as JSON to FILE");
+  run_cmd->add_option("--scan-csv", run.scan_csv_path,
+                      "Write one row per cycle: cycle, stamp_ns, the merged range per beam");
+  bool no_status = false;
+  run_cmd->add_flag("--no-status", no_status, "No live status line on a terminal");
+
+  tofguard::engine::BenchOptions bench;
+  std::vector<std::string> sizes = {"64x48", "224x172", "640x480"};
+  CLI::App* bench_cmd = app.add_subcommand(
+      "bench", "Measure engine throughput, latency and allocations with 1 and 2 threads");
+  bench_cmd->add_option("--config", bench.config_path, "Robot config YAML (default: embedded)")
+      ->check(CLI::ExistingFile);
+  bench_cmd->add_option("--scene", bench.scene_path, "Scene YAML (default: embedded)")
+      ->check(CLI::ExistingFile);
+  bench_cmd->add_option("--sizes", sizes, "Sensor sizes WIDTHxHEIGHT")->capture_default_str();
+  bench_cmd->add_option("--threads", bench.threads, "Thread counts to measure")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  bench_cmd->add_option("--seconds", bench.seconds, "Length of one timed run")
+      ->check(CLI::Range(0.05, 600.0))
+      ->capture_default_str();
+  bench_cmd->add_option("--repeats", bench.repeats, "Timed runs per point; the median is shown")
+      ->check(CLI::Range(1, 101))
+      ->capture_default_str();
+  bench_cmd->add_option("--json", bench.json_path, "Write the results as JSON to FILE");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "tofguard: %s\nRun 'tofguard --help' for usage.\n", e.what());
+    return kUsageError;
+  }
+
+  try {
+    if (run_cmd->parsed()) {
+      run.status_line = !no_status;
+      return tofguard::engine::RunCommand(run);
+    }
+    if (bench_cmd->parsed()) {
+      bench.sizes = ParseSizes(sizes);
+      return tofguard::engine::BenchCommand(bench);
+    }
+  } catch (const tofguard::ConfigError& e) {
+    std::fprintf(stderr, "tofguard: %s\n", e.what());
+    return kUsageError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tofguard: internal error: %s\n", e.what());
+    return 1;
+  }
+  return kUsageError;
+}

@@ -4,9 +4,8 @@
 #pragma once
 
 #include <array>
-#include <string>
-
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "engine/types.h"
 #include "nodes/uncertainty.h"
@@ -30,7 +29,9 @@ struct FloorOptions {
 //   - dd <= threshold                                -> kFloor
 //   - otherwise (d_M < d_T * (1 - threshold), or d_T = +inf: the ray never meets the floor,
 //     so whatever it sees stands above it)           -> kObstacle
-// Returns the number of pixels per class, indexed by PixelClass.
+// A NaN dL counts as unreliable. The three inputs must have one size (CV_Assert, throws
+// cv::Exception otherwise); *classes is created only if its size differs. Returns the number of
+// pixels per class, indexed by PixelClass.
 std::array<int, kPixelClassCount> ClassifyFloorSimple(const cv::Mat_<float>& distance_m,
                                                       const cv::Mat_<float>& dl_m,
                                                       const cv::Mat_<float>& floor_range_m,

@@ -14,14 +14,24 @@ struct MergeOptions {
   // the laser's view, never free, because planners read NaN as free space (SPEC §8).
   double laser_blocked_range_m = 0.05;
 
+  // Positive, because 0 is no range (REP-117) and many consumers drop it; at most 1 m, because
+  // this is meant to be the near edge of the laser's view.
+  static constexpr double kMinBlockedRange = 0.01;
+  static constexpr double kMaxBlockedRange = 1.0;
   std::string Validate() const;
 };
 
 // Fills *out (vectors resized to the laser's beam count, buffers reused): laser_range_m as
-// scanned, tof_range_m / tof_sensor the nearest camera entry per beam over `cameras`, range_m the
-// smaller of the two with source the winner (a NaN laser beam counts as laser_blocked_range_m;
-// ties go to the laser). Copies cycle, stamp and beam layout from the laser scan. Every
-// CameraResult::beam_range_m must have the laser's beam count.
+// scanned (NaN kept), tof_range_m / tof_sensor the nearest camera entry per beam over `cameras`
+// (+inf / -1 if none; between cameras a tie goes to the earlier one), range_m the smaller of the
+// two with source the winner:
+//   - a NaN laser beam counts as laser_blocked_range_m, source kLaser;
+//   - the camera wins only if strictly nearer (ties go to the laser), source kCamera0 or kCamera1
+//     by its CameraResult::sensor_id;
+//   - laser +inf and no camera entry: range_m +inf, source kNone.
+// Copies cycle, stamp and beam layout from the laser scan. Every CameraResult must be non-null,
+// have sensor_id 0 or 1 (the two cameras BeamSource can name) and a beam_range_m of the laser's
+// beam count (CV_Assert, throws cv::Exception otherwise).
 void MergeScan(const LaserScan& laser, std::span<const CameraResult* const> cameras,
                const MergeOptions& options, VirtualScan* out);
 

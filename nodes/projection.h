@@ -3,10 +3,9 @@
 // REP-103 frames). Pure, thread-safe.
 #pragma once
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "engine/robot_model.h"
 #include "engine/types.h"
@@ -24,7 +23,11 @@ struct BeamGeometry {
   double range_max_m = 0.0;
 
   static BeamGeometry FromLaser(const LaserConfig& laser);
-  // Beam index nearest to a laser-frame angle, or -1 outside the scan.
+  // The first problem with this geometry, or "" if it is usable: at least one beam, a positive
+  // increment (counter-clockwise, REP-103) spanning at most a full turn, a finite positive range.
+  std::string Validate() const;
+  // Beam index nearest to a laser-frame angle (any turn: the angle is wrapped), or -1 outside
+  // [angle_min - inc/2, angle_max + inc/2]; a tie halfway between two beams goes to the higher.
   int BeamIndex(double angle_rad) const;
 };
 
@@ -32,6 +35,8 @@ struct ProjectionOptions {
   // Points above this height (base frame) cannot hit the robot and are not projected.
   double max_height_m = 0.6;
 
+  static constexpr double kMinMaxHeight = 0.05;
+  static constexpr double kMaxMaxHeight = 5.0;
   std::string Validate() const;
 };
 
@@ -41,7 +46,11 @@ struct ProjectionOptions {
 //   - kNegative pixels at their expected floor point, origin + ray * floor_range_m (the edge of
 //     the drop, not the far measured point; thesis Fig. 4.18).
 // Other classes are not projected. Points outside the scan's angular range, beyond
-// range_max_m or above max_height_m are dropped.
+// range_max_m or above max_height_m are dropped, and so are points that come out NaN (e.g. a
+// kNegative pixel whose ray never meets the floor, or a point straight above the laser origin).
+// Bins are found with a float atan2 good to 1e-7 rad, so a point that close to a beam edge may
+// land on the neighbour of BeamIndex()'s beam. distance_m, classes and the geometry's images must
+// have one size (CV_Assert, throws cv::Exception otherwise).
 void ProjectToBeams(const cv::Mat_<float>& distance_m, const cv::Mat_<uint8_t>& classes,
                     const PixelGeometry& geometry, const BeamGeometry& beams,
                     const ProjectionOptions& options, std::vector<float>* beam_range_m);

@@ -3,9 +3,8 @@
 // camera's raw units. Pure functions, thread-safe.
 #pragma once
 
-#include <string>
-
 #include <opencv2/core.hpp>
+#include <string>
 
 namespace tofguard::nodes {
 
@@ -18,11 +17,14 @@ struct UncertaintyOptions {
   std::string Validate() const;
 };
 
-// dL of one pixel; +inf (unreliable, never a division by zero) when the amplitude is zero or
-// negative or either input is not finite.
+// dL of one pixel in metres (unambiguous_range_m > 0, e.g. UnambiguousRange(20e6) = 7.49 m);
+// +inf (unreliable, never a division by zero) when the amplitude is zero or negative, the
+// intensity is negative, or either input is not finite.
 float RangeUncertainty(float amplitude, float intensity, double unambiguous_range_m);
 
-// dL for every pixel into *dl_m (sized like the inputs; reuses its buffer).
+// dL for every pixel into *dl_m (sized like the inputs; reuses its buffer). amplitude and
+// intensity must have one size and *dl_m must not share their data (CV_Assert, throws
+// cv::Exception otherwise).
 void ComputeUncertainty(const cv::Mat_<float>& amplitude, const cv::Mat_<float>& intensity,
                         double unambiguous_range_m, cv::Mat_<float>* dl_m);
 

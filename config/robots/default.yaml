@@ -23,7 +23,7 @@ cameras:                     # the first camera is A, the head of the trigger ch
     fov_v_deg: 30
     rotation_deg: 90         # portrait: 30 deg horizontal x 40 deg vertical
     mirror: true             # the SDK mirrors the image
-    mount: {x_m: 0.20, y_m: 0.10, z_m: 0.36, yaw_deg: 10, pitch_deg: 45, roll_deg: 0}
+    mount: {x_m: 0.18, y_m: 0.08, z_m: 0.40, yaw_deg: 5, pitch_deg: 45, roll_deg: 0}
     integration_us: 450
     modulation_mhz: 20
     seed: 11
@@ -34,7 +34,7 @@ cameras:                     # the first camera is A, the head of the trigger ch
     fov_v_deg: 30
     rotation_deg: 90
     mirror: true
-    mount: {x_m: 0.20, y_m: -0.10, z_m: 0.36, yaw_deg: -10, pitch_deg: 45, roll_deg: 0}
+    mount: {x_m: 0.18, y_m: -0.08, z_m: 0.40, yaw_deg: -5, pitch_deg: 45, roll_deg: 0}
     integration_us: 450
     modulation_mhz: 20
     seed: 23
@@ -47,6 +47,14 @@ laser:
   max_range_m: 8.0
   noise_sd_m: 0.01
   seed: 7
+
+simulation:                  # physics of the simulated cameras (hw/sim_options.h); all optional
+  samples_per_pixel: 2       # sub-rays per pixel and axis: pixels on depth edges come out mixed
+  signal_gain_per_s: 4.6e5   # amplitude per s of integration: reflectivity 1, normal, 1 m away
+  ambient_per_s: 3.5e5       # intensity per s of integration from ambient light and dark signal
+  noise_scale: 0.1           # range sd / dL: 1.5 cm on the floor at 0.62 m (thesis Table 4.1)
+  max_range_m: 30            # sub-rays are cast this far
+  fixed_pattern_sd_m: 0.0    # per-pixel constant offset (off: the thesis calibrates it away)
 
 processing:
   uncertainty: {threshold_m: 0.4}

@@ -1,0 +1,196 @@
+// Per-frame kernels of the camera chain (SPEC §3 steps 3-7) at the O3's 64 x 48, a 224 x 172
+// (pmd flexx class) and a 640 x 480 sensor. Items are pixels (beams for the merge), so the
+// reports are comparable across resolutions. The engine's budget is 2 cameras x 20,000
+// cycles/s on 2 cores, i.e. about 50 us of one core per camera and cycle for the whole chain.
+// allocs_per_iter counts heap allocations (the engine's process-wide malloc counter) once the
+// output buffers exist: the kernels must not allocate in steady state, so it must read 0.
+#include <benchmark/benchmark.h>
+
+#include <numbers>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "engine/alloc_count.h"
+#include "engine/robot_model.h"
+#include "engine/types.h"
+#include "nodes/floor_simple.h"
+#include "nodes/merge.h"
+#include "nodes/projection.h"
+#include "nodes/uncertainty.h"
+
+namespace tofguard::nodes {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// One synthetic frame of the default left camera (portrait, mirrored, 45 deg down, yaw 10 deg)
+// looking at flat floor with about 1 % range noise, a box in the middle of the image (reads 15 %
+// short: obstacle), a strip at the far edge that reads 30 % long (a drop: negative) and about
+// 3 % weak pixels (dL above the threshold).
+struct Frame {
+  PixelGeometry geometry;
+  BeamGeometry beams;
+  cv::Mat_<float> distance_m, amplitude, intensity, dl_m;
+  cv::Mat_<uint8_t> classes;
+  std::vector<float> beam_range_m;
+};
+
+Frame MakeFrame(int width, int height) {
+  CameraIntrinsics in;
+  in.width = width;
+  in.height = height;
+  in.rotation_deg = 90;
+  in.mirror = true;
+  Mount mount;
+  mount.x_m = 0.20;
+  mount.y_m = 0.10;
+  mount.z_m = 0.36;
+  mount.yaw_rad = 10.0 * kDeg;
+  mount.pitch_rad = 45.0 * kDeg;
+
+  Frame f;
+  f.geometry = ComputePixelGeometry(in, mount);
+  f.beams = BeamGeometry::FromLaser(LaserConfig{});
+  f.distance_m.create(height, width);
+  f.amplitude.create(height, width);
+  f.intensity.create(height, width);
+  cv::RNG rng(12345);
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; ++u) {
+      const float d_t = f.geometry.floor_range_m(v, u);
+      float d = d_t * static_cast<float>(1.0 + rng.gaussian(0.01));
+      const bool box = u > width * 2 / 5 && u < width * 3 / 5 && v > height / 3 && v < height / 2;
+      if (box) d = 0.85f * d_t;
+      if (v < height / 12) d = 1.3f * d_t;
+      f.distance_m(v, u) = d;
+      // Amplitude falls with the square of the range; intensity adds ambient light.
+      const float a = 60.0f / (d * d);
+      f.amplitude(v, u) = rng.uniform(0.0, 1.0) < 0.03 ? 5.0f : a;
+      f.intensity(v, u) = 2.0f * a + 500.0f;
+    }
+  }
+  ComputeUncertainty(f.amplitude, f.intensity, UnambiguousRange(20e6), &f.dl_m);
+  ClassifyFloorSimple(f.distance_m, f.dl_m, f.geometry.floor_range_m, {}, {}, &f.classes);
+  ProjectToBeams(f.distance_m, f.classes, f.geometry, f.beams, {}, &f.beam_range_m);
+  return f;
+}
+
+// Call right after the timing loop with the allocation count from before it.
+void ReportAllocations(benchmark::State& state, uint64_t before) {
+  if (!engine::AllocationCountingAvailable()) return;
+  state.counters["allocs_per_iter"] =
+      static_cast<double>(engine::AllocationCount() - before) / state.iterations();
+}
+
+void Resolutions(benchmark::internal::Benchmark* b) {
+  b->Args({64, 48})->Args({224, 172})->Args({640, 480});
+}
+
+int64_t Pixels(const benchmark::State& state) { return state.range(0) * state.range(1); }
+
+void BM_ComputeUncertainty(benchmark::State& state) {
+  Frame f = MakeFrame(state.range(0), state.range(1));
+  const double l_m = UnambiguousRange(20e6);
+  const uint64_t allocations = engine::AllocationCount();
+  for (auto _ : state) {
+    ComputeUncertainty(f.amplitude, f.intensity, l_m, &f.dl_m);
+    benchmark::DoNotOptimize(f.dl_m.data);
+    benchmark::ClobberMemory();
+  }
+  ReportAllocations(state, allocations);
+  state.SetItemsProcessed(state.iterations() * Pixels(state));
+}
+BENCHMARK(BM_ComputeUncertainty)->Apply(Resolutions);
+
+void BM_ClassifyFloorSimple(benchmark::State& state) {
+  Frame f = MakeFrame(state.range(0), state.range(1));
+  std::array<int, kPixelClassCount> count{};
+  const uint64_t allocations = engine::AllocationCount();
+  for (auto _ : state) {
+    count = ClassifyFloorSimple(f.distance_m, f.dl_m, f.geometry.floor_range_m, {}, {}, &f.classes);
+    benchmark::DoNotOptimize(count);
+    benchmark::ClobberMemory();
+  }
+  ReportAllocations(state, allocations);  // before the counters below, which allocate
+  state.counters["obstacle_pct"] = 100.0 * count[3] / Pixels(state);
+  state.counters["negative_pct"] = 100.0 * count[4] / Pixels(state);
+  state.SetItemsProcessed(state.iterations() * Pixels(state));
+}
+BENCHMARK(BM_ClassifyFloorSimple)->Apply(Resolutions);
+
+void BM_ProjectToBeams(benchmark::State& state) {
+  Frame f = MakeFrame(state.range(0), state.range(1));
+  const uint64_t allocations = engine::AllocationCount();
+  for (auto _ : state) {
+    ProjectToBeams(f.distance_m, f.classes, f.geometry, f.beams, {}, &f.beam_range_m);
+    benchmark::DoNotOptimize(f.beam_range_m.data());
+    benchmark::ClobberMemory();
+  }
+  ReportAllocations(state, allocations);
+  state.SetItemsProcessed(state.iterations() * Pixels(state));
+}
+BENCHMARK(BM_ProjectToBeams)->Apply(Resolutions);
+
+// Worst case: a wall right in front of the camera, every pixel an obstacle.
+void BM_ProjectToBeamsAllObstacle(benchmark::State& state) {
+  Frame f = MakeFrame(state.range(0), state.range(1));
+  f.classes.setTo(static_cast<uint8_t>(PixelClass::kObstacle));
+  f.distance_m = f.geometry.floor_range_m * 0.5f;
+  const uint64_t allocations = engine::AllocationCount();
+  for (auto _ : state) {
+    ProjectToBeams(f.distance_m, f.classes, f.geometry, f.beams, {}, &f.beam_range_m);
+    benchmark::DoNotOptimize(f.beam_range_m.data());
+    benchmark::ClobberMemory();
+  }
+  ReportAllocations(state, allocations);
+  state.SetItemsProcessed(state.iterations() * Pixels(state));
+}
+BENCHMARK(BM_ProjectToBeamsAllObstacle)->Apply(Resolutions);
+
+// The three per-camera kernels in a row, as one camera's share of a cycle (without smoothing).
+void BM_CameraKernels(benchmark::State& state) {
+  Frame f = MakeFrame(state.range(0), state.range(1));
+  const double l_m = UnambiguousRange(20e6);
+  const uint64_t allocations = engine::AllocationCount();
+  for (auto _ : state) {
+    ComputeUncertainty(f.amplitude, f.intensity, l_m, &f.dl_m);
+    ClassifyFloorSimple(f.distance_m, f.dl_m, f.geometry.floor_range_m, {}, {}, &f.classes);
+    ProjectToBeams(f.distance_m, f.classes, f.geometry, f.beams, {}, &f.beam_range_m);
+    benchmark::DoNotOptimize(f.beam_range_m.data());
+    benchmark::ClobberMemory();
+  }
+  ReportAllocations(state, allocations);
+  state.SetItemsProcessed(state.iterations() * Pixels(state));
+}
+BENCHMARK(BM_CameraKernels)->Apply(Resolutions);
+
+// Merge of one laser scan with two cameras; its cost depends on the beam count only.
+void BM_MergeScan(benchmark::State& state) {
+  const int beams = static_cast<int>(state.range(0));
+  LaserScan laser;
+  laser.ranges_m.assign(beams, 3.0f);
+  for (int i = 0; i < beams; i += 17) laser.ranges_m[i] = kNaN;
+  for (int i = 5; i < beams; i += 23) laser.ranges_m[i] = kInf;
+  CameraResult left, right;
+  left.sensor_id = 0;
+  right.sensor_id = 1;
+  left.beam_range_m.assign(beams, kInf);
+  right.beam_range_m.assign(beams, kInf);
+  for (int i = beams / 2; i < beams * 3 / 4; ++i) left.beam_range_m[i] = 0.4f + 0.001f * i;
+  for (int i = beams / 4; i < beams * 5 / 8; ++i) right.beam_range_m[i] = 0.5f;
+  const CameraResult* cameras[] = {&left, &right};
+  VirtualScan out;
+  MergeScan(laser, cameras, {}, &out);  // sizes the output
+  const uint64_t allocations = engine::AllocationCount();
+  for (auto _ : state) {
+    MergeScan(laser, cameras, {}, &out);
+    benchmark::DoNotOptimize(out.range_m.data());
+    benchmark::ClobberMemory();
+  }
+  ReportAllocations(state, allocations);
+  state.SetItemsProcessed(state.iterations() * beams);
+}
+BENCHMARK(BM_MergeScan)->Arg(361)->Arg(1441);
+
+}  // namespace
+}  // namespace tofguard::nodes

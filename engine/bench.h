@@ -1,0 +1,39 @@
+// `tofguard bench`: throughput of the engine, not of the simulator. Frames are rendered by the
+// simulator before timing starts and replayed from memory through the same graph; each size x
+// thread count runs warm-up cycles, then `repeats` timed runs, and reports the median run.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace tofguard::engine {
+
+struct BenchOptions {
+  std::string config_path;  // "" = embedded default robot
+  std::string scene_path;   // "" = embedded default scene
+  std::vector<std::pair<int, int>> sizes = {{64, 48}, {224, 172}, {640, 480}};
+  std::vector<int> threads = {1, 2};
+  double seconds = 1.0;  // target length of one timed run
+  int repeats = 3;
+  int frames = 8;  // distinct pre-rendered frames per camera
+  std::string json_path;
+};
+
+struct BenchResult {
+  int width = 0;
+  int height = 0;
+  int threads = 0;
+  uint64_t cycles = 0;
+  double cycles_per_s = 0.0;  // median over repeats
+  double latency_p50_ms = 0.0;
+  double latency_p99_ms = 0.0;
+  double allocations_per_cycle = -1.0;  // -1 = not counted in this build
+};
+
+std::vector<BenchResult> RunBench(const BenchOptions& options);
+nlohmann::json BenchJson(const std::vector<BenchResult>& results);
+int BenchCommand(const BenchOptions& options);
+
+}  // namespace tofguard::engine

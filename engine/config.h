@@ -1,0 +1,57 @@
+// The robot configuration: sensors, trigger chain, simulation physics, processing options and
+// engine settings, loaded strictly from YAML (unknown keys, wrong types and impossible values
+// are errors naming the file, line and key). The embedded default is config/robots/default.yaml.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "engine/robot_model.h"
+#include "hw/sim_options.h"
+#include "hw/trigger_chain.h"
+#include "nodes/floor_simple.h"
+#include "nodes/merge.h"
+#include "nodes/projection.h"
+#include "nodes/uncertainty.h"
+
+namespace tofguard::engine {
+
+// Options of every processing step; swapped as a whole between cycles.
+struct ProcessingOptions {
+  nodes::UncertaintyOptions uncertainty;
+  nodes::FloorOptions floor;
+  nodes::ProjectionOptions projection;
+  nodes::MergeOptions merge;
+
+  // The first problem, naming the option, or "".
+  std::string Validate() const;
+};
+
+struct EngineOptions {
+  int max_in_flight = 3;  // cycles between acquisition and scan output (tokens)
+  int pending_depth = 1;  // acquired cycles that may wait for a token; beyond, the oldest drops
+};
+
+inline constexpr int kCameraCount = 2;
+
+struct RobotConfig {
+  std::string source = "<embedded default>";  // where it was read from, for messages
+  double rate_hz = 10.0;
+  Footprint footprint;
+  hw::TriggerOptions trigger;
+  std::array<CameraConfig, kCameraCount> cameras;
+  LaserConfig laser;
+  hw::SimOptions simulation;
+  ProcessingOptions processing;
+  EngineOptions engine;
+};
+
+// Parses a robot configuration; `source` names it in errors. Throws ConfigError.
+RobotConfig ParseRobotConfig(const std::string& yaml_text, const std::string& source);
+// Loads `path`, or the embedded default when `path` is empty. Throws ConfigError.
+RobotConfig LoadRobotConfig(const std::string& path);
+
+// The embedded default scene's text and name.
+const char* DefaultSceneYaml();
+
+}  // namespace tofguard::engine

@@ -1,0 +1,467 @@
+#include "engine/engine.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <thread>
+#include <tuple>
+
+#include <oneapi/tbb/flow_graph.h>
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/info.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include "engine/yaml_reader.h"
+#include "nodes/blocked_sector.h"
+#include "nodes/floor_simple.h"
+#include "nodes/merge.h"
+#include "nodes/projection.h"
+#include "nodes/uncertainty.h"
+
+namespace tofguard::engine {
+
+namespace flow = tbb::flow;
+
+namespace {
+
+// The message every edge carries: the cycle's place in the run and its preallocated slot.
+struct Tick {
+  uint64_t seq = 0;
+  CycleSlot* slot = nullptr;
+};
+
+using JoinNode = flow::join_node<std::tuple<Tick, Tick, Tick>, flow::key_matching<uint64_t>>;
+using StepNode = flow::function_node<Tick, Tick>;
+
+struct NodeClock {
+  std::string name;
+  DurationHistogram histogram;
+};
+
+// Times one node body.
+class Timed {
+ public:
+  explicit Timed(NodeClock* clock) : clock_(clock), start_ns_(SteadyNowNs()) {}
+  ~Timed() { clock_->histogram.Record(SteadyNowNs() - start_ns_); }
+  Timed(const Timed&) = delete;
+  Timed& operator=(const Timed&) = delete;
+
+ private:
+  NodeClock* clock_;
+  int64_t start_ns_;
+};
+
+// Logs a failure kind once per run, however often it repeats; the counters keep the number.
+void LogOnce(std::atomic<bool>* logged, const std::string& message) {
+  if (!logged->exchange(true)) std::fprintf(stderr, "tofguard: %s\n", message.c_str());
+}
+
+int ResolveThreads(int threads) {
+  return threads > 0 ? threads : std::max(1, tbb::info::default_concurrency());
+}
+
+}  // namespace
+
+struct Engine::Graph {
+  explicit Graph(int threads)
+      : control(tbb::global_control::max_allowed_parallelism, threads), arena(threads) {}
+
+  tbb::global_control control;
+  tbb::task_arena arena;
+  std::unique_ptr<flow::graph> g;
+
+  std::unique_ptr<flow::broadcast_node<Tick>> trigger;
+  std::array<std::unique_ptr<StepNode>, kCameraCount> acquire, uncertainty, classify, project;
+  std::unique_ptr<StepNode> acquire_laser;
+  std::unique_ptr<JoinNode> join;
+  std::unique_ptr<flow::function_node<JoinNode::output_type, Tick>> merge;
+  std::unique_ptr<flow::sequencer_node<Tick>> order;
+  std::unique_ptr<flow::function_node<Tick, flow::continue_msg>> deliver;
+
+  std::vector<std::unique_ptr<NodeClock>> clocks;
+  NodeClock* Clock(const std::string& name) {
+    clocks.push_back(std::make_unique<NodeClock>());
+    clocks.back()->name = name;
+    return clocks.back().get();
+  }
+
+  std::array<PixelGeometry, kCameraCount> geometry;
+  std::array<std::vector<float>, kCameraCount> blocked;  // per-beam near edge of each view
+  nodes::BeamGeometry beams;
+  std::array<double, kCameraCount> unambiguous_m{};
+
+  std::atomic<uint64_t> acquire_failures{0};
+  std::atomic<uint64_t> overlapped_frames{0};
+  std::atomic<bool> logged_camera_failure{false};
+  std::atomic<bool> logged_laser_failure{false};
+};
+
+Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSettings& settings)
+    : config_(config),
+      sensors_(sensors),
+      settings_(settings),
+      chain_(config.trigger, config.rate_hz,
+             {config.cameras[0].integration_s, config.cameras[1].integration_s}) {
+  if (const std::string problem = config.processing.Validate(); !problem.empty()) {
+    throw ConfigError(config.source + ": processing: " + problem);
+  }
+  if (const std::string problem = config.trigger.Validate(); !problem.empty()) {
+    throw ConfigError(config.source + ": trigger: " + problem);
+  }
+  for (const hw::TofCamera* camera : sensors.cameras) {
+    if (camera == nullptr) throw ConfigError("engine: a camera is missing");
+  }
+  if (sensors.laser == nullptr) throw ConfigError("engine: the laser is missing");
+
+  settings_.threads = ResolveThreads(settings.threads);
+  graph_ = std::make_unique<Graph>(settings_.threads);
+  Graph& gr = *graph_;
+  gr.beams = nodes::BeamGeometry::FromLaser(config.laser);
+  for (int i = 0; i < kCameraCount; ++i) {
+    gr.geometry[i] = ComputePixelGeometry(config.cameras[i].intrinsics, config.cameras[i].mount);
+    nodes::ComputeBlockedSector(gr.geometry[i], gr.beams, &gr.blocked[i]);
+    gr.unambiguous_m[i] = UnambiguousRange(config.cameras[i].modulation_hz);
+  }
+
+  // Tokens: one preallocated slot per cycle in flight.
+  const int tokens = config.engine.max_in_flight;
+  free_slots_.reserve(tokens);
+  for (int i = 0; i < tokens; ++i) {
+    auto slot = std::make_unique<CycleSlot>();
+    for (int c = 0; c < kCameraCount; ++c) {
+      const CameraIntrinsics& in = config.cameras[c].intrinsics;
+      slot->frames[c].distance_m.create(in.height, in.width);
+      slot->frames[c].amplitude.create(in.height, in.width);
+      slot->frames[c].intensity.create(in.height, in.width);
+      slot->results[c].sensor_id = c;
+      slot->results[c].dl_m.create(in.height, in.width);
+      slot->results[c].classes.create(in.height, in.width);
+      slot->results[c].beam_range_m.assign(config.laser.beams, kInf);
+    }
+    slot->laser.ranges_m.assign(config.laser.beams, kNaN);
+    slot->truth.hazard_range_m.assign(config.laser.beams, kInf);
+    VirtualScan& scan = slot->scan;
+    scan.laser_range_m.assign(config.laser.beams, kInf);
+    scan.tof_range_m.assign(config.laser.beams, kInf);
+    scan.tof_sensor.assign(config.laser.beams, -1);
+    scan.range_m.assign(config.laser.beams, kInf);
+    scan.source.assign(config.laser.beams, BeamSource::kNone);
+    free_slots_.push_back(slot.get());
+    slots_.push_back(std::move(slot));
+  }
+  current_options_ = config.processing;
+
+  gr.arena.execute([&] {
+    gr.g = std::make_unique<flow::graph>();
+    flow::graph& g = *gr.g;
+    gr.trigger = std::make_unique<flow::broadcast_node<Tick>>(g);
+
+    for (int i = 0; i < kCameraCount; ++i) {
+      const std::string cam = config.cameras[i].name;
+      NodeClock* t_acquire = gr.Clock("acquire " + cam);
+      NodeClock* t_uncertainty = gr.Clock("uncertainty " + cam);
+      NodeClock* t_classify = gr.Clock("classify " + cam);
+      NodeClock* t_project = gr.Clock("project " + cam);
+
+      // The camera is a device: one acquisition at a time.
+      gr.acquire[i] = std::make_unique<StepNode>(g, flow::serial, [this, i, t_acquire](Tick t) {
+        Timed timed(t_acquire);
+        CycleSlot& s = *t.slot;
+        TofFrame& frame = s.frames[i];
+        bool ok = false;
+        try {
+          ok = sensors_.cameras[i]->Acquire(s.cycle, s.timing.camera[i], &frame);
+        } catch (const std::exception& e) {
+          LogOnce(&graph_->logged_camera_failure,
+                  "camera " + config_.cameras[i].name + " failed: " + e.what());
+        }
+        const CameraIntrinsics& in = config_.cameras[i].intrinsics;
+        ok = ok && frame.distance_m.rows == in.height && frame.distance_m.cols == in.width &&
+             frame.amplitude.size() == frame.distance_m.size() &&
+             frame.intensity.size() == frame.distance_m.size();
+        if (!ok) graph_->acquire_failures.fetch_add(1, std::memory_order_relaxed);
+        if (ok && (frame.flags & kFrameExposureOverlap)) {
+          graph_->overlapped_frames.fetch_add(1, std::memory_order_relaxed);
+        }
+        s.frame_ok[i] = ok;
+        return t;
+      });
+      // Stateless steps: any number of cycles at once.
+      gr.uncertainty[i] =
+          std::make_unique<StepNode>(g, flow::unlimited, [this, i, t_uncertainty](Tick t) {
+            Timed timed(t_uncertainty);
+            CycleSlot& s = *t.slot;
+            if (s.frame_ok[i]) {
+              nodes::ComputeUncertainty(s.frames[i].amplitude, s.frames[i].intensity,
+                                        graph_->unambiguous_m[i], &s.results[i].dl_m);
+            }
+            return t;
+          });
+      gr.classify[i] =
+          std::make_unique<StepNode>(g, flow::unlimited, [this, i, t_classify](Tick t) {
+            Timed timed(t_classify);
+            CycleSlot& s = *t.slot;
+            CameraResult& r = s.results[i];
+            r.cycle = s.cycle;
+            if (s.frame_ok[i]) {
+              r.class_count = nodes::ClassifyFloorSimple(
+                  s.frames[i].distance_m, r.dl_m, graph_->geometry[i].floor_range_m,
+                  s.options.floor, s.options.uncertainty, &r.classes);
+            } else {
+              r.class_count = {};
+              r.classes.setTo(static_cast<uint8_t>(PixelClass::kNoReturn));
+            }
+            return t;
+          });
+      gr.project[i] = std::make_unique<StepNode>(g, flow::unlimited, [this, i, t_project](Tick t) {
+        Timed timed(t_project);
+        CycleSlot& s = *t.slot;
+        CameraResult& r = s.results[i];
+        if (s.frame_ok[i]) {
+          nodes::ProjectToBeams(s.frames[i].distance_m, r.classes, graph_->geometry[i],
+                                graph_->beams, s.options.projection, &r.beam_range_m);
+        } else {
+          // No frame is never free space: the camera's whole sector is blocked (SPEC §8).
+          std::copy(graph_->blocked[i].begin(), graph_->blocked[i].end(), r.beam_range_m.begin());
+        }
+        return t;
+      });
+    }
+
+    NodeClock* t_laser = gr.Clock("acquire " + config.laser.name);
+    gr.acquire_laser = std::make_unique<StepNode>(g, flow::serial, [this, t_laser](Tick t) {
+      Timed timed(t_laser);
+      CycleSlot& s = *t.slot;
+      bool ok = false;
+      try {
+        ok = sensors_.laser->Acquire(s.cycle, s.timing.laser_stamp_ns, &s.laser);
+        if (sensors_.truth != nullptr) sensors_.truth->Fill(s.cycle, &s.truth);
+      } catch (const std::exception& e) {
+        LogOnce(&graph_->logged_laser_failure, std::string("laser failed: ") + e.what());
+      }
+      ok = ok && static_cast<int>(s.laser.ranges_m.size()) == config_.laser.beams;
+      if (!ok) {
+        // NaN beams are reported blocked by the merge, never free.
+        graph_->acquire_failures.fetch_add(1, std::memory_order_relaxed);
+        s.laser.cycle = s.cycle;
+        s.laser.stamp_ns = s.timing.laser_stamp_ns;
+        s.laser.angle_min_rad = static_cast<float>(config_.laser.first_angle_rad);
+        s.laser.angle_increment_rad = static_cast<float>(config_.laser.angle_step_rad);
+        s.laser.range_max_m = static_cast<float>(config_.laser.max_range_m);
+        s.laser.ranges_m.assign(config_.laser.beams, kNaN);
+      }
+      s.laser_ok = ok;
+      return t;
+    });
+
+    auto key = [](const Tick& t) { return t.seq; };
+    gr.join = std::make_unique<JoinNode>(g, key, key, key);
+
+    NodeClock* t_merge = gr.Clock("merge");
+    gr.merge = std::make_unique<flow::function_node<JoinNode::output_type, Tick>>(
+        g, flow::unlimited, [this, t_merge](const JoinNode::output_type& in) {
+          Timed timed(t_merge);
+          Tick t = std::get<0>(in);
+          CycleSlot& s = *t.slot;
+          const std::array<const CameraResult*, kCameraCount> cams = {&s.results[0],
+                                                                       &s.results[1]};
+          nodes::MergeScan(s.laser, cams, s.options.merge, &s.scan);
+          return t;
+        });
+    gr.order = std::make_unique<flow::sequencer_node<Tick>>(
+        g, [](const Tick& t) { return static_cast<size_t>(t.seq); });
+
+    NodeClock* t_deliver = gr.Clock("deliver");
+    gr.deliver = std::make_unique<flow::function_node<Tick, flow::continue_msg>>(
+        g, flow::serial, [this, t_deliver](Tick t) {
+          {
+            Timed timed(t_deliver);
+            CycleSlot& s = *t.slot;
+            s.out_wall_ns = SteadyNowNs();
+            const int64_t first_exposure = std::min(s.timing.camera[0].exposure_start_ns,
+                                                    s.timing.camera[1].exposure_start_ns);
+            const int64_t sensor_ns = s.timing.complete_ns() - first_exposure;
+            const int64_t latency_ns = (s.out_wall_ns - s.due_wall_ns) + sensor_ns;
+            s.latency_s = latency_ns * 1e-9;
+            latency_.Record(latency_ns);
+            engine_latency_.Record(s.out_wall_ns - s.post_wall_ns);
+            for (ScanSink* sink : sinks_) sink->Consume(s);
+            float nearest = kInf;
+            for (float r : s.scan.range_m) nearest = std::min(nearest, r);
+            live_.nearest_m.store(nearest, std::memory_order_relaxed);
+            live_.last_latency_ns.store(latency_ns, std::memory_order_relaxed);
+            live_.cycles.fetch_add(1, std::memory_order_relaxed);
+          }
+          ReleaseSlot(t.slot);
+          return flow::continue_msg();
+        });
+
+    // The diagram.
+    for (int i = 0; i < kCameraCount; ++i) {
+      flow::make_edge(*gr.trigger, *gr.acquire[i]);
+      flow::make_edge(*gr.acquire[i], *gr.uncertainty[i]);
+      flow::make_edge(*gr.uncertainty[i], *gr.classify[i]);
+      flow::make_edge(*gr.classify[i], *gr.project[i]);
+    }
+    flow::make_edge(*gr.trigger, *gr.acquire_laser);
+    flow::make_edge(*gr.project[0], flow::input_port<0>(*gr.join));
+    flow::make_edge(*gr.project[1], flow::input_port<1>(*gr.join));
+    flow::make_edge(*gr.acquire_laser, flow::input_port<2>(*gr.join));
+    flow::make_edge(*gr.join, *gr.merge);
+    flow::make_edge(*gr.merge, *gr.order);
+    flow::make_edge(*gr.order, *gr.deliver);
+  });
+}
+
+Engine::~Engine() {
+  if (graph_ && graph_->g) {
+    graph_->arena.execute([&] { graph_->g->wait_for_all(); });
+  }
+}
+
+void Engine::AddSink(ScanSink* sink) { sinks_.push_back(sink); }
+
+std::string Engine::SetProcessingOptions(const ProcessingOptions& options) {
+  if (std::string problem = options.Validate(); !problem.empty()) return problem;
+  std::lock_guard<std::mutex> lock(mutex_);
+  current_options_ = options;
+  return "";
+}
+
+ProcessingOptions Engine::processing_options() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return current_options_;
+}
+
+CycleSlot* Engine::AcquireSlotLocked() {
+  if (free_slots_.empty()) return nullptr;
+  CycleSlot* slot = free_slots_.back();
+  free_slots_.pop_back();
+  ++in_flight_;
+  counters_.max_in_flight_seen = std::max(counters_.max_in_flight_seen, in_flight_);
+  slot->options = current_options_;
+  return slot;
+}
+
+void Engine::ReleaseSlot(CycleSlot* slot) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    free_slots_.push_back(slot);
+    --in_flight_;
+    ++counters_.cycles;
+  }
+  slot_freed_.notify_one();
+}
+
+void Engine::Post(uint64_t cycle, int64_t due_wall_ns, CycleSlot* slot) {
+  slot->seq = next_seq_++;
+  slot->cycle = cycle;
+  slot->timing = chain_.Timing(cycle);
+  slot->due_wall_ns = due_wall_ns;
+  slot->post_wall_ns = SteadyNowNs();
+  graph_->trigger->try_put(Tick{slot->seq, slot});
+}
+
+void Engine::ClockLoop(uint64_t count) {
+  const uint64_t end = next_cycle_ + count;
+  // Cycles whose data is complete but that wait for a token, oldest first. A fixed ring, so
+  // overload never grows memory.
+  const int depth = config_.engine.pending_depth;
+  std::vector<std::pair<uint64_t, int64_t>> pending(depth);  // (cycle, due wall ns)
+  int pending_head = 0;
+  int pending_size = 0;
+  auto pending_at = [&](int k) -> std::pair<uint64_t, int64_t>& {
+    return pending[(pending_head + k) % depth];
+  };
+
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (next_cycle_ < end || pending_size > 0) {
+    // Hand waiting cycles to free tokens.
+    while (pending_size > 0) {
+      CycleSlot* slot = AcquireSlotLocked();
+      if (slot == nullptr) break;
+      const auto [cycle, due] = pending_at(0);
+      pending_head = (pending_head + 1) % depth;
+      --pending_size;
+      lock.unlock();
+      Post(cycle, due, slot);
+      lock.lock();
+    }
+    if (next_cycle_ >= end) {
+      if (pending_size > 0) slot_freed_.wait(lock);
+      continue;
+    }
+    int64_t due_wall_ns = 0;
+    if (settings_.realtime) {
+      due_wall_ns = run_start_wall_ns_ + chain_.Timing(next_cycle_).complete_ns();
+      const int64_t now = SteadyNowNs();
+      if (now < due_wall_ns) {
+        // Sleep until the cycle's data is complete, or a token frees up for a waiting cycle.
+        slot_freed_.wait_for(lock, std::chrono::nanoseconds(due_wall_ns - now));
+        continue;
+      }
+      if (pending_size == depth) {
+        // Overload: the oldest waiting cycle gives way to the newest.
+        pending_head = (pending_head + 1) % depth;
+        --pending_size;
+        ++counters_.dropped;
+        live_.dropped.fetch_add(1, std::memory_order_relaxed);
+      }
+    } else {
+      if (pending_size == depth) {
+        slot_freed_.wait(lock);  // fast mode: back-pressure, never drop
+        continue;
+      }
+      due_wall_ns = SteadyNowNs();
+    }
+    pending_at(pending_size) = {next_cycle_, due_wall_ns};
+    ++pending_size;
+    ++next_cycle_;
+  }
+}
+
+void Engine::Run(uint64_t count) {
+  Graph& gr = *graph_;
+  const int64_t wall_start = SteadyNowNs();
+  // The sensor clock's origin on the wall clock: the next cycle starts now.
+  run_start_wall_ns_ = wall_start - chain_.Timing(next_cycle_).start_ns;
+  gr.g->reserve_wait();
+  std::thread clock([this, count, &gr] {
+    ClockLoop(count);
+    gr.g->release_wait();
+  });
+  gr.arena.execute([&] { gr.g->wait_for_all(); });
+  clock.join();
+  counters_.wall_s += (SteadyNowNs() - wall_start) * 1e-9;
+}
+
+void Engine::ResetStats() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  counters_ = RunStats();
+  latency_.Reset();
+  engine_latency_.Reset();
+  for (auto& clock : graph_->clocks) clock->histogram.Reset();
+  graph_->acquire_failures.store(0);
+  graph_->overlapped_frames.store(0);
+}
+
+RunStats Engine::Stats() const {
+  RunStats s;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    s = counters_;
+  }
+  s.acquire_failures = graph_->acquire_failures.load();
+  s.overlapped_frames = graph_->overlapped_frames.load();
+  s.rate_hz = s.wall_s > 0.0 ? s.cycles / s.wall_s : 0.0;
+  s.latency = latency_.Summary();
+  s.engine_latency = engine_latency_.Summary();
+  for (const auto& clock : graph_->clocks) {
+    s.nodes.push_back({clock->name, clock->histogram.Summary()});
+  }
+  return s;
+}
+
+}  // namespace tofguard::engine

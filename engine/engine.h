@@ -1,0 +1,153 @@
+// The dataflow engine: one oneTBB flow graph per Engine, fed by a sensor clock.
+//
+//   clock thread ──tick──► acquire A ─► uncertainty A ─► classify A ─► project A ──┐
+//     (trigger chain,  ├─► acquire B ─► uncertainty B ─► classify B ─► project B ──┤ join on
+//      tokens)         └─► acquire laser (+ truth) ─────────────────────────────────┘ sequence
+//                                                   ─► merge ─► sequencer ─► sinks ─► token back
+//
+// Bounded by construction: every cycle in flight owns one of max_in_flight preallocated slots
+// (the tokens), so no queue grows and steady-state cycles allocate nothing. The clock follows
+// the trigger chain's timing: in real-time mode a cycle becomes available when its last sensor
+// is ready on the wall clock, and if no token is free it waits in a pending queue of
+// pending_depth whose oldest entry is dropped and counted when a newer one arrives; in fast mode
+// cycles follow each other as fast as tokens come back, on the simulated clock, never dropped.
+// Scans leave in cycle order.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "engine/config.h"
+#include "engine/stats.h"
+#include "engine/types.h"
+#include "hw/sensors.h"
+#include "hw/trigger_chain.h"
+
+namespace tofguard::engine {
+
+// Everything one cycle carries through the graph, preallocated once per token.
+struct CycleSlot {
+  uint64_t seq = 0;    // order of entry into the graph, contiguous from 0 within a run
+  uint64_t cycle = 0;  // sensor cycle number (gaps where cycles were dropped)
+  hw::CycleTiming timing;
+  ProcessingOptions options;  // the options in force when the cycle entered the graph
+  std::array<TofFrame, kCameraCount> frames;
+  std::array<bool, kCameraCount> frame_ok{};
+  std::array<CameraResult, kCameraCount> results;
+  LaserScan laser;
+  bool laser_ok = false;
+  GroundTruth truth;
+  VirtualScan scan;
+  int64_t due_wall_ns = 0;   // wall time at which the cycle's data was complete
+  int64_t post_wall_ns = 0;  // wall time at which it entered the graph
+  int64_t out_wall_ns = 0;   // wall time at which the scan left the graph
+  double latency_s = 0.0;    // end-to-end: first exposure start to scan out
+};
+
+// A consumer of finished cycles. Called from one thread, in cycle order; must not keep
+// references into the slot after returning.
+class ScanSink {
+ public:
+  virtual ~ScanSink() = default;
+  virtual void Consume(const CycleSlot& slot) = 0;
+};
+
+struct Sensors {
+  std::array<hw::TofCamera*, kCameraCount> cameras{};
+  hw::LaserScanner* laser = nullptr;
+  hw::TruthSource* truth = nullptr;  // optional
+};
+
+struct RunSettings {
+  int threads = 0;        // 0 = all cores
+  bool realtime = false;  // pace cycles on the wall clock
+};
+
+struct NodeTiming {
+  std::string name;
+  TimingSummary timing;
+};
+
+struct RunStats {
+  uint64_t cycles = 0;    // scans delivered
+  uint64_t dropped = 0;   // cycles dropped before entering the graph (overload)
+  uint64_t acquire_failures = 0;
+  uint64_t overlapped_frames = 0;  // frames flagged with exposure overlap
+  int max_in_flight_seen = 0;
+  double wall_s = 0.0;
+  double rate_hz = 0.0;
+  TimingSummary latency;         // end-to-end, exposure start to scan out
+  TimingSummary engine_latency;  // entry into the graph to scan out
+  std::vector<NodeTiming> nodes;
+};
+
+// Live counters for a status line, readable from any thread while running.
+struct LiveStatus {
+  std::atomic<uint64_t> cycles{0};
+  std::atomic<uint64_t> dropped{0};
+  std::atomic<int64_t> last_latency_ns{0};
+  std::atomic<float> nearest_m{kInf};
+};
+
+class Engine {
+ public:
+  // Sensors must outlive the engine. Throws ConfigError on invalid options.
+  Engine(const RobotConfig& config, const Sensors& sensors, const RunSettings& settings);
+  ~Engine();
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+
+  // Sinks are called in the order added; add before Run().
+  void AddSink(ScanSink* sink);
+
+  // Runs cycles [first_cycle, first_cycle + count) and returns when every scan has left.
+  // May be called again to continue; statistics accumulate until ResetStats().
+  void Run(uint64_t count);
+  void ResetStats();
+  RunStats Stats() const;
+  const LiveStatus& live() const { return live_; }
+
+  // Replaces the processing options; takes effect from the next cycle entering the graph.
+  // Returns the validation problem, or "" if applied.
+  std::string SetProcessingOptions(const ProcessingOptions& options);
+  ProcessingOptions processing_options() const;
+  int threads() const { return settings_.threads; }
+
+ private:
+  struct Graph;
+  void ClockLoop(uint64_t count);
+  CycleSlot* AcquireSlotLocked();
+  void ReleaseSlot(CycleSlot* slot);
+  void Post(uint64_t cycle, int64_t due_wall_ns, CycleSlot* slot);
+
+  RobotConfig config_;
+  Sensors sensors_;
+  RunSettings settings_;
+  hw::TriggerChain chain_;
+
+  std::vector<std::unique_ptr<CycleSlot>> slots_;
+  std::vector<CycleSlot*> free_slots_;  // capacity max_in_flight, never reallocates
+  mutable std::mutex mutex_;  // guards tokens, counters_ and current_options_
+  std::condition_variable slot_freed_;
+  int in_flight_ = 0;
+  ProcessingOptions current_options_;
+
+  uint64_t next_cycle_ = 0;
+  uint64_t next_seq_ = 0;
+  int64_t run_start_wall_ns_ = 0;
+
+  RunStats counters_;
+  DurationHistogram latency_;
+  DurationHistogram engine_latency_;
+  LiveStatus live_;
+  std::vector<ScanSink*> sinks_;
+  std::unique_ptr<Graph> graph_;
+};
+
+}  // namespace tofguard::engine

@@ -1,0 +1,227 @@
+#include "engine/run.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "engine/scan_csv_sink.h"
+#include "engine/yaml_reader.h"
+#include "hw/ground_truth.h"
+#include "hw/sim_camera.h"
+#include "hw/sim_laser.h"
+
+namespace tofguard::engine {
+
+Sensors SimulatedRobot::sensors() const {
+  Sensors s;
+  for (int i = 0; i < kCameraCount; ++i) s.cameras[i] = cameras[i].get();
+  s.laser = laser.get();
+  s.truth = truth.get();
+  return s;
+}
+
+std::shared_ptr<const hw::Scene> LoadScene(const std::string& scene_path) {
+  if (scene_path.empty()) {
+    return std::make_shared<const hw::Scene>(
+        hw::ParseScene(DefaultSceneYaml(), "<embedded default scene>"));
+  }
+  return std::make_shared<const hw::Scene>(hw::LoadSceneFile(scene_path));
+}
+
+SimulatedRobot MakeSimulatedRobot(const RobotConfig& config,
+                                  std::shared_ptr<const hw::Scene> scene) {
+  if (const std::string problem = config.simulation.Validate(); !problem.empty()) {
+    throw ConfigError(config.source + ": simulation: " + problem);
+  }
+  SimulatedRobot robot;
+  robot.scene = scene;
+  for (int i = 0; i < kCameraCount; ++i) {
+    robot.cameras[i] =
+        std::make_unique<hw::SimTofCamera>(config.cameras[i], scene, config.simulation);
+  }
+  robot.laser = std::make_unique<hw::SimLaser>(config.laser, scene);
+  robot.truth = std::make_unique<hw::SceneTruth>(
+      scene, std::vector<CameraConfig>(config.cameras.begin(), config.cameras.end()),
+      config.laser);
+  return robot;
+}
+
+namespace {
+
+double Ms(double s) { return s * 1e3; }
+double Us(double s) { return s * 1e6; }
+
+nlohmann::json TimingJson(const TimingSummary& t, double scale) {
+  return {{"count", t.count},
+          {"mean", t.mean_s * scale},
+          {"p50", t.p50_s * scale},
+          {"p99", t.p99_s * scale},
+          {"max", t.max_s * scale}};
+}
+
+// One live line on a terminal, refreshed twice a second until stopped.
+class StatusLine {
+ public:
+  StatusLine(const Engine& engine, bool enabled) : engine_(engine) {
+    if (enabled) thread_ = std::thread([this] { Loop(); });
+  }
+  ~StatusLine() { Stop(); }
+  StatusLine(const StatusLine&) = delete;
+  StatusLine& operator=(const StatusLine&) = delete;
+
+  void Stop() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_one();
+    thread_.join();
+    std::fputs("\r\033[K", stderr);
+  }
+
+ private:
+  void Loop() {
+    using std::chrono::steady_clock;
+    const auto start = steady_clock::now();
+    uint64_t last_cycles = 0;
+    auto last = start;
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!wake_.wait_for(lock, std::chrono::milliseconds(500), [this] { return stop_; })) {
+      const LiveStatus& live = engine_.live();
+      const uint64_t cycles = live.cycles.load();
+      const auto now = steady_clock::now();
+      const double dt = std::chrono::duration<double>(now - last).count();
+      const double rate = dt > 0 ? (cycles - last_cycles) / dt : 0.0;
+      last_cycles = cycles;
+      last = now;
+      const float nearest = live.nearest_m.load();
+      std::fprintf(stderr,
+                   "\r\033[Kcycle %llu  %.1f Hz  latency %.1f ms  nearest %s  dropped %llu",
+                   static_cast<unsigned long long>(cycles), rate,
+                   live.last_latency_ns.load() * 1e-6,
+                   std::isfinite(nearest) ? (std::to_string(nearest).substr(0, 5) + " m").c_str()
+                                          : "none",
+                   static_cast<unsigned long long>(live.dropped.load()));
+      std::fflush(stderr);
+    }
+  }
+
+  const Engine& engine_;
+  std::thread thread_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;
+};
+
+}  // namespace
+
+nlohmann::json SummaryJson(const RunSummary& s) {
+  nlohmann::json nodes = nlohmann::json::array();
+  for (const NodeTiming& n : s.stats.nodes) {
+    nlohmann::json j = TimingJson(n.timing, 1e6);
+    j["name"] = n.name;
+    nodes.push_back(j);
+  }
+  const DetectionScore& d = s.detection;
+  return {
+      {"config", s.config_source},
+      {"scene", s.scene_name},
+      {"threads", s.threads},
+      {"realtime", s.realtime},
+      {"cycles", s.stats.cycles},
+      {"dropped", s.stats.dropped},
+      {"acquire_failures", s.stats.acquire_failures},
+      {"overlapped_frames", s.stats.overlapped_frames},
+      {"max_in_flight_seen", s.stats.max_in_flight_seen},
+      {"wall_s", s.stats.wall_s},
+      {"rate_hz", s.stats.rate_hz},
+      {"latency_ms", TimingJson(s.stats.latency, 1e3)},
+      {"engine_latency_ms", TimingJson(s.stats.engine_latency, 1e3)},
+      {"nodes_us", nodes},
+      {"detection",
+       {{"scans", d.scans},
+        {"hazard_beams", d.hazard_beams},
+        {"hit", d.hit},
+        {"missed", d.missed},
+        {"false_obstacle", d.false_obstacle},
+        {"free_beams", d.free_beams},
+        {"mean_error_m", d.mean_error_m()}}},
+  };
+}
+
+void PrintSummary(const RunSummary& s, std::ostream& out) {
+  const RunStats& st = s.stats;
+  out << std::fixed;
+  out << "tofguard run: " << s.scene_name << " (" << s.config_source << "), " << s.threads
+      << " thread(s), " << (s.realtime ? "real-time" : "fast") << "\n";
+  out << std::setprecision(1) << "  cycles " << st.cycles << "  dropped " << st.dropped
+      << "  acquire failures " << st.acquire_failures << "  overlapped frames "
+      << st.overlapped_frames << "  rate " << st.rate_hz << " Hz  (" << std::setprecision(2)
+      << st.wall_s << " s)\n";
+  out << std::setprecision(2) << "  latency exposure->scan  p50 " << Ms(st.latency.p50_s)
+      << " ms  p99 " << Ms(st.latency.p99_s) << " ms  max " << Ms(st.latency.max_s) << " ms\n";
+  out << "  engine latency          p50 " << Ms(st.engine_latency.p50_s) << " ms  p99 "
+      << Ms(st.engine_latency.p99_s) << " ms\n";
+  out << "  node times (us)            count      mean       p50       p99       max\n";
+  for (const NodeTiming& n : st.nodes) {
+    out << "    " << std::left << std::setw(22) << n.name << std::right << std::setw(9)
+        << n.timing.count << std::setprecision(1) << std::setw(10) << Us(n.timing.mean_s)
+        << std::setw(10) << Us(n.timing.p50_s) << std::setw(10) << Us(n.timing.p99_s)
+        << std::setw(10) << Us(n.timing.max_s) << "\n";
+  }
+  const DetectionScore& d = s.detection;
+  out << "  detection vs ground truth over " << d.scans << " scans: hazard beams "
+      << d.hazard_beams << "  hit " << d.hit << "  missed " << d.missed << "  false obstacle "
+      << d.false_obstacle << " (of " << d.free_beams << " free beams)  mean error "
+      << std::setprecision(3) << d.mean_error_m() << " m\n";
+}
+
+int RunCommand(const RunOptions& options) {
+  const RobotConfig config = LoadRobotConfig(options.config_path);
+  std::shared_ptr<const hw::Scene> scene = LoadScene(options.scene_path);
+  SimulatedRobot robot = MakeSimulatedRobot(config, scene);
+  std::unique_ptr<ScanCsvSink> csv;
+  if (!options.scan_csv_path.empty()) {
+    csv = std::make_unique<ScanCsvSink>(options.scan_csv_path, config.laser);
+  }
+  std::ofstream json_out;
+  if (!options.json_path.empty()) {
+    json_out.open(options.json_path);
+    if (!json_out) throw ConfigError(options.json_path + ": cannot open for writing");
+  }
+
+  Engine engine(config, robot.sensors(), RunSettings{options.threads, options.realtime});
+  ScoreSink score;
+  engine.AddSink(&score);
+  if (csv) engine.AddSink(csv.get());
+  {
+    StatusLine status(engine, options.status_line && isatty(STDERR_FILENO));
+    engine.Run(options.cycles);
+  }
+  if (csv) csv->Close();
+
+  RunSummary summary;
+  summary.config_source = config.source;
+  summary.scene_name = scene->name();
+  summary.threads = engine.threads();
+  summary.realtime = options.realtime;
+  summary.stats = engine.Stats();
+  summary.detection = score.score();
+  PrintSummary(summary, std::cout);
+  if (json_out.is_open()) {
+    json_out << SummaryJson(summary).dump(2) << "\n";
+    if (!json_out) throw ConfigError(options.json_path + ": write failed");
+  }
+  return 0;
+}
+
+}  // namespace tofguard::engine

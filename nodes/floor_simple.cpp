@@ -1,0 +1,111 @@
+#include "nodes/floor_simple.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace tofguard::nodes {
+
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+// The four tests of the header, one bit each. The image is classified in two passes per row:
+// the tests into bits, then the precedence over the bits. Fused into one loop with if/else or
+// selects, GCC sinks the floor test's product into a branch (its result is dead whenever a test
+// of higher precedence holds), cannot if-convert it back under the default -ftrapping-math,
+// and the loop stops vectorising (with a branching loop and a histogram increment,
+// BM_ClassifyFloorSimple took 6.0 us at 64 x 48; this way 2.4 us).
+constexpr uint8_t kTestFloor = 1u << 0;
+constexpr uint8_t kTestUnreliable = 1u << 1;
+constexpr uint8_t kTestNegative = 1u << 2;
+constexpr uint8_t kTestNoReturn = 1u << 3;
+
+// The window test d_T (1 - t) <= d_M <= d_T (1 + t) is eq. 4.5's dd <= t multiplied out, so
+// there is no division per pixel. Every comparison is written so that a NaN falls to the safe
+// side: a NaN dL is unreliable, never floor.
+inline uint8_t PixelTests(float d_m, float dl_m, float d_t, float lower, float upper,
+                          float dl_threshold_m) {
+  // d_T = +inf would make the window [+inf, +inf]; such a ray sees something above the floor.
+  const bool floor = (d_t < kInfinity) & (d_m >= d_t * lower);
+  const bool unreliable = !(dl_m <= dl_threshold_m);
+  // d_T = +inf makes d_T (1 + t) = +inf, so a ray that never meets the floor is never negative.
+  const bool negative = d_m > d_t * upper;
+  const bool no_return = std::isnan(d_m);
+  return (floor * kTestFloor) | (unreliable * kTestUnreliable) | (negative * kTestNegative) |
+         (no_return * kTestNoReturn);
+}
+
+// The header's order of precedence, applied from the lowest to the highest.
+inline uint8_t ClassOfTests(uint8_t tests) {
+  PixelClass c = PixelClass::kObstacle;
+  c = (tests & kTestFloor) ? PixelClass::kFloor : c;
+  c = (tests & kTestUnreliable) ? PixelClass::kUnreliable : c;
+  c = (tests & kTestNegative) ? PixelClass::kNegative : c;
+  c = (tests & kTestNoReturn) ? PixelClass::kNoReturn : c;
+  return static_cast<uint8_t>(c);
+}
+
+// Adds the pixels per class of one row to *count. In runs of at most 255 pixels with byte-wide
+// tallies, which vectorise 16 pixels at a time; a histogram increment would not vectorise at
+// all, and int tallies need widening at every step.
+void CountClasses(const uint8_t* c, int n, std::array<int, kPixelClassCount>* count) {
+  for (int start = 0; start < n; start += 255) {
+    const int end = std::min(start + 255, n);
+    for (int k = 0; k < kPixelClassCount; ++k) {
+      const uint8_t pixel_class = static_cast<uint8_t>(k);  // compare bytes, not ints
+      uint8_t tally = 0;
+      for (int u = start; u < end; ++u) tally += c[u] == pixel_class;
+      (*count)[k] += tally;
+    }
+  }
+}
+
+}  // namespace
+
+std::string FloorOptions::Validate() const {
+  if (!(threshold >= kMinThreshold && threshold <= kMaxThreshold)) {
+    std::ostringstream s;
+    s << "floor.threshold must be in [" << kMinThreshold << ", " << kMaxThreshold << "], got "
+      << threshold;
+    return s.str();
+  }
+  return "";
+}
+
+std::array<int, kPixelClassCount> ClassifyFloorSimple(const cv::Mat_<float>& distance_m,
+                                                      const cv::Mat_<float>& dl_m,
+                                                      const cv::Mat_<float>& floor_range_m,
+                                                      const FloorOptions& floor,
+                                                      const UncertaintyOptions& uncertainty,
+                                                      cv::Mat_<uint8_t>* classes) {
+  CV_Assert(dl_m.size() == distance_m.size() && floor_range_m.size() == distance_m.size());
+  classes->create(distance_m.size());
+  const float lower = static_cast<float>(1.0 - floor.threshold);
+  const float upper = static_cast<float>(1.0 + floor.threshold);
+  const float dl_threshold_m = static_cast<float>(uncertainty.threshold_m);
+
+  int rows = distance_m.rows;
+  int cols = distance_m.cols;
+  if (distance_m.isContinuous() && dl_m.isContinuous() && floor_range_m.isContinuous() &&
+      classes->isContinuous()) {
+    cols *= rows;
+    rows = 1;
+  }
+  std::array<int, kPixelClassCount> count{};
+  for (int v = 0; v < rows; ++v) {
+    const float* d = distance_m[v];
+    const float* dl = dl_m[v];
+    const float* d_t = floor_range_m[v];
+    uint8_t* c = (*classes)[v];
+    for (int u = 0; u < cols; ++u) {
+      c[u] = PixelTests(d[u], dl[u], d_t[u], lower, upper, dl_threshold_m);
+    }
+    for (int u = 0; u < cols; ++u) c[u] = ClassOfTests(c[u]);
+    CountClasses(c, cols, &count);
+  }
+  return count;
+}
+
+}  // namespace tofguard::nodes

@@ -1,0 +1,74 @@
+#include "hw/sim_options.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "engine/yaml_reader.h"
+
+namespace tofguard::hw {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+SimOptions Read(const std::string& yaml) {
+  YamlMap root(ParseYaml(yaml, "robot.yaml"), "robot.yaml", "");
+  SimOptions o = ReadSimOptions(root.Map("simulation"));
+  root.Finish();
+  return o;
+}
+
+std::string ReadError(const std::string& yaml) {
+  try {
+    Read(yaml);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(SimOptionsTest, AbsentSectionGivesTheDefaults) {
+  const SimOptions o = Read("");
+  EXPECT_EQ(o.samples_per_pixel, 2);
+  EXPECT_DOUBLE_EQ(o.noise_scale, SimOptions{}.noise_scale);
+  EXPECT_EQ(o.Validate(), "");
+}
+
+TEST(SimOptionsTest, ReadsEveryKey) {
+  const SimOptions o = Read(
+      "simulation:\n  samples_per_pixel: 3\n  signal_gain_per_s: 1e6\n  ambient_per_s: 0\n"
+      "  noise_scale: 0.2\n  max_range_m: 12\n  fixed_pattern_sd_m: 0.005\n");
+  EXPECT_EQ(o.samples_per_pixel, 3);
+  EXPECT_DOUBLE_EQ(o.signal_gain_per_s, 1e6);
+  EXPECT_DOUBLE_EQ(o.ambient_per_s, 0.0);
+  EXPECT_DOUBLE_EQ(o.noise_scale, 0.2);
+  EXPECT_DOUBLE_EQ(o.max_range_m, 12.0);
+  EXPECT_DOUBLE_EQ(o.fixed_pattern_sd_m, 0.005);
+}
+
+TEST(SimOptionsTest, UnknownKeyNamesFileLineAndKey) {
+  EXPECT_THAT(ReadError("simulation:\n  noise_scale: 0.1\n  noise_scal: 0.2\n"),
+              AllOf(HasSubstr("robot.yaml:3"), HasSubstr("simulation.noise_scal")));
+}
+
+TEST(SimOptionsTest, OutOfRangeValueNamesTheKey) {
+  EXPECT_THAT(ReadError("simulation:\n  samples_per_pixel: 0\n"),
+              HasSubstr("simulation.samples_per_pixel"));
+}
+
+TEST(SimOptionsTest, ValidateRejectsANegativeNoiseScale) {
+  SimOptions o;
+  o.noise_scale = -1.0;
+  EXPECT_NE(o.Validate(), "");
+}
+
+TEST(SimOptionsTest, DefaultRobotConfigSimulationSectionIsValid) {
+  const std::string path = std::string(TOFGUARD_SOURCE_DIR) + "/config/robots/default.yaml";
+  YamlMap root(LoadYamlFile(path), path, "");
+  EXPECT_EQ(ReadSimOptions(root.Map("simulation")).Validate(), "");
+}
+
+}  // namespace
+}  // namespace tofguard::hw

@@ -1,0 +1,176 @@
+#include "nodes/floor_simple.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "engine/robot_model.h"
+
+namespace tofguard::nodes {
+namespace {
+
+constexpr uint8_t kNoReturn = static_cast<uint8_t>(PixelClass::kNoReturn);
+constexpr uint8_t kUnreliable = static_cast<uint8_t>(PixelClass::kUnreliable);
+constexpr uint8_t kFloor = static_cast<uint8_t>(PixelClass::kFloor);
+constexpr uint8_t kObstacle = static_cast<uint8_t>(PixelClass::kObstacle);
+constexpr uint8_t kNegative = static_cast<uint8_t>(PixelClass::kNegative);
+
+constexpr float kReliable_m = 0.1f;   // dL well below the default 0.4 threshold
+constexpr float kUncertain_m = 0.5f;  // dL above it
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Classifies one row of pixels with the default options (7 %, dL 0.4) unless given others.
+cv::Mat_<uint8_t> Classify(std::initializer_list<float> d_m, std::initializer_list<float> dl_m,
+                           std::initializer_list<float> d_t_m, FloorOptions floor = {},
+                           std::array<int, kPixelClassCount>* count = nullptr) {
+  const cv::Mat_<float> distance(1, static_cast<int>(d_m.size()), const_cast<float*>(d_m.begin()));
+  const cv::Mat_<float> dl(1, static_cast<int>(dl_m.size()), const_cast<float*>(dl_m.begin()));
+  const cv::Mat_<float> d_t(1, static_cast<int>(d_t_m.size()), const_cast<float*>(d_t_m.begin()));
+  cv::Mat_<uint8_t> classes;
+  const auto counted =
+      ClassifyFloorSimple(distance, dl, d_t, floor, UncertaintyOptions{}, &classes);
+  if (count != nullptr) *count = counted;
+  return classes;
+}
+
+std::vector<uint8_t> Row(const cv::Mat_<uint8_t>& classes) {
+  return std::vector<uint8_t>(classes.begin(), classes.end());
+}
+
+TEST(FloorSimpleTest, NanDistanceIsNoReturn) {
+  EXPECT_EQ(Row(Classify({kNaN, kNaN}, {kReliable_m, kInf}, {1.0f, 1.0f})),
+            (std::vector<uint8_t>{kNoReturn, kNoReturn}));
+}
+
+TEST(FloorSimpleTest, ReadingsWithinSevenPercentOfTheFloorAreFloor) {
+  EXPECT_EQ(Row(Classify({0.94f, 1.0f, 1.06f}, {kReliable_m, kReliable_m, kReliable_m},
+                         {1.0f, 1.0f, 1.0f})),
+            (std::vector<uint8_t>{kFloor, kFloor, kFloor}));
+}
+
+TEST(FloorSimpleTest, TheWindowEdgeIsStillFloor) {
+  // dd = |d_T - d_M| / d_T = 0.25 exactly (binary-exact numbers), and dd <= threshold is floor.
+  FloorOptions floor;
+  floor.threshold = 0.25;
+  EXPECT_EQ(Row(Classify({0.75f, 1.25f}, {kReliable_m, kReliable_m}, {1.0f, 1.0f}, floor)),
+            (std::vector<uint8_t>{kFloor, kFloor}));
+}
+
+TEST(FloorSimpleTest, NearerThanTheFloorIsObstacle) {
+  EXPECT_EQ(Row(Classify({0.92f, 0.3f}, {kReliable_m, kReliable_m}, {1.0f, 1.0f})),
+            (std::vector<uint8_t>{kObstacle, kObstacle}));
+}
+
+TEST(FloorSimpleTest, FartherThanTheFloorIsNegative) {
+  EXPECT_EQ(Row(Classify({1.08f, 3.0f}, {kReliable_m, kReliable_m}, {1.0f, 1.0f})),
+            (std::vector<uint8_t>{kNegative, kNegative}));
+}
+
+TEST(FloorSimpleTest, ThesisDropExampleFirstDeepPixelIsNegative) {
+  // Fig. 4.18: the edge is 11 cm from the sensor, the first pixel past it reads 20 cm.
+  EXPECT_EQ(Row(Classify({0.20f}, {kReliable_m}, {0.12f})), (std::vector<uint8_t>{kNegative}));
+}
+
+TEST(FloorSimpleTest, UnreliablePixelBeyondTheFloorIsStillNegative) {
+  // The safety exception of thesis 5.1.1 (stairs): a drop is never filtered away as noise.
+  EXPECT_EQ(Row(Classify({1.5f, 1.5f}, {kUncertain_m, kInf}, {1.0f, 1.0f})),
+            (std::vector<uint8_t>{kNegative, kNegative}));
+}
+
+TEST(FloorSimpleTest, UnreliablePixelOnOrAboveTheFloorIsUnreliable) {
+  EXPECT_EQ(Row(Classify({1.0f, 0.5f}, {kUncertain_m, kInf}, {1.0f, 1.0f})),
+            (std::vector<uint8_t>{kUnreliable, kUnreliable}));
+}
+
+TEST(FloorSimpleTest, NanUncertaintyIsUnreliable) {
+  EXPECT_EQ(Row(Classify({1.0f, 0.5f}, {kNaN, kNaN}, {1.0f, 1.0f})),
+            (std::vector<uint8_t>{kUnreliable, kUnreliable}));
+}
+
+TEST(FloorSimpleTest, RayThatNeverMeetsTheFloorSeesAnObstacle) {
+  // d_T = +inf: the pixel looks at or above the horizon, so whatever it sees stands above the
+  // floor; it is never negative, and still subject to the dL test.
+  EXPECT_EQ(Row(Classify({3.0f, 3.0f, kInf}, {kReliable_m, kUncertain_m, kReliable_m},
+                         {kInf, kInf, kInf})),
+            (std::vector<uint8_t>{kObstacle, kUnreliable, kObstacle}));
+}
+
+TEST(FloorSimpleTest, TheWindowGrowsWithDistance) {
+  // 5 cm too far is a drop at 0.5 m (10 %) but floor at 1 m (5 %).
+  EXPECT_EQ(Row(Classify({0.55f, 1.05f}, {kReliable_m, kReliable_m}, {0.5f, 1.0f})),
+            (std::vector<uint8_t>{kNegative, kFloor}));
+}
+
+TEST(FloorSimpleTest, CountsPixelsPerClass) {
+  std::array<int, kPixelClassCount> count{};
+  Classify({kNaN, 1.0f, 1.0f, 0.5f, 1.5f, 1.0f}, {0.1f, kUncertain_m, 0.1f, 0.1f, 0.1f, 0.1f},
+           {1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f}, {}, &count);
+  EXPECT_EQ(count, (std::array<int, kPixelClassCount>{1, 1, 2, 1, 1}));
+}
+
+TEST(FloorSimpleTest, ReusesTheOutputBuffer) {
+  const cv::Mat_<float> distance(48, 64, 1.0f);
+  const cv::Mat_<float> dl(48, 64, 0.1f);
+  const cv::Mat_<float> d_t(48, 64, 1.0f);
+  cv::Mat_<uint8_t> classes;
+  ClassifyFloorSimple(distance, dl, d_t, {}, {}, &classes);
+  const uchar* buffer = classes.data;
+  const auto count = ClassifyFloorSimple(distance, dl, d_t, {}, {}, &classes);
+  EXPECT_EQ(classes.data, buffer);
+  EXPECT_EQ(count[static_cast<int>(PixelClass::kFloor)], 64 * 48);
+}
+
+TEST(FloorSimpleTest, ImagesOfDifferentSizesAreRejected) {
+  cv::Mat_<uint8_t> classes;
+  EXPECT_THROW(ClassifyFloorSimple(cv::Mat_<float>(1, 3, 1.0f), cv::Mat_<float>(1, 3, 0.1f),
+                                   cv::Mat_<float>(1, 2, 1.0f), {}, {}, &classes),
+               cv::Exception);
+}
+
+// Eq. 4.4 on the optical axis: a 3 x 3 camera has its centre pixel on the axis.
+TEST(FloorSimpleTest, FloorRangeOnTheOpticalAxisIsEquation44) {
+  CameraIntrinsics in;
+  in.width = 3;
+  in.height = 3;
+  Mount mount;
+  mount.z_m = 0.36;
+  mount.pitch_rad = 45.0 * kDeg;
+  const PixelGeometry g = ComputePixelGeometry(in, mount);
+  // h / cos(90 deg - 45 deg) = 0.36 / sin(45 deg) = 0.5091 m.
+  EXPECT_NEAR(g.floor_range_m(1, 1), 0.5091, 1e-4);
+  EXPECT_NEAR(g.floor_range_m(1, 1), ThesisFloorDistance(0.36, 45.0 * kDeg, 0.0, 0.0), 1e-6);
+  // The pixel below the centre tilts down by atan(1 / fy) more; eq. 4.4 is exact on that column.
+  EXPECT_NEAR(g.floor_range_m(2, 1),
+              ThesisFloorDistance(0.36, 45.0 * kDeg, std::atan(1.0 / in.fy()), 0.0), 1e-6);
+}
+
+TEST(FloorSimpleTest, PixelReadingItsGeometricFloorDistanceIsFloor) {
+  CameraIntrinsics in;
+  in.width = 3;
+  in.height = 3;
+  Mount mount;
+  mount.z_m = 0.36;
+  mount.pitch_rad = 45.0 * kDeg;
+  const PixelGeometry g = ComputePixelGeometry(in, mount);
+  cv::Mat_<float> distance = g.floor_range_m.clone();
+  distance(1, 1) = 0.40f;  // something 11 cm in front of the floor on the optical axis
+  cv::Mat_<uint8_t> classes;
+  const auto count =
+      ClassifyFloorSimple(distance, cv::Mat_<float>(3, 3, 0.1f), g.floor_range_m, {}, {}, &classes);
+  EXPECT_EQ(classes(1, 1), kObstacle);
+  EXPECT_EQ(count[static_cast<int>(PixelClass::kFloor)], 8);
+}
+
+TEST(FloorSimpleTest, DefaultOptionsAreValid) { EXPECT_EQ(FloorOptions{}.Validate(), ""); }
+
+TEST(FloorSimpleTest, ThresholdOutOfRangeIsNamedInTheError) {
+  FloorOptions options;
+  options.threshold = 7.0;  // percent given where a fraction is expected
+  EXPECT_EQ(options.Validate(), "floor.threshold must be in [0.005, 0.5], got 7");
+  options.threshold = std::nan("");
+  EXPECT_NE(options.Validate(), "");
+}
+
+}  // namespace
+}  // namespace tofguard::nodes
