@@ -1,4 +1,4 @@
-// Per-frame kernels of the camera chain (SPEC §3 steps 3-7) at the O3's 64 x 48, a 224 x 172
+// Per-frame kernels of the camera chain (SPEC §3 steps 2-7) at the O3's 64 x 48, a 224 x 172
 // (pmd flexx class) and a 640 x 480 sensor. Items are pixels (beams for the merge), so the
 // reports are comparable across resolutions. The engine's budget is 2 cameras x 20,000
 // cycles/s on 2 cores, i.e. about 50 us of one core per camera and cycle for the whole chain.
@@ -16,6 +16,7 @@
 #include "nodes/floor_simple.h"
 #include "nodes/merge.h"
 #include "nodes/projection.h"
+#include "nodes/smoothing.h"
 #include "nodes/uncertainty.h"
 
 namespace tofguard::nodes {
@@ -87,6 +88,39 @@ void Resolutions(benchmark::internal::Benchmark* b) {
 }
 
 int64_t Pixels(const benchmark::State& state) { return state.range(0) * state.range(1); }
+
+// Smoothing of the distance image (step 2) by filter kind (range(0), a SmoothingOptions::Kind),
+// 5 x 5 with the default 10 % edge window, at the O3's and a 640 x 480 resolution.
+void BM_SmoothDistance(benchmark::State& state) {
+  Frame f = MakeFrame(state.range(1), state.range(2));
+  SmoothingOptions options;
+  options.kind = static_cast<SmoothingOptions::Kind>(state.range(0));
+  SmoothingScratch scratch;
+  cv::Mat_<float> smoothed;
+  SmoothDistance(f.distance_m, f.dl_m, 0.4, options, &scratch, &smoothed);  // sizes the buffers
+  const uint64_t allocations = engine::AllocationCount();
+  for (auto _ : state) {
+    SmoothDistance(f.distance_m, f.dl_m, 0.4, options, &scratch, &smoothed);
+    benchmark::DoNotOptimize(smoothed.data);
+    benchmark::ClobberMemory();
+  }
+  ReportAllocations(state, allocations);
+  state.SetLabel(KindName(options.kind));
+  state.SetItemsProcessed(state.iterations() * state.range(1) * state.range(2));
+}
+BENCHMARK(BM_SmoothDistance)
+    ->ArgsProduct({{static_cast<int>(SmoothingOptions::Kind::kOff),
+                    static_cast<int>(SmoothingOptions::Kind::kMean),
+                    static_cast<int>(SmoothingOptions::Kind::kGaussian),
+                    static_cast<int>(SmoothingOptions::Kind::kMedian)},
+                   {64},
+                   {48}})
+    ->ArgsProduct({{static_cast<int>(SmoothingOptions::Kind::kOff),
+                    static_cast<int>(SmoothingOptions::Kind::kMean),
+                    static_cast<int>(SmoothingOptions::Kind::kGaussian),
+                    static_cast<int>(SmoothingOptions::Kind::kMedian)},
+                   {640},
+                   {480}});
 
 void BM_ComputeUncertainty(benchmark::State& state) {
   Frame f = MakeFrame(state.range(0), state.range(1));

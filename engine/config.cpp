@@ -76,6 +76,20 @@ hw::TriggerOptions ReadTrigger(YamlMap m) {
 ProcessingOptions ReadProcessing(YamlMap m) {
   ProcessingOptions p;
   {
+    YamlMap sm = m.Map("smoothing");
+    const std::string kind =
+        sm.Choice("kind", nodes::KindName(p.smoothing.kind), {"off", "mean", "gaussian", "median"});
+    nodes::ParseKind(kind, &p.smoothing.kind);
+    p.smoothing.kernel = sm.Int("kernel", p.smoothing.kernel, 3, 7);
+    if (p.smoothing.kernel % 2 == 0) sm.Fail("kernel", "must be 3, 5 or 7");
+    p.smoothing.gaussian_sigma_px =
+        sm.Double("gaussian_sigma_px", p.smoothing.gaussian_sigma_px, 0.0,
+                  nodes::SmoothingOptions::kMaxSigma);
+    p.smoothing.edge_window = sm.Double("edge_window", p.smoothing.edge_window, 0.0,
+                                        nodes::SmoothingOptions::kMaxEdgeWindow);
+    sm.Finish();
+  }
+  {
     YamlMap u = m.Map("uncertainty");
     p.uncertainty.threshold_m =
         u.Double("threshold_m", p.uncertainty.threshold_m, nodes::UncertaintyOptions::kMinThreshold,
@@ -86,6 +100,9 @@ ProcessingOptions ReadProcessing(YamlMap m) {
     YamlMap f = m.Map("floor");
     p.floor.threshold = f.Double("threshold", p.floor.threshold, nodes::FloorOptions::kMinThreshold,
                                  nodes::FloorOptions::kMaxThreshold);
+    p.floor.unreliable_negative_threshold =
+        f.Double("unreliable_negative_threshold", p.floor.unreliable_negative_threshold,
+                 nodes::FloorOptions::kMinThreshold, nodes::FloorOptions::kMaxThreshold);
     f.Finish();
   }
   {
@@ -115,7 +132,7 @@ EngineOptions ReadEngine(YamlMap m) {
 
 std::string ProcessingOptions::Validate() const {
   for (const std::string& problem :
-       {uncertainty.Validate(), floor.Validate(), projection.Validate(), merge.Validate()}) {
+       {smoothing.Validate(), uncertainty.Validate(), floor.Validate(), projection.Validate(), merge.Validate()}) {
     if (!problem.empty()) return problem;
   }
   return "";
@@ -123,6 +140,8 @@ std::string ProcessingOptions::Validate() const {
 
 RobotConfig ParseRobotConfig(const std::string& yaml_text, const std::string& source) {
   YamlMap root(ParseYaml(yaml_text, source), source, "");
+  root.RejectUnknown({"rate_hz", "footprint", "trigger", "cameras", "laser", "simulation",
+                      "processing", "engine"});
   RobotConfig c;
   c.source = source;
   c.rate_hz = root.Double("rate_hz", c.rate_hz, 0.1, 100.0);

@@ -12,12 +12,14 @@
 #include "nodes/floor_simple.h"
 #include "nodes/merge.h"
 #include "nodes/projection.h"
+#include "nodes/smoothing.h"
 #include "nodes/uncertainty.h"
 
 namespace tofguard::engine {
 
 // Options of every processing step; swapped as a whole between cycles.
 struct ProcessingOptions {
+  nodes::SmoothingOptions smoothing;
   nodes::UncertaintyOptions uncertainty;
   nodes::FloorOptions floor;
   nodes::ProjectionOptions projection;

@@ -18,6 +18,7 @@
 #include "nodes/floor_simple.h"
 #include "nodes/merge.h"
 #include "nodes/projection.h"
+#include "nodes/smoothing.h"
 #include "nodes/uncertainty.h"
 
 namespace tofguard::engine {
@@ -73,7 +74,8 @@ struct Engine::Graph {
   std::unique_ptr<flow::graph> g;
 
   std::unique_ptr<flow::broadcast_node<Tick>> trigger;
-  std::array<std::unique_ptr<StepNode>, kCameraCount> acquire, uncertainty, classify, project;
+  std::array<std::unique_ptr<StepNode>, kCameraCount> acquire, uncertainty, smooth, classify,
+      project;
   std::unique_ptr<StepNode> acquire_laser;
   std::unique_ptr<JoinNode> join;
   std::unique_ptr<flow::function_node<JoinNode::output_type, Tick>> merge;
@@ -93,6 +95,8 @@ struct Engine::Graph {
   std::array<double, kCameraCount> unambiguous_m{};
 
   std::atomic<uint64_t> acquire_failures{0};
+  std::atomic<uint64_t> step_failures{0};
+  std::atomic<bool> logged_step_failure{false};
   std::atomic<uint64_t> overlapped_frames{0};
   std::atomic<bool> logged_camera_failure{false};
   std::atomic<bool> logged_laser_failure{false};
@@ -136,6 +140,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
       slot->frames[c].amplitude.create(in.height, in.width);
       slot->frames[c].intensity.create(in.height, in.width);
       slot->results[c].sensor_id = c;
+      slot->results[c].distance_m.create(in.height, in.width);
       slot->results[c].dl_m.create(in.height, in.width);
       slot->results[c].classes.create(in.height, in.width);
       slot->results[c].beam_range_m.assign(config.laser.beams, kInf);
@@ -162,6 +167,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
       const std::string cam = config.cameras[i].name;
       NodeClock* t_acquire = gr.Clock("acquire " + cam);
       NodeClock* t_uncertainty = gr.Clock("uncertainty " + cam);
+      NodeClock* t_smooth = gr.Clock("smooth " + cam);
       NodeClock* t_classify = gr.Clock("classify " + cam);
       NodeClock* t_project = gr.Clock("project " + cam);
 
@@ -194,11 +200,25 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             Timed timed(t_uncertainty);
             CycleSlot& s = *t.slot;
             if (s.frame_ok[i]) {
-              nodes::ComputeUncertainty(s.frames[i].amplitude, s.frames[i].intensity,
-                                        graph_->unambiguous_m[i], &s.results[i].dl_m);
+              Guard(s, i, [&] {
+                nodes::ComputeUncertainty(s.frames[i].amplitude, s.frames[i].intensity,
+                                          graph_->unambiguous_m[i], &s.results[i].dl_m);
+              });
             }
             return t;
           });
+      gr.smooth[i] = std::make_unique<StepNode>(g, flow::unlimited, [this, i, t_smooth](Tick t) {
+        Timed timed(t_smooth);
+        CycleSlot& s = *t.slot;
+        if (s.frame_ok[i]) {
+          Guard(s, i, [&] {
+            nodes::SmoothDistance(s.frames[i].distance_m, s.results[i].dl_m,
+                                  s.options.uncertainty.threshold_m, s.options.smoothing,
+                                  &s.smoothing_scratch[i], &s.results[i].distance_m);
+          });
+        }
+        return t;
+      });
       gr.classify[i] =
           std::make_unique<StepNode>(g, flow::unlimited, [this, i, t_classify](Tick t) {
             Timed timed(t_classify);
@@ -206,10 +226,13 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             CameraResult& r = s.results[i];
             r.cycle = s.cycle;
             if (s.frame_ok[i]) {
-              r.class_count = nodes::ClassifyFloorSimple(
-                  s.frames[i].distance_m, r.dl_m, graph_->geometry[i].floor_range_m,
-                  s.options.floor, s.options.uncertainty, &r.classes);
-            } else {
+              Guard(s, i, [&] {
+                r.class_count = nodes::ClassifyFloorSimple(
+                    r.distance_m, r.dl_m, graph_->geometry[i].floor_range_m,
+                    s.options.floor, s.options.uncertainty, &r.classes);
+              });
+            }
+            if (!s.frame_ok[i]) {
               r.class_count = {};
               r.classes.setTo(static_cast<uint8_t>(PixelClass::kNoReturn));
             }
@@ -220,9 +243,12 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
         CycleSlot& s = *t.slot;
         CameraResult& r = s.results[i];
         if (s.frame_ok[i]) {
-          nodes::ProjectToBeams(s.frames[i].distance_m, r.classes, graph_->geometry[i],
-                                graph_->beams, s.options.projection, &r.beam_range_m);
-        } else {
+          Guard(s, i, [&] {
+            nodes::ProjectToBeams(r.distance_m, r.classes, graph_->geometry[i],
+                                  graph_->beams, s.options.projection, &r.beam_range_m);
+          });
+        }
+        if (!s.frame_ok[i]) {
           // No frame is never free space: the camera's whole sector is blocked (SPEC §8).
           std::copy(graph_->blocked[i].begin(), graph_->blocked[i].end(), r.beam_range_m.begin());
         }
@@ -267,7 +293,16 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
           CycleSlot& s = *t.slot;
           const std::array<const CameraResult*, kCameraCount> cams = {&s.results[0],
                                                                        &s.results[1]};
-          nodes::MergeScan(s.laser, cams, s.options.merge, &s.scan);
+          try {
+            nodes::MergeScan(s.laser, cams, s.options.merge, &s.scan);
+          } catch (const std::exception& e) {
+            // Nothing trustworthy left for this cycle: every beam blocked, never free.
+            graph_->step_failures.fetch_add(1, std::memory_order_relaxed);
+            LogOnce(&graph_->logged_step_failure, std::string("merge failed: ") + e.what());
+            std::fill(s.scan.range_m.begin(), s.scan.range_m.end(),
+                      static_cast<float>(s.options.merge.laser_blocked_range_m));
+            std::fill(s.scan.source.begin(), s.scan.source.end(), BeamSource::kLaser);
+          }
           return t;
         });
     gr.order = std::make_unique<flow::sequencer_node<Tick>>(
@@ -302,7 +337,8 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
     for (int i = 0; i < kCameraCount; ++i) {
       flow::make_edge(*gr.trigger, *gr.acquire[i]);
       flow::make_edge(*gr.acquire[i], *gr.uncertainty[i]);
-      flow::make_edge(*gr.uncertainty[i], *gr.classify[i]);
+      flow::make_edge(*gr.uncertainty[i], *gr.smooth[i]);
+      flow::make_edge(*gr.smooth[i], *gr.classify[i]);
       flow::make_edge(*gr.classify[i], *gr.project[i]);
     }
     flow::make_edge(*gr.trigger, *gr.acquire_laser);
@@ -313,6 +349,20 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
     flow::make_edge(*gr.merge, *gr.order);
     flow::make_edge(*gr.order, *gr.deliver);
   });
+}
+
+template <typename Step>
+void Engine::Guard(CycleSlot& slot, int camera, Step&& step) {
+  // No exception escapes a node body: a failed step makes the frame unusable, and an unusable
+  // frame blocks the camera's sector downstream.
+  try {
+    step();
+  } catch (const std::exception& e) {
+    slot.frame_ok[camera] = false;
+    graph_->step_failures.fetch_add(1, std::memory_order_relaxed);
+    LogOnce(&graph_->logged_step_failure,
+            "processing " + config_.cameras[camera].name + " failed: " + e.what());
+  }
 }
 
 Engine::~Engine() {
@@ -444,6 +494,7 @@ void Engine::ResetStats() {
   engine_latency_.Reset();
   for (auto& clock : graph_->clocks) clock->histogram.Reset();
   graph_->acquire_failures.store(0);
+  graph_->step_failures.store(0);
   graph_->overlapped_frames.store(0);
 }
 
@@ -454,6 +505,7 @@ RunStats Engine::Stats() const {
     s = counters_;
   }
   s.acquire_failures = graph_->acquire_failures.load();
+  s.step_failures = graph_->step_failures.load();
   s.overlapped_frames = graph_->overlapped_frames.load();
   s.rate_hz = s.wall_s > 0.0 ? s.cycles / s.wall_s : 0.0;
   s.latency = latency_.Summary();

@@ -1,9 +1,9 @@
 // The dataflow engine: one oneTBB flow graph per Engine, fed by a sensor clock.
 //
-//   clock thread ──tick──► acquire A ─► uncertainty A ─► classify A ─► project A ──┐
-//     (trigger chain,  ├─► acquire B ─► uncertainty B ─► classify B ─► project B ──┤ join on
-//      tokens)         └─► acquire laser (+ truth) ─────────────────────────────────┘ sequence
-//                                                   ─► merge ─► sequencer ─► sinks ─► token back
+//   clock ──tick──► acquire A ─► uncertainty A ─► smooth A ─► classify A ─► project A ──┐
+//   thread     ├──► acquire B ─► uncertainty B ─► smooth B ─► classify B ─► project B ──┤ join
+//              └──► acquire laser (+ ground truth) ──────────────────────────────────────┘ on seq
+//                                           ─► merge ─► sequencer ─► sinks ─► token back
 //
 // Bounded by construction: every cycle in flight owns one of max_in_flight preallocated slots
 // (the tokens), so no queue grows and steady-state cycles allocate nothing. The clock follows
@@ -40,6 +40,7 @@ struct CycleSlot {
   std::array<TofFrame, kCameraCount> frames;
   std::array<bool, kCameraCount> frame_ok{};
   std::array<CameraResult, kCameraCount> results;
+  std::array<nodes::SmoothingScratch, kCameraCount> smoothing_scratch;
   LaserScan laser;
   bool laser_ok = false;
   GroundTruth truth;
@@ -77,7 +78,8 @@ struct NodeTiming {
 struct RunStats {
   uint64_t cycles = 0;    // scans delivered
   uint64_t dropped = 0;   // cycles dropped before entering the graph (overload)
-  uint64_t acquire_failures = 0;
+  uint64_t acquire_failures = 0;  // sensor delivered nothing usable
+  uint64_t step_failures = 0;     // a processing step threw (its camera's sector was blocked)
   uint64_t overlapped_frames = 0;  // frames flagged with exposure overlap
   int max_in_flight_seen = 0;
   double wall_s = 0.0;
@@ -125,6 +127,8 @@ class Engine {
   CycleSlot* AcquireSlotLocked();
   void ReleaseSlot(CycleSlot* slot);
   void Post(uint64_t cycle, int64_t due_wall_ns, CycleSlot* slot);
+  template <typename Step>
+  void Guard(CycleSlot& slot, int camera, Step&& step);
 
   RobotConfig config_;
   Sensors sensors_;

@@ -1,5 +1,6 @@
 #include "engine/robot_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -72,6 +73,8 @@ PixelGeometry ComputePixelGeometry(const CameraIntrinsics& in, const Mount& moun
   g.origin_m = mount.Translation();
   g.ray.create(in.height, in.width);
   g.floor_range_m.create(in.height, in.width);
+  g.pixel_pitch_rad = static_cast<float>(
+      2.0 * std::atan(0.5 / std::min(in.fx(), in.fy())));  // the larger angle: the smaller f
   const Eigen::Matrix3d r = mount.Rotation();
   for (int v = 0; v < in.height; ++v) {
     for (int u = 0; u < in.width; ++u) {

@@ -91,6 +91,11 @@ struct PixelGeometry {
   Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();  // optical centre, base frame
   cv::Mat_<cv::Vec3f> ray;          // unit ray per pixel, base frame
   cv::Mat_<float> floor_range_m;    // range along the ray to the z = 0 floor, +inf if never
+  // Angular size of one pixel, the larger of its two axes, for the beam footprint of a
+  // projected point (0 = a point). That of the central pixel, 2 atan(1 / (2 f)), the largest in
+  // a pinhole image: fov / width, the average, is 4 % smaller at 40 deg and would leave gaps
+  // between the footprints of neighbouring pixels near the image centre.
+  float pixel_pitch_rad = 0.0f;
 };
 
 PixelGeometry ComputePixelGeometry(const CameraIntrinsics& in, const Mount& mount);

@@ -140,6 +140,7 @@ nlohmann::json SummaryJson(const RunSummary& s) {
       {"cycles", s.stats.cycles},
       {"dropped", s.stats.dropped},
       {"acquire_failures", s.stats.acquire_failures},
+      {"step_failures", s.stats.step_failures},
       {"overlapped_frames", s.stats.overlapped_frames},
       {"max_in_flight_seen", s.stats.max_in_flight_seen},
       {"wall_s", s.stats.wall_s},
@@ -164,7 +165,8 @@ void PrintSummary(const RunSummary& s, std::ostream& out) {
   out << "tofguard run: " << s.scene_name << " (" << s.config_source << "), " << s.threads
       << " thread(s), " << (s.realtime ? "real-time" : "fast") << "\n";
   out << std::setprecision(1) << "  cycles " << st.cycles << "  dropped " << st.dropped
-      << "  acquire failures " << st.acquire_failures << "  overlapped frames "
+      << "  acquire failures " << st.acquire_failures << "  step failures " << st.step_failures
+      << "  overlapped frames "
       << st.overlapped_frames << "  rate " << st.rate_hz << " Hz  (" << std::setprecision(2)
       << st.wall_s << " s)\n";
   out << std::setprecision(2) << "  latency exposure->scan  p50 " << Ms(st.latency.p50_s)

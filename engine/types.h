@@ -71,6 +71,7 @@ inline constexpr int kPixelClassCount = 5;
 struct CameraResult {
   int sensor_id = -1;
   uint64_t cycle = 0;
+  cv::Mat_<float> distance_m;          // smoothed distance the classification used
   cv::Mat_<float> dl_m;                // range uncertainty per pixel (eq. 4.2)
   cv::Mat_<uint8_t> classes;           // PixelClass per pixel
   std::vector<float> beam_range_m;     // nearest ToF obstacle per laser beam, +inf = none

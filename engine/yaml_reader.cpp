@@ -208,6 +208,14 @@ std::vector<YamlMap> YamlMap::MapList(const std::string& key) {
   return out;
 }
 
+void YamlMap::RejectUnknown(const std::vector<std::string>& known) const {
+  if (!node_ || !node_.IsMap()) return;
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.Scalar();
+    if (std::find(known.begin(), known.end(), key) == known.end()) Fail(key, "unknown key");
+  }
+}
+
 void YamlMap::Finish() const {
   if (!node_ || !node_.IsMap()) return;
   for (const auto& kv : node_) {

@@ -51,6 +51,9 @@ class YamlMap {
 
   // Throws for every key present but never read.
   void Finish() const;
+  // Throws for the first key present that is not in `known`; lets a mapping report a typo
+  // before it complains about a missing key the typo was meant to be.
+  void RejectUnknown(const std::vector<std::string>& known) const;
 
   // An error at this mapping (or at `key` in it), in the standard format.
   [[noreturn]] void Fail(const std::string& key, const std::string& problem) const;

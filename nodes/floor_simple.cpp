@@ -26,12 +26,13 @@ constexpr uint8_t kTestNoReturn = 1u << 3;
 // there is no division per pixel. Every comparison is written so that a NaN falls to the safe
 // side: a NaN dL is unreliable, never floor.
 inline uint8_t PixelTests(float d_m, float dl_m, float d_t, float lower, float upper,
-                          float dl_threshold_m) {
+                          float upper_unreliable, float dl_threshold_m) {
   // d_T = +inf would make the window [+inf, +inf]; such a ray sees something above the floor.
   const bool floor = (d_t < kInfinity) & (d_m >= d_t * lower);
   const bool unreliable = !(dl_m <= dl_threshold_m);
   // d_T = +inf makes d_T (1 + t) = +inf, so a ray that never meets the floor is never negative.
-  const bool negative = d_m > d_t * upper;
+  const bool negative = ((d_m > d_t * upper) & !unreliable) |
+                        ((d_m > d_t * upper_unreliable) & unreliable);
   const bool no_return = std::isnan(d_m);
   return (floor * kTestFloor) | (unreliable * kTestUnreliable) | (negative * kTestNegative) |
          (no_return * kTestNoReturn);
@@ -71,6 +72,13 @@ std::string FloorOptions::Validate() const {
       << threshold;
     return s.str();
   }
+  if (!(unreliable_negative_threshold >= kMinThreshold &&
+        unreliable_negative_threshold <= kMaxThreshold)) {
+    std::ostringstream s;
+    s << "floor.unreliable_negative_threshold must be in [" << kMinThreshold << ", "
+      << kMaxThreshold << "], got " << unreliable_negative_threshold;
+    return s.str();
+  }
   return "";
 }
 
@@ -84,6 +92,8 @@ std::array<int, kPixelClassCount> ClassifyFloorSimple(const cv::Mat_<float>& dis
   classes->create(distance_m.size());
   const float lower = static_cast<float>(1.0 - floor.threshold);
   const float upper = static_cast<float>(1.0 + floor.threshold);
+  const float upper_unreliable = static_cast<float>(
+      1.0 + std::max(floor.threshold, floor.unreliable_negative_threshold));
   const float dl_threshold_m = static_cast<float>(uncertainty.threshold_m);
 
   int rows = distance_m.rows;
@@ -100,7 +110,7 @@ std::array<int, kPixelClassCount> ClassifyFloorSimple(const cv::Mat_<float>& dis
     const float* d_t = floor_range_m[v];
     uint8_t* c = (*classes)[v];
     for (int u = 0; u < cols; ++u) {
-      c[u] = PixelTests(d[u], dl[u], d_t[u], lower, upper, dl_threshold_m);
+      c[u] = PixelTests(d[u], dl[u], d_t[u], lower, upper, upper_unreliable, dl_threshold_m);
     }
     for (int u = 0; u < cols; ++u) c[u] = ClassOfTests(c[u]);
     CountClasses(c, cols, &count);

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <opencv2/core/hal/hal.hpp>
 #include <sstream>
 
 namespace tofguard::nodes {
@@ -111,9 +112,7 @@ void ProjectToBeams(const cv::Mat_<float>& distance_m, const cv::Mat_<uint8_t>& 
             geometry.floor_range_m.size() == distance_m.size());
   beam_range_m->assign(std::max(beams.beams, 0), kInfinity);
   if (beams.beams < 1 || !(beams.angle_increment_rad > 0.0)) return;
-  // Squared ranges while reducing, so that the vectorised pass needs no square root (which
-  // -fmath-errno keeps scalar); one square root per beam at the end.
-  float* nearest_sq = beam_range_m->data();
+  float* nearest = beam_range_m->data();
 
   // Eqs. 4.6-4.13 collapsed: the mount rotation is already in the base-frame rays, so a point is
   // origin + ray * d; it then goes into the laser frame by subtracting the laser's origin and
@@ -131,22 +130,46 @@ void ProjectToBeams(const cv::Mat_<float>& distance_m, const cv::Mat_<uint8_t>& 
   const float lower_edge_rad = static_cast<float>(
       lower_edge - kTwoPi * std::floor((lower_edge + std::numbers::pi) / kTwoPi));
   const float per_rad = static_cast<float>(1.0 / beams.angle_increment_rad);
-  const float beams_f = static_cast<float>(beams.beams);
+  const int beam_count = beams.beams;
+  const float beams_f = static_cast<float>(beam_count);
   constexpr float kTwoPiF = 2.0f * std::numbers::pi_v<float>;
   constexpr uint8_t kObstacle = static_cast<uint8_t>(PixelClass::kObstacle);
   constexpr uint8_t kNegative = static_cast<uint8_t>(PixelClass::kNegative);
 
-  // Each row in chunks, three passes per chunk, so that the arithmetic vectorises whatever the
+  // The footprint: half_width = 0.5 * pitch * d / r rad, in beams footprint_scale * d / r. It is
+  // capped at half the scan (a point almost at the laser origin would cover everything), which
+  // keeps the beam indices within one turn of the scan: the wrap of a full-circle scan below
+  // needs to add or subtract one turn at most.
+  const float footprint_scale = 0.5f * geometry.pixel_pitch_rad * per_rad;
+  const float max_half_width = 0.5f * beams_f;
+  // A scan that closes the circle wraps its footprints round from the last beam to the first;
+  // any other is cut at its ends.
+  const bool full_turn = beams.angle_increment_rad * beam_count >= kTwoPi - 1e-6;
+  const int first_allowed = full_turn ? -beam_count : 0;
+  const int last_allowed = full_turn ? 2 * beam_count - 1 : beam_count - 1;
+  // Floats are taken to beam indices by truncation, which is floor only for non-negative
+  // values: footprint edges, within [-beams / 2 - 1/2, 3 beams / 2 + 1/2] for a kept point, are
+  // shifted up by `beams` first and clamped to [0, 3 beams] (which also makes NaN and inf of
+  // points not kept finite), and shifted back after.
+  const int shift = beam_count;
+  const float shift_f = beams_f;
+  const float top_f = 3.0f * beams_f;
+
+  // Each row in chunks, four passes per chunk, so that the arithmetic vectorises whatever the
   // scene: (1) the pixels to project are packed into small stack buffers, one array per
   // coordinate (the rays are interleaved x, y, z, which SSE2 cannot load four at a time);
-  // (2) a branch-free pass computes their laser-frame polar coordinates; (3) a scalar pass keeps
-  // the nearest per beam. Passes 1 and 3 are branch-free or predictable, so the cost does not
-  // depend on how the classes are scattered over the image.
+  // (2) a branch-free pass computes their laser-frame polar coordinates, then OpenCV's SIMD
+  // square root the ranges (std::sqrt stays scalar under -fmath-errno), and a third branch-free
+  // pass the first and last beam of each footprint; (4) a scalar pass keeps the nearest per
+  // beam. Passes 1-3 are branch-free, so their cost does not depend on how the classes are
+  // scattered over the image; pass 4 visits 1-3 beams per point at the O3's resolution.
   constexpr int kChunk = 256;
   float d_m[kChunk], ray_x[kChunk], ray_y[kChunk], ray_z[kChunk];
-  float range_sq[kChunk];
+  float range_sq[kChunk], range[kChunk];
   float position[kChunk];  // in beams from the lower edge of beam 0
   uint32_t keep[kChunk];   // 4 bytes like the floats, so that pass 2 vectorises 4 wide
+  // The first and last beam of each footprint, unwrapped.
+  int32_t first[kChunk], last[kChunk];
   for (int v = 0; v < distance_m.rows; ++v) {
     const uint8_t* c_row = classes[v];
     const float* d_row = distance_m[v];
@@ -165,6 +188,7 @@ void ProjectToBeams(const cv::Mat_<float>& distance_m, const cv::Mat_<uint8_t>& 
         ray_z[n] = ray_row[3 * u + 2];
         n += (c_row[u] == kObstacle) | negative;
       }
+      if (n == 0) continue;
       for (int j = 0; j < n; ++j) {
         const float d = d_m[j];
         const float z = oz + ray_z[j] * d;
@@ -180,15 +204,34 @@ void ProjectToBeams(const cv::Mat_<float>& distance_m, const cv::Mat_<uint8_t>& 
         // point straight above the laser) never becomes an obstacle at a made-up place.
         keep[j] = (z <= max_height_m) & (range_sq[j] <= range_max_sq) & (position[j] <= beams_f);
       }
+      cv::hal::sqrt32f(range_sq, range, n);
+      for (int j = 0; j < n; ++j) {
+        // Beam i's centre is at position i + 1/2, so the footprint covers the beams i with
+        // pos - hw - 1/2 <= i <= pos + hw - 1/2, and always the nearest, floor(pos). The lower
+        // bound is taken as floor(pos - hw + 1/2), which differs from the ceiling only when a beam
+        // centre is exactly on the edge (written as a ceiling, the loop does not vectorise).
+        // Written so that NaN (points not kept) lands on a bound: std::min(c, NaN) is c, and every
+        // float is finite and non-negative before it is truncated to an int.
+        const float pos = position[j];
+        const float half_width = std::min(max_half_width, footprint_scale * d_m[j] / range[j]);
+        const float low = std::max(0.0f, std::min(top_f, pos - half_width + 0.5f + shift_f));
+        const float high = std::max(0.0f, std::min(top_f, pos + half_width - 0.5f + shift_f));
+        const int nearest_beam =
+            std::min(static_cast<int>(std::max(0.0f, std::min(beams_f, pos))), beam_count - 1);
+        first[j] = std::max(first_allowed, std::min(nearest_beam, static_cast<int>(low) - shift));
+        last[j] = std::min(last_allowed, std::max(nearest_beam, static_cast<int>(high) - shift));
+      }
       for (int j = 0; j < n; ++j) {
         if (!keep[j]) continue;
-        // The upper edge of the last beam is inside the scan, hence the clamp.
-        const int beam = std::min(static_cast<int>(position[j]), beams.beams - 1);
-        nearest_sq[beam] = std::min(nearest_sq[beam], range_sq[j]);
+        const float r = range[j];
+        for (int i = first[j]; i <= last[j]; ++i) {
+          // Only a full-circle scan has indices outside [0, beams).
+          const int beam = i < 0 ? i + beam_count : (i >= beam_count ? i - beam_count : i);
+          nearest[beam] = std::min(nearest[beam], r);
+        }
       }
     }
   }
-  for (float& r : *beam_range_m) r = std::sqrt(r);
 }
 
 }  // namespace tofguard::nodes

@@ -35,7 +35,8 @@ lying_cylinders:
     radius_m: 0.0305
     length_m: 0.20
     yaw_deg: 90                  # lying across the robot's path
-    reflectivity: 0.05
+    reflectivity: 0.15           # black to the eye; black plastics return 10-20 % at 870 nm
+                                 # (the thesis saw it under set A; at 0.05 dL > 0.4 hides it)
 
 # A stairway going down on the right, its first edge 65 cm ahead of the robot front: steps of
 # 18 cm rise and 28 cm run, then a landing. Each step is a rectangle one step deeper than the

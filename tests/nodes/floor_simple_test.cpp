@@ -174,3 +174,32 @@ TEST(FloorSimpleTest, ThresholdOutOfRangeIsNamedInTheError) {
 
 }  // namespace
 }  // namespace tofguard::nodes
+
+namespace tofguard::nodes {
+namespace {
+
+TEST(FloorSimpleUnreliableDropTest, UnreliablePixelNeedsTheLargerMarginToCountAsADrop) {
+  // d_T = 1 m for all three; dL 1.0 is above the 0.4 threshold: unreliable.
+  const cv::Mat_<float> distance = (cv::Mat_<float>(1, 3) << 1.10f, 1.25f, 1.10f);
+  const cv::Mat_<float> dl = (cv::Mat_<float>(1, 3) << 1.0f, 1.0f, 0.1f);
+  const cv::Mat_<float> floor_range = (cv::Mat_<float>(1, 3) << 1.0f, 1.0f, 1.0f);
+  FloorOptions floor;
+  floor.threshold = 0.07;
+  floor.unreliable_negative_threshold = 0.2;
+  UncertaintyOptions uncertainty;
+  uncertainty.threshold_m = 0.4;
+  cv::Mat_<uint8_t> classes;
+  ClassifyFloorSimple(distance, dl, floor_range, floor, uncertainty, &classes);
+  EXPECT_EQ(classes(0, 0), static_cast<uint8_t>(PixelClass::kUnreliable)) << "noise, not a drop";
+  EXPECT_EQ(classes(0, 1), static_cast<uint8_t>(PixelClass::kNegative)) << "a real drop";
+  EXPECT_EQ(classes(0, 2), static_cast<uint8_t>(PixelClass::kNegative)) << "reliable: 7 % is enough";
+}
+
+TEST(FloorSimpleUnreliableDropTest, ValidateNamesTheOption) {
+  FloorOptions floor;
+  floor.unreliable_negative_threshold = 2.0;
+  EXPECT_NE(floor.Validate().find("floor.unreliable_negative_threshold"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tofguard::nodes

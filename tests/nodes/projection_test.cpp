@@ -174,7 +174,9 @@ TEST(ProjectionTest, MountedCameraCentrePixelLandsOnTheExpectedBeam) {
   // The default left camera's mount: (0.20, 0.10, 0.36), yaw 10 deg, pitch 45 deg down; a 3 x 3
   // camera so that pixel (1, 1) is on the optical axis. At d_M = 0.4 m the point is
   // (0.4785, 0.1491, 0.0772) in the base frame, (0.2985, 0.1491) in the laser frame:
-  // r = 0.3337 m at 26.54 deg, beam 233.
+  // r = 0.3337 m at 26.54 deg, beam 233. A pixel of a 3 x 3 camera with 40 deg fov is
+  // 2 atan(tan(20 deg) / 3) = 13.83 deg wide, so the point spans 0.5 * 13.83 * 0.4 / 0.3337 =
+  // 8.29 deg either side, [18.25, 34.83] deg: beams 217 (18.5 deg) to 249 (34.5 deg).
   CameraIntrinsics in;
   in.width = 3;
   in.height = 3;
@@ -185,14 +187,24 @@ TEST(ProjectionTest, MountedCameraCentrePixelLandsOnTheExpectedBeam) {
   mount.yaw_rad = 10.0 * kDeg;
   mount.pitch_rad = 45.0 * kDeg;
   const PixelGeometry g = ComputePixelGeometry(in, mount);
+  EXPECT_NEAR(g.pixel_pitch_rad, 13.83 * kDeg, 0.01 * kDeg);
   cv::Mat_<uint8_t> classes(3, 3, kFloor);
   classes(1, 1) = kObstacle;
   std::vector<float> beams;
   ProjectToBeams(cv::Mat_<float>(3, 3, 0.4f), classes, g, Sick(), {}, &beams);
   const auto hits = Hits(beams);
-  ASSERT_EQ(hits.size(), 1u);
-  EXPECT_EQ(hits[0].first, 233);
-  EXPECT_NEAR(hits[0].second, 0.3337, 1e-4);
+  ASSERT_EQ(hits.size(), 249u - 217u + 1u);
+  EXPECT_EQ(hits.front().first, 217);
+  EXPECT_EQ(hits.back().first, 249);
+  for (const auto& [beam, range_m] : hits) EXPECT_NEAR(range_m, 0.3337, 1e-4) << beam;
+  // The bearing alone, without the footprint: the nearest beam only.
+  PixelGeometry point = g;
+  point.pixel_pitch_rad = 0.0f;
+  ProjectToBeams(cv::Mat_<float>(3, 3, 0.4f), classes, point, Sick(), {}, &beams);
+  const auto point_hits = Hits(beams);
+  ASSERT_EQ(point_hits.size(), 1u);
+  EXPECT_EQ(point_hits[0].first, 233);
+  EXPECT_NEAR(point_hits[0].second, 0.3337, 1e-4);
 }
 
 TEST(ProjectionTest, NegativePixelLandsAtTheDropEdgeNotAtTheMeasuredPoint) {
@@ -354,6 +366,182 @@ TEST(ProjectionTest, WideRowsAreProjectedAcrossTheirWholeWidth) {
       EXPECT_NEAR(hits[i].second, 0.2 * kS, 1e-5) << columns[i];
     }
   }
+}
+
+TEST(ProjectionFootprintTest, APixelCoversTheBeamsWithinHalfItsWidthSeenFromTheLaser) {
+  // Camera 0.5 m above the laser origin, ray 60 deg down straight ahead, d = 0.4 m: the point is
+  // r = 0.2 m ahead of the laser, so a 1.1 deg pixel spans 0.5 * 1.1 * 0.4 / 0.2 = 1.1 deg
+  // either side of 0 deg: the beams at -1, -0.5, 0, 0.5 and 1 deg, not those at +-1.5 deg.
+  const float s60 = static_cast<float>(std::sin(60.0 * kDeg));
+  PixelGeometry g = Row({0.18, 0.0, 0.5}, {{0.5f, 0, -s60}}, {0.5f / s60});
+  g.pixel_pitch_rad = static_cast<float>(1.1 * kDeg);
+  std::vector<float> beams;
+  ProjectToBeams(Distances({0.4f}), Classes({kObstacle}), g, Sick(), {}, &beams);
+  const auto hits = Hits(beams);
+  ASSERT_EQ(hits.size(), 5u);
+  for (size_t i = 0; i < hits.size(); ++i) {
+    EXPECT_EQ(hits[i].first, 178 + static_cast<int>(i));
+    EXPECT_NEAR(hits[i].second, 0.2, 1e-5);
+  }
+}
+
+TEST(ProjectionFootprintTest, AnOffCentreFootprintCoversTheBeamCentresInsideIt) {
+  // A camera looking straight down at a point 0.5 m from the laser at 10.2 deg, d = 0.2 m: a
+  // 3 deg pixel spans 0.5 * 3 * 0.2 / 0.5 = 0.6 deg either side, [9.6, 10.8] deg, which holds
+  // the centres of beams 200 (10 deg, also the nearest) and 201 (10.5 deg).
+  const double a = 10.2 * kDeg;
+  PixelGeometry g = Row({0.18 + 0.5 * std::cos(a), 0.5 * std::sin(a), 0.30}, {{0, 0, -1}}, {0.30f});
+  g.pixel_pitch_rad = static_cast<float>(3.0 * kDeg);
+  std::vector<float> beams;
+  ProjectToBeams(Distances({0.2f}), Classes({kObstacle}), g, Sick(), {}, &beams);
+  const auto hits = Hits(beams);
+  ASSERT_EQ(hits.size(), 2u);
+  EXPECT_EQ(hits[0].first, 200);
+  EXPECT_EQ(hits[1].first, 201);
+  EXPECT_NEAR(hits[0].second, 0.5, 1e-5);
+  EXPECT_NEAR(hits[1].second, 0.5, 1e-5);
+}
+
+TEST(ProjectionFootprintTest, AFootprintBetweenTwoBeamCentresStillCoversTheNearestBeam) {
+  // As above with a 0.1 deg pixel: [10.18, 10.22] deg holds no beam centre.
+  const double a = 10.2 * kDeg;
+  PixelGeometry g = Row({0.18 + 0.5 * std::cos(a), 0.5 * std::sin(a), 0.30}, {{0, 0, -1}}, {0.30f});
+  g.pixel_pitch_rad = static_cast<float>(0.1 * kDeg);
+  std::vector<float> beams;
+  ProjectToBeams(Distances({0.2f}), Classes({kObstacle}), g, Sick(), {}, &beams);
+  const auto hits = Hits(beams);
+  ASSERT_EQ(hits.size(), 1u);
+  EXPECT_EQ(hits[0].first, 200);
+}
+
+TEST(ProjectionFootprintTest, ANegativePixelsFootprintUsesItsFloorRange) {
+  // A drop pixel reads 1 m, but its virtual obstacle is at d_T = 0.4 m along the ray, as the
+  // obstacle of the first test: the same five beams at 0.2 m, not the wider span of d = 1 m.
+  const float s60 = static_cast<float>(std::sin(60.0 * kDeg));
+  PixelGeometry g = Row({0.18, 0.0, 0.4 * s60}, {{0.5f, 0, -s60}}, {0.4f});
+  g.pixel_pitch_rad = static_cast<float>(1.1 * kDeg);
+  std::vector<float> beams;
+  ProjectToBeams(Distances({1.0f}), Classes({kNegative}), g, Sick(), {}, &beams);
+  const auto hits = Hits(beams);
+  ASSERT_EQ(hits.size(), 5u);
+  EXPECT_EQ(hits.front().first, 178);
+  EXPECT_EQ(hits.back().first, 182);
+  EXPECT_NEAR(hits.front().second, 0.2, 1e-5);
+}
+
+TEST(ProjectionFootprintTest, FootprintsAreCutAtTheEndsOfTheScan) {
+  // A point at -89.8 deg with a 1 deg half width reaches past beam 0 (-90 deg): beams 0 to 2
+  // (-89 deg) are covered and nothing wraps to the other end of the scan.
+  const double a = -89.8 * kDeg;
+  PixelGeometry g = Row({0.18 + 0.5 * std::cos(a), 0.5 * std::sin(a), 0.30}, {{0, 0, -1}}, {0.30f});
+  g.pixel_pitch_rad = static_cast<float>(5.0 * kDeg);  // 0.5 * 5 * 0.2 / 0.5 = 1 deg
+  std::vector<float> beams;
+  ProjectToBeams(Distances({0.2f}), Classes({kObstacle}), g, Sick(), {}, &beams);
+  const auto hits = Hits(beams);
+  ASSERT_EQ(hits.size(), 3u);
+  EXPECT_EQ(hits[0].first, 0);
+  EXPECT_EQ(hits[2].first, 2);
+}
+
+TEST(ProjectionFootprintTest, AFullCircleScanWrapsFootprintsAcrossItsSeam) {
+  // 720 beams from -180 deg: a point at 179.9 deg is on beam 0 (-180 deg); with a 1 deg half
+  // width it covers 179, 179.5, 180 and 180.5 deg: beams 718, 719, 0 and 1.
+  BeamGeometry laser = Sick();
+  laser.angle_min_rad = -180.0 * kDeg;
+  laser.beams = 720;
+  const double a = 179.9 * kDeg;
+  PixelGeometry g = Row({0.18 + 0.5 * std::cos(a), 0.5 * std::sin(a), 0.30}, {{0, 0, -1}}, {0.30f});
+  g.pixel_pitch_rad = static_cast<float>(5.0 * kDeg);
+  std::vector<float> beams;
+  ProjectToBeams(Distances({0.2f}), Classes({kObstacle}), g, laser, {}, &beams);
+  const auto hits = Hits(beams);
+  ASSERT_EQ(hits.size(), 4u);
+  EXPECT_EQ(hits[0].first, 0);
+  EXPECT_EQ(hits[1].first, 1);
+  EXPECT_EQ(hits[2].first, 718);
+  EXPECT_EQ(hits[3].first, 719);
+}
+
+TEST(ProjectionFootprintTest, APointAtTheLaserOriginCoversAtMostHalfTheScan) {
+  // r almost 0 makes the half width huge; it is capped at half the scan (90 deg here).
+  PixelGeometry g = Row({0.18 + 1e-4, 0.0, 0.30}, {{0, 0, -1}}, {0.30f});
+  g.pixel_pitch_rad = static_cast<float>(0.6 * kDeg);
+  std::vector<float> beams;
+  ProjectToBeams(Distances({0.2f}), Classes({kObstacle}), g, Sick(), {}, &beams);
+  EXPECT_EQ(Hits(beams).size(), 361u);  // 0 deg +- 90 deg: the whole 180 deg scan
+}
+
+// The default robot's left camera (portrait, mirrored, 45 deg down, yaw 5 deg, 0.40 m high)
+// looking at a floor that ends at x = 0.7 m in the base frame: the pixels right past the edge,
+// those whose floor point is beyond it while a 4-neighbour's is not, are a thin line of
+// negatives, as a classifier sees a stair edge whose deeper pixels give no return.
+struct DropEdge {
+  PixelGeometry geometry;
+  cv::Mat_<float> distance_m;
+  cv::Mat_<uint8_t> classes;
+};
+
+DropEdge DropEdgeAt(double edge_x_m) {
+  CameraIntrinsics in;
+  in.rotation_deg = 90;
+  in.mirror = true;
+  Mount mount;
+  mount.x_m = 0.18;
+  mount.y_m = 0.08;
+  mount.z_m = 0.40;
+  mount.yaw_rad = 5.0 * kDeg;
+  mount.pitch_rad = 45.0 * kDeg;
+  DropEdge e;
+  e.geometry = ComputePixelGeometry(in, mount);
+  const PixelGeometry& g = e.geometry;
+  cv::Mat_<uint8_t> beyond(g.height, g.width);
+  for (int v = 0; v < g.height; ++v) {
+    for (int u = 0; u < g.width; ++u) {
+      beyond(v, u) = g.origin_m.x() + g.ray(v, u)[0] * g.floor_range_m(v, u) >= edge_x_m;
+    }
+  }
+  e.distance_m = g.floor_range_m * 1.5f;  // reads past the edge; projected at d_T anyway
+  e.classes.create(g.height, g.width);
+  e.classes.setTo(kNoReturn);
+  for (int v = 0; v < g.height; ++v) {
+    for (int u = 0; u < g.width; ++u) {
+      if (!beyond(v, u)) {
+        e.classes(v, u) = kFloor;
+        continue;
+      }
+      const bool edge = (u > 0 && !beyond(v, u - 1)) || (u + 1 < g.width && !beyond(v, u + 1)) ||
+                        (v > 0 && !beyond(v - 1, u)) || (v + 1 < g.height && !beyond(v + 1, u));
+      if (edge) e.classes(v, u) = kNegative;
+    }
+  }
+  return e;
+}
+
+// Beams without a point between the first and the last covered beam.
+int GapsBetweenEnds(const std::vector<float>& beam_range_m) {
+  const auto hits = Hits(beam_range_m);
+  if (hits.empty()) return 0;
+  return hits.back().first - hits.front().first + 1 - static_cast<int>(hits.size());
+}
+
+TEST(ProjectionFootprintTest, ARowOfPixelsAlongADropEdgeLeavesNoFreeBeamBetweenItsEnds) {
+  const DropEdge e = DropEdgeAt(0.7);
+  std::vector<float> beams;
+  ProjectToBeams(e.distance_m, e.classes, e.geometry, Sick(), {}, &beams);
+  const auto hits = Hits(beams);
+  // The edge crosses the camera's 30 deg horizontal view about 0.52 m from the laser: some
+  // 40 degrees of bearing, 80 beams.
+  ASSERT_GT(hits.size(), 60u);
+  EXPECT_EQ(GapsBetweenEnds(beams), 0);
+  for (const auto& [beam, range_m] : hits) {
+    EXPECT_GT(range_m, 0.50f) << beam;
+    EXPECT_LT(range_m, 0.62f) << beam;
+  }
+  // The same line projected as points, as before the footprint, does leave free beams.
+  PixelGeometry points = e.geometry;
+  points.pixel_pitch_rad = 0.0f;
+  ProjectToBeams(e.distance_m, e.classes, points, Sick(), {}, &beams);
+  EXPECT_GT(GapsBetweenEnds(beams), 0);
 }
 
 TEST(ProjectionTest, OutputIsResizedAndResetEveryCall) {

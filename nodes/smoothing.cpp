@@ -1,0 +1,317 @@
+#include "nodes/smoothing.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <utility>
+
+namespace tofguard::nodes {
+
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
+
+bool KernelSupported(int kernel) { return kernel == 3 || kernel == 5 || kernel == 7; }
+
+// `a` where mask is all ones, 0 where it is zero. On the bits rather than with ?: because GCC
+// moves a product used in only one arm of a ?: into a branch, which cannot be vectorised; and
+// unlike a multiplication by 0 or 1 it also zeroes a NaN.
+inline float MaskFloat(uint32_t mask, float a) {
+  return std::bit_cast<float>(std::bit_cast<uint32_t>(a) & mask);
+}
+
+// `a` where mask is all ones, `b` where it is zero.
+inline float BitSelect(uint32_t mask, float a, float b) {
+  return std::bit_cast<float>((std::bit_cast<uint32_t>(a) & mask) |
+                              (std::bit_cast<uint32_t>(b) & ~mask));
+}
+
+// The kernel's weights, row-major, recomputed only when the options they depend on change
+// (cv::getGaussianKernel allocates). The box filter's are all 1; the Gaussian's are the outer
+// product of OpenCV's 1D kernel with itself, as cv::GaussianBlur with sigma_y = sigma_x.
+void UpdateWeights(const SmoothingOptions& options, SmoothingScratch* scratch) {
+  const int k = options.kernel;
+  const bool gaussian = options.kind == SmoothingOptions::Kind::kGaussian;
+  const double sigma = gaussian ? options.gaussian_sigma_px : 0.0;
+  if (scratch->weights_kind == options.kind && scratch->weights_kernel == k &&
+      scratch->weights_sigma_px == sigma) {
+    return;
+  }
+  scratch->weights.fill(0.0f);
+  if (gaussian) {
+    const cv::Mat g = cv::getGaussianKernel(k, sigma, CV_32F);
+    for (int dy = 0; dy < k; ++dy) {
+      for (int dx = 0; dx < k; ++dx) {
+        scratch->weights[dy * k + dx] = g.at<float>(dy) * g.at<float>(dx);
+      }
+    }
+  } else {
+    std::fill(scratch->weights.begin(), scratch->weights.begin() + k * k, 1.0f);
+  }
+  scratch->weights_kind = options.kind;
+  scratch->weights_kernel = k;
+  scratch->weights_sigma_px = sigma;
+}
+
+// The valid distances of the image, NaN elsewhere, into the middle of scratch->padded, whose
+// border of `radius` pixels is NaN: from there on a neighbour is valid if and only if it is not
+// NaN, inside the image or out.
+void FillPadded(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+                float dl_threshold_m, int radius, SmoothingScratch* scratch) {
+  const cv::Size size(distance_m.cols + 2 * radius, distance_m.rows + 2 * radius);
+  // The border is written only here, so it is set again whenever the layout changes: one padded
+  // size can have two radii (12 x 12 with 3 x 3 and 10 x 10 with 5 x 5).
+  if (scratch->padded.size() != size || scratch->padded_radius != radius) {
+    scratch->padded.create(size);
+    scratch->padded.setTo(kNaNf);
+    scratch->padded_radius = radius;
+  }
+  for (int v = 0; v < distance_m.rows; ++v) {
+    const float* d = distance_m[v];
+    const float* dl = dl_m[v];
+    float* p = scratch->padded[v + radius] + radius;
+    for (int u = 0; u < distance_m.cols; ++u) {
+      // Both comparisons are false for NaN: a NaN distance or dL is not valid, nor is +-inf.
+      const bool valid = (std::abs(d[u]) < kInfinity) & (dl[u] <= dl_threshold_m);
+      p[u] = BitSelect(-static_cast<uint32_t>(valid), d[u], kNaNf);
+    }
+  }
+}
+
+// Normalised convolution with the edge window. The window's taps are unrolled at compile time,
+// so that the sums stay in registers and the pixel loop vectorises; it is branch-free: a
+// neighbour's weight is masked in where it is valid (not NaN) and within the window,
+// |d_n - d_c| <= limit, both false for a NaN d_n. The box filter's weights are all 1 and need no
+// product.
+template <int kKernel, bool kBox>
+void WeightedMean(const cv::Mat_<float>& distance_m, const SmoothingOptions& options,
+                  const SmoothingScratch& scratch, cv::Mat_<float>* out) {
+  constexpr int kN = kKernel * kKernel;
+  constexpr int kRadius = kKernel / 2;
+  const size_t stride = scratch.padded.step1();
+  const float window = static_cast<float>(options.edge_window);
+  // limit = max(window * |d_c|, limit_floor): the window itself, or +inf when it is off (0).
+  const float limit_floor = window > 0.0f ? -kInfinity : kInfinity;
+  std::array<float, kN> weights;
+  std::copy(scratch.weights.begin(), scratch.weights.begin() + kN, weights.begin());
+  for (int v = 0; v < distance_m.rows; ++v) {
+    const float* taps = scratch.padded[v];  // top-left of the window of pixel (v, 0)
+    const float* centre = scratch.padded[v + kRadius] + kRadius;
+    const float* in = distance_m[v];
+    float* o = (*out)[v];
+    for (int u = 0; u < distance_m.cols; ++u) {
+      const float c = centre[u];
+      const float limit = std::max(window * std::abs(c), limit_floor);
+      float sum = 0.0f;
+      float weight_sum = 0.0f;
+#pragma GCC unroll 49
+      for (int t = 0; t < kN; ++t) {
+        const float p = taps[(t / kKernel) * stride + t % kKernel + u];
+        const uint32_t mask = -static_cast<uint32_t>(std::abs(p - c) <= limit);
+        if constexpr (kBox) {
+          sum += MaskFloat(mask, p);
+          weight_sum += MaskFloat(mask, 1.0f);
+        } else {
+          sum += MaskFloat(mask, weights[t] * p);
+          weight_sum += MaskFloat(mask, weights[t]);
+        }
+      }
+      // A valid centre always counts itself, so its weight sum is positive; an invalid one (NaN
+      // in the padded image) keeps its input value.
+      o[u] = BitSelect(-static_cast<uint32_t>(c == c), sum / weight_sum, in[u]);
+    }
+  }
+}
+
+// A selection network for the median: Batcher's odd-even merge sort (1968) on kN wires, in its
+// common iterative form, restricted to the first kN wires (exact: it is the network of the next
+// power of two with +inf on the wires above), then pruned backwards to the operations the middle
+// wire depends on; where only one output of a comparator is used, it is a single min or max.
+// 24 operations for 3 x 3, 113 for 5 x 5, 319 for 7 x 7 (the best known median networks for 9
+// and 25 have 19 and 99). When written, checked exhaustively with 0/1 inputs for 9 and 25 wires
+// (the 0/1 principle) and against std::nth_element on random inputs for 49; the tests compare
+// the filter with a brute-force median. Computed at compile time.
+struct CompareOp {
+  uint8_t a = 0, b = 0;  // a < b: the smaller value goes to a, the larger to b
+  enum Kind : uint8_t { kBoth, kMinOnly, kMaxOnly } kind = kBoth;
+};
+
+template <int kN>
+struct MedianNetwork {
+  // Batcher's network has (p^2 - p + 4) 2^(p-2) - 1 comparators for 2^p wires: 543 for 64.
+  std::array<CompareOp, 600> ops{};
+  int count = 0;
+};
+
+template <int kN>
+constexpr MedianNetwork<kN> MakeMedianNetwork() {
+  std::array<std::pair<int, int>, 600> sort{};
+  int sort_count = 0;
+  for (int p = 1; p < kN; p *= 2) {
+    for (int k = p; k >= 1; k /= 2) {
+      for (int j = k % p; j + k < kN; j += 2 * k) {
+        for (int i = 0; i < std::min(k, kN - j - k); ++i) {
+          if ((i + j) / (2 * p) == (i + j + k) / (2 * p)) sort[sort_count++] = {i + j, i + j + k};
+        }
+      }
+    }
+  }
+  // Backwards from the output: a comparator matters if one of its outputs is needed, and then
+  // both of its inputs are.
+  std::array<bool, kN> needed{};
+  needed[kN / 2] = true;
+  std::array<CompareOp, 600> reversed{};
+  int count = 0;
+  for (int c = sort_count - 1; c >= 0; --c) {
+    const auto [a, b] = sort[c];
+    if (!needed[a] && !needed[b]) continue;
+    CompareOp op;
+    op.a = static_cast<uint8_t>(a);
+    op.b = static_cast<uint8_t>(b);
+    op.kind = needed[a] && needed[b] ? CompareOp::kBoth
+                                     : (needed[a] ? CompareOp::kMinOnly : CompareOp::kMaxOnly);
+    reversed[count++] = op;
+    needed[a] = needed[b] = true;
+  }
+  MedianNetwork<kN> net;
+  for (int c = 0; c < count; ++c) net.ops[c] = reversed[count - 1 - c];
+  net.count = count;
+  return net;
+}
+
+template <int kN>
+inline constexpr MedianNetwork<kN> kMedianNetwork = MakeMedianNetwork<kN>();
+
+// Operation kOp of the network on the window values x; unrolled at compile time, so that x stays
+// in registers and the pixel loop around it vectorises.
+template <int kN, int kOp>
+[[gnu::always_inline]] inline void ApplyOp(float* x) {
+  constexpr CompareOp op = kMedianNetwork<kN>.ops[kOp];
+  const float lo = std::min(x[op.a], x[op.b]);
+  const float hi = std::max(x[op.a], x[op.b]);
+  if constexpr (op.kind != CompareOp::kMaxOnly) x[op.a] = lo;
+  if constexpr (op.kind != CompareOp::kMinOnly) x[op.b] = hi;
+}
+
+template <int kN, size_t... kOps>
+[[gnu::always_inline]] inline void ApplyNetwork(float* x, std::index_sequence<kOps...>) {
+  (ApplyOp<kN, static_cast<int>(kOps)>(x), ...);
+}
+
+// Median of the valid neighbours per valid pixel (no edge window, see the header), by the
+// network above. The network always takes the middle of all k^2 window values; invalid
+// neighbours are replaced by -inf and +inf in turn (the first by -inf), which leaves the middle
+// at the median of the valid values when their count is odd, and at the lower of the two middle
+// ones when it is even: of m invalid values, ceil(m / 2) go below all valid ones and floor(m / 2)
+// above them.
+template <int kKernel>
+void MaskedMedian(const cv::Mat_<float>& distance_m, const SmoothingScratch& scratch,
+                  cv::Mat_<float>* out) {
+  constexpr int kN = kKernel * kKernel;
+  constexpr int kRadius = kKernel / 2;
+  const size_t stride = scratch.padded.step1();
+  for (int v = 0; v < distance_m.rows; ++v) {
+    const float* window = scratch.padded[v];  // top-left of the window of pixel (v, 0)
+    const float* centre = scratch.padded[v + kRadius] + kRadius;
+    const float* in = distance_m[v];
+    float* o = (*out)[v];
+    for (int u = 0; u < distance_m.cols; ++u) {
+      float x[kN];
+      uint32_t invalid_count = 0;
+#pragma GCC unroll 49
+      for (int t = 0; t < kN; ++t) {
+        const float p = window[(t / kKernel) * stride + t % kKernel + u];
+        const bool invalid = p != p;
+        const float fill =
+            BitSelect(-static_cast<uint32_t>(invalid_count & 1u), kInfinity, -kInfinity);
+        x[t] = BitSelect(-static_cast<uint32_t>(invalid), fill, p);
+        invalid_count += invalid;
+      }
+      ApplyNetwork<kN>(x, std::make_index_sequence<kMedianNetwork<kN>.count>());
+      const bool valid = centre[u] == centre[u];
+      o[u] = BitSelect(-static_cast<uint32_t>(valid), x[kN / 2], in[u]);
+    }
+  }
+}
+
+}  // namespace
+
+std::string SmoothingOptions::Validate() const {
+  std::ostringstream s;
+  if (!KernelSupported(kernel)) {
+    s << "smoothing.kernel must be 3, 5 or 7, got " << kernel;
+  } else if (!(gaussian_sigma_px >= 0.0 && gaussian_sigma_px <= kMaxSigma)) {
+    s << "smoothing.gaussian_sigma_px must be in [0, " << kMaxSigma
+      << "] (0 = OpenCV's default), got " << gaussian_sigma_px;
+  } else if (!(edge_window >= 0.0 && edge_window <= kMaxEdgeWindow)) {
+    s << "smoothing.edge_window must be in [0, " << kMaxEdgeWindow << "] (0 = off), got "
+      << edge_window;
+  }
+  return s.str();
+}
+
+const char* KindName(SmoothingOptions::Kind kind) {
+  switch (kind) {
+    case SmoothingOptions::Kind::kOff:
+      return "off";
+    case SmoothingOptions::Kind::kMean:
+      return "mean";
+    case SmoothingOptions::Kind::kGaussian:
+      return "gaussian";
+    case SmoothingOptions::Kind::kMedian:
+      return "median";
+  }
+  return "unknown";
+}
+
+bool ParseKind(const std::string& name, SmoothingOptions::Kind* kind) {
+  for (const SmoothingOptions::Kind k :
+       {SmoothingOptions::Kind::kOff, SmoothingOptions::Kind::kMean,
+        SmoothingOptions::Kind::kGaussian, SmoothingOptions::Kind::kMedian}) {
+    if (name == KindName(k)) {
+      *kind = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+void SmoothDistance(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+                    double dl_threshold_m, const SmoothingOptions& options,
+                    SmoothingScratch* scratch, cv::Mat_<float>* out) {
+  CV_Assert(dl_m.size() == distance_m.size() && KernelSupported(options.kernel));
+  if (options.kind == SmoothingOptions::Kind::kOff) {
+    distance_m.copyTo(*out);
+    return;
+  }
+  // The padded copy is taken before *out is written, so *out may be distance_m itself.
+  FillPadded(distance_m, dl_m, static_cast<float>(dl_threshold_m), options.kernel / 2, scratch);
+  out->create(distance_m.size());
+  if (options.kind == SmoothingOptions::Kind::kMedian) {
+    if (options.kernel == 3) MaskedMedian<3>(distance_m, *scratch, out);
+    if (options.kernel == 5) MaskedMedian<5>(distance_m, *scratch, out);
+    if (options.kernel == 7) MaskedMedian<7>(distance_m, *scratch, out);
+  } else {
+    UpdateWeights(options, scratch);
+    const bool box = options.kind == SmoothingOptions::Kind::kMean;
+    if (options.kernel == 3) {
+      box ? WeightedMean<3, true>(distance_m, options, *scratch, out)
+          : WeightedMean<3, false>(distance_m, options, *scratch, out);
+    }
+    if (options.kernel == 5) {
+      box ? WeightedMean<5, true>(distance_m, options, *scratch, out)
+          : WeightedMean<5, false>(distance_m, options, *scratch, out);
+    }
+    if (options.kernel == 7) {
+      box ? WeightedMean<7, true>(distance_m, options, *scratch, out)
+          : WeightedMean<7, false>(distance_m, options, *scratch, out);
+    }
+  }
+}
+
+}  // namespace tofguard::nodes

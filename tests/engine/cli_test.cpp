@@ -1,0 +1,125 @@
+// The command line as a user meets it: exit status 2 and one message for bad input.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Result {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result Tofguard(const std::string& args) {
+  const std::string command = std::string(TOFGUARD_BINARY) + " " + args + " 2>&1";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buffer;
+  size_t n = 0;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("tofguard_cli_test_" + std::to_string(getpid()) + "_" + name))
+      .string();
+}
+
+std::string WriteFile(const std::string& name, const std::string& text) {
+  const std::string path = TempPath(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(CliTest, RunWritesTheSummaryJsonAndTheScanCsv) {
+  const std::string json = TempPath("summary.json");
+  const std::string csv = TempPath("scans.csv");
+  const Result r = Tofguard("run --cycles 20 --json " + json + " --scan-csv " + csv);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("detection vs ground truth"));
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(json));
+  EXPECT_EQ(j["cycles"], 20);
+  EXPECT_EQ(j["dropped"], 0);
+  for (const char* key : {"rate_hz", "latency_ms", "detection"}) EXPECT_TRUE(j.contains(key));
+  for (const char* key : {"p50", "p99"}) EXPECT_TRUE(j["latency_ms"].contains(key));
+  for (const char* key : {"hit", "missed", "false_obstacle", "mean_error_m"}) {
+    EXPECT_TRUE(j["detection"].contains(key)) << key;
+  }
+  std::istringstream rows(ReadFile(csv));
+  std::string line;
+  int lines = 0;
+  while (std::getline(rows, line)) {
+    ++lines;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 2 + 361 - 1) << "line " << lines;
+  }
+  EXPECT_EQ(lines, 21) << "header plus one row per cycle";
+  std::filesystem::remove(json);
+  std::filesystem::remove(csv);
+}
+
+TEST(CliTest, UnknownConfigKeyExitsWith2NamingFileLineAndKey) {
+  const std::string path = WriteFile("bad_key.yaml", "rate_hz: 10\nrate_hzz: 12\n");
+  const Result r = Tofguard("run --cycles 1 --config " + path);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr(path + ":2: rate_hzz: unknown key"));
+  std::filesystem::remove(path);
+}
+
+TEST(CliTest, WrongTypeInSceneExitsWith2) {
+  const std::string path =
+      WriteFile("bad_scene.yaml", "name: s\nboxes:\n  - {x_m: near, y_m: 0, size_x_m: 0.1, "
+                                  "size_y_m: 0.1, height_m: 0.1, reflectivity: 0.5}\n");
+  const Result r = Tofguard("run --cycles 1 --scene " + path);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr(path + ":3"));
+  EXPECT_THAT(r.output, HasSubstr("x_m"));
+  std::filesystem::remove(path);
+}
+
+TEST(CliTest, MissingFileExitsWith2) {
+  const Result r = Tofguard("run --config /nonexistent/robot.yaml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("/nonexistent/robot.yaml"));
+}
+
+TEST(CliTest, ImpossibleValueExitsWith2) {
+  const std::string path = WriteFile("bad_value.yaml", "rate_hz: -3\n");
+  const Result r = Tofguard("run --cycles 1 --config " + path);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("rate_hz: value -3 is out of range"));
+  std::filesystem::remove(path);
+}
+
+TEST(CliTest, BadArgumentExitsWith2) {
+  EXPECT_EQ(Tofguard("run --cycles many").status, 2);
+  EXPECT_EQ(Tofguard("run --no-such-flag").status, 2);
+  EXPECT_EQ(Tofguard("").status, 2);
+  EXPECT_EQ(Tofguard("--help").status, 0);
+}
+
+}  // namespace

@@ -1,0 +1,89 @@
+// The whole engine on the simulated robot: what a planner would see.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/engine.h"
+#include "engine/run.h"
+#include "engine/scoring.h"
+
+namespace tofguard::engine {
+namespace {
+
+std::string Scene(const std::string& name) {
+  return std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/" + name + ".yaml";
+}
+
+// Keeps per-beam counts over many cycles.
+class BeamStats : public ScanSink {
+ public:
+  void Consume(const CycleSlot& slot) override {
+    if (hits.empty()) {
+      hits.assign(slot.scan.range_m.size(), 0);
+      tof.assign(slot.scan.range_m.size(), 0);
+      truth = slot.truth.hazard_range_m;
+    }
+    ++scans;
+    for (size_t i = 0; i < slot.scan.range_m.size(); ++i) {
+      if (std::isfinite(slot.scan.tof_range_m[i])) ++tof[i];
+      const float t = slot.truth.hazard_range_m[i];
+      if (std::isfinite(t) && std::abs(slot.scan.range_m[i] - t) <= HitTolerance(t)) ++hits[i];
+    }
+    ScoreScan(slot.scan, slot.truth, &score);
+  }
+  int scans = 0;
+  std::vector<int> hits;
+  std::vector<int> tof;  // cycles in which the cameras reported an obstacle on the beam
+  std::vector<float> truth;
+  DetectionScore score;
+};
+
+BeamStats RunScene(const std::string& scene, int cycles) {
+  const RobotConfig config = LoadRobotConfig("");
+  SimulatedRobot robot = MakeSimulatedRobot(config, LoadScene(Scene(scene)));
+  Engine engine(config, robot.sensors(), RunSettings{2, false});
+  BeamStats stats;
+  engine.AddSink(&stats);
+  engine.Run(cycles);
+  return stats;
+}
+
+TEST(EndToEndTest, BoxInFrontOfTheLeftCameraIsInTheScanAtTheRightBeamsAndRange) {
+  const BeamStats s = RunScene("box_left", 50);
+  // The box's front face spans y 0.085..0.235 m at x = 0.50 m; from the laser at (0.18, 0) that
+  // is beams at +15..+36 deg, 0.33..0.40 m away, and a few beams just right of it enter through
+  // its side face, up to 0.5 m away. The laser itself passes above it.
+  const LaserConfig laser = LoadRobotConfig("").laser;
+  int box_beams = 0;
+  int detected = 0;
+  for (size_t i = 0; i < s.truth.size(); ++i) {
+    const double angle_deg = laser.BeamAngle(static_cast<int>(i)) * 180.0 / M_PI;
+    if (!(s.truth[i] < 0.6f)) continue;
+    EXPECT_GT(angle_deg, 10.0) << "beam " << i;
+    EXPECT_LT(angle_deg, 40.0) << "beam " << i;
+    EXPECT_GT(s.truth[i], 0.32) << "beam " << i;
+    EXPECT_LT(s.truth[i], 0.50) << "beam " << i;
+    ++box_beams;
+    if (s.hits[i] >= s.scans * 9 / 10) ++detected;
+  }
+  EXPECT_GT(box_beams, 30);
+  EXPECT_GE(detected, box_beams * 9 / 10) << "box beams detected in 90 % of cycles";
+}
+
+TEST(EndToEndTest, FlatFloorAloneGivesNoObstacle) {
+  const BeamStats s = RunScene("flat_floor", 100);
+  int false_beams = 0;
+  for (int n : s.tof) false_beams += n;
+  EXPECT_EQ(false_beams, 0);
+  EXPECT_EQ(s.score.false_obstacle, 0u);
+}
+
+TEST(EndToEndTest, StairsDownAreReportedNearTheEdgeNotAtTheFarFloor) {
+  const BeamStats s = RunScene("stairs", 30);
+  EXPECT_GT(s.score.hazard_beams, 0u);
+  EXPECT_GT(static_cast<double>(s.score.hit) / s.score.hazard_beams, 0.8);
+  EXPECT_LT(s.score.mean_error_m(), 0.05);
+}
+
+}  // namespace
+}  // namespace tofguard::engine

@@ -1,0 +1,448 @@
+#include "nodes/smoothing.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <opencv2/imgproc.hpp>
+#include <tuple>
+#include <vector>
+
+#include "engine/types.h"
+
+namespace tofguard::nodes {
+namespace {
+
+using Kind = SmoothingOptions::Kind;
+
+constexpr double kThreshold_m = 0.4;  // dL threshold
+constexpr float kReliable = 0.1f;     // a dL below it
+constexpr float kWeak = 1.0f;         // a dL above it
+
+cv::Mat_<float> Image(int rows, int cols, std::initializer_list<float> values) {
+  cv::Mat_<float> m(rows, cols);
+  auto it = values.begin();
+  for (int v = 0; v < rows; ++v) {
+    for (int u = 0; u < cols; ++u) m(v, u) = *it++;
+  }
+  return m;
+}
+
+SmoothingOptions Options(Kind kind, int kernel) {
+  SmoothingOptions o;
+  o.kind = kind;
+  o.kernel = kernel;
+  return o;
+}
+
+cv::Mat_<float> Smooth(const cv::Mat_<float>& d, const cv::Mat_<float>& dl,
+                       const SmoothingOptions& options) {
+  SmoothingScratch scratch;
+  cv::Mat_<float> out;
+  SmoothDistance(d, dl, kThreshold_m, options, &scratch, &out);
+  return out;
+}
+
+cv::Mat_<float> AllReliable(const cv::Mat_<float>& d) {
+  return cv::Mat_<float>(d.size(), kReliable);
+}
+
+const Kind kFilters[] = {Kind::kMean, Kind::kGaussian, Kind::kMedian};
+const int kKernels[] = {3, 5, 7};
+
+TEST(SmoothingTest, AHoleStaysAHole) {
+  const cv::Mat_<float> d = Image(3, 3,
+                                  {1.00f, 1.01f, 0.99f,  //
+                                   1.02f, kNaN, 1.00f,   //
+                                   0.98f, 1.00f, 1.01f});
+  for (const Kind kind : kFilters) {
+    for (const int k : kKernels) {
+      const cv::Mat_<float> out = Smooth(d, AllReliable(d), Options(kind, k));
+      EXPECT_TRUE(std::isnan(out(1, 1))) << KindName(kind) << " " << k;
+      for (int i = 0; i < 9; ++i) {
+        if (i != 4) {
+          EXPECT_FALSE(std::isnan(out(i / 3, i % 3))) << KindName(kind) << " " << k;
+        }
+      }
+    }
+  }
+}
+
+TEST(SmoothingTest, AValidPixelNextToAHoleIsTheMeanOfItsValidNeighboursOnly) {
+  // The top-left pixel's 3 x 3 window holds, inside the image, itself, a hole and two valid
+  // neighbours: (1.00 + 1.02 + 1.04) / 3 = 1.02, not the mean over four or nine pixels.
+  const cv::Mat_<float> d = Image(3, 3,
+                                  {1.00f, kNaN, 1.20f,   //
+                                   1.02f, 1.04f, 1.20f,  //
+                                   1.20f, 1.20f, 1.20f});
+  SmoothingOptions options = Options(Kind::kMean, 3);
+  options.edge_window = 0.0;  // the 1.20 pixels are outside the top-left window anyway
+  const cv::Mat_<float> out = Smooth(d, AllReliable(d), options);
+  EXPECT_NEAR(out(0, 0), 1.02f, 1e-6);
+  // The centre sees all but the hole: (1.00 + 1.20 + 1.02 + 1.04 + 1.20 * 4) / 8 = 1.1325.
+  EXPECT_NEAR(out(1, 1), 1.1325f, 1e-6);
+}
+
+TEST(SmoothingTest, AnUnreliablePixelDoesNotInfluenceItsNeighboursAndKeepsItsRawValue) {
+  // The centre reads 1.06 but its dL is above the threshold: its neighbours average without it
+  // (all 1.00), and it keeps 1.06 for the floor step's drop rule.
+  cv::Mat_<float> d(3, 3, 1.00f);
+  d(1, 1) = 1.06f;
+  cv::Mat_<float> dl = AllReliable(d);
+  dl(1, 1) = kWeak;
+  for (const Kind kind : kFilters) {
+    const cv::Mat_<float> out = Smooth(d, dl, Options(kind, 3));
+    EXPECT_EQ(out(1, 1), 1.06f) << KindName(kind);
+    for (int i = 0; i < 9; ++i) {
+      if (i != 4) {
+        EXPECT_NEAR(out(i / 3, i % 3), 1.00f, 1e-6) << KindName(kind) << " " << i;
+      }
+    }
+  }
+}
+
+TEST(SmoothingTest, ANaNUncertaintyIsNotValid) {
+  cv::Mat_<float> d(3, 3, 1.00f);
+  d(1, 1) = 1.06f;
+  cv::Mat_<float> dl = AllReliable(d);
+  dl(1, 1) = kNaN;
+  const cv::Mat_<float> out = Smooth(d, dl, Options(Kind::kMean, 3));
+  EXPECT_EQ(out(1, 1), 1.06f);
+  EXPECT_NEAR(out(0, 0), 1.00f, 1e-6);
+}
+
+TEST(SmoothingTest, InfiniteDistancesAreNotValidAndStayAsTheyAre) {
+  cv::Mat_<float> d(3, 3, 1.00f);
+  d(0, 0) = kInf;
+  const cv::Mat_<float> out = Smooth(d, AllReliable(d), Options(Kind::kMean, 3));
+  EXPECT_EQ(out(0, 0), kInf);
+  EXPECT_NEAR(out(1, 1), 1.00f, 1e-6);
+}
+
+// The smallest and largest valid distance in the k x k window around (v, u), inside the image.
+std::pair<float, float> LocalRange(const cv::Mat_<float>& d, const cv::Mat_<float>& dl, int v,
+                                   int u, int k) {
+  float lo = kInf, hi = -kInf;
+  for (int y = std::max(0, v - k / 2); y <= std::min(d.rows - 1, v + k / 2); ++y) {
+    for (int x = std::max(0, u - k / 2); x <= std::min(d.cols - 1, u + k / 2); ++x) {
+      if (std::isfinite(d(y, x)) && dl(y, x) <= kThreshold_m) {
+        lo = std::min(lo, d(y, x));
+        hi = std::max(hi, d(y, x));
+      }
+    }
+  }
+  return {lo, hi};
+}
+
+TEST(SmoothingTest, NeverMovesAValidPixelByMoreThanTheSpreadOfItsValidNeighbours) {
+  // Random depth images with steps, noise, holes and weak pixels; every filter, kernel size
+  // and window. A valid pixel's output is a weighted mean or a median of valid distances of
+  // its window, itself included: within [min, max] of them, so it moves by at most max - min.
+  // Invalid pixels keep their input bit for bit.
+  cv::RNG rng(2009);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int rows = rng.uniform(1, 12);
+    const int cols = rng.uniform(1, 16);
+    cv::Mat_<float> d(rows, cols), dl(rows, cols);
+    for (int v = 0; v < rows; ++v) {
+      for (int u = 0; u < cols; ++u) {
+        const double base = u < cols / 2 ? 0.5 : 1.2;  // a near object beside far floor
+        d(v, u) = static_cast<float>(base * (1.0 + rng.gaussian(0.05)));
+        const double p = rng.uniform(0.0, 1.0);
+        if (p < 0.1) d(v, u) = kNaN;
+        if (p > 0.97) d(v, u) = static_cast<float>(rng.uniform(0.1, 5.0));  // a flying pixel
+        dl(v, u) = rng.uniform(0.0, 1.0) < 0.1 ? kWeak : kReliable;
+      }
+    }
+    for (const Kind kind : kFilters) {
+      for (const int k : kKernels) {
+        for (const double window : {0.0, 0.1, 0.3}) {
+          SmoothingOptions options = Options(kind, k);
+          options.edge_window = window;
+          const cv::Mat_<float> out = Smooth(d, dl, options);
+          for (int v = 0; v < rows; ++v) {
+            for (int u = 0; u < cols; ++u) {
+              const bool valid = std::isfinite(d(v, u)) && dl(v, u) <= kThreshold_m;
+              if (!valid) {
+                EXPECT_TRUE(std::isnan(d(v, u)) ? std::isnan(out(v, u)) : out(v, u) == d(v, u));
+                continue;
+              }
+              const auto [lo, hi] = LocalRange(d, dl, v, u, k);
+              EXPECT_GE(out(v, u), lo - 1e-6f * hi) << KindName(kind) << " " << k << " " << window;
+              EXPECT_LE(out(v, u), hi + 1e-6f * hi) << KindName(kind) << " " << k << " " << window;
+              EXPECT_LE(std::abs(out(v, u) - d(v, u)), (hi - lo) * (1.0f + 1e-5f) + 1e-6f);
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(SmoothingTest, Mean5x5OnANoisyFlatImageCutsTheNoiseByAFactorOfFive) {
+  // White noise, 1 cm sd at 1 m (within the 10 % window): the mean of 25 independent readings
+  // has sd 1 / sqrt(25) = 1/5 of one. Measured away from the 2-pixel border, where the window is
+  // cut short.
+  cv::RNG rng(62);
+  cv::Mat_<float> d(48, 64);
+  for (float& x : d) x = static_cast<float>(1.0 + rng.gaussian(0.01));
+  const cv::Mat_<float> out = Smooth(d, AllReliable(d), Options(Kind::kMean, 5));
+  const cv::Rect inner(2, 2, 60, 44);
+  cv::Scalar mean_in, sd_in, mean_out, sd_out;
+  cv::meanStdDev(d(inner), mean_in, sd_in);
+  cv::meanStdDev(out(inner), mean_out, sd_out);
+  EXPECT_NEAR(mean_out[0], mean_in[0], 1e-3);
+  EXPECT_NEAR(sd_in[0] / sd_out[0], 5.0, 0.5);
+}
+
+TEST(SmoothingTest, MedianRemovesASingleSpike) {
+  for (const int k : kKernels) {
+    cv::Mat_<float> d(7, 7, 1.00f);
+    d(3, 3) = 2.50f;  // a flying pixel
+    d(0, 6) = 0.30f;  // and one in a corner, where the window is cut short
+    const cv::Mat_<float> out = Smooth(d, AllReliable(d), Options(Kind::kMedian, k));
+    EXPECT_EQ(out(3, 3), 1.00f) << k;
+    EXPECT_EQ(out(0, 6), 1.00f) << k;
+    EXPECT_EQ(out(3, 4), 1.00f) << k;
+  }
+}
+
+TEST(SmoothingTest, MedianOfAnEvenCountIsTheLowerOfTheTwoMiddleValues) {
+  // The corner's 3 x 3 window holds four pixels inside the image: 1.0, 1.1, 1.2, 1.4 -> 1.1.
+  const cv::Mat_<float> d = Image(2, 2, {1.0f, 1.1f, 1.4f, 1.2f});
+  const cv::Mat_<float> out = Smooth(d, AllReliable(d), Options(Kind::kMedian, 3));
+  EXPECT_EQ(out(0, 0), 1.1f);
+}
+
+// The median the header specifies, by brute force: the lower middle of the valid distances in
+// the k x k window inside the image.
+float ReferenceMedian(const cv::Mat_<float>& d, const cv::Mat_<float>& dl, int v, int u, int k) {
+  std::vector<float> values;
+  for (int y = std::max(0, v - k / 2); y <= std::min(d.rows - 1, v + k / 2); ++y) {
+    for (int x = std::max(0, u - k / 2); x <= std::min(d.cols - 1, u + k / 2); ++x) {
+      if (std::isfinite(d(y, x)) && dl(y, x) <= kThreshold_m) values.push_back(d(y, x));
+    }
+  }
+  std::sort(values.begin(), values.end());
+  return values[(values.size() - 1) / 2];
+}
+
+TEST(SmoothingTest, MedianIsTheMedianOfTheValidNeighbours) {
+  // Random images with holes and weak pixels, wider than one internal chunk of 64 pixels,
+  // against the brute-force reference, for every kernel size.
+  cv::RNG rng(25);
+  for (int trial = 0; trial < 5; ++trial) {
+    cv::Mat_<float> d(9, 70 + trial), dl(9, 70 + trial);
+    for (int v = 0; v < d.rows; ++v) {
+      for (int u = 0; u < d.cols; ++u) {
+        d(v, u) = static_cast<float>(rng.uniform(0.2, 3.0));
+        const double p = rng.uniform(0.0, 1.0);
+        if (p < 0.15) d(v, u) = kNaN;
+        if (p > 0.95) d(v, u) = kInf;
+        dl(v, u) = rng.uniform(0.0, 1.0) < 0.15 ? kWeak : kReliable;
+      }
+    }
+    for (const int k : kKernels) {
+      const cv::Mat_<float> out = Smooth(d, dl, Options(Kind::kMedian, k));
+      for (int v = 0; v < d.rows; ++v) {
+        for (int u = 0; u < d.cols; ++u) {
+          if (!(std::isfinite(d(v, u)) && dl(v, u) <= kThreshold_m)) continue;
+          EXPECT_EQ(out(v, u), ReferenceMedian(d, dl, v, u, k)) << k << " at " << v << ", " << u;
+        }
+      }
+    }
+  }
+}
+
+TEST(SmoothingTest, TheEdgeWindowKeepsANearObjectOutOfTheFloorBehindIt) {
+  // A box at 0.5 m in front of floor at 1.0 m: with the 10 % window each side averages only
+  // itself, so the step stays a step; without it the pixels next to the step are mixed, the
+  // flying pixels the window is there to avoid.
+  cv::Mat_<float> d(5, 8, 1.0f);
+  d(cv::Rect(0, 0, 4, 5)).setTo(0.5f);
+  const cv::Mat_<float> windowed = Smooth(d, AllReliable(d), Options(Kind::kMean, 5));
+  for (int v = 0; v < 5; ++v) {
+    for (int u = 0; u < 8; ++u) EXPECT_NEAR(windowed(v, u), d(v, u), 1e-6) << v << ", " << u;
+  }
+  SmoothingOptions off = Options(Kind::kMean, 5);
+  off.edge_window = 0.0;
+  const cv::Mat_<float> mixed = Smooth(d, AllReliable(d), off);
+  EXPECT_GT(mixed(2, 3), 0.6f);  // the box's edge pulled towards the floor
+  EXPECT_LT(mixed(2, 4), 0.9f);  // the floor's edge pulled towards the box
+}
+
+TEST(SmoothingTest, WithoutTheEdgeWindowMeanAndGaussianAreOpenCVsNormalisedConvolution) {
+  // filter(d * mask) / filter(mask) with OpenCV's boxFilter / GaussianBlur and BORDER_CONSTANT
+  // (zero outside the image), on valid pixels; invalid pixels keep their input.
+  cv::RNG rng(3);
+  cv::Mat_<float> d(17, 23), dl(17, 23);
+  for (int v = 0; v < d.rows; ++v) {
+    for (int u = 0; u < d.cols; ++u) {
+      d(v, u) = static_cast<float>(rng.uniform(0.3, 2.0));
+      if (rng.uniform(0.0, 1.0) < 0.1) d(v, u) = kNaN;
+      dl(v, u) = rng.uniform(0.0, 1.0) < 0.1 ? kWeak : kReliable;
+    }
+  }
+  cv::Mat_<float> mask(d.size()), masked(d.size());
+  for (int v = 0; v < d.rows; ++v) {
+    for (int u = 0; u < d.cols; ++u) {
+      const bool valid = std::isfinite(d(v, u)) && dl(v, u) <= kThreshold_m;
+      mask(v, u) = valid ? 1.0f : 0.0f;
+      masked(v, u) = valid ? d(v, u) : 0.0f;
+    }
+  }
+  for (const Kind kind : {Kind::kMean, Kind::kGaussian}) {
+    for (const int k : kKernels) {
+      for (const double sigma : {0.0, 2.0}) {
+        SmoothingOptions options = Options(kind, k);
+        options.edge_window = 0.0;
+        options.gaussian_sigma_px = sigma;
+        const cv::Mat_<float> out = Smooth(d, dl, options);
+        cv::Mat_<float> num, den;
+        if (kind == Kind::kMean) {
+          cv::boxFilter(masked, num, -1, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
+          cv::boxFilter(mask, den, -1, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
+        } else {
+          cv::GaussianBlur(masked, num, {k, k}, sigma, sigma, cv::BORDER_CONSTANT);
+          cv::GaussianBlur(mask, den, {k, k}, sigma, sigma, cv::BORDER_CONSTANT);
+        }
+        for (int v = 0; v < d.rows; ++v) {
+          for (int u = 0; u < d.cols; ++u) {
+            if (mask(v, u) == 0.0f) {
+              EXPECT_TRUE(std::isnan(d(v, u)) ? std::isnan(out(v, u)) : out(v, u) == d(v, u));
+            } else {
+              EXPECT_NEAR(out(v, u), num(v, u) / den(v, u), 2e-5)
+                  << KindName(kind) << " " << k << " sigma " << sigma << " at " << v << ", " << u;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(SmoothingTest, OffIsTheIdentity) {
+  const cv::Mat_<float> d = Image(2, 3, {1.0f, kNaN, 0.5f, kInf, 2.0f, 1.5f});
+  cv::Mat_<float> dl = AllReliable(d);
+  dl(1, 2) = kWeak;
+  const cv::Mat_<float> out = Smooth(d, dl, Options(Kind::kOff, 5));
+  ASSERT_EQ(out.size(), d.size());
+  EXPECT_EQ(std::memcmp(out.data, d.data, d.total() * sizeof(float)), 0);
+}
+
+TEST(SmoothingTest, SmoothingInPlaceGivesTheSameResult) {
+  cv::RNG rng(5);
+  cv::Mat_<float> d(9, 11);
+  for (float& x : d) x = static_cast<float>(1.0 + rng.gaussian(0.02));
+  d(4, 4) = kNaN;
+  const cv::Mat_<float> dl = AllReliable(d);
+  for (const Kind kind : kFilters) {
+    const cv::Mat_<float> expected = Smooth(d, dl, Options(kind, 5));
+    cv::Mat_<float> in_place = d.clone();
+    SmoothingScratch scratch;
+    SmoothDistance(in_place, dl, kThreshold_m, Options(kind, 5), &scratch, &in_place);
+    EXPECT_EQ(cv::norm(in_place, expected, cv::NORM_INF, in_place == in_place), 0.0)
+        << KindName(kind);
+    EXPECT_TRUE(std::isnan(in_place(4, 4)));
+  }
+}
+
+TEST(SmoothingTest, BuffersAreReusedWhileTheSizeStaysTheSame) {
+  cv::Mat_<float> d(6, 8, 1.0f);
+  const cv::Mat_<float> dl = AllReliable(d);
+  SmoothingScratch scratch;
+  cv::Mat_<float> out;
+  SmoothDistance(d, dl, kThreshold_m, Options(Kind::kGaussian, 5), &scratch, &out);
+  const uchar* out_data = out.data;
+  const uchar* padded_data = scratch.padded.data;
+  for (int i = 0; i < 3; ++i) {
+    SmoothDistance(d, dl, kThreshold_m, Options(Kind::kGaussian, 5), &scratch, &out);
+  }
+  EXPECT_EQ(out.data, out_data);
+  EXPECT_EQ(scratch.padded.data, padded_data);
+  // A switch of the filter with the same kernel size keeps the buffers too, and the result
+  // follows the new filter.
+  d(2, 2) = 3.0f;
+  SmoothDistance(d, dl, kThreshold_m, Options(Kind::kMedian, 5), &scratch, &out);
+  EXPECT_EQ(out.data, out_data);
+  EXPECT_EQ(out(2, 2), 1.0f);
+}
+
+TEST(SmoothingTest, AScratchReusedForOtherSizesAndKernelsGivesTheResultOfAFreshOne) {
+  // 12 x 12 with 3 x 3 and 10 x 10 with 5 x 5 pad to the same 14 x 14: the second must not see
+  // the first image's pixels in its wider border.
+  SmoothingScratch scratch;
+  cv::Mat_<float> out;
+  const cv::Mat_<float> big(12, 12, 0.5f);
+  SmoothDistance(big, AllReliable(big), kThreshold_m, Options(Kind::kMean, 3), &scratch, &out);
+  cv::RNG rng(8);
+  cv::Mat_<float> small(10, 10);
+  for (float& x : small) x = static_cast<float>(1.0 + rng.gaussian(0.02));
+  for (const Kind kind : kFilters) {
+    SmoothDistance(big, AllReliable(big), kThreshold_m, Options(kind, 3), &scratch, &out);
+    SmoothDistance(small, AllReliable(small), kThreshold_m, Options(kind, 5), &scratch, &out);
+    const cv::Mat_<float> fresh = Smooth(small, AllReliable(small), Options(kind, 5));
+    EXPECT_EQ(cv::norm(out, fresh, cv::NORM_INF), 0.0) << KindName(kind);
+  }
+}
+
+TEST(SmoothingTest, ImagesOfDifferentSizesAreRejected) {
+  SmoothingScratch scratch;
+  cv::Mat_<float> out;
+  EXPECT_THROW(SmoothDistance(cv::Mat_<float>(3, 3, 1.0f), cv::Mat_<float>(3, 4, kReliable),
+                              kThreshold_m, {}, &scratch, &out),
+               cv::Exception);
+}
+
+TEST(SmoothingTest, AnUnsupportedKernelIsRejected) {
+  SmoothingScratch scratch;
+  cv::Mat_<float> out;
+  EXPECT_THROW(SmoothDistance(cv::Mat_<float>(3, 3, 1.0f), cv::Mat_<float>(3, 3, kReliable),
+                              kThreshold_m, Options(Kind::kMean, 9), &scratch, &out),
+               cv::Exception);
+}
+
+TEST(SmoothingOptionsTest, DefaultsAreAValid5x5MeanWithATenPercentWindow) {
+  const SmoothingOptions o;
+  EXPECT_EQ(o.kind, Kind::kMean);
+  EXPECT_EQ(o.kernel, 5);
+  EXPECT_EQ(o.edge_window, 0.1);
+  EXPECT_EQ(o.Validate(), "");
+}
+
+TEST(SmoothingOptionsTest, KernelsOtherThan3_5Or7AreRejected) {
+  for (const int k : {3, 5, 7}) EXPECT_EQ(Options(Kind::kMean, k).Validate(), "") << k;
+  EXPECT_EQ(Options(Kind::kMean, 4).Validate(), "smoothing.kernel must be 3, 5 or 7, got 4");
+  EXPECT_EQ(Options(Kind::kMedian, 9).Validate(), "smoothing.kernel must be 3, 5 or 7, got 9");
+  EXPECT_NE(Options(Kind::kOff, 1).Validate(), "");
+}
+
+TEST(SmoothingOptionsTest, SigmaAndWindowOutOfRangeAreNamedInTheError) {
+  SmoothingOptions o;
+  o.gaussian_sigma_px = -1.0;
+  EXPECT_EQ(o.Validate(),
+            "smoothing.gaussian_sigma_px must be in [0, 10] (0 = OpenCV's default), got -1");
+  o = {};
+  o.edge_window = 1.5;
+  EXPECT_EQ(o.Validate(), "smoothing.edge_window must be in [0, 1] (0 = off), got 1.5");
+  o.edge_window = kNaN;
+  EXPECT_NE(o.Validate(), "");
+}
+
+TEST(SmoothingOptionsTest, KindNamesRoundTrip) {
+  for (const Kind kind : {Kind::kOff, Kind::kMean, Kind::kGaussian, Kind::kMedian}) {
+    Kind parsed = Kind::kOff;
+    ASSERT_TRUE(ParseKind(KindName(kind), &parsed)) << KindName(kind);
+    EXPECT_EQ(parsed, kind);
+  }
+  EXPECT_STREQ(KindName(Kind::kGaussian), "gaussian");
+  Kind unchanged = Kind::kMedian;
+  EXPECT_FALSE(ParseKind("Mean", &unchanged));
+  EXPECT_FALSE(ParseKind("box", &unchanged));
+  EXPECT_FALSE(ParseKind("", &unchanged));
+  EXPECT_EQ(unchanged, Kind::kMedian);
+}
+
+}  // namespace
+}  // namespace tofguard::nodes
