@@ -155,8 +155,8 @@ int BenchCommand(const BenchOptions& options) {
   const std::vector<BenchResult> results = RunBench(options);
   std::printf("tofguard bench: engine throughput, frames replayed from memory (median of %d)\n",
               options.repeats);
-  std::printf("%-9s %7s %12s %12s %12s %13s %9s\n", "sensor", "threads", "cycles/s",
-              "lat p50 ms", "lat p99 ms", "allocs/cycle", "speedup");
+  std::printf("%-9s %7s %12s %12s %12s %13s %9s\n", "sensor", "threads", "cycles/s", "lat p50 ms",
+              "lat p99 ms", "allocs/cycle", "speedup");
   for (const BenchResult& r : results) {
     char size[32];
     std::snprintf(size, sizeof(size), "%dx%d", r.width, r.height);

@@ -228,8 +228,8 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             if (s.frame_ok[i]) {
               Guard(s, i, [&] {
                 r.class_count = nodes::ClassifyFloorSimple(
-                    r.distance_m, r.dl_m, graph_->geometry[i].floor_range_m,
-                    s.options.floor, s.options.uncertainty, &r.classes);
+                    r.distance_m, r.dl_m, graph_->geometry[i].floor_range_m, s.options.floor,
+                    s.options.uncertainty, &r.classes);
               });
             }
             if (!s.frame_ok[i]) {
@@ -244,8 +244,8 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
         CameraResult& r = s.results[i];
         if (s.frame_ok[i]) {
           Guard(s, i, [&] {
-            nodes::ProjectToBeams(r.distance_m, r.classes, graph_->geometry[i],
-                                  graph_->beams, s.options.projection, &r.beam_range_m);
+            nodes::ProjectToBeams(r.distance_m, r.classes, graph_->geometry[i], graph_->beams,
+                                  s.options.projection, &r.beam_range_m);
           });
         }
         if (!s.frame_ok[i]) {
@@ -291,8 +291,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
           Timed timed(t_merge);
           Tick t = std::get<0>(in);
           CycleSlot& s = *t.slot;
-          const std::array<const CameraResult*, kCameraCount> cams = {&s.results[0],
-                                                                       &s.results[1]};
+          const std::array<const CameraResult*, kCameraCount> cams = {&s.results[0], &s.results[1]};
           try {
             nodes::MergeScan(s.laser, cams, s.options.merge, &s.scan);
           } catch (const std::exception& e) {
@@ -349,6 +348,9 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
     flow::make_edge(*gr.merge, *gr.order);
     flow::make_edge(*gr.order, *gr.deliver);
   });
+  pending_.resize(config.engine.pending_depth);
+  // One clock thread for the engine's life, so that a Run() allocates nothing.
+  clock_ = std::thread([this] { ClockThread(); });
 }
 
 template <typename Step>
@@ -366,6 +368,12 @@ void Engine::Guard(CycleSlot& slot, int camera, Step&& step) {
 }
 
 Engine::~Engine() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  clock_wake_.notify_one();
+  if (clock_.joinable()) clock_.join();
   if (graph_ && graph_->g) {
     graph_->arena.execute([&] { graph_->g->wait_for_all(); });
   }
@@ -414,29 +422,39 @@ void Engine::Post(uint64_t cycle, int64_t due_wall_ns, CycleSlot* slot) {
   graph_->trigger->try_put(Tick{slot->seq, slot});
 }
 
-void Engine::ClockLoop(uint64_t count) {
+void Engine::ClockThread() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true) {
+    clock_wake_.wait(lock, [this] { return stop_ || requested_cycles_ > 0; });
+    if (stop_) return;
+    const uint64_t count = requested_cycles_;
+    requested_cycles_ = 0;
+    ClockLoop(count, lock);
+    lock.unlock();
+    graph_->g->release_wait();  // matches the reserve_wait in Run()
+    lock.lock();
+  }
+}
+
+void Engine::ClockLoop(uint64_t count, std::unique_lock<std::mutex>& lock) {
   const uint64_t end = next_cycle_ + count;
-  // Cycles whose data is complete but that wait for a token, oldest first. A fixed ring, so
-  // overload never grows memory.
+  // Cycles whose data is complete but that wait for a token, oldest first, in a fixed ring so
+  // that overload never grows memory.
   const int depth = config_.engine.pending_depth;
-  std::vector<std::pair<uint64_t, int64_t>> pending(depth);  // (cycle, due wall ns)
   int pending_head = 0;
   int pending_size = 0;
-  auto pending_at = [&](int k) -> std::pair<uint64_t, int64_t>& {
-    return pending[(pending_head + k) % depth];
-  };
+  auto pending_at = [&](int k) -> PendingCycle& { return pending_[(pending_head + k) % depth]; };
 
-  std::unique_lock<std::mutex> lock(mutex_);
   while (next_cycle_ < end || pending_size > 0) {
     // Hand waiting cycles to free tokens.
     while (pending_size > 0) {
       CycleSlot* slot = AcquireSlotLocked();
       if (slot == nullptr) break;
-      const auto [cycle, due] = pending_at(0);
+      const PendingCycle waiting = pending_at(0);
       pending_head = (pending_head + 1) % depth;
       --pending_size;
       lock.unlock();
-      Post(cycle, due, slot);
+      Post(waiting.cycle, waiting.due_wall_ns, slot);
       lock.lock();
     }
     if (next_cycle_ >= end) {
@@ -475,15 +493,20 @@ void Engine::ClockLoop(uint64_t count) {
 void Engine::Run(uint64_t count) {
   Graph& gr = *graph_;
   const int64_t wall_start = SteadyNowNs();
-  // The sensor clock's origin on the wall clock: the next cycle starts now.
-  run_start_wall_ns_ = wall_start - chain_.Timing(next_cycle_).start_ns;
-  gr.g->reserve_wait();
-  std::thread clock([this, count, &gr] {
-    ClockLoop(count);
+  gr.g->reserve_wait();  // released by the clock thread when it has posted every cycle
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // The sensor clock's origin on the wall clock: the next cycle starts now.
+    run_start_wall_ns_ = wall_start - chain_.Timing(next_cycle_).start_ns;
+    requested_cycles_ = count;
+  }
+  if (count == 0) {
     gr.g->release_wait();
-  });
+  } else {
+    clock_wake_.notify_one();
+  }
   gr.arena.execute([&] { gr.g->wait_for_all(); });
-  clock.join();
+  std::lock_guard<std::mutex> lock(mutex_);
   counters_.wall_s += (SteadyNowNs() - wall_start) * 1e-9;
 }
 

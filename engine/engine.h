@@ -21,6 +21,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "engine/config.h"
@@ -76,10 +77,10 @@ struct NodeTiming {
 };
 
 struct RunStats {
-  uint64_t cycles = 0;    // scans delivered
-  uint64_t dropped = 0;   // cycles dropped before entering the graph (overload)
-  uint64_t acquire_failures = 0;  // sensor delivered nothing usable
-  uint64_t step_failures = 0;     // a processing step threw (its camera's sector was blocked)
+  uint64_t cycles = 0;             // scans delivered
+  uint64_t dropped = 0;            // cycles dropped before entering the graph (overload)
+  uint64_t acquire_failures = 0;   // sensor delivered nothing usable
+  uint64_t step_failures = 0;      // a processing step threw (its camera's sector was blocked)
   uint64_t overlapped_frames = 0;  // frames flagged with exposure overlap
   int max_in_flight_seen = 0;
   double wall_s = 0.0;
@@ -108,8 +109,9 @@ class Engine {
   // Sinks are called in the order added; add before Run().
   void AddSink(ScanSink* sink);
 
-  // Runs cycles [first_cycle, first_cycle + count) and returns when every scan has left.
-  // May be called again to continue; statistics accumulate until ResetStats().
+  // Runs the next `count` cycles and returns when every scan has left. May be called again to
+  // continue (cycle numbers go on); statistics accumulate until ResetStats(). Not reentrant:
+  // one Run() at a time, from one thread.
   void Run(uint64_t count);
   void ResetStats();
   RunStats Stats() const;
@@ -123,7 +125,12 @@ class Engine {
 
  private:
   struct Graph;
-  void ClockLoop(uint64_t count);
+  struct PendingCycle {
+    uint64_t cycle = 0;
+    int64_t due_wall_ns = 0;
+  };
+  void ClockThread();
+  void ClockLoop(uint64_t count, std::unique_lock<std::mutex>& lock);
   CycleSlot* AcquireSlotLocked();
   void ReleaseSlot(CycleSlot* slot);
   void Post(uint64_t cycle, int64_t due_wall_ns, CycleSlot* slot);
@@ -137,8 +144,13 @@ class Engine {
 
   std::vector<std::unique_ptr<CycleSlot>> slots_;
   std::vector<CycleSlot*> free_slots_;  // capacity max_in_flight, never reallocates
-  mutable std::mutex mutex_;  // guards tokens, counters_ and current_options_
+  mutable std::mutex mutex_;            // guards tokens, counters_ and current_options_
   std::condition_variable slot_freed_;
+  std::condition_variable clock_wake_;
+  std::thread clock_;
+  bool stop_ = false;
+  uint64_t requested_cycles_ = 0;
+  std::vector<PendingCycle> pending_;  // ring of pending_depth, sized once
   int in_flight_ = 0;
   ProcessingOptions current_options_;
 

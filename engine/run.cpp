@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <fstream>
@@ -49,8 +50,7 @@ SimulatedRobot MakeSimulatedRobot(const RobotConfig& config,
   }
   robot.laser = std::make_unique<hw::SimLaser>(config.laser, scene);
   robot.truth = std::make_unique<hw::SceneTruth>(
-      scene, std::vector<CameraConfig>(config.cameras.begin(), config.cameras.end()),
-      config.laser);
+      scene, std::vector<CameraConfig>(config.cameras.begin(), config.cameras.end()), config.laser);
   return robot;
 }
 
@@ -104,12 +104,13 @@ class StatusLine {
       last_cycles = cycles;
       last = now;
       const float nearest = live.nearest_m.load();
-      std::fprintf(stderr,
-                   "\r\033[Kcycle %llu  %.1f Hz  latency %.1f ms  nearest %s  dropped %llu",
+      char nearest_text[32] = "none";
+      if (std::isfinite(nearest)) {
+        std::snprintf(nearest_text, sizeof(nearest_text), "%.2f m", nearest);
+      }
+      std::fprintf(stderr, "\r\033[Kcycle %llu  %.1f Hz  latency %.1f ms  nearest %s  dropped %llu",
                    static_cast<unsigned long long>(cycles), rate,
-                   live.last_latency_ns.load() * 1e-6,
-                   std::isfinite(nearest) ? (std::to_string(nearest).substr(0, 5) + " m").c_str()
-                                          : "none",
+                   live.last_latency_ns.load() * 1e-6, nearest_text,
                    static_cast<unsigned long long>(live.dropped.load()));
       std::fflush(stderr);
     }
@@ -166,9 +167,8 @@ void PrintSummary(const RunSummary& s, std::ostream& out) {
       << " thread(s), " << (s.realtime ? "real-time" : "fast") << "\n";
   out << std::setprecision(1) << "  cycles " << st.cycles << "  dropped " << st.dropped
       << "  acquire failures " << st.acquire_failures << "  step failures " << st.step_failures
-      << "  overlapped frames "
-      << st.overlapped_frames << "  rate " << st.rate_hz << " Hz  (" << std::setprecision(2)
-      << st.wall_s << " s)\n";
+      << "  overlapped frames " << st.overlapped_frames << "  rate " << st.rate_hz << " Hz  ("
+      << std::setprecision(2) << st.wall_s << " s)\n";
   out << std::setprecision(2) << "  latency exposure->scan  p50 " << Ms(st.latency.p50_s)
       << " ms  p99 " << Ms(st.latency.p99_s) << " ms  max " << Ms(st.latency.max_s) << " ms\n";
   out << "  engine latency          p50 " << Ms(st.engine_latency.p50_s) << " ms  p99 "
@@ -181,10 +181,10 @@ void PrintSummary(const RunSummary& s, std::ostream& out) {
         << std::setw(10) << Us(n.timing.max_s) << "\n";
   }
   const DetectionScore& d = s.detection;
-  out << "  detection vs ground truth over " << d.scans << " scans: hazard beams "
-      << d.hazard_beams << "  hit " << d.hit << "  missed " << d.missed << "  false obstacle "
-      << d.false_obstacle << " (of " << d.free_beams << " free beams)  mean error "
-      << std::setprecision(3) << d.mean_error_m() << " m\n";
+  out << "  detection vs ground truth over " << d.scans << " scans: hazard beams " << d.hazard_beams
+      << "  hit " << d.hit << "  missed " << d.missed << "  false obstacle " << d.false_obstacle
+      << " (of " << d.free_beams << " free beams)  mean error " << std::setprecision(3)
+      << d.mean_error_m() << " m\n";
 }
 
 int RunCommand(const RunOptions& options) {

@@ -71,10 +71,10 @@ inline constexpr int kPixelClassCount = 5;
 struct CameraResult {
   int sensor_id = -1;
   uint64_t cycle = 0;
-  cv::Mat_<float> distance_m;          // smoothed distance the classification used
-  cv::Mat_<float> dl_m;                // range uncertainty per pixel (eq. 4.2)
-  cv::Mat_<uint8_t> classes;           // PixelClass per pixel
-  std::vector<float> beam_range_m;     // nearest ToF obstacle per laser beam, +inf = none
+  cv::Mat_<float> distance_m;       // smoothed distance the classification used
+  cv::Mat_<float> dl_m;             // range uncertainty per pixel (eq. 4.2)
+  cv::Mat_<uint8_t> classes;        // PixelClass per pixel
+  std::vector<float> beam_range_m;  // nearest ToF obstacle per laser beam, +inf = none
   std::array<int, kPixelClassCount> class_count{};  // pixels per PixelClass
 };
 
@@ -96,11 +96,11 @@ struct VirtualScan {
   float angle_min_rad = 0.0f;
   float angle_increment_rad = 0.0f;
   float range_max_m = 0.0f;
-  std::vector<float> laser_range_m;   // as scanned (+inf = no return)
-  std::vector<float> tof_range_m;     // nearest ToF obstacle over all cameras, +inf = none
-  std::vector<int8_t> tof_sensor;     // sensor id that gave tof_range_m, -1 = none
-  std::vector<float> range_m;         // min(laser, tof), the plain scan
-  std::vector<BeamSource> source;     // who won range_m
+  std::vector<float> laser_range_m;  // as scanned (+inf = no return)
+  std::vector<float> tof_range_m;    // nearest ToF obstacle over all cameras, +inf = none
+  std::vector<int8_t> tof_sensor;    // sensor id that gave tof_range_m, -1 = none
+  std::vector<float> range_m;        // min(laser, tof), the plain scan
+  std::vector<BeamSource> source;    // who won range_m
 };
 
 }  // namespace tofguard

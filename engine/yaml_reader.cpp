@@ -23,8 +23,8 @@ YAML::Node ParseYaml(const std::string& text, const std::string& source) {
     if (!node.IsMap()) throw ConfigError(source + ":1: the document must be a mapping of keys");
     return node;
   } catch (const YAML::Exception& e) {
-    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
-                      e.msg);
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) +
+                      ": YAML syntax error: " + e.msg);
   }
 }
 
@@ -166,8 +166,7 @@ double YamlMap::AngleDeg(const std::string& key, double fallback_rad, double min
   return Double(key, fallback_rad * 180.0 / M_PI, min_deg, max_deg) * M_PI / 180.0;
 }
 
-std::vector<double> YamlMap::Doubles(const std::string& key, size_t count, double min,
-                                     double max) {
+std::vector<double> YamlMap::Doubles(const std::string& key, size_t count, double min, double max) {
   const YAML::Node n = Value(key);
   if (!n.IsDefined() || n.IsNull()) Fail(key, "missing required key");
   if (!n.IsSequence() || n.size() != count) {

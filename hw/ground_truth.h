@@ -14,11 +14,12 @@
 // copies. Not thread-safe (TruthSource), but Fill() does not modify the truth it serves.
 #pragma once
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "engine/robot_model.h"
 #include "hw/scene.h"

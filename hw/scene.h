@@ -8,9 +8,10 @@
 // A Scene is immutable once built, so Cast() and the height queries are thread-safe.
 #pragma once
 
-#include <Eigen/Core>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace tofguard::hw {
 

@@ -21,11 +21,12 @@
 // Not thread-safe (one Acquire at a time, as TofCamera says); the scene is shared read-only.
 #pragma once
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
-#include <opencv2/core.hpp>
 #include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
 
 #include "hw/scene.h"
 #include "hw/sensors.h"

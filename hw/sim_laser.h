@@ -6,10 +6,11 @@
 // max_range_m (REP-117). Not thread-safe; the scene is shared read-only.
 #pragma once
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "hw/scene.h"
 #include "hw/sensors.h"

@@ -59,8 +59,8 @@ CycleTiming TriggerChain::Timing(uint64_t cycle) const {
   const CycleTiming prev = cycle > 0 ? RawTiming(cycle - 1) : c;
   for (int i = 0; i < 2; ++i) {
     const int other = 1 - i;
-    bool overlap = Overlaps(c.camera[i], c.camera[other]) ||
-                   Overlaps(c.camera[i], next.camera[other]);
+    bool overlap =
+        Overlaps(c.camera[i], c.camera[other]) || Overlaps(c.camera[i], next.camera[other]);
     if (cycle > 0) overlap = overlap || Overlaps(c.camera[i], prev.camera[other]);
     c.camera[i].overlap = overlap;
   }

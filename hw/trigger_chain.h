@@ -18,10 +18,10 @@ namespace tofguard::hw {
 
 struct TriggerOptions {
   TriggerMode mode = TriggerMode::kChained;
-  double trigger_delay_s = 200e-6;   // trigger edge to the first phase image
-  double phase_readout_s = 8e-3;     // gap between phase images
-  double readout_s = 23.3e-3;        // last phase image to ready
-  double laser_offset_s = 0.0;       // laser scan stamp relative to the cycle start
+  double trigger_delay_s = 200e-6;  // trigger edge to the first phase image
+  double phase_readout_s = 8e-3;    // gap between phase images
+  double readout_s = 23.3e-3;       // last phase image to ready
+  double laser_offset_s = 0.0;      // laser scan stamp relative to the cycle start
 
   std::string Validate() const;
 };

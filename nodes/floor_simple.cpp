@@ -31,8 +31,8 @@ inline uint8_t PixelTests(float d_m, float dl_m, float d_t, float lower, float u
   const bool floor = (d_t < kInfinity) & (d_m >= d_t * lower);
   const bool unreliable = !(dl_m <= dl_threshold_m);
   // d_T = +inf makes d_T (1 + t) = +inf, so a ray that never meets the floor is never negative.
-  const bool negative = ((d_m > d_t * upper) & !unreliable) |
-                        ((d_m > d_t * upper_unreliable) & unreliable);
+  const bool negative =
+      ((d_m > d_t * upper) & !unreliable) | ((d_m > d_t * upper_unreliable) & unreliable);
   const bool no_return = std::isnan(d_m);
   return (floor * kTestFloor) | (unreliable * kTestUnreliable) | (negative * kTestNegative) |
          (no_return * kTestNoReturn);
@@ -92,8 +92,8 @@ std::array<int, kPixelClassCount> ClassifyFloorSimple(const cv::Mat_<float>& dis
   classes->create(distance_m.size());
   const float lower = static_cast<float>(1.0 - floor.threshold);
   const float upper = static_cast<float>(1.0 + floor.threshold);
-  const float upper_unreliable = static_cast<float>(
-      1.0 + std::max(floor.threshold, floor.unreliable_negative_threshold));
+  const float upper_unreliable =
+      static_cast<float>(1.0 + std::max(floor.threshold, floor.unreliable_negative_threshold));
   const float dl_threshold_m = static_cast<float>(uncertainty.threshold_m);
 
   int rows = distance_m.rows;

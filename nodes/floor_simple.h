@@ -4,8 +4,9 @@
 #pragma once
 
 #include <array>
-#include <opencv2/core.hpp>
 #include <string>
+
+#include <opencv2/core.hpp>
 
 #include "engine/types.h"
 #include "nodes/uncertainty.h"

@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <opencv2/core/hal/hal.hpp>
 #include <sstream>
+
+#include <opencv2/core/hal/hal.hpp>
 
 namespace tofguard::nodes {
 

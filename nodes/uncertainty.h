@@ -3,8 +3,9 @@
 // camera's raw units. Pure functions, thread-safe.
 #pragma once
 
-#include <opencv2/core.hpp>
 #include <string>
+
+#include <opencv2/core.hpp>
 
 namespace tofguard::nodes {
 

@@ -10,5 +10,5 @@ if [[ ! -f "$build/build.ninja" ]]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 fi
 # Two cores: keep the build within memory and the machine responsive.
-ninja -C "$build" -j "${TOFGUARD_JOBS:-2}" --quiet
+ninja -C "$build" -j "${TOFGUARD_JOBS:-2}" --quiet | { grep -v '^ninja: no work to do\.$' || true; }
 test -x "$build/tofguard"

@@ -1,9 +1,5 @@
 // The command line as a user meets it: exit status 2 and one message for bad input.
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
 #include <sys/wait.h>
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,9 +7,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -91,9 +90,9 @@ TEST(CliTest, UnknownConfigKeyExitsWith2NamingFileLineAndKey) {
 }
 
 TEST(CliTest, WrongTypeInSceneExitsWith2) {
-  const std::string path =
-      WriteFile("bad_scene.yaml", "name: s\nboxes:\n  - {x_m: near, y_m: 0, size_x_m: 0.1, "
-                                  "size_y_m: 0.1, height_m: 0.1, reflectivity: 0.5}\n");
+  const std::string path = WriteFile("bad_scene.yaml",
+                                     "name: s\nboxes:\n  - {x_m: near, y_m: 0, size_x_m: 0.1, "
+                                     "size_y_m: 0.1, height_m: 0.1, reflectivity: 0.5}\n");
   const Result r = Tofguard("run --cycles 1 --scene " + path);
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.output, HasSubstr(path + ":3"));

@@ -1,10 +1,10 @@
 #include "engine/config.h"
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "engine/embedded_config.h"
 #include "engine/yaml_reader.h"
@@ -93,9 +93,9 @@ TEST(ConfigTest, YamlSyntaxErrorNamesTheLine) {
 }
 
 TEST(ConfigTest, RotationMustBeAQuarterTurn) {
-  EXPECT_THAT(ErrorOf(DefaultWith("    rotation_deg: 90         # portrait",
-                                  "    rotation_deg: 45 #")),
-              HasSubstr("must be 0, 90, 180 or 270"));
+  EXPECT_THAT(
+      ErrorOf(DefaultWith("    rotation_deg: 90         # portrait", "    rotation_deg: 45 #")),
+      HasSubstr("must be 0, 90, 180 or 270"));
 }
 
 }  // namespace

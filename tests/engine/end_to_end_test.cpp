@@ -1,7 +1,7 @@
 // The whole engine on the simulated robot: what a planner would see.
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "engine/engine.h"
 #include "engine/run.h"

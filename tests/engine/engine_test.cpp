@@ -1,11 +1,11 @@
 // Graph behaviour with fake sensors: joining, ordering, bounded in-flight, overload, blocking.
 #include "engine/engine.h"
 
-#include <gtest/gtest.h>
-
 #include <chrono>
 #include <mutex>
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "engine/config.h"
 
@@ -81,8 +81,8 @@ class CheckingSink : public ScanSink {
 };
 
 struct Rig {
-  explicit Rig(RobotConfig c) : config(std::move(c)), a(config.cameras[0]), b(config.cameras[1]),
-                                laser(config.laser) {}
+  explicit Rig(RobotConfig c)
+      : config(std::move(c)), a(config.cameras[0]), b(config.cameras[1]), laser(config.laser) {}
   Sensors sensors() { return Sensors{{&a, &b}, &laser, nullptr}; }
   RobotConfig config;
   CycleStampCamera a;

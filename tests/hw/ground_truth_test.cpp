@@ -1,9 +1,9 @@
 #include "hw/ground_truth.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <memory>
+
+#include <gtest/gtest.h>
 
 #include "hw_test_util.h"
 

@@ -1,8 +1,8 @@
 #include "hw/memory_sensors.h"
 
-#include <gtest/gtest.h>
-
 #include <memory>
+
+#include <gtest/gtest.h>
 
 #include "hw/sim_camera.h"
 #include "hw/sim_laser.h"

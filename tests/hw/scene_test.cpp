@@ -1,11 +1,11 @@
 #include "hw/scene.h"
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <filesystem>
 #include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "engine/yaml_reader.h"
 #include "hw_test_util.h"

@@ -1,8 +1,8 @@
 // The shipped scenes put their objects where the default robot's sensors can see them.
-#include <gtest/gtest.h>
-
 #include <memory>
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "engine/robot_model.h"
 #include "hw/ground_truth.h"

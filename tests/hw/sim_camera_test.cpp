@@ -1,12 +1,12 @@
 #include "hw/sim_camera.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <complex>
 #include <cstring>
 #include <memory>
 #include <stdexcept>
+
+#include <gtest/gtest.h>
 
 #include "engine/robot_model.h"
 #include "hw_test_util.h"

@@ -1,9 +1,9 @@
 #include "hw/sim_laser.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <memory>
+
+#include <gtest/gtest.h>
 
 #include "hw_test_util.h"
 

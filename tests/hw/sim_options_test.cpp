@@ -1,9 +1,9 @@
 #include "hw/sim_options.h"
 
+#include <string>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include <string>
 
 #include "engine/yaml_reader.h"
 

@@ -1,9 +1,9 @@
 #include "nodes/floor_simple.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
+
+#include <gtest/gtest.h>
 
 #include "engine/robot_model.h"
 
@@ -192,7 +192,8 @@ TEST(FloorSimpleUnreliableDropTest, UnreliablePixelNeedsTheLargerMarginToCountAs
   ClassifyFloorSimple(distance, dl, floor_range, floor, uncertainty, &classes);
   EXPECT_EQ(classes(0, 0), static_cast<uint8_t>(PixelClass::kUnreliable)) << "noise, not a drop";
   EXPECT_EQ(classes(0, 1), static_cast<uint8_t>(PixelClass::kNegative)) << "a real drop";
-  EXPECT_EQ(classes(0, 2), static_cast<uint8_t>(PixelClass::kNegative)) << "reliable: 7 % is enough";
+  EXPECT_EQ(classes(0, 2), static_cast<uint8_t>(PixelClass::kNegative))
+      << "reliable: 7 % is enough";
 }
 
 TEST(FloorSimpleUnreliableDropTest, ValidateNamesTheOption) {

@@ -1,9 +1,9 @@
 #include "nodes/merge.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace tofguard::nodes {
 namespace {

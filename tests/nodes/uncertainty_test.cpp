@@ -1,8 +1,8 @@
 #include "nodes/uncertainty.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "engine/types.h"
 
