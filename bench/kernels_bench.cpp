@@ -4,11 +4,11 @@
 // cycles/s on 2 cores, i.e. about 50 us of one core per camera and cycle for the whole chain.
 // allocs_per_iter counts heap allocations (the engine's process-wide malloc counter) once the
 // output buffers exist: the kernels must not allocate in steady state, so it must read 0.
-#include <benchmark/benchmark.h>
-
 #include <numbers>
-#include <opencv2/core.hpp>
 #include <vector>
+
+#include <benchmark/benchmark.h>
+#include <opencv2/core.hpp>
 
 #include "engine/alloc_count.h"
 #include "engine/robot_model.h"
@@ -90,7 +90,7 @@ void Resolutions(benchmark::internal::Benchmark* b) {
 int64_t Pixels(const benchmark::State& state) { return state.range(0) * state.range(1); }
 
 // Smoothing of the distance image (step 2) by filter kind (range(0), a SmoothingOptions::Kind),
-// 5 x 5 with the default 10 % edge window, at the O3's and a 640 x 480 resolution.
+// 5 x 5, at the O3's and a 640 x 480 resolution.
 void BM_SmoothDistance(benchmark::State& state) {
   Frame f = MakeFrame(state.range(1), state.range(2));
   SmoothingOptions options;

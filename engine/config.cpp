@@ -82,11 +82,8 @@ ProcessingOptions ReadProcessing(YamlMap m) {
     nodes::ParseKind(kind, &p.smoothing.kind);
     p.smoothing.kernel = sm.Int("kernel", p.smoothing.kernel, 3, 7);
     if (p.smoothing.kernel % 2 == 0) sm.Fail("kernel", "must be 3, 5 or 7");
-    p.smoothing.gaussian_sigma_px =
-        sm.Double("gaussian_sigma_px", p.smoothing.gaussian_sigma_px, 0.0,
-                  nodes::SmoothingOptions::kMaxSigma);
-    p.smoothing.edge_window = sm.Double("edge_window", p.smoothing.edge_window, 0.0,
-                                        nodes::SmoothingOptions::kMaxEdgeWindow);
+    p.smoothing.gaussian_sigma_px = sm.Double("gaussian_sigma_px", p.smoothing.gaussian_sigma_px,
+                                              0.0, nodes::SmoothingOptions::kMaxSigma);
     sm.Finish();
   }
   {
@@ -131,8 +128,8 @@ EngineOptions ReadEngine(YamlMap m) {
 }  // namespace
 
 std::string ProcessingOptions::Validate() const {
-  for (const std::string& problem :
-       {smoothing.Validate(), uncertainty.Validate(), floor.Validate(), projection.Validate(), merge.Validate()}) {
+  for (const std::string& problem : {smoothing.Validate(), uncertainty.Validate(), floor.Validate(),
+                                     projection.Validate(), merge.Validate()}) {
     if (!problem.empty()) return problem;
   }
   return "";

@@ -62,8 +62,8 @@ double FloorRange(double h_m, const Eigen::Vector3d& ray_base) {
 
 double ThesisFloorDistance(double h_m, double pitch_down_rad, double pixel_tilt_down_rad,
                            double pixel_pan_rad) {
-  return h_m / (std::cos(M_PI / 2.0 - (pitch_down_rad + pixel_tilt_down_rad)) *
-                std::cos(pixel_pan_rad));
+  return h_m /
+         (std::cos(M_PI / 2.0 - (pitch_down_rad + pixel_tilt_down_rad)) * std::cos(pixel_pan_rad));
 }
 
 PixelGeometry ComputePixelGeometry(const CameraIntrinsics& in, const Mount& mount) {

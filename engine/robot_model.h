@@ -32,8 +32,8 @@ struct Mount {
 };
 
 struct CameraIntrinsics {
-  int width = 64;                             // columns as delivered
-  int height = 48;                            // rows as delivered
+  int width = 64;                                            // columns as delivered
+  int height = 48;                                           // rows as delivered
   double fov_h_rad = 40.0 * 3.14159265358979323846 / 180.0;  // across the sensor's columns
   double fov_v_rad = 30.0 * 3.14159265358979323846 / 180.0;  // across the sensor's rows
   int rotation_deg = 0;  // 0, 90, 180 or 270: the sensor turned about its optical axis
@@ -89,8 +89,8 @@ struct PixelGeometry {
   int width = 0;
   int height = 0;
   Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();  // optical centre, base frame
-  cv::Mat_<cv::Vec3f> ray;          // unit ray per pixel, base frame
-  cv::Mat_<float> floor_range_m;    // range along the ray to the z = 0 floor, +inf if never
+  cv::Mat_<cv::Vec3f> ray;                             // unit ray per pixel, base frame
+  cv::Mat_<float> floor_range_m;  // range along the ray to the z = 0 floor, +inf if never
   // Angular size of one pixel, the larger of its two axes, for the beam footprint of a
   // projected point (0 = a point). That of the central pixel, 2 atan(1 / (2 f)), the largest in
   // a pinhole image: fov / width, the average, is 4 % smaller at 40 deg and would leave gaps

@@ -5,9 +5,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <utility>
+
+#include <opencv2/imgproc.hpp>
 
 namespace tofguard::nodes {
 
@@ -31,9 +32,10 @@ inline float BitSelect(uint32_t mask, float a, float b) {
                               (std::bit_cast<uint32_t>(b) & ~mask));
 }
 
-// The kernel's weights, row-major, recomputed only when the options they depend on change
-// (cv::getGaussianKernel allocates). The box filter's are all 1; the Gaussian's are the outer
-// product of OpenCV's 1D kernel with itself, as cv::GaussianBlur with sigma_y = sigma_x.
+// The 1-D kernel's weights, recomputed only when the options they depend on change
+// (cv::getGaussianKernel allocates). The box filter's are all 1 (a product with 1 is exact, so
+// the mean is the plain sum over the valid neighbours divided by their count); the Gaussian's
+// are OpenCV's 1-D kernel, applied along both axes as cv::GaussianBlur with sigma_y = sigma_x.
 void UpdateWeights(const SmoothingOptions& options, SmoothingScratch* scratch) {
   const int k = options.kernel;
   const bool gaussian = options.kind == SmoothingOptions::Kind::kGaussian;
@@ -45,17 +47,19 @@ void UpdateWeights(const SmoothingOptions& options, SmoothingScratch* scratch) {
   scratch->weights.fill(0.0f);
   if (gaussian) {
     const cv::Mat g = cv::getGaussianKernel(k, sigma, CV_32F);
-    for (int dy = 0; dy < k; ++dy) {
-      for (int dx = 0; dx < k; ++dx) {
-        scratch->weights[dy * k + dx] = g.at<float>(dy) * g.at<float>(dx);
-      }
-    }
+    for (int t = 0; t < k; ++t) scratch->weights[t] = g.at<float>(t);
   } else {
-    std::fill(scratch->weights.begin(), scratch->weights.begin() + k * k, 1.0f);
+    std::fill(scratch->weights.begin(), scratch->weights.begin() + k, 1.0f);
   }
   scratch->weights_kind = options.kind;
   scratch->weights_kernel = k;
   scratch->weights_sigma_px = sigma;
+}
+
+// The validity mask of one pixel, all ones or all zeros: finite distance and dL within the
+// threshold. Both comparisons are false for NaN: a NaN distance or dL is not valid, nor is +-inf.
+inline uint32_t ValidMask(float d, float dl, float dl_threshold_m) {
+  return -static_cast<uint32_t>((std::abs(d) < kInfinity) & (dl <= dl_threshold_m));
 }
 
 // The valid distances of the image, NaN elsewhere, into the middle of scratch->padded, whose
@@ -76,55 +80,102 @@ void FillPadded(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
     const float* dl = dl_m[v];
     float* p = scratch->padded[v + radius] + radius;
     for (int u = 0; u < distance_m.cols; ++u) {
-      // Both comparisons are false for NaN: a NaN distance or dL is not valid, nor is +-inf.
-      const bool valid = (std::abs(d[u]) < kInfinity) & (dl[u] <= dl_threshold_m);
-      p[u] = BitSelect(-static_cast<uint32_t>(valid), d[u], kNaNf);
+      p[u] = BitSelect(ValidMask(d[u], dl[u], dl_threshold_m), d[u], kNaNf);
     }
   }
 }
 
-// Normalised convolution with the edge window. The window's taps are unrolled at compile time,
-// so that the sums stay in registers and the pixel loop vectorises; it is branch-free: a
-// neighbour's weight is masked in where it is valid (not NaN) and within the window,
-// |d_n - d_c| <= limit, both false for a NaN d_n. The box filter's weights are all 1 and need no
-// product.
-template <int kKernel, bool kBox>
-void WeightedMean(const cv::Mat_<float>& distance_m, const SmoothingOptions& options,
-                  const SmoothingScratch& scratch, cv::Mat_<float>* out) {
-  constexpr int kN = kKernel * kKernel;
-  constexpr int kRadius = kKernel / 2;
-  const size_t stride = scratch.padded.step1();
-  const float window = static_cast<float>(options.edge_window);
-  // limit = max(window * |d_c|, limit_floor): the window itself, or +inf when it is off (0).
-  const float limit_floor = window > 0.0f ? -kInfinity : kInfinity;
-  std::array<float, kN> weights;
-  std::copy(scratch.weights.begin(), scratch.weights.begin() + kN, weights.begin());
-  for (int v = 0; v < distance_m.rows; ++v) {
-    const float* taps = scratch.padded[v];  // top-left of the window of pixel (v, 0)
-    const float* centre = scratch.padded[v + kRadius] + kRadius;
-    const float* in = distance_m[v];
-    float* o = (*out)[v];
-    for (int u = 0; u < distance_m.cols; ++u) {
-      const float c = centre[u];
-      const float limit = std::max(window * std::abs(c), limit_floor);
-      float sum = 0.0f;
-      float weight_sum = 0.0f;
-#pragma GCC unroll 49
-      for (int t = 0; t < kN; ++t) {
-        const float p = taps[(t / kKernel) * stride + t % kKernel + u];
-        const uint32_t mask = -static_cast<uint32_t>(std::abs(p - c) <= limit);
-        if constexpr (kBox) {
-          sum += MaskFloat(mask, p);
-          weight_sum += MaskFloat(mask, 1.0f);
-        } else {
-          sum += MaskFloat(mask, weights[t] * p);
-          weight_sum += MaskFloat(mask, weights[t]);
-        }
-      }
-      // A valid centre always counts itself, so its weight sum is positive; an invalid one (NaN
-      // in the padded image) keeps its input value.
-      o[u] = BitSelect(-static_cast<uint32_t>(c == c), sum / weight_sum, in[u]);
+// The buffers of the separable filter for this image size and radius. The zero borders are
+// written only here, so they are set again whenever the layout changes: one padded size can
+// have two radii, as for the median's buffer.
+void SizeSeparableBuffers(cv::Size size, int radius, SmoothingScratch* scratch) {
+  const cv::Size row(size.width + 2 * radius, 1);
+  const cv::Size sums(size.width, size.height + 2 * radius);
+  if (scratch->row_dm.size() != row || scratch->sum_dm.size() != sums ||
+      scratch->sums_radius != radius) {
+    for (cv::Mat_<float>* m : {&scratch->row_dm, &scratch->row_m}) {
+      m->create(row);
+      m->setTo(0.0f);
     }
+    for (cv::Mat_<float>* m : {&scratch->sum_dm, &scratch->sum_m}) {
+      m->create(sums);
+      m->setTo(0.0f);
+    }
+    scratch->sums_radius = radius;
+  }
+}
+
+// One output row of the vertical pass: the filter of the k rows of horizontal sums from h_dm and
+// h_m on (`stride` floats apart), their quotient where the pixel is valid, its input elsewhere.
+// The sums are scratch, never the input or the output, and restrict says so: otherwise the
+// compiler would have to check each of the 2 k rows against the output at run time, more checks
+// than it is willing to emit, and would not vectorise. o may be d.
+template <int kKernel, bool kBox>
+inline void VerticalRow(const float* __restrict h_dm, const float* __restrict h_m, int stride,
+                        const std::array<float, kKernel>& w, const float* d, const float* dl,
+                        float dl_threshold_m, int cols, float* o) {
+  for (int u = 0; u < cols; ++u) {
+    float num = 0.0f;
+    float den = 0.0f;
+#pragma GCC unroll 7
+    for (int t = 0; t < kKernel; ++t) {
+      num += kBox ? h_dm[t * stride + u] : w[t] * h_dm[t * stride + u];
+      den += kBox ? h_m[t * stride + u] : w[t] * h_m[t * stride + u];
+    }
+    // A valid pixel always counts itself, so its den is positive; an invalid one keeps its input
+    // value.
+    o[u] = BitSelect(ValidMask(d[u], dl[u], dl_threshold_m), num / den, d[u]);
+  }
+}
+
+// The normalised convolution (K * (d * m)) / (K * m) as two 1-D passes, K = w w^T: first, per
+// row, d * m and m into the zero-bordered row buffers and their horizontal sums into the middle
+// rows of sum_dm / sum_m; then, per row, the vertical sums over those, where the zero rows
+// above and below stand for the pixels outside the image. Each loop runs along a row with the
+// taps unrolled at compile time and addressed from one pointer per buffer, so that it
+// vectorises; masking is on the bits, branch-free. The box filter's weights are all 1 and need
+// no product. All sums are taken before *out is written, and the last pass reads pixel (v, u)
+// of the input before it writes that of *out, so *out may be distance_m itself.
+template <int kKernel, bool kBox>
+void SeparableMean(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+                   float dl_threshold_m, SmoothingScratch* scratch, cv::Mat_<float>* out) {
+  constexpr int kRadius = kKernel / 2;
+  const int rows = distance_m.rows;
+  const int cols = distance_m.cols;
+  SizeSeparableBuffers(distance_m.size(), kRadius, scratch);
+  std::array<float, kKernel> w;
+  std::copy(scratch->weights.begin(), scratch->weights.begin() + kKernel, w.begin());
+  float* row_dm = scratch->row_dm[0] + kRadius;
+  float* row_m = scratch->row_m[0] + kRadius;
+  const float* taps_dm = scratch->row_dm[0];  // the window of pixel u starts at taps[u]
+  const float* taps_m = scratch->row_m[0];
+  for (int v = 0; v < rows; ++v) {
+    const float* d = distance_m[v];
+    const float* dl = dl_m[v];
+    for (int u = 0; u < cols; ++u) {
+      const uint32_t mask = ValidMask(d[u], dl[u], dl_threshold_m);
+      row_dm[u] = MaskFloat(mask, d[u]);
+      row_m[u] = MaskFloat(mask, 1.0f);
+    }
+    float* h_dm = scratch->sum_dm[v + kRadius];
+    float* h_m = scratch->sum_m[v + kRadius];
+    for (int u = 0; u < cols; ++u) {
+      float s_dm = 0.0f;
+      float s_m = 0.0f;
+#pragma GCC unroll 7
+      for (int t = 0; t < kKernel; ++t) {
+        s_dm += kBox ? taps_dm[u + t] : w[t] * taps_dm[u + t];
+        s_m += kBox ? taps_m[u + t] : w[t] * taps_m[u + t];
+      }
+      h_dm[u] = s_dm;
+      h_m[u] = s_m;
+    }
+  }
+  const int stride = static_cast<int>(scratch->sum_dm.step1());  // the same for sum_m
+  for (int v = 0; v < rows; ++v) {
+    // The window of row v starts at image row v - r, padded row v.
+    VerticalRow<kKernel, kBox>(scratch->sum_dm[v], scratch->sum_m[v], stride, w, distance_m[v],
+                               dl_m[v], dl_threshold_m, cols, (*out)[v]);
   }
 }
 
@@ -203,7 +254,7 @@ template <int kN, size_t... kOps>
   (ApplyOp<kN, static_cast<int>(kOps)>(x), ...);
 }
 
-// Median of the valid neighbours per valid pixel (no edge window, see the header), by the
+// Median of the valid neighbours per valid pixel, by the
 // network above. The network always takes the middle of all k^2 window values; invalid
 // neighbours are replaced by -inf and +inf in turn (the first by -inf), which leaves the middle
 // at the median of the valid values when their count is odd, and at the lower of the two middle
@@ -248,9 +299,6 @@ std::string SmoothingOptions::Validate() const {
   } else if (!(gaussian_sigma_px >= 0.0 && gaussian_sigma_px <= kMaxSigma)) {
     s << "smoothing.gaussian_sigma_px must be in [0, " << kMaxSigma
       << "] (0 = OpenCV's default), got " << gaussian_sigma_px;
-  } else if (!(edge_window >= 0.0 && edge_window <= kMaxEdgeWindow)) {
-    s << "smoothing.edge_window must be in [0, " << kMaxEdgeWindow << "] (0 = off), got "
-      << edge_window;
   }
   return s.str();
 }
@@ -289,28 +337,30 @@ void SmoothDistance(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl
     distance_m.copyTo(*out);
     return;
   }
-  // The padded copy is taken before *out is written, so *out may be distance_m itself.
-  FillPadded(distance_m, dl_m, static_cast<float>(dl_threshold_m), options.kernel / 2, scratch);
-  out->create(distance_m.size());
+  const float dl_threshold = static_cast<float>(dl_threshold_m);
   if (options.kind == SmoothingOptions::Kind::kMedian) {
+    // The padded copy is taken before *out is written, so *out may be distance_m itself.
+    FillPadded(distance_m, dl_m, dl_threshold, options.kernel / 2, scratch);
+    out->create(distance_m.size());
     if (options.kernel == 3) MaskedMedian<3>(distance_m, *scratch, out);
     if (options.kernel == 5) MaskedMedian<5>(distance_m, *scratch, out);
     if (options.kernel == 7) MaskedMedian<7>(distance_m, *scratch, out);
-  } else {
-    UpdateWeights(options, scratch);
-    const bool box = options.kind == SmoothingOptions::Kind::kMean;
-    if (options.kernel == 3) {
-      box ? WeightedMean<3, true>(distance_m, options, *scratch, out)
-          : WeightedMean<3, false>(distance_m, options, *scratch, out);
-    }
-    if (options.kernel == 5) {
-      box ? WeightedMean<5, true>(distance_m, options, *scratch, out)
-          : WeightedMean<5, false>(distance_m, options, *scratch, out);
-    }
-    if (options.kernel == 7) {
-      box ? WeightedMean<7, true>(distance_m, options, *scratch, out)
-          : WeightedMean<7, false>(distance_m, options, *scratch, out);
-    }
+    return;
+  }
+  UpdateWeights(options, scratch);
+  out->create(distance_m.size());  // a no-op in place: distance_m has that size
+  const bool box = options.kind == SmoothingOptions::Kind::kMean;
+  if (options.kernel == 3) {
+    box ? SeparableMean<3, true>(distance_m, dl_m, dl_threshold, scratch, out)
+        : SeparableMean<3, false>(distance_m, dl_m, dl_threshold, scratch, out);
+  }
+  if (options.kernel == 5) {
+    box ? SeparableMean<5, true>(distance_m, dl_m, dl_threshold, scratch, out)
+        : SeparableMean<5, false>(distance_m, dl_m, dl_threshold, scratch, out);
+  }
+  if (options.kernel == 7) {
+    box ? SeparableMean<7, true>(distance_m, dl_m, dl_threshold, scratch, out)
+        : SeparableMean<7, false>(distance_m, dl_m, dl_threshold, scratch, out);
   }
 }
 

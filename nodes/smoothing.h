@@ -5,8 +5,9 @@
 #pragma once
 
 #include <array>
-#include <opencv2/core.hpp>
 #include <string>
+
+#include <opencv2/core.hpp>
 
 namespace tofguard::nodes {
 
@@ -15,19 +16,12 @@ struct SmoothingOptions {
 
   Kind kind = Kind::kMean;
   int kernel = 5;  // side of the square window in pixels: 3, 5 or 7
-  // Standard deviation of the Gaussian in pixels; 0 = OpenCV's default for the kernel size,
-  // 0.3 * ((kernel - 1) / 2 - 1) + 0.8 (cv::getGaussianKernel), i.e. 0.8, 1.1 and 1.4 px.
+  // Standard deviation of the Gaussian in pixels; 0 = OpenCV's default for the kernel size
+  // (cv::getGaussianKernel with sigma <= 0: for 3, 5 and 7 its fixed binomial-like tables, close
+  // to sigma = 0.3 * ((kernel - 1) / 2 - 1) + 0.8, i.e. 0.8, 1.1 and 1.4 px).
   double gaussian_sigma_px = 0.0;
-  // Mean and Gaussian only: a neighbour counts only if its distance is within this fraction of
-  // the centre pixel's, |d_n - d_c| <= edge_window * d_c (0.1 = 10 %), so that a near object is
-  // not averaged into the floor behind it (which would add flying pixels between the two) nor
-  // the floor into the object; 0 disables the window. An isolated reading further off than the
-  // window from all its neighbours is then kept as it is. The median, edge-preserving by
-  // construction and meant to remove exactly such isolated spikes, ignores it.
-  double edge_window = 0.1;
 
   static constexpr double kMaxSigma = 10.0;
-  static constexpr double kMaxEdgeWindow = 1.0;
   // The first problem with these options, or "" if they are valid. The kernel is checked even
   // when the filter is off, so that a config that turns smoothing on later is already valid.
   std::string Validate() const;
@@ -42,11 +36,19 @@ bool ParseKind(const std::string& name, SmoothingOptions::Kind* kind);
 // Buffers SmoothDistance reuses from call to call: created when the image size or the kernel
 // changes, never in steady state. One per caller; not to be shared between threads.
 struct SmoothingScratch {
-  cv::Mat_<float> padded;  // valid distances, NaN elsewhere, with a NaN border of kernel / 2
-  int padded_radius = -1;  // the border's width
-  // Filter weights of the window, row-major kernel x kernel, for weights_kind / weights_kernel /
+  // Median: the valid distances, NaN elsewhere, with a NaN border of kernel / 2 (padded_radius).
+  cv::Mat_<float> padded;
+  int padded_radius = -1;
+  // Mean and Gaussian, the separable normalised convolution: one image row of d * m and of m
+  // (m = 1 where valid, 0 elsewhere) with a zero border of kernel / 2 columns, and their
+  // horizontal sums K * (d * m) and K * m for all rows with a zero border of kernel / 2 rows
+  // (sums_radius), which the vertical pass then filters.
+  cv::Mat_<float> row_dm, row_m;
+  cv::Mat_<float> sum_dm, sum_m;
+  int sums_radius = -1;
+  // The 1-D filter weights K, kernel values, for weights_kind / weights_kernel /
   // weights_sigma_px (recomputed when those change).
-  std::array<float, 49> weights{};
+  std::array<float, 7> weights{};
   SmoothingOptions::Kind weights_kind = SmoothingOptions::Kind::kOff;
   int weights_kernel = 0;
   double weights_sigma_px = -1.0;
@@ -55,12 +57,16 @@ struct SmoothingScratch {
 // Smooths distance_m into *out (created only if its size differs; may be distance_m itself):
 //   - a VALID pixel (finite distance and dl_m <= dl_threshold_m; a NaN dL is not valid) becomes
 //     the filter of its VALID neighbours only: for mean and Gaussian the normalised convolution
-//     sum(w * d) / sum(w) over them, for the median the median of their distances (for an
-//     even count the lower of the two middle ones, the nearer reading, so that the result is
-//     always one of the measured distances). Neighbours outside the image do not count,
-//     as with OpenCV's BORDER_CONSTANT 0 applied to both d * mask and mask. Mean and Gaussian
-//     also skip neighbours outside options.edge_window. The pixel itself always counts, so the
-//     result lies between the smallest and the largest of the distances it was computed from;
+//     (K * (d * m)) / (K * m), m = 1 where valid and 0 elsewhere, K the box or OpenCV's
+//     Gaussian kernel (cv::getGaussianKernel, sigma_y = sigma_x), i.e. sum(w * d) / sum(w) over
+//     the valid neighbours, computed as two 1-D passes; for the median the median of their
+//     distances (for an even count the lower of the two middle ones, the nearer reading, so
+//     that the result is always one of the measured distances). Neighbours outside the image do
+//     not count, as with OpenCV's BORDER_CONSTANT 0 applied to both d * m and m. The pixel
+//     itself always counts, so the result lies between the smallest and the largest of the
+//     distances it was computed from (up to float rounding for mean and Gaussian). There is no
+//     edge-preserving window: a valid outlier is averaged with its neighbours like any pixel,
+//     so a single short reading on the floor does not survive as an obstacle;
 //   - any other pixel keeps its input value: a hole stays NaN, and an unreliable pixel keeps
 //     its raw reading, which the floor step still needs for the drop rule (an unreliable pixel
 //     reading beyond the floor is a negative obstacle);

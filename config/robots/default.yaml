@@ -57,7 +57,7 @@ simulation:                  # physics of the simulated cameras (hw/sim_options.
   fixed_pattern_sd_m: 0.0    # per-pixel constant offset (off: the thesis calibrates it away)
 
 processing:
-  smoothing: {kind: mean, kernel: 5, edge_window: 0}   # thesis: plain 5x5 mean (Table 4.2)
+  smoothing: {kind: mean, kernel: 5}   # thesis: plain 5x5 mean (Table 4.2)
   uncertainty: {threshold_m: 0.4}
   floor: {threshold: 0.07, unreliable_negative_threshold: 0.2}
   projection: {max_height_m: 0.6}

@@ -1,13 +1,13 @@
 #include "nodes/smoothing.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <opencv2/imgproc.hpp>
 #include <tuple>
 #include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "engine/types.h"
 
@@ -76,9 +76,7 @@ TEST(SmoothingTest, AValidPixelNextToAHoleIsTheMeanOfItsValidNeighboursOnly) {
                                   {1.00f, kNaN, 1.20f,   //
                                    1.02f, 1.04f, 1.20f,  //
                                    1.20f, 1.20f, 1.20f});
-  SmoothingOptions options = Options(Kind::kMean, 3);
-  options.edge_window = 0.0;  // the 1.20 pixels are outside the top-left window anyway
-  const cv::Mat_<float> out = Smooth(d, AllReliable(d), options);
+  const cv::Mat_<float> out = Smooth(d, AllReliable(d), Options(Kind::kMean, 3));
   EXPECT_NEAR(out(0, 0), 1.02f, 1e-6);
   // The centre sees all but the hole: (1.00 + 1.20 + 1.02 + 1.04 + 1.20 * 4) / 8 = 1.1325.
   EXPECT_NEAR(out(1, 1), 1.1325f, 1e-6);
@@ -136,8 +134,8 @@ std::pair<float, float> LocalRange(const cv::Mat_<float>& d, const cv::Mat_<floa
 }
 
 TEST(SmoothingTest, NeverMovesAValidPixelByMoreThanTheSpreadOfItsValidNeighbours) {
-  // Random depth images with steps, noise, holes and weak pixels; every filter, kernel size
-  // and window. A valid pixel's output is a weighted mean or a median of valid distances of
+  // Random depth images with steps, noise, holes and weak pixels; every filter and kernel
+  // size. A valid pixel's output is a weighted mean or a median of valid distances of
   // its window, itself included: within [min, max] of them, so it moves by at most max - min.
   // Invalid pixels keep their input bit for bit.
   cv::RNG rng(2009);
@@ -157,22 +155,18 @@ TEST(SmoothingTest, NeverMovesAValidPixelByMoreThanTheSpreadOfItsValidNeighbours
     }
     for (const Kind kind : kFilters) {
       for (const int k : kKernels) {
-        for (const double window : {0.0, 0.1, 0.3}) {
-          SmoothingOptions options = Options(kind, k);
-          options.edge_window = window;
-          const cv::Mat_<float> out = Smooth(d, dl, options);
-          for (int v = 0; v < rows; ++v) {
-            for (int u = 0; u < cols; ++u) {
-              const bool valid = std::isfinite(d(v, u)) && dl(v, u) <= kThreshold_m;
-              if (!valid) {
-                EXPECT_TRUE(std::isnan(d(v, u)) ? std::isnan(out(v, u)) : out(v, u) == d(v, u));
-                continue;
-              }
-              const auto [lo, hi] = LocalRange(d, dl, v, u, k);
-              EXPECT_GE(out(v, u), lo - 1e-6f * hi) << KindName(kind) << " " << k << " " << window;
-              EXPECT_LE(out(v, u), hi + 1e-6f * hi) << KindName(kind) << " " << k << " " << window;
-              EXPECT_LE(std::abs(out(v, u) - d(v, u)), (hi - lo) * (1.0f + 1e-5f) + 1e-6f);
+        const cv::Mat_<float> out = Smooth(d, dl, Options(kind, k));
+        for (int v = 0; v < rows; ++v) {
+          for (int u = 0; u < cols; ++u) {
+            const bool valid = std::isfinite(d(v, u)) && dl(v, u) <= kThreshold_m;
+            if (!valid) {
+              EXPECT_TRUE(std::isnan(d(v, u)) ? std::isnan(out(v, u)) : out(v, u) == d(v, u));
+              continue;
             }
+            const auto [lo, hi] = LocalRange(d, dl, v, u, k);
+            EXPECT_GE(out(v, u), lo - 1e-6f * hi) << KindName(kind) << " " << k;
+            EXPECT_LE(out(v, u), hi + 1e-6f * hi) << KindName(kind) << " " << k;
+            EXPECT_LE(std::abs(out(v, u) - d(v, u)), (hi - lo) * (1.0f + 1e-5f) + 1e-6f);
           }
         }
       }
@@ -181,7 +175,7 @@ TEST(SmoothingTest, NeverMovesAValidPixelByMoreThanTheSpreadOfItsValidNeighbours
 }
 
 TEST(SmoothingTest, Mean5x5OnANoisyFlatImageCutsTheNoiseByAFactorOfFive) {
-  // White noise, 1 cm sd at 1 m (within the 10 % window): the mean of 25 independent readings
+  // White noise, 1 cm sd at 1 m: the mean of 25 independent readings
   // has sd 1 / sqrt(25) = 1/5 of one. Measured away from the 2-pixel border, where the window is
   // cut short.
   cv::RNG rng(62);
@@ -194,6 +188,18 @@ TEST(SmoothingTest, Mean5x5OnANoisyFlatImageCutsTheNoiseByAFactorOfFive) {
   cv::meanStdDev(out(inner), mean_out, sd_out);
   EXPECT_NEAR(mean_out[0], mean_in[0], 1e-3);
   EXPECT_NEAR(sd_in[0] / sd_out[0], 5.0, 0.5);
+}
+
+TEST(SmoothingTest, MeanAveragesAnIsolatedShortReadingIntoTheFloorAroundIt) {
+  // Far floor at 2.0 m with one noisy pixel 8 % short: the 5 x 5 mean gives it
+  // (24 * 2.0 + 1.84) / 25 = 1.9936 m, 0.3 % short, no longer an obstacle; its neighbours move
+  // by a twenty-fifth of the error or less.
+  cv::Mat_<float> d(7, 7, 2.0f);
+  d(3, 3) = 1.84f;
+  const cv::Mat_<float> out = Smooth(d, AllReliable(d), Options(Kind::kMean, 5));
+  EXPECT_NEAR(out(3, 3), 1.9936f, 1e-5);
+  EXPECT_NEAR(out(3, 4), 1.9936f, 1e-5);  // the same 25 pixels, the outlier among them
+  EXPECT_NEAR(out(0, 0), 2.0f, 1e-6);     // out of its reach
 }
 
 TEST(SmoothingTest, MedianRemovesASingleSpike) {
@@ -255,24 +261,7 @@ TEST(SmoothingTest, MedianIsTheMedianOfTheValidNeighbours) {
   }
 }
 
-TEST(SmoothingTest, TheEdgeWindowKeepsANearObjectOutOfTheFloorBehindIt) {
-  // A box at 0.5 m in front of floor at 1.0 m: with the 10 % window each side averages only
-  // itself, so the step stays a step; without it the pixels next to the step are mixed, the
-  // flying pixels the window is there to avoid.
-  cv::Mat_<float> d(5, 8, 1.0f);
-  d(cv::Rect(0, 0, 4, 5)).setTo(0.5f);
-  const cv::Mat_<float> windowed = Smooth(d, AllReliable(d), Options(Kind::kMean, 5));
-  for (int v = 0; v < 5; ++v) {
-    for (int u = 0; u < 8; ++u) EXPECT_NEAR(windowed(v, u), d(v, u), 1e-6) << v << ", " << u;
-  }
-  SmoothingOptions off = Options(Kind::kMean, 5);
-  off.edge_window = 0.0;
-  const cv::Mat_<float> mixed = Smooth(d, AllReliable(d), off);
-  EXPECT_GT(mixed(2, 3), 0.6f);  // the box's edge pulled towards the floor
-  EXPECT_LT(mixed(2, 4), 0.9f);  // the floor's edge pulled towards the box
-}
-
-TEST(SmoothingTest, WithoutTheEdgeWindowMeanAndGaussianAreOpenCVsNormalisedConvolution) {
+TEST(SmoothingTest, MeanAndGaussianAreOpenCVsNormalisedConvolution) {
   // filter(d * mask) / filter(mask) with OpenCV's boxFilter / GaussianBlur and BORDER_CONSTANT
   // (zero outside the image), on valid pixels; invalid pixels keep their input.
   cv::RNG rng(3);
@@ -296,7 +285,6 @@ TEST(SmoothingTest, WithoutTheEdgeWindowMeanAndGaussianAreOpenCVsNormalisedConvo
     for (const int k : kKernels) {
       for (const double sigma : {0.0, 2.0}) {
         SmoothingOptions options = Options(kind, k);
-        options.edge_window = 0.0;
         options.gaussian_sigma_px = sigma;
         const cv::Mat_<float> out = Smooth(d, dl, options);
         cv::Mat_<float> num, den;
@@ -312,7 +300,8 @@ TEST(SmoothingTest, WithoutTheEdgeWindowMeanAndGaussianAreOpenCVsNormalisedConvo
             if (mask(v, u) == 0.0f) {
               EXPECT_TRUE(std::isnan(d(v, u)) ? std::isnan(out(v, u)) : out(v, u) == d(v, u));
             } else {
-              EXPECT_NEAR(out(v, u), num(v, u) / den(v, u), 2e-5)
+              const float expected = num(v, u) / den(v, u);
+              EXPECT_NEAR(out(v, u), expected, 1e-5f * expected)
                   << KindName(kind) << " " << k << " sigma " << sigma << " at " << v << ", " << u;
             }
           }
@@ -355,12 +344,14 @@ TEST(SmoothingTest, BuffersAreReusedWhileTheSizeStaysTheSame) {
   cv::Mat_<float> out;
   SmoothDistance(d, dl, kThreshold_m, Options(Kind::kGaussian, 5), &scratch, &out);
   const uchar* out_data = out.data;
-  const uchar* padded_data = scratch.padded.data;
+  const uchar* sums_data = scratch.sum_dm.data;
+  const uchar* row_data = scratch.row_dm.data;
   for (int i = 0; i < 3; ++i) {
     SmoothDistance(d, dl, kThreshold_m, Options(Kind::kGaussian, 5), &scratch, &out);
   }
   EXPECT_EQ(out.data, out_data);
-  EXPECT_EQ(scratch.padded.data, padded_data);
+  EXPECT_EQ(scratch.sum_dm.data, sums_data);
+  EXPECT_EQ(scratch.row_dm.data, row_data);
   // A switch of the filter with the same kernel size keeps the buffers too, and the result
   // follows the new filter.
   d(2, 2) = 3.0f;
@@ -403,11 +394,10 @@ TEST(SmoothingTest, AnUnsupportedKernelIsRejected) {
                cv::Exception);
 }
 
-TEST(SmoothingOptionsTest, DefaultsAreAValid5x5MeanWithATenPercentWindow) {
+TEST(SmoothingOptionsTest, DefaultsAreAValid5x5Mean) {
   const SmoothingOptions o;
   EXPECT_EQ(o.kind, Kind::kMean);
   EXPECT_EQ(o.kernel, 5);
-  EXPECT_EQ(o.edge_window, 0.1);
   EXPECT_EQ(o.Validate(), "");
 }
 
@@ -418,15 +408,12 @@ TEST(SmoothingOptionsTest, KernelsOtherThan3_5Or7AreRejected) {
   EXPECT_NE(Options(Kind::kOff, 1).Validate(), "");
 }
 
-TEST(SmoothingOptionsTest, SigmaAndWindowOutOfRangeAreNamedInTheError) {
+TEST(SmoothingOptionsTest, SigmaOutOfRangeIsNamedInTheError) {
   SmoothingOptions o;
   o.gaussian_sigma_px = -1.0;
   EXPECT_EQ(o.Validate(),
             "smoothing.gaussian_sigma_px must be in [0, 10] (0 = OpenCV's default), got -1");
-  o = {};
-  o.edge_window = 1.5;
-  EXPECT_EQ(o.Validate(), "smoothing.edge_window must be in [0, 1] (0 = off), got 1.5");
-  o.edge_window = kNaN;
+  o.gaussian_sigma_px = kNaN;
   EXPECT_NE(o.Validate(), "");
 }
 
