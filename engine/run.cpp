@@ -183,7 +183,7 @@ void PrintSummary(const RunSummary& s, std::ostream& out) {
   const DetectionScore& d = s.detection;
   out << "  detection vs ground truth over " << d.scans << " scans: hazard beams " << d.hazard_beams
       << "  hit " << d.hit << "  missed " << d.missed << "  false obstacle " << d.false_obstacle
-      << " (of " << d.free_beams << " free beams)  mean error " << std::setprecision(3)
+      << "  free beams " << d.free_beams << "  mean error " << std::setprecision(3)
       << d.mean_error_m() << " m\n";
 }
 

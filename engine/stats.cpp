@@ -46,8 +46,9 @@ double DurationHistogram::Quantile(double q) const {
   for (int b = 0; b < kBuckets; ++b) {
     seen += buckets_[b].load(std::memory_order_relaxed);
     if (seen >= rank) {
-      const uint64_t upper = std::min(BucketUpperNs(b), max_ns_.load(std::memory_order_relaxed));
-      return upper * 1e-9;
+      const uint64_t lower = b == 0 ? 0 : BucketUpperNs(b - 1) + 1;
+      const uint64_t middle = lower + (BucketUpperNs(b) - lower) / 2;
+      return std::min(middle, max_ns_.load(std::memory_order_relaxed)) * 1e-9;
     }
   }
   return max_ns_.load(std::memory_order_relaxed) * 1e-9;

@@ -1,5 +1,5 @@
 // Timing statistics without locks or allocation on the hot path: a log-linear histogram of
-// durations (HDR style, 32 sub-buckets per power of two, so percentiles are within 3 %), plus
+// durations (HDR style, 128 sub-buckets per power of two, so percentiles are within 0.4 %), plus
 // exact count, mean and max. Record() is thread-safe and wait-free.
 #pragma once
 
@@ -22,13 +22,13 @@ class DurationHistogram {
  public:
   void Record(int64_t ns);
   TimingSummary Summary() const;
-  // Value at quantile q in [0, 1], seconds (upper edge of its bucket, capped at the max).
+  // Value at quantile q in [0, 1], seconds (middle of its bucket, capped at the max).
   double Quantile(double q) const;
   uint64_t count() const { return count_.load(std::memory_order_relaxed); }
   void Reset();
 
  private:
-  static constexpr int kSubBits = 5;
+  static constexpr int kSubBits = 7;
   static constexpr int kSub = 1 << kSubBits;
   static constexpr int kBuckets = 64 * kSub;
   static int BucketOf(uint64_t ns);
