@@ -87,3 +87,36 @@ TEST(EndToEndTest, StairsDownAreReportedNearTheEdgeNotAtTheFarFloor) {
 
 }  // namespace
 }  // namespace tofguard::engine
+
+namespace tofguard::engine {
+namespace {
+
+// Records every merged range of a run.
+class ScanRecorder : public ScanSink {
+ public:
+  void Consume(const CycleSlot& slot) override {
+    ranges.insert(ranges.end(), slot.scan.range_m.begin(), slot.scan.range_m.end());
+  }
+  std::vector<float> ranges;
+};
+
+std::vector<float> RecordRun(int threads, int max_in_flight) {
+  RobotConfig config = LoadRobotConfig("");
+  config.engine.max_in_flight = max_in_flight;
+  SimulatedRobot robot = MakeSimulatedRobot(config, LoadScene(""));
+  Engine engine(config, robot.sensors(), RunSettings{threads, false});
+  ScanRecorder recorder;
+  engine.AddSink(&recorder);
+  engine.Run(20);
+  return recorder.ranges;
+}
+
+TEST(EndToEndTest, RunsAreDeterministicWhateverTheThreadsAndPipelining) {
+  const std::vector<float> reference = RecordRun(1, 1);
+  ASSERT_EQ(reference.size(), 20u * 361u);
+  EXPECT_EQ(RecordRun(2, 3), reference);
+  EXPECT_EQ(RecordRun(2, 8), reference);
+}
+
+}  // namespace
+}  // namespace tofguard::engine
