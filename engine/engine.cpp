@@ -118,6 +118,17 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
     if (camera == nullptr) throw ConfigError("engine: a camera is missing");
   }
   if (sensors.laser == nullptr) throw ConfigError("engine: the laser is missing");
+  // Configure the devices as a driver would before the first trigger.
+  for (int i = 0; i < kCameraCount; ++i) {
+    try {
+      sensors.cameras[i]->SetIntegrationTime(config.cameras[i].integration_s);
+      sensors.cameras[i]->SetFrameRate(config.rate_hz);
+      sensors.cameras[i]->SetTriggerMode(config.trigger.mode);
+    } catch (const std::exception& e) {
+      throw ConfigError(config.source + ": cameras[" + std::to_string(i) + "] (" +
+                        config.cameras[i].name + "): " + e.what());
+    }
+  }
 
   settings_.threads = ResolveThreads(settings.threads);
   graph_ = std::make_unique<Graph>(settings_.threads);
