@@ -38,19 +38,13 @@ Recorded Record(const RobotConfig& config, std::shared_ptr<const hw::Scene> scen
   hw::TriggerChain chain(config.trigger, config.rate_hz,
                          {config.cameras[0].integration_s, config.cameras[1].integration_s});
   Recorded out;
-  std::vector<LaserScan> scans(frames);
-  std::vector<GroundTruth> truths(frames);
   for (int i = 0; i < kCameraCount; ++i) {
-    std::vector<TofFrame> recorded(frames);
-    for (int k = 0; k < frames; ++k) {
-      sim.cameras[i]->Acquire(k, chain.Timing(k).camera[i], &recorded[k]);
-    }
-    out.cameras[i] = std::make_unique<hw::MemoryTofCamera>(config.cameras[i], std::move(recorded));
+    out.cameras[i] = std::make_unique<hw::MemoryTofCamera>(
+        config.cameras[i], hw::RecordTofFrames(*sim.cameras[i], chain, i, 0, frames));
   }
-  for (int k = 0; k < frames; ++k) {
-    sim.laser->Acquire(k, chain.Timing(k).laser_stamp_ns, &scans[k]);
-    sim.truth->Fill(k, &truths[k]);
-  }
+  std::vector<LaserScan> scans = hw::RecordLaserScans(*sim.laser, chain, 0, frames);
+  std::vector<GroundTruth> truths(frames);
+  for (int k = 0; k < frames; ++k) sim.truth->Fill(k, &truths[k]);
   out.laser = std::make_unique<hw::MemoryLaser>(config.laser, std::move(scans));
   out.truth = std::make_unique<hw::MemoryTruth>(std::move(truths));
   return out;
