@@ -108,6 +108,14 @@ ProcessingOptions ReadProcessing(YamlMap m) {
     pr.Finish();
   }
   {
+    YamlMap sp = m.Map("speed");
+    p.speed.detection_distance_m =
+        sp.Double("detection_distance_m", p.speed.detection_distance_m, 0.01, 10.0);
+    p.speed.deceleration_mps2 =
+        sp.Double("deceleration_mps2", p.speed.deceleration_mps2, 0.01, 20.0);
+    sp.Finish();
+  }
+  {
     YamlMap mg = m.Map("merge");
     p.merge.laser_blocked_range_m =
         mg.Double("laser_blocked_range_m", p.merge.laser_blocked_range_m, 0.0, 10.0);

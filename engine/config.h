@@ -13,6 +13,7 @@
 #include "nodes/merge.h"
 #include "nodes/projection.h"
 #include "nodes/smoothing.h"
+#include "nodes/speed_governor.h"
 #include "nodes/uncertainty.h"
 
 namespace tofguard::engine {
@@ -24,6 +25,7 @@ struct ProcessingOptions {
   nodes::FloorOptions floor;
   nodes::ProjectionOptions projection;
   nodes::MergeOptions merge;
+  nodes::SpeedGovernorOptions speed;
 
   // The first problem, naming the option, or "".
   std::string Validate() const;

@@ -19,6 +19,7 @@
 #include "nodes/merge.h"
 #include "nodes/projection.h"
 #include "nodes/smoothing.h"
+#include "nodes/speed_governor.h"
 #include "nodes/uncertainty.h"
 
 namespace tofguard::engine {
@@ -330,6 +331,11 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             const int64_t sensor_ns = s.timing.complete_ns() - first_exposure;
             const int64_t latency_ns = (s.out_wall_ns - s.due_wall_ns) + sensor_ns;
             s.latency_s = latency_ns * 1e-9;
+            // The speed governor: how fast the robot may go given how late this scan is.
+            s.scan.reaction_time_s = chain_.period_s() + s.latency_s;
+            s.scan.max_speed_mps =
+                nodes::MaxSafeSpeed(s.scan.reaction_time_s, s.options.speed.detection_distance_m,
+                                    s.options.speed.deceleration_mps2);
             latency_.Record(latency_ns);
             engine_latency_.Record(s.out_wall_ns - s.post_wall_ns);
             for (ScanSink* sink : sinks_) sink->Consume(s);
@@ -337,6 +343,8 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             for (float r : s.scan.range_m) nearest = std::min(nearest, r);
             live_.nearest_m.store(nearest, std::memory_order_relaxed);
             live_.last_latency_ns.store(latency_ns, std::memory_order_relaxed);
+            live_.max_speed_mps.store(static_cast<float>(s.scan.max_speed_mps),
+                                      std::memory_order_relaxed);
             live_.cycles.fetch_add(1, std::memory_order_relaxed);
           }
           ReleaseSlot(t.slot);
@@ -534,15 +542,19 @@ void Engine::ResetStats() {
 
 RunStats Engine::Stats() const {
   RunStats s;
+  ProcessingOptions o;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     s = counters_;
+    o = current_options_;
   }
   s.acquire_failures = graph_->acquire_failures.load();
   s.step_failures = graph_->step_failures.load();
   s.overlapped_frames = graph_->overlapped_frames.load();
   s.rate_hz = s.wall_s > 0.0 ? s.cycles / s.wall_s : 0.0;
   s.latency = latency_.Summary();
+  s.max_speed_mps = nodes::MaxSafeSpeed(chain_.period_s() + s.latency.p99_s,
+                                        o.speed.detection_distance_m, o.speed.deceleration_mps2);
   s.engine_latency = engine_latency_.Summary();
   for (const auto& clock : graph_->clocks) {
     s.nodes.push_back({clock->name, clock->histogram.Summary()});

@@ -86,6 +86,7 @@ struct RunStats {
   double wall_s = 0.0;
   double rate_hz = 0.0;
   TimingSummary latency;         // end-to-end, exposure start to scan out
+  double max_speed_mps = 0.0;    // eq. 4.1 at reaction time = period + latency p99
   TimingSummary engine_latency;  // entry into the graph to scan out
   std::vector<NodeTiming> nodes;
 };
@@ -96,6 +97,7 @@ struct LiveStatus {
   std::atomic<uint64_t> dropped{0};
   std::atomic<int64_t> last_latency_ns{0};
   std::atomic<float> nearest_m{kInf};
+  std::atomic<float> max_speed_mps{0.0f};
 };
 
 class Engine {

@@ -108,9 +108,11 @@ class StatusLine {
       if (std::isfinite(nearest)) {
         std::snprintf(nearest_text, sizeof(nearest_text), "%.2f m", nearest);
       }
-      std::fprintf(stderr, "\r\033[Kcycle %llu  %.1f Hz  latency %.1f ms  nearest %s  dropped %llu",
+      std::fprintf(stderr,
+                   "\r\033[Kcycle %llu  %.1f Hz  latency %.1f ms  nearest %s  max speed %.2f m/s  "
+                   "dropped %llu",
                    static_cast<unsigned long long>(cycles), rate,
-                   live.last_latency_ns.load() * 1e-6, nearest_text,
+                   live.last_latency_ns.load() * 1e-6, nearest_text, live.max_speed_mps.load(),
                    static_cast<unsigned long long>(live.dropped.load()));
       std::fflush(stderr);
     }
@@ -147,6 +149,7 @@ nlohmann::json SummaryJson(const RunSummary& s) {
       {"wall_s", s.stats.wall_s},
       {"rate_hz", s.stats.rate_hz},
       {"latency_ms", TimingJson(s.stats.latency, 1e3)},
+      {"max_speed_mps", s.stats.max_speed_mps},
       {"engine_latency_ms", TimingJson(s.stats.engine_latency, 1e3)},
       {"nodes_us", nodes},
       {"detection",
@@ -171,6 +174,9 @@ void PrintSummary(const RunSummary& s, std::ostream& out) {
       << std::setprecision(2) << st.wall_s << " s)\n";
   out << std::setprecision(2) << "  latency exposure->scan  p50 " << Ms(st.latency.p50_s)
       << " ms  p99 " << Ms(st.latency.p99_s) << " ms  max " << Ms(st.latency.max_s) << " ms\n";
+  out << "  max safe speed " << std::setprecision(3) << st.max_speed_mps
+      << " m/s (eq. 4.1, reaction time = cycle period + latency p99)\n"
+      << std::setprecision(2);
   out << "  engine latency          p50 " << Ms(st.engine_latency.p50_s) << " ms  p99 "
       << Ms(st.engine_latency.p99_s) << " ms\n";
   out << "  node times (us)            count      mean       p50       p99       max\n";

@@ -101,6 +101,8 @@ struct VirtualScan {
   std::vector<int8_t> tof_sensor;    // sensor id that gave tof_range_m, -1 = none
   std::vector<float> range_m;        // min(laser, tof), the plain scan
   std::vector<BeamSource> source;    // who won range_m
+  double reaction_time_s = 0.0;      // cycle period plus this scan's end-to-end latency
+  double max_speed_mps = 0.0;        // eq. 4.1 for that reaction time (speed governor)
 };
 
 }  // namespace tofguard

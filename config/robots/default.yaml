@@ -62,6 +62,7 @@ processing:
   floor: {threshold: 0.07, unreliable_negative_threshold: 0.2}
   projection: {max_height_m: 0.6}
   merge: {laser_blocked_range_m: 0.05}
+  speed: {detection_distance_m: 0.25, deceleration_mps2: 0.5}   # eq. 4.1; thesis 5.3, 4.1
 
 engine:
   max_in_flight: 3           # cycles between acquisition and scan output

@@ -64,7 +64,10 @@ TEST(CliTest, RunWritesTheSummaryJsonAndTheScanCsv) {
   const nlohmann::json j = nlohmann::json::parse(ReadFile(json));
   EXPECT_EQ(j["cycles"], 20);
   EXPECT_EQ(j["dropped"], 0);
-  for (const char* key : {"rate_hz", "latency_ms", "detection"}) EXPECT_TRUE(j.contains(key));
+  for (const char* key : {"rate_hz", "latency_ms", "detection", "max_speed_mps"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_GT(j["max_speed_mps"].get<double>(), 0.0);
   for (const char* key : {"p50", "p99"}) EXPECT_TRUE(j["latency_ms"].contains(key));
   for (const char* key : {"hit", "missed", "false_obstacle", "mean_error_m"}) {
     EXPECT_TRUE(j["detection"].contains(key)) << key;

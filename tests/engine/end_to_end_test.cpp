@@ -6,6 +6,7 @@
 #include "engine/engine.h"
 #include "engine/run.h"
 #include "engine/scoring.h"
+#include "nodes/speed_governor.h"
 
 namespace tofguard::engine {
 namespace {
@@ -109,6 +110,30 @@ std::vector<float> RecordRun(int threads, int max_in_flight) {
   engine.AddSink(&recorder);
   engine.Run(20);
   return recorder.ranges;
+}
+
+TEST(EndToEndTest, EveryScanCarriesTheSpeedLimitForItsOwnReactionTime) {
+  const RobotConfig config = LoadRobotConfig("");
+  SimulatedRobot robot = MakeSimulatedRobot(config, LoadScene(""));
+  Engine engine(config, robot.sensors(), RunSettings{2, false});
+  struct Check : ScanSink {
+    void Consume(const CycleSlot& slot) override {
+      // The chained cameras alone need 98 ms at 450 us (docs/robot.md), plus the 100 ms period.
+      EXPECT_GT(slot.scan.reaction_time_s, 0.198);
+      EXPECT_NEAR(slot.scan.reaction_time_s, 0.1 + slot.latency_s, 1e-9);
+      EXPECT_NEAR(slot.scan.max_speed_mps,
+                  nodes::MaxSafeSpeed(slot.scan.reaction_time_s, 0.25, 0.5), 1e-12);
+      ++scans;
+    }
+    int scans = 0;
+  } check;
+  engine.AddSink(&check);
+  engine.Run(10);
+  EXPECT_EQ(check.scans, 10);
+  const RunStats stats = engine.Stats();
+  EXPECT_NEAR(stats.max_speed_mps, nodes::MaxSafeSpeed(0.1 + stats.latency.p99_s, 0.25, 0.5), 1e-9);
+  // At least 0.198 s of reaction time: no faster than thesis Table 5.2's 410 mm/s at 0.2 s.
+  EXPECT_LT(stats.max_speed_mps, 0.415);
 }
 
 TEST(EndToEndTest, RunsAreDeterministicWhateverTheThreadsAndPipelining) {
