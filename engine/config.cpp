@@ -1,6 +1,8 @@
 #include "engine/config.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "engine/embedded_config.h"
 #include "engine/yaml_reader.h"
@@ -143,8 +145,66 @@ std::string ProcessingOptions::Validate() const {
   return "";
 }
 
-RobotConfig ParseRobotConfig(const std::string& yaml_text, const std::string& source) {
-  YamlMap root(ParseYaml(yaml_text, source), source, "");
+namespace {
+
+// Sets one KEY=VALUE override in the document tree.
+void ApplyOverride(YAML::Node root, const std::string& setting) {
+  const size_t eq = setting.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError("--set '" + setting + "': expected KEY=VALUE, e.g. floor.threshold=0.05");
+  }
+  std::string path = setting.substr(0, eq);
+  const std::string value = setting.substr(eq + 1);
+  for (const char* step :
+       {"smoothing.", "uncertainty.", "floor.", "projection.", "merge.", "speed."}) {
+    if (path.rfind(step, 0) == 0) path = "processing." + path;
+  }
+  YAML::Node node = root;
+  size_t start = 0;
+  while (true) {
+    const size_t dot = path.find('.', start);
+    std::string part =
+        path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    int index = -1;
+    if (const size_t bracket = part.find('['); bracket != std::string::npos) {
+      char* end = nullptr;
+      index = static_cast<int>(std::strtol(part.c_str() + bracket + 1, &end, 10));
+      if (end == nullptr || *end != ']' || index < 0) {
+        throw ConfigError("--set '" + setting + "': bad index in '" + part + "'");
+      }
+      part = part.substr(0, bracket);
+    }
+    if (part.empty()) throw ConfigError("--set '" + setting + "': empty key in '" + path + "'");
+    if (!node.IsMap()) throw ConfigError("--set '" + setting + "': '" + part + "' is not a key");
+    YAML::Node child = node[part];
+    if (index >= 0) {
+      if (!child.IsSequence() || index >= static_cast<int>(child.size())) {
+        throw ConfigError("--set '" + setting + "': " + part + "[" + std::to_string(index) +
+                          "] does not exist");
+      }
+      child.reset(child[index]);  // reset() rebinds; operator= would overwrite the tree
+    }
+    if (dot == std::string::npos) {
+      if (index >= 0) throw ConfigError("--set '" + setting + "': cannot replace a list entry");
+      node[part] = value;
+      return;
+    }
+    if (!child.IsDefined() || child.IsNull()) {
+      node[part] = YAML::Node(YAML::NodeType::Map);
+      child.reset(node[part]);
+    }
+    node.reset(child);
+    start = dot + 1;
+  }
+}
+
+}  // namespace
+
+RobotConfig ParseRobotConfig(const std::string& yaml_text, const std::string& source,
+                             const std::vector<std::string>& overrides) {
+  YAML::Node document = ParseYaml(yaml_text, source);
+  for (const std::string& setting : overrides) ApplyOverride(document, setting);
+  YamlMap root(document, overrides.empty() ? source : source + " with --set", "");
   root.RejectUnknown({"rate_hz", "footprint", "trigger", "cameras", "laser", "simulation",
                       "processing", "engine"});
   RobotConfig c;
@@ -173,9 +233,130 @@ RobotConfig ParseRobotConfig(const std::string& yaml_text, const std::string& so
   return c;
 }
 
-RobotConfig LoadRobotConfig(const std::string& path) {
-  if (path.empty()) return ParseRobotConfig(kDefaultRobotYaml, "<embedded default robot>");
-  return ParseRobotConfig(ReadTextFile(path), path);
+RobotConfig LoadRobotConfig(const std::string& path, const std::vector<std::string>& overrides) {
+  if (path.empty()) {
+    return ParseRobotConfig(kDefaultRobotYaml, "<embedded default robot>", overrides);
+  }
+  return ParseRobotConfig(ReadTextFile(path), path, overrides);
+}
+
+namespace {
+
+double Deg(double rad) { return rad * 180.0 / M_PI; }
+
+template <typename T>
+void Pair(YAML::Emitter& out, const char* key, const T& value) {
+  out << YAML::Key << key << YAML::Value << value;
+}
+
+// 12 significant digits: a value written in a file with up to 12 digits comes back to the same
+// double after the unit conversions (deg <-> rad, us <-> s), and 0.18 prints as 0.18.
+void Pair(YAML::Emitter& out, const char* key, double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.12g", value);
+  out << YAML::Key << key << YAML::Value << text;
+}
+
+void EmitMount(YAML::Emitter& out, const Mount& m, bool planar) {
+  out << YAML::Flow << YAML::BeginMap;
+  Pair(out, "x_m", m.x_m);
+  Pair(out, "y_m", m.y_m);
+  Pair(out, "z_m", m.z_m);
+  Pair(out, "yaw_deg", Deg(m.yaw_rad));
+  if (!planar) {
+    Pair(out, "pitch_deg", Deg(m.pitch_rad));
+    Pair(out, "roll_deg", Deg(m.roll_rad));
+  }
+  out << YAML::EndMap;
+}
+
+}  // namespace
+
+std::string RobotConfigYaml(const RobotConfig& c) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  Pair(out, "rate_hz", c.rate_hz);
+  out << YAML::Key << "footprint" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  Pair(out, "front_m", c.footprint.front_m);
+  Pair(out, "rear_m", c.footprint.rear_m);
+  Pair(out, "half_width_m", c.footprint.half_width_m);
+  out << YAML::EndMap;
+  out << YAML::Key << "trigger" << YAML::Value << YAML::BeginMap;
+  Pair(out, "mode", c.trigger.mode == hw::TriggerMode::kChained ? "chained" : "free_running");
+  Pair(out, "trigger_delay_us", c.trigger.trigger_delay_s * 1e6);
+  Pair(out, "phase_readout_ms", c.trigger.phase_readout_s * 1e3);
+  Pair(out, "readout_ms", c.trigger.readout_s * 1e3);
+  Pair(out, "laser_offset_ms", c.trigger.laser_offset_s * 1e3);
+  out << YAML::EndMap;
+  out << YAML::Key << "cameras" << YAML::Value << YAML::BeginSeq;
+  for (const CameraConfig& cam : c.cameras) {
+    out << YAML::BeginMap;
+    Pair(out, "name", cam.name);
+    Pair(out, "width", cam.intrinsics.width);
+    Pair(out, "height", cam.intrinsics.height);
+    Pair(out, "fov_h_deg", Deg(cam.intrinsics.fov_h_rad));
+    Pair(out, "fov_v_deg", Deg(cam.intrinsics.fov_v_rad));
+    Pair(out, "rotation_deg", cam.intrinsics.rotation_deg);
+    Pair(out, "mirror", cam.intrinsics.mirror);
+    out << YAML::Key << "mount" << YAML::Value;
+    EmitMount(out, cam.mount, false);
+    Pair(out, "integration_us", cam.integration_s * 1e6);
+    Pair(out, "modulation_mhz", cam.modulation_hz * 1e-6);
+    Pair(out, "seed", cam.seed);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  out << YAML::Key << "laser" << YAML::Value << YAML::BeginMap;
+  Pair(out, "name", c.laser.name);
+  out << YAML::Key << "mount" << YAML::Value;
+  EmitMount(out, c.laser.mount, true);
+  Pair(out, "first_angle_deg", Deg(c.laser.first_angle_rad));
+  Pair(out, "angle_step_deg", Deg(c.laser.angle_step_rad));
+  Pair(out, "beams", c.laser.beams);
+  Pair(out, "max_range_m", c.laser.max_range_m);
+  Pair(out, "noise_sd_m", c.laser.noise_sd_m);
+  Pair(out, "seed", c.laser.seed);
+  out << YAML::EndMap;
+  const hw::SimOptions& sim = c.simulation;
+  out << YAML::Key << "simulation" << YAML::Value << YAML::BeginMap;
+  Pair(out, "samples_per_pixel", sim.samples_per_pixel);
+  Pair(out, "signal_gain_per_s", sim.signal_gain_per_s);
+  Pair(out, "ambient_per_s", sim.ambient_per_s);
+  Pair(out, "noise_scale", sim.noise_scale);
+  Pair(out, "max_range_m", sim.max_range_m);
+  Pair(out, "fixed_pattern_sd_m", sim.fixed_pattern_sd_m);
+  out << YAML::EndMap;
+  const ProcessingOptions& p = c.processing;
+  out << YAML::Key << "processing" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "smoothing" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  Pair(out, "kind", nodes::KindName(p.smoothing.kind));
+  Pair(out, "kernel", p.smoothing.kernel);
+  Pair(out, "gaussian_sigma_px", p.smoothing.gaussian_sigma_px);
+  out << YAML::EndMap;
+  out << YAML::Key << "uncertainty" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  Pair(out, "threshold_m", p.uncertainty.threshold_m);
+  out << YAML::EndMap;
+  out << YAML::Key << "floor" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  Pair(out, "threshold", p.floor.threshold);
+  Pair(out, "unreliable_negative_threshold", p.floor.unreliable_negative_threshold);
+  out << YAML::EndMap;
+  out << YAML::Key << "projection" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  Pair(out, "max_height_m", p.projection.max_height_m);
+  out << YAML::EndMap;
+  out << YAML::Key << "merge" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  Pair(out, "laser_blocked_range_m", p.merge.laser_blocked_range_m);
+  out << YAML::EndMap;
+  out << YAML::Key << "speed" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  Pair(out, "detection_distance_m", p.speed.detection_distance_m);
+  Pair(out, "deceleration_mps2", p.speed.deceleration_mps2);
+  out << YAML::EndMap;
+  out << YAML::EndMap;
+  out << YAML::Key << "engine" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  Pair(out, "max_in_flight", c.engine.max_in_flight);
+  Pair(out, "pending_depth", c.engine.pending_depth);
+  out << YAML::EndMap;
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
 }
 
 const char* DefaultSceneYaml() { return kDefaultSceneYaml; }

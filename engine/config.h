@@ -5,6 +5,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "engine/robot_model.h"
 #include "hw/sim_options.h"
@@ -50,10 +51,21 @@ struct RobotConfig {
   EngineOptions engine;
 };
 
-// Parses a robot configuration; `source` names it in errors. Throws ConfigError.
-RobotConfig ParseRobotConfig(const std::string& yaml_text, const std::string& source);
+// Parses a robot configuration; `source` names it in errors. `overrides` are KEY=VALUE settings
+// applied on top of the file before it is read, with KEY a dotted path from the top level
+// ("rate_hz", "cameras[0].integration_us", "processing.floor.threshold"); a path that starts
+// with a processing step ("floor.threshold") means that step under processing. An override is
+// checked like the file: unknown keys, wrong types and impossible values are refused.
+// Throws ConfigError.
+RobotConfig ParseRobotConfig(const std::string& yaml_text, const std::string& source,
+                             const std::vector<std::string>& overrides = {});
 // Loads `path`, or the embedded default when `path` is empty. Throws ConfigError.
-RobotConfig LoadRobotConfig(const std::string& path);
+RobotConfig LoadRobotConfig(const std::string& path,
+                            const std::vector<std::string>& overrides = {});
+
+// The configuration as YAML in the file format, every option written out: what
+// `tofguard run --print-config` prints, and what ParseRobotConfig reads back to the same options.
+std::string RobotConfigYaml(const RobotConfig& config);
 
 // The embedded default scene's text and name.
 const char* DefaultSceneYaml();

@@ -194,7 +194,11 @@ void PrintSummary(const RunSummary& s, std::ostream& out) {
 }
 
 int RunCommand(const RunOptions& options) {
-  const RobotConfig config = LoadRobotConfig(options.config_path);
+  const RobotConfig config = LoadRobotConfig(options.config_path, options.overrides);
+  if (options.print_config) {
+    std::cout << "# effective configuration (" << config.source << ")\n" << RobotConfigYaml(config);
+    return 0;
+  }
   std::shared_ptr<const hw::Scene> scene = LoadScene(options.scene_path);
   SimulatedRobot robot = MakeSimulatedRobot(config, scene);
   std::unique_ptr<ScanCsvSink> csv;

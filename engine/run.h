@@ -6,6 +6,7 @@
 #include <iosfwd>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -17,8 +18,10 @@
 namespace tofguard::engine {
 
 struct RunOptions {
-  std::string config_path;  // "" = embedded default robot
-  std::string scene_path;   // "" = embedded default scene
+  std::string config_path;             // "" = embedded default robot
+  std::vector<std::string> overrides;  // KEY=VALUE, applied on top of the config file
+  bool print_config = false;           // print the effective config and exit
+  std::string scene_path;              // "" = embedded default scene
   uint64_t cycles = 300;
   bool realtime = false;
   int threads = 0;  // 0 = all cores

@@ -117,6 +117,14 @@ TEST(CliTest, ImpossibleValueExitsWith2) {
   std::filesystem::remove(path);
 }
 
+TEST(CliTest, PrintConfigShowsTheEffectiveOptionsWithSet) {
+  const Result r = Tofguard("run --print-config --set floor.threshold=0.05");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("floor: {threshold: 0.05"));
+  EXPECT_THAT(r.output, HasSubstr("integration_us: 450"));
+  EXPECT_EQ(Tofguard("run --print-config --set floor.treshold=0.05").status, 2);
+}
+
 TEST(CliTest, BadArgumentExitsWith2) {
   EXPECT_EQ(Tofguard("run --cycles many").status, 2);
   EXPECT_EQ(Tofguard("run --no-such-flag").status, 2);

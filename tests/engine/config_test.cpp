@@ -100,3 +100,60 @@ TEST(ConfigTest, RotationMustBeAQuarterTurn) {
 
 }  // namespace
 }  // namespace tofguard::engine
+
+namespace tofguard::engine {
+namespace {
+
+TEST(ConfigOverrideTest, SetChangesOneOptionAndAStepNameMeansProcessing) {
+  const RobotConfig c =
+      LoadRobotConfig("", {"floor.threshold=0.05", "cameras[1].integration_us=1500",
+                           "processing.smoothing.kind=median", "rate_hz=8"});
+  EXPECT_DOUBLE_EQ(c.processing.floor.threshold, 0.05);
+  EXPECT_DOUBLE_EQ(c.cameras[1].integration_s, 1500e-6);
+  EXPECT_DOUBLE_EQ(c.cameras[0].integration_s, 450e-6) << "the other camera is untouched";
+  EXPECT_EQ(c.processing.smoothing.kind, nodes::SmoothingOptions::Kind::kMedian);
+  EXPECT_DOUBLE_EQ(c.rate_hz, 8.0);
+}
+
+TEST(ConfigOverrideTest, SetIsCheckedLikeTheFile) {
+  auto error = [](const std::string& setting) {
+    try {
+      LoadRobotConfig("", {setting});
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_THAT(error("floor.treshold=0.05"),
+              AllOf(HasSubstr("processing.floor.treshold"), HasSubstr("unknown key")));
+  EXPECT_THAT(error("floor.threshold=2"), HasSubstr("out of range"));
+  EXPECT_THAT(error("floor.threshold=low"), HasSubstr("expected a number, got 'low'"));
+  EXPECT_THAT(error("floor.threshold"), HasSubstr("expected KEY=VALUE"));
+  EXPECT_THAT(error("cameras[5].seed=1"), HasSubstr("cameras[5] does not exist"));
+}
+
+TEST(ConfigOverrideTest, PrintedConfigLoadsBackToTheSameOptions) {
+  const RobotConfig c = LoadRobotConfig(
+      "",
+      {"floor.threshold=0.0531", "cameras[0].mount.pitch_deg=41.5", "trigger.mode=free_running",
+       "smoothing.kind=gaussian", "smoothing.gaussian_sigma_px=1.3", "speed.deceleration_mps2=0.7",
+       "laser.angle_step_deg=0.25", "laser.beams=721", "engine.max_in_flight=5"});
+  const std::string text = RobotConfigYaml(c);
+  const RobotConfig back = ParseRobotConfig(text, "printed.yaml");
+  EXPECT_EQ(RobotConfigYaml(back), text);
+  EXPECT_EQ(back.processing.floor.threshold, c.processing.floor.threshold);
+  EXPECT_EQ(back.cameras[0].mount.pitch_rad, c.cameras[0].mount.pitch_rad);
+  EXPECT_EQ(back.cameras[1].mount.yaw_rad, c.cameras[1].mount.yaw_rad);
+  EXPECT_EQ(back.cameras[0].integration_s, c.cameras[0].integration_s);
+  EXPECT_EQ(back.trigger.mode, hw::TriggerMode::kFreeRunning);
+  EXPECT_EQ(back.trigger.readout_s, c.trigger.readout_s);
+  EXPECT_EQ(back.processing.smoothing.gaussian_sigma_px, 1.3);
+  EXPECT_EQ(back.processing.speed.deceleration_mps2, 0.7);
+  EXPECT_EQ(back.laser.angle_step_rad, c.laser.angle_step_rad);
+  EXPECT_EQ(back.laser.beams, 721);
+  EXPECT_EQ(back.engine.max_in_flight, 5);
+  EXPECT_EQ(back.simulation.signal_gain_per_s, c.simulation.signal_gain_per_s);
+}
+
+}  // namespace
+}  // namespace tofguard::engine
