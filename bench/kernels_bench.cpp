@@ -43,10 +43,10 @@ Frame MakeFrame(int width, int height) {
   in.rotation_deg = 90;
   in.mirror = true;
   Mount mount;
-  mount.x_m = 0.20;
-  mount.y_m = 0.10;
-  mount.z_m = 0.36;
-  mount.yaw_rad = 10.0 * kDeg;
+  mount.x_m = 0.18;  // the default robot's left camera (docs/robot.md)
+  mount.y_m = 0.08;
+  mount.z_m = 0.40;
+  mount.yaw_rad = 5.0 * kDeg;
   mount.pitch_rad = 45.0 * kDeg;
 
   Frame f;

@@ -11,7 +11,8 @@
 namespace tofguard::nodes {
 
 // Per beam: the smallest laser-frame range of the camera's floor points (each pixel's ray
-// meeting z = 0), +inf for beams the camera does not see. Resizes *near_edge_m to beams.beams.
+// meeting z = 0, with the pixel's footprint as in ProjectToBeams), +inf for beams the camera
+// does not see. Resizes *near_edge_m to beams.beams.
 void ComputeBlockedSector(const PixelGeometry& geometry, const BeamGeometry& beams,
                           std::vector<float>* near_edge_m);
 
