@@ -34,8 +34,18 @@ function(tofguard_embed out_var name file)
 endfunction()
 tofguard_embed(embed_robot kDefaultRobotYaml "${CMAKE_SOURCE_DIR}/config/robots/default.yaml")
 tofguard_embed(embed_scene kDefaultSceneYaml "${CMAKE_SOURCE_DIR}/config/scenes/default.yaml")
+# The presets (config/presets/NAME.yaml), selectable by NAME wherever the binary runs.
+file(GLOB preset_files CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/config/presets/*.yaml")
+set(embed_presets "struct EmbeddedFile {\n  const char* name;\n  const char* text;\n};\ninline constexpr EmbeddedFile kEmbeddedPresets[] = {\n")
+foreach(preset_file ${preset_files})
+  get_filename_component(preset_name "${preset_file}" NAME_WE)
+  file(READ "${preset_file}" preset_content)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${preset_file}")
+  string(APPEND embed_presets "    {\"${preset_name}\", R\"tofguard_embed(${preset_content})tofguard_embed\"},\n")
+endforeach()
+string(APPEND embed_presets "};\n")
 file(CONFIGURE OUTPUT "${CMAKE_BINARY_DIR}/generated/engine/embedded_config.h"
-     CONTENT "// Generated from config/ by CMake. Do not edit.\n#pragma once\nnamespace tofguard::engine {\n${embed_robot}${embed_scene}}  // namespace tofguard::engine\n")
+     CONTENT "// Generated from config/ by CMake. Do not edit.\n#pragma once\nnamespace tofguard::engine {\n${embed_robot}${embed_scene}${embed_presets}}  // namespace tofguard::engine\n")
 
 # Data types, robot model and strict YAML reading: the vocabulary every layer shares.
 add_library(tofguard_core STATIC

@@ -13,6 +13,8 @@ namespace tofguard::engine {
 struct BenchOptions {
   std::string config_path;  // "" = embedded default robot
   std::string scene_path;   // "" = embedded default scene
+  // Presets to measure, each on top of the config; {""} = the config as it is.
+  std::vector<std::string> presets = {""};
   std::vector<std::pair<int, int>> sizes = {{64, 48}, {224, 172}, {640, 480}};
   std::vector<int> threads = {1, 2};
   double seconds = 1.0;  // target length of one timed run
@@ -22,6 +24,7 @@ struct BenchOptions {
 };
 
 struct BenchResult {
+  std::string preset;  // "" = the config as it is
   int width = 0;
   int height = 0;
   int threads = 0;

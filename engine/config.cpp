@@ -1,5 +1,6 @@
 #include "engine/config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -97,6 +98,25 @@ ProcessingOptions ReadProcessing(YamlMap m) {
   }
   {
     YamlMap f = m.Map("floor");
+    if (f.Has("method")) {
+      // One method for both cameras, or a list with one per camera.
+      const YAML::Node method = f.Raw("method");
+      std::vector<std::string> names;
+      if (method.IsSequence()) {
+        if (method.size() != kCameraCount) {
+          f.Fail("method", "expected one method or a list of " + std::to_string(kCameraCount) +
+                               " (one per camera)");
+        }
+        for (const auto& item : method) names.push_back(item.IsScalar() ? item.Scalar() : "");
+      } else {
+        names.assign(kCameraCount, method.IsScalar() ? method.Scalar() : "");
+      }
+      for (int i = 0; i < kCameraCount; ++i) {
+        if (!nodes::ParseFloorMethod(names[i], &p.floor_method[i])) {
+          f.Fail("method", "expected simple or calibrated, got '" + names[i] + "'");
+        }
+      }
+    }
     p.floor.threshold = f.Double("threshold", p.floor.threshold, nodes::FloorOptions::kMinThreshold,
                                  nodes::FloorOptions::kMaxThreshold);
     p.floor.unreliable_negative_threshold =
@@ -125,6 +145,56 @@ ProcessingOptions ReadProcessing(YamlMap m) {
   }
   m.Finish();
   return p;
+}
+
+// Sets, under `dst`, every key of `base` that `dst` does not set; mappings merge key by key.
+void MergeUnder(YAML::Node dst, const YAML::Node& base) {
+  for (const auto& kv : base) {
+    const std::string key = kv.first.Scalar();
+    if (!dst[key].IsDefined() || dst[key].IsNull()) {
+      dst[key] = YAML::Clone(kv.second);
+    } else if (dst[key].IsMap() && kv.second.IsMap()) {
+      MergeUnder(dst[key], kv.second);
+    }
+  }
+}
+
+// Puts preset `name` under the robot document: every option the preset sets applies wherever
+// the document does not set it. The preset is checked on its own first, so that its mistakes
+// are reported against its own file and line.
+void ApplyPreset(const std::string& name, YAML::Node document) {
+  std::string source;
+  const std::string text = PresetText(name, &source);
+  const YAML::Node preset = ParseYaml(text, source);
+  {
+    YamlMap p(preset, source, "");
+    p.RejectUnknown({"description", "integration_us", "processing", "floor_calibration"});
+    p.String("description", "");
+    p.Double("integration_us", 450.0, 1.0, 5000.0);
+    ReadProcessing(p.Map("processing"));
+    YamlMap fc = p.Map("floor_calibration");
+    fc.RejectUnknown({"frames"});
+    fc.Int("frames", 15, 1, 1000);
+    fc.Finish();
+    p.Finish();
+  }
+  if (!preset.IsMap()) return;
+  for (const char* key : {"processing", "floor_calibration"}) {
+    if (!preset[key].IsDefined() || !preset[key].IsMap()) continue;
+    if (!document[key].IsDefined() || document[key].IsNull()) {
+      document[key] = YAML::Clone(preset[key]);
+    } else if (document[key].IsMap()) {
+      MergeUnder(document[key], preset[key]);
+    }
+  }
+  // The preset's integration time is every camera's that does not set its own.
+  if (preset["integration_us"].IsDefined() && document["cameras"].IsSequence()) {
+    for (YAML::Node camera : document["cameras"]) {
+      if (camera.IsMap() && !camera["integration_us"].IsDefined()) {
+        camera["integration_us"] = YAML::Clone(preset["integration_us"]);
+      }
+    }
+  }
 }
 
 EngineOptions ReadEngine(YamlMap m) {
@@ -186,7 +256,14 @@ void ApplyOverride(YAML::Node root, const std::string& setting) {
     }
     if (dot == std::string::npos) {
       if (index >= 0) throw ConfigError("--set '" + setting + "': cannot replace a list entry");
-      node[part] = value;
+      // The value is YAML too, so a list can be given: floor.method=[simple,calibrated].
+      YAML::Node parsed;
+      try {
+        parsed = YAML::Load(value);
+      } catch (const YAML::Exception&) {
+        parsed = YAML::Node(value);
+      }
+      node[part] = parsed.IsNull() ? YAML::Node(value) : parsed;
       return;
     }
     if (!child.IsDefined() || child.IsNull()) {
@@ -204,11 +281,17 @@ RobotConfig ParseRobotConfig(const std::string& yaml_text, const std::string& so
                              const std::vector<std::string>& overrides) {
   YAML::Node document = ParseYaml(yaml_text, source);
   for (const std::string& setting : overrides) ApplyOverride(document, setting);
-  YamlMap root(document, overrides.empty() ? source : source + " with --set", "");
-  root.RejectUnknown({"rate_hz", "footprint", "trigger", "cameras", "laser", "simulation",
-                      "processing", "engine"});
   RobotConfig c;
   c.source = source;
+  if (document.IsMap() && document["preset"].IsDefined() && !document["preset"].IsNull()) {
+    YamlMap top(document, source, "");
+    c.preset = top.String("preset", "");
+    ApplyPreset(c.preset, document);
+  }
+  YamlMap root(document, overrides.empty() ? source : source + " with --set", "");
+  root.RejectUnknown({"preset", "rate_hz", "footprint", "trigger", "cameras", "laser",
+                      "floor_calibration", "simulation", "processing", "engine"});
+  if (root.Has("preset")) root.String("preset", "");
   c.rate_hz = root.Double("rate_hz", c.rate_hz, 0.1, 100.0);
   {
     YamlMap f = root.Map("footprint");
@@ -226,6 +309,12 @@ RobotConfig ParseRobotConfig(const std::string& yaml_text, const std::string& so
   for (int i = 0; i < kCameraCount; ++i) c.cameras[i] = ReadCamera(cameras[i], i);
   if (!root.Has("laser")) root.Fail("laser", "missing required key");
   c.laser = ReadLaser(root.Map("laser"));
+  {
+    YamlMap fc = root.Map("floor_calibration");
+    c.floor_calibration.file = fc.String("file", c.floor_calibration.file);
+    c.floor_calibration.frames = fc.Int("frames", c.floor_calibration.frames, 1, 1000);
+    fc.Finish();
+  }
   c.simulation = hw::ReadSimOptions(root.Map("simulation"));
   c.processing = ReadProcessing(root.Map("processing"));
   c.engine = ReadEngine(root.Map("engine"));
@@ -275,6 +364,7 @@ void EmitMount(YAML::Emitter& out, const Mount& m, bool planar) {
 std::string RobotConfigYaml(const RobotConfig& c) {
   YAML::Emitter out;
   out << YAML::BeginMap;
+  if (!c.preset.empty()) Pair(out, "preset", c.preset);
   Pair(out, "rate_hz", c.rate_hz);
   out << YAML::Key << "footprint" << YAML::Value << YAML::Flow << YAML::BeginMap;
   Pair(out, "front_m", c.footprint.front_m);
@@ -317,6 +407,10 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   Pair(out, "noise_sd_m", c.laser.noise_sd_m);
   Pair(out, "seed", c.laser.seed);
   out << YAML::EndMap;
+  out << YAML::Key << "floor_calibration" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "file" << YAML::Value << YAML::DoubleQuoted << c.floor_calibration.file;
+  Pair(out, "frames", c.floor_calibration.frames);
+  out << YAML::EndMap;
   const hw::SimOptions& sim = c.simulation;
   out << YAML::Key << "simulation" << YAML::Value << YAML::BeginMap;
   Pair(out, "samples_per_pixel", sim.samples_per_pixel);
@@ -337,6 +431,15 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   Pair(out, "threshold_m", p.uncertainty.threshold_m);
   out << YAML::EndMap;
   out << YAML::Key << "floor" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "method" << YAML::Value;
+  if (std::all_of(p.floor_method.begin(), p.floor_method.end(),
+                  [&](nodes::FloorMethod m) { return m == p.floor_method[0]; })) {
+    out << nodes::FloorMethodName(p.floor_method[0]);
+  } else {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (nodes::FloorMethod m : p.floor_method) out << nodes::FloorMethodName(m);
+    out << YAML::EndSeq;
+  }
   Pair(out, "threshold", p.floor.threshold);
   Pair(out, "unreliable_negative_threshold", p.floor.unreliable_negative_threshold);
   out << YAML::EndMap;
@@ -357,6 +460,29 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   out << YAML::EndMap;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
+}
+
+std::vector<std::string> PresetNames() {
+  std::vector<std::string> names;
+  for (const EmbeddedFile& preset : kEmbeddedPresets) names.push_back(preset.name);
+  return names;
+}
+
+std::string PresetText(const std::string& name_or_path, std::string* source) {
+  for (const EmbeddedFile& preset : kEmbeddedPresets) {
+    if (name_or_path == preset.name) {
+      *source = std::string("<preset ") + preset.name + ">";
+      return preset.text;
+    }
+  }
+  if (name_or_path.find('/') != std::string::npos || name_or_path.ends_with(".yaml")) {
+    *source = name_or_path;
+    return ReadTextFile(name_or_path);
+  }
+  std::string known;
+  for (const std::string& n : PresetNames()) known += (known.empty() ? "" : ", ") + n;
+  throw ConfigError("preset '" + name_or_path + "' is not known (built in: " + known +
+                    "; or give a preset file's path)");
 }
 
 const char* DefaultSceneYaml() { return kDefaultSceneYaml; }

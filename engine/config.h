@@ -10,6 +10,8 @@
 #include "engine/robot_model.h"
 #include "hw/sim_options.h"
 #include "hw/trigger_chain.h"
+#include "nodes/floor_calibration.h"
+#include "nodes/floor_classifier.h"
 #include "nodes/floor_simple.h"
 #include "nodes/merge.h"
 #include "nodes/projection.h"
@@ -19,11 +21,16 @@
 
 namespace tofguard::engine {
 
+inline constexpr int kCameraCount = 2;
+
 // Options of every processing step; swapped as a whole between cycles.
 struct ProcessingOptions {
   nodes::SmoothingOptions smoothing;
   nodes::UncertaintyOptions uncertainty;
   nodes::FloorOptions floor;
+  // The floor test per camera (config: processing.floor.method, one name for both cameras or a
+  // list of one per camera).
+  std::array<nodes::FloorMethod, kCameraCount> floor_method{};
   nodes::ProjectionOptions projection;
   nodes::MergeOptions merge;
   nodes::SpeedGovernorOptions speed;
@@ -37,10 +44,25 @@ struct EngineOptions {
   int pending_depth = 1;  // acquired cycles that may wait for a token; beyond, the oldest drops
 };
 
-inline constexpr int kCameraCount = 2;
+// One floor model per camera, in camera order.
+using FloorModels = std::array<nodes::FloorModel, kCameraCount>;
+
+// Floor calibration (thesis 4.5.5.2): where the floor model comes from.
+struct FloorCalibrationConfig {
+  // A model written by `tofguard calibrate-floor --out FILE`, checked against the cameras when
+  // loaded; relative paths are taken from the working directory. Empty: in simulation, a
+  // camera whose floor method is "calibrated" is calibrated on the scene's free floor (its
+  // floor without objects or drops) before the run, as the thesis did before operation.
+  std::string file;
+  int frames = 15;  // frames averaged per pixel (chapter 5: 15)
+};
 
 struct RobotConfig {
   std::string source = "<embedded default>";  // where it was read from, for messages
+  // The preset (config/presets/<name>.yaml, or a preset file's path) under this config, "" for
+  // none: its options apply wherever the robot config does not set them.
+  std::string preset;
+  FloorCalibrationConfig floor_calibration;
   double rate_hz = 10.0;
   Footprint footprint;
   hw::TriggerOptions trigger;
@@ -51,8 +73,9 @@ struct RobotConfig {
   EngineOptions engine;
 };
 
-// Parses a robot configuration; `source` names it in errors. `overrides` are KEY=VALUE settings
-// applied on top of the file before it is read, with KEY a dotted path from the top level
+// Parses a robot configuration; `source` names it in errors. A `preset:` key (or an override of
+// it) names a preset whose options are the base under the file's own. `overrides` are KEY=VALUE
+// settings applied on top of the file before it is read, with KEY a dotted path from the top level
 // ("rate_hz", "cameras[0].integration_us", "processing.floor.threshold"); a path that starts
 // with a processing step ("floor.threshold") means that step under processing. An override is
 // checked like the file: unknown keys, wrong types and impossible values are refused.
@@ -66,6 +89,12 @@ RobotConfig LoadRobotConfig(const std::string& path,
 // The configuration as YAML in the file format, every option written out: what
 // `tofguard run --print-config` prints, and what ParseRobotConfig reads back to the same options.
 std::string RobotConfigYaml(const RobotConfig& config);
+
+// The presets built into the binary (config/presets/*.yaml), by name: "A", "B", "C", "drive".
+std::vector<std::string> PresetNames();
+// The text of preset `name_or_path`: a built-in name, else a file. Throws ConfigError naming
+// the known presets when neither.
+std::string PresetText(const std::string& name_or_path, std::string* source);
 
 // The embedded default scene's text and name.
 const char* DefaultSceneYaml();

@@ -15,7 +15,7 @@
 
 #include "engine/yaml_reader.h"
 #include "nodes/blocked_sector.h"
-#include "nodes/floor_simple.h"
+#include "nodes/floor_classifier.h"
 #include "nodes/merge.h"
 #include "nodes/projection.h"
 #include "nodes/smoothing.h"
@@ -103,7 +103,8 @@ struct Engine::Graph {
   std::atomic<bool> logged_laser_failure{false};
 };
 
-Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSettings& settings)
+Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSettings& settings,
+               const FloorModels* floor_models)
     : config_(config),
       sensors_(sensors),
       settings_(settings),
@@ -139,6 +140,18 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
     gr.geometry[i] = ComputePixelGeometry(config.cameras[i].intrinsics, config.cameras[i].mount);
     nodes::ComputeBlockedSector(gr.geometry[i], gr.beams, &gr.blocked[i]);
     gr.unambiguous_m[i] = UnambiguousRange(config.cameras[i].modulation_hz);
+  }
+  if (floor_models != nullptr) {
+    for (int i = 0; i < kCameraCount; ++i) {
+      if (const std::string problem =
+              MakeCalibratedFloor(i, (*floor_models)[i], &current_floor_[i]);
+          !problem.empty()) {
+        throw ConfigError(problem);
+      }
+    }
+  }
+  if (const std::string problem = CheckOptionsLocked(config.processing); !problem.empty()) {
+    throw ConfigError(config.source + ": " + problem);
   }
 
   // Tokens: one preallocated slot per cycle in flight.
@@ -239,9 +252,13 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             r.cycle = s.cycle;
             if (s.frame_ok[i]) {
               Guard(s, i, [&] {
-                r.class_count = nodes::ClassifyFloorSimple(
-                    r.distance_m, r.dl_m, graph_->geometry[i].floor_range_m, s.options.floor,
-                    s.options.uncertainty, &r.classes);
+                nodes::FloorReference reference;
+                reference.geometry = &graph_->geometry[i];
+                if (s.floor[i]) reference.calibrated_range_m = &s.floor[i]->expected_range_m;
+                r.class_count =
+                    nodes::ClassifyFloor(s.options.floor_method[i], r.distance_m, r.dl_m, reference,
+                                         s.options.floor, s.options.uncertainty, &r.classes)
+                        .class_count;
               });
             }
             if (!s.frame_ok[i]) {
@@ -400,11 +417,57 @@ Engine::~Engine() {
 
 void Engine::AddSink(ScanSink* sink) { sinks_.push_back(sink); }
 
+std::string Engine::CheckOptionsLocked(const ProcessingOptions& options) const {
+  if (std::string problem = options.Validate(); !problem.empty()) return "processing: " + problem;
+  for (int i = 0; i < kCameraCount; ++i) {
+    if (options.floor_method[i] == nodes::FloorMethod::kCalibrated && !current_floor_[i]) {
+      return "camera " + config_.cameras[i].name +
+             ": floor method 'calibrated' needs a floor model (floor_calibration.file, made "
+             "by tofguard calibrate-floor)";
+    }
+  }
+  return "";
+}
+
+std::string Engine::MakeCalibratedFloor(int camera, const nodes::FloorModel& model,
+                                        std::shared_ptr<const CalibratedFloor>* out) const {
+  const CameraConfig& cam = config_.cameras[camera];
+  const std::string mismatch = model.key.Mismatch(nodes::FloorModelKey::Of(cam));
+  if (!mismatch.empty()) {
+    return "floor model for camera " + cam.name + " does not fit: " + mismatch;
+  }
+  if (model.range_m.rows != cam.intrinsics.height || model.range_m.cols != cam.intrinsics.width) {
+    return "floor model for camera " + cam.name + ": image size differs from its key";
+  }
+  auto floor = std::make_shared<CalibratedFloor>();
+  floor->model = model;
+  floor->expected_range_m =
+      nodes::CalibratedFloorRange(model, graph_->geometry[camera].floor_range_m);
+  *out = std::move(floor);
+  return "";
+}
+
 std::string Engine::SetProcessingOptions(const ProcessingOptions& options) {
-  if (std::string problem = options.Validate(); !problem.empty()) return problem;
   std::lock_guard<std::mutex> lock(mutex_);
+  if (std::string problem = CheckOptionsLocked(options); !problem.empty()) return problem;
   current_options_ = options;
   return "";
+}
+
+std::string Engine::SetFloorModel(int camera, const nodes::FloorModel& model) {
+  if (camera < 0 || camera >= kCameraCount) return "no camera " + std::to_string(camera);
+  std::shared_ptr<const CalibratedFloor> floor;
+  if (std::string problem = MakeCalibratedFloor(camera, model, &floor); !problem.empty()) {
+    return problem;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  current_floor_[camera] = std::move(floor);
+  return "";
+}
+
+bool Engine::has_floor_model(int camera) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return camera >= 0 && camera < kCameraCount && current_floor_[camera] != nullptr;
 }
 
 ProcessingOptions Engine::processing_options() const {
@@ -419,6 +482,7 @@ CycleSlot* Engine::AcquireSlotLocked() {
   ++in_flight_;
   counters_.max_in_flight_seen = std::max(counters_.max_in_flight_seen, in_flight_);
   slot->options = current_options_;
+  slot->floor = current_floor_;
   return slot;
 }
 

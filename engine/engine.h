@@ -32,12 +32,21 @@
 
 namespace tofguard::engine {
 
+// A camera's floor model ready for the classification: the model and its expected floor range
+// per pixel (nodes::CalibratedFloorRange against the mount geometry).
+struct CalibratedFloor {
+  nodes::FloorModel model;
+  cv::Mat_<float> expected_range_m;
+};
+
 // Everything one cycle carries through the graph, preallocated once per token.
 struct CycleSlot {
   uint64_t seq = 0;    // order of entry into the graph, contiguous from 0 within a run
   uint64_t cycle = 0;  // sensor cycle number (gaps where cycles were dropped)
   hw::CycleTiming timing;
   ProcessingOptions options;  // the options in force when the cycle entered the graph
+  // The floor models in force then (null: none loaded for that camera).
+  std::array<std::shared_ptr<const CalibratedFloor>, kCameraCount> floor;
   std::array<TofFrame, kCameraCount> frames;
   std::array<bool, kCameraCount> frame_ok{};
   std::array<CameraResult, kCameraCount> results;
@@ -102,8 +111,12 @@ struct LiveStatus {
 
 class Engine {
  public:
-  // Sensors must outlive the engine. Throws ConfigError on invalid options.
-  Engine(const RobotConfig& config, const Sensors& sensors, const RunSettings& settings);
+  // Sensors must outlive the engine. `floor_models` (optional) are the cameras' floor models,
+  // needed by a camera whose floor method is "calibrated". Throws ConfigError on invalid
+  // options, on a model that does not fit its camera, and on a calibrated floor method without
+  // a model.
+  Engine(const RobotConfig& config, const Sensors& sensors, const RunSettings& settings,
+         const FloorModels* floor_models = nullptr);
   ~Engine();
   Engine(const Engine&) = delete;
   Engine& operator=(const Engine&) = delete;
@@ -120,9 +133,14 @@ class Engine {
   const LiveStatus& live() const { return live_; }
 
   // Replaces the processing options; takes effect from the next cycle entering the graph.
-  // Returns the validation problem, or "" if applied.
+  // Returns the validation problem, or "" if applied. Refused, among others, when a camera is
+  // to use floor calibration and has no floor model.
   std::string SetProcessingOptions(const ProcessingOptions& options);
   ProcessingOptions processing_options() const;
+  // Replaces camera `camera`'s floor model from the next cycle on (the calibration wizard's
+  // commit). Returns why it was refused (the model does not fit the camera), or "".
+  std::string SetFloorModel(int camera, const nodes::FloorModel& model);
+  bool has_floor_model(int camera) const;
   int threads() const { return settings_.threads; }
 
  private:
@@ -138,6 +156,9 @@ class Engine {
   void Post(uint64_t cycle, int64_t due_wall_ns, CycleSlot* slot);
   template <typename Step>
   void Guard(CycleSlot& slot, int camera, Step&& step);
+  std::string CheckOptionsLocked(const ProcessingOptions& options) const;
+  std::string MakeCalibratedFloor(int camera, const nodes::FloorModel& model,
+                                  std::shared_ptr<const CalibratedFloor>* out) const;
 
   RobotConfig config_;
   Sensors sensors_;
@@ -155,6 +176,7 @@ class Engine {
   std::vector<PendingCycle> pending_;  // ring of pending_depth, sized once
   int in_flight_ = 0;
   ProcessingOptions current_options_;
+  std::array<std::shared_ptr<const CalibratedFloor>, kCameraCount> current_floor_;
 
   uint64_t next_cycle_ = 0;
   uint64_t next_seq_ = 0;

@@ -42,6 +42,10 @@ int main(int argc, char** argv) {
       "run", "Run the engine headless on the simulated robot and print a summary");
   run_cmd->add_option("--config", run.config_path, "Robot config YAML (default: embedded)")
       ->check(CLI::ExistingFile);
+  const std::string preset_help =
+      "Processing preset: A, B, C, drive (thesis chapter 5, config/presets/) or a preset file; "
+      "the config's own options and --set override it";
+  run_cmd->add_option("--preset", run.preset, preset_help);
   run_cmd->add_option("--set", run.overrides,
                       "Override one config option, KEY=VALUE (repeatable), e.g. "
                       "--set floor.threshold=0.05 --set cameras[0].integration_us=1500");
@@ -71,6 +75,8 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   bench_cmd->add_option("--scene", bench.scene_path, "Scene YAML (default: embedded)")
       ->check(CLI::ExistingFile);
+  bench_cmd->add_option("--presets", bench.presets,
+                        "Presets to measure, e.g. --presets A B C drive (default: the config's)");
   bench_cmd->add_option("--sizes", sizes, "Sensor sizes WIDTHxHEIGHT")->capture_default_str();
   bench_cmd->add_option("--threads", bench.threads, "Thread counts to measure")
       ->check(CLI::Range(1, 256))
@@ -82,6 +88,25 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 101))
       ->capture_default_str();
   bench_cmd->add_option("--json", bench.json_path, "Write the results as JSON to FILE");
+
+  tofguard::engine::CalibrateFloorOptions calibrate;
+  CLI::App* calibrate_cmd = app.add_subcommand(
+      "calibrate-floor",
+      "Average N frames of free floor per pixel into a floor model (thesis 4.5.5.2) and write it");
+  calibrate_cmd->add_option("--out", calibrate.out_path, "Floor model file to write")->required();
+  calibrate_cmd->add_option("--config", calibrate.config_path, "Robot config YAML")
+      ->check(CLI::ExistingFile);
+  calibrate_cmd->add_option("--preset", calibrate.preset, preset_help);
+  calibrate_cmd->add_option("--set", calibrate.overrides, "Override one config option, KEY=VALUE");
+  calibrate_cmd
+      ->add_option("--scene", calibrate.scene_path,
+                   "Scene the cameras look at; it must show free floor (default: the "
+                   "free floor of the embedded default scene)")
+      ->check(CLI::ExistingFile);
+  calibrate_cmd
+      ->add_option("--frames", calibrate.frames,
+                   "Frames to average (default: floor_calibration.frames, 15)")
+      ->check(CLI::Range(1, 1000));
 
   try {
     app.parse(argc, argv);
@@ -99,6 +124,7 @@ int main(int argc, char** argv) {
       run.status_line = !no_status;
       return tofguard::engine::RunCommand(run);
     }
+    if (calibrate_cmd->parsed()) return tofguard::engine::CalibrateFloorCommand(calibrate);
     if (bench_cmd->parsed()) {
       bench.sizes = ParseSizes(sizes);
       return tofguard::engine::BenchCommand(bench);

@@ -13,6 +13,8 @@
 #include <mutex>
 #include <thread>
 
+#include "engine/floor_calibration_job.h"
+#include "engine/floor_model_file.h"
 #include "engine/scan_csv_sink.h"
 #include "engine/yaml_reader.h"
 #include "hw/ground_truth.h"
@@ -137,6 +139,9 @@ nlohmann::json SummaryJson(const RunSummary& s) {
   const DetectionScore& d = s.detection;
   return {
       {"config", s.config_source},
+      {"preset", s.preset},
+      {"floor_methods", s.floor_methods},
+      {"floor_model", s.floor_model},
       {"scene", s.scene_name},
       {"threads", s.threads},
       {"realtime", s.realtime},
@@ -166,8 +171,13 @@ nlohmann::json SummaryJson(const RunSummary& s) {
 void PrintSummary(const RunSummary& s, std::ostream& out) {
   const RunStats& st = s.stats;
   out << std::fixed;
-  out << "tofguard run: " << s.scene_name << " (" << s.config_source << "), " << s.threads
-      << " thread(s), " << (s.realtime ? "real-time" : "fast") << "\n";
+  out << "tofguard run: " << s.scene_name << " (" << s.config_source
+      << (s.preset.empty() ? "" : ", preset " + s.preset) << "), " << s.threads << " thread(s), "
+      << (s.realtime ? "real-time" : "fast") << "\n";
+  out << "  floor test";
+  for (const std::string& m : s.floor_methods) out << " " << m;
+  if (!s.floor_model.empty()) out << "  (floor model: " << s.floor_model << ")";
+  out << "\n";
   out << std::setprecision(1) << "  cycles " << st.cycles << "  dropped " << st.dropped
       << "  acquire failures " << st.acquire_failures << "  step failures " << st.step_failures
       << "  overlapped frames " << st.overlapped_frames << "  rate " << st.rate_hz << " Hz  ("
@@ -193,8 +203,52 @@ void PrintSummary(const RunSummary& s, std::ostream& out) {
       << d.mean_error_m() << " m\n";
 }
 
+RobotConfig LoadCommandConfig(const std::string& config_path, const std::string& preset,
+                              const std::vector<std::string>& overrides) {
+  std::vector<std::string> settings;
+  if (!preset.empty()) settings.push_back("preset=" + preset);
+  settings.insert(settings.end(), overrides.begin(), overrides.end());
+  return LoadRobotConfig(config_path, settings);
+}
+
+namespace {
+
+hw::Scene FreeFloorOf(const hw::Scene& scene) {
+  hw::SceneSpec spec;
+  spec.name = "free floor of " + scene.name();
+  spec.floor = scene.spec().floor;
+  return hw::Scene(spec);
+}
+
+}  // namespace
+
+std::optional<FloorModels> PrepareFloorModels(const RobotConfig& config, const hw::Scene& scene,
+                                              std::string* note) {
+  if (!config.floor_calibration.file.empty()) {
+    *note = config.floor_calibration.file;
+    return LoadFloorModels(config.floor_calibration.file, config);
+  }
+  bool needed = false;
+  for (nodes::FloorMethod m : config.processing.floor_method) {
+    needed = needed || m == nodes::FloorMethod::kCalibrated;
+  }
+  if (!needed) {
+    note->clear();
+    return std::nullopt;
+  }
+  const auto free_floor = std::make_shared<const hw::Scene>(FreeFloorOf(scene));
+  SimulatedRobot robot = MakeSimulatedRobot(config, free_floor);
+  FloorCalibrationReport report;
+  FloorModels models =
+      CalibrateFloor(config, {robot.cameras[0].get(), robot.cameras[1].get()}, 0, &report);
+  *note = "calibrated on the " + free_floor->name() + ", " +
+          std::to_string(config.floor_calibration.frames) + " frames";
+  return models;
+}
+
 int RunCommand(const RunOptions& options) {
-  const RobotConfig config = LoadRobotConfig(options.config_path, options.overrides);
+  const RobotConfig config =
+      LoadCommandConfig(options.config_path, options.preset, options.overrides);
   if (options.print_config) {
     std::cout << "# effective configuration (" << config.source << ")\n" << RobotConfigYaml(config);
     return 0;
@@ -211,7 +265,10 @@ int RunCommand(const RunOptions& options) {
     if (!json_out) throw ConfigError(options.json_path + ": cannot open for writing");
   }
 
-  Engine engine(config, robot.sensors(), RunSettings{options.threads, options.realtime});
+  std::string floor_note;
+  const std::optional<FloorModels> floor_models = PrepareFloorModels(config, *scene, &floor_note);
+  Engine engine(config, robot.sensors(), RunSettings{options.threads, options.realtime},
+                floor_models ? &*floor_models : nullptr);
   ScoreSink score;
   engine.AddSink(&score);
   if (csv) engine.AddSink(csv.get());
@@ -223,6 +280,12 @@ int RunCommand(const RunOptions& options) {
 
   RunSummary summary;
   summary.config_source = config.source;
+  summary.preset = config.preset;
+  for (int i = 0; i < kCameraCount; ++i) {
+    summary.floor_methods[i] =
+        config.cameras[i].name + ":" + nodes::FloorMethodName(config.processing.floor_method[i]);
+  }
+  summary.floor_model = floor_note;
   summary.scene_name = scene->name();
   summary.threads = engine.threads();
   summary.realtime = options.realtime;
@@ -233,6 +296,29 @@ int RunCommand(const RunOptions& options) {
     json_out << SummaryJson(summary).dump(2) << "\n";
     if (!json_out) throw ConfigError(options.json_path + ": write failed");
   }
+  return 0;
+}
+
+int CalibrateFloorCommand(const CalibrateFloorOptions& options) {
+  if (options.out_path.empty()) throw ConfigError("calibrate-floor: --out FILE is required");
+  const RobotConfig config =
+      LoadCommandConfig(options.config_path, options.preset, options.overrides);
+  std::shared_ptr<const hw::Scene> scene;
+  if (options.scene_path.empty()) {
+    scene = std::make_shared<const hw::Scene>(FreeFloorOf(*LoadScene("")));
+  } else {
+    scene = LoadScene(options.scene_path);
+  }
+  SimulatedRobot robot = MakeSimulatedRobot(config, scene);
+  FloorCalibrationReport report;
+  const FloorModels models = CalibrateFloor(
+      config, {robot.cameras[0].get(), robot.cameras[1].get()}, options.frames, &report);
+  SaveFloorModels(models, options.out_path,
+                  "made by tofguard calibrate-floor from " + config.source + " on scene " +
+                      scene->name() + ", " + std::to_string(models[0].frames) + " frames");
+  std::cout << "tofguard calibrate-floor: " << scene->name() << " (" << config.source << ") -> "
+            << options.out_path << "\n"
+            << FormatFloorCalibrationReport(report);
   return 0;
 }
 

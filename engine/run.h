@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@ namespace tofguard::engine {
 
 struct RunOptions {
   std::string config_path;             // "" = embedded default robot
+  std::string preset;                  // "" = the config's own preset key
   std::vector<std::string> overrides;  // KEY=VALUE, applied on top of the config file
   bool print_config = false;           // print the effective config and exit
   std::string scene_path;              // "" = embedded default scene
@@ -45,8 +47,23 @@ std::shared_ptr<const hw::Scene> LoadScene(const std::string& scene_path);
 SimulatedRobot MakeSimulatedRobot(const RobotConfig& config,
                                   std::shared_ptr<const hw::Scene> scene);
 
+// The robot configuration a command runs with: the file (or the embedded default), the preset
+// chosen on the command line (if any) and the --set overrides. Throws ConfigError.
+RobotConfig LoadCommandConfig(const std::string& config_path, const std::string& preset,
+                              const std::vector<std::string>& overrides);
+
+// The floor models the engine needs for `config`: loaded from floor_calibration.file when set
+// (and checked against the cameras), else, if a camera's floor method is "calibrated",
+// calibrated on the free floor of `scene` (its floor without objects or drops). Returns no
+// models when none are needed; *note says where they came from.
+std::optional<FloorModels> PrepareFloorModels(const RobotConfig& config, const hw::Scene& scene,
+                                              std::string* note);
+
 struct RunSummary {
   std::string config_source;
+  std::string preset;
+  std::array<std::string, kCameraCount> floor_methods;
+  std::string floor_model;  // where the floor models came from, "" = none
   std::string scene_name;
   int threads = 0;
   bool realtime = false;
@@ -59,5 +76,18 @@ void PrintSummary(const RunSummary& summary, std::ostream& out);
 
 // Runs the job; returns the process exit status. Throws ConfigError on bad input.
 int RunCommand(const RunOptions& options);
+
+struct CalibrateFloorOptions {
+  std::string config_path;
+  std::string preset;
+  std::vector<std::string> overrides;
+  std::string scene_path;  // "" = the free floor of the embedded default scene
+  std::string out_path;
+  int frames = 0;  // 0 = floor_calibration.frames of the config
+};
+
+// `tofguard calibrate-floor`: calibrates the configured cameras on the scene and writes the
+// floor models to out_path, with a report on stdout. Throws ConfigError on bad input.
+int CalibrateFloorCommand(const CalibrateFloorOptions& options);
 
 }  // namespace tofguard::engine

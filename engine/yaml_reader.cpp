@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace tofguard {
@@ -183,6 +184,42 @@ std::vector<double> YamlMap::Doubles(const std::string& key, size_t count, doubl
   }
   return out;
 }
+
+void YamlMap::FloatRows(const std::string& key, int rows, int cols, double min, double max,
+                        std::vector<float>* out) {
+  const YAML::Node n = Value(key);
+  if (!n.IsDefined() || n.IsNull()) Fail(key, "missing required key");
+  if (!n.IsSequence() || static_cast<int>(n.size()) != rows) {
+    Fail(key, "expected a list of " + std::to_string(rows) + " rows, got " +
+                  (n.IsSequence() ? std::to_string(n.size()) : Describe(n)));
+  }
+  out->clear();
+  out->reserve(static_cast<size_t>(rows) * cols);
+  for (int r = 0; r < rows; ++r) {
+    const YAML::Node row = n[r];
+    const std::string where =
+        "row " + std::to_string(r) + " (line " + std::to_string(row.Mark().line + 1) + "): ";
+    if (!row.IsSequence() || static_cast<int>(row.size()) != cols) {
+      Fail(key, where + "expected " + std::to_string(cols) + " numbers, got " +
+                    (row.IsSequence() ? std::to_string(row.size()) : Describe(row)));
+    }
+    for (int c = 0; c < cols; ++c) {
+      const YAML::Node item = row[c];
+      if (item.IsScalar() && (item.Scalar() == ".nan" || item.Scalar() == "nan")) {
+        out->push_back(std::numeric_limits<float>::quiet_NaN());
+        continue;
+      }
+      double v = 0.0;
+      if (!ParseDouble(item, &v) || !(v >= min && v <= max)) {
+        Fail(key, where + "column " + std::to_string(c) + ": expected a number in [" + Num(min) +
+                      ", " + Num(max) + "] or .nan, got " + Describe(item));
+      }
+      out->push_back(static_cast<float>(v));
+    }
+  }
+}
+
+YAML::Node YamlMap::Raw(const std::string& key) { return Value(key); }
 
 YamlMap YamlMap::Map(const std::string& key) {
   const YAML::Node n = Value(key);

@@ -43,7 +43,13 @@ class YamlMap {
   // Angles are written in degrees in files (keys end in _deg); returned in radians.
   double AngleDeg(const std::string& key, double fallback_rad, double min_deg, double max_deg);
   std::vector<double> Doubles(const std::string& key, size_t count, double min, double max);
+  // An image in a data file (a floor model's pixels): a list of `rows` lists of `cols`
+  // numbers in [min, max], or ".nan" where a pixel has no value. Row-major into *out.
+  void FloatRows(const std::string& key, int rows, int cols, double min, double max,
+                 std::vector<float>* out);
 
+  // The raw node at `key` (marked as read), for values of more than one shape.
+  YAML::Node Raw(const std::string& key);
   // Nested mapping; an absent key gives an empty mapping (all defaults).
   YamlMap Map(const std::string& key);
   // A sequence of mappings; an absent key gives an empty list.

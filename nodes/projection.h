@@ -3,9 +3,10 @@
 // REP-103 frames). Pure, thread-safe.
 #pragma once
 
-#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
+
+#include <opencv2/core.hpp>
 
 #include "engine/robot_model.h"
 #include "engine/types.h"

@@ -2,6 +2,8 @@
 # time-of-flight cameras mounted as in the thesis (SPEC §2, thesis 4.3). Units are in the key
 # names; angles in degrees. The numbers and why they were chosen: docs/robot.md.
 
+preset: A                    # processing options: config/presets/A.yaml (thesis set A); the
+                             # options below and --set override it, --preset replaces it
 rate_hz: 10                  # cycle rate of the trigger chain and of the planner (CDL, 10 Hz)
 
 footprint:                   # outline around base_link (floor, between the wheels)
@@ -24,7 +26,6 @@ cameras:                     # the first camera is A, the head of the trigger ch
     rotation_deg: 90         # portrait: 30 deg horizontal x 40 deg vertical
     mirror: true             # the SDK mirrors the image
     mount: {x_m: 0.18, y_m: 0.08, z_m: 0.40, yaw_deg: 5, pitch_deg: 45, roll_deg: 0}
-    integration_us: 450
     modulation_mhz: 20
     seed: 11
   - name: right
@@ -35,7 +36,6 @@ cameras:                     # the first camera is A, the head of the trigger ch
     rotation_deg: 90
     mirror: true
     mount: {x_m: 0.18, y_m: -0.08, z_m: 0.40, yaw_deg: -5, pitch_deg: 45, roll_deg: 0}
-    integration_us: 450
     modulation_mhz: 20
     seed: 23
 
@@ -56,10 +56,12 @@ simulation:                  # physics of the simulated cameras (hw/sim_options.
   max_range_m: 30            # sub-rays are cast this far
   fixed_pattern_sd_m: 0.0    # per-pixel constant offset (off: the thesis calibrates it away)
 
-processing:
-  smoothing: {kind: mean, kernel: 5}   # thesis: plain 5x5 mean (Table 4.2)
-  uncertainty: {threshold_m: 0.4}
-  floor: {threshold: 0.07, unreliable_negative_threshold: 0.2}
+floor_calibration:
+  file: ""                   # a model from tofguard calibrate-floor; "": calibrate on the
+                             # simulated scene's free floor before the run
+
+processing:                  # smoothing, uncertainty, floor method and threshold: the preset
+  floor: {unreliable_negative_threshold: 0.2}
   projection: {max_height_m: 0.6}
   merge: {laser_blocked_range_m: 0.05}
   speed: {detection_distance_m: 0.25, deceleration_mps2: 0.5}   # eq. 4.1; thesis 5.3, 4.1

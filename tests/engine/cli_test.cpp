@@ -120,9 +120,39 @@ TEST(CliTest, ImpossibleValueExitsWith2) {
 TEST(CliTest, PrintConfigShowsTheEffectiveOptionsWithSet) {
   const Result r = Tofguard("run --print-config --set floor.threshold=0.05");
   EXPECT_EQ(r.status, 0) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("floor: {threshold: 0.05"));
+  EXPECT_THAT(r.output, HasSubstr("floor: {method: calibrated, threshold: 0.05"));
   EXPECT_THAT(r.output, HasSubstr("integration_us: 450"));
   EXPECT_EQ(Tofguard("run --print-config --set floor.treshold=0.05").status, 2);
+}
+
+TEST(CliTest, CalibrateFloorWritesAModelThatRunLoadsAndAMismatchIsRefused) {
+  const std::string model = TempPath("floor_model.yaml");
+  const Result made = Tofguard("calibrate-floor --out " + model);
+  ASSERT_EQ(made.status, 0) << made.output;
+  EXPECT_THAT(made.output, HasSubstr("camera left: 15 frames, 0 of 3072 pixels never valid"));
+  const Result used = Tofguard("run --cycles 3 --no-status --set floor_calibration.file=" + model);
+  EXPECT_EQ(used.status, 0) << used.output;
+  EXPECT_THAT(used.output, HasSubstr("(floor model: " + model + ")"));
+  const Result refused = Tofguard("run --cycles 3 --set floor_calibration.file=" + model +
+                                  " --set cameras[0].mount.pitch_deg=40");
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_THAT(refused.output, HasSubstr("mount pitch 45 deg in the model, 40 deg configured"));
+  // Set B's 1500 us is not the 450 us the model was made at.
+  const Result preset = Tofguard("run --cycles 3 --preset B --set floor_calibration.file=" + model);
+  EXPECT_EQ(preset.status, 2);
+  EXPECT_THAT(preset.output, HasSubstr("integration time 450 us in the model, 1500 us"));
+  std::filesystem::remove(model);
+}
+
+TEST(CliTest, PresetSelectsTheThesisSet) {
+  const Result r = Tofguard("run --print-config --preset B");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("preset: B"));
+  EXPECT_THAT(r.output, HasSubstr("integration_us: 1500"));
+  EXPECT_THAT(r.output, HasSubstr("floor: {method: calibrated, threshold: 0.03"));
+  const Result unknown = Tofguard("run --preset Q");
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_THAT(unknown.output, HasSubstr("preset 'Q' is not known"));
 }
 
 TEST(CliTest, BadArgumentExitsWith2) {

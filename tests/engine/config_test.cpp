@@ -52,8 +52,8 @@ TEST(ConfigTest, EmbeddedDefaultReproducesTheThesisMount) {
 
 TEST(ConfigTest, UnknownKeyNamesFileLineAndKey) {
   const std::string error =
-      ErrorOf(DefaultWith("    integration_us: 450\n", "    integration_usec: 450\n"));
-  EXPECT_THAT(error, AllOf(HasSubstr("robot.yaml:"), HasSubstr("cameras[0].integration_usec"),
+      ErrorOf(DefaultWith("    modulation_mhz: 20\n", "    modulation_mhertz: 20\n"));
+  EXPECT_THAT(error, AllOf(HasSubstr("robot.yaml:"), HasSubstr("cameras[0].modulation_mhertz"),
                            HasSubstr("unknown key")));
 }
 
@@ -64,8 +64,8 @@ TEST(ConfigTest, WrongTypeNamesTheKey) {
 }
 
 TEST(ConfigTest, ImpossibleValueIsRefusedWithItsRange) {
-  const std::string error =
-      ErrorOf(DefaultWith("    integration_us: 450\n", "    integration_us: 9000\n"));
+  const std::string error = ErrorOf(DefaultWith(
+      "    modulation_mhz: 20\n", "    integration_us: 9000\n    modulation_mhz: 20\n"));
   EXPECT_THAT(error, AllOf(HasSubstr("cameras[0].integration_us"), HasSubstr("out of range")));
 }
 

@@ -39,18 +39,39 @@ class BeamStats : public ScanSink {
   DetectionScore score;
 };
 
-BeamStats RunScene(const std::string& scene, int cycles) {
-  const RobotConfig config = LoadRobotConfig("");
-  SimulatedRobot robot = MakeSimulatedRobot(config, LoadScene(Scene(scene)));
-  Engine engine(config, robot.sensors(), RunSettings{2, false});
+// The engine on the simulated robot in `scene`, with the floor models the config needs
+// (calibrated on the scene's free floor, as `tofguard run` does).
+struct SimulatedRun {
+  SimulatedRun(const RobotConfig& c, std::shared_ptr<const hw::Scene> scene, int threads = 2)
+      : config(c), robot(MakeSimulatedRobot(config, scene)) {
+    std::string note;
+    models = PrepareFloorModels(config, *scene, &note);
+    engine = std::make_unique<Engine>(config, robot.sensors(), RunSettings{threads, false},
+                                      models ? &*models : nullptr);
+  }
+  RobotConfig config;
+  SimulatedRobot robot;
+  std::optional<FloorModels> models;
+  std::unique_ptr<Engine> engine;
+};
+
+BeamStats RunScene(const std::string& scene, int cycles, const std::string& method = "") {
+  std::vector<std::string> settings;
+  if (!method.empty()) settings.push_back("floor.method=" + method);
+  SimulatedRun run(LoadRobotConfig("", settings), LoadScene(Scene(scene)));
+  Engine& engine = *run.engine;
   BeamStats stats;
   engine.AddSink(&stats);
   engine.Run(cycles);
   return stats;
 }
 
-TEST(EndToEndTest, BoxInFrontOfTheLeftCameraIsInTheScanAtTheRightBeamsAndRange) {
-  const BeamStats s = RunScene("box_left", 50);
+// Every floor method, on the default robot otherwise.
+class EveryFloorMethod : public testing::TestWithParam<std::string> {};
+INSTANTIATE_TEST_SUITE_P(EndToEndTest, EveryFloorMethod, testing::Values("simple", "calibrated"));
+
+TEST_P(EveryFloorMethod, FindsTheBoxInFrontOfTheLeftCameraAtTheRightBeamsAndRange) {
+  const BeamStats s = RunScene("box_left", 50, GetParam());
   // The box's front face spans y 0.085..0.235 m at x = 0.50 m; from the laser at (0.18, 0) that
   // is beams at +15..+36 deg, 0.33..0.40 m away, and a few beams just right of it enter through
   // its side face, up to 0.5 m away. The laser itself passes above it.
@@ -71,16 +92,16 @@ TEST(EndToEndTest, BoxInFrontOfTheLeftCameraIsInTheScanAtTheRightBeamsAndRange) 
   EXPECT_GE(detected, box_beams * 9 / 10) << "box beams detected in 90 % of cycles";
 }
 
-TEST(EndToEndTest, FlatFloorAloneGivesNoObstacle) {
-  const BeamStats s = RunScene("flat_floor", 100);
+TEST_P(EveryFloorMethod, SeesNoObstacleOnTheFlatFloor) {
+  const BeamStats s = RunScene("flat_floor", 100, GetParam());
   int false_beams = 0;
   for (int n : s.tof) false_beams += n;
   EXPECT_EQ(false_beams, 0);
   EXPECT_EQ(s.score.false_obstacle, 0u);
 }
 
-TEST(EndToEndTest, StairsDownAreReportedNearTheEdgeNotAtTheFarFloor) {
-  const BeamStats s = RunScene("stairs", 30);
+TEST_P(EveryFloorMethod, ReportsStairsDownNearTheEdgeNotAtTheFarFloor) {
+  const BeamStats s = RunScene("stairs", 30, GetParam());
   EXPECT_GT(s.score.hazard_beams, 0u);
   EXPECT_GT(static_cast<double>(s.score.hit) / s.score.hazard_beams, 0.8);
   EXPECT_LT(s.score.mean_error_m(), 0.05);
@@ -104,8 +125,8 @@ class ScanRecorder : public ScanSink {
 std::vector<float> RecordRun(int threads, int max_in_flight) {
   RobotConfig config = LoadRobotConfig("");
   config.engine.max_in_flight = max_in_flight;
-  SimulatedRobot robot = MakeSimulatedRobot(config, LoadScene(""));
-  Engine engine(config, robot.sensors(), RunSettings{threads, false});
+  SimulatedRun run(config, LoadScene(""), threads);
+  Engine& engine = *run.engine;
   ScanRecorder recorder;
   engine.AddSink(&recorder);
   engine.Run(20);
@@ -113,9 +134,8 @@ std::vector<float> RecordRun(int threads, int max_in_flight) {
 }
 
 TEST(EndToEndTest, EveryScanCarriesTheSpeedLimitForItsOwnReactionTime) {
-  const RobotConfig config = LoadRobotConfig("");
-  SimulatedRobot robot = MakeSimulatedRobot(config, LoadScene(""));
-  Engine engine(config, robot.sensors(), RunSettings{2, false});
+  SimulatedRun run(LoadRobotConfig(""), LoadScene(""));
+  Engine& engine = *run.engine;
   struct Check : ScanSink {
     void Consume(const CycleSlot& slot) override {
       // The chained cameras alone need 98 ms at 450 us (docs/robot.md), plus the 100 ms period.

@@ -92,6 +92,8 @@ struct Rig {
 
 RobotConfig SmallConfig() {
   RobotConfig c = LoadRobotConfig("");
+  // The stamp cameras show no floor to calibrate on; these tests are about the graph.
+  c.processing.floor_method.fill(nodes::FloorMethod::kSimple);
   for (CameraConfig& cam : c.cameras) {
     cam.intrinsics.width = 8;
     cam.intrinsics.height = 6;
@@ -174,7 +176,7 @@ TEST(EngineTest, OverloadDropsTheOldestCyclesAndStaysBounded) {
 }
 
 TEST(EngineTest, AMissingCameraFrameBlocksItsSectorInsteadOfReportingFree) {
-  Rig rig(LoadRobotConfig(""));
+  Rig rig(SmallConfig());
   rig.a.fail = true;
   Engine engine(rig.config, rig.sensors(), RunSettings{2, false});
   struct Capture : ScanSink {

@@ -1,9 +1,9 @@
 #include "nodes/projection.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
+
+#include <gtest/gtest.h>
 
 namespace tofguard::nodes {
 namespace {

@@ -1,0 +1,174 @@
+#include "nodes/floor_calibration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "engine/types.h"
+
+namespace tofguard::nodes {
+
+namespace {
+
+constexpr double kMountToleranceM = 0.005;
+constexpr double kMountToleranceRad = 0.2 * M_PI / 180.0;
+constexpr double kRelativeTolerance = 0.005;
+
+bool Near(double a, double b, double tolerance) { return std::abs(a - b) <= tolerance; }
+
+bool NearRelative(double a, double b) {
+  return std::abs(a - b) <= kRelativeTolerance * std::max(std::abs(a), std::abs(b));
+}
+
+std::string Differs(const char* what, double model, double configured, const char* unit) {
+  char text[160];
+  std::snprintf(text, sizeof(text), "%s %.4g %s in the model, %.4g %s configured", what, model,
+                unit, configured, unit);
+  return text;
+}
+
+}  // namespace
+
+FloorModelKey FloorModelKey::Of(const CameraConfig& camera) {
+  FloorModelKey k;
+  k.camera = camera.name;
+  k.sensor_id = camera.sensor_id;
+  k.width = camera.intrinsics.width;
+  k.height = camera.intrinsics.height;
+  k.mount = camera.mount;
+  k.integration_s = camera.integration_s;
+  k.modulation_hz = camera.modulation_hz;
+  return k;
+}
+
+std::string FloorModelKey::Mismatch(const FloorModelKey& c) const {
+  if (camera != c.camera) return "made for camera '" + camera + "', not '" + c.camera + "'";
+  if (sensor_id != c.sensor_id) {
+    return "sensor id " + std::to_string(sensor_id) + " in the model, " +
+           std::to_string(c.sensor_id) + " configured";
+  }
+  if (width != c.width || height != c.height) {
+    return "resolution " + std::to_string(width) + "x" + std::to_string(height) +
+           " in the model, " + std::to_string(c.width) + "x" + std::to_string(c.height) +
+           " configured";
+  }
+  if (!NearRelative(integration_s, c.integration_s)) {
+    return Differs("integration time", integration_s * 1e6, c.integration_s * 1e6, "us");
+  }
+  if (!NearRelative(modulation_hz, c.modulation_hz)) {
+    return Differs("modulation", modulation_hz * 1e-6, c.modulation_hz * 1e-6, "MHz");
+  }
+  const double deg = 180.0 / M_PI;
+  const struct {
+    const char* name;
+    double model, configured;
+    bool angle;
+  } axes[] = {{"mount x", mount.x_m, c.mount.x_m, false},
+              {"mount y", mount.y_m, c.mount.y_m, false},
+              {"mount z", mount.z_m, c.mount.z_m, false},
+              {"mount yaw", mount.yaw_rad, c.mount.yaw_rad, true},
+              {"mount pitch", mount.pitch_rad, c.mount.pitch_rad, true},
+              {"mount roll", mount.roll_rad, c.mount.roll_rad, true}};
+  for (const auto& a : axes) {
+    if (a.angle && !Near(a.model, a.configured, kMountToleranceRad)) {
+      return Differs(a.name, a.model * deg, a.configured * deg, "deg");
+    }
+    if (!a.angle && !Near(a.model, a.configured, kMountToleranceM)) {
+      return Differs(a.name, a.model, a.configured, "m");
+    }
+  }
+  return "";
+}
+
+int FloorModel::InvalidPixels() const {
+  int n = 0;
+  for (int v = 0; v < range_m.rows; ++v) {
+    for (int u = 0; u < range_m.cols; ++u) n += std::isnan(range_m(v, u)) ? 1 : 0;
+  }
+  return n;
+}
+
+FloorCalibrator::FloorCalibrator(const FloorModelKey& key)
+    : key_(key),
+      sum_(key.height, key.width, 0.0),
+      sum_sq_(key.height, key.width, 0.0),
+      count_(key.height, key.width, 0) {}
+
+void FloorCalibrator::Add(const cv::Mat_<float>& distance_m) {
+  CV_Assert(distance_m.rows == key_.height && distance_m.cols == key_.width);
+  for (int v = 0; v < distance_m.rows; ++v) {
+    const float* d = distance_m[v];
+    for (int u = 0; u < distance_m.cols; ++u) {
+      if (!std::isfinite(d[u])) continue;
+      sum_(v, u) += d[u];
+      sum_sq_(v, u) += static_cast<double>(d[u]) * d[u];
+      ++count_(v, u);
+    }
+  }
+  ++frames_;
+}
+
+FloorModel FloorCalibrator::Finish(double min_valid_share) const {
+  FloorModel m;
+  m.key = key_;
+  m.frames = frames_;
+  m.range_m.create(key_.height, key_.width);
+  m.sd_m.create(key_.height, key_.width);
+  const int needed = std::max(1, static_cast<int>(std::ceil(min_valid_share * frames_)));
+  for (int v = 0; v < key_.height; ++v) {
+    for (int u = 0; u < key_.width; ++u) {
+      const int n = count_(v, u);
+      if (frames_ == 0 || n < needed) {
+        m.range_m(v, u) = kNaN;
+        m.sd_m(v, u) = kNaN;
+        continue;
+      }
+      const double mean = sum_(v, u) / n;
+      const double var = std::max(0.0, sum_sq_(v, u) / n - mean * mean);
+      m.range_m(v, u) = static_cast<float>(mean);
+      m.sd_m(v, u) = static_cast<float>(std::sqrt(var));
+    }
+  }
+  return m;
+}
+
+cv::Mat_<float> CalibratedFloorRange(const FloorModel& model,
+                                     const cv::Mat_<float>& geometric_floor_range_m) {
+  CV_Assert(model.range_m.size() == geometric_floor_range_m.size());
+  cv::Mat_<float> out = geometric_floor_range_m.clone();
+  for (int v = 0; v < out.rows; ++v) {
+    for (int u = 0; u < out.cols; ++u) {
+      const float d = model.range_m(v, u);
+      if (std::isfinite(d) && d > 0.0f) out(v, u) = d;
+    }
+  }
+  return out;
+}
+
+RelativeFloorError MeasureRelativeFloorError(const cv::Mat_<float>& distance_m,
+                                             const cv::Mat_<float>& expected_range_m) {
+  CV_Assert(distance_m.size() == expected_range_m.size());
+  RelativeFloorError e;
+  double sum_abs = 0.0;
+  double sum_signed = 0.0;
+  for (int v = 0; v < distance_m.rows; ++v) {
+    for (int u = 0; u < distance_m.cols; ++u) {
+      const double d = distance_m(v, u);
+      const double t = expected_range_m(v, u);
+      if (!std::isfinite(d) || !std::isfinite(t) || !(t > 0.0)) continue;
+      const double rel = (d - t) / t;
+      sum_abs += std::abs(rel);
+      sum_signed += rel;
+      e.max_abs = std::max(e.max_abs, std::abs(rel));
+      ++e.pixels;
+    }
+  }
+  if (e.pixels > 0) {
+    e.mean_abs = sum_abs / e.pixels;
+    e.mean_signed = sum_signed / e.pixels;
+  }
+  return e;
+}
+
+}  // namespace tofguard::nodes

@@ -1,0 +1,94 @@
+// Floor calibration (SPEC §3 step 4, thesis 4.5.5.2): before operation the robot stands in front
+// of free, flat floor and averages N frames (15 in chapter 5) per pixel; the mean reading is
+// then each pixel's expected floor distance d_T in place of the mount geometry's. That removes
+// the camera's systematic errors (wiggling, amplitude bias, fixed pattern), which make an
+// uncalibrated floor read 6-13 % short, so the floor window can shrink to 3-8 %.
+//
+// A model fits one camera as it was mounted and exposed: its id, resolution, mount and
+// integration time are recorded with it (FloorModelKey), and a model that does not match the
+// camera it is given to is refused (engine/floor_model_file.h checks).
+#pragma once
+
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "engine/robot_model.h"
+
+namespace tofguard::nodes {
+
+// What a floor model was made with. Two keys match when the camera is the same one, exposed
+// and mounted the same way: names, ids and sizes equal, integration time and modulation within
+// 0.5 %, mount within 5 mm and 0.2 deg (a hand-measured mount, thesis Table 4.9, is not
+// repeatable more finely; beyond that the floor readings move more than the 3 % window).
+struct FloorModelKey {
+  std::string camera;
+  int sensor_id = -1;
+  int width = 0;
+  int height = 0;
+  Mount mount;
+  double integration_s = 0.0;
+  double modulation_hz = 0.0;
+
+  static FloorModelKey Of(const CameraConfig& camera);
+  // "" if `configured` may use a model made as *this, else what differs, e.g.
+  // "mount pitch 40.0 deg in the model, 45.0 deg configured".
+  std::string Mismatch(const FloorModelKey& configured) const;
+};
+
+struct FloorModel {
+  FloorModelKey key;
+  int frames = 0;  // frames averaged
+  // Mean floor reading per pixel (the distance the classification compares, i.e. after
+  // smoothing), NaN where calibration never saw a valid floor reading often enough.
+  cv::Mat_<float> range_m;
+  // Standard deviation of that pixel's readings over the frames, NaN where range_m is.
+  cv::Mat_<float> sd_m;
+
+  int InvalidPixels() const;
+};
+
+// Accumulates frames of free floor into a model. One per camera; not thread-safe.
+class FloorCalibrator {
+ public:
+  explicit FloorCalibrator(const FloorModelKey& key);
+
+  // Adds one frame's distance image (the classification's input: smoothed). Every finite
+  // reading counts, reliable or not: the mean of N noisy readings is good where one is not.
+  // The size must be the key's (CV_Assert, throws cv::Exception otherwise).
+  void Add(const cv::Mat_<float>& distance_m);
+  int frames() const { return frames_; }
+
+  // The model: a pixel with a finite reading in at least min_valid_share of the frames gets
+  // their mean and sd, any other pixel NaN (never valid: handled conservatively, see
+  // CalibratedFloorRange).
+  FloorModel Finish(double min_valid_share = 0.5) const;
+
+ private:
+  FloorModelKey key_;
+  int frames_ = 0;
+  cv::Mat_<double> sum_, sum_sq_;
+  cv::Mat_<int> count_;
+};
+
+// The expected floor distance per pixel for the calibrated floor test: the model's mean
+// reading, and for a pixel the model has no reading for, the mount geometry's d_T
+// (geometric_floor_range_m). That fallback is the conservative choice: an uncalibrated floor
+// reads short, so inside a calibrated (narrow) window such a pixel errs toward obstacle, never
+// toward floor; treating it as unreliable would hide whatever stands there.
+cv::Mat_<float> CalibratedFloorRange(const FloorModel& model,
+                                     const cv::Mat_<float>& geometric_floor_range_m);
+
+// Relative floor error of a distance image against an expected floor range, over the pixels
+// where both are finite: mean and max of |d - d_T| / d_T, and the mean signed (d - d_T) / d_T
+// (negative = reads short). What the thesis's Tables 4.5-4.7 report.
+struct RelativeFloorError {
+  int pixels = 0;
+  double mean_abs = 0.0;
+  double max_abs = 0.0;
+  double mean_signed = 0.0;
+};
+RelativeFloorError MeasureRelativeFloorError(const cv::Mat_<float>& distance_m,
+                                             const cv::Mat_<float>& expected_range_m);
+
+}  // namespace tofguard::nodes

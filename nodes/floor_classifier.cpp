@@ -1,0 +1,50 @@
+#include "nodes/floor_classifier.h"
+
+#include <stdexcept>
+
+namespace tofguard::nodes {
+
+const char* FloorMethodName(FloorMethod method) {
+  switch (method) {
+    case FloorMethod::kSimple:
+      return "simple";
+    case FloorMethod::kCalibrated:
+      return "calibrated";
+  }
+  return "?";
+}
+
+bool ParseFloorMethod(const std::string& name, FloorMethod* method) {
+  for (FloorMethod m : {FloorMethod::kSimple, FloorMethod::kCalibrated}) {
+    if (name == FloorMethodName(m)) {
+      *method = m;
+      return true;
+    }
+  }
+  return false;
+}
+
+FloorOutcome ClassifyFloor(FloorMethod method, const cv::Mat_<float>& distance_m,
+                           const cv::Mat_<float>& dl_m, const FloorReference& reference,
+                           const FloorOptions& floor, const UncertaintyOptions& uncertainty,
+                           cv::Mat_<uint8_t>* classes) {
+  if (reference.geometry == nullptr) throw std::invalid_argument("ClassifyFloor: no geometry");
+  FloorOutcome out;
+  out.used = method;
+  switch (method) {
+    case FloorMethod::kSimple:
+      out.class_count = ClassifyFloorSimple(distance_m, dl_m, reference.geometry->floor_range_m,
+                                            floor, uncertainty, classes);
+      break;
+    case FloorMethod::kCalibrated:
+      if (reference.calibrated_range_m == nullptr || reference.calibrated_range_m->empty()) {
+        throw std::invalid_argument("floor method 'calibrated' without a floor model");
+      }
+      out.class_count = ClassifyFloorSimple(distance_m, dl_m, *reference.calibrated_range_m, floor,
+                                            uncertainty, classes);
+      break;
+  }
+  return out;
+}
+
+}  // namespace tofguard::nodes

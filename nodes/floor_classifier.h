@@ -1,0 +1,48 @@
+// The floor classification step (SPEC §3 steps 3-5) behind one interface: simple distance
+// (eq. 4.4/4.5 against the mount geometry), floor calibration (the same window against each
+// pixel's calibrated floor reading) or RANSAC plane, chosen per camera and per cycle. Every
+// method yields negative obstacles: a pixel reading beyond its expected floor point is kNegative,
+// and the projection puts its virtual obstacle at the expected floor distance on its ray.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "engine/robot_model.h"
+#include "engine/types.h"
+#include "nodes/floor_simple.h"
+#include "nodes/uncertainty.h"
+
+namespace tofguard::nodes {
+
+enum class FloorMethod : uint8_t { kSimple, kCalibrated };
+
+// "simple", "calibrated" (the config file's names).
+const char* FloorMethodName(FloorMethod method);
+// Sets *method and returns true for one of FloorMethodName's names; false otherwise.
+bool ParseFloorMethod(const std::string& name, FloorMethod* method);
+
+// What one camera's classification needs besides the frame, fixed per camera and mount.
+struct FloorReference {
+  const PixelGeometry* geometry = nullptr;  // rays and the mount geometry's d_T
+  // Calibrated d_T per pixel (CalibratedFloorRange), empty when no floor model is loaded.
+  const cv::Mat_<float>* calibrated_range_m = nullptr;
+};
+
+struct FloorOutcome {
+  std::array<int, kPixelClassCount> class_count{};
+  FloorMethod used = FloorMethod::kSimple;  // the method that classified this frame
+};
+
+// Classifies distance_m (smoothed) with dl_m into *classes by `method`. kCalibrated without a
+// calibrated range throws std::invalid_argument (the engine refuses that configuration before a
+// cycle runs). Thread-safe for distinct outputs.
+FloorOutcome ClassifyFloor(FloorMethod method, const cv::Mat_<float>& distance_m,
+                           const cv::Mat_<float>& dl_m, const FloorReference& reference,
+                           const FloorOptions& floor, const UncertaintyOptions& uncertainty,
+                           cv::Mat_<uint8_t>* classes);
+
+}  // namespace tofguard::nodes

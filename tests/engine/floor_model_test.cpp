@@ -1,0 +1,173 @@
+// Floor calibration end to end: the job, the model file, the checks against the camera, and
+// the engine's use of the model (including switching methods between cycles).
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "engine/engine.h"
+#include "engine/floor_calibration_job.h"
+#include "engine/floor_model_file.h"
+#include "engine/run.h"
+#include "engine/yaml_reader.h"
+#include "tests/engine/error_of.h"
+
+namespace tofguard::engine {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("tofguard_floor_model_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+std::shared_ptr<const hw::Scene> FlatFloor() {
+  return LoadScene(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/flat_floor.yaml");
+}
+
+FloorModels Calibrate(const RobotConfig& config, FloorCalibrationReport* report = nullptr) {
+  SimulatedRobot robot = MakeSimulatedRobot(config, FlatFloor());
+  return CalibrateFloor(config, {robot.cameras[0].get(), robot.cameras[1].get()}, 0, report);
+}
+
+TEST(FloorModelFileTest, SavedModelsLoadBackForTheSameCameras) {
+  const RobotConfig config = LoadRobotConfig("");
+  const FloorModels models = Calibrate(config);
+  const std::string path = TempPath("model.yaml");
+  SaveFloorModels(models, path, "test");
+  const FloorModels back = LoadFloorModels(path, config);
+  for (int i = 0; i < kCameraCount; ++i) {
+    EXPECT_EQ(back[i].key.Mismatch(models[i].key), "");
+    EXPECT_EQ(back[i].frames, 15);
+    ASSERT_EQ(back[i].range_m.size(), models[i].range_m.size());
+    for (int v = 0; v < back[i].range_m.rows; ++v) {
+      for (int u = 0; u < back[i].range_m.cols; ++u) {
+        EXPECT_NEAR(back[i].range_m(v, u), models[i].range_m(v, u), 1e-5);
+      }
+    }
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(FloorModelFileTest, AModelThatDoesNotFitTheCameraIsRefused) {
+  const std::string path = TempPath("refused.yaml");
+  SaveFloorModels(Calibrate(LoadRobotConfig("")), path, "");
+  auto error = [&](const std::string& setting) {
+    return ErrorOf([&] { LoadFloorModels(path, LoadRobotConfig("", {setting})); });
+  };
+  EXPECT_THAT(error("cameras[0].mount.pitch_deg=40"),
+              AllOf(HasSubstr(path + ":"), HasSubstr("camera 'left'"),
+                    HasSubstr("mount pitch 45 deg in the model, 40 deg configured"),
+                    HasSubstr("recalibrate")));
+  EXPECT_THAT(error("cameras[1].integration_us=1500"),
+              AllOf(HasSubstr("camera 'right'"), HasSubstr("integration time")));
+  EXPECT_THAT(error("cameras[0].width=32"), HasSubstr("resolution 64x48 in the model, 32x48"));
+  EXPECT_THAT(error("cameras[0].name=front"), HasSubstr("no floor model for camera 'front'"));
+  std::filesystem::remove(path);
+}
+
+TEST(FloorModelFileTest, AMalformedFileNamesTheFileLineAndKey) {
+  const std::string good = TempPath("good.yaml");
+  SaveFloorModels(Calibrate(LoadRobotConfig("")), good, "");
+  std::stringstream text;
+  text << std::ifstream(good).rdbuf();
+  std::string damaged = text.str();
+  const size_t row = damaged.find("      - [", damaged.find("range_m:"));
+  damaged.replace(row, 9, "      - [oops, ");
+  const std::string bad = TempPath("bad.yaml");
+  std::ofstream(bad) << damaged;
+  EXPECT_THAT(ErrorOf([&] { LoadFloorModels(bad, LoadRobotConfig("")); }),
+              AllOf(HasSubstr(bad + ":"), HasSubstr("cameras[0].range_m: row 0"),
+                    HasSubstr("expected 64 numbers")));
+  std::ofstream(bad) << "format: something-else\n";
+  EXPECT_THAT(ErrorOf([&] { LoadFloorModels(bad, LoadRobotConfig("")); }),
+              HasSubstr("not a tofguard floor model"));
+  EXPECT_THAT(ErrorOf([&] { LoadFloorModels(TempPath("missing.yaml"), LoadRobotConfig("")); }),
+              HasSubstr("missing.yaml"));
+  std::filesystem::remove(good);
+  std::filesystem::remove(bad);
+}
+
+// With a systematic per-pixel error in the camera (fixed-pattern offsets), the calibrated floor
+// is nearer to what the camera reads than the mount geometry is: the reason for calibrating.
+// Smoothing is off so that the frame compared is the classification's input as it is.
+TEST(FloorCalibrationJobTest, CalibratedFloorErrorIsBelowTheUncalibrated) {
+  RobotConfig config =
+      LoadRobotConfig("", {"simulation.fixed_pattern_sd_m=0.03", "smoothing.kind=off"});
+  FloorCalibrationReport report;
+  const FloorModels models = Calibrate(config, &report);
+  SimulatedRobot robot = MakeSimulatedRobot(config, FlatFloor());
+  const hw::TriggerChain chain(config.trigger, config.rate_hz,
+                               {config.cameras[0].integration_s, config.cameras[1].integration_s});
+  for (int i = 0; i < kCameraCount; ++i) {
+    const CameraConfig& cam = config.cameras[i];
+    EXPECT_EQ(report.cameras[i].invalid_pixels, 0);
+    TofFrame frame;
+    ASSERT_TRUE(robot.cameras[i]->Acquire(7, chain.Timing(7).camera[i], &frame));
+    const PixelGeometry geometry = ComputePixelGeometry(cam.intrinsics, cam.mount);
+    const nodes::RelativeFloorError uncalibrated =
+        nodes::MeasureRelativeFloorError(frame.distance_m, geometry.floor_range_m);
+    const nodes::RelativeFloorError calibrated = nodes::MeasureRelativeFloorError(
+        frame.distance_m, nodes::CalibratedFloorRange(models[i], geometry.floor_range_m));
+    EXPECT_LT(calibrated.mean_abs, 0.7 * uncalibrated.mean_abs) << cam.name;
+    EXPECT_LT(calibrated.max_abs, uncalibrated.max_abs) << cam.name;
+  }
+}
+
+// Counts obstacle pixels over a run.
+struct ObstaclePixels : ScanSink {
+  void Consume(const CycleSlot& slot) override {
+    for (const CameraResult& r : slot.results) {
+      count += r.class_count[static_cast<int>(PixelClass::kObstacle)];
+    }
+  }
+  int64_t count = 0;
+};
+
+TEST(FloorCalibrationEngineTest, TheMethodSwitchesBetweenCyclesAndNeedsAModel) {
+  // A camera with a strong fixed pattern, unsmoothed: the simple test sees obstacles on the free
+  // floor.
+  RobotConfig config =
+      LoadRobotConfig("", {"simulation.fixed_pattern_sd_m=0.05", "smoothing.kind=off"});
+  config.processing.floor_method.fill(nodes::FloorMethod::kSimple);
+  SimulatedRobot robot = MakeSimulatedRobot(config, FlatFloor());
+  Engine engine(config, robot.sensors(), RunSettings{2, false});
+  ObstaclePixels pixels;
+  engine.AddSink(&pixels);
+  engine.Run(5);
+  const int64_t simple = pixels.count;
+  EXPECT_GT(simple, 5 * 100);
+
+  ProcessingOptions calibrated = engine.processing_options();
+  calibrated.floor_method.fill(nodes::FloorMethod::kCalibrated);
+  EXPECT_THAT(engine.SetProcessingOptions(calibrated),
+              HasSubstr("camera left: floor method 'calibrated' needs a floor model"));
+
+  const FloorModels models = Calibrate(config);
+  FloorModels wrong = models;
+  wrong[0].key.mount.pitch_rad += 0.1;
+  EXPECT_THAT(engine.SetFloorModel(0, wrong[0]), HasSubstr("mount pitch"));
+  EXPECT_FALSE(engine.has_floor_model(0));
+  for (int i = 0; i < kCameraCount; ++i) EXPECT_EQ(engine.SetFloorModel(i, models[i]), "");
+  EXPECT_EQ(engine.SetProcessingOptions(calibrated), "");
+  pixels.count = 0;
+  engine.Run(5);
+  EXPECT_LT(pixels.count, simple / 20) << "calibration removed the fixed pattern";
+}
+
+TEST(FloorCalibrationEngineTest, ACalibratedConfigWithoutAModelIsRefused) {
+  const RobotConfig config = LoadRobotConfig("");  // preset A: calibrated
+  SimulatedRobot robot = MakeSimulatedRobot(config, FlatFloor());
+  EXPECT_THAT(ErrorOf([&] {
+                Engine engine(config, robot.sensors(), RunSettings{1, false});
+              }),
+              HasSubstr("needs a floor model"));
+}
+
+}  // namespace
+}  // namespace tofguard::engine

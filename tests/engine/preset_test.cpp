@@ -1,0 +1,104 @@
+// Presets: the thesis's parameter sets under the robot config, overridable in the config and
+// with --set.
+#include <filesystem>
+#include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "engine/config.h"
+#include "engine/embedded_config.h"
+#include "engine/yaml_reader.h"
+#include "tests/engine/error_of.h"
+
+namespace tofguard::engine {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+using nodes::FloorMethod;
+
+TEST(PresetTest, TheThesisSetsAreBuiltIn) {
+  EXPECT_THAT(PresetNames(), testing::IsSupersetOf({"A", "B", "drive"}));
+}
+
+TEST(PresetTest, TheDefaultRobotRunsSetA) {
+  const RobotConfig c = LoadRobotConfig("");
+  EXPECT_EQ(c.preset, "A");
+  for (FloorMethod m : c.processing.floor_method) EXPECT_EQ(m, FloorMethod::kCalibrated);
+  EXPECT_DOUBLE_EQ(c.processing.floor.threshold, 0.07);
+  EXPECT_DOUBLE_EQ(c.processing.uncertainty.threshold_m, 0.4);
+  EXPECT_EQ(c.floor_calibration.frames, 15);
+  for (const CameraConfig& cam : c.cameras) EXPECT_DOUBLE_EQ(cam.integration_s, 450e-6);
+}
+
+TEST(PresetTest, SetBSetsTheLongIntegrationAndTheNarrowWindow) {
+  const RobotConfig c = LoadRobotConfig("", {"preset=B"});
+  EXPECT_EQ(c.preset, "B");
+  for (const CameraConfig& cam : c.cameras) EXPECT_DOUBLE_EQ(cam.integration_s, 1500e-6);
+  EXPECT_DOUBLE_EQ(c.processing.floor.threshold, 0.03);
+  for (FloorMethod m : c.processing.floor_method) EXPECT_EQ(m, FloorMethod::kCalibrated);
+  // What the preset does not set keeps the robot's value.
+  EXPECT_DOUBLE_EQ(c.processing.merge.laser_blocked_range_m, 0.05);
+}
+
+TEST(PresetTest, TheRobotConfigAndSetOverrideThePreset) {
+  const std::string robot =
+      std::string(kDefaultRobotYaml) + "\n# appended\n";  // default robot, preset A
+  std::string text = robot;
+  const std::string processing = "processing:";
+  text.replace(text.find(processing), processing.size(),
+               "processing:\n  uncertainty: {threshold_m: 0.3}");
+  const RobotConfig in_file = ParseRobotConfig(text, "robot.yaml", {"preset=B"});
+  EXPECT_DOUBLE_EQ(in_file.processing.uncertainty.threshold_m, 0.3) << "the file wins";
+  EXPECT_DOUBLE_EQ(in_file.processing.floor.threshold, 0.03) << "the preset fills the rest";
+  const RobotConfig with_set =
+      ParseRobotConfig(text, "robot.yaml", {"preset=B", "floor.threshold=0.05"});
+  EXPECT_DOUBLE_EQ(with_set.processing.floor.threshold, 0.05) << "--set wins over both";
+  const RobotConfig camera_set =
+      ParseRobotConfig(text, "robot.yaml", {"preset=B", "cameras[0].integration_us=800"});
+  EXPECT_DOUBLE_EQ(camera_set.cameras[0].integration_s, 800e-6);
+  EXPECT_DOUBLE_EQ(camera_set.cameras[1].integration_s, 1500e-6);
+}
+
+TEST(PresetTest, AFloorMethodPerCamera) {
+  const RobotConfig c = LoadRobotConfig("", {"floor.method=[simple, calibrated]"});
+  EXPECT_EQ(c.processing.floor_method[0], FloorMethod::kSimple);
+  EXPECT_EQ(c.processing.floor_method[1], FloorMethod::kCalibrated);
+  const RobotConfig back = ParseRobotConfig(RobotConfigYaml(c), "printed.yaml");
+  EXPECT_EQ(back.processing.floor_method, c.processing.floor_method);
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.method=[simple]"}); }),
+              HasSubstr("processing.floor.method: expected one method or a list of 2"));
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.method=magic"}); }),
+              HasSubstr("got 'magic'"));
+}
+
+TEST(PresetTest, AnUnknownPresetListsTheKnownOnes) {
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"preset=Z"}); }),
+              AllOf(HasSubstr("preset 'Z' is not known"), HasSubstr("A, B")));
+}
+
+TEST(PresetTest, AMistakeInAPresetFileIsReportedAgainstThatFile) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "tofguard_preset_test_bad.yaml").string();
+  std::ofstream(path) << "description: bad\nprocessing:\n  floor: {treshold: 0.05}\n";
+  EXPECT_THAT(ErrorOf([&] { LoadRobotConfig("", {"preset=" + path}); }),
+              AllOf(HasSubstr(path + ":3"), HasSubstr("processing.floor.treshold"),
+                    HasSubstr("unknown key")));
+  std::ofstream(path) << "description: good\nintegration_us: 900\n";
+  const RobotConfig c = LoadRobotConfig("", {"preset=" + path});
+  EXPECT_DOUBLE_EQ(c.cameras[0].integration_s, 900e-6);
+  std::filesystem::remove(path);
+}
+
+TEST(PresetTest, ThePrintedConfigOfAPresetLoadsBackToTheSameOptions) {
+  for (const std::string& preset : PresetNames()) {
+    const RobotConfig c = LoadRobotConfig("", {"preset=" + preset});
+    const std::string text = RobotConfigYaml(c);
+    EXPECT_EQ(RobotConfigYaml(ParseRobotConfig(text, "printed.yaml")), text) << preset;
+  }
+}
+
+}  // namespace
+}  // namespace tofguard::engine

@@ -1,0 +1,160 @@
+#include "nodes/floor_calibration.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "nodes/floor_classifier.h"
+
+namespace tofguard::nodes {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+CameraConfig Camera() {
+  CameraConfig c;
+  c.name = "left";
+  c.sensor_id = 0;
+  c.intrinsics.width = 64;
+  c.intrinsics.height = 48;
+  c.intrinsics.rotation_deg = 90;
+  c.intrinsics.mirror = true;
+  c.mount = {0.18, 0.08, 0.40, 5 * kDeg, 45 * kDeg, 0.0};
+  c.integration_s = 450e-6;
+  return c;
+}
+
+TEST(FloorCalibratorTest, AveragesEachPixelOverTheFramesAndKeepsItsSpread) {
+  FloorModelKey key = FloorModelKey::Of(Camera());
+  key.width = 2;
+  key.height = 1;
+  FloorCalibrator calibrator(key);
+  for (float d : {0.60f, 0.62f, 0.64f, 0.62f}) {
+    cv::Mat_<float> frame(1, 2);
+    frame(0, 0) = d;
+    frame(0, 1) = 2 * d;
+    calibrator.Add(frame);
+  }
+  const FloorModel m = calibrator.Finish();
+  EXPECT_EQ(m.frames, 4);
+  EXPECT_NEAR(m.range_m(0, 0), 0.62, 1e-6);
+  EXPECT_NEAR(m.range_m(0, 1), 1.24, 1e-6);
+  EXPECT_NEAR(m.sd_m(0, 0), std::sqrt(0.0002), 1e-5);  // population sd of +-0.02, 0, 0
+  EXPECT_EQ(m.InvalidPixels(), 0);
+}
+
+TEST(FloorCalibratorTest, APixelRarelyValidIsMarkedAndFallsBackToTheGeometry) {
+  FloorModelKey key = FloorModelKey::Of(Camera());
+  key.width = 3;
+  key.height = 1;
+  FloorCalibrator calibrator(key);
+  for (int k = 0; k < 15; ++k) {
+    cv::Mat_<float> frame(1, 3);
+    frame(0, 0) = 0.6f;
+    frame(0, 1) = k < 7 ? 0.6f : kNaN;  // valid in 7 of 15: less than half
+    frame(0, 2) = k < 8 ? 0.6f : kNaN;  // 8 of 15: enough
+    calibrator.Add(frame);
+  }
+  const FloorModel m = calibrator.Finish();
+  EXPECT_FALSE(std::isnan(m.range_m(0, 0)));
+  EXPECT_TRUE(std::isnan(m.range_m(0, 1)));
+  EXPECT_FALSE(std::isnan(m.range_m(0, 2)));
+  EXPECT_EQ(m.InvalidPixels(), 1);
+
+  const cv::Mat_<float> geometry(1, 3, 0.7f);
+  const cv::Mat_<float> expected = CalibratedFloorRange(m, geometry);
+  EXPECT_FLOAT_EQ(expected(0, 0), 0.6f);
+  EXPECT_FLOAT_EQ(expected(0, 1), 0.7f) << "never valid: the mount geometry's d_T";
+  EXPECT_FLOAT_EQ(expected(0, 2), 0.6f);
+}
+
+TEST(FloorModelKeyTest, MatchesTheSameCameraWithinTheMountTolerance) {
+  const FloorModelKey model = FloorModelKey::Of(Camera());
+  CameraConfig c = Camera();
+  c.mount.pitch_rad += 0.1 * kDeg;
+  c.mount.z_m += 0.003;
+  EXPECT_EQ(model.Mismatch(FloorModelKey::Of(c)), "");
+}
+
+TEST(FloorModelKeyTest, NamesWhatDiffers) {
+  const FloorModelKey model = FloorModelKey::Of(Camera());
+  auto mismatch = [&](auto change) {
+    CameraConfig c = Camera();
+    change(c);
+    return model.Mismatch(FloorModelKey::Of(c));
+  };
+  EXPECT_THAT(mismatch([](CameraConfig& c) { c.mount.pitch_rad = 40 * kDeg; }),
+              HasSubstr("mount pitch 45 deg in the model, 40 deg configured"));
+  EXPECT_THAT(mismatch([](CameraConfig& c) { c.mount.z_m = 0.35; }), HasSubstr("mount z"));
+  EXPECT_THAT(mismatch([](CameraConfig& c) { c.integration_s = 1500e-6; }),
+              HasSubstr("integration time 450 us in the model, 1500 us configured"));
+  EXPECT_THAT(mismatch([](CameraConfig& c) { c.intrinsics.width = 640; }),
+              HasSubstr("resolution 64x48 in the model, 640x48 configured"));
+  EXPECT_THAT(mismatch([](CameraConfig& c) { c.name = "right"; }),
+              HasSubstr("made for camera 'left', not 'right'"));
+  EXPECT_THAT(mismatch([](CameraConfig& c) { c.sensor_id = 1; }), HasSubstr("sensor id"));
+}
+
+// A camera whose every floor reading is 8 % short (a systematic error, like the thesis's
+// uncalibrated 6-13 %): the simple test at 7 % calls the floor an obstacle, the calibrated test
+// learns the error and sees floor, and still finds an object and a drop.
+TEST(CalibratedFloorTest, RemovesASystematicErrorTheSimpleTestTakesForObstacles) {
+  const CameraConfig cam = Camera();
+  const PixelGeometry geometry = ComputePixelGeometry(cam.intrinsics, cam.mount);
+  const cv::Mat_<float> reads = geometry.floor_range_m * 0.92;
+  FloorCalibrator calibrator(FloorModelKey::Of(cam));
+  for (int k = 0; k < 15; ++k) calibrator.Add(reads);
+  const FloorModel model = calibrator.Finish();
+  const cv::Mat_<float> calibrated = CalibratedFloorRange(model, geometry.floor_range_m);
+
+  cv::Mat_<float> frame = reads.clone();
+  frame(10, 10) *= 0.8f;  // something 20 % nearer than the floor
+  frame(40, 30) *= 1.3f;  // a drop: 30 % beyond
+  const cv::Mat_<float> dl(frame.size(), 0.1f);
+  FloorReference reference{&geometry, &calibrated};
+  cv::Mat_<uint8_t> classes;
+  const FloorOutcome simple =
+      ClassifyFloor(FloorMethod::kSimple, frame, dl, reference, {}, {}, &classes);
+  EXPECT_GT(simple.class_count[static_cast<int>(PixelClass::kObstacle)], 64 * 48 * 9 / 10);
+  const FloorOutcome calib =
+      ClassifyFloor(FloorMethod::kCalibrated, frame, dl, reference, {}, {}, &classes);
+  EXPECT_EQ(calib.used, FloorMethod::kCalibrated);
+  EXPECT_EQ(calib.class_count[static_cast<int>(PixelClass::kObstacle)], 1);
+  EXPECT_EQ(calib.class_count[static_cast<int>(PixelClass::kNegative)], 1);
+  EXPECT_EQ(classes(10, 10), static_cast<uint8_t>(PixelClass::kObstacle));
+  EXPECT_EQ(classes(40, 30), static_cast<uint8_t>(PixelClass::kNegative));
+
+  const RelativeFloorError uncalibrated_error =
+      MeasureRelativeFloorError(reads, geometry.floor_range_m);
+  EXPECT_NEAR(uncalibrated_error.mean_signed, -0.08, 1e-4);
+  EXPECT_NEAR(MeasureRelativeFloorError(reads, calibrated).max_abs, 0.0, 1e-6);
+}
+
+TEST(CalibratedFloorTest, RefusesToClassifyWithoutAModel) {
+  const CameraConfig cam = Camera();
+  const PixelGeometry geometry = ComputePixelGeometry(cam.intrinsics, cam.mount);
+  const cv::Mat_<float> frame = geometry.floor_range_m.clone();
+  const cv::Mat_<float> dl(frame.size(), 0.1f);
+  cv::Mat_<uint8_t> classes;
+  EXPECT_THROW(ClassifyFloor(FloorMethod::kCalibrated, frame, dl,
+                             FloorReference{&geometry, nullptr}, {}, {}, &classes),
+               std::invalid_argument);
+}
+
+TEST(FloorMethodTest, NamesRoundTrip) {
+  for (FloorMethod m : {FloorMethod::kSimple, FloorMethod::kCalibrated}) {
+    FloorMethod back = FloorMethod::kSimple;
+    ASSERT_TRUE(ParseFloorMethod(FloorMethodName(m), &back));
+    EXPECT_EQ(back, m);
+  }
+  FloorMethod unchanged = FloorMethod::kCalibrated;
+  EXPECT_FALSE(ParseFloorMethod("Simple", &unchanged));
+  EXPECT_EQ(unchanged, FloorMethod::kCalibrated);
+}
+
+}  // namespace
+}  // namespace tofguard::nodes
