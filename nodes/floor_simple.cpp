@@ -5,22 +5,13 @@
 #include <limits>
 #include <sstream>
 
+#include "nodes/pixel_classes.h"
+
 namespace tofguard::nodes {
 
 namespace {
 
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
-
-// The four tests of the header, one bit each. The image is classified in two passes per row:
-// the tests into bits, then the precedence over the bits. Fused into one loop with if/else or
-// selects, GCC sinks the floor test's product into a branch (its result is dead whenever a test
-// of higher precedence holds), cannot if-convert it back under the default -ftrapping-math,
-// and the loop stops vectorising (with a branching loop and a histogram increment,
-// BM_ClassifyFloorSimple took 6.0 us at 64 x 48; this way 2.4 us).
-constexpr uint8_t kTestFloor = 1u << 0;
-constexpr uint8_t kTestUnreliable = 1u << 1;
-constexpr uint8_t kTestNegative = 1u << 2;
-constexpr uint8_t kTestNoReturn = 1u << 3;
 
 // The window test d_T (1 - t) <= d_M <= d_T (1 + t) is eq. 4.5's dd <= t multiplied out, so
 // there is no division per pixel. Every comparison is written so that a NaN falls to the safe
@@ -36,31 +27,6 @@ inline uint8_t PixelTests(float d_m, float dl_m, float d_t, float lower, float u
   const bool no_return = std::isnan(d_m);
   return (floor * kTestFloor) | (unreliable * kTestUnreliable) | (negative * kTestNegative) |
          (no_return * kTestNoReturn);
-}
-
-// The header's order of precedence, applied from the lowest to the highest.
-inline uint8_t ClassOfTests(uint8_t tests) {
-  PixelClass c = PixelClass::kObstacle;
-  c = (tests & kTestFloor) ? PixelClass::kFloor : c;
-  c = (tests & kTestUnreliable) ? PixelClass::kUnreliable : c;
-  c = (tests & kTestNegative) ? PixelClass::kNegative : c;
-  c = (tests & kTestNoReturn) ? PixelClass::kNoReturn : c;
-  return static_cast<uint8_t>(c);
-}
-
-// Adds the pixels per class of one row to *count. In runs of at most 255 pixels with byte-wide
-// tallies, which vectorise 16 pixels at a time; a histogram increment would not vectorise at
-// all, and int tallies need widening at every step.
-void CountClasses(const uint8_t* c, int n, std::array<int, kPixelClassCount>* count) {
-  for (int start = 0; start < n; start += 255) {
-    const int end = std::min(start + 255, n);
-    for (int k = 0; k < kPixelClassCount; ++k) {
-      const uint8_t pixel_class = static_cast<uint8_t>(k);  // compare bytes, not ints
-      uint8_t tally = 0;
-      for (int u = start; u < end; ++u) tally += c[u] == pixel_class;
-      (*count)[k] += tally;
-    }
-  }
 }
 
 }  // namespace
