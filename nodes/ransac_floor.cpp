@@ -1,0 +1,422 @@
+#include "nodes/ransac_floor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+
+#include "nodes/pixel_classes.h"
+#include "nodes/ransac_iterations.h"
+
+namespace tofguard::nodes {
+
+namespace {
+
+constexpr int kSampleSize = 3;  // points per plane hypothesis
+
+// A plane a x + b y + c z + d = 0 in float, as the scoring loop uses it.
+struct Plane {
+  float a, b, c, d;
+};
+
+// Higher is better in both modes: the MSAC score sum(t^2 - min(r^2, t^2)) = N t^2 - MSAC cost,
+// and the inlier count. Only the one that ranks is computed for every hypothesis; the inlier
+// count of an MSAC hypothesis only when it becomes a best one (below any real score: -1).
+struct Score {
+  float msac = -1.0f;
+  int inliers = -1;
+};
+
+bool Better(const Score& s, const Score& than, bool msac) {
+  return msac ? s.msac > than.msac : s.inliers > than.inliers;
+}
+
+// The SplitMix64 generator (Steele et al. 2014) as a counter-based function: value c of the
+// sequence whose state starts at key, so any hypothesis can be drawn without the ones before.
+uint64_t SplitMix64(uint64_t key, uint64_t c) {
+  uint64_t z = key + (c + 1) * 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+// Uniform in [0, n) from the upper 32 bits (n < 2^32; the bias of the multiply-shift is below
+// n / 2^32).
+int UniformIndex(uint64_t random, int n) {
+  return static_cast<int>(((random >> 32) * static_cast<uint64_t>(n)) >> 32);
+}
+
+// The scoring loops, the hot spot of a fit: at 3072 points about 0.7 us per hypothesis each.
+// The MSAC sum through Eigen, whose reductions vectorise (GCC keeps a float sum serial without
+// -ffast-math); the count as a plain loop, which GCC vectorises as it is. Both in one loop with
+// 8 hand-made lanes came out slower than the two apart (GCC interleaves the lanes with shuffles).
+float MsacScore(const Plane& p, const float* x, const float* y, const float* z, int n, float t2) {
+  const Eigen::Map<const Eigen::ArrayXf> px(x, n), py(y, n), pz(z, n);
+  return (t2 - (p.a * px + p.b * py + p.c * pz + p.d).square()).max(0.0f).sum();
+}
+
+int CountInliers(const Plane& p, const float* x, const float* y, const float* z, int n, float t2) {
+  int count = 0;
+  for (int i = 0; i < n; ++i) {
+    const float r = p.a * x[i] + p.b * y[i] + p.c * z[i] + p.d;
+    count += r * r <= t2;
+  }
+  return count;
+}
+
+// The plane through three points with its normal up, or false for a (nearly) collinear sample:
+// the triangle's doubled area |n| under 1 cm^2.
+bool PlaneThrough(const Eigen::Vector3f& p0, const Eigen::Vector3f& p1, const Eigen::Vector3f& p2,
+                  Plane* plane) {
+  Eigen::Vector3f n = (p1 - p0).cross(p2 - p0);
+  const float norm = n.norm();
+  if (!(norm > 1e-4f)) return false;
+  n /= norm;
+  if (n.z() < 0.0f) n = -n;
+  *plane = {n.x(), n.y(), n.z(), -n.dot(p0)};
+  return true;
+}
+
+// Least-squares plane through the inliers of *plane (|r| <= t): their centroid and the
+// eigenvector of the smallest eigenvalue of their covariance. False if fewer than 3 inliers.
+// In float, as Eigen reductions over the 0 / 1 inlier weights in *weight (n entries), which
+// vectorise; a scalar loop over the inliers in double took 15 us per refit at 3072 points, this
+// about 3 us. The moments are central (about the weighted mean), so they do not cancel in float.
+bool RefitPlane(const float* x, const float* y, const float* z, int n, float t2, float* weight,
+                Plane* plane) {
+  for (int i = 0; i < n; ++i) {
+    const float r = plane->a * x[i] + plane->b * y[i] + plane->c * z[i] + plane->d;
+    weight[i] = r * r <= t2 ? 1.0f : 0.0f;
+  }
+  const Eigen::Map<const Eigen::ArrayXf> px(x, n), py(y, n), pz(z, n), w(weight, n);
+  const float count = w.sum();
+  if (!(count >= kSampleSize)) return false;
+  const Eigen::Vector3f mean((w * px).sum() / count, (w * py).sum() / count,
+                             (w * pz).sum() / count);
+  const auto qx = px - mean.x();
+  const auto qy = py - mean.y();
+  const auto qz = pz - mean.z();
+  Eigen::Matrix3f covariance;
+  covariance(0, 0) = (w * qx.square()).sum();
+  covariance(1, 1) = (w * qy.square()).sum();
+  covariance(2, 2) = (w * qz.square()).sum();
+  covariance(0, 1) = covariance(1, 0) = (w * qx * qy).sum();
+  covariance(0, 2) = covariance(2, 0) = (w * qx * qz).sum();
+  covariance(1, 2) = covariance(2, 1) = (w * qy * qz).sum();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> solver;
+  solver.computeDirect(covariance / count);  // eigenvalues in increasing order
+  Eigen::Vector3f normal = solver.eigenvectors().col(0);
+  if (!normal.allFinite()) return false;
+  normal.normalize();
+  if (normal.z() < 0.0f) normal = -normal;
+  *plane = {normal.x(), normal.y(), normal.z(), -normal.dot(mean)};
+  return true;
+}
+
+// The side k of the sampling grid: the smallest with ceil(W / k) * ceil(H / k) <= max_points.
+int GridStep(int width, int height, int max_points) {
+  int k = 1;
+  while (static_cast<int64_t>((width + k - 1) / k) * ((height + k - 1) / k) > max_points) ++k;
+  return k;
+}
+
+// The valid, reliable pixels of the sampling grid as base-frame points into scratch; returns
+// their number.
+int GatherPoints(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+                 const PixelGeometry& geometry, int max_points, float dl_threshold_m,
+                 RansacScratch* scratch) {
+  const int width = distance_m.cols;
+  const int height = distance_m.rows;
+  const int k = GridStep(width, height, max_points);
+  const size_t capacity = static_cast<size_t>((width + k - 1) / k) * ((height + k - 1) / k);
+  if (scratch->x.size() < capacity) {
+    scratch->x.resize(capacity);
+    scratch->y.resize(capacity);
+    scratch->z.resize(capacity);
+    scratch->weight.resize(capacity);
+  }
+  float* x = scratch->x.data();
+  float* y = scratch->y.data();
+  float* z = scratch->z.data();
+  const Eigen::Vector3f origin = geometry.origin_m.cast<float>();
+  int n = 0;
+  for (int v = (k - 1) / 2; v < height; v += k) {
+    const float* d = distance_m[v];
+    const float* dl = dl_m[v];
+    const cv::Vec3f* ray = geometry.ray[v];
+    for (int u = (k - 1) / 2; u < width; u += k) {
+      if (!(std::isfinite(d[u]) && dl[u] <= dl_threshold_m)) continue;
+      x[n] = origin.x() + ray[u][0] * d[u];
+      y[n] = origin.y() + ray[u][1] * d[u];
+      z[n] = origin.z() + ray[u][2] * d[u];
+      ++n;
+    }
+  }
+  return n;
+}
+
+// Eq. 3.5 at the inlier ratio of the best plane so far: the hypotheses enough for it.
+int IterationsFor(const RansacFloorOptions& options, int inliers, int points) {
+  const double outlier_ratio = 1.0 - static_cast<double>(inliers) / points;
+  if (!(outlier_ratio < 1.0)) return options.max_iterations;  // no inlier at all yet
+  return RansacIterations(options.success_probability, std::max(outlier_ratio, 0.0), kSampleSize);
+}
+
+// The acceptance test of a plane: normal within max_tilt_deg of vertical, height below the
+// optical centre within height_tolerance_m of z = 0, support of at least min_inliers points and
+// min_inlier_ratio of them.
+class Acceptance {
+ public:
+  Acceptance(const RansacFloorOptions& options, const Eigen::Vector3f& origin_m, int points)
+      : cos_max_tilt_(
+            static_cast<float>(std::cos(options.max_tilt_deg * std::numbers::pi / 180.0))),
+        height_tolerance_m_(static_cast<float>(options.height_tolerance_m)),
+        min_inliers_(std::max(options.min_inliers,
+                              static_cast<int>(std::ceil(options.min_inlier_ratio * points)))),
+        origin_m_(origin_m) {}
+
+  // Tilt and height only: whether the plane could be the floor, given enough support.
+  bool Admissible(const Plane& p) const {
+    return p.c >= cos_max_tilt_ && std::abs(SignedOffset(p)) <= height_tolerance_m_ * p.c;
+  }
+
+  bool Supported(int inliers) const { return inliers >= min_inliers_; }
+
+  RansacFloorFit::Reason ReasonFor(const Plane& p, int inliers) const {
+    if (inliers < 0) return RansacFloorFit::Reason::kTooFewPoints;  // no plane at all
+    if (!(p.c >= cos_max_tilt_)) return RansacFloorFit::Reason::kTilted;
+    if (!(std::abs(SignedOffset(p)) <= height_tolerance_m_ * p.c)) {
+      return RansacFloorFit::Reason::kWrongHeight;
+    }
+    if (!Supported(inliers)) return RansacFloorFit::Reason::kTooFewPoints;
+    return RansacFloorFit::Reason::kAccepted;
+  }
+
+  static float TiltRad(const Plane& p) { return std::acos(std::clamp(p.c, -1.0f, 1.0f)); }
+  // z of the plane at the optical centre's (x, y); +inf for a vertical plane, which has none.
+  float HeightM(const Plane& p) const {
+    return p.c > 0.0f ? -SignedOffset(p) / p.c : std::numeric_limits<float>::infinity();
+  }
+
+ private:
+  // a x + b y + d at the optical centre's (x, y): -c times the plane's z there.
+  float SignedOffset(const Plane& p) const {
+    return p.a * origin_m_.x() + p.b * origin_m_.y() + p.d;
+  }
+
+  float cos_max_tilt_;
+  float height_tolerance_m_;
+  int min_inliers_;
+  Eigen::Vector3f origin_m_;
+};
+
+}  // namespace
+
+std::string RansacFloorOptions::Validate() const {
+  std::ostringstream s;
+  if (!(inlier_distance_m > 0.0 && inlier_distance_m <= kMaxInlierDistance)) {
+    s << "ransac.inlier_distance_m must be in (0, " << kMaxInlierDistance << "], got "
+      << inlier_distance_m;
+  } else if (!(max_iterations >= 1 && max_iterations <= kMaxIterations)) {
+    s << "ransac.max_iterations must be in [1, " << kMaxIterations << "], got " << max_iterations;
+  } else if (!(success_probability > 0.0 && success_probability < 1.0)) {
+    s << "ransac.success_probability must be in (0, 1), got " << success_probability;
+  } else if (!(outlier_ratio >= 0.0 && outlier_ratio < 1.0)) {
+    s << "ransac.outlier_ratio must be in [0, 1), got " << outlier_ratio;
+  } else if (!(max_tilt_deg > 0.0 && max_tilt_deg < 90.0)) {
+    s << "ransac.max_tilt_deg must be in (0, 90), got " << max_tilt_deg;
+  } else if (!(height_tolerance_m > 0.0 && height_tolerance_m <= 1.0)) {
+    s << "ransac.height_tolerance_m must be in (0, 1], got " << height_tolerance_m;
+  } else if (!(max_points >= kSampleSize && max_points <= kMaxPoints)) {
+    s << "ransac.max_points must be in [" << kSampleSize << ", " << kMaxPoints << "], got "
+      << max_points;
+  } else if (!(min_inliers >= kSampleSize && min_inliers <= max_points)) {
+    s << "ransac.min_inliers must be in [" << kSampleSize << ", max_points = " << max_points
+      << "], got " << min_inliers;
+  } else if (!(min_inlier_ratio >= 0.0 && min_inlier_ratio <= 1.0)) {
+    s << "ransac.min_inlier_ratio must be in [0, 1], got " << min_inlier_ratio;
+  }
+  return s.str();
+}
+
+const char* ReasonName(RansacFloorFit::Reason reason) {
+  switch (reason) {
+    case RansacFloorFit::Reason::kAccepted:
+      return "accepted";
+    case RansacFloorFit::Reason::kTooFewPoints:
+      return "too_few_points";
+    case RansacFloorFit::Reason::kTilted:
+      return "tilted";
+    case RansacFloorFit::Reason::kWrongHeight:
+      return "wrong_height";
+  }
+  return "unknown";
+}
+
+RansacFloorFit FitFloorPlane(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+                             const PixelGeometry& geometry, const RansacFloorOptions& options,
+                             double dl_threshold_m, uint64_t stream, RansacScratch* scratch) {
+  CV_Assert(dl_m.size() == distance_m.size() && geometry.ray.size() == distance_m.size());
+  RansacFloorFit fit;
+  const int n = GatherPoints(distance_m, dl_m, geometry, options.max_points,
+                             static_cast<float>(dl_threshold_m), scratch);
+  fit.points = n;
+  if (n < options.min_inliers) return fit;  // kTooFewPoints, no hypothesis drawn
+
+  const float* x = scratch->x.data();
+  const float* y = scratch->y.data();
+  const float* z = scratch->z.data();
+  const float t = static_cast<float>(options.inlier_distance_m);
+  const float t2 = t * t;
+  const Acceptance acceptance(options, geometry.origin_m.cast<float>(), n);
+  const uint64_t key = SplitMix64(SplitMix64(options.seed, 0), stream);
+  uint64_t counter = 0;
+
+  int iterations =
+      std::min(options.max_iterations,
+               RansacIterations(options.success_probability, options.outlier_ratio, kSampleSize));
+  // The best of all hypotheses, which explains a refusal, and the best floor candidate: with
+  // mount_prior only a plane that could be accepted as the floor competes (the mount says where
+  // the floor is, so a lower level filling the view past a drop, or a table top, is not the
+  // floor however large); without it, the dominant plane is the candidate, as in the thesis.
+  Plane best_any{0.0f, 0.0f, 1.0f, 0.0f};
+  Score best_any_score;  // below any real score
+  Plane best = best_any;
+  Score best_score;
+  int it = 0;
+  for (; it < iterations; ++it) {
+    Plane hypothesis{0.0f, 0.0f, 1.0f, 0.0f};  // the nominal floor z = 0
+    if (!(options.mount_prior && it == 0)) {
+      int i[kSampleSize];
+      bool distinct = true;
+      for (int k = 0; k < kSampleSize; ++k) {
+        i[k] = UniformIndex(SplitMix64(key, counter++), n);
+        for (int j = 0; j < k; ++j) distinct &= i[j] != i[k];
+      }
+      if (!distinct || !PlaneThrough({x[i[0]], y[i[0]], z[i[0]]}, {x[i[1]], y[i[1]], z[i[1]]},
+                                     {x[i[2]], y[i[2]], z[i[2]]}, &hypothesis)) {
+        continue;  // a degenerate sample: drawn and counted, not scored
+      }
+    }
+    const bool candidate = !options.mount_prior || acceptance.Admissible(hypothesis);
+    // Once a floor candidate has the support to be accepted, the dominant plane can no longer
+    // change the outcome, and a plane that cannot be the floor need not be scored: in a cluttered
+    // view most samples hold an obstacle point and fail the tilt or height test.
+    if (!candidate && acceptance.Supported(best_score.inliers)) continue;
+    Score score;
+    if (options.msac) {
+      score.msac = MsacScore(hypothesis, x, y, z, n, t2);
+    } else {
+      score.inliers = CountInliers(hypothesis, x, y, z, n, t2);
+    }
+    const bool best_of_all = Better(score, best_any_score, options.msac);
+    const bool best_candidate = candidate && Better(score, best_score, options.msac);
+    if (score.inliers < 0 && (best_of_all || best_candidate)) {
+      score.inliers = CountInliers(hypothesis, x, y, z, n, t2);
+    }
+    if (best_of_all) {
+      best_any = hypothesis;
+      best_any_score = score;
+    }
+    if (!best_candidate) continue;
+    best = hypothesis;
+    best_score = score;
+    if (options.early_stop) {
+      iterations = std::min(iterations, IterationsFor(options, score.inliers, n));
+    }
+  }
+  fit.iterations = it;
+
+  // One refit: a second one on the refitted plane's inliers changed the accuracy of the
+  // cluttered test view by less than 0.1 % and cost another 5 us.
+  Plane refitted = best;
+  if (options.refit && best_score.inliers >= kSampleSize &&
+      RefitPlane(x, y, z, n, t2, scratch->weight.data(), &refitted) &&
+      (!options.mount_prior || acceptance.Admissible(refitted))) {
+    const Score score{MsacScore(refitted, x, y, z, n, t2), CountInliers(refitted, x, y, z, n, t2)};
+    if (!Better(best_score, score, options.msac)) {  // kept unless the refit made it worse
+      best = refitted;
+      best_score = score;
+    }
+  }
+
+  fit.reason = acceptance.ReasonFor(best, best_score.inliers);
+  if (fit.reason != RansacFloorFit::Reason::kAccepted) {
+    // No floor: report the dominant plane and why it is not the floor (kTooFewPoints when it
+    // would pass but for its support, or when every sample was degenerate).
+    best = best_any;
+    best_score = best_any_score;
+    fit.reason = acceptance.ReasonFor(best, best_score.inliers);
+    if (fit.reason == RansacFloorFit::Reason::kAccepted) {
+      fit.reason = RansacFloorFit::Reason::kTooFewPoints;  // cannot happen; be safe
+    }
+  }
+  fit.accepted = fit.reason == RansacFloorFit::Reason::kAccepted;
+  fit.plane.normal = Eigen::Vector3f(best.a, best.b, best.c);
+  fit.plane.offset = best.d;
+  fit.inliers = std::max(best_score.inliers, 0);
+  fit.tilt_rad = acceptance.TiltRad(best);
+  fit.height_m = acceptance.HeightM(best);
+  return fit;
+}
+
+std::array<int, kPixelClassCount> ClassifyFloorPlane(
+    const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m, const PixelGeometry& geometry,
+    const FloorPlane& plane, const FloorOptions& floor, const RansacFloorOptions& ransac,
+    const UncertaintyOptions& uncertainty, cv::Mat_<uint8_t>* classes) {
+  CV_Assert(dl_m.size() == distance_m.size() && geometry.ray.size() == distance_m.size());
+  classes->create(distance_m.size());
+  const Eigen::Vector3f n = plane.normal;
+  // Height of the optical centre above the plane, h0 > 0. Along a ray r the measured point's
+  // signed height is s = h0 + d_M (n . r), and the ray meets the plane at d_P = h0 / -(n . r)
+  // when n . r < 0, so d_M > d_P (1 + t) is -d_M (n . r) > h0 (1 + t): no division per pixel,
+  // and a ray with n . r >= 0 is never negative.
+  const float h0 = n.dot(geometry.origin_m.cast<float>()) + plane.offset;
+  const float negative_reliable = h0 * static_cast<float>(1.0 + floor.threshold);
+  const float negative_unreliable =
+      h0 * static_cast<float>(1.0 + std::max(floor.threshold, floor.unreliable_negative_threshold));
+  const float band = static_cast<float>(ransac.inlier_distance_m);
+  const float dl_threshold_m = static_cast<float>(uncertainty.threshold_m);
+
+  const float nx = n.x();
+  const float ny = n.y();
+  const float nz = n.z();
+
+  // Locals, not the Mat's members, for the loop bounds: the class bytes may alias anything, so
+  // GCC would reload them after every store and not vectorise.
+  int rows = distance_m.rows;
+  int cols = distance_m.cols;
+  if (distance_m.isContinuous() && dl_m.isContinuous() && geometry.ray.isContinuous() &&
+      classes->isContinuous()) {
+    cols *= rows;
+    rows = 1;
+  }
+  std::array<int, kPixelClassCount> count{};
+  for (int v = 0; v < rows; ++v) {
+    const float* d = distance_m[v];
+    const float* dl = dl_m[v];
+    const float* ray = geometry.ray[v][0].val;  // x, y, z of each pixel in turn
+    uint8_t* c = (*classes)[v];
+    for (int u = 0; u < cols; ++u) {
+      const float nr = nx * ray[3 * u] + ny * ray[3 * u + 1] + nz * ray[3 * u + 2];
+      const float depth = -d[u] * nr;  // d_M (-n . r): how far below the optical centre
+      // Comparisons written so that a NaN falls to the safe side, as in ClassifyFloorSimple:
+      // s = h0 - depth is NaN for d_M = +inf on a ray parallel to the plane, never floor.
+      const bool is_floor = h0 - depth <= band;
+      const bool unreliable = !(dl[u] <= dl_threshold_m);
+      const bool negative = ((depth > negative_reliable) & !unreliable) |
+                            ((depth > negative_unreliable) & unreliable);
+      const bool no_return = std::isnan(d[u]);
+      c[u] = (is_floor * kTestFloor) | (unreliable * kTestUnreliable) | (negative * kTestNegative) |
+             (no_return * kTestNoReturn);
+    }
+    for (int u = 0; u < cols; ++u) c[u] = ClassOfTests(c[u]);
+    CountClasses(c, cols, &count);
+  }
+  return count;
+}
+
+}  // namespace tofguard::nodes
