@@ -113,7 +113,7 @@ ProcessingOptions ReadProcessing(YamlMap m) {
       }
       for (int i = 0; i < kCameraCount; ++i) {
         if (!nodes::ParseFloorMethod(names[i], &p.floor_method[i])) {
-          f.Fail("method", "expected simple or calibrated, got '" + names[i] + "'");
+          f.Fail("method", "expected simple, calibrated or ransac, got '" + names[i] + "'");
         }
       }
     }
@@ -122,6 +122,29 @@ ProcessingOptions ReadProcessing(YamlMap m) {
     p.floor.unreliable_negative_threshold =
         f.Double("unreliable_negative_threshold", p.floor.unreliable_negative_threshold,
                  nodes::FloorOptions::kMinThreshold, nodes::FloorOptions::kMaxThreshold);
+    {
+      using R = nodes::RansacFloorOptions;
+      R& r = p.ransac;
+      YamlMap rm = f.Map("ransac");
+      r.inlier_distance_m =
+          rm.Double("inlier_distance_m", r.inlier_distance_m, 1e-4, R::kMaxInlierDistance);
+      r.max_iterations = rm.Int("max_iterations", r.max_iterations, 1, R::kMaxIterations);
+      r.success_probability =
+          rm.Double("success_probability", r.success_probability, 0.01, 0.999999);
+      r.outlier_ratio = rm.Double("outlier_ratio", r.outlier_ratio, 0.0, 0.99);
+      r.max_tilt_deg = rm.Double("max_tilt_deg", r.max_tilt_deg, 0.1, 89.0);
+      r.height_tolerance_m = rm.Double("height_tolerance_m", r.height_tolerance_m, 0.001, 1.0);
+      r.max_points = rm.Int("max_points", r.max_points, 3, R::kMaxPoints);
+      r.min_inliers = rm.Int("min_inliers", r.min_inliers, 3, R::kMaxPoints);
+      if (r.min_inliers > r.max_points) rm.Fail("min_inliers", "must not exceed max_points");
+      r.min_inlier_ratio = rm.Double("min_inlier_ratio", r.min_inlier_ratio, 0.0, 1.0);
+      r.msac = rm.Bool("msac", r.msac);
+      r.mount_prior = rm.Bool("mount_prior", r.mount_prior);
+      r.refit = rm.Bool("refit", r.refit);
+      r.early_stop = rm.Bool("early_stop", r.early_stop);
+      r.seed = static_cast<uint64_t>(rm.Int("seed", static_cast<int>(r.seed), 0, 1 << 30));
+      rm.Finish();
+    }
     f.Finish();
   }
   {
@@ -209,7 +232,7 @@ EngineOptions ReadEngine(YamlMap m) {
 
 std::string ProcessingOptions::Validate() const {
   for (const std::string& problem : {smoothing.Validate(), uncertainty.Validate(), floor.Validate(),
-                                     projection.Validate(), merge.Validate()}) {
+                                     ransac.Validate(), projection.Validate(), merge.Validate()}) {
     if (!problem.empty()) return problem;
   }
   return "";
@@ -430,7 +453,7 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   out << YAML::Key << "uncertainty" << YAML::Value << YAML::Flow << YAML::BeginMap;
   Pair(out, "threshold_m", p.uncertainty.threshold_m);
   out << YAML::EndMap;
-  out << YAML::Key << "floor" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "floor" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "method" << YAML::Value;
   if (std::all_of(p.floor_method.begin(), p.floor_method.end(),
                   [&](nodes::FloorMethod m) { return m == p.floor_method[0]; })) {
@@ -442,6 +465,25 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   }
   Pair(out, "threshold", p.floor.threshold);
   Pair(out, "unreliable_negative_threshold", p.floor.unreliable_negative_threshold);
+  {
+    const nodes::RansacFloorOptions& r = p.ransac;
+    out << YAML::Key << "ransac" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    Pair(out, "inlier_distance_m", r.inlier_distance_m);
+    Pair(out, "max_iterations", r.max_iterations);
+    Pair(out, "success_probability", r.success_probability);
+    Pair(out, "outlier_ratio", r.outlier_ratio);
+    Pair(out, "max_tilt_deg", r.max_tilt_deg);
+    Pair(out, "height_tolerance_m", r.height_tolerance_m);
+    Pair(out, "max_points", r.max_points);
+    Pair(out, "min_inliers", r.min_inliers);
+    Pair(out, "min_inlier_ratio", r.min_inlier_ratio);
+    Pair(out, "msac", r.msac);
+    Pair(out, "mount_prior", r.mount_prior);
+    Pair(out, "refit", r.refit);
+    Pair(out, "early_stop", r.early_stop);
+    Pair(out, "seed", static_cast<int>(r.seed));
+    out << YAML::EndMap;
+  }
   out << YAML::EndMap;
   out << YAML::Key << "projection" << YAML::Value << YAML::Flow << YAML::BeginMap;
   Pair(out, "max_height_m", p.projection.max_height_m);

@@ -31,6 +31,7 @@ struct ProcessingOptions {
   // The floor test per camera (config: processing.floor.method, one name for both cameras or a
   // list of one per camera).
   std::array<nodes::FloorMethod, kCameraCount> floor_method{};
+  nodes::RansacFloorOptions ransac;  // config: processing.floor.ransac
   nodes::ProjectionOptions projection;
   nodes::MergeOptions merge;
   nodes::SpeedGovernorOptions speed;

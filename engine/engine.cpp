@@ -99,6 +99,7 @@ struct Engine::Graph {
   std::atomic<uint64_t> step_failures{0};
   std::atomic<bool> logged_step_failure{false};
   std::atomic<uint64_t> overlapped_frames{0};
+  std::array<std::atomic<uint64_t>, kCameraCount> floor_fallbacks{};
   std::atomic<bool> logged_camera_failure{false};
   std::atomic<bool> logged_laser_failure{false};
 };
@@ -255,14 +256,24 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
                 nodes::FloorReference reference;
                 reference.geometry = &graph_->geometry[i];
                 if (s.floor[i]) reference.calibrated_range_m = &s.floor[i]->expected_range_m;
-                r.class_count =
+                // The sampler's stream: the same cycle and camera draw the same samples on any
+                // thread, so runs stay deterministic.
+                const uint64_t stream = s.cycle * 16 + static_cast<uint64_t>(i);
+                const nodes::FloorOutcome outcome =
                     nodes::ClassifyFloor(s.options.floor_method[i], r.distance_m, r.dl_m, reference,
-                                         s.options.floor, s.options.uncertainty, &r.classes)
-                        .class_count;
+                                         s.options.floor, s.options.ransac, s.options.uncertainty,
+                                         stream, &s.ransac_scratch[i], &r.classes);
+                r.class_count = outcome.class_count;
+                r.floor_fallback = outcome.fell_back;
+                s.floor_fit[i] = outcome.fit;
+                if (outcome.fell_back) {
+                  graph_->floor_fallbacks[i].fetch_add(1, std::memory_order_relaxed);
+                }
               });
             }
             if (!s.frame_ok[i]) {
               r.class_count = {};
+              r.floor_fallback = false;
               r.classes.setTo(static_cast<uint8_t>(PixelClass::kNoReturn));
             }
             return t;
@@ -602,6 +613,7 @@ void Engine::ResetStats() {
   graph_->acquire_failures.store(0);
   graph_->step_failures.store(0);
   graph_->overlapped_frames.store(0);
+  for (auto& f : graph_->floor_fallbacks) f.store(0);
 }
 
 RunStats Engine::Stats() const {
@@ -615,6 +627,7 @@ RunStats Engine::Stats() const {
   s.acquire_failures = graph_->acquire_failures.load();
   s.step_failures = graph_->step_failures.load();
   s.overlapped_frames = graph_->overlapped_frames.load();
+  for (int i = 0; i < kCameraCount; ++i) s.floor_fallbacks[i] = graph_->floor_fallbacks[i].load();
   s.rate_hz = s.wall_s > 0.0 ? s.cycles / s.wall_s : 0.0;
   s.latency = latency_.Summary();
   s.max_speed_mps = nodes::MaxSafeSpeed(chain_.period_s() + s.latency.p99_s,

@@ -51,6 +51,8 @@ struct CycleSlot {
   std::array<bool, kCameraCount> frame_ok{};
   std::array<CameraResult, kCameraCount> results;
   std::array<nodes::SmoothingScratch, kCameraCount> smoothing_scratch;
+  std::array<nodes::RansacScratch, kCameraCount> ransac_scratch;
+  std::array<nodes::RansacFloorFit, kCameraCount> floor_fit;  // kRansac: the plane fit
   LaserScan laser;
   bool laser_ok = false;
   GroundTruth truth;
@@ -91,6 +93,9 @@ struct RunStats {
   uint64_t acquire_failures = 0;   // sensor delivered nothing usable
   uint64_t step_failures = 0;      // a processing step threw (its camera's sector was blocked)
   uint64_t overlapped_frames = 0;  // frames flagged with exposure overlap
+  // Frames per camera whose RANSAC floor plane was refused (tilted, at the wrong height, too
+  // little support), so that the simple distance test classified them instead.
+  std::array<uint64_t, kCameraCount> floor_fallbacks{};
   int max_in_flight_seen = 0;
   double wall_s = 0.0;
   double rate_hz = 0.0;

@@ -150,6 +150,7 @@ nlohmann::json SummaryJson(const RunSummary& s) {
       {"acquire_failures", s.stats.acquire_failures},
       {"step_failures", s.stats.step_failures},
       {"overlapped_frames", s.stats.overlapped_frames},
+      {"floor_fallbacks", s.stats.floor_fallbacks},
       {"max_in_flight_seen", s.stats.max_in_flight_seen},
       {"wall_s", s.stats.wall_s},
       {"rate_hz", s.stats.rate_hz},
@@ -177,6 +178,10 @@ void PrintSummary(const RunSummary& s, std::ostream& out) {
   out << "  floor test";
   for (const std::string& m : s.floor_methods) out << " " << m;
   if (!s.floor_model.empty()) out << "  (floor model: " << s.floor_model << ")";
+  if (s.stats.floor_fallbacks[0] + s.stats.floor_fallbacks[1] > 0) {
+    out << "  RANSAC plane refused, simple distance used: " << s.stats.floor_fallbacks[0] << " / "
+        << s.stats.floor_fallbacks[1] << " frames";
+  }
   out << "\n";
   out << std::setprecision(1) << "  cycles " << st.cycles << "  dropped " << st.dropped
       << "  acquire failures " << st.acquire_failures << "  step failures " << st.step_failures

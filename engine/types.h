@@ -76,6 +76,9 @@ struct CameraResult {
   cv::Mat_<uint8_t> classes;        // PixelClass per pixel
   std::vector<float> beam_range_m;  // nearest ToF obstacle per laser beam, +inf = none
   std::array<int, kPixelClassCount> class_count{};  // pixels per PixelClass
+  // The configured floor test could not be used for this frame (a refused RANSAC plane) and the
+  // simple distance test classified it instead.
+  bool floor_fallback = false;
 };
 
 // Ground truth of the simulator for one cycle: per laser beam, the range from the laser

@@ -10,12 +10,14 @@ const char* FloorMethodName(FloorMethod method) {
       return "simple";
     case FloorMethod::kCalibrated:
       return "calibrated";
+    case FloorMethod::kRansac:
+      return "ransac";
   }
   return "?";
 }
 
 bool ParseFloorMethod(const std::string& name, FloorMethod* method) {
-  for (FloorMethod m : {FloorMethod::kSimple, FloorMethod::kCalibrated}) {
+  for (FloorMethod m : {FloorMethod::kSimple, FloorMethod::kCalibrated, FloorMethod::kRansac}) {
     if (name == FloorMethodName(m)) {
       *method = m;
       return true;
@@ -26,8 +28,9 @@ bool ParseFloorMethod(const std::string& name, FloorMethod* method) {
 
 FloorOutcome ClassifyFloor(FloorMethod method, const cv::Mat_<float>& distance_m,
                            const cv::Mat_<float>& dl_m, const FloorReference& reference,
-                           const FloorOptions& floor, const UncertaintyOptions& uncertainty,
-                           cv::Mat_<uint8_t>* classes) {
+                           const FloorOptions& floor, const RansacFloorOptions& ransac,
+                           const UncertaintyOptions& uncertainty, uint64_t stream,
+                           RansacScratch* scratch, cv::Mat_<uint8_t>* classes) {
   if (reference.geometry == nullptr) throw std::invalid_argument("ClassifyFloor: no geometry");
   FloorOutcome out;
   out.used = method;
@@ -42,6 +45,21 @@ FloorOutcome ClassifyFloor(FloorMethod method, const cv::Mat_<float>& distance_m
       }
       out.class_count = ClassifyFloorSimple(distance_m, dl_m, *reference.calibrated_range_m, floor,
                                             uncertainty, classes);
+      break;
+    case FloorMethod::kRansac:
+      out.fit = FitFloorPlane(distance_m, dl_m, *reference.geometry, ransac,
+                              uncertainty.threshold_m, stream, scratch);
+      if (out.fit.accepted) {
+        out.class_count = ClassifyFloorPlane(distance_m, dl_m, *reference.geometry, out.fit.plane,
+                                             floor, ransac, uncertainty, classes);
+      } else {
+        // Not the floor where the mount says it is (a table top filling the view): this frame
+        // is classified by the simple distance test instead, and the caller counts it.
+        out.used = FloorMethod::kSimple;
+        out.fell_back = true;
+        out.class_count = ClassifyFloorSimple(distance_m, dl_m, reference.geometry->floor_range_m,
+                                              floor, uncertainty, classes);
+      }
       break;
   }
   return out;

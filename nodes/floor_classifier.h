@@ -14,13 +14,14 @@
 #include "engine/robot_model.h"
 #include "engine/types.h"
 #include "nodes/floor_simple.h"
+#include "nodes/ransac_floor.h"
 #include "nodes/uncertainty.h"
 
 namespace tofguard::nodes {
 
-enum class FloorMethod : uint8_t { kSimple, kCalibrated };
+enum class FloorMethod : uint8_t { kSimple, kCalibrated, kRansac };
 
-// "simple", "calibrated" (the config file's names).
+// "simple", "calibrated", "ransac" (the config file's names).
 const char* FloorMethodName(FloorMethod method);
 // Sets *method and returns true for one of FloorMethodName's names; false otherwise.
 bool ParseFloorMethod(const std::string& name, FloorMethod* method);
@@ -35,14 +36,25 @@ struct FloorReference {
 struct FloorOutcome {
   std::array<int, kPixelClassCount> class_count{};
   FloorMethod used = FloorMethod::kSimple;  // the method that classified this frame
+  // RANSAC only: the fit, and whether it was refused so that simple distance classified the
+  // frame instead (used = kSimple).
+  RansacFloorFit fit;
+  bool fell_back = false;
 };
 
-// Classifies distance_m (smoothed) with dl_m into *classes by `method`. kCalibrated without a
-// calibrated range throws std::invalid_argument (the engine refuses that configuration before a
-// cycle runs). Thread-safe for distinct outputs.
+// Classifies distance_m (smoothed) with dl_m into *classes by `method`:
+//   - kSimple: ClassifyFloorSimple against the mount geometry's d_T;
+//   - kCalibrated: ClassifyFloorSimple against the calibrated d_T; without one it throws
+//     std::invalid_argument (the engine refuses that configuration before a cycle runs);
+//   - kRansac: FitFloorPlane (sampler stream `stream`, buffers in *scratch) and, if the plane is
+//     accepted, ClassifyFloorPlane against it; a refused plane (tilted, at the wrong height, too
+//     little support: a table top filling the view is not the floor) falls back to kSimple for
+//     this frame, and says so.
+// Thread-safe for distinct outputs and scratch.
 FloorOutcome ClassifyFloor(FloorMethod method, const cv::Mat_<float>& distance_m,
                            const cv::Mat_<float>& dl_m, const FloorReference& reference,
-                           const FloorOptions& floor, const UncertaintyOptions& uncertainty,
-                           cv::Mat_<uint8_t>* classes);
+                           const FloorOptions& floor, const RansacFloorOptions& ransac,
+                           const UncertaintyOptions& uncertainty, uint64_t stream,
+                           RansacScratch* scratch, cv::Mat_<uint8_t>* classes);
 
 }  // namespace tofguard::nodes

@@ -1,6 +1,7 @@
 #include "nodes/ransac_iterations.h"
 
 #include <cmath>
+#include <limits>
 
 namespace tofguard::nodes {
 
@@ -11,7 +12,12 @@ int RansacIterations(double success_probability, double outlier_ratio, int sampl
   }
   const double clean_sample = std::pow(1.0 - outlier_ratio, sample_size);
   if (clean_sample >= 1.0) return 1;
-  const double n = std::log(1.0 - success_probability) / std::log(1.0 - clean_sample);
+  // log1p: for a nearly hopeless sample (few inliers) 1 - clean_sample rounds to 1 and log to 0.
+  const double n = std::log(1.0 - success_probability) / std::log1p(-clean_sample);
+  // Saturated: a count beyond int (or +inf when clean_sample underflows) is "never enough".
+  if (!(n < static_cast<double>(std::numeric_limits<int>::max()))) {
+    return std::numeric_limits<int>::max();
+  }
   return static_cast<int>(std::ceil(n));
 }
 

@@ -113,7 +113,7 @@ void SizeSeparableBuffers(cv::Size size, int radius, SmoothingScratch* scratch) 
 template <int kKernel, bool kBox>
 inline void VerticalRow(const float* __restrict h_dm, const float* __restrict h_m, int stride,
                         const std::array<float, kKernel>& w, const float* d, const float* dl,
-                        float dl_threshold_m, int cols, float* o) {
+                        float dl_threshold_m, int cols, float* o, float* __restrict den_out) {
   for (int u = 0; u < cols; ++u) {
     float num = 0.0f;
     float den = 0.0f;
@@ -125,6 +125,71 @@ inline void VerticalRow(const float* __restrict h_dm, const float* __restrict h_
     // A valid pixel always counts itself, so its den is positive; an invalid one keeps its input
     // value.
     o[u] = BitSelect(ValidMask(d[u], dl[u], dl_threshold_m), num / den, d[u]);
+    den_out[u] = den;
+  }
+}
+
+// Recomputes, for the valid pixels whose window was cut (den below the full window's weight:
+// the image border or an invalid neighbour), the filter as a local plane: the weighted
+// least-squares fit d = a + b dx + c dy over the valid neighbours, evaluated at the pixel (a),
+// clamped to the smallest and largest of their distances. On a floor the range grows steadily
+// from row to row, and a one-sided mean pulls the pixel toward its nearer (or farther) side: at
+// the far edge of the view the 5 x 5 mean read 2 cm short, which a 1 cm RANSAC band calls an
+// obstacle. A plane follows any linear gradient, so the cut windows are as unbiased as the full
+// ones (where the full, symmetric window's mean is the same plane's value); where the
+// neighbours are too few or in a line to fix a plane, the mean stays. `padded` holds the valid
+// input distances, NaN elsewhere and in its border of kKernel / 2.
+constexpr double kMaxNoiseRatio = 3.0;
+
+template <int kKernel, bool kBox>
+void PlaneFitCutWindows(const cv::Mat_<float>& padded, const cv::Mat_<float>& den,
+                        const std::array<float, kKernel>& w, float full_den, cv::Mat_<float>* out) {
+  constexpr int kRadius = kKernel / 2;
+  const int stride = static_cast<int>(padded.step1());
+  for (int v = 0; v < den.rows; ++v) {
+    const float* den_row = den[v];
+    float* o = (*out)[v];
+    for (int u = 0; u < den.cols; ++u) {
+      const float* c = padded[v + kRadius] + kRadius + u;
+      if (den_row[u] >= full_den || std::isnan(*c)) continue;
+      // Moments of the weights and of the distances (relative to the pixel's, for precision).
+      double s = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0, sd = 0, sxd = 0, syd = 0;
+      float lo = *c;
+      float hi = *c;
+      for (int dy = -kRadius; dy <= kRadius; ++dy) {
+        for (int dx = -kRadius; dx <= kRadius; ++dx) {
+          const float d = c[dy * stride + dx];
+          if (std::isnan(d)) continue;
+          const double weight = kBox ? 1.0 : double{w[dy + kRadius]} * w[dx + kRadius];
+          const double r = d - *c;
+          s += weight;
+          sx += weight * dx;
+          sy += weight * dy;
+          sxx += weight * dx * dx;
+          syy += weight * dy * dy;
+          sxy += weight * dx * dy;
+          sd += weight * r;
+          sxd += weight * dx * r;
+          syd += weight * dy * r;
+          lo = std::min(lo, d);
+          hi = std::max(hi, d);
+        }
+      }
+      // Solve [s sx sy; sx sxx sxy; sy sxy syy] (a b c)' = (sd sxd syd)' for a by Cramer's rule.
+      const double det =
+          s * (sxx * syy - sxy * sxy) - sx * (sx * syy - sxy * sy) + sy * (sx * sxy - sxx * sy);
+      if (!(std::abs(det) > 1e-6 * s * s * s)) continue;  // degenerate: keep the mean
+      // The plane's value at the pixel has (sxx syy - sxy^2) / det times the variance of one
+      // reading (for equal weights), the mean 1 / s times: an extrapolation from a lopsided
+      // window (an image corner, a pixel between holes) can be several times noisier than the
+      // mean. Beyond kMaxNoiseRatio times, keep the mean and its bias.
+      const double plane_variance = (sxx * syy - sxy * sxy) / det;
+      if (plane_variance * s > kMaxNoiseRatio) continue;
+      const double det_a = sd * (sxx * syy - sxy * sxy) - sx * (sxd * syy - sxy * syd) +
+                           sy * (sxd * sxy - sxx * syd);
+      const float plane = static_cast<float>(*c + det_a / det);
+      o[u] = std::clamp(plane, lo, hi);
+    }
   }
 }
 
@@ -143,6 +208,9 @@ void SeparableMean(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_
   const int rows = distance_m.rows;
   const int cols = distance_m.cols;
   SizeSeparableBuffers(distance_m.size(), kRadius, scratch);
+  // For the cut windows, taken before *out is written (it may be distance_m).
+  FillPadded(distance_m, dl_m, dl_threshold_m, kRadius, scratch);
+  scratch->den.create(distance_m.size());
   std::array<float, kKernel> w;
   std::copy(scratch->weights.begin(), scratch->weights.begin() + kKernel, w.begin());
   float* row_dm = scratch->row_dm[0] + kRadius;
@@ -175,8 +243,13 @@ void SeparableMean(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_
   for (int v = 0; v < rows; ++v) {
     // The window of row v starts at image row v - r, padded row v.
     VerticalRow<kKernel, kBox>(scratch->sum_dm[v], scratch->sum_m[v], stride, w, distance_m[v],
-                               dl_m[v], dl_threshold_m, cols, (*out)[v]);
+                               dl_m[v], dl_threshold_m, cols, (*out)[v], scratch->den[v]);
   }
+  float w_sum = 0.0f;
+  for (float x : w) w_sum += x;
+  // Float sums of the same weights in another order may differ in the last bits.
+  const float full_den = w_sum * w_sum * (1.0f - 1e-5f);
+  PlaneFitCutWindows<kKernel, kBox>(scratch->padded, scratch->den, w, full_den, out);
 }
 
 // A selection network for the median: Batcher's odd-even merge sort (1968) on kN wires, in its

@@ -46,6 +46,9 @@ struct SmoothingScratch {
   cv::Mat_<float> row_dm, row_m;
   cv::Mat_<float> sum_dm, sum_m;
   int sums_radius = -1;
+  // Mean and Gaussian: the weight K * m each pixel's window had (below the full window's where
+  // it was cut), and the valid distances in `padded` for recomputing those pixels.
+  cv::Mat_<float> den;
   // The 1-D filter weights K, kernel values, for weights_kind / weights_kernel /
   // weights_sigma_px (recomputed when those change).
   std::array<float, 7> weights{};
@@ -59,7 +62,14 @@ struct SmoothingScratch {
 //     the filter of its VALID neighbours only: for mean and Gaussian the normalised convolution
 //     (K * (d * m)) / (K * m), m = 1 where valid and 0 elsewhere, K the box or OpenCV's
 //     Gaussian kernel (cv::getGaussianKernel, sigma_y = sigma_x), i.e. sum(w * d) / sum(w) over
-//     the valid neighbours, computed as two 1-D passes; for the median the median of their
+//     the valid neighbours, computed as two 1-D passes. Where the window is cut (within
+//     kernel / 2 of the image border, or next to an invalid pixel), the pixel becomes instead
+//     the value at the pixel of the weighted least-squares plane d = a + b dx + c dy through
+//     its valid neighbours, clamped to their smallest and largest distance (the mean where
+//     they cannot fix a plane). A one-sided mean would pull the pixel toward one side of the
+//     range gradient (a floor's range grows by 2 cm per row at the far edge of the view), and
+//     that bias reads as an obstacle or a dip; the plane follows any linear gradient. For
+//     the median the median of their
 //     distances (for an even count the lower of the two middle ones, the nearer reading, so
 //     that the result is always one of the measured distances). Neighbours outside the image do
 //     not count, as with OpenCV's BORDER_CONSTANT 0 applied to both d * m and m. The pixel

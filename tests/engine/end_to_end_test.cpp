@@ -6,6 +6,7 @@
 #include "engine/engine.h"
 #include "engine/run.h"
 #include "engine/scoring.h"
+#include "hw/scene.h"
 #include "nodes/speed_governor.h"
 
 namespace tofguard::engine {
@@ -55,8 +56,12 @@ struct SimulatedRun {
   std::unique_ptr<Engine> engine;
 };
 
+// Runs the default robot with `method` as its floor test, in the thesis preset made for it:
+// set A (450 us, dL 0.4) for the simple and calibrated tests, set C (1500 us, dL 0.25, 1 cm
+// inlier band) for RANSAC.
 BeamStats RunScene(const std::string& scene, int cycles, const std::string& method = "") {
   std::vector<std::string> settings;
+  if (method == "ransac") settings.push_back("preset=C");
   if (!method.empty()) settings.push_back("floor.method=" + method);
   SimulatedRun run(LoadRobotConfig("", settings), LoadScene(Scene(scene)));
   Engine& engine = *run.engine;
@@ -68,7 +73,8 @@ BeamStats RunScene(const std::string& scene, int cycles, const std::string& meth
 
 // Every floor method, on the default robot otherwise.
 class EveryFloorMethod : public testing::TestWithParam<std::string> {};
-INSTANTIATE_TEST_SUITE_P(EndToEndTest, EveryFloorMethod, testing::Values("simple", "calibrated"));
+INSTANTIATE_TEST_SUITE_P(EndToEndTest, EveryFloorMethod,
+                         testing::Values("simple", "calibrated", "ransac"));
 
 TEST_P(EveryFloorMethod, FindsTheBoxInFrontOfTheLeftCameraAtTheRightBeamsAndRange) {
   const BeamStats s = RunScene("box_left", 50, GetParam());
@@ -96,15 +102,21 @@ TEST_P(EveryFloorMethod, SeesNoObstacleOnTheFlatFloor) {
   const BeamStats s = RunScene("flat_floor", 100, GetParam());
   int false_beams = 0;
   for (int n : s.tof) false_beams += n;
-  EXPECT_EQ(false_beams, 0);
-  EXPECT_EQ(s.score.false_obstacle, 0u);
+  // The window tests see nothing on an empty floor. RANSAC's absolute 1 cm band (set C) is
+  // within about 3 sigma of the smoothed floor's height noise near the image corners, where the
+  // smoothing window is cut: the thesis saw "few false points" too. Its budget: 1 % of the beams.
+  const int budget = GetParam() == std::string("ransac") ? 361 : 0;
+  EXPECT_LE(false_beams, budget);
+  EXPECT_LE(s.score.false_obstacle, static_cast<uint64_t>(budget));
 }
 
 TEST_P(EveryFloorMethod, ReportsStairsDownNearTheEdgeNotAtTheFarFloor) {
+  // The first step down is 20 cm ahead of the robot's front (x = 0.45 m); a hit is a scan range
+  // within 5 cm of that edge on the beam (DetectionScore), not at the far floor seen past it.
   const BeamStats s = RunScene("stairs", 30, GetParam());
   EXPECT_GT(s.score.hazard_beams, 0u);
-  EXPECT_GT(static_cast<double>(s.score.hit) / s.score.hazard_beams, 0.8);
-  EXPECT_LT(s.score.mean_error_m(), 0.05);
+  EXPECT_GT(static_cast<double>(s.score.hit) / s.score.hazard_beams, 0.95);
+  EXPECT_LT(s.score.mean_error_m(), 0.03);
 }
 
 }  // namespace
@@ -131,6 +143,33 @@ std::vector<float> RecordRun(int threads, int max_in_flight) {
   engine.AddSink(&recorder);
   engine.Run(20);
   return recorder.ranges;
+}
+
+// The thesis's fatal RANSAC case: a flat surface that is not the floor fills the view (a low
+// table top 5 cm ahead of the robot). Its plane is refused for its height, the frame falls back
+// to the simple distance test (counted), and the table is an obstacle, not free floor.
+TEST(EndToEndTest, RansacRefusesATableTopFillingTheViewAndFallsBack) {
+  const auto scene = std::make_shared<const hw::Scene>(hw::ParseScene(
+      "name: table_top\n"
+      "boxes:\n"
+      "  - {x_m: 0.9, y_m: 0.0, size_x_m: 1.3, size_y_m: 1.6, height_m: 0.15, reflectivity: 0.5}\n",
+      "table_top.yaml"));
+  SimulatedRun run(LoadRobotConfig("", {"preset=C"}), scene);
+  BeamStats stats;
+  run.engine->AddSink(&stats);
+  run.engine->Run(10);
+  const RunStats s = run.engine->Stats();
+  EXPECT_EQ(s.floor_fallbacks[0], 10u);
+  EXPECT_EQ(s.floor_fallbacks[1], 10u);
+  // Straight ahead, where both cameras look at the table, every scan reports an obstacle.
+  const LaserConfig laser = LoadRobotConfig("").laser;
+  int ahead = 0;
+  for (size_t i = 0; i < stats.tof.size(); ++i) {
+    if (std::abs(laser.BeamAngle(static_cast<int>(i))) > 15.0 * M_PI / 180.0) continue;
+    ++ahead;
+    EXPECT_EQ(stats.tof[i], 10) << "beam " << i;
+  }
+  EXPECT_GT(ahead, 50);
 }
 
 TEST(EndToEndTest, EveryScanCarriesTheSpeedLimitForItsOwnReactionTime) {

@@ -20,7 +20,7 @@ using ::testing::HasSubstr;
 using nodes::FloorMethod;
 
 TEST(PresetTest, TheThesisSetsAreBuiltIn) {
-  EXPECT_THAT(PresetNames(), testing::IsSupersetOf({"A", "B", "drive"}));
+  EXPECT_THAT(PresetNames(), testing::IsSupersetOf({"A", "B", "C", "drive"}));
 }
 
 TEST(PresetTest, TheDefaultRobotRunsSetA) {
@@ -41,6 +41,19 @@ TEST(PresetTest, SetBSetsTheLongIntegrationAndTheNarrowWindow) {
   for (FloorMethod m : c.processing.floor_method) EXPECT_EQ(m, FloorMethod::kCalibrated);
   // What the preset does not set keeps the robot's value.
   EXPECT_DOUBLE_EQ(c.processing.merge.laser_blocked_range_m, 0.05);
+}
+
+TEST(PresetTest, SetCIsTheRansacPlaneWithTheThesisBand) {
+  const RobotConfig c = LoadRobotConfig("", {"preset=C"});
+  for (FloorMethod m : c.processing.floor_method) EXPECT_EQ(m, FloorMethod::kRansac);
+  for (const CameraConfig& cam : c.cameras) EXPECT_DOUBLE_EQ(cam.integration_s, 1500e-6);
+  EXPECT_DOUBLE_EQ(c.processing.uncertainty.threshold_m, 0.25);
+  EXPECT_DOUBLE_EQ(c.processing.ransac.inlier_distance_m, 0.01);
+  EXPECT_EQ(c.processing.ransac.max_iterations, 50);
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.ransac.max_iterations=0"}); }),
+              HasSubstr("processing.floor.ransac.max_iterations: value 0 is out of range"));
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.ransac.msac=maybe"}); }),
+              HasSubstr("processing.floor.ransac.msac"));
 }
 
 TEST(PresetTest, TheRobotConfigAndSetOverrideThePreset) {

@@ -117,11 +117,12 @@ TEST(CalibratedFloorTest, RemovesASystematicErrorTheSimpleTestTakesForObstacles)
   const cv::Mat_<float> dl(frame.size(), 0.1f);
   FloorReference reference{&geometry, &calibrated};
   cv::Mat_<uint8_t> classes;
+  RansacScratch scratch;
   const FloorOutcome simple =
-      ClassifyFloor(FloorMethod::kSimple, frame, dl, reference, {}, {}, &classes);
+      ClassifyFloor(FloorMethod::kSimple, frame, dl, reference, {}, {}, {}, 0, &scratch, &classes);
   EXPECT_GT(simple.class_count[static_cast<int>(PixelClass::kObstacle)], 64 * 48 * 9 / 10);
-  const FloorOutcome calib =
-      ClassifyFloor(FloorMethod::kCalibrated, frame, dl, reference, {}, {}, &classes);
+  const FloorOutcome calib = ClassifyFloor(FloorMethod::kCalibrated, frame, dl, reference, {}, {},
+                                           {}, 0, &scratch, &classes);
   EXPECT_EQ(calib.used, FloorMethod::kCalibrated);
   EXPECT_EQ(calib.class_count[static_cast<int>(PixelClass::kObstacle)], 1);
   EXPECT_EQ(calib.class_count[static_cast<int>(PixelClass::kNegative)], 1);
@@ -140,13 +141,14 @@ TEST(CalibratedFloorTest, RefusesToClassifyWithoutAModel) {
   const cv::Mat_<float> frame = geometry.floor_range_m.clone();
   const cv::Mat_<float> dl(frame.size(), 0.1f);
   cv::Mat_<uint8_t> classes;
+  RansacScratch scratch;
   EXPECT_THROW(ClassifyFloor(FloorMethod::kCalibrated, frame, dl,
-                             FloorReference{&geometry, nullptr}, {}, {}, &classes),
+                             FloorReference{&geometry, nullptr}, {}, {}, {}, 0, &scratch, &classes),
                std::invalid_argument);
 }
 
 TEST(FloorMethodTest, NamesRoundTrip) {
-  for (FloorMethod m : {FloorMethod::kSimple, FloorMethod::kCalibrated}) {
+  for (FloorMethod m : {FloorMethod::kSimple, FloorMethod::kCalibrated, FloorMethod::kRansac}) {
     FloorMethod back = FloorMethod::kSimple;
     ASSERT_TRUE(ParseFloorMethod(FloorMethodName(m), &back));
     EXPECT_EQ(back, m);

@@ -252,7 +252,9 @@ TEST(RansacFloorTest, FloorAFewCentimetresOffTheMountHeightIsFollowed) {
   w.ground_offset = -0.02;  // z = 0.02
   const Frame f = MakeFrame(w, g, 11);
   const RansacFloorFit fit = Fit(f, g);
-  ASSERT_TRUE(fit.accepted) << ReasonName(fit.reason);
+  ASSERT_TRUE(fit.accepted) << ReasonName(fit.reason) << " it " << fit.iterations << " in "
+                            << fit.inliers << " of " << fit.points << " h " << fit.height_m
+                            << " tilt " << fit.tilt_rad;
   EXPECT_NEAR(fit.height_m, 0.02, 0.003);
   cv::Mat_<uint8_t> classes;
   const auto count = Classify(f, g, fit.plane, &classes);

@@ -1,5 +1,7 @@
 #include "nodes/ransac_iterations.h"
 
+#include <limits>
+
 #include <gtest/gtest.h>
 
 namespace tofguard::nodes {
@@ -30,6 +32,20 @@ TEST(RansacIterationsTest, NoOutliersNeedOneSampleAndBadInputsAreRefused) {
   EXPECT_EQ(RansacIterations(1.0, 0.3, 3), -1);
   EXPECT_EQ(RansacIterations(0.99, 1.0, 3), -1);
   EXPECT_EQ(RansacIterations(0.99, 0.3, 0), -1);
+}
+
+}  // namespace
+}  // namespace tofguard::nodes
+
+namespace tofguard::nodes {
+namespace {
+
+// A hypothesis with a handful of inliers among thousands of points asks for more iterations
+// than an int holds: saturated, never an overflow (which once stopped a fit after one try).
+TEST(RansacIterationsTest, AlmostAllOutliersSaturateInsteadOfOverflowing) {
+  EXPECT_EQ(RansacIterations(0.99, 1.0 - 2.0 / 2923.0, 3), std::numeric_limits<int>::max());
+  EXPECT_EQ(RansacIterations(0.99, 1.0 - 1e-9, 3), std::numeric_limits<int>::max());
+  EXPECT_GT(RansacIterations(0.99, 0.99, 3), 4'000'000);
 }
 
 }  // namespace

@@ -69,17 +69,51 @@ TEST(SmoothingTest, AHoleStaysAHole) {
   }
 }
 
-TEST(SmoothingTest, AValidPixelNextToAHoleIsTheMeanOfItsValidNeighboursOnly) {
+TEST(SmoothingTest, AValidPixelNextToAHoleIsComputedFromItsValidNeighboursOnly) {
   // The top-left pixel's 3 x 3 window holds, inside the image, itself, a hole and two valid
-  // neighbours: (1.00 + 1.02 + 1.04) / 3 = 1.02, not the mean over four or nine pixels.
+  // neighbours: 1.00 and 1.04 around 1.02 on the diagonal, 1.02 below it. The window is cut, so
+  // the pixel is the plane through the valid neighbours at the pixel, within their range.
   const cv::Mat_<float> d = Image(3, 3,
                                   {1.00f, kNaN, 1.20f,   //
                                    1.02f, 1.04f, 1.20f,  //
                                    1.20f, 1.20f, 1.20f});
   const cv::Mat_<float> out = Smooth(d, AllReliable(d), Options(Kind::kMean, 3));
-  EXPECT_NEAR(out(0, 0), 1.02f, 1e-6);
-  // The centre sees all but the hole: (1.00 + 1.20 + 1.02 + 1.04 + 1.20 * 4) / 8 = 1.1325.
-  EXPECT_NEAR(out(1, 1), 1.1325f, 1e-6);
+  EXPECT_GE(out(0, 0), 1.00f);
+  EXPECT_LE(out(0, 0), 1.04f);
+  EXPECT_TRUE(std::isnan(out(0, 1)));
+}
+
+// On a floor the range grows steadily across the image. A mean over a window cut by the image
+// border or a hole would pull the pixel toward one side of that gradient; a 1 cm RANSAC band
+// then sees the bias as an obstacle. The cut windows follow the gradient exactly.
+TEST(SmoothingTest, CutWindowsAtBordersAndHolesFollowALinearGradient) {
+  cv::Mat_<float> d(12, 16);
+  for (int v = 0; v < d.rows; ++v) {
+    for (int u = 0; u < d.cols; ++u) d(v, u) = 0.6f + 0.02f * v + 0.005f * u;
+  }
+  d(5, 7) = kNaN;
+  d(6, 7) = kNaN;
+  for (const Kind kind : {Kind::kMean, Kind::kGaussian}) {
+    for (const int k : kKernels) {
+      const cv::Mat_<float> out = Smooth(d, AllReliable(d), Options(kind, k));
+      for (int v = 0; v < d.rows; ++v) {
+        for (int u = 0; u < d.cols; ++u) {
+          if (std::isnan(d(v, u))) {
+            EXPECT_TRUE(std::isnan(out(v, u)));
+            continue;
+          }
+          // Where the lopsided window would make the plane too noisy (image corners for the
+          // larger kernels) the mean stays; everywhere else, no bias.
+          const bool corner =
+              (v < k / 2 || v >= d.rows - k / 2) && (u < k / 2 || u >= d.cols - k / 2);
+          if (!corner) {
+            EXPECT_NEAR(out(v, u), d(v, u), 2e-5f)
+                << KindName(kind) << " " << k << " at " << v << ", " << u;
+          }
+        }
+      }
+    }
+  }
 }
 
 TEST(SmoothingTest, AnUnreliablePixelDoesNotInfluenceItsNeighboursAndKeepsItsRawValue) {
@@ -295,14 +329,37 @@ TEST(SmoothingTest, MeanAndGaussianAreOpenCVsNormalisedConvolution) {
           cv::GaussianBlur(masked, num, {k, k}, sigma, sigma, cv::BORDER_CONSTANT);
           cv::GaussianBlur(mask, den, {k, k}, sigma, sigma, cv::BORDER_CONSTANT);
         }
+        // The weight of a window with every pixel valid.
+        cv::Mat_<float> ones(d.size(), 1.0f), full;
+        if (kind == Kind::kMean) {
+          cv::boxFilter(ones, full, -1, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
+        } else {
+          cv::GaussianBlur(ones, full, {k, k}, sigma, sigma, cv::BORDER_CONSTANT);
+        }
+        const float full_weight = full(d.rows / 2, d.cols / 2);
+        const int r = k / 2;
         for (int v = 0; v < d.rows; ++v) {
           for (int u = 0; u < d.cols; ++u) {
             if (mask(v, u) == 0.0f) {
               EXPECT_TRUE(std::isnan(d(v, u)) ? std::isnan(out(v, u)) : out(v, u) == d(v, u));
-            } else {
+            } else if (den(v, u) >= full_weight * (1.0f - 1e-5f)) {
+              // A full window: OpenCV's normalised convolution.
               const float expected = num(v, u) / den(v, u);
               EXPECT_NEAR(out(v, u), expected, 1e-5f * expected)
                   << KindName(kind) << " " << k << " sigma " << sigma << " at " << v << ", " << u;
+            } else {
+              // A cut window: within the range of the valid neighbours.
+              float lo = d(v, u);
+              float hi = d(v, u);
+              for (int y = std::max(0, v - r); y <= std::min(d.rows - 1, v + r); ++y) {
+                for (int x = std::max(0, u - r); x <= std::min(d.cols - 1, u + r); ++x) {
+                  if (mask(y, x) == 0.0f) continue;
+                  lo = std::min(lo, d(y, x));
+                  hi = std::max(hi, d(y, x));
+                }
+              }
+              EXPECT_GE(out(v, u), lo * (1.0f - 1e-6f)) << v << ", " << u;
+              EXPECT_LE(out(v, u), hi * (1.0f + 1e-6f)) << v << ", " << u;
             }
           }
         }
