@@ -13,6 +13,8 @@ enum class NoiseStream : uint64_t {
   kRangeNoise = 1,    // per cycle, per pixel: the phasor's I/Q noise
   kFixedPattern = 2,  // per pixel, constant over cycles
   kLaserNoise = 3,    // per cycle, per beam
+  kFrameJitter = 4,   // per cycle: the common range jitter of a camera's frame
+  kInterference = 5,  // per cycle: the other camera's modulation phase offset
 };
 
 // The splitmix64 finaliser (Steele, Lea, Flood 2014): a bijective 64-bit mix with full

@@ -1,6 +1,7 @@
 #include "hw/scene.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -23,15 +24,52 @@ constexpr double kMaxSize_m = 1000.0;
 constexpr double kMaxCoordinate_m = 1000.0;
 
 // Keeps the nearest candidate hit in *best; best->range_m starts at the ray's maximum range.
-void Consider(double t, const Eigen::Vector3d& normal, int id, double reflectivity, RayHit* best) {
+// exit_t and exit_normal describe where the ray leaves the object's material again.
+void Consider(double t, const Eigen::Vector3d& normal, int id, const Surface& surface,
+              double exit_t, const Eigen::Vector3d& exit_normal, RayHit* best) {
   if (t > kMinRange_m && t <= best->range_m) {
     best->hit = true;
     best->range_m = t;
     best->normal = normal;
     best->object_id = id;
-    best->reflectivity = reflectivity;
+    best->surface = surface;
+    best->exit_range_m = exit_t;
+    best->exit_normal = exit_normal;
   }
 }
+
+// The ground is opaque: it has no far side.
+void ConsiderGround(double t, const Eigen::Vector3d& normal, const Surface& surface, RayHit* best) {
+  Consider(t, normal, kGroundId, surface, t, Eigen::Vector3d::Zero(), best);
+}
+
+// The boundary crossings of one object along a ray, for objects whose crossings are found one
+// surface at a time (cylinders, tubes): the hit is the first crossing ahead of the origin, its
+// exit the next one.
+struct Crossings {
+  struct Crossing {
+    double t;
+    Eigen::Vector3d normal;
+  };
+  std::array<Crossing, 6> items;
+  int count = 0;
+
+  // Keeps the crossings sorted by t (insertion: there are at most six).
+  void Add(double t, const Eigen::Vector3d& normal) {
+    if (count == static_cast<int>(items.size())) return;
+    int k = count++;
+    for (; k > 0 && items[k - 1].t > t; --k) items[k] = items[k - 1];
+    items[k] = {t, normal};
+  }
+  void ConsiderFirst(int id, const Surface& surface, RayHit* best) const {
+    for (int k = 0; k < count; ++k) {
+      if (items[k].t <= kMinRange_m) continue;
+      const Crossing& exit = k + 1 < count ? items[k + 1] : items[k];
+      Consider(items[k].t, items[k].normal, id, surface, exit.t, exit.normal, best);
+      return;
+    }
+  }
+};
 
 // Both roots of |p + t q|^2 = r^2 (p, q any dimension), t1 <= t2; false if none or q = 0.
 template <typename V>
@@ -63,42 +101,78 @@ void Require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("scene: " + what);
 }
 
+// The first problem with a surface, or "". Tubes cannot be transmissive: the simulator treats
+// a transmissive object as thin walls around air, and a tube's wall is a thick annulus.
+std::string SurfaceProblem(const Surface& f, bool allow_transmissive) {
+  auto unit = [](double r) { return r >= 0.0 && r <= 1.0; };
+  if (!unit(f.reflectivity)) return "reflectivity outside [0, 1]";
+  if (!unit(f.transmittance) || !unit(f.specular_reflectance)) {
+    return "transmittance and specular_reflectance must be in [0, 1]";
+  }
+  const bool transmissive_kind =
+      f.material == Material::kSemiTransparent || f.material == Material::kTransparent;
+  if (transmissive_kind != f.transmissive()) {
+    return "transmittance must be > 0 exactly for semi_transparent and transparent materials";
+  }
+  if ((f.material == Material::kSpecular) != f.specular()) {
+    return "specular_reflectance must be > 0 exactly for the specular material";
+  }
+  if (f.transmissive() && !allow_transmissive) return "tubes cannot be transmissive";
+  if (f.transmittance >= 1.0) return "transmittance must be below 1";
+  if (f.material == Material::kTransparent && f.transmittance < kMinTransparentTransmittance) {
+    return "a transparent material passes at least 0.5 (use semi_transparent)";
+  }
+  if (f.material == Material::kBlack && f.reflectivity > kMaxBlackReflectivity) {
+    return "a black material has reflectivity at most 0.2";
+  }
+  if (f.reflectivity + f.transmittance > 1.0 + 1e-12 ||
+      f.reflectivity + f.specular_reflectance > 1.0 + 1e-12) {
+    return "reflectivity plus transmittance or specular_reflectance exceeds 1";
+  }
+  return "";
+}
+
+void CheckSurface(const Surface& f, const std::string& what, bool allow_transmissive = true) {
+  const std::string problem = SurfaceProblem(f, allow_transmissive);
+  Require(problem.empty(), what + ": " + problem);
+}
+
 void CheckSpec(const SceneSpec& s) {
-  auto refl = [](double r) { return r >= 0.0 && r <= 1.0; };
-  Require(refl(s.floor.reflectivity), "floor reflectivity outside [0, 1]");
+  Require(s.floor.reflectivity >= 0.0 && s.floor.reflectivity <= 1.0,
+          "floor reflectivity outside [0, 1]");
   for (const Drop& d : s.drops) {
     Require(d.x_max_m > d.x_min_m && d.y_max_m > d.y_min_m && d.depth_m > 0.0,
             "a drop needs x_max > x_min, y_max > y_min and depth > 0");
   }
   for (const Box& b : s.boxes) {
-    Require(b.size_x_m > 0 && b.size_y_m > 0 && b.height_m > 0 && refl(b.reflectivity),
-            "box '" + b.name + "' needs positive sizes and reflectivity in [0, 1]");
+    Require(b.size_x_m > 0 && b.size_y_m > 0 && b.height_m > 0,
+            "box '" + b.name + "' needs positive sizes");
+    CheckSurface(b.surface, "box '" + b.name + "'");
   }
   for (const Cylinder& c : s.cylinders) {
-    Require(c.radius_m > 0 && c.height_m > 0 && refl(c.reflectivity),
-            "cylinder '" + c.name + "' needs positive sizes and reflectivity in [0, 1]");
+    Require(c.radius_m > 0 && c.height_m > 0 && c.z_m >= 0,
+            "cylinder '" + c.name + "' needs positive sizes and z >= 0");
+    CheckSurface(c.surface, "cylinder '" + c.name + "'");
   }
   for (const LyingCylinder& c : s.lying_cylinders) {
-    Require(c.radius_m > 0 && c.length_m > 0 && refl(c.reflectivity),
-            "lying cylinder '" + c.name + "' needs positive sizes and reflectivity in [0, 1]");
+    Require(c.radius_m > 0 && c.length_m > 0,
+            "lying cylinder '" + c.name + "' needs positive sizes");
+    CheckSurface(c.surface, "lying cylinder '" + c.name + "'");
   }
   for (const Tube& t : s.tubes) {
-    Require(t.inner_radius_m > 0 && t.outer_radius_m > t.inner_radius_m && t.height_m > 0 &&
-                refl(t.reflectivity),
-            "tube '" + t.name +
-                "' needs 0 < inner radius < outer radius, positive height and "
-                "reflectivity in [0, 1]");
+    Require(t.inner_radius_m > 0 && t.outer_radius_m > t.inner_radius_m && t.height_m > 0,
+            "tube '" + t.name + "' needs 0 < inner radius < outer radius and positive height");
+    CheckSurface(t.surface, "tube '" + t.name + "'", false);
   }
   for (const Wedge& w : s.wedges) {
-    Require(w.length_m > 0 && w.width_m > 0 && w.height_m > 0 && refl(w.reflectivity),
-            "wedge '" + w.name + "' needs positive sizes and reflectivity in [0, 1]");
+    Require(w.length_m > 0 && w.width_m > 0 && w.height_m > 0,
+            "wedge '" + w.name + "' needs positive sizes");
+    CheckSurface(w.surface, "wedge '" + w.name + "'");
   }
   for (const Wall& w : s.walls) {
-    Require(std::hypot(w.x2_m - w.x1_m, w.y2_m - w.y1_m) > 0 && w.height_m > 0 &&
-                w.thickness_m > 0 && refl(w.reflectivity),
-            "wall '" + w.name +
-                "' needs distinct end points, positive sizes and reflectivity "
-                "in [0, 1]");
+    Require(std::hypot(w.x2_m - w.x1_m, w.y2_m - w.y1_m) > 0 && w.height_m > 0 && w.thickness_m > 0,
+            "wall '" + w.name + "' needs distinct end points and positive sizes");
+    CheckSurface(w.surface, "wall '" + w.name + "'");
   }
 }
 
@@ -114,7 +188,7 @@ Scene::Scene(SceneSpec spec) : spec_(std::move(spec)) {
 
   // Half-spaces of an oriented block with footprint centre c, along-axis a (unit, horizontal).
   auto add_block = [&](double cx, double cy, double yaw, double sx, double sy, double h,
-                       double reflectivity) {
+                       const Surface& surface) {
     const Eigen::Vector3d a = Horizontal(yaw);
     const Eigen::Vector3d b = Horizontal(yaw + M_PI / 2.0);
     const Eigen::Vector3d c(cx, cy, 0.0);
@@ -123,30 +197,31 @@ Scene::Scene(SceneSpec spec) : spec_(std::move(spec)) {
                 {b, b.dot(c) + sy / 2},        {-b, -b.dot(c) + sy / 2},
                 {Eigen::Vector3d::UnitZ(), h}, {-Eigen::Vector3d::UnitZ(), 0.0}};
     s.id = ++id;
-    s.reflectivity = reflectivity;
+    s.surface = surface;
     solids_.push_back(std::move(s));
   };
 
   for (size_t i = 0; i < spec_.boxes.size(); ++i) {
     const Box& b = spec_.boxes[i];
-    add_block(b.x_m, b.y_m, b.yaw_rad, b.size_x_m, b.size_y_m, b.height_m, b.reflectivity);
+    add_block(b.x_m, b.y_m, b.yaw_rad, b.size_x_m, b.size_y_m, b.height_m, b.surface);
     names_.push_back(NameOr(b.name, "box", i));
   }
   for (size_t i = 0; i < spec_.cylinders.size(); ++i) {
     const Cylinder& c = spec_.cylinders[i];
-    rounds_.push_back({{c.x_m, c.y_m}, c.radius_m, 0.0, c.height_m, ++id, c.reflectivity});
+    rounds_.push_back(
+        {{c.x_m, c.y_m}, c.radius_m, 0.0, c.z_m, c.z_m + c.height_m, ++id, c.surface});
     names_.push_back(NameOr(c.name, "cylinder", i));
   }
   for (size_t i = 0; i < spec_.lying_cylinders.size(); ++i) {
     const LyingCylinder& c = spec_.lying_cylinders[i];
     lying_.push_back({Eigen::Vector3d(c.x_m, c.y_m, c.radius_m), Horizontal(c.yaw_rad), c.radius_m,
-                      c.length_m / 2.0, ++id, c.reflectivity});
+                      c.length_m / 2.0, ++id, c.surface});
     names_.push_back(NameOr(c.name, "lying_cylinder", i));
   }
   for (size_t i = 0; i < spec_.tubes.size(); ++i) {
     const Tube& t = spec_.tubes[i];
     rounds_.push_back(
-        {{t.x_m, t.y_m}, t.outer_radius_m, t.inner_radius_m, t.height_m, ++id, t.reflectivity});
+        {{t.x_m, t.y_m}, t.outer_radius_m, t.inner_radius_m, 0.0, t.height_m, ++id, t.surface});
     names_.push_back(NameOr(t.name, "tube", i));
   }
   for (size_t i = 0; i < spec_.wedges.size(); ++i) {
@@ -165,7 +240,7 @@ Scene::Scene(SceneSpec spec) : spec_(std::move(spec)) {
                 {-Eigen::Vector3d::UnitZ(), 0.0},
                 {slope_n / slope_norm, -w.height_m * a.dot(c) / slope_norm}};
     s.id = ++id;
-    s.reflectivity = w.reflectivity;
+    s.surface = w.surface;
     solids_.push_back(std::move(s));
     names_.push_back(NameOr(w.name, "wedge", i));
   }
@@ -174,8 +249,23 @@ Scene::Scene(SceneSpec spec) : spec_(std::move(spec)) {
     const double dx = w.x2_m - w.x1_m;
     const double dy = w.y2_m - w.y1_m;
     add_block((w.x1_m + w.x2_m) / 2, (w.y1_m + w.y2_m) / 2, std::atan2(dy, dx), std::hypot(dx, dy),
-              w.thickness_m, w.height_m, w.reflectivity);
+              w.thickness_m, w.height_m, w.surface);
     names_.push_back(NameOr(w.name, "wall", i));
+  }
+
+  for (const ConvexSolid& solid : solids_) {
+    if (!solid.surface.specular()) continue;
+    for (size_t i = 0; i < solid.planes.size(); ++i) {
+      MirrorFace face;
+      face.normal = solid.planes[i].n;
+      face.offset = solid.planes[i].d;
+      for (size_t j = 0; j < solid.planes.size(); ++j) {
+        if (j != i) face.bounds.emplace_back(solid.planes[j].n, solid.planes[j].d);
+      }
+      face.reflectance = solid.surface.specular_reflectance;
+      face.object_id = solid.id;
+      mirrors_.push_back(std::move(face));
+    }
   }
 
   // The ground's height field: constant on every cell of the grid of drop edges.
@@ -207,6 +297,14 @@ Scene::Scene(SceneSpec spec) : spec_(std::move(spec)) {
   }
 }
 
+bool MirrorFace::Contains(const Eigen::Vector3d& p) const {
+  constexpr double kTolerance_m = 1e-6;
+  for (const auto& [n, d] : bounds) {
+    if (n.dot(p) > d + kTolerance_m) return false;
+  }
+  return true;
+}
+
 int Scene::CellX(double x) const {
   return static_cast<int>(std::upper_bound(grid_x_.begin(), grid_x_.end(), x) - grid_x_.begin());
 }
@@ -225,12 +323,12 @@ double Scene::GroundHeightAt(double x, double y) const {
 // meets the vertical face between the two cells.
 void Scene::CastGround(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_t,
                        RayHit* best) const {
-  const double reflectivity = spec_.floor.reflectivity;
+  Surface ground;
+  ground.reflectivity = spec_.floor.reflectivity;
   // The ground lies at z <= 0 everywhere: a ray that stays above z = 0 cannot meet it.
   if (o.z() > 0.0 && o.z() + max_t * d.z() > 0.0) return;
   if (spec_.drops.empty()) {
-    if (d.z() < 0.0)
-      Consider(-o.z() / d.z(), Eigen::Vector3d::UnitZ(), kGroundId, reflectivity, best);
+    if (d.z() < 0.0) ConsiderGround(-o.z() / d.z(), Eigen::Vector3d::UnitZ(), ground, best);
     return;
   }
   const int nx = static_cast<int>(grid_x_.size());
@@ -252,7 +350,7 @@ void Scene::CastGround(const Eigen::Vector3d& o, const Eigen::Vector3d& d, doubl
     if (d.z() < 0.0) {
       const double t = (h - o.z()) / d.z();
       if (t <= t_next) {
-        Consider(t, Eigen::Vector3d::UnitZ(), kGroundId, reflectivity, best);
+        ConsiderGround(t, Eigen::Vector3d::UnitZ(), ground, best);
         return;
       }
     }
@@ -264,7 +362,7 @@ void Scene::CastGround(const Eigen::Vector3d& o, const Eigen::Vector3d& d, doubl
     if (o.z() + t_next * d.z() < h_next) {
       const Eigen::Vector3d n =
           cross_x ? Eigen::Vector3d(-step_i, 0.0, 0.0) : Eigen::Vector3d(0.0, -step_j, 0.0);
-      Consider(t_next, n, kGroundId, reflectivity, best);
+      ConsiderGround(t_next, n, ground, best);
       return;
     }
     h = h_next;
@@ -279,6 +377,7 @@ RayHit Scene::Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double ma
     double t_enter = -kInfinity;
     double t_exit = kInfinity;
     const Plane* entry = nullptr;
+    const Plane* exit = nullptr;
     bool miss = false;
     for (const Plane& p : s.planes) {
       const double denom = p.n.dot(d);
@@ -293,40 +392,42 @@ RayHit Scene::Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double ma
           t_enter = t;
           entry = &p;
         }
-      } else {
-        t_exit = std::min(t_exit, t);
+      } else if (t < t_exit) {
+        t_exit = t;
+        exit = &p;
       }
     }
-    if (miss || entry == nullptr || t_enter > t_exit) continue;
-    Consider(t_enter, entry->n, s.id, s.reflectivity, &best);
+    if (miss || entry == nullptr || exit == nullptr || t_enter > t_exit) continue;
+    Consider(t_enter, entry->n, s.id, s.surface, t_exit, exit->n, &best);
   }
 
   for (const RoundSolid& r : rounds_) {
     const Eigen::Vector2d p = o.head<2>() - r.centre;
     const Eigen::Vector2d q = d.head<2>();
+    Crossings crossings;
     auto side = [&](double radius, double sign) {
       double t1 = 0.0;
       double t2 = 0.0;
       if (!CircleRoots(p, q, radius, &t1, &t2)) return;
       for (double t : {t1, t2}) {
         const double z = o.z() + t * d.z();
-        if (z < 0.0 || z > r.height) continue;
+        if (z < r.bottom || z > r.top) continue;
         const Eigen::Vector2d radial = (p + t * q) / radius;
-        Consider(t, Eigen::Vector3d(sign * radial.x(), sign * radial.y(), 0.0), r.id,
-                 r.reflectivity, &best);
+        crossings.Add(t, Eigen::Vector3d(sign * radial.x(), sign * radial.y(), 0.0));
       }
     };
     side(r.outer_r, 1.0);
     if (r.inner_r > 0.0) side(r.inner_r, -1.0);  // the hole's wall faces the axis
     if (std::abs(d.z()) > 1e-15) {
-      for (double cap_z : {r.height, 0.0}) {
+      for (double cap_z : {r.top, r.bottom}) {
         const double t = (cap_z - o.z()) / d.z();
         const double rho2 = (p + t * q).squaredNorm();
         if (rho2 <= r.outer_r * r.outer_r && rho2 >= r.inner_r * r.inner_r) {
-          Consider(t, Eigen::Vector3d(0, 0, cap_z > 0.0 ? 1.0 : -1.0), r.id, r.reflectivity, &best);
+          crossings.Add(t, Eigen::Vector3d(0, 0, cap_z == r.top ? 1.0 : -1.0));
         }
       }
     }
+    crossings.ConsiderFirst(r.id, r.surface, &best);
   }
 
   for (const LyingSolid& c : lying_) {
@@ -335,23 +436,23 @@ RayHit Scene::Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double ma
     const double sd = c.axis.dot(d);
     const Eigen::Vector3d q = p - s0 * c.axis;  // offset from the axis, perpendicular to it
     const Eigen::Vector3d qd = d - sd * c.axis;
+    Crossings crossings;
     double t1 = 0.0;
     double t2 = 0.0;
     if (CircleRoots(q, qd, c.radius, &t1, &t2)) {
       for (double t : {t1, t2}) {
-        if (std::abs(s0 + t * sd) <= c.half_length) {
-          Consider(t, (q + t * qd) / c.radius, c.id, c.reflectivity, &best);
-        }
+        if (std::abs(s0 + t * sd) <= c.half_length) crossings.Add(t, (q + t * qd) / c.radius);
       }
     }
     if (std::abs(sd) > 1e-15) {
       for (double end : {c.half_length, -c.half_length}) {
         const double t = (end - s0) / sd;
         if ((q + t * qd).squaredNorm() <= c.radius * c.radius) {
-          Consider(t, end > 0.0 ? c.axis : Eigen::Vector3d(-c.axis), c.id, c.reflectivity, &best);
+          crossings.Add(t, end > 0.0 ? c.axis : Eigen::Vector3d(-c.axis));
         }
       }
     }
+    crossings.ConsiderFirst(c.id, c.surface, &best);
   }
 
   CastGround(o, d, best.range_m, &best);
@@ -372,7 +473,7 @@ double Scene::HazardHeightAt(double x, double y) const {
     }
   }
   for (const Cylinder& c : spec_.cylinders) {
-    if (std::hypot(x - c.x_m, y - c.y_m) <= c.radius_m) top = std::max(top, c.height_m);
+    if (std::hypot(x - c.x_m, y - c.y_m) <= c.radius_m) top = std::max(top, c.z_m + c.height_m);
   }
   for (const LyingCylinder& c : spec_.lying_cylinders) {
     const Eigen::Vector2d l = Local(x, y, c.x_m, c.y_m, c.yaw_rad);
@@ -419,7 +520,37 @@ double Coordinate(YamlMap& m, const std::string& key) {
 double Size(YamlMap& m, const std::string& key) {
   return m.RequiredDouble(key, kMinSize_m, kMaxSize_m);
 }
-double Reflectivity(YamlMap& m) { return m.RequiredDouble("reflectivity", 0.0, 1.0); }
+// reflectivity, material?, transmittance?, specular_reflectance? (scene.h).
+Surface ReadSurface(YamlMap& m, bool allow_transmissive = true) {
+  Surface f;
+  f.reflectivity = m.RequiredDouble("reflectivity", 0.0, 1.0);
+  const std::string kind =
+      m.Choice("material", "lambertian",
+               {"lambertian", "black", "semi_transparent", "transparent", "specular"});
+  if (kind == "black") f.material = Material::kBlack;
+  if (kind == "semi_transparent") f.material = Material::kSemiTransparent;
+  if (kind == "transparent") f.material = Material::kTransparent;
+  if (kind == "specular") f.material = Material::kSpecular;
+  const bool transmissive_kind =
+      f.material == Material::kSemiTransparent || f.material == Material::kTransparent;
+  if (transmissive_kind) {
+    if (!m.Has("transmittance")) m.Fail("transmittance", "missing required key for " + kind);
+    f.transmittance = m.Double("transmittance", 0.0, 1e-6, 0.999);
+  } else if (m.Has("transmittance")) {
+    m.Fail("transmittance", "only semi_transparent and transparent materials transmit");
+  }
+  if (f.material == Material::kSpecular) {
+    if (!m.Has("specular_reflectance")) {
+      m.Fail("specular_reflectance", "missing required key for specular");
+    }
+    f.specular_reflectance = m.Double("specular_reflectance", 0.0, 1e-6, 1.0);
+  } else if (m.Has("specular_reflectance")) {
+    m.Fail("specular_reflectance", "only the specular material mirrors");
+  }
+  const std::string problem = SurfaceProblem(f, allow_transmissive);
+  if (!problem.empty()) m.Fail(m.Has("material") ? "material" : "reflectivity", problem);
+  return f;
+}
 double Yaw(YamlMap& m) { return m.AngleDeg("yaw_deg", 0.0, -360.0, 360.0); }
 
 }  // namespace
@@ -454,7 +585,7 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
     b.size_y_m = Size(m, "size_y_m");
     b.height_m = Size(m, "height_m");
     b.yaw_rad = Yaw(m);
-    b.reflectivity = Reflectivity(m);
+    b.surface = ReadSurface(m);
     m.Finish();
     s.boxes.push_back(b);
   }
@@ -463,9 +594,10 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
     c.name = m.String("name", "");
     c.x_m = Coordinate(m, "x_m");
     c.y_m = Coordinate(m, "y_m");
+    c.z_m = m.Double("z_m", 0.0, 0.0, kMaxCoordinate_m);
     c.radius_m = Size(m, "radius_m");
     c.height_m = Size(m, "height_m");
-    c.reflectivity = Reflectivity(m);
+    c.surface = ReadSurface(m);
     m.Finish();
     s.cylinders.push_back(c);
   }
@@ -477,7 +609,7 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
     c.radius_m = Size(m, "radius_m");
     c.length_m = Size(m, "length_m");
     c.yaw_rad = Yaw(m);
-    c.reflectivity = Reflectivity(m);
+    c.surface = ReadSurface(m);
     m.Finish();
     s.lying_cylinders.push_back(c);
   }
@@ -489,7 +621,7 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
     t.outer_radius_m = Size(m, "outer_radius_m");
     t.inner_radius_m = Size(m, "inner_radius_m");
     t.height_m = Size(m, "height_m");
-    t.reflectivity = Reflectivity(m);
+    t.surface = ReadSurface(m, false);
     if (!(t.inner_radius_m < t.outer_radius_m)) {
       m.Fail("inner_radius_m", "must be smaller than outer_radius_m");
     }
@@ -507,7 +639,7 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
     w.height_m = Size(m, "height_m");
     if (!m.Has("drivable")) m.Fail("drivable", "missing required key (true or false)");
     w.drivable = m.Bool("drivable", true);
-    w.reflectivity = Reflectivity(m);
+    w.surface = ReadSurface(m);
     m.Finish();
     s.wedges.push_back(w);
   }
@@ -520,7 +652,7 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
     w.y2_m = Coordinate(m, "y2_m");
     w.height_m = Size(m, "height_m");
     w.thickness_m = m.Double("thickness_m", w.thickness_m, kMinSize_m, kMaxSize_m);
-    w.reflectivity = Reflectivity(m);
+    w.surface = ReadSurface(m);
     if (!(std::hypot(w.x2_m - w.x1_m, w.y2_m - w.y1_m) >= kMinSize_m)) {
       m.Fail("x2_m", "the wall's end points coincide");
     }

@@ -3,12 +3,15 @@
 //
 // Frame: the robot's base frame (REP-103, x forward, y left, z up, metres). The robot is static
 // at the origin, base_link on the floor between the wheels, its front at x = 0.25 m. The floor
-// is the plane z = 0 except inside drops, where it is lower. Every object stands on z = 0.
+// is the plane z = 0 except inside drops, where it is lower. Every object stands on z = 0, except
+// that an upright cylinder may start higher (a bottle's cap above its transparent body).
 //
 // A Scene is immutable once built, so Cast() and the height queries are thread-safe.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -16,6 +19,34 @@
 namespace tofguard::hw {
 
 // ---- What a scene file describes (plain data, SI units, angles in radians) ----
+
+// How a surface returns the cameras' near-infrared light. Every return the simulator adds to a
+// pixel is one phasor in the pixel's sum (hw/sim_camera.h), so a surface that sends light on
+// makes the pixel mix the ranges of everything the light reaches.
+enum class Material : uint8_t {
+  kLambertian,       // diffuse: `reflectivity` returned as a Lambertian reflector, rest absorbed
+  kBlack,            // Lambertian that returns little at 870 nm: reflectivity at most 0.2
+  kSemiTransparent,  // a thin wall (a milky plastic cup): `reflectivity` scattered back,
+                     // `transmittance` passes on through each crossing of the surface
+  kTransparent,      // as semi-transparent, but most light passes (transmittance >= 0.5, clear
+                     // plastic or glass)
+  kSpecular,         // a mirror (polished tin): `specular_reflectance` reflected about the
+                     // normal, `reflectivity` diffuse
+};
+
+// The optical properties of one object's surface.
+struct Surface {
+  Material material = Material::kLambertian;
+  double reflectivity = 0.5;          // diffuse (Lambertian) albedo in [0, 1]
+  double transmittance = 0.0;         // share of the light passing one crossing of the surface
+  double specular_reflectance = 0.0;  // share reflected as by a mirror
+
+  bool transmissive() const { return transmittance > 0.0; }
+  bool specular() const { return specular_reflectance > 0.0; }
+};
+
+inline constexpr double kMaxBlackReflectivity = 0.2;
+inline constexpr double kMinTransparentTransmittance = 0.5;
 
 struct SceneFloor {
   double reflectivity = 0.5;  // Lambertian albedo in [0, 1] of the floor and of every drop
@@ -41,17 +72,19 @@ struct Box {
   double size_y_m = 0.0;
   double height_m = 0.0;
   double yaw_rad = 0.0;
-  double reflectivity = 0.5;
+  Surface surface;
 };
 
-// A solid upright cylinder (a can, a cup).
+// A solid upright cylinder (a can, a cup) from z_m up to z_m + height_m; z_m > 0 only for a
+// part resting on another object (a bottle's cap), which the scene does not check.
 struct Cylinder {
   std::string name;
   double x_m = 0.0;
   double y_m = 0.0;
+  double z_m = 0.0;  // bottom
   double radius_m = 0.0;
   double height_m = 0.0;
-  double reflectivity = 0.5;
+  Surface surface;
 };
 
 // A solid cylinder lying on the floor (a pencil case): axis horizontal at z = radius, through
@@ -63,7 +96,7 @@ struct LyingCylinder {
   double radius_m = 0.0;
   double length_m = 0.0;
   double yaw_rad = 0.0;
-  double reflectivity = 0.5;
+  Surface surface;
 };
 
 // An upright hollow cylinder open at both ends (a roll of tape): the floor shows through it.
@@ -74,7 +107,7 @@ struct Tube {
   double outer_radius_m = 0.0;
   double inner_radius_m = 0.0;  // < outer_radius_m
   double height_m = 0.0;
-  double reflectivity = 0.5;
+  Surface surface;
 };
 
 // A ramp: a solid wedge whose top rises linearly from 0 at its low edge to height_m at its
@@ -88,7 +121,7 @@ struct Wedge {
   double width_m = 0.0;   // across yaw
   double height_m = 0.0;  // rise at the high end
   bool drivable = true;   // a drivable ramp is not a hazard in the ground truth
-  double reflectivity = 0.5;
+  Surface surface;
 };
 
 // A straight wall: a box whose centre line runs from (x1, y1) to (x2, y2) on the floor,
@@ -101,7 +134,7 @@ struct Wall {
   double y2_m = 0.0;
   double height_m = 0.0;
   double thickness_m = 0.1;
-  double reflectivity = 0.5;
+  Surface surface;
 };
 
 struct SceneSpec {
@@ -128,8 +161,27 @@ struct RayHit {
   double range_m = 0.0;                              // along the unit ray, metres
   Eigen::Vector3d point = Eigen::Vector3d::Zero();   // base frame
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // outward unit normal of the surface hit
-  double reflectivity = 0.0;
+  Surface surface;                                   // of the object hit (the floor: Lambertian)
   int object_id = kNoObjectId;
+  // Where the ray leaves the material it entered at range_m: the next crossing of the same
+  // object's surface along the ray (its back wall, or a tube's hole), with that surface's
+  // outward normal. Equal to range_m with a zero normal for the ground, which has no far side.
+  double exit_range_m = 0.0;
+  Eigen::Vector3d exit_normal = Eigen::Vector3d::Zero();
+};
+
+// A plane face of a specular convex solid (a glossy wall, a box side): the points p with
+// normal . p = offset inside every bound (bound normal . p <= bound offset). A mirror makes an
+// image of the camera's LED, which lights the floor as a second source (hw/sim_camera.h).
+struct MirrorFace {
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // outward, unit
+  double offset = 0.0;
+  std::vector<std::pair<Eigen::Vector3d, double>> bounds;
+  double reflectance = 0.0;
+  int object_id = kNoObjectId;
+
+  // Whether p, a point on the face's plane, lies within the face (to within 1 um).
+  bool Contains(const Eigen::Vector3d& p) const;
 };
 
 class Scene {
@@ -154,6 +206,9 @@ class Scene {
   // drop, 0 on free floor). Drivable ramps count as free floor; the hole of a tube is floor.
   double HazardHeightAt(double x, double y) const;
 
+  // The plane faces of the specular boxes, wedges and walls (curved mirrors are not listed).
+  const std::vector<MirrorFace>& mirror_faces() const { return mirrors_; }
+
   // "box[0]", or the object's name if it has one; "ground" for kGroundId.
   std::string ObjectName(int object_id) const;
   int object_count() const { return static_cast<int>(names_.size()); }
@@ -167,21 +222,21 @@ class Scene {
   struct ConvexSolid {
     std::vector<Plane> planes;
     int id;
-    double reflectivity;
+    Surface surface;
   };
   // An upright (hollow) cylinder: cylinders have inner radius 0.
   struct RoundSolid {
     Eigen::Vector2d centre;
-    double outer_r, inner_r, height;
+    double outer_r, inner_r, bottom, top;
     int id;
-    double reflectivity;
+    Surface surface;
   };
   struct LyingSolid {
     Eigen::Vector3d centre;  // on the axis, at z = radius
     Eigen::Vector3d axis;    // unit, horizontal
     double radius, half_length;
     int id;
-    double reflectivity;
+    Surface surface;
   };
 
   void CastGround(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_t,
@@ -194,6 +249,7 @@ class Scene {
   std::vector<ConvexSolid> solids_;
   std::vector<RoundSolid> rounds_;
   std::vector<LyingSolid> lying_;
+  std::vector<MirrorFace> mirrors_;
   std::vector<std::string> names_;  // by object id - 1
   // The ground as a piecewise-constant height field on the grid of all drop edges: cell (i, j)
   // lies between grid_x_[i - 1] and grid_x_[i] (unbounded at both ends), likewise in y.
@@ -208,13 +264,19 @@ class Scene {
 //   name: string
 //   floor: {reflectivity}
 //   drops: [{x_min_m, x_max_m, y_min_m, y_max_m, depth_m}]
-//   boxes: [{name?, x_m, y_m, size_x_m, size_y_m, height_m, yaw_deg?, reflectivity}]
-//   cylinders: [{name?, x_m, y_m, radius_m, height_m, reflectivity}]
-//   lying_cylinders: [{name?, x_m, y_m, radius_m, length_m, yaw_deg?, reflectivity}]
-//   tubes: [{name?, x_m, y_m, outer_radius_m, inner_radius_m, height_m, reflectivity}]
-//   wedges: [{name?, x_m, y_m, yaw_deg?, length_m, width_m, height_m, drivable, reflectivity}]
-//   walls: [{name?, x1_m, y1_m, x2_m, y2_m, height_m, thickness_m?, reflectivity}]
-// (? = optional: yaw 0, thickness 0.1 m, name "<kind>[<index>]").
+//   boxes: [{name?, x_m, y_m, size_x_m, size_y_m, height_m, yaw_deg?, SURFACE}]
+//   cylinders: [{name?, x_m, y_m, z_m?, radius_m, height_m, SURFACE}]
+//   lying_cylinders: [{name?, x_m, y_m, radius_m, length_m, yaw_deg?, SURFACE}]
+//   tubes: [{name?, x_m, y_m, outer_radius_m, inner_radius_m, height_m, SURFACE}]
+//   wedges: [{name?, x_m, y_m, yaw_deg?, length_m, width_m, height_m, drivable, SURFACE}]
+//   walls: [{name?, x1_m, y1_m, x2_m, y2_m, height_m, thickness_m?, SURFACE}]
+// where SURFACE is reflectivity, material?, transmittance?, specular_reflectance?:
+//   material: lambertian (default) | black | semi_transparent | transparent | specular
+//   transmittance: required for semi_transparent (0, 1) and transparent [0.5, 1), else absent
+//   specular_reflectance: required for specular (0, 1], else absent
+//   reflectivity + transmittance <= 1, reflectivity + specular_reflectance <= 1, black:
+//   reflectivity <= 0.2; tubes cannot be transmissive (their walls are not modelled as thin).
+// (? = optional: yaw 0, z 0, thickness 0.1 m, name "<kind>[<index>]").
 Scene ParseScene(const std::string& yaml_text, const std::string& source);
 Scene LoadSceneFile(const std::string& path);
 

@@ -3,6 +3,7 @@
 // sees these interfaces and cannot tell them apart.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "engine/robot_model.h"
@@ -23,6 +24,10 @@ struct ExposureTiming {
   int64_t exposure_end_ns = 0;
   int64_t ready_ns = 0;
   bool overlap = false;  // another camera's exposure overlapped [start, end]
+  // Share of each of the four phase images, in order, during which another camera's phase
+  // images were exposing, in [0, 1]: how much of the other camera's light this frame collected.
+  // Filled by TriggerChain; a camera lit by nobody else has all zeros.
+  std::array<double, 4> overlap_fraction{};
 };
 
 // A time-of-flight camera (PMD O3 class).

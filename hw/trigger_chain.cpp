@@ -13,6 +13,12 @@ bool Overlaps(const ExposureTiming& a, const ExposureTiming& b) {
   return a.exposure_start_ns < b.exposure_end_ns && b.exposure_start_ns < a.exposure_end_ns;
 }
 
+// Start of phase image k (0..3) of an exposure: the images are integration_ns long with a
+// phase readout between them.
+int64_t PhaseStart(const ExposureTiming& t, int k, int64_t integration_ns, int64_t readout_ns) {
+  return t.exposure_start_ns + k * (integration_ns + readout_ns);
+}
+
 }  // namespace
 
 std::string TriggerOptions::Validate() const {
@@ -57,12 +63,32 @@ CycleTiming TriggerChain::Timing(uint64_t cycle) const {
   // Camera i is disturbed by the other camera's exposures of this and the neighbouring cycles.
   const CycleTiming next = RawTiming(cycle + 1);
   const CycleTiming prev = cycle > 0 ? RawTiming(cycle - 1) : c;
+  const int64_t readout_ns = ToNs(options_.phase_readout_s);
   for (int i = 0; i < 2; ++i) {
     const int other = 1 - i;
     bool overlap =
         Overlaps(c.camera[i], c.camera[other]) || Overlaps(c.camera[i], next.camera[other]);
     if (cycle > 0) overlap = overlap || Overlaps(c.camera[i], prev.camera[other]);
     c.camera[i].overlap = overlap;
+    // Per phase image, the time the other camera's phase images (its LED on) overlap it.
+    const int64_t own_ns = ToNs(integration_s_[i]);
+    const int64_t other_ns = ToNs(integration_s_[other]);
+    for (int k = 0; k < 4; ++k) {
+      const int64_t start = PhaseStart(c.camera[i], k, own_ns, readout_ns);
+      const int64_t end = start + own_ns;
+      int64_t lit_ns = 0;
+      const CycleTiming* const neighbours[] = {&prev, &c, &next};
+      for (const CycleTiming* n : neighbours) {
+        if (n == &prev && cycle == 0) continue;
+        for (int m = 0; m < 4; ++m) {
+          const int64_t other_start = PhaseStart(n->camera[other], m, other_ns, readout_ns);
+          lit_ns += std::max<int64_t>(
+              0, std::min(end, other_start + other_ns) - std::max(start, other_start));
+        }
+      }
+      c.camera[i].overlap_fraction[k] =
+          own_ns > 0 ? std::min(1.0, static_cast<double>(lit_ns) / own_ns) : 0.0;
+    }
   }
   return c;
 }

@@ -48,13 +48,29 @@ laser:
   noise_sd_m: 0.01
   seed: 7
 
-simulation:                  # physics of the simulated cameras (hw/sim_options.h); all optional
+simulation:                  # physics of the simulated cameras (hw/sim_options.h, docs/simulator.md)
   samples_per_pixel: 2       # sub-rays per pixel and axis: pixels on depth edges come out mixed
   signal_gain_per_s: 4.6e5   # amplitude per s of integration: reflectivity 1, normal, 1 m away
   ambient_per_s: 3.5e5       # intensity per s of integration from ambient light and dark signal
-  noise_scale: 0.1           # range sd / dL: 1.5 cm on the floor at 0.62 m (thesis Table 4.1)
+  illumination_cos_power: 8  # LED beam profile cos^p off the axis: half the light at 22 deg
+  noise_scale: 0.08          # pixel range sd / dL (eq. 4.2)
   max_range_m: 30            # sub-rays are cast this far
-  fixed_pattern_sd_m: 0.0    # per-pixel constant offset (off: the thesis calibrates it away)
+  # Systematic errors (floor calibration removes them): the uncalibrated floor reads 6-13 %
+  # short (thesis Table 4.5)
+  latency_offset_m: -0.04    # LED-to-demodulation delay, as range (negative: short)
+  fixed_pattern_sd_m: 0.01   # per-pixel constant offset, drawn from each camera's seed
+  wiggling_amplitude_m: 0.02 # third-harmonic "wiggling", period L / 4 = 1.87 m
+  wiggling_phase_deg: 180    # -sin(4 phi): the sign a square-ish LED waveform gives
+  amplitude_bias_m: -0.02    # per e-fold of amplitude below the reference: weak pixels read short
+  amplitude_reference: 150   # raw amplitude without amplitude error (the floor at 0.63 m, 450 us)
+  frame_jitter_m: 0.008      # common range jitter per frame at 450 us, ~ 1 / sqrt(integration)
+  # Optical errors
+  multipath_gain: 1          # one bounce via Lambertian surfaces and mirror images; 0 = off
+  multipath_patch_px: 4      # the bouncing surfaces sampled per 4 x 4 pixels
+  scatter_fraction: 0.03     # share of each pixel's light spread over the image (lens, sensor)
+  scatter_sigma_px: 8        # width of that spread
+  saturation_intensity: 8000 # full well, raw intensity per phase image
+  interference_ratio: 0.5    # the other camera's light while exposures overlap, vs our own
 
 processing:
   smoothing: {kind: mean, kernel: 5}   # thesis: plain 5x5 mean (Table 4.2)

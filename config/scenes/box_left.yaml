@@ -6,7 +6,7 @@ floor: {reflectivity: 0.5}
 boxes:
   - name: styrofoam_cube
     x_m: 0.575                   # front face at 0.50: 25 cm ahead of the robot front
-    y_m: 0.16                    # on the left camera's optical axis (y 0.10, yaw 10 deg)
+    y_m: 0.16                    # left of the left camera's optical axis (y 0.115 here)
     size_x_m: 0.15
     size_y_m: 0.15
     height_m: 0.15

@@ -14,17 +14,18 @@ namespace tofguard::hw::testing {
 
 inline double Deg(double d) { return d * M_PI / 180.0; }
 
-// The thesis mount: portrait, mirrored, 45 deg down, turned 10 deg outwards (SPEC §2).
+// The thesis mount as in config/robots/default.yaml: portrait, mirrored, 0.40 m high, 45 deg
+// down, turned 5 deg outwards (SPEC §2, docs/robot.md).
 inline CameraConfig DefaultCamera(bool left) {
   CameraConfig c;
   c.name = left ? "left" : "right";
   c.sensor_id = left ? 0 : 1;
   c.intrinsics.rotation_deg = 90;
   c.intrinsics.mirror = true;
-  c.mount.x_m = 0.20;
-  c.mount.y_m = left ? 0.10 : -0.10;
-  c.mount.z_m = 0.36;
-  c.mount.yaw_rad = Deg(left ? 10.0 : -10.0);
+  c.mount.x_m = 0.18;
+  c.mount.y_m = left ? 0.08 : -0.08;
+  c.mount.z_m = 0.40;
+  c.mount.yaw_rad = Deg(left ? 5.0 : -5.0);
   c.mount.pitch_rad = Deg(45.0);
   c.integration_s = 450e-6;
   c.seed = left ? 11 : 23;

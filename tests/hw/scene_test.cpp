@@ -126,7 +126,7 @@ TEST(SceneCastTest, HitsTheFrontFaceOfABoxAtItsRange) {
   EXPECT_NEAR(hit.range_m, 0.9, 1e-9);
   EXPECT_NEAR(hit.normal.x(), -1.0, 1e-12);
   EXPECT_EQ(hit.object_id, 1);
-  EXPECT_DOUBLE_EQ(hit.reflectivity, 0.9);
+  EXPECT_DOUBLE_EQ(hit.surface.reflectivity, 0.9);
 }
 
 TEST(SceneCastTest, HitsAYawedBoxOnItsSlantedFace) {
@@ -282,6 +282,118 @@ TEST(SceneCastTest, HitsTheSlopeOfAWedge) {
   const RayHit back = s->Cast({3.0, 0.0, 0.1}, -kForward, 10.0);
   EXPECT_NEAR(back.range_m, 1.0, 1e-9);
   EXPECT_NEAR(back.normal.x(), 1.0, 1e-12);
+}
+
+// ---- Materials ----
+
+TEST(ParseSceneTest, ReadsMaterials) {
+  const Scene s = ParseScene(
+      "cylinders:\n"
+      "  - {name: cup, x_m: 1, y_m: 0, radius_m: 0.04, height_m: 0.08, reflectivity: 0.12,\n"
+      "     material: semi_transparent, transmittance: 0.7}\n"
+      "  - {name: tin, x_m: 2, y_m: 0, radius_m: 0.1, height_m: 0.1, reflectivity: 0.05,\n"
+      "     material: specular, specular_reflectance: 0.8}\n"
+      "  - {name: cap, x_m: 3, y_m: 0, z_m: 0.19, radius_m: 0.01, height_m: 0.02,\n"
+      "     reflectivity: 0.4}\n"
+      "lying_cylinders:\n"
+      "  - {x_m: 1, y_m: 1, radius_m: 0.03, length_m: 0.2, material: black, reflectivity: 0.15}\n",
+      "t.yaml");
+  const std::vector<Cylinder>& c = s.spec().cylinders;
+  EXPECT_EQ(c[0].surface.material, Material::kSemiTransparent);
+  EXPECT_DOUBLE_EQ(c[0].surface.transmittance, 0.7);
+  EXPECT_EQ(c[1].surface.material, Material::kSpecular);
+  EXPECT_DOUBLE_EQ(c[1].surface.specular_reflectance, 0.8);
+  EXPECT_EQ(c[2].surface.material, Material::kLambertian);
+  EXPECT_DOUBLE_EQ(c[2].z_m, 0.19);
+  EXPECT_EQ(s.spec().lying_cylinders[0].surface.material, Material::kBlack);
+}
+
+TEST(ParseSceneTest, TransmittanceOnAnOpaqueMaterialIsAnError) {
+  EXPECT_THAT(ParseError("boxes:\n  - {x_m: 1, y_m: 0, size_x_m: 0.1, size_y_m: 0.1, "
+                         "height_m: 0.1, reflectivity: 0.5, transmittance: 0.5}\n"),
+              AllOf(HasSubstr("boxes[0].transmittance"), HasSubstr("only semi_transparent")));
+}
+
+TEST(ParseSceneTest, TransmissiveMaterialNeedsItsTransmittance) {
+  EXPECT_THAT(ParseError("cylinders:\n  - {x_m: 1, y_m: 0, radius_m: 0.1, height_m: 0.1, "
+                         "reflectivity: 0.05, material: transparent}\n"),
+              HasSubstr("cylinders[0].transmittance"));
+}
+
+TEST(ParseSceneTest, BlackMaterialMustBeDark) {
+  EXPECT_THAT(ParseError("cylinders:\n  - {x_m: 1, y_m: 0, radius_m: 0.1, height_m: 0.1, "
+                         "reflectivity: 0.5, material: black}\n"),
+              AllOf(HasSubstr("cylinders[0].material"), HasSubstr("at most 0.2")));
+}
+
+TEST(ParseSceneTest, TransparentMaterialPassesMostLight) {
+  EXPECT_THAT(ParseError("cylinders:\n  - {x_m: 1, y_m: 0, radius_m: 0.1, height_m: 0.1, "
+                         "reflectivity: 0.05, material: transparent, transmittance: 0.3}\n"),
+              HasSubstr("semi_transparent"));
+}
+
+TEST(ParseSceneTest, ReflectivityAndTransmittanceCannotExceedOne) {
+  EXPECT_THAT(ParseError("cylinders:\n  - {x_m: 1, y_m: 0, radius_m: 0.1, height_m: 0.1, "
+                         "reflectivity: 0.5, material: semi_transparent, transmittance: 0.6}\n"),
+              HasSubstr("exceeds 1"));
+}
+
+TEST(ParseSceneTest, TubesCannotBeTransmissive) {
+  EXPECT_THAT(ParseError("tubes:\n  - {x_m: 1, y_m: 0, outer_radius_m: 0.05, inner_radius_m: "
+                         "0.04, height_m: 0.05, reflectivity: 0.1, material: semi_transparent, "
+                         "transmittance: 0.5}\n"),
+              HasSubstr("tubes cannot be transmissive"));
+}
+
+TEST(SceneCastTest, ReportsWhereTheRayLeavesABox) {
+  const auto s = testing::SceneFromYaml(
+      "boxes:\n  - {x_m: 1.0, y_m: 0, size_x_m: 0.2, size_y_m: 0.2, height_m: 0.3, "
+      "reflectivity: 0.1, material: semi_transparent, transmittance: 0.8}\n");
+  const RayHit hit = s->Cast({0.0, 0.0, 0.1}, kForward, 10.0);
+  EXPECT_NEAR(hit.range_m, 0.9, 1e-9);
+  EXPECT_NEAR(hit.exit_range_m, 1.1, 1e-9);
+  EXPECT_NEAR(hit.exit_normal.x(), 1.0, 1e-12);
+  EXPECT_EQ(hit.surface.material, Material::kSemiTransparent);
+}
+
+TEST(SceneCastTest, ReportsWhereTheRayLeavesACylinderThroughItsBottom) {
+  const auto s = testing::SceneFromYaml(
+      "cylinders:\n  - {x_m: 1.0, y_m: 0, radius_m: 0.1, height_m: 0.2, reflectivity: 0.03, "
+      "material: transparent, transmittance: 0.9}\n");
+  // Down at 45 deg through the side at z = 0.1 and out through the bottom at z = 0.
+  const Eigen::Vector3d dir = Eigen::Vector3d(1.0, 0.0, -1.0).normalized();
+  const RayHit hit = s->Cast({0.0, 0.0, 1.0}, dir, 10.0);
+  ASSERT_TRUE(hit.hit);
+  EXPECT_NEAR(hit.range_m, 0.9 * std::sqrt(2.0), 1e-9);       // the side at x = 0.9, z = 0.1
+  EXPECT_NEAR(hit.exit_range_m, 1.0 * std::sqrt(2.0), 1e-9);  // the bottom at x = 1.0
+  EXPECT_NEAR(hit.exit_normal.z(), -1.0, 1e-12);
+}
+
+TEST(SceneCastTest, CylinderMayStartAboveTheFloor) {
+  const auto s = testing::SceneFromYaml(
+      "cylinders:\n  - {x_m: 1.0, y_m: 0, z_m: 0.2, radius_m: 0.1, height_m: 0.1, "
+      "reflectivity: 0.5}\n");
+  EXPECT_FALSE(s->Cast({0.0, 0.0, 0.1}, kForward, 10.0).hit);
+  EXPECT_NEAR(s->Cast({0.0, 0.0, 0.25}, kForward, 10.0).range_m, 0.9, 1e-9);
+  EXPECT_NEAR(s->HazardHeightAt(1.0, 0.0), 0.3, 1e-12);
+}
+
+TEST(SceneTest, PlaneFacesOfSpecularSolidsAreMirrors) {
+  const auto s = testing::SceneFromYaml(
+      "walls:\n  - {x1_m: 1, y1_m: -1, x2_m: 1, y2_m: 1, height_m: 1, reflectivity: 0.6, "
+      "material: specular, specular_reflectance: 0.2}\n"
+      "  - {x1_m: 2, y1_m: -1, x2_m: 2, y2_m: 1, height_m: 1, reflectivity: 0.6}\n");
+  ASSERT_EQ(s->mirror_faces().size(), 6u);  // the six faces of the glossy wall only
+  const MirrorFace* front = nullptr;
+  for (const MirrorFace& f : s->mirror_faces()) {
+    if (f.normal.x() < -0.5) front = &f;
+  }
+  ASSERT_NE(front, nullptr);
+  EXPECT_NEAR(front->offset, -0.95, 1e-9);  // the face x = 0.95, outward normal -x
+  EXPECT_DOUBLE_EQ(front->reflectance, 0.2);
+  EXPECT_TRUE(front->Contains({0.95, 0.5, 0.5}));
+  EXPECT_FALSE(front->Contains({0.95, 1.5, 0.5}));
+  EXPECT_FALSE(front->Contains({0.95, 0.5, 1.5}));
 }
 
 // ---- Height map for ground truth ----

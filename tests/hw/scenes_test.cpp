@@ -1,6 +1,10 @@
 // The shipped scenes put their objects where the default robot's sensors can see them.
+#include <cmath>
 #include <memory>
 #include <set>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -41,8 +45,8 @@ TEST(ShippedScenesTest, DefaultSceneObjectsAreInTheCamerasViews) {
   EXPECT_TRUE(left.count("styrofoam_cube"));
   EXPECT_TRUE(right.count("tape_roll"));
   EXPECT_TRUE(right.count("pencil_case"));
-  EXPECT_GT(right_below, 20);  // the right camera looks down the stairs
-  EXPECT_EQ(left_below, 0);
+  EXPECT_GT(right_below, 20);  // the right camera looks down the stairs, the left one at its edge
+  EXPECT_GT(right_below, 4 * left_below);
 }
 
 TEST(ShippedScenesTest, DefaultSceneLaserSeesTheWallsAndTruthHasNearHazards) {
@@ -70,6 +74,68 @@ TEST(ShippedScenesTest, StairsEdgeIsInBothCameraViews) {
   SeenBy(scene, DefaultCamera(false), &right_below);
   EXPECT_GT(left_below, 100);
   EXPECT_GT(right_below, 100);
+}
+
+// The thesis's chapter 5 scenes (SPEC §6): every object stands where the cameras see it.
+TEST(ShippedScenesTest, ThesisSceneObjectsAreSeenByBothCameras) {
+  const std::vector<std::pair<std::string, std::string>> objects = {
+      {"cube.yaml", "styrofoam_cube"},
+      {"tape.yaml", "tape_roll"},
+      {"pencil_case.yaml", "pencil_case"},
+      {"cup.yaml", "cup"},
+      {"ramp.yaml", "ramp"},
+      {"corner.yaml", "left_wall"},
+      {"corner.yaml", "right_wall"},
+      {"tin.yaml", "cookie_tin"},
+      {"bottle.yaml", "bottle"},
+      {"range_cube_50.yaml", "styrofoam_cube"},
+      {"range_tape_50.yaml", "tape_roll"}};
+  for (const auto& [file, object] : objects) {
+    const Scene scene = LoadSceneFile(SceneFile(file));
+    int below = 0;
+    EXPECT_TRUE(SeenBy(scene, DefaultCamera(true), &below).count(object)) << file << " " << object;
+    EXPECT_TRUE(SeenBy(scene, DefaultCamera(false), &below).count(object)) << file << " " << object;
+  }
+}
+
+TEST(ShippedScenesTest, BottleCapAndFarCubeAreAtTheEdgeOfTheView) {
+  int below = 0;
+  const Scene bottle = LoadSceneFile(SceneFile("bottle.yaml"));
+  EXPECT_TRUE(SeenBy(bottle, DefaultCamera(true), &below).count("cap"));
+  // 80 cm ahead the cube's front is just past the floor view's far edge (79 cm, docs/robot.md):
+  // with the default mount it is out of view, lost as in the thesis.
+  const Scene far = LoadSceneFile(SceneFile("range_cube_80.yaml"));
+  EXPECT_FALSE(SeenBy(far, DefaultCamera(true), &below).count("styrofoam_cube"));
+  EXPECT_FALSE(SeenBy(far, DefaultCamera(false), &below).count("styrofoam_cube"));
+}
+
+TEST(ShippedScenesTest, PlacementSceneShowsAllButTheFarCube) {
+  const Scene scene = LoadSceneFile(SceneFile("placement.yaml"));
+  int below = 0;
+  std::set<std::string> seen = SeenBy(scene, DefaultCamera(true), &below);
+  for (const std::string& name : SeenBy(scene, DefaultCamera(false), &below)) seen.insert(name);
+  for (const char* name : {"red_cube", "blue_cup", "tape_roll", "red_cylinder"}) {
+    EXPECT_TRUE(seen.count(name)) << name;
+  }
+  EXPECT_FALSE(seen.count("blue_cube"));  // thesis 4.3: all objects but the one at 120 cm
+}
+
+TEST(ShippedScenesTest, RampIsDrivableInTheGroundTruthButTheCubeIsAHazard) {
+  const std::vector<CameraConfig> cameras = {DefaultCamera(true), DefaultCamera(false)};
+  const SceneTruth ramp(std::make_shared<const Scene>(LoadSceneFile(SceneFile("ramp.yaml"))),
+                        cameras, testing::DefaultLaser());
+  for (float r : ramp.hazard_range_m()) EXPECT_TRUE(std::isinf(r));
+  const SceneTruth cube(std::make_shared<const Scene>(LoadSceneFile(SceneFile("cube.yaml"))),
+                        cameras, testing::DefaultLaser());
+  EXPECT_NEAR(cube.hazard_range_m()[180], 0.50 - 0.18, 0.002);  // front face, from the laser
+}
+
+TEST(ShippedScenesTest, FloorCoveringDiffersFromTheCalibrationFloorOnlyInReflectivity) {
+  const Scene flat = LoadSceneFile(SceneFile("flat_floor.yaml"));
+  const Scene other = LoadSceneFile(SceneFile("floor_covering.yaml"));
+  EXPECT_NE(flat.spec().floor.reflectivity, other.spec().floor.reflectivity);
+  EXPECT_EQ(other.object_count(), 0);
+  EXPECT_TRUE(other.spec().drops.empty());
 }
 
 }  // namespace

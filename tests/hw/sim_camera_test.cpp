@@ -25,8 +25,10 @@ double RangeUncertainty(float amplitude, float intensity) {
   return kL / std::sqrt(8.0) * std::sqrt(intensity) / (2.0 * amplitude);
 }
 
+// An ideal camera (no systematic, multipath, scattering, saturation or interference errors)
+// without noise: the radiometry and phasor sums alone.
 SimOptions NoiseFree() {
-  SimOptions o;
+  SimOptions o = IdealSimOptions();
   o.noise_scale = 0.0;
   return o;
 }
@@ -51,9 +53,9 @@ bool SameImage(const cv::Mat_<float>& a, const cv::Mat_<float>& b) {
   return a.size() == b.size() && std::memcmp(a.data, b.data, a.total() * sizeof(float)) == 0;
 }
 
-TEST(SimTofCameraTest, FlatFloorPixelsReadTheFloorRangeWithinFourSigma) {
+TEST(SimTofCameraTest, IdealFlatFloorPixelsReadTheFloorRangeWithinFourSigma) {
   const CameraConfig config = DefaultCamera(true);
-  const SimOptions options;
+  const SimOptions options = IdealSimOptions();
   const TofFrame frame = Render(config, std::make_shared<const Scene>(), options);
   const PixelGeometry geometry = ComputePixelGeometry(config.intrinsics, config.mount);
   int outside = 0;

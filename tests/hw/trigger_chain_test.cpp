@@ -52,5 +52,32 @@ TEST(TriggerChainTest, ChainedCameraBIsTriggeredByAsReady) {
   EXPECT_EQ(t.start_ns, 300'000'000);
 }
 
+TEST(TriggerChainTest, FreeRunningCamerasLightEachOthersWholeExposure) {
+  const TriggerChain chain(Mode(TriggerMode::kFreeRunning), 10.0, {450e-6, 450e-6});
+  const CycleTiming t = chain.Timing(4);
+  for (int i = 0; i < 2; ++i) {
+    for (double f : t.camera[i].overlap_fraction) EXPECT_DOUBLE_EQ(f, 1.0);
+  }
+}
+
+TEST(TriggerChainTest, ChainedAt10HzLightsNoPhaseImage) {
+  const TriggerChain chain(Mode(TriggerMode::kChained), 10.0, {1500e-6, 1500e-6});
+  for (int c = 0; c < 20; ++c) {
+    const CycleTiming t = chain.Timing(c);
+    for (int i = 0; i < 2; ++i) {
+      for (double f : t.camera[i].overlap_fraction) EXPECT_EQ(f, 0.0);
+    }
+  }
+}
+
+TEST(TriggerChainTest, LitShareIsThePhaseImagesOverlap) {
+  // Free running with 450 and 900 us: B's first phase image covers all of A's first one, and
+  // A's covers half of B's.
+  const TriggerChain chain(Mode(TriggerMode::kFreeRunning), 10.0, {450e-6, 900e-6});
+  const CycleTiming t = chain.Timing(2);
+  EXPECT_DOUBLE_EQ(t.camera[0].overlap_fraction[0], 1.0);
+  EXPECT_NEAR(t.camera[1].overlap_fraction[0], 0.5, 1e-9);
+}
+
 }  // namespace
 }  // namespace tofguard::hw
