@@ -90,5 +90,7 @@ if(TOFGUARD_BUILD_BENCH)
   if(bench_sources)
     add_executable(tofguard_kernels_bench ${bench_sources})
     target_link_libraries(tofguard_kernels_bench PRIVATE tofguard_engine benchmark::benchmark_main)
+    target_compile_definitions(tofguard_kernels_bench PRIVATE
+                               TOFGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
 endif()

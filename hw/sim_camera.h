@@ -34,18 +34,20 @@
 //     |LED' - P| (image-source method, exact for planes, occlusion tested).
 //   A plane never lights itself, so a flat floor has none. In a concave corner of matt
 //   (Lambertian) walls the form factors are small: 0.7-albedo walls 40 cm away lengthen the
-//   floor's ranges by at most 0.6 cm and the walls' by 1.6 cm. The thesis's phantom needs
-//   more (below), which glossy walls give: their mirror images of the LED light the floor in
-//   front of them at a tenth to a third of the LED's own irradiance from 20-40 cm more path,
-//   and the camera sees the floor mirrored in them.
+//   floor's ranges by at most 1.2 cm (1.6 %) and the walls' by 2.2 cm. Glossy walls add their
+//   mirror images of the LED, which light the floor in front of them from 20-40 cm more path
+//   (satin paint, 15 % mirror: the floor up to 1.6 cm, 2.2 %), and the camera sees the floor
+//   mirrored in them. That is less than the thesis's set A phantom needs (below).
 //   Every indirect path is longer than the direct one, so multipath makes ranges LONGER, never
 //   shorter: the floor in front of a wall corner reads beyond the calibrated floor. That is
-//   how the thesis's phantom obstacle in front of the corner arises: the floor-calibration
-//   classifier sees a pixel reading beyond the floor as a drop and puts a virtual obstacle on
-//   its ray at the expected floor distance, i.e. on the floor in front of the wall (5.1.1:
-//   corner at 40 cm, false obstacle at 20 cm); RANSAC (set C), which makes no virtual
-//   obstacles, sees the same long readings as points below the floor plane, just in front of
-//   the wall (5.1.3: 7 cm in front of it).
+//   how a phantom obstacle in front of a corner arises: the floor-calibration classifier sees
+//   a pixel reading beyond the floor as a drop and puts a virtual obstacle on its ray at the
+//   expected floor distance, i.e. on the floor in front of the wall (thesis 5.1.1: corner at
+//   40 cm, false obstacle at 20 cm); RANSAC (set C), which makes no virtual obstacles, sees
+//   the same long readings as points below the floor plane, just in front of the wall (5.1.3:
+//   7 cm in front of it). The 1-2 % computed here reach set C's 1 cm band and set B's 3 %
+//   with noise, but a pixel 20 cm ahead would need 7 % (3.4 cm) for set A: whatever else the
+//   thesis's corner had is not modelled (docs/simulator.md).
 //
 // Light scattering (scatter_fraction): a share of every pixel's light (its complex signal and
 //   its intensity) lands spread over the image by a Gaussian point-spread function. A weak

@@ -13,10 +13,11 @@
 // The raw units are not free: dL = L / sqrt(8) * sqrt(I) / (2 A) (eq. 4.2) scales as
 // 1 / sqrt(units), so the gains are chosen to put dL where the thesis's thresholds (0.25 to
 // 0.5) sit. At T = 450 us, default robot (camera 0.40 m high, 45 deg down):
-//   floor, reflectivity 0.5, at 0.62 m (cos = 0.65, 5 deg off the axis): A = 164, I = 322,
-//     dL = 0.145, so the pixel's own range sd is noise_scale * dL = 1.2 cm; with the frame's
+//   floor, reflectivity 0.5, at 0.62 m (cos = 0.65, 5 deg off the axis): A = 154, I = 311,
+//     dL = 0.15, so the pixel's own range sd is noise_scale * dL = 1.2 cm; with the frame's
 //     common jitter (0.8 cm) 1.45 cm (thesis Table 4.1: 1.46 cm at 62 cm)
-//   floor at 0.73 m (cos = 0.55, 12 deg off the axis): A = 82, dL = 0.25, sd 2.2 cm
+//   floor at 0.73 m: A = 83, dL = 0.25, sd 2.0 cm; at 0.85 m: A = 45, dL = 0.42 (the far
+//     floor turns unreliable, as in the thesis's set A)
 //   black object, reflectivity 0.05, at 0.6 m facing the camera: A = 29, I = 186, dL = 0.63
 //     (> 0.4: rejected, as the thesis's black objects were hard to see)
 // Ambient light has to be a sizeable share of the intensity for the black object to come out
