@@ -45,8 +45,10 @@ Frame MakeFrame(int width, int height) {
   mount.pitch_rad = 45.0 * kDeg;
 
   hw::SceneSpec spec;
-  spec.boxes.push_back({"cube", 0.575, 0.125, 0.15, 0.15, 0.15, 0.0, 0.9});
-  spec.tubes.push_back({"tape", 0.75, -0.02, 0.051, 0.038, 0.05, 0.5});
+  hw::Box cube{"cube", 0.575, 0.125, 0.15, 0.15, 0.15, 0.0, {}};
+  cube.surface.reflectivity = 0.9;
+  spec.boxes.push_back(cube);
+  spec.tubes.push_back({"tape", 0.75, -0.02, 0.051, 0.038, 0.05, {}});
   const hw::Scene scene(spec);
 
   Frame f;
