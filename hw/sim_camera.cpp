@@ -201,7 +201,11 @@ void SimTofCamera::AddMultipath(const std::vector<DirectHit>& direct) {
   const Eigen::Matrix3d base_from_body = config_.mount.Rotation();
   const double pixel_solid_angle =
       1.0 / (config_.intrinsics.fx() * config_.intrinsics.fy());  // on the axis, sr
-  const int b = options_.multipath_patch_px;
+  // The patch size is in pixels of the O3's 64 columns: at other resolutions it keeps its angle,
+  // so the cost stays that of a 64-column image (a 640 x 480 camera would otherwise pair every
+  // sub-ray with 77,000 patches).
+  const int b =
+      std::max(1, static_cast<int>(std::lround(options_.multipath_patch_px * width_ / 64.0)));
   std::vector<Patch> patches;
   // The LED lights more than the lens sees: the patches cover twice the image's width and
   // height (the beam profile weights them down towards the edges).
@@ -290,7 +294,9 @@ void SimTofCamera::AddMirrorImages(const std::vector<DirectHit>& direct) {
 void SimTofCamera::Scatter() {
   // Separable Gaussian, normalised over its full support: light the kernel carries past the
   // image edge is lost, none comes in from outside the field of view.
-  const double sigma = options_.scatter_sigma_px;
+  // In pixels of the O3's 64 columns, like the multipath patches: the point-spread function has
+  // an angular size.
+  const double sigma = options_.scatter_sigma_px * width_ / 64.0;
   const int radius = static_cast<int>(std::ceil(3.0 * sigma));
   std::vector<double> kernel(2 * radius + 1);
   double total = 0.0;

@@ -84,12 +84,13 @@ struct SimOptions {
   // ---- Non-systematic optical errors (thesis 3.1.3.1) ----
   // Multipath: light reaching a surface point via one other Lambertian surface. 1 = the
   // radiometric value, 0 = off. The bouncing surfaces are what the camera sees, sampled on
-  // blocks of multipath_patch_px x multipath_patch_px pixels.
+  // blocks of multipath_patch_px x multipath_patch_px pixels (pixels of a 64-column image, like
+  // the O3's: scaled with the resolution, so they keep their angular size).
   double multipath_gain = 1.0;
   int multipath_patch_px = 4;
   // Light scattering in the lens and sensor: this share of every pixel's light lands spread
-  // over the image as a Gaussian of scatter_sigma_px pixels (the rest of the point-spread
-  // function falls off the sensor when near an edge).
+  // over the image as a Gaussian of scatter_sigma_px pixels of a 64-column image (the rest of the
+  // point-spread function falls off the sensor when near an edge).
   double scatter_fraction = 0.03;
   double scatter_sigma_px = 8.0;
   // A pixel whose intensity (signal plus ambient, raw units per phase image) exceeds this is
