@@ -60,7 +60,7 @@ target_link_libraries(tofguard_nodes PUBLIC tofguard_core opencv_imgproc)
 
 file(GLOB hw_sources CONFIGURE_DEPENDS hw/*.cpp)
 add_library(tofguard_hw STATIC ${hw_sources} engine/robot_model.h)
-target_link_libraries(tofguard_hw PUBLIC tofguard_core)
+target_link_libraries(tofguard_hw PUBLIC tofguard_core opencv_imgcodecs)
 
 file(GLOB engine_sources CONFIGURE_DEPENDS engine/*.cpp)
 list(REMOVE_ITEM engine_sources
