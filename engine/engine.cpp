@@ -520,7 +520,7 @@ void Engine::ClockThread() {
 }
 
 void Engine::ClockLoop(uint64_t count, std::unique_lock<std::mutex>& lock) {
-  const uint64_t end = next_cycle_ + count;
+  uint64_t end = next_cycle_ + count;
   // Cycles whose data is complete but that wait for a token, oldest first, in a fixed ring so
   // that overload never grows memory.
   const int depth = config_.engine.pending_depth;
@@ -529,6 +529,7 @@ void Engine::ClockLoop(uint64_t count, std::unique_lock<std::mutex>& lock) {
   auto pending_at = [&](int k) -> PendingCycle& { return pending_[(pending_head + k) % depth]; };
 
   while (next_cycle_ < end || pending_size > 0) {
+    if (stop_requested_.load(std::memory_order_relaxed)) end = std::min(end, next_cycle_);
     // Hand waiting cycles to free tokens.
     while (pending_size > 0) {
       CycleSlot* slot = AcquireSlotLocked();

@@ -128,6 +128,9 @@ class Engine {
   // continue (cycle numbers go on); statistics accumulate until ResetStats(). Not reentrant:
   // one Run() at a time, from one thread.
   void Run(uint64_t count);
+  // Ends the Run() in progress early, and every later one at once: no further cycle enters the
+  // graph, those in it are delivered. One atomic store: safe from a signal handler.
+  void RequestStop() { stop_requested_.store(true, std::memory_order_relaxed); }
   void ResetStats();
   RunStats Stats() const;
   const LiveStatus& live() const { return live_; }
@@ -172,6 +175,7 @@ class Engine {
   std::condition_variable clock_wake_;
   std::thread clock_;
   bool stop_ = false;
+  std::atomic<bool> stop_requested_{false};
   uint64_t requested_cycles_ = 0;
   std::vector<PendingCycle> pending_;  // ring of pending_depth, sized once
   int in_flight_ = 0;
