@@ -53,9 +53,10 @@ int main(int argc, char** argv) {
                     "Print the effective configuration (file, defaults and --set) and exit");
   run_cmd->add_option("--scene", run.scene_path, "Scene YAML (default: embedded default scene)")
       ->check(CLI::ExistingFile);
-  run_cmd->add_option("--cycles", run.cycles, "Number of cycles to run")
-      ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}))
-      ->capture_default_str();
+  CLI::Option* cycles_option =
+      run_cmd->add_option("--cycles", run.cycles, "Number of cycles to run (replay: all)")
+          ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}))
+          ->capture_default_str();
   run_cmd->add_flag("--realtime", run.realtime,
                     "Pace cycles at the configured rate on the wall clock (default: as fast as "
                     "the engine goes, on the simulated clock)");
@@ -66,6 +67,22 @@ int main(int argc, char** argv) {
                       "Write one row per cycle: cycle, stamp_ns, the merged range per beam");
   bool no_status = false;
   run_cmd->add_flag("--no-status", no_status, "No live status line on a terminal");
+  run_cmd->add_option("--record", run.record_dir,
+                      "Record the run into the new directory DIR (docs/recording-format.md)");
+  run_cmd
+      ->add_option("--record-backlog", run.record_backlog,
+                   "Cycles queued for the recording's writer thread")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  run_cmd
+      ->add_option("--record-when-full", run.record_when_full,
+                   "When the backlog is full: block (wait for the disk) or drop (count the "
+                   "cycle); default block, drop with --realtime")
+      ->check(CLI::IsMember({"block", "drop"}));
+  run_cmd
+      ->add_option("--replay", run.replay_dir,
+                   "Run on the recording in DIR instead of the simulator, with its robot config")
+      ->check(CLI::ExistingDirectory);
 
   tofguard::engine::BenchOptions bench;
   std::vector<std::string> sizes = {"64x48", "224x172", "640x480"};
@@ -122,6 +139,7 @@ int main(int argc, char** argv) {
   try {
     if (run_cmd->parsed()) {
       run.status_line = !no_status;
+      run.cycles_given = cycles_option->count() > 0;
       return tofguard::engine::RunCommand(run);
     }
     if (calibrate_cmd->parsed()) return tofguard::engine::CalibrateFloorCommand(calibrate);

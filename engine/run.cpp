@@ -15,7 +15,9 @@
 
 #include "engine/floor_calibration_job.h"
 #include "engine/floor_model_file.h"
+#include "engine/recording_run.h"
 #include "engine/scan_csv_sink.h"
+#include "engine/stop_signal.h"
 #include "engine/yaml_reader.h"
 #include "hw/ground_truth.h"
 #include "hw/sim_camera.h"
@@ -247,14 +249,17 @@ std::optional<FloorModels> PrepareFloorModels(const RobotConfig& config, const h
 }
 
 int RunCommand(const RunOptions& options) {
+  const std::unique_ptr<Replay> replay = OpenRunReplay(options);
   const RobotConfig config =
-      LoadCommandConfig(options.config_path, options.preset, options.overrides);
+      replay ? replay->config
+             : LoadCommandConfig(options.config_path, options.preset, options.overrides);
   if (options.print_config) {
     std::cout << "# effective configuration (" << config.source << ")\n" << RobotConfigYaml(config);
     return 0;
   }
-  std::shared_ptr<const hw::Scene> scene = LoadScene(options.scene_path);
-  SimulatedRobot robot = MakeSimulatedRobot(config, scene);
+  std::shared_ptr<const hw::Scene> scene = replay ? nullptr : LoadScene(options.scene_path);
+  SimulatedRobot robot = replay ? SimulatedRobot() : MakeSimulatedRobot(config, scene);
+  const Sensors sensors = replay ? replay->sensors() : robot.sensors();
   std::unique_ptr<ScanCsvSink> csv;
   if (!options.scan_csv_path.empty()) {
     csv = std::make_unique<ScanCsvSink>(options.scan_csv_path, config.laser);
@@ -265,18 +270,28 @@ int RunCommand(const RunOptions& options) {
     if (!json_out) throw ConfigError(options.json_path + ": cannot open for writing");
   }
 
-  std::string floor_note;
-  const std::optional<FloorModels> floor_models = PrepareFloorModels(config, *scene, &floor_note);
-  Engine engine(config, robot.sensors(), RunSettings{options.threads, options.realtime},
+  std::string floor_note = config.floor_calibration.file;
+  const std::optional<FloorModels> floor_models =
+      replay ? replay->floor_models : PrepareFloorModels(config, *scene, &floor_note);
+  Engine engine(config, sensors, RunSettings{options.threads, options.realtime},
                 floor_models ? &*floor_models : nullptr);
   ScoreSink score;
   engine.AddSink(&score);
   if (csv) engine.AddSink(csv.get());
+  const std::unique_ptr<RecordingWriter> recorder = StartRunRecording(
+      options, config, floor_models ? &*floor_models : nullptr, sensors.truth != nullptr);
+  if (recorder) engine.AddSink(recorder.get());
+  RecordReplayReport record_replay;
+  record_replay.replay = replay.get();
+  record_replay.recorder = recorder.get();
   {
     StatusLine status(engine, options.status_line && isatty(STDERR_FILENO));
-    engine.Run(options.cycles);
+    StopOnSignal stop(&engine);
+    engine.Run(RunCycles(options, replay.get()));
+    record_replay.stop_signal = stop.signal();
   }
   if (csv) csv->Close();
+  if (recorder) record_replay.recording = recorder->Close();
 
   RunSummary summary;
   summary.config_source = config.source;
@@ -286,17 +301,21 @@ int RunCommand(const RunOptions& options) {
         config.cameras[i].name + ":" + nodes::FloorMethodName(config.processing.floor_method[i]);
   }
   summary.floor_model = floor_note;
-  summary.scene_name = scene->name();
+  summary.scene_name = replay ? "replay of " + replay->dir : scene->name();
   summary.threads = engine.threads();
   summary.realtime = options.realtime;
   summary.stats = engine.Stats();
   summary.detection = score.score();
   PrintSummary(summary, std::cout);
+  PrintRecordReplay(record_replay, std::cout);
   if (json_out.is_open()) {
-    json_out << SummaryJson(summary).dump(2) << "\n";
+    nlohmann::json json = SummaryJson(summary);
+    AddRecordReplayJson(record_replay, &json);
+    json_out << json.dump(2) << "\n";
     if (!json_out) throw ConfigError(options.json_path + ": write failed");
   }
-  return 0;
+  // The run itself completed; a recording that stopped on a write error is incomplete.
+  return record_replay.recording && !record_replay.recording->error.empty() ? 1 : 0;
 }
 
 int CalibrateFloorCommand(const CalibrateFloorOptions& options) {

@@ -30,6 +30,12 @@ struct RunOptions {
   std::string json_path;
   std::string scan_csv_path;
   bool status_line = true;  // shown only when stderr is a terminal
+  // Record and replay (engine/recording_run.h, docs/recording-format.md).
+  bool cycles_given = false;     // --cycles was given (a replay defaults to its length)
+  std::string record_dir;        // record the run into this new directory
+  int record_backlog = 16;       // cycles queued for the recording's writer thread
+  std::string record_when_full;  // "block", "drop"; "" = block in fast mode, drop in real time
+  std::string replay_dir;        // run on this recording instead of the simulator
 };
 
 // The simulated robot: scene, cameras, laser and ground truth built from a config.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 
 namespace tofguard {
@@ -34,6 +35,13 @@ YAML::Node LoadYamlFile(const std::string& path) { return ParseYaml(ReadTextFile
 YamlMap::YamlMap(const YAML::Node& node, std::string source, std::string path)
     : node_(node), source_(std::move(source)), path_(std::move(path)) {
   if (node_ && !node_.IsNull() && !node_.IsMap()) Fail("", "expected a mapping of keys");
+  // yaml-cpp keeps the first of two equal keys and ignores the second: refuse them instead.
+  if (node_ && node_.IsMap()) {
+    std::set<std::string> keys;
+    for (const auto& kv : node_) {
+      if (!keys.insert(kv.first.Scalar()).second) Fail(kv.first.Scalar(), "duplicate key");
+    }
+  }
 }
 
 std::string YamlMap::KeyPath(const std::string& key) const {

@@ -289,6 +289,8 @@ TEST(RecordingTest, MalformedManifestIsRefusedNamingTheFileLineAndKey) {
             "recording.yaml:1: robot: missing required key");
   EXPECT_EQ(ErrorOf([&] { ParseRecordingManifest(ok + "colour: red\n", "recording.yaml"); }),
             "recording.yaml:4: colour: unknown key");
+  EXPECT_EQ(ErrorOf([&] { ParseRecordingManifest(ok + "format_version: 2\n", "recording.yaml"); }),
+            "recording.yaml:4: format_version: duplicate key");
   EXPECT_EQ(ErrorOf([] {
               ParseRecordingManifest("format_version: 1\nrobot: ../../etc/robot.yaml\nscales: {}\n",
                                      "r.yaml");

@@ -1,0 +1,57 @@
+#include "engine/stop_signal.h"
+
+#include <csignal>
+
+#include "engine/yaml_reader.h"
+
+namespace tofguard::engine {
+
+namespace {
+
+// What the handler reaches. Lock-free atomics only: they are safe in a signal handler.
+std::atomic<Engine*> g_engine{nullptr};
+std::atomic<int> g_signal{0};
+struct sigaction g_previous[2];
+constexpr int kSignals[2] = {SIGINT, SIGTERM};
+
+void OnSignal(int signal) {
+  g_signal.store(signal, std::memory_order_relaxed);
+  if (Engine* engine = g_engine.load(std::memory_order_relaxed)) engine->RequestStop();
+}
+
+}  // namespace
+
+StopOnSignal::StopOnSignal(Engine* engine) {
+  static_assert(std::atomic<Engine*>::is_always_lock_free &&
+                std::atomic<bool>::is_always_lock_free);
+  Engine* expected = nullptr;
+  if (!g_engine.compare_exchange_strong(expected, engine)) {
+    throw ConfigError("internal: a second StopOnSignal while one is active");
+  }
+  g_signal.store(0);
+  struct sigaction action {};
+  action.sa_handler = OnSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND | SA_RESTART;
+  for (int i = 0; i < 2; ++i) sigaction(kSignals[i], &action, &g_previous[i]);
+}
+
+StopOnSignal::~StopOnSignal() {
+  for (int i = 0; i < 2; ++i) sigaction(kSignals[i], &g_previous[i], nullptr);
+  g_engine.store(nullptr);
+}
+
+int StopOnSignal::signal() const { return g_signal.load(); }
+
+const char* StopSignalName(int signal) {
+  switch (signal) {
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    default:
+      return "a signal";
+  }
+}
+
+}  // namespace tofguard::engine

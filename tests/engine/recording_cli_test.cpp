@@ -1,0 +1,173 @@
+// `tofguard run --record` / `--replay` as a user meets them: the summary, the exit status, a
+// clean stop on SIGINT, a full disk.
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct Result {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result Tofguard(const std::string& args) {
+  const std::string command = std::string(TOFGUARD_BINARY) + " " + args + " 2>&1";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buffer;
+  size_t n = 0;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string TempPath(const std::string& name) {
+  const fs::path path = fs::temp_directory_path() /
+                        ("tofguard_recording_cli_test_" + std::to_string(getpid()) + "_" + name);
+  fs::remove_all(path);
+  return path.string();
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+nlohmann::json Json(const std::string& path) { return nlohmann::json::parse(ReadFile(path)); }
+
+TEST(RecordingCliTest, ARecordedRunReplaysItsCyclesAndScoresDetectionAgainstItsTruth) {
+  const std::string dir = TempPath("rec");
+  const std::string live_json = TempPath("live.json");
+  const Result live =
+      Tofguard("run --cycles 6 --no-status --record " + dir + " --json " + live_json);
+  ASSERT_EQ(live.status, 0) << live.output;
+  EXPECT_THAT(live.output, HasSubstr("recording " + dir + ": cycles written 6  dropped"));
+  const std::string replay_json = TempPath("replay.json");
+  const Result replay = Tofguard("run --replay " + dir + " --no-status --json " + replay_json);
+  ASSERT_EQ(replay.status, 0) << replay.output;
+  EXPECT_THAT(replay.output, HasSubstr("tofguard run: replay of " + dir));
+  EXPECT_THAT(replay.output, HasSubstr("replay " + dir + ": 6 whole cycles, ground truth"));
+  const nlohmann::json a = Json(live_json);
+  const nlohmann::json b = Json(replay_json);
+  EXPECT_EQ(b["cycles"], 6) << "--cycles defaults to the recording's length";
+  EXPECT_EQ(b["acquire_failures"], 0);
+  EXPECT_EQ(b["preset"], "A");
+  EXPECT_EQ(b["detection"]["hazard_beams"], a["detection"]["hazard_beams"]);
+  EXPECT_NEAR(b["detection"]["hit"].get<double>(), a["detection"]["hit"].get<double>(), 20.0);
+  EXPECT_EQ(b["replay"]["skipped_frames"], 0);
+  EXPECT_EQ(a["recording"]["cycles_written"], 6);
+  EXPECT_EQ(a["recording"]["error"], "");
+
+  const Result fewer = Tofguard("run --replay " + dir + " --cycles 2 --no-status");
+  EXPECT_EQ(fewer.status, 0) << fewer.output;
+  EXPECT_THAT(fewer.output, HasSubstr("cycles 2 "));
+  const Result more = Tofguard("run --replay " + dir + " --cycles 7 --no-status");
+  EXPECT_EQ(more.status, 2);
+  EXPECT_THAT(more.output, HasSubstr("--cycles 7: " + dir + " holds 6 whole cycles"));
+  const Result tuned =
+      Tofguard("run --replay " + dir + " --set floor.threshold=0.03 --print-config");
+  EXPECT_EQ(tuned.status, 0) << tuned.output;
+  EXPECT_THAT(tuned.output, HasSubstr("threshold: 0.03"));
+}
+
+TEST(RecordingCliTest, ReplayRefusesOptionsThatDoNotApplyAndBrokenRecordings) {
+  const std::string dir = TempPath("rec");
+  ASSERT_EQ(Tofguard("run --cycles 2 --no-status --record " + dir).status, 0);
+  const std::string scene = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/flat_floor.yaml";
+  const Result with_scene = Tofguard("run --replay " + dir + " --scene " + scene);
+  EXPECT_EQ(with_scene.status, 2);
+  EXPECT_THAT(with_scene.output, HasSubstr("--scene does not apply"));
+  EXPECT_EQ(Tofguard("run --replay " + dir + " --preset B").status, 2);
+  const Result again = Tofguard("run --cycles 2 --no-status --record " + dir);
+  EXPECT_EQ(again.status, 2);
+  EXPECT_THAT(again.output, HasSubstr("already holds a recording"));
+
+  std::string manifest = ReadFile(dir + "/recording.yaml");
+  manifest.replace(manifest.find("format_version: 1"), 17, "format_version: 3");
+  std::ofstream(dir + "/recording.yaml") << manifest;
+  const Result broken = Tofguard("run --replay " + dir);
+  EXPECT_EQ(broken.status, 2);
+  EXPECT_THAT(broken.output, HasSubstr(dir + "/recording.yaml:2: format_version: version 3 is "
+                                             "not supported"));
+}
+
+TEST(RecordingCliTest, SigintStopsTheRunCleanlyWithTheRecordingWholeAndTheSummaryPrinted) {
+  const std::string dir = TempPath("sigint");
+  const std::string out = TempPath("sigint.out");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, STDOUT_FILENO);
+    dup2(fd, STDERR_FILENO);
+    execl(TOFGUARD_BINARY, TOFGUARD_BINARY, "run", "--cycles", "100000", "--no-status", "--record",
+          dir.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Waiting for the run to be under way is the one wait this test needs.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (std::chrono::steady_clock::now() < deadline) {
+    const std::string laser = ReadFile(dir + "/laser.csv");
+    if (std::count(laser.begin(), laser.end(), '\n') > 3) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  const std::string output = ReadFile(out);
+  ASSERT_TRUE(WIFEXITED(status)) << output;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << output;
+  EXPECT_THAT(output, HasSubstr("stopped early by SIGINT"));
+  EXPECT_THAT(output, HasSubstr("detection vs ground truth"));
+  // Every delivered cycle is in the recording, and the recording replays.
+  const size_t at = output.find("  cycles ");
+  ASSERT_NE(at, std::string::npos);
+  const int cycles = std::stoi(output.substr(at + 9));
+  EXPECT_LT(cycles, 100000);
+  EXPECT_THAT(output, HasSubstr("cycles written " + std::to_string(cycles) + " "));
+  const Result replay = Tofguard("run --replay " + dir + " --no-status");
+  EXPECT_EQ(replay.status, 0) << replay.output;
+  EXPECT_THAT(replay.output, HasSubstr(std::to_string(cycles) + " whole cycles"));
+}
+
+TEST(RecordingCliTest, AFullDiskStopsTheRecordingWhileTheRunCompletes) {
+  const std::string dir = TempPath("full");
+  fs::create_directories(dir + "/cameras/right");
+  fs::create_symlink("/dev/full", dir + "/cameras/right/000002_amplitude.png.tmp");
+  const std::string json = TempPath("full.json");
+  const Result r = Tofguard("run --cycles 5 --no-status --record " + dir + " --json " + json);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("tofguard: recording stopped: " + dir +
+                                  "/cameras/right/000002_amplitude.png: write failed: No space "
+                                  "left on device"));
+  EXPECT_THAT(r.output, HasSubstr("RECORDING STOPPED"));
+  const nlohmann::json j = Json(json);
+  EXPECT_EQ(j["cycles"], 5) << "the live run is unaffected";
+  EXPECT_EQ(j["recording"]["cycles_written"], 2);
+  EXPECT_EQ(j["recording"]["lost_after_error"], 3);
+}
+
+}  // namespace
