@@ -58,6 +58,17 @@ RecordingManifest ParseRecordingManifest(const std::string& text, const std::str
   return m;
 }
 
+RobotConfig ParseRecordedRobot(const std::string& text, const std::string& source,
+                               const std::vector<std::string>& overrides) {
+  YamlMap root(ParseYaml(text, source), source, "");
+  if (root.Has("preset")) {
+    root.Fail("preset",
+              "a recording's robot has every option written out; the preset's name "
+              "belongs in recording.yaml");
+  }
+  return ParseRobotConfig(text, source, overrides);
+}
+
 Sensors Replay::sensors() const {
   Sensors s;
   for (int i = 0; i < kCameraCount; ++i) s.cameras[i] = cameras[i].get();
@@ -79,7 +90,7 @@ std::unique_ptr<Replay> OpenReplay(const std::string& dir,
   const RecordingManifest& m = replay->manifest;
 
   const std::string robot_path = dir + "/" + m.robot_file;
-  replay->config = ParseRobotConfig(ReadSmallFile(robot_path), robot_path, overrides);
+  replay->config = ParseRecordedRobot(ReadSmallFile(robot_path), robot_path, overrides);
   RobotConfig& config = replay->config;
   config.preset = m.preset;
 

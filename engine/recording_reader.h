@@ -32,6 +32,12 @@ struct RecordingManifest {
 // key and a format version other than 1 are refused. Throws ConfigError.
 RecordingManifest ParseRecordingManifest(const std::string& text, const std::string& source);
 
+// Reads a recording's robot.yaml (RobotConfigYaml's format) with the robot config loader, plus
+// `overrides`. A `preset:` key is refused: a recording's robot has every option written out, and
+// a preset path would make replaying it read a file outside the recording. Throws ConfigError.
+RobotConfig ParseRecordedRobot(const std::string& text, const std::string& source,
+                               const std::vector<std::string>& overrides = {});
+
 // A recording ready to run: its config and floor models, and sensors that serve its cycles.
 struct Replay {
   std::string dir;

@@ -10,12 +10,22 @@
 namespace tofguard {
 
 std::string ReadTextFile(const std::string& path) {
+  // Bounded: a config named by a file (a preset path, say) may be /dev/zero or a pipe that never
+  // ends. The largest real one, a floor model of two 640x480 cameras, is about 10 MB.
+  constexpr size_t kMaxBytes = size_t{64} << 20;
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": cannot open file");
-  std::ostringstream out;
-  out << in.rdbuf();
+  std::string text;
+  char chunk[65536];
+  while (in.read(chunk, sizeof(chunk)) || in.gcount() > 0) {
+    text.append(chunk, static_cast<size_t>(in.gcount()));
+    if (text.size() > kMaxBytes) {
+      throw ConfigError(path + ": more than " + std::to_string(kMaxBytes >> 20) +
+                        " MiB, not a configuration file");
+    }
+  }
   if (in.bad()) throw ConfigError(path + ": read error");
-  return out.str();
+  return text;
 }
 
 YAML::Node ParseYaml(const std::string& text, const std::string& source) {

@@ -317,6 +317,19 @@ TEST(RecordingTest, AMissingOrBrokenConfigFileIsRefusedNamingIt) {
   EXPECT_THAT(OpenError(dir), HasSubstr("wheels: unknown key"));
 }
 
+TEST(RecordingTest, ARecordedRobotNamingAPresetIsRefusedBeforeAnyFileIsRead) {
+  const std::string robot = RobotConfigYaml(LoadRobotConfig(""));
+  EXPECT_EQ(ErrorOf([&] { ParseRecordedRobot(robot, "robot.yaml"); }),
+            "robot.yaml:1: preset: a recording's robot has every option written out; the "
+            "preset's name belongs in recording.yaml");
+  EXPECT_NO_THROW(ParseRecordedRobot(robot.substr(robot.find("rate_hz")), "robot.yaml"));
+}
+
+TEST(RecordingTest, AConfigFileThatNeverEndsIsRefused) {
+  EXPECT_EQ(ErrorOf([] { ReadTextFile("/dev/zero"); }),
+            "/dev/zero: more than 64 MiB, not a configuration file");
+}
+
 // Replaces line `line` (1-based) of `path` with `text`.
 void ReplaceLine(const std::string& path, int line, const std::string& text) {
   std::istringstream in(ReadFile(path));
