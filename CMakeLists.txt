@@ -11,6 +11,7 @@ endif()
 
 option(TOFGUARD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TOFGUARD_BUILD_BENCH "Build the Google Benchmark kernels" ON)
+option(TOFGUARD_BUILD_FUZZ "Build the libFuzzer targets (clang; tests/fuzz/run.sh)" OFF)
 set(TOFGUARD_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
 
 add_compile_options(-Wall -Wextra)
@@ -101,4 +102,8 @@ if(TOFGUARD_BUILD_BENCH)
     add_executable(tofguard_kernels_bench ${bench_sources})
     target_link_libraries(tofguard_kernels_bench PRIVATE tofguard_engine benchmark::benchmark_main)
   endif()
+endif()
+
+if(TOFGUARD_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -47,11 +47,8 @@ std::vector<int> MatchBySeq(const std::vector<RangesRow>& cycles, const std::vec
     }
     if (r < rows.size() && rows[r].seq == cycles[c].seq) index[c] = static_cast<int>(r++);
   }
-  const uint64_t last = cycles.empty() ? 0 : cycles.back().seq;
-  for (; r < rows.size(); ++r) {
-    // Rows after the last laser row belong to a cycle the writer did not finish: not orphans.
-    if (cycles.empty() || rows[r].seq < last) ++*orphans;
-  }
+  // Rows after the last laser row belong to a cycle the writer did not finish: not orphans.
+  if (cycles.empty()) *orphans += rows.size() - r;
   return index;
 }
 
