@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -42,10 +43,21 @@ Result Tofguard(const std::string& args) {
   return r;
 }
 
+// Removes the paths the tests made when the test program ends.
+struct TempPaths {
+  ~TempPaths() {
+    std::error_code ec;
+    for (const fs::path& path : paths) fs::remove_all(path, ec);
+  }
+  std::vector<fs::path> paths;
+};
+
 std::string TempPath(const std::string& name) {
   const fs::path path = fs::temp_directory_path() /
                         ("tofguard_recording_cli_test_" + std::to_string(getpid()) + "_" + name);
   fs::remove_all(path);
+  static TempPaths made;
+  made.paths.push_back(path);
   return path.string();
 }
 
@@ -114,11 +126,10 @@ TEST(RecordingCliTest, ReplayRefusesOptionsThatDoNotApplyAndBrokenRecordings) {
                                              "not supported"));
 }
 
-TEST(RecordingCliTest, SigintStopsTheRunCleanlyWithTheRecordingWholeAndTheSummaryPrinted) {
-  const std::string dir = TempPath("sigint");
-  const std::string out = TempPath("sigint.out");
+// Starts `tofguard run` recording a long run into `dir`, output into `out`, and returns its
+// pid once a few cycles are on disk (the one wait these tests need).
+pid_t StartLongRecording(const std::string& dir, const std::string& out) {
   const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
   if (pid == 0) {
     const int fd = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, STDOUT_FILENO);
@@ -127,13 +138,20 @@ TEST(RecordingCliTest, SigintStopsTheRunCleanlyWithTheRecordingWholeAndTheSummar
           dir.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  // Waiting for the run to be under way is the one wait this test needs.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (std::chrono::steady_clock::now() < deadline) {
+  while (pid > 0 && std::chrono::steady_clock::now() < deadline) {
     const std::string laser = ReadFile(dir + "/laser.csv");
     if (std::count(laser.begin(), laser.end(), '\n') > 3) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  return pid;
+}
+
+TEST(RecordingCliTest, SigintStopsTheRunCleanlyWithTheRecordingWholeAndTheSummaryPrinted) {
+  const std::string dir = TempPath("sigint");
+  const std::string out = TempPath("sigint.out");
+  const pid_t pid = StartLongRecording(dir, out);
+  ASSERT_GT(pid, 0);
   ASSERT_EQ(kill(pid, SIGINT), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
@@ -151,6 +169,19 @@ TEST(RecordingCliTest, SigintStopsTheRunCleanlyWithTheRecordingWholeAndTheSummar
   const Result replay = Tofguard("run --replay " + dir + " --no-status");
   EXPECT_EQ(replay.status, 0) << replay.output;
   EXPECT_THAT(replay.output, HasSubstr(std::to_string(cycles) + " whole cycles"));
+}
+
+TEST(RecordingCliTest, ARecordingCutOffByACrashReplaysUpToItsLastWholeCycle) {
+  const std::string dir = TempPath("crash");
+  const pid_t pid = StartLongRecording(dir, TempPath("crash.out"));
+  ASSERT_GT(pid, 0);
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  const Result replay = Tofguard("run --replay " + dir + " --no-status");
+  EXPECT_EQ(replay.status, 0) << replay.output;
+  EXPECT_THAT(replay.output, HasSubstr("frames skipped 0"));
+  EXPECT_THAT(replay.output, HasSubstr("acquire failures 0"));
 }
 
 TEST(RecordingCliTest, AFullDiskStopsTheRecordingWhileTheRunCompletes) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -27,10 +28,21 @@ using ::testing::HasSubstr;
 
 constexpr int kCycles = 8;
 
+// Removes the paths the tests made when the test program ends.
+struct TempPaths {
+  ~TempPaths() {
+    std::error_code ec;
+    for (const fs::path& path : paths) fs::remove_all(path, ec);
+  }
+  std::vector<fs::path> paths;
+};
+
 std::string TempDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() /
                        ("tofguard_recording_test_" + std::to_string(getpid()) + "_" + name);
   fs::remove_all(dir);
+  static TempPaths made;
+  made.paths.push_back(dir);
   return dir.string();
 }
 
