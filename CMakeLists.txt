@@ -11,6 +11,7 @@ endif()
 
 option(TOFGUARD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TOFGUARD_BUILD_BENCH "Build the Google Benchmark kernels" ON)
+option(TOFGUARD_BUILD_FUZZ "Build the libFuzzer targets (clang; tests/fuzz/run.sh)" OFF)
 set(TOFGUARD_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
 
 add_compile_options(-Wall -Wextra)
@@ -60,7 +61,7 @@ target_link_libraries(tofguard_nodes PUBLIC tofguard_core opencv_imgproc)
 
 file(GLOB hw_sources CONFIGURE_DEPENDS hw/*.cpp)
 add_library(tofguard_hw STATIC ${hw_sources} engine/robot_model.h)
-target_link_libraries(tofguard_hw PUBLIC tofguard_core)
+target_link_libraries(tofguard_hw PUBLIC tofguard_core opencv_imgcodecs)
 
 file(GLOB engine_sources CONFIGURE_DEPENDS engine/*.cpp)
 list(REMOVE_ITEM engine_sources
@@ -103,4 +104,8 @@ if(TOFGUARD_BUILD_BENCH)
     target_compile_definitions(tofguard_kernels_bench PRIVATE
                                TOFGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
+endif()
+
+if(TOFGUARD_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
