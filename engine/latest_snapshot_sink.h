@@ -1,0 +1,93 @@
+// The newest finished cycle, handed to a viewer on another thread (the monitor). A triple
+// buffer: the engine's delivery node copies the cycle into a buffer no one reads, then swaps it
+// with the "ready" buffer under a mutex held for two pointer moves; the viewer swaps "ready" with
+// the buffer it reads under the same mutex and then reads at leisure. The engine never waits for
+// the viewer, older cycles are simply overwritten, and once the buffers have their sizes (after
+// the first three cycles) nothing is allocated.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <mutex>
+
+#include "engine/engine.h"
+#include "engine/stats.h"
+
+namespace tofguard::engine {
+
+// How one sensor has been delivering, as seen by the sink.
+struct SourceHealth {
+  uint64_t delivered = 0;       // cycles in which it delivered usable data
+  uint64_t failed = 0;          // cycles in which it delivered nothing usable
+  int64_t last_ok_wall_ns = 0;  // steady clock (SteadyNowNs) of the last usable delivery, 0 = never
+  double rate_hz = 0.0;         // usable deliveries per second over the last few
+};
+
+// Index of the laser in CycleSnapshot::sources; cameras come first, by sensor id.
+inline constexpr int kLaserSource = kCameraCount;
+
+// A deep copy of one finished cycle: what the monitor draws.
+struct CycleSnapshot {
+  bool valid = false;  // false until the first cycle arrived
+  uint64_t seq = 0;    // sink's delivery counter, 1 for the first cycle: changes with every cycle
+  uint64_t cycle = 0;
+  hw::CycleTiming timing;
+  ProcessingOptions options;  // in force for this cycle
+  std::array<TofFrame, kCameraCount> frames;
+  std::array<bool, kCameraCount> frame_ok{};
+  std::array<CameraResult, kCameraCount> results;
+  LaserScan laser;
+  bool laser_ok = false;
+  GroundTruth truth;
+  VirtualScan scan;
+  int64_t out_wall_ns = 0;  // steady clock when the scan left the graph
+  double latency_s = 0.0;   // end-to-end, first exposure start to scan out
+  std::array<SourceHealth, kCameraCount + 1> sources;  // cameras by sensor id, then the laser
+  double cycle_rate_hz = 0.0;                          // over the last few cycles, wall clock
+};
+
+// Copies the slot's data into *out (seq, health and rates are the sink's and left alone),
+// reusing out's buffers.
+void CopyCycle(const CycleSlot& slot, CycleSnapshot* out);
+
+class LatestSnapshotSink : public ScanSink {
+ public:
+  LatestSnapshotSink();
+  LatestSnapshotSink(const LatestSnapshotSink&) = delete;
+  LatestSnapshotSink& operator=(const LatestSnapshotSink&) = delete;
+
+  // Engine side, from its serial delivery node.
+  void Consume(const CycleSlot& slot) override;
+
+  // Viewer side, from one thread: the newest cycle delivered so far (valid = false before the
+  // first). The reference stays valid and unchanged until the next call.
+  const CycleSnapshot& Latest();
+  // End-to-end latency of every cycle seen; thread-safe.
+  TimingSummary latency() const { return latency_.Summary(); }
+
+ private:
+  // Wall stamps of the last kWindow events, for a rate.
+  struct RateWindow {
+    static constexpr int kWindow = 16;
+    std::array<int64_t, kWindow> stamps_ns{};
+    uint64_t count = 0;
+    void Add(int64_t ns);
+    double RateHz() const;
+  };
+
+  std::array<CycleSnapshot, 3> buffers_;
+  CycleSnapshot* writing_;  // engine side only
+  CycleSnapshot* reading_;  // viewer side only
+  std::mutex mutex_;        // guards ready_ and fresh_
+  CycleSnapshot* ready_;
+  bool fresh_ = false;
+
+  // Engine side only.
+  uint64_t delivered_ = 0;
+  std::array<SourceHealth, kCameraCount + 1> health_;
+  std::array<RateWindow, kCameraCount + 1> source_rates_;
+  RateWindow cycle_rate_;
+  DurationHistogram latency_;
+};
+
+}  // namespace tofguard::engine
