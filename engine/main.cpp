@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "engine/bench.h"
+#include "engine/robot_options.h"
 #include "engine/run.h"
 #include "engine/yaml_reader.h"
 
@@ -40,15 +41,9 @@ int main(int argc, char** argv) {
   tofguard::engine::RunOptions run;
   CLI::App* run_cmd = app.add_subcommand(
       "run", "Run the engine headless on the simulated robot and print a summary");
-  run_cmd->add_option("--config", run.config_path, "Robot config YAML (default: embedded)")
-      ->check(CLI::ExistingFile);
-  run_cmd->add_option("--set", run.overrides,
-                      "Override one config option, KEY=VALUE (repeatable), e.g. "
-                      "--set floor.threshold=0.05 --set cameras[0].integration_us=1500");
+  tofguard::engine::AddRobotOptions(run_cmd, &run);
   run_cmd->add_flag("--print-config", run.print_config,
                     "Print the effective configuration (file, defaults and --set) and exit");
-  run_cmd->add_option("--scene", run.scene_path, "Scene YAML (default: embedded default scene)")
-      ->check(CLI::ExistingFile);
   run_cmd->add_option("--cycles", run.cycles, "Number of cycles to run")
       ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}))
       ->capture_default_str();

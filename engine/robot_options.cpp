@@ -1,0 +1,18 @@
+#include "engine/robot_options.h"
+
+#include <CLI/CLI.hpp>
+
+namespace tofguard::engine {
+
+void AddRobotOptions(CLI::App* command, RunOptions* options) {
+  command->add_option("--config", options->config_path, "Robot config YAML (default: embedded)")
+      ->check(CLI::ExistingFile);
+  command->add_option("--set", options->overrides,
+                      "Override one config option, KEY=VALUE (repeatable), e.g. "
+                      "--set floor.threshold=0.05 --set cameras[0].integration_us=1500");
+  command
+      ->add_option("--scene", options->scene_path, "Scene YAML (default: embedded default scene)")
+      ->check(CLI::ExistingFile);
+}
+
+}  // namespace tofguard::engine
