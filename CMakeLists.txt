@@ -61,15 +61,26 @@ add_library(tofguard_engine STATIC ${engine_sources} engine/types.h)
 target_link_libraries(tofguard_engine PUBLIC tofguard_nodes tofguard_hw TBB::tbb
                       nlohmann_json::nlohmann_json CLI11::CLI11)
 
+# The operator monitor: Dear ImGui (Debian ships only a pkg-config file, and its static library
+# needs stb for the font atlas), GLFW for the window, EGL for off-screen snapshots.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+find_package(glfw3 REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+file(GLOB monitor_sources CONFIGURE_DEPENDS monitor/*.cpp)
+add_library(tofguard_monitor STATIC ${monitor_sources})
+target_link_libraries(tofguard_monitor PUBLIC tofguard_engine opencv_imgcodecs PkgConfig::IMGUI
+                      glfw OpenGL::OpenGL OpenGL::EGL ${CMAKE_DL_LIBS})
+
 add_executable(tofguard engine/main.cpp)
-target_link_libraries(tofguard PRIVATE tofguard_engine)
+target_link_libraries(tofguard PRIVATE tofguard_engine tofguard_monitor)
 
 if(TOFGUARD_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
   # One test binary per layer, linked against that layer only.
-  foreach(area engine nodes hw)
+  foreach(area engine nodes hw monitor)
     file(GLOB test_sources CONFIGURE_DEPENDS tests/${area}/*_test.cpp)
     if(test_sources)
       add_executable(tests_${area} ${test_sources})
@@ -78,10 +89,12 @@ if(TOFGUARD_BUILD_TESTS)
       gtest_discover_tests(tests_${area} DISCOVERY_TIMEOUT 60)
     endif()
   endforeach()
-  if(TARGET tests_engine)
-    target_compile_definitions(tests_engine PRIVATE TOFGUARD_BINARY="$<TARGET_FILE:tofguard>")
-    add_dependencies(tests_engine tofguard)
-  endif()
+  foreach(area engine monitor)
+    if(TARGET tests_${area})
+      target_compile_definitions(tests_${area} PRIVATE TOFGUARD_BINARY="$<TARGET_FILE:tofguard>")
+      add_dependencies(tests_${area} tofguard)
+    endif()
+  endforeach()
 endif()
 
 if(TOFGUARD_BUILD_BENCH)

@@ -10,6 +10,7 @@
 #include "engine/robot_options.h"
 #include "engine/run.h"
 #include "engine/yaml_reader.h"
+#include "monitor/commands.h"
 
 namespace {
 
@@ -78,6 +79,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bench_cmd->add_option("--json", bench.json_path, "Write the results as JSON to FILE");
 
+  tofguard::monitor::Commands monitor_commands(&app);  // snapshot, monitor
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -98,6 +101,7 @@ int main(int argc, char** argv) {
       bench.sizes = ParseSizes(sizes);
       return tofguard::engine::BenchCommand(bench);
     }
+    if (monitor_commands.parsed()) return monitor_commands.Run();
   } catch (const tofguard::ConfigError& e) {
     std::fprintf(stderr, "tofguard: %s\n", e.what());
     return kUsageError;

@@ -6,7 +6,8 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libtbb-dev libeigen3-dev libopencv-dev
-  libimgui-dev libstb-dev libglfw3-dev libegl-dev libgl-dev
+  libimgui-dev libstb-dev libglfw3-dev libegl-dev libgl-dev libopengl-dev libegl-mesa0
+  libgl1-mesa-dri fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   xvfb xauth
 )

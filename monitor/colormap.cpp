@@ -1,0 +1,119 @@
+#include "monitor/colormap.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace tofguard::monitor {
+
+namespace {
+
+using Lut = std::array<Rgba, 256>;
+
+Lut MakeLut(int colormap) {
+  cv::Mat ramp(1, 256, CV_8UC1);
+  for (int i = 0; i < 256; ++i) ramp.at<uint8_t>(0, i) = static_cast<uint8_t>(i);
+  cv::Mat bgr;
+  cv::applyColorMap(ramp, bgr, colormap);
+  Lut lut;
+  for (int i = 0; i < 256; ++i) {
+    const cv::Vec3b c = bgr.at<cv::Vec3b>(0, i);
+    lut[i] = Rgba{c[2], c[1], c[0], 255};
+  }
+  return lut;
+}
+
+const Lut& Turbo() {
+  static const Lut lut = MakeLut(cv::COLORMAP_TURBO);
+  return lut;
+}
+
+const Lut& Viridis() {
+  static const Lut lut = MakeLut(cv::COLORMAP_VIRIDIS);
+  return lut;
+}
+
+int LutIndex(double t) { return static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * 255.0)); }
+
+cv::Vec4b Vec(Rgba c) { return {c.r, c.g, c.b, c.a}; }
+
+constexpr std::array<Rgba, kPixelClassCount> kClassColors = {{
+    {40, 40, 40, 255},    // kNoReturn: near black
+    kUnreliableColor,     // kUnreliable
+    {40, 170, 70, 255},   // kFloor: green
+    {225, 30, 30, 255},   // kObstacle: red
+    {160, 70, 255, 255},  // kNegative: violet
+}};
+constexpr std::array<const char*, kPixelClassCount> kClassNames = {"no return", "unreliable",
+                                                                   "floor", "obstacle", "drop"};
+
+}  // namespace
+
+Rgba TurboAt(double t) { return Turbo()[LutIndex(t)]; }
+Rgba ViridisAt(double t) { return Viridis()[LutIndex(t)]; }
+
+Rgba DepthColor(float distance_m, double min_m, double max_m) {
+  if (!std::isfinite(distance_m)) return kNoReadingColor;
+  return TurboAt((distance_m - min_m) / (max_m - min_m));
+}
+
+void ColorizeDepth(const cv::Mat_<float>& distance_m, double min_m, double max_m, RgbaImage* out) {
+  out->create(distance_m.size());
+  for (int v = 0; v < distance_m.rows; ++v) {
+    for (int u = 0; u < distance_m.cols; ++u) {
+      (*out)(v, u) = Vec(DepthColor(distance_m(v, u), min_m, max_m));
+    }
+  }
+}
+
+Rgba UncertaintyColor(float dl_m, double threshold_m) {
+  if (std::isnan(dl_m)) return kNoReadingColor;
+  if (dl_m > threshold_m) return kUnreliableColor;
+  return ViridisAt(dl_m / threshold_m);
+}
+
+void ColorizeUncertainty(const cv::Mat_<float>& dl_m, double threshold_m, RgbaImage* out) {
+  out->create(dl_m.size());
+  for (int v = 0; v < dl_m.rows; ++v) {
+    for (int u = 0; u < dl_m.cols; ++u) {
+      (*out)(v, u) = Vec(UncertaintyColor(dl_m(v, u), threshold_m));
+    }
+  }
+}
+
+Rgba ClassColor(uint8_t pixel_class) {
+  return pixel_class < kPixelClassCount ? kClassColors[pixel_class] : Rgba{255, 0, 255, 255};
+}
+
+const char* ClassName(uint8_t pixel_class) {
+  return pixel_class < kPixelClassCount ? kClassNames[pixel_class] : "invalid";
+}
+
+void ColorizeClasses(const cv::Mat_<uint8_t>& classes, RgbaImage* out) {
+  out->create(classes.size());
+  for (int v = 0; v < classes.rows; ++v) {
+    for (int u = 0; u < classes.cols; ++u) (*out)(v, u) = Vec(ClassColor(classes(v, u)));
+  }
+}
+
+Rgba CameraColor(int sensor_id) {
+  return sensor_id == 0 ? Rgba{0, 190, 255, 255} : Rgba{255, 200, 0, 255};
+}
+
+Rgba SourceColor(BeamSource source) {
+  switch (source) {
+    case BeamSource::kLaser:
+      return kLaserColor;
+    case BeamSource::kCamera0:
+      return CameraColor(0);
+    case BeamSource::kCamera1:
+      return CameraColor(1);
+    case BeamSource::kNone:
+      break;
+  }
+  return {90, 90, 90, 255};
+}
+
+}  // namespace tofguard::monitor

@@ -1,0 +1,126 @@
+#include "monitor/commands.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "engine/robot_options.h"
+#include "engine/yaml_reader.h"
+#include "monitor/offscreen_dashboard.h"
+#include "monitor/session.h"
+#include "monitor/window.h"
+
+namespace tofguard::monitor {
+
+cv::Size ParseSize(const std::string& text, const std::string& option) {
+  int w = 0;
+  int h = 0;
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &extra) != 2 || w < 64 || h < 64 || w > 8192 ||
+      h > 8192) {
+    throw ConfigError(option + ": '" + text + "' is not WIDTHxHEIGHT (64..8192)");
+  }
+  return {w, h};
+}
+
+int SnapshotCommand(const SnapshotOptions& options) {
+  if (std::filesystem::path(options.out_path).extension() != ".png") {
+    throw ConfigError("--out: '" + options.out_path + "' must name a .png file");
+  }
+  const MonitorOptions display = LoadMonitorOptions(options.monitor_config_path);
+  engine::RunOptions run = options.run;
+  run.realtime = false;
+  Session session(run);
+  session.engine().Run(options.cycles);
+  const engine::CycleSnapshot& snapshot = session.sink().Latest();
+  OffscreenDashboard renderer(options.size, display);
+  const cv::Mat image = renderer.Render(session.Input(snapshot));
+  bool written = false;
+  try {
+    written = cv::imwrite(options.out_path, image);
+  } catch (const cv::Exception& e) {
+    throw ConfigError(options.out_path + ": cannot write the PNG: " + e.what());
+  }
+  if (!written) throw ConfigError(options.out_path + ": cannot write the PNG");
+  std::cout << "tofguard snapshot: " << options.out_path << " (" << image.cols << "x" << image.rows
+            << "), cycle " << snapshot.cycle << " of "
+            << (options.run.scene_path.empty() ? "the default scene" : options.run.scene_path)
+            << "\n";
+  return 0;
+}
+
+int MonitorCommand(const MonitorCommandOptions& options) {
+  const MonitorOptions display = LoadMonitorOptions(options.monitor_config_path);
+  engine::RunOptions run = options.run;
+  run.realtime = true;
+  Session session(run);
+  // A quarter of a second per Run(): pausing and closing wait at most that long.
+  const auto chunk = static_cast<uint64_t>(std::ceil(session.config().rate_hz * 0.25));
+  EngineRunner runner(&session.engine(), options.cycles, chunk);
+  WindowOptions window;
+  window.size = options.size;
+  window.frames = options.frames;
+  window.screenshot_path = options.screenshot_path;
+  return RunWindow(&session, &runner, display, window);
+}
+
+Commands::Commands(CLI::App* app) {
+  snapshot_cmd_ = app->add_subcommand(
+      "snapshot", "Run the simulated robot, then draw the monitor's panels off-screen into a PNG");
+  engine::AddRobotOptions(snapshot_cmd_, &snapshot_.run);
+  snapshot_cmd_->add_option("--out", snapshot_.out_path, "The PNG to write")->required();
+  snapshot_cmd_->add_option("--cycles", snapshot_.cycles, "Cycles to run before drawing the last")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{1000000}))
+      ->capture_default_str();
+  snapshot_cmd_->add_option("--size", snapshot_size_, "Image size WIDTHxHEIGHT")
+      ->capture_default_str();
+  snapshot_cmd_->add_option("--threads", snapshot_.run.threads, "Worker threads (default: all)")
+      ->check(CLI::Range(1, 256));
+  snapshot_cmd_
+      ->add_option("--monitor-config", snapshot_.monitor_config_path,
+                   "Display options YAML (colour ranges; default: built in)")
+      ->check(CLI::ExistingFile);
+
+  monitor_cmd_ = app->add_subcommand(
+      "monitor", "Open the operator monitor on the simulated robot, running in real time");
+  engine::AddRobotOptions(monitor_cmd_, &monitor_.run);
+  monitor_cmd_->add_option("--cycles", monitor_.cycles, "Stop the engine after N cycles")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}));
+  monitor_cmd_->add_option("--frames", monitor_.frames, "Close the window after N frames")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}));
+  monitor_cmd_->add_option("--size", monitor_size_, "Window size WIDTHxHEIGHT")
+      ->capture_default_str();
+  monitor_cmd_->add_option("--screenshot", monitor_.screenshot_path,
+                           "Write the last frame to this PNG when the window closes");
+  monitor_cmd_->add_option("--threads", monitor_.run.threads, "Worker threads (default: all)")
+      ->check(CLI::Range(1, 256));
+  monitor_cmd_
+      ->add_option("--monitor-config", monitor_.monitor_config_path,
+                   "Display options YAML (colour ranges; default: built in)")
+      ->check(CLI::ExistingFile);
+}
+
+bool Commands::parsed() const { return snapshot_cmd_->parsed() || monitor_cmd_->parsed(); }
+
+int Commands::Run() {
+  try {
+    if (snapshot_cmd_->parsed()) {
+      snapshot_.size = ParseSize(snapshot_size_, "--size");
+      return SnapshotCommand(snapshot_);
+    }
+    monitor_.size = ParseSize(monitor_size_, "--size");
+    return MonitorCommand(monitor_);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    // No display or no OpenGL: the machine's, not the program's, so no "internal error".
+    std::fprintf(stderr, "tofguard: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace tofguard::monitor

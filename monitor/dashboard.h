@@ -1,0 +1,117 @@
+// The operator dashboard: one drawing code path, used by the GLFW window and the off-screen
+// snapshot alike. Panels (monitor/*_panel.h, top_down.h) are free functions over the snapshot;
+// the dashboard lays them out on the display, keeps the camera images on the GPU and returns
+// what the operator asked for, which the caller carries out (the drawing does no I/O and
+// touches no engine). Call between ImGui::NewFrame() and ImGui::Render(), with the GL context
+// of the GuiContext current.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "engine/config.h"
+#include "engine/latest_snapshot_sink.h"
+#include "engine/stats.h"
+#include "monitor/gl_util.h"
+#include "monitor/image_orientation.h"
+#include "monitor/monitor_options.h"
+#include "monitor/robot_view.h"
+
+namespace tofguard::monitor {
+
+// Everything one frame reads; the dashboard modifies none of it.
+struct DashboardInput {
+  const engine::CycleSnapshot* snapshot = nullptr;  // required; may be !valid (nothing yet)
+  const engine::RobotConfig* config = nullptr;      // required
+  const RobotView* robot = nullptr;                 // required, made from *config
+  engine::TimingSummary latency;                    // end-to-end, over the run
+  uint64_t engine_dropped = 0;                      // cycles dropped before the graph
+  int64_t now_wall_ns = 0;                          // steady clock, for ages
+  bool interactive = false;                         // run controls enabled
+  bool paused = false;
+  bool finished = false;                     // the engine ran all its cycles
+  engine::ProcessingOptions engine_options;  // in force in the engine now
+};
+
+enum class CameraImage { kDepth = 0, kUncertainty = 1, kClasses = 2 };
+inline constexpr int kCameraImageCount = 3;
+
+// Where a camera image was drawn in the last frame: for hover read-outs and for tests.
+struct ImagePlacement {
+  int camera = 0;
+  CameraImage kind = CameraImage::kDepth;
+  cv::Rect2f screen;  // display pixels, top-left origin
+  cv::Size sensor;    // the sensor image's size
+  ImageOrientation orientation;
+};
+
+// The sensor pixel under a screen point, if the point is on the image.
+std::optional<cv::Point> ScreenToSensor(const ImagePlacement& placement, cv::Point2f screen);
+// The screen point at the centre of a sensor pixel.
+cv::Point2f SensorToScreen(const ImagePlacement& placement, cv::Point uv);
+
+struct PixelRef {
+  int camera = 0;
+  cv::Point uv;
+  friend bool operator==(const PixelRef&, const PixelRef&) = default;
+};
+
+// State of the panels that show things.
+struct ViewState {
+  MonitorOptions display;
+  std::vector<ImagePlacement> placements;  // this frame's
+  std::optional<PixelRef> hovered;         // this frame's
+  std::optional<PixelRef> pinned;          // clicked; click again to release
+};
+
+// The run controls' edits, kept until applied.
+struct ControlsState {
+  engine::ProcessingOptions edit;
+  bool edit_loaded = false;  // edit holds the engine's options (loaded on first draw)
+  std::string options_path = "processing_options.yaml";
+  std::string message;  // the outcome of the last action
+  bool message_is_error = false;
+};
+
+// The camera images on the GPU, for the snapshot they were made from.
+struct CameraTextures {
+  std::array<std::array<GlTexture, kCameraImageCount>, engine::kCameraCount> depth_dl_classes;
+  uint64_t seq = 0;
+  bool valid = false;
+  MonitorOptions display;
+  double dl_threshold_m = 0.0;
+};
+
+struct DashboardState {
+  ViewState view;
+  ControlsState controls;
+  CameraTextures textures;
+};
+
+// What the operator asked for in this frame.
+struct DashboardActions {
+  bool toggle_pause = false;
+  bool step = false;
+  std::optional<engine::ProcessingOptions> apply;  // validated by the engine when applied
+  bool save_options = false;                       // controls.edit to controls.options_path
+  bool load_options = false;                       // from controls.options_path into edit
+};
+
+// Panels laid out on a display of `size` pixels.
+struct DashboardLayout {
+  std::array<cv::Rect2f, engine::kCameraCount> cameras;
+  cv::Rect2f legend;
+  cv::Rect2f top_down;
+  cv::Rect2f health;
+  cv::Rect2f controls;
+};
+DashboardLayout ComputeLayout(cv::Size2f size);
+
+DashboardActions DrawDashboard(const DashboardInput& input, DashboardState* state);
+
+}  // namespace tofguard::monitor

@@ -1,0 +1,32 @@
+// The dashboard rendered with no display at all, for `tofguard snapshot` and the tests: an
+// OffscreenContext, the GuiContext and the dashboard's state. One at a time per process (Dear
+// ImGui has one current context).
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "monitor/dashboard.h"
+#include "monitor/gui_context.h"
+#include "monitor/offscreen.h"
+
+namespace tofguard::monitor {
+
+class OffscreenDashboard {
+ public:
+  // Throws std::runtime_error if no off-screen OpenGL 3.3 context can be made.
+  OffscreenDashboard(cv::Size size, const MonitorOptions& display);
+
+  // Draws `frames` dashboard frames for `input` (the first lays out, later ones are settled)
+  // and returns the last as 8-bit BGR, top row first.
+  cv::Mat Render(const DashboardInput& input, int frames = 2);
+  // The state after the last Render(): where the images were drawn, the display options.
+  DashboardState& state() { return state_; }
+
+ private:
+  // Destroyed in reverse: the textures while the GL context still exists.
+  OffscreenContext context_;
+  GuiContext gui_;
+  DashboardState state_;
+};
+
+}  // namespace tofguard::monitor

@@ -1,0 +1,40 @@
+// The dashboard's panels, one free function each, and the few drawing helpers they share.
+// Internal to monitor/: DrawDashboard() lays them out.
+#pragma once
+
+#include <imgui.h>
+
+#include <opencv2/core.hpp>
+
+#include "monitor/colormap.h"
+#include "monitor/dashboard.h"
+
+namespace tofguard::monitor {
+
+// A fixed ImGui window at `rect` (not movable, resizable or collapsible); always pair with
+// ImGui::End().
+void BeginPanel(const char* title, const cv::Rect2f& rect);
+
+ImU32 ToU32(Rgba c, float alpha = 1.0f);
+// A filled square of the line's height followed by a label, on the current line.
+void Swatch(Rgba c, const char* label);
+// A text that fits a fixed number of decimals or says what is missing ("-" for NaN, "none" for
+// +inf), with a unit.
+std::string Metres(float m, int decimals = 3);
+
+// Camera `camera`'s depth, dL and classification images with its stats; records where the
+// images went and which pixel the mouse is over or was clicked.
+void DrawCameraPanel(int camera, const DashboardInput& input, const CameraTextures& textures,
+                     ViewState* view);
+// The colour legends (always visible) and the read-out of the hovered or pinned pixel.
+void DrawLegendPanel(const DashboardInput& input, const ViewState& view);
+// The robot frame from above: grid, range rings, footprint, laser points, the cameras' beams,
+// the merged scan by winning source, the detection distance and the simulator's hazards.
+void DrawTopDownPanel(const DashboardInput& input, const ViewState& view);
+// Per source age, rate and drops; cycle rate, latency, max safe speed.
+void DrawHealthPanel(const DashboardInput& input);
+// Pause and step, display options, processing options (edit, apply, save, load).
+DashboardActions DrawControlsPanel(const DashboardInput& input, ControlsState* controls,
+                                   MonitorOptions* display);
+
+}  // namespace tofguard::monitor

@@ -1,0 +1,134 @@
+#include "monitor/session.h"
+
+#include <algorithm>
+#include <fstream>
+
+#include "engine/config.h"
+#include "engine/yaml_reader.h"
+
+namespace tofguard::monitor {
+
+Session::Session(const engine::RunOptions& options)
+    : config_(engine::LoadRobotConfig(options.config_path, options.overrides)),
+      view_(MakeRobotView(config_)),
+      robot_(engine::MakeSimulatedRobot(config_, engine::LoadScene(options.scene_path))) {
+  engine_ = std::make_unique<engine::Engine>(
+      config_, robot_.sensors(), engine::RunSettings{options.threads, options.realtime});
+  engine_->AddSink(&sink_);
+}
+
+DashboardInput Session::Input(const engine::CycleSnapshot& snapshot) const {
+  DashboardInput in;
+  in.snapshot = &snapshot;
+  in.config = &config_;
+  in.robot = &view_;
+  in.latency = sink_.latency();
+  in.engine_dropped = engine_->live().dropped.load();
+  in.now_wall_ns = engine::SteadyNowNs();
+  in.engine_options = engine_->processing_options();
+  return in;
+}
+
+EngineRunner::EngineRunner(engine::Engine* engine, uint64_t max_cycles, uint64_t chunk,
+                           bool start_paused)
+    : engine_(engine),
+      max_cycles_(max_cycles),
+      chunk_(std::max<uint64_t>(1, chunk)),
+      paused_(start_paused),
+      thread_([this] { Loop(); }) {}
+
+EngineRunner::~EngineRunner() { Stop(); }
+
+void EngineRunner::SetPaused(bool paused) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    paused_ = paused;
+    steps_ = 0;
+  }
+  wake_.notify_one();
+}
+
+bool EngineRunner::paused() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return paused_;
+}
+
+void EngineRunner::Step() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (paused_) ++steps_;
+  }
+  wake_.notify_one();
+}
+
+void EngineRunner::Stop() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_one();
+  if (thread_.joinable()) thread_.join();
+}
+
+void EngineRunner::Loop() {
+  while (true) {
+    uint64_t count = chunk_;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [this] { return stop_ || !paused_ || steps_ > 0; });
+      if (stop_) return;
+      if (paused_) {
+        --steps_;
+        count = 1;
+      }
+    }
+    const uint64_t done = cycles_run_.load();
+    if (max_cycles_ > 0) count = std::min(count, max_cycles_ - done);
+    engine_->Run(count);
+    cycles_run_.store(done + count);
+    if (max_cycles_ > 0 && done + count >= max_cycles_) {
+      finished_.store(true);
+      return;
+    }
+  }
+}
+
+void CarryOut(const DashboardActions& actions, Session* session, EngineRunner* runner,
+              ControlsState* controls) {
+  auto tell = [controls](const std::string& message, bool error) {
+    controls->message = message;
+    controls->message_is_error = error;
+  };
+  if (actions.toggle_pause) runner->SetPaused(!runner->paused());
+  if (actions.step) runner->Step();
+  if (actions.apply) {
+    const std::string problem = session->engine().SetProcessingOptions(*actions.apply);
+    if (problem.empty()) {
+      tell("applied: in force from the next cycle", false);
+    } else {
+      tell("not applied: " + problem, true);
+    }
+  }
+  if (actions.save_options) {
+    engine::RobotConfig config = session->config();
+    config.processing = controls->edit;
+    std::ofstream out(controls->options_path);
+    out << "# tofguard robot config saved by the monitor\n" << engine::RobotConfigYaml(config);
+    out.close();
+    if (out) {
+      tell("saved to " + controls->options_path, false);
+    } else {
+      tell(controls->options_path + ": cannot write", true);
+    }
+  }
+  if (actions.load_options) {
+    try {
+      controls->edit = engine::LoadRobotConfig(controls->options_path).processing;
+      tell("loaded from " + controls->options_path + "; Apply to use", false);
+    } catch (const ConfigError& e) {
+      tell(e.what(), true);
+    }
+  }
+}
+
+}  // namespace tofguard::monitor

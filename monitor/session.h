@@ -1,0 +1,88 @@
+// The engine as the monitor runs it: the simulated robot and the engine in this process with a
+// LatestSnapshotSink attached (Session), driven one cycle at a time by a thread of its own
+// (EngineRunner) so that the GUI can pause, step and stop it, and never the other way round.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "engine/engine.h"
+#include "engine/latest_snapshot_sink.h"
+#include "engine/run.h"
+#include "monitor/dashboard.h"
+#include "monitor/robot_view.h"
+
+namespace tofguard::monitor {
+
+class Session {
+ public:
+  // Loads the config and scene of `options` (config_path, overrides, scene_path, threads,
+  // realtime) and builds the robot and the engine. Throws ConfigError.
+  explicit Session(const engine::RunOptions& options);
+
+  engine::Engine& engine() { return *engine_; }
+  engine::LatestSnapshotSink& sink() { return sink_; }
+  const engine::RobotConfig& config() const { return config_; }
+  const RobotView& robot_view() const { return view_; }
+
+  // A dashboard input for `snapshot` (which must outlive it), with the engine's live figures.
+  DashboardInput Input(const engine::CycleSnapshot& snapshot) const;
+
+ private:
+  engine::RobotConfig config_;
+  RobotView view_;
+  engine::SimulatedRobot robot_;
+  engine::LatestSnapshotSink sink_;
+  std::unique_ptr<engine::Engine> engine_;  // last: stops before the sensors and sink go
+};
+
+// Runs an engine on its own thread in short Run() calls of `chunk` cycles (in real time each
+// waits for its cycles' data on the wall clock, so they follow at the trigger chain's rate;
+// between calls the clock restarts, costing about one engine latency). Pausing and stopping
+// take effect after the call in progress, a step is one cycle. Thread-safe.
+class EngineRunner {
+ public:
+  // max_cycles = 0: until stopped. chunk >= 1.
+  EngineRunner(engine::Engine* engine, uint64_t max_cycles, uint64_t chunk = 1,
+               bool start_paused = false);
+  ~EngineRunner();
+  EngineRunner(const EngineRunner&) = delete;
+  EngineRunner& operator=(const EngineRunner&) = delete;
+
+  void SetPaused(bool paused);
+  bool paused() const;
+  // One more cycle while paused.
+  void Step();
+  // Lets the cycle in progress finish and joins the thread.
+  void Stop();
+  bool finished() const { return finished_.load(); }
+  uint64_t cycles_run() const { return cycles_run_.load(); }
+
+ private:
+  void Loop();
+
+  engine::Engine* engine_;
+  uint64_t max_cycles_;
+  uint64_t chunk_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  bool paused_ = false;
+  bool stop_ = false;
+  uint64_t steps_ = 0;
+  std::atomic<bool> finished_{false};
+  std::atomic<uint64_t> cycles_run_{0};
+  std::thread thread_;
+};
+
+// Carries out what the operator asked for in the dashboard; the outcome, good or bad, goes to
+// controls->message. Save writes the whole robot config with the edited processing options
+// (loadable by `tofguard run --config`); load reads the processing options of such a file
+// into the editor, for Apply.
+void CarryOut(const DashboardActions& actions, Session* session, EngineRunner* runner,
+              ControlsState* controls);
+
+}  // namespace tofguard::monitor

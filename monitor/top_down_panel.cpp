@@ -1,0 +1,219 @@
+// The robot frame seen from above (REP-103: x forward is up on the screen, y left is left).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "monitor/panels.h"
+
+namespace tofguard::monitor {
+
+namespace {
+
+constexpr float kBehind_m = 0.6f;  // shown behind the base origin
+
+// Metres in the base frame to screen pixels on the canvas.
+struct Canvas {
+  ImVec2 p0;
+  ImVec2 size;
+  float px_per_m = 1.0f;
+  float ahead_m = 2.0f;
+
+  ImVec2 ToScreen(double x_m, double y_m) const {
+    return ImVec2(p0.x + size.x * 0.5f - static_cast<float>(y_m) * px_per_m,
+                  p0.y + (ahead_m - static_cast<float>(x_m)) * px_per_m);
+  }
+  cv::Point2d ToMetres(ImVec2 s) const {
+    return {ahead_m - (s.y - p0.y) / px_per_m, (p0.x + size.x * 0.5f - s.x) / px_per_m};
+  }
+};
+
+struct LaserPose {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double yaw_rad = 0.0;
+};
+
+// End point of beam `i` of a scan at `range_m`, base frame.
+cv::Point2d BeamPoint(const LaserPose& laser, const VirtualScan& scan, int i, double range_m) {
+  const double a = laser.yaw_rad + scan.angle_min_rad + i * scan.angle_increment_rad;
+  return {laser.x_m + range_m * std::cos(a), laser.y_m + range_m * std::sin(a)};
+}
+
+void DrawGrid(const Canvas& c, ImDrawList* dl, const LaserPose& laser) {
+  const float half_width_m = c.size.x * 0.5f / c.px_per_m;
+  const ImU32 fine = IM_COL32(255, 255, 255, 18);
+  const ImU32 coarse = IM_COL32(255, 255, 255, 45);
+  for (int k = static_cast<int>(std::floor(-kBehind_m * 4)); k <= c.ahead_m * 4; ++k) {
+    const double x = k * 0.25;
+    dl->AddLine(c.ToScreen(x, half_width_m), c.ToScreen(x, -half_width_m), k % 4 ? fine : coarse);
+  }
+  for (int k = static_cast<int>(std::floor(-half_width_m * 4)); k <= half_width_m * 4; ++k) {
+    const double y = k * 0.25;
+    dl->AddLine(c.ToScreen(-kBehind_m, y), c.ToScreen(c.ahead_m, y), k % 4 ? fine : coarse);
+  }
+  // Range rings around the laser, every 0.5 m, labelled ahead of the robot.
+  const ImVec2 centre = c.ToScreen(laser.x_m, laser.y_m);
+  for (int k = 1; k * 0.5 <= c.ahead_m + half_width_m; ++k) {
+    const float r_m = k * 0.5f;
+    dl->AddCircle(centre, r_m * c.px_per_m, IM_COL32(120, 200, 255, 50), 96, 1.0f);
+    char label[16];
+    std::snprintf(label, sizeof(label), "%.1f m", r_m);
+    const ImVec2 at = c.ToScreen(laser.x_m + r_m, laser.y_m);
+    dl->AddText(ImVec2(at.x + 3.0f, at.y - ImGui::GetTextLineHeight()),
+                IM_COL32(150, 210, 255, 150), label);
+  }
+}
+
+void DrawRobot(const Canvas& c, ImDrawList* dl, const DashboardInput& in, const LaserPose& laser) {
+  const engine::RobotConfig& cfg = *in.config;
+  const Footprint& f = cfg.footprint;
+  dl->AddRectFilled(c.ToScreen(f.front_m, f.half_width_m), c.ToScreen(-f.rear_m, -f.half_width_m),
+                    IM_COL32(255, 255, 255, 25));
+  dl->AddRect(c.ToScreen(f.front_m, f.half_width_m), c.ToScreen(-f.rear_m, -f.half_width_m),
+              IM_COL32(255, 255, 255, 200), 0.0f, 0, 2.0f);
+  for (int i = 0; i < engine::kCameraCount; ++i) {
+    const std::vector<Eigen::Vector2d>& outline = in.robot->cameras[i].floor_outline_m;
+    std::vector<ImVec2> points;
+    points.reserve(outline.size());
+    for (const Eigen::Vector2d& p : outline) points.push_back(c.ToScreen(p.x(), p.y()));
+    if (points.size() > 2) {
+      dl->AddPolyline(points.data(), static_cast<int>(points.size()), ToU32(CameraColor(i), 0.45f),
+                      ImDrawFlags_Closed, 1.0f);
+    }
+    const Mount& m = cfg.cameras[i].mount;
+    const ImVec2 at = c.ToScreen(m.x_m, m.y_m);
+    const ImVec2 tip =
+        c.ToScreen(m.x_m + 0.08 * std::cos(m.yaw_rad), m.y_m + 0.08 * std::sin(m.yaw_rad));
+    dl->AddLine(at, tip, ToU32(CameraColor(i)), 2.0f);
+    dl->AddCircleFilled(at, 3.0f, ToU32(CameraColor(i)));
+  }
+  dl->AddCircleFilled(c.ToScreen(laser.x_m, laser.y_m), 3.5f, ToU32(kLaserColor));
+}
+
+void DrawDetectionDistance(const Canvas& c, ImDrawList* dl, const DashboardInput& in) {
+  const engine::CycleSnapshot& s = *in.snapshot;
+  const Footprint& f = in.config->footprint;
+  const double x = f.front_m + s.options.speed.detection_distance_m;
+  const ImU32 colour = IM_COL32(255, 80, 80, 230);
+  // Dashed across the robot's width: the governor's speed lets it stop within this distance.
+  const double w = f.half_width_m + 0.05;
+  constexpr int kDashes = 10;
+  for (int k = 0; k < kDashes; k += 2) {
+    dl->AddLine(c.ToScreen(x, w - 2 * w * k / kDashes),
+                c.ToScreen(x, w - 2 * w * (k + 1) / kDashes), colour, 2.0f);
+  }
+  char label[64];
+  std::snprintf(label, sizeof(label), "detection %.2f m", s.options.speed.detection_distance_m);
+  const ImVec2 at = c.ToScreen(x, -w);
+  dl->AddText(ImVec2(at.x + 4.0f, at.y - ImGui::GetTextLineHeight() * 0.5f), colour, label);
+}
+
+void DrawScans(const Canvas& c, ImDrawList* dl, const DashboardInput& in, const LaserPose& laser) {
+  const engine::CycleSnapshot& s = *in.snapshot;
+  const VirtualScan& scan = s.scan;
+  const int beams = static_cast<int>(scan.range_m.size());
+  const double far_m = c.ahead_m + c.size.x / c.px_per_m;  // beyond the canvas
+  const ImVec2 origin = c.ToScreen(laser.x_m, laser.y_m);
+  auto reach = [&](float r) { return std::isfinite(r) ? static_cast<double>(r) : far_m; };
+  // Free space of the merged scan, a fan from the laser origin; without anti-aliasing, whose
+  // fringes would overlap between neighbouring triangles into a moire.
+  const ImDrawListFlags flags = dl->Flags;
+  dl->Flags &= ~ImDrawListFlags_AntiAliasedFill;
+  for (int i = 0; i + 1 < beams; ++i) {
+    const cv::Point2d a = BeamPoint(laser, scan, i, std::min(reach(scan.range_m[i]), far_m));
+    const cv::Point2d b =
+        BeamPoint(laser, scan, i + 1, std::min(reach(scan.range_m[i + 1]), far_m));
+    dl->AddTriangleFilled(origin, c.ToScreen(a.x, a.y), c.ToScreen(b.x, b.y),
+                          IM_COL32(120, 160, 200, 28));
+  }
+  dl->Flags = flags;
+  // The merged scan's outline, each beam in the colour of the source that won it.
+  for (int i = 0; i < beams; ++i) {
+    if (!std::isfinite(scan.range_m[i])) continue;
+    const ImU32 colour = ToU32(SourceColor(scan.source[i]));
+    const cv::Point2d a = BeamPoint(laser, scan, i, scan.range_m[i]);
+    if (i + 1 < beams && std::isfinite(scan.range_m[i + 1]) &&
+        std::abs(scan.range_m[i + 1] - scan.range_m[i]) < 0.1f) {
+      const cv::Point2d b = BeamPoint(laser, scan, i + 1, scan.range_m[i + 1]);
+      dl->AddLine(c.ToScreen(a.x, a.y), c.ToScreen(b.x, b.y), colour, 3.0f);
+    }
+    dl->AddCircleFilled(c.ToScreen(a.x, a.y), 2.5f, colour);
+  }
+  // The laser's own points and each camera's obstacle beams.
+  for (int i = 0; i < beams && i < static_cast<int>(scan.laser_range_m.size()); ++i) {
+    if (!std::isfinite(scan.laser_range_m[i])) continue;
+    const cv::Point2d p = BeamPoint(laser, scan, i, scan.laser_range_m[i]);
+    dl->AddCircleFilled(c.ToScreen(p.x, p.y), 1.5f, IM_COL32(255, 255, 255, 255));
+  }
+  for (int cam = 0; cam < engine::kCameraCount; ++cam) {
+    const std::vector<float>& ranges = s.results[cam].beam_range_m;
+    for (int i = 0; i < beams && i < static_cast<int>(ranges.size()); ++i) {
+      if (!std::isfinite(ranges[i])) continue;
+      const ImVec2 p = [&] {
+        const cv::Point2d m = BeamPoint(laser, scan, i, ranges[i]);
+        return c.ToScreen(m.x, m.y);
+      }();
+      dl->AddRect(ImVec2(p.x - 2.0f, p.y - 2.0f), ImVec2(p.x + 2.0f, p.y + 2.0f),
+                  ToU32(CameraColor(cam)));
+    }
+  }
+  // The simulator's ground truth: the nearest real hazard per beam.
+  if (s.truth.valid) {
+    for (int i = 0; i < beams && i < static_cast<int>(s.truth.hazard_range_m.size()); ++i) {
+      if (!std::isfinite(s.truth.hazard_range_m[i])) continue;
+      const cv::Point2d p = BeamPoint(laser, scan, i, s.truth.hazard_range_m[i]);
+      const ImVec2 q = c.ToScreen(p.x, p.y);
+      dl->AddLine(ImVec2(q.x - 3, q.y - 3), ImVec2(q.x + 3, q.y + 3), ToU32(kTruthColor), 1.0f);
+      dl->AddLine(ImVec2(q.x - 3, q.y + 3), ImVec2(q.x + 3, q.y - 3), ToU32(kTruthColor), 1.0f);
+    }
+  }
+}
+
+void DrawKey(const DashboardInput& in) {
+  const engine::RobotConfig& cfg = *in.config;
+  ImGui::BeginGroup();
+  Swatch(kLaserColor, "laser / merged: laser won");
+  for (int i = 0; i < engine::kCameraCount; ++i) {
+    const std::string label = cfg.cameras[i].name + " camera beams / merged: it won";
+    Swatch(CameraColor(i), label.c_str());
+  }
+  Swatch(kTruthColor, "simulator's hazards (x)");
+  ImGui::EndGroup();
+}
+
+}  // namespace
+
+void DrawTopDownPanel(const DashboardInput& in, const ViewState& view) {
+  Canvas c;
+  c.p0 = ImGui::GetCursorScreenPos();
+  c.size = ImGui::GetContentRegionAvail();
+  c.size.x = std::max(c.size.x, 50.0f);
+  c.size.y = std::max(c.size.y, 50.0f);
+  c.ahead_m = static_cast<float>(view.display.top_down_range_m);
+  c.px_per_m = c.size.y / (c.ahead_m + kBehind_m);
+  ImGui::InvisibleButton("canvas", c.size);
+  const bool hovered = ImGui::IsItemHovered();
+
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  dl->PushClipRect(c.p0, ImVec2(c.p0.x + c.size.x, c.p0.y + c.size.y), true);
+  dl->AddRectFilled(c.p0, ImVec2(c.p0.x + c.size.x, c.p0.y + c.size.y), IM_COL32(18, 20, 24, 255));
+  const LaserPose laser{in.config->laser.mount.x_m, in.config->laser.mount.y_m,
+                        in.config->laser.mount.yaw_rad};
+  DrawGrid(c, dl, laser);
+  DrawRobot(c, dl, in, laser);
+  if (in.snapshot->valid) {
+    DrawScans(c, dl, in, laser);
+    DrawDetectionDistance(c, dl, in);
+  }
+  dl->PopClipRect();
+
+  ImGui::SetCursorScreenPos(ImVec2(c.p0.x + 6.0f, c.p0.y + 4.0f));
+  DrawKey(in);
+  if (hovered) {
+    const cv::Point2d m = c.ToMetres(ImGui::GetIO().MousePos);
+    ImGui::SetTooltip("x %.3f m, y %.3f m (from the laser: %.3f m)", m.x, m.y,
+                      std::hypot(m.x - laser.x_m, m.y - laser.y_m));
+  }
+}
+
+}  // namespace tofguard::monitor

@@ -1,0 +1,102 @@
+// `tofguard snapshot` and `tofguard monitor` as an operator runs them.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Result {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result Shell(const std::string& command) {
+  Result r;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buffer;
+  size_t n = 0;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("tofguard_monitor_cli_" + std::to_string(getpid()) + "_" + name))
+      .string();
+}
+
+std::string Scene(const std::string& name) {
+  return std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/" + name + ".yaml";
+}
+
+// Many distinct colours and contrast: a drawn dashboard, not an empty window.
+void ExpectNotBlank(const cv::Mat& image) {
+  cv::Scalar mean;
+  cv::Scalar stddev;
+  cv::meanStdDev(image, mean, stddev);
+  EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 60.0);
+}
+
+TEST(MonitorCliTest, SnapshotWritesAPngOfTheRequestedSize) {
+  const std::string png = TempPath("snapshot.png");
+  const Result r = Shell(std::string(TOFGUARD_BINARY) + " snapshot --out " + png +
+                         " --cycles 2 --size 800x600 --scene " + Scene("box_left"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const cv::Mat image = cv::imread(png, cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty());
+  EXPECT_EQ(image.cols, 800);
+  EXPECT_EQ(image.rows, 600);
+  ExpectNotBlank(image);
+  std::filesystem::remove(png);
+}
+
+TEST(MonitorCliTest, SnapshotRefusesBadArguments) {
+  Result r = Shell(std::string(TOFGUARD_BINARY) + " snapshot --out " + TempPath("x.jpg"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr(".png"));
+  r = Shell(std::string(TOFGUARD_BINARY) + " snapshot --out " + TempPath("x.png") +
+            " --size 12x9000");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("--size"));
+  r = Shell(std::string(TOFGUARD_BINARY) + " snapshot --out " + TempPath("x.png") +
+            " --set floor.treshold=0.1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("treshold"));
+}
+
+TEST(MonitorCliTest, MonitorWithoutADisplaySaysWhatToDo) {
+  const Result r = Shell("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(TOFGUARD_BINARY) +
+                         " monitor --frames 1");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_THAT(r.output, HasSubstr("xvfb-run"));
+}
+
+TEST(MonitorCliTest, MonitorRunsThirtyFramesUnderXvfbAndShowsTheDashboard) {
+  if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0) GTEST_SKIP() << "no xvfb-run";
+  const std::string png = TempPath("window.png");
+  const Result r = Shell("xvfb-run -a -s '-screen 0 1600x1000x24' " + std::string(TOFGUARD_BINARY) +
+                         " monitor --frames 30 --size 1024x640 --screenshot " + png);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const cv::Mat image = cv::imread(png, cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty());
+  EXPECT_EQ(image.cols, 1024);
+  EXPECT_EQ(image.rows, 640);
+  ExpectNotBlank(image);
+  std::filesystem::remove(png);
+}
+
+}  // namespace

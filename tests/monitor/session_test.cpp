@@ -1,0 +1,116 @@
+// The engine as the monitor drives it: paused, stepped, bounded, its options swapped, saved
+// and loaded through the dashboard's actions.
+#include "monitor/session.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "engine/config.h"
+
+namespace tofguard::monitor {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Polls until `done` holds, at most 10 s.
+template <typename Done>
+bool Eventually(Done done) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
+engine::RunOptions Fast() {
+  engine::RunOptions run;
+  run.scene_path = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/flat_floor.yaml";
+  run.realtime = false;
+  return run;
+}
+
+TEST(EngineRunnerTest, APausedRunnerRunsOneCyclePerStep) {
+  Session session(Fast());
+  EngineRunner runner(&session.engine(), 0, 4, /*start_paused=*/true);
+  runner.Step();
+  runner.Step();
+  ASSERT_TRUE(Eventually([&] { return runner.cycles_run() == 2; }));
+  runner.Stop();
+  EXPECT_EQ(runner.cycles_run(), 2u);
+  EXPECT_EQ(session.engine().live().cycles.load(), 2u);
+  EXPECT_EQ(session.sink().Latest().cycle, 1u);
+}
+
+TEST(EngineRunnerTest, StopsAfterItsCycles) {
+  Session session(Fast());
+  EngineRunner runner(&session.engine(), 5, 2);
+  ASSERT_TRUE(Eventually([&] { return runner.finished(); }));
+  EXPECT_EQ(runner.cycles_run(), 5u);
+  EXPECT_EQ(session.engine().live().cycles.load(), 5u);
+}
+
+TEST(CarryOutTest, AppliesValidOptionsAndReportsInvalidOnes) {
+  Session session(Fast());
+  EngineRunner runner(&session.engine(), 0, 1, true);
+  ControlsState controls;
+  DashboardActions apply;
+  engine::ProcessingOptions bad = session.engine().processing_options();
+  bad.floor.threshold = 0.0001;
+  apply.apply = bad;
+  CarryOut(apply, &session, &runner, &controls);
+  EXPECT_TRUE(controls.message_is_error);
+  EXPECT_THAT(controls.message, HasSubstr("threshold"));
+  EXPECT_DOUBLE_EQ(session.engine().processing_options().floor.threshold,
+                   session.config().processing.floor.threshold);
+
+  engine::ProcessingOptions good = bad;
+  good.floor.threshold = 0.1;
+  apply.apply = good;
+  CarryOut(apply, &session, &runner, &controls);
+  EXPECT_FALSE(controls.message_is_error) << controls.message;
+  EXPECT_DOUBLE_EQ(session.engine().processing_options().floor.threshold, 0.1);
+}
+
+TEST(CarryOutTest, SavedOptionsLoadBackInTheEngineConfigFormat) {
+  Session session(Fast());
+  EngineRunner runner(&session.engine(), 0, 1, true);
+  ControlsState controls;
+  controls.options_path = (std::filesystem::temp_directory_path() /
+                           ("tofguard_monitor_options_" + std::to_string(getpid()) + ".yaml"))
+                              .string();
+  controls.edit = session.config().processing;
+  controls.edit.floor.threshold = 0.09;
+  controls.edit.uncertainty.threshold_m = 0.3;
+  controls.edit.smoothing.kind = nodes::SmoothingOptions::Kind::kMedian;
+  DashboardActions save;
+  save.save_options = true;
+  CarryOut(save, &session, &runner, &controls);
+  ASSERT_FALSE(controls.message_is_error) << controls.message;
+  // The file is a whole robot config: `tofguard run --config` reads it.
+  const engine::RobotConfig saved = engine::LoadRobotConfig(controls.options_path);
+  EXPECT_DOUBLE_EQ(saved.processing.floor.threshold, 0.09);
+
+  controls.edit = session.config().processing;
+  DashboardActions load;
+  load.load_options = true;
+  CarryOut(load, &session, &runner, &controls);
+  ASSERT_FALSE(controls.message_is_error) << controls.message;
+  EXPECT_DOUBLE_EQ(controls.edit.floor.threshold, 0.09);
+  EXPECT_DOUBLE_EQ(controls.edit.uncertainty.threshold_m, 0.3);
+  EXPECT_EQ(controls.edit.smoothing.kind, nodes::SmoothingOptions::Kind::kMedian);
+  std::filesystem::remove(controls.options_path);
+
+  controls.options_path = "/nonexistent/dir/options.yaml";
+  CarryOut(load, &session, &runner, &controls);
+  EXPECT_TRUE(controls.message_is_error);
+}
+
+}  // namespace
+}  // namespace tofguard::monitor

@@ -1,0 +1,180 @@
+// The dashboard drawn off-screen (EGL, surfaceless Mesa), read back from its PNG: a box in
+// front of the left camera is in the obstacle colour where it is in the image, the floor in the
+// floor colour, and one depth has one colour whatever else the frame holds.
+#include <unistd.h>
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "monitor/colormap.h"
+#include "monitor/offscreen_dashboard.h"
+#include "monitor/session.h"
+
+namespace tofguard::monitor {
+namespace {
+
+std::string TempPng(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("tofguard_monitor_test_" + std::to_string(getpid()) + "_" + name + ".png"))
+      .string();
+}
+
+const ImagePlacement& Placement(const DashboardState& state, int camera, CameraImage kind) {
+  for (const ImagePlacement& p : state.view.placements) {
+    if (p.camera == camera && p.kind == kind) return p;
+  }
+  throw std::runtime_error("image not drawn");
+}
+
+// The rendered colour at the centre of sensor pixel uv, RGB.
+Rgba ColourAt(const cv::Mat& bgr, const ImagePlacement& p, cv::Point uv) {
+  const cv::Point2f s = SensorToScreen(p, uv);
+  const cv::Vec3b c = bgr.at<cv::Vec3b>(static_cast<int>(s.y), static_cast<int>(s.x));
+  return {c[2], c[1], c[0], 255};
+}
+
+// The sensor pixel that sees base-frame point `p`.
+cv::Point PixelOf(const CameraConfig& c, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d dir = c.mount.Rotation().transpose() * (p - c.mount.Translation());
+  double u = 0;
+  double v = 0;
+  EXPECT_TRUE(BodyDirectionToPixel(c.intrinsics, dir, &u, &v));
+  return {static_cast<int>(std::lround(u)), static_cast<int>(std::lround(v))};
+}
+
+// All of the 3 x 3 pixels around uv have class k in the data.
+bool ClassAround(const CameraResult& r, cv::Point uv, PixelClass k) {
+  for (int dv = -1; dv <= 1; ++dv) {
+    for (int du = -1; du <= 1; ++du) {
+      if (r.classes(uv.y + dv, uv.x + du) != static_cast<uint8_t>(k)) return false;
+    }
+  }
+  return true;
+}
+
+void ExpectNear(Rgba got, Rgba want, int tolerance, const char* what) {
+  EXPECT_NEAR(got.r, want.r, tolerance) << what;
+  EXPECT_NEAR(got.g, want.g, tolerance) << what;
+  EXPECT_NEAR(got.b, want.b, tolerance) << what;
+}
+
+Rgba Blend(Rgba over, Rgba under, double alpha) {
+  auto mix = [alpha](uint8_t a, uint8_t b) {
+    return static_cast<uint8_t>(std::lround(a * alpha + b * (1.0 - alpha)));
+  };
+  return {mix(over.r, under.r), mix(over.g, under.g), mix(over.b, under.b), 255};
+}
+
+TEST(SnapshotTest, ABoxBeforeTheLeftCameraIsDrawnInTheObstacleColourWhereItIs) {
+  engine::RunOptions run;
+  run.scene_path = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/box_left.yaml";
+  Session session(run);
+  session.engine().Run(3);
+  const engine::CycleSnapshot& snapshot = session.sink().Latest();
+  ASSERT_TRUE(snapshot.valid);
+
+  const CameraConfig& left = session.config().cameras[0];
+  const cv::Point box = PixelOf(left, {0.50, 0.16, 0.075});  // the box's front face, centre
+  const cv::Point floor = PixelOf(left, {0.45, 0.02, 0.0});  // nearer, right of the box
+  ASSERT_TRUE(ClassAround(snapshot.results[0], box, PixelClass::kObstacle));
+  ASSERT_TRUE(ClassAround(snapshot.results[0], floor, PixelClass::kFloor));
+
+  MonitorOptions display;
+  display.class_opacity = 1.0;
+  const std::string path = TempPng("box_left");
+  {
+    OffscreenDashboard renderer(cv::Size(1280, 720), display);
+    ASSERT_TRUE(cv::imwrite(path, renderer.Render(session.Input(snapshot))));
+    const cv::Mat png = cv::imread(path, cv::IMREAD_COLOR);
+    ASSERT_EQ(png.cols, 1280);
+    ASSERT_EQ(png.rows, 720);
+    const ImagePlacement& classes = Placement(renderer.state(), 0, CameraImage::kClasses);
+    const Rgba obstacle = ClassColor(static_cast<uint8_t>(PixelClass::kObstacle));
+    const Rgba floor_colour = ClassColor(static_cast<uint8_t>(PixelClass::kFloor));
+    EXPECT_EQ(ColourAt(png, classes, box), obstacle);
+    EXPECT_EQ(ColourAt(png, classes, floor), floor_colour);
+
+    // At the default opacity the classes lie over the depth image.
+    renderer.state().view.display.class_opacity = 0.75;
+    const cv::Mat blended = renderer.Render(session.Input(snapshot));
+    const Rgba depth = DepthColor(snapshot.frames[0].distance_m(box.y, box.x), 0.0, 1.5);
+    ExpectNear(ColourAt(blended, classes, box), Blend(obstacle, depth, 0.75), 2, "blend");
+  }
+  std::filesystem::remove(path);
+}
+
+// A snapshot of the default robot whose left camera's depth ramps over the colour range.
+engine::CycleSnapshot RampSnapshot(const engine::RobotConfig& config, uint64_t seq) {
+  engine::CycleSnapshot s;
+  s.valid = true;
+  s.seq = seq;
+  s.options = config.processing;
+  for (int c = 0; c < engine::kCameraCount; ++c) {
+    const int w = config.cameras[c].intrinsics.width;
+    const int h = config.cameras[c].intrinsics.height;
+    s.frames[c].distance_m.create(h, w);
+    for (int i = 0; i < w * h; ++i) s.frames[c].distance_m(i / w, i % w) = 1.6f * i / (w * h - 1);
+    s.frames[c].distance_m(3, 3) = kNaN;
+    s.frames[c].amplitude = cv::Mat_<float>(h, w, 500.0f);
+    s.frames[c].intensity = cv::Mat_<float>(h, w, 900.0f);
+    s.results[c].distance_m = s.frames[c].distance_m.clone();
+    s.results[c].dl_m = cv::Mat_<float>(h, w, 0.05f);
+    s.results[c].classes = cv::Mat_<uint8_t>(h, w, static_cast<uint8_t>(PixelClass::kFloor));
+    s.results[c].beam_range_m.assign(config.laser.beams, kInf);
+    s.frame_ok[c] = true;
+  }
+  s.scan.angle_min_rad = static_cast<float>(config.laser.first_angle_rad);
+  s.scan.angle_increment_rad = static_cast<float>(config.laser.angle_step_rad);
+  s.scan.range_m.assign(config.laser.beams, 2.0f);
+  s.scan.laser_range_m.assign(config.laser.beams, 2.0f);
+  s.scan.source.assign(config.laser.beams, BeamSource::kLaser);
+  return s;
+}
+
+TEST(SnapshotTest, TheSameDepthHasTheSameColourInEveryFrame) {
+  const engine::RobotConfig config = engine::LoadRobotConfig("");
+  const RobotView robot = MakeRobotView(config);
+  const engine::CycleSnapshot first = RampSnapshot(config, 1);
+  // Another cycle: the lower half of the left image and all else different.
+  engine::CycleSnapshot second = RampSnapshot(config, 2);
+  const int h = config.cameras[0].intrinsics.height;
+  const int w = config.cameras[0].intrinsics.width;
+  for (int v = h / 2; v < h; ++v) {
+    for (int u = 0; u < w; ++u) second.frames[0].distance_m(v, u) = 0.3f + 0.01f * (u % 7);
+  }
+  second.frames[1].distance_m.setTo(0.9f);
+  second.results[0].classes.setTo(static_cast<uint8_t>(PixelClass::kObstacle));
+  second.scan.range_m.assign(config.laser.beams, 0.6f);
+
+  auto input = [&](const engine::CycleSnapshot& s) {
+    DashboardInput in;
+    in.snapshot = &s;
+    in.config = &config;
+    in.robot = &robot;
+    in.engine_options = config.processing;
+    return in;
+  };
+  OffscreenDashboard renderer(cv::Size(1280, 720), MonitorOptions());
+  const cv::Mat a = renderer.Render(input(first));
+  const cv::Mat again = renderer.Render(input(first));
+  const cv::Mat b = renderer.Render(input(second));
+  const ImagePlacement& depth = Placement(renderer.state(), 0, CameraImage::kDepth);
+  int compared = 0;
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const Rgba want = DepthColor(first.frames[0].distance_m(v, u), 0.0, 1.5);
+      ASSERT_EQ(ColourAt(a, depth, {u, v}), want) << u << "," << v;
+      ASSERT_EQ(ColourAt(again, depth, {u, v}), want) << u << "," << v;
+      const Rgba in_second = DepthColor(second.frames[0].distance_m(v, u), 0.0, 1.5);
+      ASSERT_EQ(ColourAt(b, depth, {u, v}), in_second) << u << "," << v;
+      if (v < h / 2) ++compared;  // same depth as in the first frame, so the same colour
+    }
+  }
+  EXPECT_EQ(compared, w * h / 2);
+  EXPECT_EQ(ColourAt(a, depth, {3, 3}), kNoReadingColor);
+}
+
+}  // namespace
+}  // namespace tofguard::monitor
