@@ -27,6 +27,34 @@ cv::Size ParseSize(const std::string& text, const std::string& option) {
   return {w, h};
 }
 
+namespace {
+
+// "CAMERA,U,V" with CAMERA a camera's name or index, (u, v) inside its image.
+PixelRef ParsePin(const std::string& text, const engine::RobotConfig& config) {
+  const size_t comma = text.find(',');
+  int u = -1;
+  int v = -1;
+  char extra = 0;
+  if (comma == std::string::npos ||
+      std::sscanf(text.c_str() + comma + 1, "%d,%d%c", &u, &v, &extra) != 2) {
+    throw ConfigError("--pin: '" + text + "' is not CAMERA,U,V (e.g. left,32,20)");
+  }
+  const std::string name = text.substr(0, comma);
+  for (int c = 0; c < engine::kCameraCount; ++c) {
+    if (name != config.cameras[c].name && name != std::to_string(c)) continue;
+    const CameraIntrinsics& in = config.cameras[c].intrinsics;
+    if (u < 0 || v < 0 || u >= in.width || v >= in.height) {
+      throw ConfigError("--pin: pixel " + std::to_string(u) + "," + std::to_string(v) +
+                        " is outside the " + std::to_string(in.width) + "x" +
+                        std::to_string(in.height) + " image of camera " + name);
+    }
+    return PixelRef{c, cv::Point(u, v)};
+  }
+  throw ConfigError("--pin: no camera '" + name + "'");
+}
+
+}  // namespace
+
 int SnapshotCommand(const SnapshotOptions& options) {
   if (std::filesystem::path(options.out_path).extension() != ".png") {
     throw ConfigError("--out: '" + options.out_path + "' must name a .png file");
@@ -38,10 +66,11 @@ int SnapshotCommand(const SnapshotOptions& options) {
   session.engine().Run(options.cycles);
   const engine::CycleSnapshot& snapshot = session.sink().Latest();
   OffscreenDashboard renderer(options.size, display);
+  if (!options.pin.empty()) renderer.state().view.pinned = ParsePin(options.pin, session.config());
   const cv::Mat image = renderer.Render(session.Input(snapshot));
   bool written = false;
   try {
-    written = cv::imwrite(options.out_path, image);
+    written = cv::imwrite(options.out_path, image, {cv::IMWRITE_PNG_COMPRESSION, 9});
   } catch (const cv::Exception& e) {
     throw ConfigError(options.out_path + ": cannot write the PNG: " + e.what());
   }
@@ -78,6 +107,9 @@ Commands::Commands(CLI::App* app) {
       ->capture_default_str();
   snapshot_cmd_->add_option("--size", snapshot_size_, "Image size WIDTHxHEIGHT")
       ->capture_default_str();
+  snapshot_cmd_->add_option(
+      "--pin", snapshot_.pin,
+      "Read out one pixel, CAMERA,U,V (camera name or index), e.g. left,32,20");
   snapshot_cmd_->add_option("--threads", snapshot_.run.threads, "Worker threads (default: all)")
       ->check(CLI::Range(1, 256));
   snapshot_cmd_

@@ -24,6 +24,7 @@ struct SnapshotOptions {
   std::string out_path;
   cv::Size size{1280, 720};
   std::string monitor_config_path;  // "" = the defaults of MonitorOptions
+  std::string pin;                  // "CAMERA,U,V": a pixel to read out, CAMERA a name or index
 };
 
 struct MonitorCommandOptions {

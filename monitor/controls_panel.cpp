@@ -56,7 +56,10 @@ DashboardActions DrawControlsPanel(const DashboardInput& in, ControlsState* c,
       ImGui::EndDisabled();
       ImGui::EndDisabled();
       ImGui::SameLine();
-      ImGui::TextUnformatted(in.finished ? "finished" : in.paused ? "paused" : "running");
+      ImGui::TextUnformatted(!in.interactive ? "snapshot"
+                             : in.finished   ? "finished"
+                             : in.paused     ? "paused"
+                                             : "running");
       float opacity = static_cast<float>(display->class_opacity);
       if (ImGui::SliderFloat("class opacity", &opacity, 0.0f, 1.0f, "%.2f")) {
         display->class_opacity = opacity;

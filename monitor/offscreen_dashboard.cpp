@@ -15,13 +15,14 @@ OffscreenDashboard::OffscreenDashboard(cv::Size size, const MonitorOptions& disp
   state_.view.display = display;
 }
 
-cv::Mat OffscreenDashboard::Render(const DashboardInput& input, int frames) {
+cv::Mat OffscreenDashboard::Render(const DashboardInput& input, int frames,
+                                   std::optional<cv::Point2f> mouse) {
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize =
       ImVec2(static_cast<float>(context_.width()), static_cast<float>(context_.height()));
   io.DisplayFramebufferScale = ImVec2(1.0f, 1.0f);
   io.DeltaTime = 1.0f / 30.0f;
-  io.MousePos = ImVec2(-FLT_MAX, -FLT_MAX);  // no mouse: nothing hovered
+  io.MousePos = mouse ? ImVec2(mouse->x, mouse->y) : ImVec2(-FLT_MAX, -FLT_MAX);
   for (int f = 0; f < frames; ++f) {
     ImGui_ImplOpenGL3_NewFrame();
     ImGui::NewFrame();

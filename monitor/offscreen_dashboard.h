@@ -3,6 +3,8 @@
 // ImGui has one current context).
 #pragma once
 
+#include <optional>
+
 #include <opencv2/core.hpp>
 
 #include "monitor/dashboard.h"
@@ -17,8 +19,10 @@ class OffscreenDashboard {
   OffscreenDashboard(cv::Size size, const MonitorOptions& display);
 
   // Draws `frames` dashboard frames for `input` (the first lays out, later ones are settled)
-  // and returns the last as 8-bit BGR, top row first.
-  cv::Mat Render(const DashboardInput& input, int frames = 2);
+  // with the mouse at `mouse` (display pixels; none = no mouse) and returns the last as 8-bit
+  // BGR, top row first.
+  cv::Mat Render(const DashboardInput& input, int frames = 2,
+                 std::optional<cv::Point2f> mouse = std::nullopt);
   // The state after the last Render(): where the images were drawn, the display options.
   DashboardState& state() { return state_; }
 

@@ -114,7 +114,7 @@ int RunWindow(Session* session, EngineRunner* runner, const MonitorOptions& disp
   }
   runner->Stop();
   if (!options.screenshot_path.empty() && !screenshot.empty() &&
-      !cv::imwrite(options.screenshot_path, screenshot)) {
+      !cv::imwrite(options.screenshot_path, screenshot, {cv::IMWRITE_PNG_COMPRESSION, 9})) {
     throw ConfigError(options.screenshot_path + ": cannot write the screenshot");
   }
   return 0;

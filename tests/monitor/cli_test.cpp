@@ -76,6 +76,10 @@ TEST(MonitorCliTest, SnapshotRefusesBadArguments) {
             " --set floor.treshold=0.1");
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.output, HasSubstr("treshold"));
+  r = Shell(std::string(TOFGUARD_BINARY) + " snapshot --out " + TempPath("x.png") +
+            " --cycles 1 --pin middle,3,3");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("no camera 'middle'"));
 }
 
 TEST(MonitorCliTest, MonitorWithoutADisplaySaysWhatToDo) {

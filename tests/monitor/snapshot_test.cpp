@@ -96,6 +96,12 @@ TEST(SnapshotTest, ABoxBeforeTheLeftCameraIsDrawnInTheObstacleColourWhereItIs) {
     EXPECT_EQ(ColourAt(png, classes, box), obstacle);
     EXPECT_EQ(ColourAt(png, classes, floor), floor_colour);
 
+    // The mouse over the box in the depth image picks that sensor pixel for the read-out.
+    const ImagePlacement depth_image = Placement(renderer.state(), 0, CameraImage::kDepth);
+    renderer.Render(session.Input(snapshot), 2, SensorToScreen(depth_image, box));
+    ASSERT_TRUE(renderer.state().view.hovered);
+    EXPECT_EQ(*renderer.state().view.hovered, (PixelRef{0, box}));
+
     // At the default opacity the classes lie over the depth image.
     renderer.state().view.display.class_opacity = 0.75;
     const cv::Mat blended = renderer.Render(session.Input(snapshot));
