@@ -97,43 +97,46 @@ int MonitorCommand(const MonitorCommandOptions& options) {
   return RunWindow(&session, &runner, display, window);
 }
 
+namespace {
+
+// What both commands take: the robot, the worker threads, the image size, the display options.
+void AddCommonOptions(CLI::App* command, engine::RunOptions* run, std::string* size,
+                      std::string* monitor_config_path, const char* size_help) {
+  engine::AddRobotOptions(command, run);
+  command->add_option("--threads", run->threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 256));
+  command->add_option("--size", *size, size_help)->capture_default_str();
+  command
+      ->add_option("--monitor-config", *monitor_config_path,
+                   "Display options YAML (colour ranges; default: as config/monitor/default.yaml)")
+      ->check(CLI::ExistingFile);
+}
+
+}  // namespace
+
 Commands::Commands(CLI::App* app) {
   snapshot_cmd_ = app->add_subcommand(
       "snapshot", "Run the simulated robot, then draw the monitor's panels off-screen into a PNG");
-  engine::AddRobotOptions(snapshot_cmd_, &snapshot_.run);
+  AddCommonOptions(snapshot_cmd_, &snapshot_.run, &snapshot_size_, &snapshot_.monitor_config_path,
+                   "Image size WIDTHxHEIGHT");
   snapshot_cmd_->add_option("--out", snapshot_.out_path, "The PNG to write")->required();
   snapshot_cmd_->add_option("--cycles", snapshot_.cycles, "Cycles to run before drawing the last")
       ->check(CLI::Range(uint64_t{1}, uint64_t{1000000}))
       ->capture_default_str();
-  snapshot_cmd_->add_option("--size", snapshot_size_, "Image size WIDTHxHEIGHT")
-      ->capture_default_str();
   snapshot_cmd_->add_option(
       "--pin", snapshot_.pin,
       "Read out one pixel, CAMERA,U,V (camera name or index), e.g. left,32,20");
-  snapshot_cmd_->add_option("--threads", snapshot_.run.threads, "Worker threads (default: all)")
-      ->check(CLI::Range(1, 256));
-  snapshot_cmd_
-      ->add_option("--monitor-config", snapshot_.monitor_config_path,
-                   "Display options YAML (colour ranges; default: built in)")
-      ->check(CLI::ExistingFile);
 
   monitor_cmd_ = app->add_subcommand(
       "monitor", "Open the operator monitor on the simulated robot, running in real time");
-  engine::AddRobotOptions(monitor_cmd_, &monitor_.run);
+  AddCommonOptions(monitor_cmd_, &monitor_.run, &monitor_size_, &monitor_.monitor_config_path,
+                   "Window size WIDTHxHEIGHT");
   monitor_cmd_->add_option("--cycles", monitor_.cycles, "Stop the engine after N cycles")
       ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}));
   monitor_cmd_->add_option("--frames", monitor_.frames, "Close the window after N frames")
       ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}));
-  monitor_cmd_->add_option("--size", monitor_size_, "Window size WIDTHxHEIGHT")
-      ->capture_default_str();
   monitor_cmd_->add_option("--screenshot", monitor_.screenshot_path,
                            "Write the last frame to this PNG when the window closes");
-  monitor_cmd_->add_option("--threads", monitor_.run.threads, "Worker threads (default: all)")
-      ->check(CLI::Range(1, 256));
-  monitor_cmd_
-      ->add_option("--monitor-config", monitor_.monitor_config_path,
-                   "Display options YAML (colour ranges; default: built in)")
-      ->check(CLI::ExistingFile);
 }
 
 bool Commands::parsed() const { return snapshot_cmd_->parsed() || monitor_cmd_->parsed(); }

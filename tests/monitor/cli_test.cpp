@@ -43,12 +43,18 @@ std::string Scene(const std::string& name) {
   return std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/" + name + ".yaml";
 }
 
-// Many distinct colours and contrast: a drawn dashboard, not an empty window.
-void ExpectNotBlank(const cv::Mat& image) {
+// The PNG at `path` is width x height and has contrast: a drawn dashboard, not an empty
+// window. Removes it.
+void ExpectDashboardPng(const std::string& path, int width, int height) {
+  const cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty()) << path;
+  EXPECT_EQ(image.cols, width);
+  EXPECT_EQ(image.rows, height);
   cv::Scalar mean;
   cv::Scalar stddev;
   cv::meanStdDev(image, mean, stddev);
   EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 60.0);
+  std::filesystem::remove(path);
 }
 
 TEST(MonitorCliTest, SnapshotWritesAPngOfTheRequestedSize) {
@@ -56,12 +62,7 @@ TEST(MonitorCliTest, SnapshotWritesAPngOfTheRequestedSize) {
   const Result r = Shell(std::string(TOFGUARD_BINARY) + " snapshot --out " + png +
                          " --cycles 2 --size 800x600 --scene " + Scene("box_left"));
   ASSERT_EQ(r.status, 0) << r.output;
-  const cv::Mat image = cv::imread(png, cv::IMREAD_COLOR);
-  ASSERT_FALSE(image.empty());
-  EXPECT_EQ(image.cols, 800);
-  EXPECT_EQ(image.rows, 600);
-  ExpectNotBlank(image);
-  std::filesystem::remove(png);
+  ExpectDashboardPng(png, 800, 600);
 }
 
 TEST(MonitorCliTest, SnapshotRefusesBadArguments) {
@@ -95,12 +96,7 @@ TEST(MonitorCliTest, MonitorRunsThirtyFramesUnderXvfbAndShowsTheDashboard) {
   const Result r = Shell("xvfb-run -a -s '-screen 0 1600x1000x24' " + std::string(TOFGUARD_BINARY) +
                          " monitor --frames 30 --size 1024x640 --screenshot " + png);
   ASSERT_EQ(r.status, 0) << r.output;
-  const cv::Mat image = cv::imread(png, cv::IMREAD_COLOR);
-  ASSERT_FALSE(image.empty());
-  EXPECT_EQ(image.cols, 1024);
-  EXPECT_EQ(image.rows, 640);
-  ExpectNotBlank(image);
-  std::filesystem::remove(png);
+  ExpectDashboardPng(png, 1024, 640);
 }
 
 }  // namespace
