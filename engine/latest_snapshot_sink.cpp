@@ -1,5 +1,6 @@
 #include "engine/latest_snapshot_sink.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 

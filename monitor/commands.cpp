@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -63,10 +64,12 @@ int SnapshotCommand(const SnapshotOptions& options) {
   engine::RunOptions run = options.run;
   run.realtime = false;
   Session session(run);
+  std::optional<PixelRef> pin;
+  if (!options.pin.empty()) pin = ParsePin(options.pin, session.config());
   session.engine().Run(options.cycles);
   const engine::CycleSnapshot& snapshot = session.sink().Latest();
   OffscreenDashboard renderer(options.size, display);
-  if (!options.pin.empty()) renderer.state().view.pinned = ParsePin(options.pin, session.config());
+  renderer.state().view.pinned = pin;
   const cv::Mat image = renderer.Render(session.Input(snapshot));
   bool written = false;
   try {
