@@ -7,8 +7,10 @@
 #include <CLI/CLI.hpp>
 
 #include "engine/bench.h"
+#include "engine/robot_options.h"
 #include "engine/run.h"
 #include "engine/yaml_reader.h"
+#include "monitor/commands.h"
 
 namespace {
 
@@ -40,19 +42,12 @@ int main(int argc, char** argv) {
   tofguard::engine::RunOptions run;
   CLI::App* run_cmd = app.add_subcommand(
       "run", "Run the engine headless on the simulated robot and print a summary");
-  run_cmd->add_option("--config", run.config_path, "Robot config YAML (default: embedded)")
-      ->check(CLI::ExistingFile);
   const std::string preset_help =
       "Processing preset: A, B, C, drive (thesis chapter 5, config/presets/) or a preset file; "
       "the config's own options and --set override it";
-  run_cmd->add_option("--preset", run.preset, preset_help);
-  run_cmd->add_option("--set", run.overrides,
-                      "Override one config option, KEY=VALUE (repeatable), e.g. "
-                      "--set floor.threshold=0.05 --set cameras[0].integration_us=1500");
+  tofguard::engine::AddRobotOptions(run_cmd, &run);
   run_cmd->add_flag("--print-config", run.print_config,
                     "Print the effective configuration (file, defaults and --set) and exit");
-  run_cmd->add_option("--scene", run.scene_path, "Scene YAML (default: embedded default scene)")
-      ->check(CLI::ExistingFile);
   CLI::Option* cycles_option =
       run_cmd->add_option("--cycles", run.cycles, "Number of cycles to run (replay: all)")
           ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}))
@@ -125,6 +120,8 @@ int main(int argc, char** argv) {
                    "Frames to average (default: floor_calibration.frames, 15)")
       ->check(CLI::Range(1, 1000));
 
+  tofguard::monitor::Commands monitor_commands(&app);  // snapshot, monitor
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -147,6 +144,7 @@ int main(int argc, char** argv) {
       bench.sizes = ParseSizes(sizes);
       return tofguard::engine::BenchCommand(bench);
     }
+    if (monitor_commands.parsed()) return monitor_commands.Run();
   } catch (const tofguard::ConfigError& e) {
     std::fprintf(stderr, "tofguard: %s\n", e.what());
     return kUsageError;
