@@ -232,7 +232,8 @@ EngineOptions ReadEngine(YamlMap m) {
 
 std::string ProcessingOptions::Validate() const {
   for (const std::string& problem : {smoothing.Validate(), uncertainty.Validate(), floor.Validate(),
-                                     ransac.Validate(), projection.Validate(), merge.Validate()}) {
+                                     ransac.Validate(), projection.Validate(), merge.Validate(),
+                                     speed.Validate()}) {
     if (!problem.empty()) return problem;
   }
   return "";

@@ -203,6 +203,9 @@ TEST(EngineTest, OptionChangesTakeEffectForLaterCycles) {
   ProcessingOptions bad = engine.processing_options();
   bad.floor.threshold = -1.0;
   EXPECT_NE(engine.SetProcessingOptions(bad), "");
+  ProcessingOptions no_brakes = engine.processing_options();
+  no_brakes.speed.deceleration_mps2 = 0.0;  // eq. 4.1 would divide by it
+  EXPECT_NE(engine.SetProcessingOptions(no_brakes), "");
   ProcessingOptions good = engine.processing_options();
   good.floor.threshold = 0.2;
   EXPECT_EQ(engine.SetProcessingOptions(good), "");
