@@ -3,6 +3,7 @@
 #include <imgui_stdlib.h>
 
 #include <algorithm>
+#include <string>
 
 #include "monitor/panels.h"
 
@@ -27,10 +28,21 @@ void ProcessingWidgets(engine::ProcessingOptions* o) {
   int kernel_index = std::clamp((o->smoothing.kernel - 3) / 2, 0, 2);
   const char* kernels[] = {"3x3", "5x5", "7x7"};
   if (ImGui::Combo("kernel", &kernel_index, kernels, 3)) o->smoothing.kernel = 3 + 2 * kernel_index;
+  // The floor test per camera, switched between cycles (the engine refuses "calibrated" for a
+  // camera without a floor model, and says so).
+  const char* methods[] = {"simple", "calibrated", "ransac"};
+  for (int i = 0; i < engine::kCameraCount; ++i) {
+    int method = static_cast<int>(o->floor_method[i]);
+    const std::string label = std::string("floor test ") + (i == 0 ? "A" : "B");
+    if (ImGui::Combo(label.c_str(), &method, methods, 3)) {
+      o->floor_method[i] = static_cast<nodes::FloorMethod>(method);
+    }
+  }
   SliderDouble("dL threshold", &o->uncertainty.threshold_m, 0.05, 1.0, "%.2f m");
   SliderDouble("floor threshold", &o->floor.threshold, nodes::FloorOptions::kMinThreshold, 0.3,
                "%.3f");
   SliderDouble("drop thr. unreliable", &o->floor.unreliable_negative_threshold, 0.05, 0.5, "%.2f");
+  SliderDouble("RANSAC band", &o->ransac.inlier_distance_m, 0.002, 0.05, "%.3f m");
   SliderDouble("max height", &o->projection.max_height_m, 0.05, 2.0, "%.2f m");
   SliderDouble("detection dist.", &o->speed.detection_distance_m, 0.05, 1.0, "%.2f m");
   SliderDouble("deceleration", &o->speed.deceleration_mps2, 0.1, 3.0, "%.2f m/s2");
