@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "engine/bench.h"
+#include "engine/evaluate.h"
 #include "engine/run.h"
 #include "engine/yaml_reader.h"
 
@@ -125,6 +126,43 @@ int main(int argc, char** argv) {
                    "Frames to average (default: floor_calibration.frames, 15)")
       ->check(CLI::Range(1, 1000));
 
+  tofguard::engine::EvaluateOptions evaluate;
+  CLI::App* evaluate_cmd = app.add_subcommand(
+      "evaluate",
+      "Run every scene under every preset and judge each against the thesis (docs/evaluation.md)");
+  evaluate_cmd->add_option("--config", evaluate.config_path, "Robot config YAML")
+      ->check(CLI::ExistingFile);
+  evaluate_cmd->add_option("--set", evaluate.overrides, "Override one config option, KEY=VALUE");
+  evaluate_cmd->add_option("--scene-dir", evaluate.scene_dir, "Where scene names are looked up")
+      ->capture_default_str();
+  evaluate_cmd->add_option("--scenes", evaluate.scenes,
+                           "Scene names (in --scene-dir) or files (default: all in --scene-dir)");
+  evaluate_cmd->add_option("--presets", evaluate.presets, "Presets (default: A B C drive)");
+  evaluate_cmd->add_option("--cycles", evaluate.cycles, "Cycles per scene and preset")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{1000000}))
+      ->capture_default_str();
+  evaluate_cmd->add_option("--threads", evaluate.threads, "Engine worker threads")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  evaluate_cmd->add_option("--json", evaluate.json_path, "Write everything as JSON to FILE");
+  evaluate_cmd->add_flag("--approach", evaluate.approach,
+                         "Also drive at the objects of --approach-scenes (approach test)");
+  evaluate_cmd->add_flag("!--no-matrix", evaluate.matrix, "Skip the scene x preset table");
+  evaluate_cmd->add_option("--approach-scenes", evaluate.approach_scenes, "Scenes to drive at")
+      ->capture_default_str();
+  evaluate_cmd->add_option("--approach-speed", evaluate.approach_speed_mps, "Speed, m/s")
+      ->check(CLI::Range(0.01, 2.0))
+      ->capture_default_str();
+  evaluate_cmd
+      ->add_option("--approach-from", evaluate.approach_start_m,
+                   "Object front ahead of the robot front at the start, m")
+      ->capture_default_str();
+  evaluate_cmd->add_option("--approach-to", evaluate.approach_end_m, "... and at the end, m")
+      ->capture_default_str();
+  evaluate_cmd->add_option("--approach-passes", evaluate.approach_passes, "Drives per object")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -142,6 +180,7 @@ int main(int argc, char** argv) {
       run.cycles_given = cycles_option->count() > 0;
       return tofguard::engine::RunCommand(run);
     }
+    if (evaluate_cmd->parsed()) return tofguard::engine::EvaluateCommand(evaluate);
     if (calibrate_cmd->parsed()) return tofguard::engine::CalibrateFloorCommand(calibrate);
     if (bench_cmd->parsed()) {
       bench.sizes = ParseSizes(sizes);
