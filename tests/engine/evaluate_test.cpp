@@ -1,0 +1,166 @@
+// `tofguard evaluate`: the verdict rules, the thesis's table, a tiny run end to end.
+#include "engine/evaluate.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace tofguard::engine {
+namespace {
+
+// A run of `scans` scans with the given beam counts.
+DetectionScore Score(uint64_t scans, uint64_t hazard, uint64_t hit, uint64_t false_obstacle) {
+  DetectionScore s;
+  s.scans = scans;
+  s.hazard_beams = hazard;
+  s.hit = hit;
+  s.missed = hazard - hit;
+  s.false_obstacle = false_obstacle;
+  s.free_beams = scans * 361 - hazard;
+  return s;
+}
+
+TEST(VerdictRulesTest, MostHazardBeamsHitAndFewFalseObstaclesIsDetected) {
+  EXPECT_EQ(JudgeScore(Score(100, 5000, 4600, 100)), Verdict::kDetected);  // 0.92, 1 per scan
+}
+
+TEST(VerdictRulesTest, HalfTheHazardOrMoreIsEnough) {
+  EXPECT_EQ(JudgeScore(Score(100, 5000, 2500, 0)), Verdict::kEnough);
+  // Hit well, but more false obstacles than the 2 % budget of "detected".
+  EXPECT_EQ(JudgeScore(Score(100, 5000, 4800, 1000)), Verdict::kEnough);
+}
+
+TEST(VerdictRulesTest, LessThanHalfTheHazardIsMissed) {
+  EXPECT_EQ(JudgeScore(Score(100, 5000, 2499, 0)), Verdict::kMissed);
+  EXPECT_EQ(JudgeScore(Score(10, 50, 0, 0)), Verdict::kMissed);
+}
+
+TEST(VerdictRulesTest, FalseObstaclesThatOutnumberTheHitsFail) {
+  // 40 false beams per scan (over 10 % of the scan) against 30 hits per scan.
+  EXPECT_EQ(JudgeScore(Score(100, 5000, 3000, 4000)), Verdict::kFails);
+  // As many false beams, but fewer than the hits: the object dominates what the planner sees.
+  EXPECT_EQ(JudgeScore(Score(100, 10000, 9500, 4000)), Verdict::kEnough);
+}
+
+TEST(VerdictRulesTest, AFreeFloorOrRampIsJudgedByItsFalseObstaclesOnly) {
+  EXPECT_EQ(JudgeScore(Score(100, 0, 0, 100)), Verdict::kDrivable);
+  EXPECT_EQ(JudgeScore(Score(100, 0, 0, 2000)), Verdict::kEnough);
+  EXPECT_EQ(JudgeScore(Score(100, 0, 0, 13000)), Verdict::kFails);  // a ramp read as obstacle
+}
+
+TEST(VerdictRulesTest, NoScansHaveNoVerdict) {
+  EXPECT_EQ(JudgeScore(DetectionScore{}), Verdict::kNone);
+  EXPECT_STREQ(VerdictName(Verdict::kNone), "-");
+}
+
+TEST(ThesisTableTest, HasEverySceneOfSpecSection6) {
+  const std::set<std::string> spec = {"cube",   "tape",          "pencil_case",   "cup",
+                                      "ramp",   "stairs",        "corner",        "tin",
+                                      "bottle", "range_cube_50", "range_cube_80", "range_tape_50"};
+  std::set<std::string> table;
+  for (const ThesisVerdicts& t : ThesisTable()) table.insert(t.scene);
+  EXPECT_EQ(table, spec);
+  for (const std::string& scene : spec) {
+    EXPECT_TRUE(std::filesystem::exists(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/" +
+                                        scene + ".yaml"))
+        << scene;
+  }
+}
+
+TEST(ThesisTableTest, GivesTheThesisWordsPerPresetAndNoneElsewhere) {
+  EXPECT_EQ(ThesisVerdict("cup", "A"), Verdict::kMissed);
+  EXPECT_EQ(ThesisVerdict("cup", "B"), Verdict::kDetected);
+  EXPECT_EQ(ThesisVerdict("ramp", "A"), Verdict::kFails);
+  EXPECT_EQ(ThesisVerdict("range_cube_80", "B"), Verdict::kMissed);
+  EXPECT_EQ(ThesisVerdict("range_cube_80", "A"), Verdict::kNone);
+  EXPECT_EQ(ThesisVerdict("cube", "drive"), Verdict::kNone);
+  EXPECT_EQ(ThesisVerdict("flat_floor", "A"), Verdict::kNone);
+}
+
+TEST(ApproachDriveTest, ReportsTheFirstOfThreeConsecutiveDetections) {
+  const std::vector<double> d = {1.0, 0.96, 0.92, 0.88, 0.84, 0.80, 0.76};
+  EXPECT_EQ(FirstConsecutiveDetection(d, {false, true, true, false, true, true, true}), 0.84);
+  EXPECT_EQ(FirstConsecutiveDetection(d, {true, true, false, true, true, false, true}),
+            std::nullopt);
+}
+
+TEST(ApproachDriveTest, ShiftsEveryObjectAndFindsTheNearestFront) {
+  hw::SceneSpec spec;
+  hw::Box box;
+  box.name = "cube";
+  box.x_m = 0.575;
+  box.size_x_m = box.size_y_m = box.height_m = 0.15;
+  spec.boxes.push_back(box);
+  hw::Tube tube;
+  tube.name = "tape";
+  tube.x_m = 0.70;
+  tube.outer_radius_m = 0.05;
+  spec.tubes.push_back(tube);
+  spec.drops.push_back({1.0, 1.5, -1.0, 1.0, 0.2});
+  const hw::SceneSpec moved = ShiftedScene(spec, 0.25);
+  EXPECT_DOUBLE_EQ(moved.boxes[0].x_m, 0.825);
+  EXPECT_DOUBLE_EQ(moved.tubes[0].x_m, 0.95);
+  EXPECT_DOUBLE_EQ(moved.drops[0].x_min_m, 1.25);
+  const std::optional<NearestObject> nearest = FindNearestObject(moved);
+  ASSERT_TRUE(nearest);
+  EXPECT_EQ(nearest->name, "cube");
+  EXPECT_NEAR(nearest->front_x_m, 0.75, 1e-12);
+}
+
+TEST(EvaluateTest, ATinyRunPrintsOneTableRowAndWellFormedJson) {
+  EvaluateOptions options;
+  options.scene_dir = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes";
+  options.scenes = {"cube"};
+  options.presets = {"A"};
+  options.cycles = 5;
+  const EvaluateReport report = Evaluate(options);
+  ASSERT_EQ(report.combos.size(), 1u);
+  const ComboResult& c = report.combos[0];
+  EXPECT_EQ(c.scene, "cube");
+  EXPECT_EQ(c.score.scans, 5u);
+  EXPECT_GT(c.score.hazard_beams, 0u);
+  EXPECT_EQ(c.thesis, Verdict::kDetected);
+  EXPECT_NE(c.verdict, Verdict::kNone);
+
+  std::ostringstream text;
+  PrintEvaluation(report, options, text);
+  EXPECT_NE(text.str().find("| scene | preset |"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("| cube | A | "), std::string::npos) << text.str();
+
+  const nlohmann::json json = nlohmann::json::parse(EvaluationJson(report, options).dump());
+  ASSERT_EQ(json["results"].size(), 1u);
+  const nlohmann::json& r = json["results"][0];
+  EXPECT_EQ(r["scene"], "cube");
+  EXPECT_EQ(r["preset"], "A");
+  EXPECT_EQ(r["scans"], 5);
+  EXPECT_EQ(r["thesis"], "detected");
+  EXPECT_EQ(r["verdict"], VerdictName(c.verdict));
+  EXPECT_NEAR(r["hit_rate"].get<double>(), c.hit_rate(), 1e-12);
+  EXPECT_TRUE(json["rules"].contains("detected_hit_rate"));
+}
+
+TEST(EvaluateTest, AShortDriveAtTheCubeFindsItInsideTheFloorView) {
+  EvaluateOptions options;
+  options.approach_start_m = 0.60;
+  options.approach_end_m = 0.30;
+  options.approach_passes = 1;
+  const ApproachResult a =
+      ApproachTest(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/cube.yaml", "A", options);
+  EXPECT_EQ(a.object, "styrofoam_cube");
+  EXPECT_NEAR(a.step_m, 0.04, 1e-12);
+  ASSERT_EQ(a.passes.size(), 1u);
+  EXPECT_EQ(a.passes[0].distance_m.size(), 8u);  // 0.60, 0.56, ... 0.32
+  ASSERT_TRUE(a.passes[0].first_detected_m);
+  EXPECT_GE(*a.passes[0].first_detected_m, 0.52);  // thesis: the 15 cm cube at about 50 cm
+  EXPECT_LT(a.view_near_m, 0.2);
+  EXPECT_GT(a.view_far_m, 0.7);
+}
+
+}  // namespace
+}  // namespace tofguard::engine
