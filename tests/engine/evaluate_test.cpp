@@ -1,7 +1,12 @@
 // `tofguard evaluate`: the verdict rules, the thesis's table, a tiny run end to end.
 #include "engine/evaluate.h"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -160,6 +165,41 @@ TEST(EvaluateTest, AShortDriveAtTheCubeFindsItInsideTheFloorView) {
   EXPECT_GE(*a.passes[0].first_detected_m, 0.52);  // thesis: the 15 cm cube at about 50 cm
   EXPECT_LT(a.view_near_m, 0.2);
   EXPECT_GT(a.view_far_m, 0.7);
+}
+
+// The command line: stdout and stderr, and the exit status.
+std::pair<int, std::string> Tofguard(const std::string& args) {
+  const std::string command = std::string(TOFGUARD_BINARY) + " " + args + " 2>&1";
+  std::string output;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return {-1, output};
+  std::array<char, 4096> buffer;
+  size_t n = 0;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+TEST(EvaluateCliTest, WritesTheTableAndTheJson) {
+  const std::string json_path = (std::filesystem::temp_directory_path() /
+                                 ("tofguard_evaluate_test_" + std::to_string(getpid()) + ".json"))
+                                    .string();
+  const auto [status, output] =
+      Tofguard("evaluate --scene-dir " + std::string(TOFGUARD_SOURCE_DIR) +
+               "/config/scenes --scenes tape --presets B --cycles 3 --json " + json_path);
+  EXPECT_EQ(status, 0) << output;
+  EXPECT_NE(output.find("| tape | B | "), std::string::npos) << output;
+  std::ifstream in(json_path);
+  const nlohmann::json json = nlohmann::json::parse(in);
+  ASSERT_EQ(json["results"].size(), 1u);
+  EXPECT_EQ(json["results"][0]["thesis"], "detected");  // thesis: "good"
+  std::filesystem::remove(json_path);
+}
+
+TEST(EvaluateCliTest, RefusesAnUnknownSceneWithStatus2) {
+  const auto [status, output] = Tofguard("evaluate --scenes no_such_scene --cycles 1");
+  EXPECT_EQ(status, 2);
+  EXPECT_NE(output.find("no_such_scene"), std::string::npos) << output;
 }
 
 }  // namespace
