@@ -428,6 +428,13 @@ ApproachResult ApproachTest(const std::string& scene_path, const std::string& pr
       pass.detected.push_back(i < score.cycles.size() && DetectedInCycle(score.cycles[i]));
     }
     pass.first_detected_m = FirstConsecutiveDetection(pass.distance_m, pass.detected);
+    if (pass.first_detected_m) {
+      for (size_t k = 0; k < pass.distance_m.size(); ++k) {
+        if (pass.distance_m[k] > *pass.first_detected_m) continue;
+        ++pass.cycles_after;
+        if (!pass.detected[k]) ++pass.lost_after;
+      }
+    }
     r.passes.push_back(std::move(pass));
   }
   return r;
@@ -553,10 +560,11 @@ void PrintEvaluation(const EvaluateReport& report, const EvaluateOptions& option
       << std::setprecision(2) << options.approach_start_m << " m to " << options.approach_end_m
       << " m, " << options.approach_passes
       << " drive(s) each; distance of the object front ahead of the robot front at the first of "
-         "3 consecutive detecting cycles\n";
+         "3 consecutive detecting cycles; lost after = cycles from there to the end of the drive "
+         "that did not detect it\n";
     s << "| scene | object | preset | floor view on its line, cm | first detected, cm (mean) | "
-         "min..max | drives detecting |\n";
-    s << "|---|---|---|---|---:|---|---:|\n";
+         "min..max | drives detecting | cycles lost after |\n";
+    s << "|---|---|---|---|---:|---|---:|---:|\n";
     for (const ApproachResult& a : report.approaches) {
       const std::vector<double> d = Detections(a);
       s << "| " << a.scene << " | " << a.object << " | " << a.preset << " | "
@@ -568,7 +576,13 @@ void PrintEvaluation(const EvaluateReport& report, const EvaluateOptions& option
           << *std::min_element(d.begin(), d.end()) * 100.0 << ".."
           << *std::max_element(d.begin(), d.end()) * 100.0 << " | ";
       }
-      s << d.size() << "/" << a.passes.size() << " |\n";
+      int lost = 0;
+      int after = 0;
+      for (const ApproachPass& p : a.passes) {
+        lost += p.lost_after;
+        after += p.cycles_after;
+      }
+      s << d.size() << "/" << a.passes.size() << " | " << lost << "/" << after << " |\n";
     }
   }
   s << "(" << std::setprecision(1) << report.wall_s << " s)\n";
@@ -607,7 +621,9 @@ nlohmann::json EvaluationJson(const EvaluateReport& report, const EvaluateOption
           {{"distance_m", p.distance_m},
            {"detected", p.detected},
            {"first_detected_m",
-            p.first_detected_m ? nlohmann::json(*p.first_detected_m) : nlohmann::json(nullptr)}});
+            p.first_detected_m ? nlohmann::json(*p.first_detected_m) : nlohmann::json(nullptr)},
+           {"cycles_after", p.cycles_after},
+           {"lost_after", p.lost_after}});
     }
     const std::vector<double> d = Detections(a);
     approaches.push_back({{"scene", a.scene},

@@ -98,6 +98,8 @@ struct ApproachPass {
   std::vector<double> distance_m;
   std::vector<bool> detected;
   std::optional<double> first_detected_m;  // first of 3 consecutive detections
+  int cycles_after = 0;                    // cycles from that detection to the end of the drive
+  int lost_after = 0;                      // ... of which did not detect the object
 };
 
 struct ApproachResult {

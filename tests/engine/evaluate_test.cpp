@@ -163,6 +163,8 @@ TEST(EvaluateTest, AShortDriveAtTheCubeFindsItInsideTheFloorView) {
   EXPECT_EQ(a.passes[0].distance_m.size(), 8u);  // 0.60, 0.56, ... 0.32
   ASSERT_TRUE(a.passes[0].first_detected_m);
   EXPECT_GE(*a.passes[0].first_detected_m, 0.52);  // thesis: the 15 cm cube at about 50 cm
+  EXPECT_GE(a.passes[0].cycles_after, 3);
+  EXPECT_LE(a.passes[0].lost_after, a.passes[0].cycles_after - 3);
   EXPECT_LT(a.view_near_m, 0.2);
   EXPECT_GT(a.view_far_m, 0.7);
 }
