@@ -224,11 +224,30 @@ EngineOptions ReadEngine(YamlMap m) {
   EngineOptions e;
   e.max_in_flight = m.Int("max_in_flight", e.max_in_flight, 1, 64);
   e.pending_depth = m.Int("pending_depth", e.pending_depth, 1, 64);
+  nodes::InputCheckOptions& in = e.input;
+  in.max_invalid_share = m.Double("max_invalid_share", in.max_invalid_share, 0.0, 1.0);
+  in.max_saturated_share = m.Double("max_saturated_share", in.max_saturated_share, 0.0, 1.0);
+  in.reject_overlap = m.Bool("reject_overlap", in.reject_overlap);
+  in.stamp_tolerance_s = m.Double("stamp_tolerance_s", in.stamp_tolerance_s, 1e-6, 10.0);
+  in.deadline_periods = m.Double("deadline_periods", in.deadline_periods, 0.01, 100.0);
+  in.recovery_frames = m.Int("recovery_frames", in.recovery_frames, 1, 1000);
+  e.degraded_speed_factor = m.Double("degraded_speed_factor", e.degraded_speed_factor, 0.0, 1.0);
+  e.reaction_window_cycles = m.Int("reaction_window_cycles", e.reaction_window_cycles, 1, 10000);
   m.Finish();
   return e;
 }
 
 }  // namespace
+
+std::string EngineOptions::Validate() const {
+  if (std::string problem = input.Validate(); !problem.empty()) return problem;
+  if (!(degraded_speed_factor >= 0.0 && degraded_speed_factor <= 1.0)) {
+    return "engine.degraded_speed_factor must be in [0, 1], got " +
+           std::to_string(degraded_speed_factor);
+  }
+  if (reaction_window_cycles < 1) return "engine.reaction_window_cycles must be at least 1";
+  return "";
+}
 
 std::string ProcessingOptions::Validate() const {
   for (const std::string& problem : {smoothing.Validate(), uncertainty.Validate(), floor.Validate(),
@@ -512,6 +531,14 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   out << YAML::Key << "engine" << YAML::Value << YAML::Flow << YAML::BeginMap;
   Pair(out, "max_in_flight", c.engine.max_in_flight);
   Pair(out, "pending_depth", c.engine.pending_depth);
+  Pair(out, "max_invalid_share", c.engine.input.max_invalid_share);
+  Pair(out, "max_saturated_share", c.engine.input.max_saturated_share);
+  Pair(out, "reject_overlap", c.engine.input.reject_overlap);
+  Pair(out, "stamp_tolerance_s", c.engine.input.stamp_tolerance_s);
+  Pair(out, "deadline_periods", c.engine.input.deadline_periods);
+  Pair(out, "recovery_frames", c.engine.input.recovery_frames);
+  Pair(out, "degraded_speed_factor", c.engine.degraded_speed_factor);
+  Pair(out, "reaction_window_cycles", c.engine.reaction_window_cycles);
   out << YAML::EndMap;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

@@ -13,6 +13,7 @@
 #include "nodes/floor_calibration.h"
 #include "nodes/floor_classifier.h"
 #include "nodes/floor_simple.h"
+#include "nodes/input_check.h"
 #include "nodes/merge.h"
 #include "nodes/projection.h"
 #include "nodes/smoothing.h"
@@ -43,6 +44,15 @@ struct ProcessingOptions {
 struct EngineOptions {
   int max_in_flight = 3;  // cycles between acquisition and scan output (tokens)
   int pending_depth = 1;  // acquired cycles that may wait for a token; beyond, the oldest drops
+  // Boundary checks of the inputs (config: flat keys under engine, e.g. engine.recovery_frames).
+  nodes::InputCheckOptions input;
+  // Max speed while one camera is missing or refused, as a share of eq. 4.1's speed (both
+  // cameras or the laser missing: 0, stop).
+  double degraded_speed_factor = 0.5;
+  // Cycles whose latency p99 is the reaction time of the speed governor.
+  int reaction_window_cycles = 50;
+
+  std::string Validate() const;
 };
 
 // One floor model per camera, in camera order.

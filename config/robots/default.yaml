@@ -85,3 +85,12 @@ processing:                  # smoothing, uncertainty, floor method and threshol
 engine:
   max_in_flight: 3           # cycles between acquisition and scan output
   pending_depth: 1           # acquired cycles that may wait for a free slot (drop-oldest beyond)
+  # Fail-safe (docs/safety.md): a refused input is treated as missing, its view reported blocked.
+  max_invalid_share: 0.5     # frame refused above this share of NaN/inf/negative distances
+  max_saturated_share: 0.2   # saturation flag set and more invalid pixels than this: refused
+  reject_overlap: true       # refuse frames whose exposure overlapped the other camera's
+  stamp_tolerance_s: 0.05    # stamps further than this from the trigger chain's: future/stale
+  deadline_periods: 1.5      # frame ready later than expected exposure end + this * period: late
+  recovery_frames: 3         # good inputs in a row before a faulted source is used again
+  degraded_speed_factor: 0.5 # max speed share with one camera out (both or the laser: stop)
+  reaction_window_cycles: 50 # latency p99 over this many recent cycles sets the reaction time

@@ -1,0 +1,171 @@
+#include "nodes/input_check.h"
+
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+namespace tofguard::nodes {
+
+namespace {
+
+int64_t SecondsToNs(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
+
+// Stamps against the previous plausible input and the expected timing.
+InputFault CheckStamps(uint64_t cycle, int64_t stamp_ns, const ExpectedInput& expected,
+                       const InputHistory& history, const InputCheckOptions& options) {
+  if (history.has_previous && (cycle == history.cycle || stamp_ns == history.stamp_ns)) {
+    return InputFault::kFrozen;
+  }
+  if (history.has_previous && stamp_ns < history.stamp_ns) return InputFault::kClockBack;
+  const int64_t tolerance_ns = SecondsToNs(options.stamp_tolerance_s);
+  if (stamp_ns > expected.exposure_start_ns + tolerance_ns) return InputFault::kFuture;
+  if (stamp_ns < expected.exposure_start_ns - tolerance_ns || cycle != expected.cycle) {
+    return InputFault::kStale;
+  }
+  return InputFault::kOk;
+}
+
+}  // namespace
+
+const char* InputFaultName(InputFault fault) {
+  switch (fault) {
+    case InputFault::kOk:
+      return "ok";
+    case InputFault::kMissing:
+      return "missing";
+    case InputFault::kWrongSize:
+      return "wrong_size";
+    case InputFault::kInvalidFlood:
+      return "invalid_flood";
+    case InputFault::kNoAmplitude:
+      return "no_amplitude";
+    case InputFault::kSaturated:
+      return "saturated";
+    case InputFault::kOverlap:
+      return "overlap";
+    case InputFault::kFuture:
+      return "future";
+    case InputFault::kStale:
+      return "stale";
+    case InputFault::kClockBack:
+      return "clock_back";
+    case InputFault::kFrozen:
+      return "frozen";
+    case InputFault::kLate:
+      return "late";
+    case InputFault::kRecovering:
+      return "recovering";
+  }
+  return "?";
+}
+
+std::string InputCheckOptions::Validate() const {
+  std::ostringstream s;
+  if (!(max_invalid_share >= 0.0 && max_invalid_share <= 1.0)) {
+    s << "engine.max_invalid_share must be in [0, 1], got " << max_invalid_share;
+  } else if (!(max_saturated_share >= 0.0 && max_saturated_share <= 1.0)) {
+    s << "engine.max_saturated_share must be in [0, 1], got " << max_saturated_share;
+  } else if (!(stamp_tolerance_s > 0.0 && stamp_tolerance_s <= 10.0)) {
+    s << "engine.stamp_tolerance_s must be in (0, 10], got " << stamp_tolerance_s;
+  } else if (!(deadline_periods > 0.0 && deadline_periods <= 100.0)) {
+    s << "engine.deadline_periods must be in (0, 100], got " << deadline_periods;
+  } else if (!(recovery_frames >= 1 && recovery_frames <= 1000)) {
+    s << "engine.recovery_frames must be in [1, 1000], got " << recovery_frames;
+  }
+  return s.str();
+}
+
+uint64_t ImageHash(const cv::Mat_<float>& image) {
+  // FNV-1a over 32-bit words in four interleaved lanes (no long multiply chain), then mixed.
+  constexpr uint64_t kPrime = 0x100000001b3ull;
+  uint64_t lane[4] = {0xcbf29ce484222325ull, 0x84222325cbf29ce4ull, 0x9e3779b97f4a7c15ull,
+                      0x7f4a7c159e3779b9ull};
+  for (int r = 0; r < image.rows; ++r) {
+    const float* row = image[r];
+    int c = 0;
+    for (; c + 4 <= image.cols; c += 4) {
+      for (int k = 0; k < 4; ++k) {
+        uint32_t w;
+        std::memcpy(&w, row + c + k, sizeof w);
+        lane[k] = (lane[k] ^ w) * kPrime;
+      }
+    }
+    for (; c < image.cols; ++c) {
+      uint32_t w;
+      std::memcpy(&w, row + c, sizeof w);
+      lane[0] = (lane[0] ^ w) * kPrime;
+    }
+  }
+  uint64_t h = static_cast<uint64_t>(image.rows) * 0x9e3779b97f4a7c15ull ^ image.cols;
+  for (uint64_t l : lane) h = (h ^ l) * kPrime;
+  return h;
+}
+
+InputFault CheckFrame(const TofFrame& frame, const ExpectedInput& expected,
+                      const InputHistory& history, const InputCheckOptions& options,
+                      uint64_t* hash) {
+  *hash = 0;
+  if (frame.distance_m.rows != expected.height || frame.distance_m.cols != expected.width ||
+      frame.amplitude.size() != frame.distance_m.size() ||
+      frame.intensity.size() != frame.distance_m.size()) {
+    return InputFault::kWrongSize;
+  }
+  if (const InputFault f =
+          CheckStamps(frame.cycle, frame.exposure_start_ns, expected, history, options);
+      f != InputFault::kOk) {
+    return f;
+  }
+  const int64_t deadline_ns =
+      expected.exposure_end_ns + SecondsToNs(options.deadline_periods * expected.period_s);
+  if (frame.ready_ns > deadline_ns) return InputFault::kLate;
+
+  int64_t invalid = 0;
+  int64_t lit = 0;
+  int64_t negative_amplitude = 0;
+  for (int r = 0; r < frame.distance_m.rows; ++r) {
+    const float* d = frame.distance_m[r];
+    const float* a = frame.amplitude[r];
+    for (int c = 0; c < frame.distance_m.cols; ++c) {
+      invalid += !(std::isfinite(d[c]) && d[c] >= 0.0f);  // NaN, +/-inf or negative
+      lit += a[c] > 0.0f;
+      negative_amplitude += a[c] < 0.0f;
+    }
+  }
+  const double pixels = static_cast<double>(frame.distance_m.total());
+  const double invalid_share = pixels > 0.0 ? invalid / pixels : 1.0;
+  if ((frame.flags & kFrameSaturated) && invalid_share > options.max_saturated_share) {
+    return InputFault::kSaturated;
+  }
+  if (invalid_share > options.max_invalid_share) return InputFault::kInvalidFlood;
+  if (lit == 0 || negative_amplitude > 0) return InputFault::kNoAmplitude;
+  if (options.reject_overlap && (frame.flags & kFrameExposureOverlap)) return InputFault::kOverlap;
+  *hash = ImageHash(frame.distance_m);
+  if (history.has_previous && *hash == history.hash) return InputFault::kFrozen;
+  return InputFault::kOk;
+}
+
+InputFault CheckScan(const LaserScan& scan, const ExpectedInput& expected,
+                     const InputHistory& history, const InputCheckOptions& options) {
+  if (static_cast<int>(scan.ranges_m.size()) != expected.width) return InputFault::kWrongSize;
+  return CheckStamps(scan.cycle, scan.stamp_ns, expected, history, options);
+}
+
+InputFault UpdateHistory(InputFault fault, uint64_t cycle, int64_t stamp_ns, uint64_t hash,
+                         const InputCheckOptions& options, InputHistory* history) {
+  if (fault != InputFault::kOk) {
+    history->healthy = false;
+    history->good_in_a_row = 0;
+    return fault;
+  }
+  history->has_previous = true;
+  history->cycle = cycle;
+  history->stamp_ns = stamp_ns;
+  history->hash = hash;
+  ++history->good_in_a_row;
+  if (!history->healthy && history->good_in_a_row >= options.recovery_frames) {
+    history->healthy = true;
+  }
+  return history->healthy ? InputFault::kOk : InputFault::kRecovering;
+}
+
+}  // namespace tofguard::nodes
