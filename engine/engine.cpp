@@ -16,6 +16,7 @@
 #include "engine/yaml_reader.h"
 #include "nodes/blocked_sector.h"
 #include "nodes/floor_classifier.h"
+#include "nodes/input_check.h"
 #include "nodes/merge.h"
 #include "nodes/projection.h"
 #include "nodes/smoothing.h"
@@ -102,6 +103,41 @@ struct Engine::Graph {
   std::array<std::atomic<uint64_t>, kCameraCount> floor_fallbacks{};
   std::atomic<bool> logged_camera_failure{false};
   std::atomic<bool> logged_laser_failure{false};
+
+  // Fail-safe. Histories: each touched only by its source's serial acquire node.
+  std::array<nodes::InputHistory, kCameraCount> camera_history;
+  nodes::InputHistory laser_history;
+  std::array<std::atomic<uint64_t>, nodes::kInputFaultCount> input_faults{};
+  std::array<std::atomic<bool>, nodes::kInputFaultCount> logged_fault{};
+  std::atomic<uint64_t> degraded_scans{0};
+  std::atomic<uint64_t> stop_scans{0};
+  // The deliver node's window of recent latencies (a ring, sized once) and its p99 scratch.
+  std::vector<int64_t> recent_latency_ns;
+  std::vector<int64_t> recent_scratch_ns;
+  size_t recent_head = 0;
+  size_t recent_count = 0;
+  std::atomic<int64_t> worst_reaction_p99_ns{0};
+
+  // Counts an input that is not used and logs its kind once per run.
+  void CountFault(nodes::InputFault fault, const std::string& source) {
+    if (fault == nodes::InputFault::kOk) return;
+    const int k = static_cast<int>(fault);
+    input_faults[k].fetch_add(1, std::memory_order_relaxed);
+    if (fault == nodes::InputFault::kRecovering) return;
+    LogOnce(&logged_fault[k], source + ": input refused (" + nodes::InputFaultName(fault) +
+                                  "), its view reported blocked; counted in the run summary");
+  }
+  // Latency p99 over the recent window including `latency_ns`. Deliver node only.
+  int64_t RecentP99(int64_t latency_ns) {
+    recent_latency_ns[recent_head] = latency_ns;
+    recent_head = (recent_head + 1) % recent_latency_ns.size();
+    recent_count = std::min(recent_count + 1, recent_latency_ns.size());
+    std::copy_n(recent_latency_ns.begin(), recent_count, recent_scratch_ns.begin());
+    const size_t rank = (recent_count * 99 + 99) / 100 - 1;  // ceil(0.99 n) - 1
+    const auto end = recent_scratch_ns.begin() + static_cast<std::ptrdiff_t>(recent_count);
+    std::nth_element(recent_scratch_ns.begin(), recent_scratch_ns.begin() + rank, end);
+    return recent_scratch_ns[rank];
+  }
 };
 
 Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSettings& settings,
@@ -116,6 +152,9 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
   }
   if (const std::string problem = config.trigger.Validate(); !problem.empty()) {
     throw ConfigError(config.source + ": trigger: " + problem);
+  }
+  if (const std::string problem = config.engine.Validate(); !problem.empty()) {
+    throw ConfigError(config.source + ": " + problem);
   }
   for (const hw::TofCamera* camera : sensors.cameras) {
     if (camera == nullptr) throw ConfigError("engine: a camera is missing");
@@ -142,6 +181,8 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
     nodes::ComputeBlockedSector(gr.geometry[i], gr.beams, &gr.blocked[i]);
     gr.unambiguous_m[i] = UnambiguousRange(config.cameras[i].modulation_hz);
   }
+  gr.recent_latency_ns.assign(config.engine.reaction_window_cycles, 0);
+  gr.recent_scratch_ns.assign(config.engine.reaction_window_cycles, 0);
   if (floor_models != nullptr) {
     for (int i = 0; i < kCameraCount; ++i) {
       if (const std::string problem =
@@ -179,6 +220,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
     scan.tof_sensor.assign(config.laser.beams, -1);
     scan.range_m.assign(config.laser.beams, kInf);
     scan.source.assign(config.laser.beams, BeamSource::kNone);
+    scan.degraded.assign(config.laser.beams, 0);
     free_slots_.push_back(slot.get());
     slots_.push_back(std::move(slot));
   }
@@ -209,15 +251,32 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
           LogOnce(&graph_->logged_camera_failure,
                   "camera " + config_.cameras[i].name + " failed: " + e.what());
         }
+        // Boundary checks (docs/safety.md): a refused frame is a missing one.
         const CameraIntrinsics& in = config_.cameras[i].intrinsics;
-        ok = ok && frame.distance_m.rows == in.height && frame.distance_m.cols == in.width &&
-             frame.amplitude.size() == frame.distance_m.size() &&
-             frame.intensity.size() == frame.distance_m.size();
-        if (!ok) graph_->acquire_failures.fetch_add(1, std::memory_order_relaxed);
+        const hw::ExposureTiming& expected_timing = s.timing.camera[i];
+        const nodes::ExpectedInput expected{s.cycle,
+                                            in.width,
+                                            in.height,
+                                            expected_timing.exposure_start_ns,
+                                            expected_timing.exposure_end_ns,
+                                            chain_.period_s()};
+        nodes::InputFault fault = nodes::InputFault::kMissing;
+        uint64_t hash = 0;
+        if (ok) {
+          fault = nodes::CheckFrame(frame, expected, graph_->camera_history[i],
+                                    config_.engine.input, &hash);
+        }
+        if (fault == nodes::InputFault::kMissing || fault == nodes::InputFault::kWrongSize) {
+          graph_->acquire_failures.fetch_add(1, std::memory_order_relaxed);
+        }
         if (ok && (frame.flags & kFrameExposureOverlap)) {
           graph_->overlapped_frames.fetch_add(1, std::memory_order_relaxed);
         }
-        s.frame_ok[i] = ok;
+        fault = nodes::UpdateHistory(fault, frame.cycle, frame.exposure_start_ns, hash,
+                                     config_.engine.input, &graph_->camera_history[i]);
+        graph_->CountFault(fault, "camera " + config_.cameras[i].name);
+        s.frame_fault[i] = fault;
+        s.frame_ok[i] = fault == nodes::InputFault::kOk;
         return t;
       });
       // Stateless steps: any number of cycles at once.
@@ -288,6 +347,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
                                   s.options.projection, &r.beam_range_m);
           });
         }
+        r.source_failed = !s.frame_ok[i];
         if (!s.frame_ok[i]) {
           // No frame is never free space: the camera's whole sector is blocked (SPEC §8).
           std::copy(graph_->blocked[i].begin(), graph_->blocked[i].end(), r.beam_range_m.begin());
@@ -307,10 +367,26 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
       } catch (const std::exception& e) {
         LogOnce(&graph_->logged_laser_failure, std::string("laser failed: ") + e.what());
       }
-      ok = ok && static_cast<int>(s.laser.ranges_m.size()) == config_.laser.beams;
+      const nodes::ExpectedInput expected{s.cycle,
+                                          config_.laser.beams,
+                                          1,
+                                          s.timing.laser_stamp_ns,
+                                          s.timing.laser_stamp_ns,
+                                          chain_.period_s()};
+      nodes::InputFault fault = nodes::InputFault::kMissing;
+      if (ok) {
+        fault = nodes::CheckScan(s.laser, expected, graph_->laser_history, config_.engine.input);
+      }
+      if (fault == nodes::InputFault::kMissing || fault == nodes::InputFault::kWrongSize) {
+        graph_->acquire_failures.fetch_add(1, std::memory_order_relaxed);
+      }
+      fault = nodes::UpdateHistory(fault, s.laser.cycle, s.laser.stamp_ns, 0, config_.engine.input,
+                                   &graph_->laser_history);
+      graph_->CountFault(fault, config_.laser.name);
+      s.laser_fault = fault;
+      ok = fault == nodes::InputFault::kOk;
       if (!ok) {
         // NaN beams are reported blocked by the merge, never free.
-        graph_->acquire_failures.fetch_add(1, std::memory_order_relaxed);
         s.laser.cycle = s.cycle;
         s.laser.stamp_ns = s.timing.laser_stamp_ns;
         s.laser.angle_min_rad = static_cast<float>(config_.laser.first_angle_rad);
@@ -341,6 +417,8 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             std::fill(s.scan.range_m.begin(), s.scan.range_m.end(),
                       static_cast<float>(s.options.merge.laser_blocked_range_m));
             std::fill(s.scan.source.begin(), s.scan.source.end(), BeamSource::kLaser);
+            std::fill(s.scan.degraded.begin(), s.scan.degraded.end(), uint8_t{1});
+            s.scan.degraded_any = true;
           }
           return t;
         });
@@ -359,11 +437,24 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             const int64_t sensor_ns = s.timing.complete_ns() - first_exposure;
             const int64_t latency_ns = (s.out_wall_ns - s.due_wall_ns) + sensor_ns;
             s.latency_s = latency_ns * 1e-9;
-            // The speed governor: how fast the robot may go given how late this scan is.
-            s.scan.reaction_time_s = chain_.period_s() + s.latency_s;
-            s.scan.max_speed_mps =
+            // The speed governor: how fast the robot may go given the worst recent reaction
+            // time, and whether every source is in.
+            Graph& gr = *graph_;
+            const int64_t p99_ns = gr.RecentP99(latency_ns);
+            if (p99_ns > gr.worst_reaction_p99_ns.load(std::memory_order_relaxed)) {
+              gr.worst_reaction_p99_ns.store(p99_ns, std::memory_order_relaxed);
+            }
+            s.scan.reaction_time_s = chain_.period_s() + p99_ns * 1e-9;
+            int cameras_out = 0;
+            for (bool ok : s.frame_ok) cameras_out += ok ? 0 : 1;
+            s.scan.sources_out = cameras_out + (s.laser_ok ? 0 : 1);
+            s.scan.degraded_any = s.scan.degraded_any || s.scan.sources_out > 0;
+            s.scan.max_speed_mps = nodes::GovernedSpeed(
                 nodes::MaxSafeSpeed(s.scan.reaction_time_s, s.options.speed.detection_distance_m,
-                                    s.options.speed.deceleration_mps2);
+                                    s.options.speed.deceleration_mps2),
+                cameras_out, kCameraCount, !s.laser_ok, config_.engine.degraded_speed_factor);
+            if (s.scan.degraded_any) gr.degraded_scans.fetch_add(1, std::memory_order_relaxed);
+            if (s.scan.max_speed_mps == 0.0) gr.stop_scans.fetch_add(1, std::memory_order_relaxed);
             latency_.Record(latency_ns);
             engine_latency_.Record(s.out_wall_ns - s.post_wall_ns);
             for (ScanSink* sink : sinks_) sink->Consume(s);
@@ -615,6 +706,12 @@ void Engine::ResetStats() {
   graph_->step_failures.store(0);
   graph_->overlapped_frames.store(0);
   for (auto& f : graph_->floor_fallbacks) f.store(0);
+  for (auto& f : graph_->input_faults) f.store(0);
+  graph_->degraded_scans.store(0);
+  graph_->stop_scans.store(0);
+  graph_->worst_reaction_p99_ns.store(0);
+  graph_->recent_head = 0;
+  graph_->recent_count = 0;
 }
 
 RunStats Engine::Stats() const {
@@ -631,8 +728,12 @@ RunStats Engine::Stats() const {
   for (int i = 0; i < kCameraCount; ++i) s.floor_fallbacks[i] = graph_->floor_fallbacks[i].load();
   s.rate_hz = s.wall_s > 0.0 ? s.cycles / s.wall_s : 0.0;
   s.latency = latency_.Summary();
-  s.max_speed_mps = nodes::MaxSafeSpeed(chain_.period_s() + s.latency.p99_s,
-                                        o.speed.detection_distance_m, o.speed.deceleration_mps2);
+  for (int k = 0; k < nodes::kInputFaultCount; ++k) s.input_faults[k] = graph_->input_faults[k];
+  s.degraded_scans = graph_->degraded_scans.load();
+  s.stop_scans = graph_->stop_scans.load();
+  s.reaction_time_s = chain_.period_s() + graph_->worst_reaction_p99_ns.load() * 1e-9;
+  s.max_speed_mps = nodes::MaxSafeSpeed(s.reaction_time_s, o.speed.detection_distance_m,
+                                        o.speed.deceleration_mps2);
   s.engine_latency = engine_latency_.Summary();
   for (const auto& clock : graph_->clocks) {
     s.nodes.push_back({clock->name, clock->histogram.Summary()});

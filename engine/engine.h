@@ -48,13 +48,16 @@ struct CycleSlot {
   // The floor models in force then (null: none loaded for that camera).
   std::array<std::shared_ptr<const CalibratedFloor>, kCameraCount> floor;
   std::array<TofFrame, kCameraCount> frames;
-  std::array<bool, kCameraCount> frame_ok{};
+  std::array<bool, kCameraCount> frame_ok{};  // frame delivered, passed the checks, source healthy
+  // Why a frame was not used (kOk when frame_ok); a step failure leaves kOk with frame_ok false.
+  std::array<nodes::InputFault, kCameraCount> frame_fault{};
   std::array<CameraResult, kCameraCount> results;
   std::array<nodes::SmoothingScratch, kCameraCount> smoothing_scratch;
   std::array<nodes::RansacScratch, kCameraCount> ransac_scratch;
   std::array<nodes::RansacFloorFit, kCameraCount> floor_fit;  // kRansac: the plane fit
   LaserScan laser;
   bool laser_ok = false;
+  nodes::InputFault laser_fault = nodes::InputFault::kOk;
   GroundTruth truth;
   VirtualScan scan;
   int64_t due_wall_ns = 0;   // wall time at which the cycle's data was complete
@@ -93,14 +96,23 @@ struct RunStats {
   uint64_t acquire_failures = 0;   // sensor delivered nothing usable
   uint64_t step_failures = 0;      // a processing step threw (its camera's sector was blocked)
   uint64_t overlapped_frames = 0;  // frames flagged with exposure overlap
+  // Inputs (camera frames and laser scans) not used, per nodes::InputFault (index 0, kOk, stays
+  // 0): the boundary checks' reasons, kMissing for nothing delivered, kRecovering for good
+  // inputs of a source still within engine.recovery_frames of its last fault.
+  std::array<uint64_t, nodes::kInputFaultCount> input_faults{};
+  uint64_t degraded_scans = 0;  // scans with VirtualScan::degraded_any
+  uint64_t stop_scans = 0;      // scans whose max_speed_mps the fail-safe set to 0
   // Frames per camera whose RANSAC floor plane was refused (tilted, at the wrong height, too
   // little support), so that the simple distance test classified them instead.
   std::array<uint64_t, kCameraCount> floor_fallbacks{};
   int max_in_flight_seen = 0;
   double wall_s = 0.0;
   double rate_hz = 0.0;
-  TimingSummary latency;         // end-to-end, exposure start to scan out
-  double max_speed_mps = 0.0;    // eq. 4.1 at reaction time = period + latency p99
+  TimingSummary latency;  // end-to-end, exposure start to scan out
+  // The worst reaction time the speed governor used: period + the latency p99 over the recent
+  // engine.reaction_window_cycles, maximised over the run.
+  double reaction_time_s = 0.0;
+  double max_speed_mps = 0.0;    // eq. 4.1 at reaction_time_s (all sources in)
   TimingSummary engine_latency;  // entry into the graph to scan out
   std::vector<NodeTiming> nodes;
 };

@@ -132,6 +132,11 @@ class StatusLine {
 }  // namespace
 
 nlohmann::json SummaryJson(const RunSummary& s) {
+  nlohmann::json input_faults = nlohmann::json::object();
+  for (int k = 1; k < nodes::kInputFaultCount; ++k) {
+    input_faults[nodes::InputFaultName(static_cast<nodes::InputFault>(k))] =
+        s.stats.input_faults[k];
+  }
   nlohmann::json nodes = nlohmann::json::array();
   for (const NodeTiming& n : s.stats.nodes) {
     nlohmann::json j = TimingJson(n.timing, 1e6);
@@ -152,6 +157,10 @@ nlohmann::json SummaryJson(const RunSummary& s) {
       {"acquire_failures", s.stats.acquire_failures},
       {"step_failures", s.stats.step_failures},
       {"overlapped_frames", s.stats.overlapped_frames},
+      {"input_faults", input_faults},
+      {"degraded_scans", s.stats.degraded_scans},
+      {"stop_scans", s.stats.stop_scans},
+      {"reaction_time_s", s.stats.reaction_time_s},
       {"floor_fallbacks", s.stats.floor_fallbacks},
       {"max_in_flight_seen", s.stats.max_in_flight_seen},
       {"wall_s", s.stats.wall_s},
@@ -189,10 +198,21 @@ void PrintSummary(const RunSummary& s, std::ostream& out) {
       << "  acquire failures " << st.acquire_failures << "  step failures " << st.step_failures
       << "  overlapped frames " << st.overlapped_frames << "  rate " << st.rate_hz << " Hz  ("
       << std::setprecision(2) << st.wall_s << " s)\n";
+  out << "  inputs refused";
+  bool any_fault = false;
+  for (int k = 1; k < nodes::kInputFaultCount; ++k) {
+    if (st.input_faults[k] == 0) continue;
+    out << " " << nodes::InputFaultName(static_cast<nodes::InputFault>(k)) << " "
+        << st.input_faults[k];
+    any_fault = true;
+  }
+  if (!any_fault) out << " none";
+  out << "  degraded scans " << st.degraded_scans << "  stop scans " << st.stop_scans << "\n";
   out << std::setprecision(2) << "  latency exposure->scan  p50 " << Ms(st.latency.p50_s)
       << " ms  p99 " << Ms(st.latency.p99_s) << " ms  max " << Ms(st.latency.max_s) << " ms\n";
   out << "  max safe speed " << std::setprecision(3) << st.max_speed_mps
-      << " m/s (eq. 4.1, reaction time = cycle period + latency p99)\n"
+      << " m/s (eq. 4.1, reaction time " << std::setprecision(1) << Ms(st.reaction_time_s)
+      << " ms = cycle period + worst recent latency p99)\n"
       << std::setprecision(2);
   out << "  engine latency          p50 " << Ms(st.engine_latency.p50_s) << " ms  p99 "
       << Ms(st.engine_latency.p99_s) << " ms\n";

@@ -79,6 +79,9 @@ struct CameraResult {
   // The configured floor test could not be used for this frame (a refused RANSAC plane) and the
   // simple distance test classified it instead.
   bool floor_fallback = false;
+  // The camera's frame was missing or refused (or a step failed): beam_range_m is the blocked
+  // placeholder, the near edge of its view (SPEC §8), and the merge flags those beams degraded.
+  bool source_failed = false;
 };
 
 // Ground truth of the simulator for one cycle: per laser beam, the range from the laser
@@ -93,6 +96,14 @@ enum class BeamSource : uint8_t { kNone = 0, kLaser = 1, kCamera0 = 2, kCamera1 
 
 // The virtual laser scan handed to the planner: per beam the laser's reading and the nearest
 // ToF obstacle, plus the merged min-range view a plain-scan consumer reads.
+//
+// Fail-safe contract (SPEC §8, docs/safety.md): range_m is safe to read naively. It is never
+// NaN; a beam whose source failed, is stale, was refused by the boundary checks or could not be
+// measured carries a blocked placeholder (an obstacle at the near edge of that source's view:
+// merge.laser_blocked_range_m for the laser, the camera's floor-view edge for a camera) and
+// degraded[beam] = 1. degraded_any is set when any beam is degraded or any source is out, and
+// max_speed_mps is then lowered (one camera out: engine.degraded_speed_factor) or 0 (both
+// cameras or the laser out: stop).
 struct VirtualScan {
   uint64_t cycle = 0;
   int64_t stamp_ns = 0;  // laser stamp of this cycle, sensor clock
@@ -104,8 +115,16 @@ struct VirtualScan {
   std::vector<int8_t> tof_sensor;    // sensor id that gave tof_range_m, -1 = none
   std::vector<float> range_m;        // min(laser, tof), the plain scan
   std::vector<BeamSource> source;    // who won range_m
-  double reaction_time_s = 0.0;      // cycle period plus this scan's end-to-end latency
-  double max_speed_mps = 0.0;        // eq. 4.1 for that reaction time (speed governor)
+  // Per beam, 1 where range_m may be a blocked placeholder for a failed, stale, refused or
+  // unmeasured source (a NaN laser beam, or a beam in the view of a camera that is out), else 0.
+  std::vector<uint8_t> degraded;
+  bool degraded_any = false;  // any beam degraded, or any source out this cycle
+  int sources_out = 0;        // sources (cameras and laser) missing or refused this cycle
+  // Cycle period plus the end-to-end latency p99 of the recent cycles
+  // (engine.reaction_window_cycles, this one included): the worst recently observed reaction.
+  double reaction_time_s = 0.0;
+  // Eq. 4.1 for that reaction time (speed governor), lowered while a source is out (above).
+  double max_speed_mps = 0.0;
 };
 
 }  // namespace tofguard

@@ -45,6 +45,7 @@ void MergeScan(const LaserScan& laser, std::span<const CameraResult* const> came
   out->tof_sensor.resize(n);
   out->range_m.resize(n);
   out->source.resize(n);
+  out->degraded.resize(n);
 
   // Nearest camera entry per beam; on a tie the earlier camera in `cameras` keeps the beam.
   // A NaN entry never compares nearer, so it is ignored.
@@ -61,9 +62,22 @@ void MergeScan(const LaserScan& laser, std::span<const CameraResult* const> came
     }
   }
 
+  // A beam in the view of a camera that is out may be its blocked placeholder: degraded.
+  std::fill(out->degraded.begin(), out->degraded.end(), uint8_t{0});
+  for (const CameraResult* camera : cameras) {
+    if (!camera->source_failed) continue;
+    const float* range = camera->beam_range_m.data();
+    for (size_t i = 0; i < n; ++i) {
+      if (range[i] < kInfinity) out->degraded[i] = 1;
+    }
+  }
+
   const float blocked_m = static_cast<float>(options.laser_blocked_range_m);
+  bool any = false;
   for (size_t i = 0; i < n; ++i) {
     const float scanned = laser.ranges_m[i];
+    if (std::isnan(scanned)) out->degraded[i] = 1;
+    any = any || out->degraded[i] != 0;
     out->laser_range_m[i] = scanned;
     // A beam the laser could not measure is blocked, never free: planners read NaN as free
     // space (SPEC §8). Its source stays the laser, so the monitor can tell why it is blocked.
@@ -77,6 +91,7 @@ void MergeScan(const LaserScan& laser, std::span<const CameraResult* const> came
       out->source[i] = laser_m < kInfinity ? BeamSource::kLaser : BeamSource::kNone;
     }
   }
+  out->degraded_any = any;
 }
 
 }  // namespace tofguard::nodes

@@ -22,4 +22,11 @@ double MaxSafeSpeed(double reaction_time_s, double detection_distance_m, double 
   return -ta + std::sqrt(ta * ta + 2.0 * deceleration_mps2 * detection_distance_m);
 }
 
+double GovernedSpeed(double speed_mps, int cameras_out, int camera_count, bool laser_out,
+                     double degraded_factor) {
+  if (laser_out || cameras_out >= camera_count) return 0.0;
+  if (cameras_out > 0) return std::clamp(degraded_factor, 0.0, 1.0) * speed_mps;
+  return speed_mps;
+}
+
 }  // namespace tofguard::nodes

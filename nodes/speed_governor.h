@@ -20,4 +20,9 @@ struct SpeedGovernorOptions {
 // Eq. 4.1; 0 for a non-positive distance, +inf never (finite inputs give a finite speed).
 double MaxSafeSpeed(double reaction_time_s, double detection_distance_m, double deceleration_mps2);
 
+// The fail-safe limit on `speed_mps` (SPEC §8, docs/safety.md): 0 (stop) when the laser is out
+// or every camera is; `degraded_factor` * speed_mps when some camera is out; else speed_mps.
+double GovernedSpeed(double speed_mps, int cameras_out, int camera_count, bool laser_out,
+                     double degraded_factor);
+
 }  // namespace tofguard::nodes

@@ -213,7 +213,9 @@ TEST(EndToEndTest, EveryScanCarriesTheSpeedLimitForItsOwnReactionTime) {
     void Consume(const CycleSlot& slot) override {
       // The chained cameras alone need 98 ms at 450 us (docs/robot.md), plus the 100 ms period.
       EXPECT_GT(slot.scan.reaction_time_s, 0.198);
-      EXPECT_NEAR(slot.scan.reaction_time_s, 0.1 + slot.latency_s, 1e-9);
+      // The worst recent reaction (latency p99 over engine.reaction_window_cycles), so never
+      // less than this scan's own.
+      EXPECT_GE(slot.scan.reaction_time_s, 0.1 + slot.latency_s - 1e-9);
       EXPECT_NEAR(slot.scan.max_speed_mps,
                   nodes::MaxSafeSpeed(slot.scan.reaction_time_s, 0.25, 0.5), 1e-12);
       ++scans;
@@ -224,7 +226,8 @@ TEST(EndToEndTest, EveryScanCarriesTheSpeedLimitForItsOwnReactionTime) {
   engine.Run(10);
   EXPECT_EQ(check.scans, 10);
   const RunStats stats = engine.Stats();
-  EXPECT_NEAR(stats.max_speed_mps, nodes::MaxSafeSpeed(0.1 + stats.latency.p99_s, 0.25, 0.5), 1e-9);
+  EXPECT_GE(stats.reaction_time_s, 0.1 + stats.latency.p99_s - 1e-9);
+  EXPECT_NEAR(stats.max_speed_mps, nodes::MaxSafeSpeed(stats.reaction_time_s, 0.25, 0.5), 1e-9);
   // At least 0.198 s of reaction time: no faster than thesis Table 5.2's 410 mm/s at 0.2 s.
   EXPECT_LT(stats.max_speed_mps, 0.415);
 }

@@ -1,0 +1,487 @@
+// Fault injection into the real graph (Engine) with fake sources: each fault must give the
+// documented output (docs/safety.md) from the first faulty cycle on, well within the 2 cycles
+// (200 ms at 10 Hz) allowed, and the source must be used again after engine.recovery_frames good
+// inputs once the fault ends. Fast mode: the graph runs on the simulated clock, no sleeps.
+#include <cmath>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "engine/config.h"
+#include "engine/engine.h"
+#include "nodes/blocked_sector.h"
+#include "nodes/speed_governor.h"
+
+namespace tofguard::engine {
+namespace {
+
+using nodes::InputFault;
+
+constexpr uint64_t kFaultStart = 6;
+constexpr uint64_t kFaultEnd = 12;  // first cycle without the fault
+constexpr uint64_t kCycles = 20;
+constexpr int64_t kSecondNs = 1'000'000'000;
+
+// A camera that delivers plausible frames (the floor seen at its expected range, varied a little
+// per cycle as noise would) and, in [kFaultStart, kFaultEnd), applies `fault` to them.
+class FaultyCamera : public hw::TofCamera {
+ public:
+  using Fault = std::function<bool(uint64_t cycle, TofFrame* frame, const TofFrame& last_good)>;
+  explicit FaultyCamera(const CameraConfig& config) : config_(config) {}
+  const CameraConfig& config() const override { return config_; }
+  void SetIntegrationTime(double) override {}
+  void SetFrameRate(double) override {}
+  void SetTriggerMode(hw::TriggerMode) override {}
+  bool Acquire(uint64_t cycle, const hw::ExposureTiming& timing, TofFrame* frame) override {
+    const CameraIntrinsics& in = config_.intrinsics;
+    frame->distance_m.create(in.height, in.width);
+    frame->amplitude.create(in.height, in.width);
+    frame->intensity.create(in.height, in.width);
+    frame->distance_m.setTo(1.0f + 1e-3f * static_cast<float>(cycle % 512));
+    frame->amplitude.setTo(100.0f);
+    frame->intensity.setTo(200.0f);
+    frame->sensor_id = config_.sensor_id;
+    frame->cycle = cycle;
+    frame->trigger_ns = timing.trigger_ns;
+    frame->exposure_start_ns = timing.exposure_start_ns;
+    frame->exposure_end_ns = timing.exposure_end_ns;
+    frame->ready_ns = timing.ready_ns;
+    frame->integration_s = config_.integration_s;
+    frame->flags = 0;
+    if (fault && cycle >= kFaultStart && cycle < kFaultEnd) return fault(cycle, frame, last_good_);
+    last_good_ = *frame;
+    last_good_.distance_m = frame->distance_m.clone();
+    last_good_.amplitude = frame->amplitude.clone();
+    last_good_.intensity = frame->intensity.clone();
+    return true;
+  }
+  Fault fault;
+
+ private:
+  CameraConfig config_;
+  TofFrame last_good_;
+};
+
+class FaultyLaser : public hw::LaserScanner {
+ public:
+  using Fault = std::function<bool(uint64_t cycle, LaserScan* scan)>;
+  explicit FaultyLaser(const LaserConfig& config) : config_(config) {}
+  const LaserConfig& config() const override { return config_; }
+  bool Acquire(uint64_t cycle, int64_t stamp_ns, LaserScan* scan) override {
+    scan->cycle = cycle;
+    scan->stamp_ns = stamp_ns;
+    scan->angle_min_rad = static_cast<float>(config_.first_angle_rad);
+    scan->angle_increment_rad = static_cast<float>(config_.angle_step_rad);
+    scan->range_max_m = static_cast<float>(config_.max_range_m);
+    scan->ranges_m.assign(config_.beams, kInf);
+    if (fault && cycle >= kFaultStart && cycle < kFaultEnd) return fault(cycle, scan);
+    return true;
+  }
+  Fault fault;
+
+ private:
+  LaserConfig config_;
+};
+
+// What the planner got in one cycle.
+struct Output {
+  std::array<bool, kCameraCount> frame_ok{};
+  std::array<InputFault, kCameraCount> fault{};
+  bool laser_ok = false;
+  InputFault laser_fault = InputFault::kOk;
+  std::vector<float> range_m;
+  std::vector<uint8_t> degraded;
+  bool degraded_any = false;
+  double reaction_time_s = 0.0;
+  double max_speed_mps = 0.0;
+};
+
+class Recorder : public ScanSink {
+ public:
+  void Consume(const CycleSlot& s) override {
+    Output o;
+    o.frame_ok = s.frame_ok;
+    o.fault = s.frame_fault;
+    o.laser_ok = s.laser_ok;
+    o.laser_fault = s.laser_fault;
+    o.range_m = s.scan.range_m;
+    o.degraded = s.scan.degraded;
+    o.degraded_any = s.scan.degraded_any;
+    o.reaction_time_s = s.scan.reaction_time_s;
+    o.max_speed_mps = s.scan.max_speed_mps;
+    out.push_back(std::move(o));
+  }
+  std::vector<Output> out;
+};
+
+RobotConfig SmallConfig() {
+  RobotConfig c = LoadRobotConfig("");
+  c.processing.floor_method.fill(nodes::FloorMethod::kSimple);
+  for (CameraConfig& cam : c.cameras) {
+    cam.intrinsics.width = 8;
+    cam.intrinsics.height = 6;
+  }
+  return c;
+}
+
+struct Rig {
+  explicit Rig(RobotConfig c = SmallConfig())
+      : config(std::move(c)), a(config.cameras[0]), b(config.cameras[1]), laser(config.laser) {
+    const nodes::BeamGeometry beams = nodes::BeamGeometry::FromLaser(config.laser);
+    for (int i = 0; i < kCameraCount; ++i) {
+      nodes::ComputeBlockedSector(
+          ComputePixelGeometry(config.cameras[i].intrinsics, config.cameras[i].mount), beams,
+          &blocked[i]);
+    }
+  }
+  // Runs kCycles cycles through the real graph and returns what was delivered.
+  std::vector<Output> Run(RunStats* stats = nullptr) {
+    Engine engine(config, Sensors{{&a, &b}, &laser, nullptr}, RunSettings{2, false});
+    Recorder recorder;
+    engine.AddSink(&recorder);
+    engine.Run(kCycles);
+    if (stats != nullptr) *stats = engine.Stats();
+    return recorder.out;
+  }
+  RobotConfig config;
+  FaultyCamera a;
+  FaultyCamera b;
+  FaultyLaser laser;
+  std::array<std::vector<float>, kCameraCount> blocked;
+};
+
+double HealthySpeed(const Output& o) { return nodes::MaxSafeSpeed(o.reaction_time_s, 0.25, 0.5); }
+
+// Never NaN, and every beam of camera `camera`'s view blocked at its near edge (or nearer) and
+// flagged degraded.
+void ExpectSectorBlocked(const Rig& rig, const Output& o, int camera, uint64_t cycle) {
+  int sector = 0;
+  for (size_t i = 0; i < o.range_m.size(); ++i) {
+    ASSERT_FALSE(std::isnan(o.range_m[i])) << "cycle " << cycle << " beam " << i;
+    const float edge = rig.blocked[camera][i];
+    if (!std::isfinite(edge)) continue;
+    ++sector;
+    EXPECT_LE(o.range_m[i], edge) << "cycle " << cycle << " beam " << i;
+    EXPECT_EQ(o.degraded[i], 1) << "cycle " << cycle << " beam " << i;
+  }
+  EXPECT_GT(sector, 10);
+  EXPECT_TRUE(o.degraded_any) << "cycle " << cycle;
+}
+
+void ExpectHealthy(const Output& o, uint64_t cycle) {
+  EXPECT_TRUE(o.frame_ok[0] && o.frame_ok[1] && o.laser_ok) << "cycle " << cycle;
+  EXPECT_FALSE(o.degraded_any) << "cycle " << cycle;
+  for (uint8_t d : o.degraded) ASSERT_EQ(d, 0) << "cycle " << cycle;
+  EXPECT_DOUBLE_EQ(o.max_speed_mps, HealthySpeed(o)) << "cycle " << cycle;
+}
+
+// The contract for a camera fault: healthy before, from the first faulty cycle blocked + degraded
+// with the speed lowered and the reason `reason`, the recovering frames still blocked, and
+// healthy again at the recovery_frames-th good frame.
+void ExpectCameraFaultHandled(Rig& rig, int camera, InputFault reason) {
+  RunStats stats;
+  const std::vector<Output> out = rig.Run(&stats);
+  ASSERT_EQ(out.size(), kCycles);
+  const int recovery = rig.config.engine.input.recovery_frames;
+  const uint64_t recovered = kFaultEnd + recovery - 1;
+  for (uint64_t k = 0; k < kCycles; ++k) {
+    const Output& o = out[k];
+    if (k < kFaultStart || k >= recovered) {
+      ExpectHealthy(o, k);
+      continue;
+    }
+    EXPECT_FALSE(o.frame_ok[camera]) << "cycle " << k;
+    EXPECT_EQ(o.fault[camera], k < kFaultEnd ? reason : InputFault::kRecovering) << "cycle " << k;
+    ExpectSectorBlocked(rig, o, camera, k);
+    EXPECT_NEAR(o.max_speed_mps, rig.config.engine.degraded_speed_factor * HealthySpeed(o), 1e-12)
+        << "cycle " << k;
+    EXPECT_GT(o.max_speed_mps, 0.0);
+  }
+  EXPECT_EQ(stats.input_faults[static_cast<int>(reason)], kFaultEnd - kFaultStart);
+  EXPECT_EQ(stats.input_faults[static_cast<int>(InputFault::kRecovering)],
+            static_cast<uint64_t>(recovery - 1));
+  EXPECT_EQ(stats.degraded_scans, recovered - kFaultStart);
+}
+
+void SetNaNShare(TofFrame* frame, double share, float value = kNaN) {
+  const int n = static_cast<int>(std::lround(share * frame->distance_m.total()));
+  float* d = frame->distance_m[0];
+  for (int k = 0; k < n; ++k) d[k] = value;
+}
+
+TEST(FailsafeTest, HealthySourcesGiveAnUndegradedScanAtFullSpeed) {
+  Rig rig;
+  RunStats stats;
+  const std::vector<Output> out = rig.Run(&stats);
+  for (uint64_t k = 0; k < out.size(); ++k) ExpectHealthy(out[k], k);
+  for (int k = 1; k < nodes::kInputFaultCount; ++k) EXPECT_EQ(stats.input_faults[k], 0u) << k;
+  EXPECT_EQ(stats.degraded_scans, 0u);
+}
+
+TEST(FailsafeTest, CameraADeadBlocksItsSectorAndHalvesTheSpeed) {
+  Rig rig;
+  rig.a.fault = [](uint64_t, TofFrame*, const TofFrame&) { return false; };
+  ExpectCameraFaultHandled(rig, 0, InputFault::kMissing);
+}
+
+TEST(FailsafeTest, CameraAThrowingIsTreatedAsDead) {
+  Rig rig;
+  rig.a.fault = [](uint64_t, TofFrame*, const TofFrame&) -> bool {
+    throw std::runtime_error("USB gone");
+  };
+  ExpectCameraFaultHandled(rig, 0, InputFault::kMissing);
+}
+
+TEST(FailsafeTest, CameraBFrozenWithOldTimestampsIsRefused) {
+  Rig rig;
+  rig.b.fault = [](uint64_t, TofFrame* frame, const TofFrame& last) {
+    *frame = last;  // the driver hands out its last frame again, stamps and all
+    return true;
+  };
+  ExpectCameraFaultHandled(rig, 1, InputFault::kFrozen);
+}
+
+TEST(FailsafeTest, CameraBFrozenWithFreshTimestampsAndIdenticalContentIsRefused) {
+  Rig rig;
+  rig.b.fault = [](uint64_t, TofFrame* frame, const TofFrame& last) {
+    last.distance_m.copyTo(frame->distance_m);  // stamps fresh, the image stuck
+    return true;
+  };
+  ExpectCameraFaultHandled(rig, 1, InputFault::kFrozen);
+}
+
+TEST(FailsafeTest, NoInvalidPixelsIsAccepted) {
+  Rig rig;
+  rig.a.fault = [](uint64_t, TofFrame* frame, const TofFrame&) {
+    SetNaNShare(frame, 0.0);
+    return true;
+  };
+  const std::vector<Output> out = rig.Run();
+  for (uint64_t k = 0; k < out.size(); ++k) ExpectHealthy(out[k], k);
+}
+
+TEST(FailsafeTest, HalfTheFrameInvalidIsAcceptedAtTheDefaultLimit) {
+  // "More than max_invalid_share" (0.5) is refused: exactly half is still a frame.
+  Rig rig;
+  rig.a.fault = [](uint64_t, TofFrame* frame, const TofFrame&) {
+    SetNaNShare(frame, 0.5);
+    return true;
+  };
+  const std::vector<Output> out = rig.Run();
+  for (uint64_t k = 0; k < out.size(); ++k) {
+    EXPECT_TRUE(out[k].frame_ok[0]) << k;
+    EXPECT_DOUBLE_EQ(out[k].max_speed_mps, HealthySpeed(out[k])) << k;
+  }
+}
+
+TEST(FailsafeTest, HalfTheFrameInvalidIsRefusedBelowThatLimit) {
+  Rig rig;
+  rig.config.engine.input.max_invalid_share = 0.4;
+  rig.a.fault = [](uint64_t, TofFrame* frame, const TofFrame&) {
+    SetNaNShare(frame, 0.5);
+    return true;
+  };
+  ExpectCameraFaultHandled(rig, 0, InputFault::kInvalidFlood);
+}
+
+TEST(FailsafeTest, AllPixelsNaNIsRefused) {
+  Rig rig;
+  rig.a.fault = [](uint64_t, TofFrame* frame, const TofFrame&) {
+    SetNaNShare(frame, 1.0);
+    return true;
+  };
+  ExpectCameraFaultHandled(rig, 0, InputFault::kInvalidFlood);
+}
+
+TEST(FailsafeTest, AllPixelsPlusInfinityIsRefused) {
+  Rig rig;
+  rig.a.fault = [](uint64_t, TofFrame* frame, const TofFrame&) {
+    SetNaNShare(frame, 1.0, kInf);
+    return true;
+  };
+  ExpectCameraFaultHandled(rig, 0, InputFault::kInvalidFlood);
+}
+
+TEST(FailsafeTest, AllPixelsMinusInfinityIsRefused) {
+  Rig rig;
+  rig.b.fault = [](uint64_t, TofFrame* frame, const TofFrame&) {
+    SetNaNShare(frame, 1.0, -kInf);
+    return true;
+  };
+  ExpectCameraFaultHandled(rig, 1, InputFault::kInvalidFlood);
+}
+
+TEST(FailsafeTest, AllZeroAmplitudeIsRefused) {
+  Rig rig;
+  rig.a.fault = [](uint64_t, TofFrame* frame, const TofFrame&) {
+    frame->amplitude.setTo(0.0f);
+    return true;
+  };
+  ExpectCameraFaultHandled(rig, 0, InputFault::kNoAmplitude);
+}
+
+TEST(FailsafeTest, NegativeAmplitudeIsRefused) {
+  Rig rig;
+  rig.a.fault = [](uint64_t, TofFrame* frame, const TofFrame&) {
+    frame->amplitude(2, 3) = -1.0f;
+    return true;
+  };
+  ExpectCameraFaultHandled(rig, 0, InputFault::kNoAmplitude);
+}
+
+TEST(FailsafeTest, SaturatedFrameIsRefused) {
+  Rig rig;
+  rig.a.fault = [](uint64_t, TofFrame* frame, const TofFrame&) {
+    SetNaNShare(frame, 0.3);
+    frame->flags |= kFrameSaturated;
+    return true;
+  };
+  ExpectCameraFaultHandled(rig, 0, InputFault::kSaturated);
+}
+
+TEST(FailsafeTest, InterferedFrameIsRefused) {
+  Rig rig;
+  rig.b.fault = [](uint64_t, TofFrame* frame, const TofFrame&) {
+    frame->flags |= kFrameExposureOverlap;
+    return true;
+  };
+  ExpectCameraFaultHandled(rig, 1, InputFault::kOverlap);
+}
+
+TEST(FailsafeTest, WrongImageSizeIsRefused) {
+  Rig rig;
+  rig.a.fault = [](uint64_t, TofFrame* frame, const TofFrame&) {
+    frame->distance_m.create(3, 4);
+    frame->distance_m.setTo(1.0f);
+    return true;
+  };
+  ExpectCameraFaultHandled(rig, 0, InputFault::kWrongSize);
+}
+
+void ShiftStamps(TofFrame* frame, int64_t ns) {
+  frame->trigger_ns += ns;
+  frame->exposure_start_ns += ns;
+  frame->exposure_end_ns += ns;
+  frame->ready_ns += ns;
+}
+
+TEST(FailsafeTest, ClockJumpingBackOneSecondIsRefused) {
+  Rig rig;
+  rig.a.fault = [](uint64_t, TofFrame* frame, const TofFrame&) {
+    ShiftStamps(frame, -kSecondNs);
+    return true;
+  };
+  // At cycle 6 one second back lands before every earlier frame of the run.
+  ExpectCameraFaultHandled(rig, 0, InputFault::kClockBack);
+}
+
+TEST(FailsafeTest, ClockJumpingBackSixtySecondsIsRefused) {
+  Rig rig;
+  rig.b.fault = [](uint64_t, TofFrame* frame, const TofFrame&) {
+    ShiftStamps(frame, -60 * kSecondNs);
+    return true;
+  };
+  ExpectCameraFaultHandled(rig, 1, InputFault::kClockBack);
+}
+
+TEST(FailsafeTest, FramesFromTheFutureAreRefused) {
+  Rig rig;
+  rig.a.fault = [](uint64_t, TofFrame* frame, const TofFrame&) {
+    ShiftStamps(frame, 10 * kSecondNs);
+    return true;
+  };
+  ExpectCameraFaultHandled(rig, 0, InputFault::kFuture);
+}
+
+TEST(FailsafeTest, AFrameReadOutAfterTheDeadlineIsMissing) {
+  Rig rig;
+  rig.a.fault = [](uint64_t, TofFrame* frame, const TofFrame&) {
+    frame->ready_ns = frame->exposure_end_ns + 160'000'000;  // 1.6 periods after the exposure
+    return true;
+  };
+  ExpectCameraFaultHandled(rig, 0, InputFault::kLate);
+}
+
+TEST(FailsafeTest, BothCamerasDeadStopsTheRobot) {
+  Rig rig;
+  auto dead = [](uint64_t, TofFrame*, const TofFrame&) { return false; };
+  rig.a.fault = dead;
+  rig.b.fault = dead;
+  const std::vector<Output> out = rig.Run();
+  for (uint64_t k = kFaultStart; k < kFaultEnd + 2; ++k) {
+    ExpectSectorBlocked(rig, out[k], 0, k);
+    ExpectSectorBlocked(rig, out[k], 1, k);
+    EXPECT_EQ(out[k].max_speed_mps, 0.0) << k;
+  }
+  for (uint64_t k = kFaultEnd + 2; k < kCycles; ++k) ExpectHealthy(out[k], k);
+}
+
+void ExpectLaserFaultHandled(Rig& rig, InputFault reason) {
+  RunStats stats;
+  const std::vector<Output> out = rig.Run(&stats);
+  ASSERT_EQ(out.size(), kCycles);
+  const uint64_t recovered = kFaultEnd + rig.config.engine.input.recovery_frames - 1;
+  const float near_edge = static_cast<float>(rig.config.processing.merge.laser_blocked_range_m);
+  for (uint64_t k = 0; k < kCycles; ++k) {
+    const Output& o = out[k];
+    if (k < kFaultStart || k >= recovered) {
+      ExpectHealthy(o, k);
+      continue;
+    }
+    EXPECT_FALSE(o.laser_ok) << k;
+    EXPECT_EQ(o.laser_fault, k < kFaultEnd ? reason : InputFault::kRecovering) << k;
+    EXPECT_EQ(o.max_speed_mps, 0.0) << "laser out: stop, cycle " << k;
+    for (size_t i = 0; i < o.range_m.size(); ++i) {
+      ASSERT_LE(o.range_m[i], near_edge) << "cycle " << k << " beam " << i;
+      ASSERT_EQ(o.degraded[i], 1) << "cycle " << k << " beam " << i;
+    }
+  }
+  EXPECT_EQ(stats.input_faults[static_cast<int>(reason)], kFaultEnd - kFaultStart);
+  EXPECT_EQ(stats.stop_scans, recovered - kFaultStart);
+}
+
+TEST(FailsafeTest, LaserDeadBlocksEveryBeamAndStops) {
+  Rig rig;
+  rig.laser.fault = [](uint64_t, LaserScan*) { return false; };
+  ExpectLaserFaultHandled(rig, InputFault::kMissing);
+}
+
+TEST(FailsafeTest, LaserFrozenIsRefused) {
+  Rig rig;
+  rig.laser.fault = [](uint64_t, LaserScan* scan) {
+    scan->cycle = kFaultStart - 1;  // the last scan again
+    scan->stamp_ns = static_cast<int64_t>(kFaultStart - 1) * 100'000'000;
+    return true;
+  };
+  ExpectLaserFaultHandled(rig, InputFault::kFrozen);
+}
+
+TEST(FailsafeTest, LaserWithTheWrongBeamCountIsRefused) {
+  Rig rig;
+  rig.laser.fault = [](uint64_t, LaserScan* scan) {
+    scan->ranges_m.resize(scan->ranges_m.size() / 2);
+    return true;
+  };
+  ExpectLaserFaultHandled(rig, InputFault::kWrongSize);
+}
+
+TEST(FailsafeTest, LaserClockJumpingBackIsRefused) {
+  Rig rig;
+  rig.laser.fault = [](uint64_t, LaserScan* scan) {
+    scan->stamp_ns -= kSecondNs;
+    return true;
+  };
+  ExpectLaserFaultHandled(rig, InputFault::kClockBack);
+}
+
+TEST(FailsafeTest, RecoveryWaitsForTheConfiguredNumberOfGoodFrames) {
+  Rig rig;
+  rig.config.engine.input.recovery_frames = 5;
+  rig.a.fault = [](uint64_t, TofFrame*, const TofFrame&) { return false; };
+  ExpectCameraFaultHandled(rig, 0, InputFault::kMissing);
+}
+
+}  // namespace
+}  // namespace tofguard::engine
