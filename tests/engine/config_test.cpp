@@ -98,6 +98,18 @@ TEST(ConfigTest, RotationMustBeAQuarterTurn) {
       HasSubstr("must be 0, 90, 180 or 270"));
 }
 
+TEST(ConfigTest, ReadsTheFailSafeKeysStrictly) {
+  const RobotConfig c =
+      ParseRobotConfig(DefaultWith("  recovery_frames: 3 ", "  recovery_frames: 7 "), "robot.yaml");
+  EXPECT_EQ(c.engine.input.recovery_frames, 7);
+  EXPECT_THAT(ErrorOf(DefaultWith("  recovery_frames: 3 ", "  recovery_frames: 0 ")),
+              HasSubstr("recovery_frames"));
+  EXPECT_THAT(ErrorOf(DefaultWith("  deadline_periods: 1.5 ", "  deadline_period: 1.5 ")),
+              HasSubstr("deadline_period"));
+  EXPECT_THAT(ErrorOf(DefaultWith("  max_invalid_share: 0.5 ", "  max_invalid_share: 1.5 ")),
+              HasSubstr("max_invalid_share"));
+}
+
 }  // namespace
 }  // namespace tofguard::engine
 

@@ -163,5 +163,22 @@ TEST(MergeTest, BlockedRangeOutOfRangeIsNamedInTheError) {
   EXPECT_EQ(options.Validate(), "merge.laser_blocked_range_m must be in [0.01, 1], got 0");
 }
 
+TEST(MergeTest, FlagsNaNLaserBeamsAndAFailedCamerasPlaceholderDegraded) {
+  const CameraResult ok = Camera(0, {kInf, 0.8f, kInf, kInf});
+  CameraResult failed = Camera(1, {kInf, kInf, 0.3f, kInf});
+  failed.source_failed = true;
+  const VirtualScan v = Merge(Laser({kNaN, 2.0f, 2.0f, 2.0f}), {&ok, &failed});
+  EXPECT_EQ(v.degraded, (std::vector<uint8_t>{1, 0, 1, 0}));
+  EXPECT_TRUE(v.degraded_any);
+  EXPECT_FLOAT_EQ(v.range_m[2], 0.3f);
+}
+
+TEST(MergeTest, AHealthyScanIsNotDegraded) {
+  const CameraResult ok = Camera(0, {kInf, 0.8f});
+  const VirtualScan v = Merge(Laser({1.0f, kInf}), {&ok});
+  EXPECT_EQ(v.degraded, (std::vector<uint8_t>{0, 0}));
+  EXPECT_FALSE(v.degraded_any);
+}
+
 }  // namespace
 }  // namespace tofguard::nodes

@@ -37,5 +37,12 @@ TEST(SpeedGovernorTest, ValidateNamesTheOption) {
   EXPECT_EQ(SpeedGovernorOptions().Validate(), "");
 }
 
+TEST(SpeedGovernorTest, OneCameraOutLowersTheSpeedAndTheLaserOrBothCamerasOutStop) {
+  EXPECT_DOUBLE_EQ(GovernedSpeed(0.4, 0, 2, false, 0.5), 0.4);
+  EXPECT_DOUBLE_EQ(GovernedSpeed(0.4, 1, 2, false, 0.5), 0.2);
+  EXPECT_DOUBLE_EQ(GovernedSpeed(0.4, 2, 2, false, 0.5), 0.0);
+  EXPECT_DOUBLE_EQ(GovernedSpeed(0.4, 0, 2, true, 0.5), 0.0);
+}
+
 }  // namespace
 }  // namespace tofguard::nodes

@@ -1,0 +1,144 @@
+#include "nodes/input_check.h"
+
+#include <gtest/gtest.h>
+
+namespace tofguard::nodes {
+namespace {
+
+// A 3 x 1 frame of cycle 7 exposed exactly as expected.
+TofFrame Frame() {
+  TofFrame f;
+  f.cycle = 7;
+  f.exposure_start_ns = 700'000'000;
+  f.exposure_end_ns = 710'000'000;
+  f.ready_ns = 733'000'000;
+  f.distance_m = (cv::Mat_<float>(1, 3) << 1.0f, 1.5f, 2.0f);
+  f.amplitude = (cv::Mat_<float>(1, 3) << 10.0f, 20.0f, 30.0f);
+  f.intensity = (cv::Mat_<float>(1, 3) << 50.0f, 60.0f, 70.0f);
+  return f;
+}
+
+ExpectedInput Expected() { return {7, 3, 1, 700'000'000, 710'000'000, 0.1}; }
+
+// The previous plausible frame: cycle 6, 100 ms earlier, other content.
+InputHistory Previous() {
+  InputHistory h;
+  h.has_previous = true;
+  h.cycle = 6;
+  h.stamp_ns = 600'000'000;
+  h.hash = 1;
+  h.good_in_a_row = 10;
+  return h;
+}
+
+InputFault Check(const TofFrame& f, const InputHistory& h = Previous(),
+                 const InputCheckOptions& o = {}) {
+  uint64_t hash = 0;
+  return CheckFrame(f, Expected(), h, o, &hash);
+}
+
+TEST(InputCheckTest, APlausibleFrameIsOk) { EXPECT_EQ(Check(Frame()), InputFault::kOk); }
+
+TEST(InputCheckTest, RefusesAnImageOfTheWrongSize) {
+  TofFrame f = Frame();
+  f.distance_m = cv::Mat_<float>(1, 2, 1.0f);
+  EXPECT_EQ(Check(f), InputFault::kWrongSize);
+}
+
+TEST(InputCheckTest, RefusesMoreThanTheInvalidShare) {
+  TofFrame f = Frame();
+  f.distance_m(0, 0) = kNaN;
+  f.distance_m(0, 1) = -kInf;
+  EXPECT_EQ(Check(f), InputFault::kInvalidFlood);  // 2 of 3 > 0.5
+  f.distance_m(0, 1) = 1.5f;
+  EXPECT_EQ(Check(f), InputFault::kOk);  // 1 of 3
+}
+
+TEST(InputCheckTest, RefusesAFrameWithoutAmplitude) {
+  TofFrame f = Frame();
+  f.amplitude.setTo(0.0f);
+  EXPECT_EQ(Check(f), InputFault::kNoAmplitude);
+  f = Frame();
+  f.amplitude(0, 2) = -1.0f;
+  EXPECT_EQ(Check(f), InputFault::kNoAmplitude);
+}
+
+TEST(InputCheckTest, RefusesASaturatedFrameAboveTheSaturatedShare) {
+  TofFrame f = Frame();
+  f.distance_m(0, 0) = kNaN;
+  f.flags = kFrameSaturated;
+  EXPECT_EQ(Check(f), InputFault::kSaturated);  // 1 of 3 > 0.2
+  f.distance_m(0, 0) = 1.0f;
+  EXPECT_EQ(Check(f), InputFault::kOk);  // the flag alone: a few saturated pixels
+}
+
+TEST(InputCheckTest, RefusesAnOverlappedExposureUnlessAllowed) {
+  TofFrame f = Frame();
+  f.flags = kFrameExposureOverlap;
+  EXPECT_EQ(Check(f), InputFault::kOverlap);
+  InputCheckOptions o;
+  o.reject_overlap = false;
+  EXPECT_EQ(Check(f, Previous(), o), InputFault::kOk);
+}
+
+TEST(InputCheckTest, ChecksTheStampsAgainstThePreviousAndTheExpected) {
+  TofFrame f = Frame();
+  f.cycle = 6;
+  EXPECT_EQ(Check(f), InputFault::kFrozen);
+  f = Frame();
+  f.exposure_start_ns = 600'000'000;
+  EXPECT_EQ(Check(f), InputFault::kFrozen);
+  f.exposure_start_ns = 500'000'000;
+  EXPECT_EQ(Check(f), InputFault::kClockBack);
+  f.exposure_start_ns = 760'000'000;  // 60 ms late, tolerance 50 ms
+  EXPECT_EQ(Check(f), InputFault::kFuture);
+  f.exposure_start_ns = 640'000'000;
+  EXPECT_EQ(Check(f), InputFault::kStale);
+  f = Frame();
+  f.ready_ns = 710'000'000 + 150'000'001;  // past 1.5 periods after the exposure end
+  EXPECT_EQ(Check(f), InputFault::kLate);
+}
+
+TEST(InputCheckTest, RefusesTheSameImageAsThePrevious) {
+  TofFrame f = Frame();
+  InputHistory h = Previous();
+  h.hash = ImageHash(f.distance_m);
+  EXPECT_EQ(Check(f, h), InputFault::kFrozen);
+  f.distance_m(0, 1) = 1.5001f;
+  EXPECT_EQ(Check(f, h), InputFault::kOk);
+}
+
+TEST(InputCheckTest, ChecksTheLaserBeamCountAndStamps) {
+  LaserScan scan;
+  scan.cycle = 7;
+  scan.stamp_ns = 700'000'000;
+  scan.ranges_m.assign(3, kInf);
+  const ExpectedInput e{7, 3, 1, 700'000'000, 700'000'000, 0.1};
+  EXPECT_EQ(CheckScan(scan, e, Previous(), {}), InputFault::kOk);
+  scan.ranges_m.resize(2);
+  EXPECT_EQ(CheckScan(scan, e, Previous(), {}), InputFault::kWrongSize);
+  scan.ranges_m.resize(3);
+  scan.cycle = 6;
+  EXPECT_EQ(CheckScan(scan, e, Previous(), {}), InputFault::kFrozen);
+}
+
+TEST(InputCheckTest, ASourceIsUsedAgainAfterRecoveryFramesGoodInputs) {
+  InputCheckOptions o;
+  o.recovery_frames = 3;
+  InputHistory h;
+  EXPECT_EQ(UpdateHistory(InputFault::kOk, 1, 1, 0, o, &h), InputFault::kOk);  // starts trusted
+  EXPECT_EQ(UpdateHistory(InputFault::kMissing, 2, 0, 0, o, &h), InputFault::kMissing);
+  EXPECT_EQ(UpdateHistory(InputFault::kOk, 3, 3, 0, o, &h), InputFault::kRecovering);
+  EXPECT_EQ(UpdateHistory(InputFault::kOk, 4, 4, 0, o, &h), InputFault::kRecovering);
+  EXPECT_EQ(UpdateHistory(InputFault::kOk, 5, 5, 0, o, &h), InputFault::kOk);
+  EXPECT_EQ(h.cycle, 5u);
+}
+
+TEST(InputCheckTest, NamesEveryFault) {
+  for (int k = 0; k < kInputFaultCount; ++k) {
+    EXPECT_STRNE(InputFaultName(static_cast<InputFault>(k)), "?") << k;
+  }
+}
+
+}  // namespace
+}  // namespace tofguard::nodes
