@@ -118,13 +118,15 @@ struct Engine::Graph {
   size_t recent_count = 0;
   std::atomic<int64_t> worst_reaction_p99_ns{0};
 
-  // Counts an input that is not used and logs its kind once per run.
-  void CountFault(nodes::InputFault fault, const std::string& source) {
+  // Counts an input that is not used and logs its kind once per run (the message is built only
+  // then: steady state allocates nothing).
+  void CountFault(nodes::InputFault fault, const char* kind, const std::string& name) {
     if (fault == nodes::InputFault::kOk) return;
     const int k = static_cast<int>(fault);
     input_faults[k].fetch_add(1, std::memory_order_relaxed);
-    if (fault == nodes::InputFault::kRecovering) return;
-    LogOnce(&logged_fault[k], source + ": input refused (" + nodes::InputFaultName(fault) +
+    if (fault == nodes::InputFault::kRecovering || logged_fault[k].load()) return;
+    LogOnce(&logged_fault[k], std::string(kind) + name + ": input refused (" +
+                                  nodes::InputFaultName(fault) +
                                   "), its view reported blocked; counted in the run summary");
   }
   // Latency p99 over the recent window including `latency_ns`. Deliver node only.
@@ -274,7 +276,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
         }
         fault = nodes::UpdateHistory(fault, frame.cycle, frame.exposure_start_ns, hash,
                                      config_.engine.input, &graph_->camera_history[i]);
-        graph_->CountFault(fault, "camera " + config_.cameras[i].name);
+        graph_->CountFault(fault, "camera ", config_.cameras[i].name);
         s.frame_fault[i] = fault;
         s.frame_ok[i] = fault == nodes::InputFault::kOk;
         return t;
@@ -382,7 +384,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
       }
       fault = nodes::UpdateHistory(fault, s.laser.cycle, s.laser.stamp_ns, 0, config_.engine.input,
                                    &graph_->laser_history);
-      graph_->CountFault(fault, config_.laser.name);
+      graph_->CountFault(fault, "", config_.laser.name);
       s.laser_fault = fault;
       ok = fault == nodes::InputFault::kOk;
       if (!ok) {
