@@ -111,11 +111,7 @@ struct Engine::Graph {
   std::array<std::atomic<bool>, nodes::kInputFaultCount> logged_fault{};
   std::atomic<uint64_t> degraded_scans{0};
   std::atomic<uint64_t> stop_scans{0};
-  // The deliver node's window of recent latencies (a ring, sized once) and its p99 scratch.
-  std::vector<int64_t> recent_latency_ns;
-  std::vector<int64_t> recent_scratch_ns;
-  size_t recent_head = 0;
-  size_t recent_count = 0;
+  std::unique_ptr<RecentP99> recent_latency;  // the deliver node's window
   std::atomic<int64_t> worst_reaction_p99_ns{0};
 
   // Counts an input that is not used and logs its kind once per run (the message is built only
@@ -128,17 +124,6 @@ struct Engine::Graph {
     LogOnce(&logged_fault[k], std::string(kind) + name + ": input refused (" +
                                   nodes::InputFaultName(fault) +
                                   "), its view reported blocked; counted in the run summary");
-  }
-  // Latency p99 over the recent window including `latency_ns`. Deliver node only.
-  int64_t RecentP99(int64_t latency_ns) {
-    recent_latency_ns[recent_head] = latency_ns;
-    recent_head = (recent_head + 1) % recent_latency_ns.size();
-    recent_count = std::min(recent_count + 1, recent_latency_ns.size());
-    std::copy_n(recent_latency_ns.begin(), recent_count, recent_scratch_ns.begin());
-    const size_t rank = (recent_count * 99 + 99) / 100 - 1;  // ceil(0.99 n) - 1
-    const auto end = recent_scratch_ns.begin() + static_cast<std::ptrdiff_t>(recent_count);
-    std::nth_element(recent_scratch_ns.begin(), recent_scratch_ns.begin() + rank, end);
-    return recent_scratch_ns[rank];
   }
 };
 
@@ -183,8 +168,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
     nodes::ComputeBlockedSector(gr.geometry[i], gr.beams, &gr.blocked[i]);
     gr.unambiguous_m[i] = UnambiguousRange(config.cameras[i].modulation_hz);
   }
-  gr.recent_latency_ns.assign(config.engine.reaction_window_cycles, 0);
-  gr.recent_scratch_ns.assign(config.engine.reaction_window_cycles, 0);
+  gr.recent_latency = std::make_unique<RecentP99>(config.engine.reaction_window_cycles);
   if (floor_models != nullptr) {
     for (int i = 0; i < kCameraCount; ++i) {
       if (const std::string problem =
@@ -442,7 +426,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             // The speed governor: how fast the robot may go given the worst recent reaction
             // time, and whether every source is in.
             Graph& gr = *graph_;
-            const int64_t p99_ns = gr.RecentP99(latency_ns);
+            const int64_t p99_ns = gr.recent_latency->Record(latency_ns);
             if (p99_ns > gr.worst_reaction_p99_ns.load(std::memory_order_relaxed)) {
               gr.worst_reaction_p99_ns.store(p99_ns, std::memory_order_relaxed);
             }
@@ -712,8 +696,7 @@ void Engine::ResetStats() {
   graph_->degraded_scans.store(0);
   graph_->stop_scans.store(0);
   graph_->worst_reaction_p99_ns.store(0);
-  graph_->recent_head = 0;
-  graph_->recent_count = 0;
+  graph_->recent_latency->Reset();
 }
 
 RunStats Engine::Stats() const {

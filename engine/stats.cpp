@@ -13,6 +13,26 @@ int64_t SteadyNowNs() {
       .count();
 }
 
+RecentP99::RecentP99(int window)
+    : ring_(static_cast<size_t>(std::max(1, window)), 0),
+      scratch_(static_cast<size_t>(std::max(1, window)), 0) {}
+
+int64_t RecentP99::Record(int64_t ns) {
+  ring_[head_] = ns;
+  head_ = (head_ + 1) % ring_.size();
+  count_ = std::min(count_ + 1, ring_.size());
+  std::copy_n(ring_.begin(), count_, scratch_.begin());
+  const size_t rank = (count_ * 99 + 99) / 100 - 1;  // ceil(0.99 n) - 1
+  const auto end = scratch_.begin() + static_cast<std::ptrdiff_t>(count_);
+  std::nth_element(scratch_.begin(), scratch_.begin() + static_cast<std::ptrdiff_t>(rank), end);
+  return scratch_[rank];
+}
+
+void RecentP99::Reset() {
+  head_ = 0;
+  count_ = 0;
+}
+
 int DurationHistogram::BucketOf(uint64_t ns) {
   if (ns < static_cast<uint64_t>(kSub)) return static_cast<int>(ns);
   const int msb = 63 - std::countl_zero(ns);  // >= kSubBits

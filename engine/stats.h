@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace tofguard::engine {
 
@@ -38,6 +39,24 @@ class DurationHistogram {
   std::atomic<uint64_t> count_{0};
   std::atomic<uint64_t> sum_ns_{0};
   std::atomic<uint64_t> max_ns_{0};
+};
+
+// The p99 of the last `window` durations recorded (exact, not bucketed): the speed governor's
+// recent worst reaction. Sized once; Record() allocates nothing. Not thread-safe (one caller,
+// the serial deliver node).
+class RecentP99 {
+ public:
+  explicit RecentP99(int window);
+  // Adds `ns` (dropping the oldest once the window is full) and returns the p99 of the window:
+  // the value at rank ceil(0.99 n) of the n recorded, i.e. the maximum while n <= 100.
+  int64_t Record(int64_t ns);
+  void Reset();
+
+ private:
+  std::vector<int64_t> ring_;
+  std::vector<int64_t> scratch_;
+  size_t head_ = 0;
+  size_t count_ = 0;
 };
 
 // Nanoseconds on the steady clock.

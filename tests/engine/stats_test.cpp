@@ -31,5 +31,23 @@ TEST(DurationHistogramTest, ResetForgetsEverything) {
   EXPECT_EQ(h.Quantile(0.5), 0.0);
 }
 
+TEST(RecentP99Test, IsTheWorstOfASmallWindowAndForgetsWhatLeftIt) {
+  RecentP99 p(3);
+  EXPECT_EQ(p.Record(10), 10);
+  EXPECT_EQ(p.Record(50), 50);
+  EXPECT_EQ(p.Record(20), 50);
+  EXPECT_EQ(p.Record(30), 50);
+  EXPECT_EQ(p.Record(40), 40);  // the 50 has left the window
+  p.Reset();
+  EXPECT_EQ(p.Record(5), 5);
+}
+
+TEST(RecentP99Test, SkipsTheTopPercentOfALargeWindow) {
+  RecentP99 p(200);
+  int64_t last = 0;
+  for (int i = 1; i <= 200; ++i) last = p.Record(i);
+  EXPECT_EQ(last, 198);  // rank ceil(0.99 * 200) = 198
+}
+
 }  // namespace
 }  // namespace tofguard::engine
