@@ -232,6 +232,37 @@ TEST(EndToEndTest, EveryScanCarriesTheSpeedLimitForItsOwnReactionTime) {
   EXPECT_LT(stats.max_speed_mps, 0.415);
 }
 
+// The simulator's own fault: free-running cameras expose at once and light each other's frames
+// (interference, kFrameExposureOverlap). Refused, so both cameras are out: blocked, stop.
+TEST(EndToEndTest, InterferingFreeRunningCamerasAreRefusedAndStopTheRobot) {
+  SimulatedRun run(LoadRobotConfig("", {"trigger.mode=free_running"}), LoadScene(""));
+  struct Check : ScanSink {
+    void Consume(const CycleSlot& slot) override {
+      EXPECT_TRUE(slot.scan.degraded_any);
+      EXPECT_EQ(slot.scan.sources_out, 2);
+      EXPECT_EQ(slot.scan.max_speed_mps, 0.0);
+      for (float r : slot.scan.range_m) EXPECT_FALSE(std::isnan(r));
+    }
+  } check;
+  run.engine->AddSink(&check);
+  run.engine->Run(5);
+  const RunStats stats = run.engine->Stats();
+  EXPECT_EQ(stats.input_faults[static_cast<int>(nodes::InputFault::kOverlap)], 10u);
+  EXPECT_EQ(stats.stop_scans, 5u);
+  EXPECT_EQ(stats.overlapped_frames, 10u);
+}
+
+TEST(EndToEndTest, InterferedFramesAreUsedWhenOverlapIsAllowed) {
+  SimulatedRun run(
+      LoadRobotConfig("", {"trigger.mode=free_running", "engine.reject_overlap=false"}),
+      LoadScene(""));
+  run.engine->Run(5);
+  const RunStats stats = run.engine->Stats();
+  EXPECT_EQ(stats.input_faults[static_cast<int>(nodes::InputFault::kOverlap)], 0u);
+  EXPECT_EQ(stats.stop_scans, 0u);
+  EXPECT_EQ(stats.overlapped_frames, 10u);
+}
+
 TEST(EndToEndTest, RunsAreDeterministicWhateverTheThreadsAndPipelining) {
   const std::vector<float> reference = RecordRun(1, 1);
   ASSERT_EQ(reference.size(), 20u * 361u);
