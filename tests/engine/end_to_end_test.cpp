@@ -213,7 +213,9 @@ TEST(EndToEndTest, EveryScanCarriesTheSpeedLimitForItsOwnReactionTime) {
     void Consume(const CycleSlot& slot) override {
       // The chained cameras alone need 98 ms at 450 us (docs/robot.md), plus the 100 ms period.
       EXPECT_GT(slot.scan.reaction_time_s, 0.198);
-      EXPECT_NEAR(slot.scan.reaction_time_s, 0.1 + slot.latency_s, 1e-9);
+      // The worst recent reaction (latency p99 over engine.reaction_window_cycles), so never
+      // less than this scan's own.
+      EXPECT_GE(slot.scan.reaction_time_s, 0.1 + slot.latency_s - 1e-9);
       EXPECT_NEAR(slot.scan.max_speed_mps,
                   nodes::MaxSafeSpeed(slot.scan.reaction_time_s, 0.25, 0.5), 1e-12);
       ++scans;
@@ -224,9 +226,41 @@ TEST(EndToEndTest, EveryScanCarriesTheSpeedLimitForItsOwnReactionTime) {
   engine.Run(10);
   EXPECT_EQ(check.scans, 10);
   const RunStats stats = engine.Stats();
-  EXPECT_NEAR(stats.max_speed_mps, nodes::MaxSafeSpeed(0.1 + stats.latency.p99_s, 0.25, 0.5), 1e-9);
+  EXPECT_GE(stats.reaction_time_s, 0.1 + stats.latency.p99_s - 1e-9);
+  EXPECT_NEAR(stats.max_speed_mps, nodes::MaxSafeSpeed(stats.reaction_time_s, 0.25, 0.5), 1e-9);
   // At least 0.198 s of reaction time: no faster than thesis Table 5.2's 410 mm/s at 0.2 s.
   EXPECT_LT(stats.max_speed_mps, 0.415);
+}
+
+// The simulator's own fault: free-running cameras expose at once and light each other's frames
+// (interference, kFrameExposureOverlap). Refused, so both cameras are out: blocked, stop.
+TEST(EndToEndTest, InterferingFreeRunningCamerasAreRefusedAndStopTheRobot) {
+  SimulatedRun run(LoadRobotConfig("", {"trigger.mode=free_running"}), LoadScene(""));
+  struct Check : ScanSink {
+    void Consume(const CycleSlot& slot) override {
+      EXPECT_TRUE(slot.scan.degraded_any);
+      EXPECT_EQ(slot.scan.sources_out, 2);
+      EXPECT_EQ(slot.scan.max_speed_mps, 0.0);
+      for (float r : slot.scan.range_m) EXPECT_FALSE(std::isnan(r));
+    }
+  } check;
+  run.engine->AddSink(&check);
+  run.engine->Run(5);
+  const RunStats stats = run.engine->Stats();
+  EXPECT_EQ(stats.input_faults[static_cast<int>(nodes::InputFault::kOverlap)], 10u);
+  EXPECT_EQ(stats.stop_scans, 5u);
+  EXPECT_EQ(stats.overlapped_frames, 10u);
+}
+
+TEST(EndToEndTest, InterferedFramesAreUsedWhenOverlapIsAllowed) {
+  SimulatedRun run(
+      LoadRobotConfig("", {"trigger.mode=free_running", "engine.reject_overlap=false"}),
+      LoadScene(""));
+  run.engine->Run(5);
+  const RunStats stats = run.engine->Stats();
+  EXPECT_EQ(stats.input_faults[static_cast<int>(nodes::InputFault::kOverlap)], 0u);
+  EXPECT_EQ(stats.stop_scans, 0u);
+  EXPECT_EQ(stats.overlapped_frames, 10u);
 }
 
 TEST(EndToEndTest, RunsAreDeterministicWhateverTheThreadsAndPipelining) {
