@@ -140,6 +140,7 @@ inline void VerticalRow(const float* __restrict h_dm, const float* __restrict h_
 // neighbours are too few or in a line to fix a plane, the mean stays. `padded` holds the valid
 // input distances, NaN elsewhere and in its border of kKernel / 2.
 constexpr double kMaxNoiseRatio = 3.0;
+constexpr float kMaxCutShare = 0.1f;
 
 template <int kKernel, bool kBox>
 void PlaneFitCutWindows(const cv::Mat_<float>& padded, const cv::Mat_<float>& den,
@@ -247,8 +248,11 @@ void SeparableMean(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_
   }
   float w_sum = 0.0f;
   for (float x : w) w_sum += x;
-  // Float sums of the same weights in another order may differ in the last bits.
-  const float full_den = w_sum * w_sum * (1.0f - 1e-5f);
+  // Windows that lost at most kMaxCutShare of their weight keep the mean: its pull toward one
+  // side is at most that share of the window's reach (at 10 %, under 4 mm at the far edge of the
+  // default view, where the floor's range grows 2 cm per row), and an isolated unreliable pixel
+  // would otherwise send its 24 neighbours through the plane fit.
+  const float full_den = w_sum * w_sum * (1.0f - kMaxCutShare);
   PlaneFitCutWindows<kKernel, kBox>(scratch->padded, scratch->den, w, full_den, out);
 }
 

@@ -66,7 +66,8 @@ struct SmoothingScratch {
 //     kernel / 2 of the image border, or next to an invalid pixel), the pixel becomes instead
 //     the value at the pixel of the weighted least-squares plane d = a + b dx + c dy through
 //     its valid neighbours, clamped to their smallest and largest distance (the mean where
-//     they cannot fix a plane). A one-sided mean would pull the pixel toward one side of the
+//     they cannot fix a plane, or when the window lost at most 10 % of its weight, where the
+//     mean's pull is small). A one-sided mean would pull the pixel toward one side of the
 //     range gradient (a floor's range grows by 2 cm per row at the far edge of the view), and
 //     that bias reads as an obstacle or a dip; the plane follows any linear gradient. For
 //     the median the median of their

@@ -85,7 +85,9 @@ TEST(SmoothingTest, AValidPixelNextToAHoleIsComputedFromItsValidNeighboursOnly) 
 
 // On a floor the range grows steadily across the image. A mean over a window cut by the image
 // border or a hole would pull the pixel toward one side of that gradient; a 1 cm RANSAC band
-// then sees the bias as an obstacle. The cut windows follow the gradient exactly.
+// then sees the bias as an obstacle. Windows cut by the border follow the gradient exactly;
+// next to a small hole (at most 10 % of the window's weight missing) the mean stays, and its
+// pull is at most that share of the window's reach times the gradient.
 TEST(SmoothingTest, CutWindowsAtBordersAndHolesFollowALinearGradient) {
   cv::Mat_<float> d(12, 16);
   for (int v = 0; v < d.rows; ++v) {
@@ -103,11 +105,15 @@ TEST(SmoothingTest, CutWindowsAtBordersAndHolesFollowALinearGradient) {
             continue;
           }
           // Where the lopsided window would make the plane too noisy (image corners for the
-          // larger kernels) the mean stays; everywhere else, no bias.
+          // larger kernels) the mean stays; everywhere else at most the small pull below.
           const bool corner =
               (v < k / 2 || v >= d.rows - k / 2) && (u < k / 2 || u >= d.cols - k / 2);
+          // A window that lost at most 10 % of its weight keeps the mean, whose pull is then at
+          // most 0.1 / 0.9 of the window's reach (k / 2 rows) times the 2 cm per row. A
+          // one-sided mean at the border would be off by a whole row or more (2 cm).
+          const float tolerance = 0.1f / 0.9f * (k / 2) * 0.02f + 2e-5f;
           if (!corner) {
-            EXPECT_NEAR(out(v, u), d(v, u), 2e-5f)
+            EXPECT_NEAR(out(v, u), d(v, u), tolerance)
                 << KindName(kind) << " " << k << " at " << v << ", " << u;
           }
         }
