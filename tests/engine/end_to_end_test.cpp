@@ -1,5 +1,6 @@
 // The whole engine on the simulated robot: what a planner would see.
 #include <cmath>
+#include <ostream>
 
 #include <gtest/gtest.h>
 
@@ -65,6 +66,9 @@ struct Method {
   double box_detected;         // share of the box's beams found in 90 % of the cycles
   double stairs_hit;           // share of the drop edge's beams within 5 cm of the edge
 };
+
+// Test names and failure messages show the method's name, not its bytes.
+void PrintTo(const Method& method, std::ostream* os) { *os << method.name; }
 
 // The camera's systematic range errors (docs/simulator.md) switched off: what the simple
 // distance test assumes, since it compares with the mount geometry.
