@@ -19,12 +19,7 @@ bool MemoryTofCamera::Acquire(uint64_t cycle, const ExposureTiming& timing, TofF
   } catch (const std::exception&) {
     return false;
   }
-  frame->sensor_id = config_.sensor_id;
-  frame->cycle = cycle;
-  frame->trigger_ns = timing.trigger_ns;
-  frame->exposure_start_ns = timing.exposure_start_ns;
-  frame->exposure_end_ns = timing.exposure_end_ns;
-  frame->ready_ns = timing.ready_ns;
+  StampFrame(config_.sensor_id, cycle, timing, frame);
   frame->integration_s = src.integration_s;
   frame->flags = (src.flags & ~static_cast<uint32_t>(kFrameExposureOverlap)) |
                  (timing.overlap ? kFrameExposureOverlap : 0u);

@@ -30,6 +30,18 @@ struct ExposureTiming {
   std::array<double, 4> overlap_fraction{};
 };
 
+// Stamps *frame as camera `sensor_id`'s frame of `cycle`, exposed with `timing` (the trigger,
+// exposure and ready stamps); the images, integration time and flags are the camera's to set.
+inline void StampFrame(int sensor_id, uint64_t cycle, const ExposureTiming& timing,
+                       TofFrame* frame) {
+  frame->sensor_id = sensor_id;
+  frame->cycle = cycle;
+  frame->trigger_ns = timing.trigger_ns;
+  frame->exposure_start_ns = timing.exposure_start_ns;
+  frame->exposure_end_ns = timing.exposure_end_ns;
+  frame->ready_ns = timing.ready_ns;
+}
+
 // A time-of-flight camera (PMD O3 class).
 // Not thread-safe: one acquisition at a time (the engine calls it from a serial node).
 class TofCamera {

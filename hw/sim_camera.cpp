@@ -360,12 +360,7 @@ bool SimTofCamera::Acquire(uint64_t cycle, const ExposureTiming& timing, TofFram
   } catch (const std::exception&) {
     return false;  // out of memory: the camera delivered no frame
   }
-  frame->sensor_id = config_.sensor_id;
-  frame->cycle = cycle;
-  frame->trigger_ns = timing.trigger_ns;
-  frame->exposure_start_ns = timing.exposure_start_ns;
-  frame->exposure_end_ns = timing.exposure_end_ns;
-  frame->ready_ns = timing.ready_ns;
+  StampFrame(config_.sensor_id, cycle, timing, frame);
   frame->integration_s = integration_s_;
   frame->flags = timing.overlap ? kFrameExposureOverlap : 0u;
 

@@ -31,12 +31,7 @@ class CycleStampCamera : public hw::TofCamera {
     frame->distance_m.setTo(5.0f + 1e-3f * static_cast<float>(cycle % 512));
     frame->amplitude.setTo(static_cast<float>(cycle));
     frame->intensity.setTo(1.0f);
-    frame->sensor_id = config_.sensor_id;
-    frame->cycle = cycle;
-    frame->trigger_ns = timing.trigger_ns;
-    frame->exposure_start_ns = timing.exposure_start_ns;
-    frame->exposure_end_ns = timing.exposure_end_ns;
-    frame->ready_ns = timing.ready_ns;
+    hw::StampFrame(config_.sensor_id, cycle, timing, frame);
     frame->flags = 0;
     return !fail;
   }

@@ -42,12 +42,7 @@ class FaultyCamera : public hw::TofCamera {
     frame->distance_m.setTo(1.0f + 1e-3f * static_cast<float>(cycle % 512));
     frame->amplitude.setTo(100.0f);
     frame->intensity.setTo(200.0f);
-    frame->sensor_id = config_.sensor_id;
-    frame->cycle = cycle;
-    frame->trigger_ns = timing.trigger_ns;
-    frame->exposure_start_ns = timing.exposure_start_ns;
-    frame->exposure_end_ns = timing.exposure_end_ns;
-    frame->ready_ns = timing.ready_ns;
+    hw::StampFrame(config_.sensor_id, cycle, timing, frame);
     frame->integration_s = config_.integration_s;
     frame->flags = 0;
     if (fault && cycle >= kFaultStart && cycle < kFaultEnd) return fault(cycle, frame, last_good_);
