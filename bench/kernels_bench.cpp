@@ -18,6 +18,7 @@
 #include "nodes/projection.h"
 #include "nodes/smoothing.h"
 #include "nodes/uncertainty.h"
+#include "tests/default_left_camera.h"
 
 namespace tofguard::nodes {
 namespace {
@@ -37,20 +38,8 @@ struct Frame {
 };
 
 Frame MakeFrame(int width, int height) {
-  CameraIntrinsics in;
-  in.width = width;
-  in.height = height;
-  in.rotation_deg = 90;
-  in.mirror = true;
-  Mount mount;
-  mount.x_m = 0.18;  // the default robot's left camera (docs/robot.md)
-  mount.y_m = 0.08;
-  mount.z_m = 0.40;
-  mount.yaw_rad = 5.0 * kDeg;
-  mount.pitch_rad = 45.0 * kDeg;
-
   Frame f;
-  f.geometry = ComputePixelGeometry(in, mount);
+  f.geometry = test::DefaultLeftCameraGeometry(width, height);
   f.beams = BeamGeometry::FromLaser(LaserConfig{});
   f.distance_m.create(height, width);
   f.amplitude.create(height, width);

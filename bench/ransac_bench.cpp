@@ -14,6 +14,7 @@
 #include "hw/scene.h"
 #include "nodes/ransac_floor.h"
 #include "nodes/smoothing.h"
+#include "tests/default_left_camera.h"
 
 namespace tofguard::nodes {
 namespace {
@@ -32,18 +33,6 @@ struct Frame {
 };
 
 Frame MakeFrame(int width, int height) {
-  CameraIntrinsics in;
-  in.width = width;
-  in.height = height;
-  in.rotation_deg = 90;
-  in.mirror = true;
-  Mount mount;
-  mount.x_m = 0.18;
-  mount.y_m = 0.08;
-  mount.z_m = 0.40;
-  mount.yaw_rad = 5.0 * kDeg;
-  mount.pitch_rad = 45.0 * kDeg;
-
   hw::SceneSpec spec;
   hw::Box cube{"cube", 0.575, 0.125, 0.15, 0.15, 0.15, 0.0, {}};
   cube.surface.reflectivity = 0.9;
@@ -52,7 +41,7 @@ Frame MakeFrame(int width, int height) {
   const hw::Scene scene(spec);
 
   Frame f;
-  f.geometry = ComputePixelGeometry(in, mount);
+  f.geometry = test::DefaultLeftCameraGeometry(width, height);
   f.distance_m.create(height, width);
   f.dl_m.create(height, width);
   cv::RNG rng(12345);

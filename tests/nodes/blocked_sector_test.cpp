@@ -4,24 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/default_left_camera.h"
+
 namespace tofguard::nodes {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
 // The default robot's left camera: 0.40 m high, 45 deg down, 5 deg outwards, portrait.
-PixelGeometry LeftCamera() {
-  CameraIntrinsics in;
-  in.rotation_deg = 90;
-  in.mirror = true;
-  Mount mount;
-  mount.x_m = 0.18;
-  mount.y_m = 0.08;
-  mount.z_m = 0.40;
-  mount.yaw_rad = 5.0 * kDeg;
-  mount.pitch_rad = 45.0 * kDeg;
-  return ComputePixelGeometry(in, mount);
-}
+PixelGeometry LeftCamera() { return test::DefaultLeftCameraGeometry(); }
 
 TEST(BlockedSectorTest, CoversTheCamerasViewWithoutGapsAtItsNearEdge) {
   LaserConfig laser;  // the default robot's: at x = 0.18 m, 361 beams over 180 deg

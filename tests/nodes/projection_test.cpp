@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/default_left_camera.h"
+
 namespace tofguard::nodes {
 namespace {
 
@@ -482,17 +484,8 @@ struct DropEdge {
 };
 
 DropEdge DropEdgeAt(double edge_x_m) {
-  CameraIntrinsics in;
-  in.rotation_deg = 90;
-  in.mirror = true;
-  Mount mount;
-  mount.x_m = 0.18;
-  mount.y_m = 0.08;
-  mount.z_m = 0.40;
-  mount.yaw_rad = 5.0 * kDeg;
-  mount.pitch_rad = 45.0 * kDeg;
   DropEdge e;
-  e.geometry = ComputePixelGeometry(in, mount);
+  e.geometry = test::DefaultLeftCameraGeometry();
   const PixelGeometry& g = e.geometry;
   cv::Mat_<uint8_t> beyond(g.height, g.width);
   for (int v = 0; v < g.height; ++v) {

@@ -10,6 +10,7 @@
 #include "engine/robot_model.h"
 #include "nodes/ransac_iterations.h"
 #include "nodes/smoothing.h"
+#include "tests/default_left_camera.h"
 
 namespace tofguard::nodes {
 namespace {
@@ -31,18 +32,7 @@ constexpr uint8_t kNegative = static_cast<uint8_t>(PixelClass::kNegative);
 // The default robot's left camera (config/robots/default.yaml): portrait, mirrored, 45 deg down,
 // yaw 5 deg, 0.40 m up. It sees the floor from about x = 0.37 m to 1.05 m.
 PixelGeometry DefaultGeometry(int width = 64, int height = 48) {
-  CameraIntrinsics in;
-  in.width = width;
-  in.height = height;
-  in.rotation_deg = 90;
-  in.mirror = true;
-  Mount mount;
-  mount.x_m = 0.18;
-  mount.y_m = 0.08;
-  mount.z_m = 0.40;
-  mount.yaw_rad = 5.0 * kDeg;
-  mount.pitch_rad = 45.0 * kDeg;
-  return ComputePixelGeometry(in, mount);
+  return test::DefaultLeftCameraGeometry(width, height);
 }
 
 // ---- A tiny analytic world: a ground plane (the floor, a table top or a slope) that may end
