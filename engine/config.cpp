@@ -231,6 +231,7 @@ EngineOptions ReadEngine(YamlMap m) {
   in.stamp_tolerance_s = m.Double("stamp_tolerance_s", in.stamp_tolerance_s, 1e-6, 10.0);
   in.deadline_periods = m.Double("deadline_periods", in.deadline_periods, 0.01, 100.0);
   in.recovery_frames = m.Int("recovery_frames", in.recovery_frames, 1, 1000);
+  in.laser_frozen_min_beams = m.Int("laser_frozen_min_beams", in.laser_frozen_min_beams, 0, 100000);
   e.degraded_speed_factor = m.Double("degraded_speed_factor", e.degraded_speed_factor, 0.0, 1.0);
   e.reaction_window_cycles = m.Int("reaction_window_cycles", e.reaction_window_cycles, 1, 10000);
   m.Finish();
@@ -250,9 +251,9 @@ std::string EngineOptions::Validate() const {
 }
 
 std::string ProcessingOptions::Validate() const {
-  for (const std::string& problem : {smoothing.Validate(), uncertainty.Validate(), floor.Validate(),
-                                     ransac.Validate(), projection.Validate(), merge.Validate(),
-                                     speed.Validate()}) {
+  for (const std::string& problem :
+       {smoothing.Validate(), uncertainty.Validate(), floor.Validate(), ransac.Validate(),
+        projection.Validate(), merge.Validate(), speed.Validate()}) {
     if (!problem.empty()) return problem;
   }
   return "";
@@ -538,6 +539,7 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   Pair(out, "stamp_tolerance_s", c.engine.input.stamp_tolerance_s);
   Pair(out, "deadline_periods", c.engine.input.deadline_periods);
   Pair(out, "recovery_frames", c.engine.input.recovery_frames);
+  Pair(out, "laser_frozen_min_beams", c.engine.input.laser_frozen_min_beams);
   Pair(out, "degraded_speed_factor", c.engine.degraded_speed_factor);
   Pair(out, "reaction_window_cycles", c.engine.reaction_window_cycles);
   out << YAML::EndMap;

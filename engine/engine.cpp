@@ -159,6 +159,15 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
     }
   }
 
+  if (settings_.realtime) {
+    const double timeout_s = config.engine.input.deadline_periods * chain_.period_s();
+    for (int i = 0; i < kCameraCount; ++i) {
+      deadline_cameras_[i] = std::make_unique<hw::DeadlineCamera>(sensors.cameras[i], timeout_s);
+      sensors_.cameras[i] = deadline_cameras_[i].get();
+    }
+    deadline_laser_ = std::make_unique<hw::DeadlineLaser>(sensors.laser, timeout_s);
+    sensors_.laser = deadline_laser_.get();
+  }
   settings_.threads = ResolveThreads(settings.threads);
   graph_ = std::make_unique<Graph>(settings_.threads);
   Graph& gr = *graph_;
@@ -360,14 +369,16 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
                                           s.timing.laser_stamp_ns,
                                           chain_.period_s()};
       nodes::InputFault fault = nodes::InputFault::kMissing;
+      uint64_t hash = 0;
       if (ok) {
-        fault = nodes::CheckScan(s.laser, expected, graph_->laser_history, config_.engine.input);
+        fault =
+            nodes::CheckScan(s.laser, expected, graph_->laser_history, config_.engine.input, &hash);
       }
       if (fault == nodes::InputFault::kMissing || fault == nodes::InputFault::kWrongSize) {
         graph_->acquire_failures.fetch_add(1, std::memory_order_relaxed);
       }
-      fault = nodes::UpdateHistory(fault, s.laser.cycle, s.laser.stamp_ns, 0, config_.engine.input,
-                                   &graph_->laser_history);
+      fault = nodes::UpdateHistory(fault, s.laser.cycle, s.laser.stamp_ns, hash,
+                                   config_.engine.input, &graph_->laser_history);
       graph_->CountFault(fault, "", config_.laser.name);
       s.laser_fault = fault;
       ok = fault == nodes::InputFault::kOk;
@@ -708,6 +719,11 @@ RunStats Engine::Stats() const {
     o = current_options_;
   }
   s.acquire_failures = graph_->acquire_failures.load();
+  for (const auto& camera : deadline_cameras_) {
+    if (camera) s.acquire_timeouts += camera->timeouts() + camera->refused_busy();
+  }
+  if (deadline_laser_)
+    s.acquire_timeouts += deadline_laser_->timeouts() + deadline_laser_->refused_busy();
   s.step_failures = graph_->step_failures.load();
   s.overlapped_frames = graph_->overlapped_frames.load();
   for (int i = 0; i < kCameraCount; ++i) s.floor_fallbacks[i] = graph_->floor_fallbacks[i].load();

@@ -27,6 +27,7 @@
 #include "engine/config.h"
 #include "engine/stats.h"
 #include "engine/types.h"
+#include "hw/deadline_sensors.h"
 #include "hw/sensors.h"
 #include "hw/trigger_chain.h"
 
@@ -81,8 +82,11 @@ struct Sensors {
 };
 
 struct RunSettings {
-  int threads = 0;        // 0 = all cores
-  bool realtime = false;  // pace cycles on the wall clock
+  int threads = 0;  // 0 = all cores
+  // Pace cycles on the wall clock. Real-time runs also call every sensor through a deadline
+  // (hw/deadline_sensors.h, engine.deadline_periods periods): a driver whose Acquire hangs
+  // makes its input missing instead of stalling the graph.
+  bool realtime = false;
 };
 
 struct NodeTiming {
@@ -91,9 +95,12 @@ struct NodeTiming {
 };
 
 struct RunStats {
-  uint64_t cycles = 0;             // scans delivered
-  uint64_t dropped = 0;            // cycles dropped before entering the graph (overload)
-  uint64_t acquire_failures = 0;   // sensor delivered nothing usable
+  uint64_t cycles = 0;            // scans delivered
+  uint64_t dropped = 0;           // cycles dropped before entering the graph (overload)
+  uint64_t acquire_failures = 0;  // sensor delivered nothing usable
+  // Real-time runs: sensor calls given up on after the deadline, and calls refused because the
+  // driver was still inside one of those (both also counted as acquire failures).
+  uint64_t acquire_timeouts = 0;
   uint64_t step_failures = 0;      // a processing step threw (its camera's sector was blocked)
   uint64_t overlapped_frames = 0;  // frames flagged with exposure overlap
   // Inputs (camera frames and laser scans) not used, per nodes::InputFault (index 0, kOk, stays
@@ -208,6 +215,9 @@ class Engine {
   DurationHistogram engine_latency_;
   LiveStatus live_;
   std::vector<ScanSink*> sinks_;
+  // Real-time runs: the sensors behind their deadlines (sensors_ points to these).
+  std::array<std::unique_ptr<hw::DeadlineCamera>, kCameraCount> deadline_cameras_;
+  std::unique_ptr<hw::DeadlineLaser> deadline_laser_;
   std::unique_ptr<Graph> graph_;
 };
 

@@ -155,6 +155,7 @@ nlohmann::json SummaryJson(const RunSummary& s) {
       {"cycles", s.stats.cycles},
       {"dropped", s.stats.dropped},
       {"acquire_failures", s.stats.acquire_failures},
+      {"acquire_timeouts", s.stats.acquire_timeouts},
       {"step_failures", s.stats.step_failures},
       {"overlapped_frames", s.stats.overlapped_frames},
       {"input_faults", input_faults},
@@ -195,9 +196,10 @@ void PrintSummary(const RunSummary& s, std::ostream& out) {
   }
   out << "\n";
   out << std::setprecision(1) << "  cycles " << st.cycles << "  dropped " << st.dropped
-      << "  acquire failures " << st.acquire_failures << "  step failures " << st.step_failures
-      << "  overlapped frames " << st.overlapped_frames << "  rate " << st.rate_hz << " Hz  ("
-      << std::setprecision(2) << st.wall_s << " s)\n";
+      << "  acquire failures " << st.acquire_failures;
+  if (st.acquire_timeouts > 0) out << " (" << st.acquire_timeouts << " past the deadline)";
+  out << "  step failures " << st.step_failures << "  overlapped frames " << st.overlapped_frames
+      << "  rate " << st.rate_hz << " Hz  (" << std::setprecision(2) << st.wall_s << " s)\n";
   out << "  inputs refused";
   bool any_fault = false;
   for (int k = 1; k < nodes::kInputFaultCount; ++k) {

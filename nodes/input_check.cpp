@@ -71,6 +71,8 @@ std::string InputCheckOptions::Validate() const {
     s << "engine.deadline_periods must be in (0, 100], got " << deadline_periods;
   } else if (!(recovery_frames >= 1 && recovery_frames <= 1000)) {
     s << "engine.recovery_frames must be in [1, 1000], got " << recovery_frames;
+  } else if (!(laser_frozen_min_beams >= 0 && laser_frozen_min_beams <= 100000)) {
+    s << "engine.laser_frozen_min_beams must be in [0, 100000], got " << laser_frozen_min_beams;
   }
   return s.str();
 }
@@ -144,10 +146,28 @@ InputFault CheckFrame(const TofFrame& frame, const ExpectedInput& expected,
   return InputFault::kOk;
 }
 
+uint64_t ScanHash(const std::vector<float>& ranges_m) {
+  const cv::Mat_<float> row(1, static_cast<int>(ranges_m.size()),
+                            const_cast<float*>(ranges_m.data()));
+  return ImageHash(row) | 1;  // odd: never the "not hashed" 0
+}
+
 InputFault CheckScan(const LaserScan& scan, const ExpectedInput& expected,
-                     const InputHistory& history, const InputCheckOptions& options) {
+                     const InputHistory& history, const InputCheckOptions& options,
+                     uint64_t* hash) {
+  *hash = 0;
   if (static_cast<int>(scan.ranges_m.size()) != expected.width) return InputFault::kWrongSize;
-  return CheckStamps(scan.cycle, scan.stamp_ns, expected, history, options);
+  if (const InputFault f = CheckStamps(scan.cycle, scan.stamp_ns, expected, history, options);
+      f != InputFault::kOk) {
+    return f;
+  }
+  if (options.laser_frozen_min_beams <= 0) return InputFault::kOk;
+  int finite = 0;
+  for (float r : scan.ranges_m) finite += std::isfinite(r);
+  if (finite < options.laser_frozen_min_beams) return InputFault::kOk;
+  *hash = ScanHash(scan.ranges_m);
+  if (history.has_previous && *hash == history.hash) return InputFault::kFrozen;
+  return InputFault::kOk;
 }
 
 InputFault UpdateHistory(InputFault fault, uint64_t cycle, int64_t stamp_ns, uint64_t hash,

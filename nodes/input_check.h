@@ -40,6 +40,10 @@ struct InputCheckOptions {
   double stamp_tolerance_s = 0.05;   // allowed offset of a stamp from the expected one
   double deadline_periods = 1.5;     // ready later than expected exposure end + this * period
   int recovery_frames = 3;           // good inputs in a row before a source is used again
+  // A laser scan with at least this many finite beams and exactly the ranges of the previous
+  // one is frozen (real ranges are noisy: identical scans mean a stuck driver). Fewer finite
+  // beams (open space reads +inf every time) are not compared; 0 compares none.
+  int laser_frozen_min_beams = 20;
 
   std::string Validate() const;
 };
@@ -76,10 +80,13 @@ InputFault CheckFrame(const TofFrame& frame, const ExpectedInput& expected,
                       const InputHistory& history, const InputCheckOptions& options,
                       uint64_t* hash);
 // The same for a laser scan: beam count (expected.width), frozen by cycle or stamp, clock back,
-// future and stale against expected.exposure_start_ns. A static scene may give identical ranges,
-// so the content is not hashed.
+// future and stale against expected.exposure_start_ns, and last frozen by content: with at
+// least options.laser_frozen_min_beams finite beams *hash gets ScanHash, and the same hash as
+// the previous is frozen; otherwise *hash is 0 and the content is not compared.
 InputFault CheckScan(const LaserScan& scan, const ExpectedInput& expected,
-                     const InputHistory& history, const InputCheckOptions& options);
+                     const InputHistory& history, const InputCheckOptions& options, uint64_t* hash);
+// A 64-bit hash of a scan's ranges (identical ranges hash equal; never 0).
+uint64_t ScanHash(const std::vector<float>& ranges_m);
 
 // Folds one input's check result into its source's history and returns the final verdict:
 // `fault` itself, or kRecovering for a good input of a source that has not yet delivered

@@ -90,7 +90,9 @@ engine:
   max_saturated_share: 0.2   # saturation flag set and more invalid pixels than this: refused
   reject_overlap: true       # refuse frames whose exposure overlapped the other camera's
   stamp_tolerance_s: 0.05    # stamps further than this from the trigger chain's: future/stale
-  deadline_periods: 1.5      # frame ready later than expected exposure end + this * period: late
+  deadline_periods: 1.5      # frame ready later than expected exposure end + this * period: late;
+                             # real-time runs also give up on a sensor call after this * period
   recovery_frames: 3         # good inputs in a row before a faulted source is used again
+  laser_frozen_min_beams: 20 # a scan with this many finite beams identical to the last: frozen
   degraded_speed_factor: 0.5 # max speed share with one camera out (both or the laser: stop)
   reaction_window_cycles: 50 # latency p99 over this many recent cycles sets the reaction time

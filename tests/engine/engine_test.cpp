@@ -159,6 +159,9 @@ TEST(EngineTest, OverloadDropsTheOldestCyclesAndStaysBounded) {
   config.trigger.readout_s = 0.0;
   config.engine.max_in_flight = 2;
   config.engine.pending_depth = 1;
+  // Real-time runs give up on a sensor call after deadline_periods periods (1.5 ms here); this
+  // test is about the consumer, so the fake cameras get 100 ms on this shared machine.
+  config.engine.input.deadline_periods = 100.0;
   Rig rig(config);
   Engine engine(rig.config, rig.sensors(), RunSettings{2, true});
   CheckingSink sink;

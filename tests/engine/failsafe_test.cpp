@@ -3,14 +3,18 @@
 // (200 ms at 10 Hz) allowed, and the source must be used again after engine.recovery_frames good
 // inputs once the fault ends. Fast mode: the graph runs on the simulated clock, no sleeps.
 #include <cmath>
+#include <condition_variable>
 #include <functional>
+#include <mutex>
 #include <optional>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "engine/config.h"
 #include "engine/engine.h"
+#include "hw/deadline_sensors.h"
 #include "nodes/blocked_sector.h"
 #include "nodes/speed_governor.h"
 
@@ -70,10 +74,11 @@ class FaultyLaser : public hw::LaserScanner {
     scan->angle_min_rad = static_cast<float>(config_.first_angle_rad);
     scan->angle_increment_rad = static_cast<float>(config_.angle_step_rad);
     scan->range_max_m = static_cast<float>(config_.max_range_m);
-    scan->ranges_m.assign(config_.beams, kInf);
+    scan->ranges_m.assign(config_.beams, Range(cycle));  // a wall 5 m away, noisy per cycle
     if (fault && cycle >= kFaultStart && cycle < kFaultEnd) return fault(cycle, scan);
     return true;
   }
+  static float Range(uint64_t cycle) { return 5.0f + 1e-3f * static_cast<float>(cycle % 512); }
   Fault fault;
 
  private:
@@ -82,6 +87,7 @@ class FaultyLaser : public hw::LaserScanner {
 
 // What the planner got in one cycle.
 struct Output {
+  uint64_t cycle = 0;
   std::array<bool, kCameraCount> frame_ok{};
   std::array<InputFault, kCameraCount> fault{};
   bool laser_ok = false;
@@ -97,6 +103,7 @@ class Recorder : public ScanSink {
  public:
   void Consume(const CycleSlot& s) override {
     Output o;
+    o.cycle = s.cycle;
     o.frame_ok = s.frame_ok;
     o.fault = s.frame_fault;
     o.laser_ok = s.laser_ok;
@@ -107,8 +114,10 @@ class Recorder : public ScanSink {
     o.reaction_time_s = s.scan.reaction_time_s;
     o.max_speed_mps = s.scan.max_speed_mps;
     out.push_back(std::move(o));
+    if (then) then(out.back());
   }
   std::vector<Output> out;
+  std::function<void(const Output&)> then;
 };
 
 RobotConfig SmallConfig() {
@@ -131,12 +140,16 @@ struct Rig {
           &blocked[i]);
     }
   }
-  // Runs kCycles cycles through the real graph and returns what was delivered.
-  std::vector<Output> Run(RunStats* stats = nullptr) {
-    Engine engine(config, Sensors{{&a, &b}, &laser, nullptr}, RunSettings{2, false});
+  // Runs `cycles` cycles through the real graph and returns what was delivered; `sensors`
+  // replaces the rig's own (e.g. wrapped ones), `then` is called after each delivery.
+  std::vector<Output> Run(RunStats* stats = nullptr, RunSettings settings = {2, false},
+                          uint64_t cycles = kCycles, std::optional<Sensors> sensors = {},
+                          std::function<void(const Output&)> then = {}) {
+    Engine engine(config, sensors.value_or(Sensors{{&a, &b}, &laser, nullptr}), settings);
     Recorder recorder;
+    recorder.then = std::move(then);
     engine.AddSink(&recorder);
-    engine.Run(kCycles);
+    engine.Run(cycles);
     if (stats != nullptr) *stats = engine.Stats();
     return recorder.out;
   }
@@ -453,6 +466,25 @@ TEST(FailsafeTest, LaserFrozenIsRefused) {
   ExpectLaserFaultHandled(rig, InputFault::kFrozen);
 }
 
+TEST(FailsafeTest, LaserFrozenWithFreshTimestampsAndIdenticalRangesIsRefused) {
+  Rig rig;
+  rig.laser.fault = [](uint64_t, LaserScan* scan) {
+    scan->ranges_m.assign(scan->ranges_m.size(), FaultyLaser::Range(kFaultStart - 1));
+    return true;
+  };
+  ExpectLaserFaultHandled(rig, InputFault::kFrozen);
+}
+
+TEST(FailsafeTest, LaserSeeingNothingInRangeIsNotFrozen) {
+  Rig rig;
+  rig.laser.fault = [](uint64_t, LaserScan* scan) {
+    scan->ranges_m.assign(scan->ranges_m.size(), kInf);  // open space: the same every time
+    return true;
+  };
+  const std::vector<Output> out = rig.Run();
+  for (uint64_t k = 0; k < kCycles; ++k) ExpectHealthy(out[k], k);
+}
+
 TEST(FailsafeTest, LaserWithTheWrongBeamCountIsRefused) {
   Rig rig;
   rig.laser.fault = [](uint64_t, LaserScan* scan) {
@@ -476,6 +508,102 @@ TEST(FailsafeTest, RecoveryWaitsForTheConfiguredNumberOfGoodFrames) {
   rig.config.engine.input.recovery_frames = 5;
   rig.a.fault = [](uint64_t, TofFrame*, const TofFrame&) { return false; };
   ExpectCameraFaultHandled(rig, 0, InputFault::kMissing);
+}
+
+// A driver call that blocks until released, as a hung camera's would.
+class Hang {
+ public:
+  void Wait() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    released_cv_.wait(lock, [this] { return released_; });
+  }
+  void Release() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      released_ = true;
+    }
+    released_cv_.notify_all();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable released_cv_;
+  bool released_ = false;
+};
+
+// Makes the camera's driver hang in the Acquire of kFaultStart until `hang` is released.
+void HangAtFaultStart(FaultyCamera* camera, Hang* hang) {
+  camera->fault = [hang](uint64_t cycle, TofFrame*, const TofFrame&) {
+    if (cycle == kFaultStart) hang->Wait();
+    return true;
+  };
+}
+
+// Camera A's Acquire hangs at kFaultStart until the scan of that very cycle has been delivered:
+// the join must not wait for it. Every cycle is delivered; from kFaultStart on, until the driver
+// returns and recovery_frames good frames have come, camera A's sector is blocked and flagged;
+// then all is healthy again. The first faulty cycle is the hung one, and the fault is contiguous.
+void ExpectHungCameraHandled(Rig& rig, const std::vector<Output>& out, uint64_t cycles) {
+  ASSERT_EQ(out.size(), cycles);
+  uint64_t first_bad = cycles;
+  uint64_t last_bad = 0;
+  for (uint64_t k = 0; k < cycles; ++k) {
+    EXPECT_EQ(out[k].cycle, k);
+    if (out[k].frame_ok[0]) continue;
+    first_bad = std::min(first_bad, k);
+    last_bad = std::max(last_bad, k);
+  }
+  EXPECT_EQ(first_bad, kFaultStart);
+  EXPECT_EQ(out[kFaultStart].fault[0], InputFault::kMissing);
+  ASSERT_LT(last_bad + 1, cycles) << "camera A never came back";
+  for (uint64_t k = 0; k < cycles; ++k) {
+    if (k < first_bad || k > last_bad) {
+      ExpectHealthy(out[k], k);
+      continue;
+    }
+    EXPECT_FALSE(out[k].frame_ok[0]) << "cycle " << k;
+    EXPECT_TRUE(out[k].fault[0] == InputFault::kMissing ||
+                out[k].fault[0] == InputFault::kRecovering)
+        << "cycle " << k;
+    ExpectSectorBlocked(rig, out[k], 0, k);
+    EXPECT_GT(out[k].max_speed_mps, 0.0) << "camera B and the laser still see";
+  }
+  EXPECT_EQ(out[last_bad].fault[0], InputFault::kRecovering);
+}
+
+TEST(FailsafeTest, CameraAHangingInsideItsDriverDoesNotStallTheGraph) {
+  Rig rig;
+  Hang hang;
+  HangAtFaultStart(&rig.a, &hang);
+  hw::DeadlineCamera a(&rig.a, 0.05);
+  RunStats stats;
+  const std::vector<Output> out =
+      rig.Run(&stats, {2, false}, kCycles, Sensors{{&a, &rig.b}, &rig.laser, nullptr},
+              [&hang, &a](const Output& o) {
+                if (o.cycle != kFaultStart) return;
+                // The hung cycle came out without the camera; now let the driver return, and
+                // wait until it has (so that the run ends with the camera back in any schedule).
+                hang.Release();
+                while (a.busy()) std::this_thread::yield();
+              });
+  ExpectHungCameraHandled(rig, out, kCycles);
+  EXPECT_EQ(a.timeouts(), 1u) << "one call waited for the hung driver, no more";
+  EXPECT_EQ(stats.cycles, kCycles);
+}
+
+TEST(FailsafeTest, RealTimeRunsPutEverySensorBehindTheDeadline) {
+  Rig rig;
+  Hang hang;
+  HangAtFaultStart(&rig.a, &hang);
+  constexpr uint64_t kRealTimeCycles = kFaultStart + 8;  // 1.4 s on the wall clock at 10 Hz
+  RunStats stats;
+  const std::vector<Output> out =
+      rig.Run(&stats, {2, true}, kRealTimeCycles, std::nullopt, [&hang](const Output& o) {
+        if (o.cycle == kFaultStart) hang.Release();
+      });
+  ExpectHungCameraHandled(rig, out, kRealTimeCycles);
+  EXPECT_GE(stats.acquire_timeouts, 1u);
+  EXPECT_EQ(stats.dropped, 0u);
 }
 
 }  // namespace

@@ -114,12 +114,38 @@ TEST(InputCheckTest, ChecksTheLaserBeamCountAndStamps) {
   scan.stamp_ns = 700'000'000;
   scan.ranges_m.assign(3, kInf);
   const ExpectedInput e{7, 3, 1, 700'000'000, 700'000'000, 0.1};
-  EXPECT_EQ(CheckScan(scan, e, Previous(), {}), InputFault::kOk);
+  uint64_t hash = 1;
+  EXPECT_EQ(CheckScan(scan, e, Previous(), {}, &hash), InputFault::kOk);
+  EXPECT_EQ(hash, 0u) << "no finite beam: not hashed";
   scan.ranges_m.resize(2);
-  EXPECT_EQ(CheckScan(scan, e, Previous(), {}), InputFault::kWrongSize);
+  EXPECT_EQ(CheckScan(scan, e, Previous(), {}, &hash), InputFault::kWrongSize);
   scan.ranges_m.resize(3);
   scan.cycle = 6;
-  EXPECT_EQ(CheckScan(scan, e, Previous(), {}), InputFault::kFrozen);
+  EXPECT_EQ(CheckScan(scan, e, Previous(), {}, &hash), InputFault::kFrozen);
+}
+
+TEST(InputCheckTest, RefusesALaserScanIdenticalToThePreviousWhenEnoughBeamsAreFinite) {
+  LaserScan scan;
+  scan.cycle = 7;
+  scan.stamp_ns = 700'000'000;
+  scan.ranges_m = {1.0f, 2.0f, kInf, kNaN, 3.0f};
+  const ExpectedInput e{7, 5, 1, 700'000'000, 700'000'000, 0.1};
+  InputCheckOptions o;
+  o.laser_frozen_min_beams = 3;
+  InputHistory h = Previous();
+  h.hash = ScanHash(scan.ranges_m);
+  uint64_t hash = 0;
+  EXPECT_EQ(CheckScan(scan, e, h, o, &hash), InputFault::kFrozen);
+  EXPECT_EQ(hash, h.hash);
+  scan.ranges_m[4] = 3.001f;  // one beam's noise differs: a live scanner
+  EXPECT_EQ(CheckScan(scan, e, h, o, &hash), InputFault::kOk);
+  EXPECT_NE(hash, h.hash);
+  scan.ranges_m[4] = 3.0f;
+  o.laser_frozen_min_beams = 4;  // only 3 finite beams: too little to tell
+  EXPECT_EQ(CheckScan(scan, e, h, o, &hash), InputFault::kOk);
+  EXPECT_EQ(hash, 0u);
+  o.laser_frozen_min_beams = 0;  // off
+  EXPECT_EQ(CheckScan(scan, e, h, o, &hash), InputFault::kOk);
 }
 
 TEST(InputCheckTest, ASourceIsUsedAgainAfterRecoveryFramesGoodInputs) {
