@@ -40,19 +40,26 @@ using StepNode = flow::function_node<Tick, Tick>;
 
 struct NodeClock {
   std::string name;
+  int index = 0;  // in Graph::clocks, and in CycleSlot::step_ns for the first kStepTimeCount
   DurationHistogram histogram;
 };
 
-// Times one node body.
+// Times one node body, into the node's histogram and, given a slot, into the cycle's step_ns.
 class Timed {
  public:
-  explicit Timed(NodeClock* clock) : clock_(clock), start_ns_(SteadyNowNs()) {}
-  ~Timed() { clock_->histogram.Record(SteadyNowNs() - start_ns_); }
+  explicit Timed(NodeClock* clock, CycleSlot* slot = nullptr)
+      : clock_(clock), slot_(slot), start_ns_(SteadyNowNs()) {}
+  ~Timed() {
+    const int64_t ns = SteadyNowNs() - start_ns_;
+    clock_->histogram.Record(ns);
+    if (slot_ != nullptr) slot_->step_ns[clock_->index] = ns;
+  }
   Timed(const Timed&) = delete;
   Timed& operator=(const Timed&) = delete;
 
  private:
   NodeClock* clock_;
+  CycleSlot* slot_;
   int64_t start_ns_;
 };
 
@@ -88,6 +95,7 @@ struct Engine::Graph {
   NodeClock* Clock(const std::string& name) {
     clocks.push_back(std::make_unique<NodeClock>());
     clocks.back()->name = name;
+    clocks.back()->index = static_cast<int>(clocks.size()) - 1;
     return clocks.back().get();
   }
 
@@ -227,7 +235,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
 
       // The camera is a device: one acquisition at a time.
       gr.acquire[i] = std::make_unique<StepNode>(g, flow::serial, [this, i, t_acquire](Tick t) {
-        Timed timed(t_acquire);
+        Timed timed(t_acquire, t.slot);
         CycleSlot& s = *t.slot;
         TofFrame& frame = s.frames[i];
         bool ok = false;
@@ -268,7 +276,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
       // Stateless steps: any number of cycles at once.
       gr.uncertainty[i] =
           std::make_unique<StepNode>(g, flow::unlimited, [this, i, t_uncertainty](Tick t) {
-            Timed timed(t_uncertainty);
+            Timed timed(t_uncertainty, t.slot);
             CycleSlot& s = *t.slot;
             if (s.frame_ok[i]) {
               Guard(s, i, [&] {
@@ -279,7 +287,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             return t;
           });
       gr.smooth[i] = std::make_unique<StepNode>(g, flow::unlimited, [this, i, t_smooth](Tick t) {
-        Timed timed(t_smooth);
+        Timed timed(t_smooth, t.slot);
         CycleSlot& s = *t.slot;
         if (s.frame_ok[i]) {
           Guard(s, i, [&] {
@@ -292,7 +300,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
       });
       gr.classify[i] =
           std::make_unique<StepNode>(g, flow::unlimited, [this, i, t_classify](Tick t) {
-            Timed timed(t_classify);
+            Timed timed(t_classify, t.slot);
             CycleSlot& s = *t.slot;
             CameraResult& r = s.results[i];
             r.cycle = s.cycle;
@@ -324,7 +332,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             return t;
           });
       gr.project[i] = std::make_unique<StepNode>(g, flow::unlimited, [this, i, t_project](Tick t) {
-        Timed timed(t_project);
+        Timed timed(t_project, t.slot);
         CycleSlot& s = *t.slot;
         CameraResult& r = s.results[i];
         if (s.frame_ok[i]) {
@@ -344,7 +352,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
 
     NodeClock* t_laser = gr.Clock("acquire " + config.laser.name);
     gr.acquire_laser = std::make_unique<StepNode>(g, flow::serial, [this, t_laser](Tick t) {
-      Timed timed(t_laser);
+      Timed timed(t_laser, t.slot);
       CycleSlot& s = *t.slot;
       bool ok = false;
       try {
@@ -390,8 +398,8 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
     NodeClock* t_merge = gr.Clock("merge");
     gr.merge = std::make_unique<flow::function_node<JoinNode::output_type, Tick>>(
         g, flow::unlimited, [this, t_merge](const JoinNode::output_type& in) {
-          Timed timed(t_merge);
           Tick t = std::get<0>(in);
+          Timed timed(t_merge, t.slot);
           CycleSlot& s = *t.slot;
           const std::array<const CameraResult*, kCameraCount> cams = {&s.results[0], &s.results[1]};
           try {
@@ -697,6 +705,12 @@ void Engine::ResetStats() {
   graph_->stop_scans.store(0);
   graph_->worst_reaction_p99_ns.store(0);
   graph_->recent_latency->Reset();
+}
+
+std::vector<std::string> Engine::StepNames() const {
+  std::vector<std::string> names;
+  for (int k = 0; k < kStepTimeCount; ++k) names.push_back(graph_->clocks[k]->name);
+  return names;
 }
 
 RunStats Engine::Stats() const {

@@ -39,6 +39,11 @@ struct CalibratedFloor {
   cv::Mat_<float> expected_range_m;
 };
 
+// The processing steps timed per cycle (CycleSlot::step_ns), in Engine::StepNames() order: per
+// camera acquire, uncertainty, smooth, classify, project; then the laser's acquire and the merge.
+// (The deliver node's time includes the sinks, so a sink cannot see it for its own cycle.)
+inline constexpr int kStepTimeCount = 5 * kCameraCount + 2;
+
 // Everything one cycle carries through the graph, preallocated once per token.
 struct CycleSlot {
   uint64_t seq = 0;    // order of entry into the graph, contiguous from 0 within a run
@@ -64,6 +69,7 @@ struct CycleSlot {
   int64_t post_wall_ns = 0;  // wall time at which it entered the graph
   int64_t out_wall_ns = 0;   // wall time at which the scan left the graph
   double latency_s = 0.0;    // end-to-end: first exposure start to scan out
+  std::array<int64_t, kStepTimeCount> step_ns{};  // wall time of each step for this cycle
 };
 
 // A consumer of finished cycles. Called from one thread, in cycle order; must not keep
@@ -162,6 +168,8 @@ class Engine {
   std::string SetFloorModel(int camera, const nodes::FloorModel& model);
   bool has_floor_model(int camera) const;
   int threads() const { return settings_.threads; }
+  // Names of the steps of CycleSlot::step_ns ("acquire left", ..., "merge").
+  std::vector<std::string> StepNames() const;
 
  private:
   struct Graph;

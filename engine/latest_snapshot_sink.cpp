@@ -66,10 +66,14 @@ void CopyCycle(const CycleSlot& slot, CycleSnapshot* out) {
   d.tof_sensor.assign(s.tof_sensor.begin(), s.tof_sensor.end());
   d.range_m.assign(s.range_m.begin(), s.range_m.end());
   d.source.assign(s.source.begin(), s.source.end());
+  d.degraded.assign(s.degraded.begin(), s.degraded.end());
+  d.degraded_any = s.degraded_any;
+  d.sources_out = s.sources_out;
   d.reaction_time_s = s.reaction_time_s;
   d.max_speed_mps = s.max_speed_mps;
   out->out_wall_ns = slot.out_wall_ns;
   out->latency_s = slot.latency_s;
+  out->step_ns = slot.step_ns;
 }
 
 void LatestSnapshotSink::RateWindow::Add(int64_t ns) {
@@ -91,14 +95,21 @@ LatestSnapshotSink::LatestSnapshotSink()
 void LatestSnapshotSink::Consume(const CycleSlot& slot) {
   const int64_t now = slot.out_wall_ns;
   for (int i = 0; i <= kCameraCount; ++i) {
-    const bool ok = i < kCameraCount ? slot.frame_ok[i] : slot.laser_ok;
+    const bool camera = i < kCameraCount;
+    const bool ok = camera ? slot.frame_ok[i] : slot.laser_ok;
     SourceHealth& h = health_[i];
+    h.expected_stamp_ns =
+        camera ? slot.timing.camera[i].exposure_start_ns : slot.timing.laser_stamp_ns;
+    h.used = ok;
     if (ok) {
       ++h.delivered;
       h.last_ok_wall_ns = now;
-      source_rates_[i].Add(now);
+      h.last_ok_stamp_ns = camera ? slot.frames[i].exposure_start_ns : slot.laser.stamp_ns;
+      h.fault = nodes::InputFault::kOk;
+      source_rates_[i].Add(h.last_ok_stamp_ns);
     } else {
       ++h.failed;
+      h.fault = camera ? slot.frame_fault[i] : slot.laser_fault;
     }
     h.rate_hz = source_rates_[i].RateHz();
   }

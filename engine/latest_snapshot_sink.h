@@ -20,7 +20,16 @@ struct SourceHealth {
   uint64_t delivered = 0;       // cycles in which it delivered usable data
   uint64_t failed = 0;          // cycles in which it delivered nothing usable
   int64_t last_ok_wall_ns = 0;  // steady clock (SteadyNowNs) of the last usable delivery, 0 = never
-  double rate_hz = 0.0;         // usable deliveries per second over the last few
+  // Sensor clock: the sensor's own stamp of its last usable delivery (a camera's exposure start,
+  // the laser's scan stamp; meaningful when delivered > 0) and the stamp this cycle's input was
+  // expected with (the trigger chain's timing), so that expected - last_ok is the data's age.
+  int64_t last_ok_stamp_ns = 0;
+  int64_t expected_stamp_ns = 0;
+  // Usable deliveries per second over the last few, from the sensor's own stamps.
+  double rate_hz = 0.0;
+  bool used = false;  // this cycle's input was used
+  // Why not: the boundary checks' reason, or kOk when the input passed but a step failed.
+  nodes::InputFault fault = nodes::InputFault::kOk;
 };
 
 // Index of the laser in CycleSnapshot::sources; cameras come first, by sensor id.
@@ -39,9 +48,10 @@ struct CycleSnapshot {
   LaserScan laser;
   bool laser_ok = false;
   GroundTruth truth;
-  VirtualScan scan;
-  int64_t out_wall_ns = 0;  // steady clock when the scan left the graph
-  double latency_s = 0.0;   // end-to-end, first exposure start to scan out
+  VirtualScan scan;                               // with its degraded flags and sources_out
+  int64_t out_wall_ns = 0;                        // steady clock when the scan left the graph
+  double latency_s = 0.0;                         // end-to-end, first exposure start to scan out
+  std::array<int64_t, kStepTimeCount> step_ns{};  // per step (Engine::StepNames()), wall time
   std::array<SourceHealth, kCameraCount + 1> sources;  // cameras by sensor id, then the laser
   double cycle_rate_hz = 0.0;                          // over the last few cycles, wall clock
 };

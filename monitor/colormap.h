@@ -50,6 +50,8 @@ void ColorizeClasses(const cv::Mat_<uint8_t>& classes, RgbaImage* out);
 Rgba CameraColor(int sensor_id);
 inline constexpr Rgba kLaserColor{235, 235, 235, 255};
 inline constexpr Rgba kTruthColor{255, 60, 200, 255};
+// A stale or refused source's points, and the merged scan's blocked placeholders.
+inline constexpr Rgba kStaleColor{110, 110, 110, 255};
 Rgba SourceColor(BeamSource source);
 
 }  // namespace tofguard::monitor

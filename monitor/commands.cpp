@@ -66,9 +66,13 @@ int SnapshotCommand(const SnapshotOptions& options) {
   Session session(run);
   std::optional<PixelRef> pin;
   if (!options.pin.empty()) pin = ParsePin(options.pin, session.config());
-  session.engine().Run(options.cycles);
-  const engine::CycleSnapshot& snapshot = session.sink().Latest();
   OffscreenDashboard renderer(options.size, display);
+  // One cycle at a time, so that the rolling plots have every cycle.
+  for (uint64_t k = 0; k < options.cycles; ++k) {
+    session.engine().Run(1);
+    renderer.state().history.Record(session.sink().Latest(), session.config().rate_hz);
+  }
+  const engine::CycleSnapshot& snapshot = session.sink().Latest();
   renderer.state().view.pinned = pin;
   const cv::Mat image = renderer.Render(session.Input(snapshot));
   bool written = false;

@@ -6,6 +6,7 @@
 
 #include "monitor/colormap.h"
 #include "monitor/panels.h"
+#include "monitor/source_health.h"
 
 namespace tofguard::monitor {
 
@@ -28,20 +29,23 @@ cv::Point2f SensorToScreen(const ImagePlacement& p, cv::Point uv) {
 
 DashboardLayout ComputeLayout(cv::Size2f size) {
   // Left half: the two cameras side by side (left camera on the left) over the legends; right
-  // half: the top-down view over health and controls.
+  // half: the top-down view over the rolling plots over health and controls.
   const float w = size.width;
   const float h = size.height;
   const float left_w = std::round(w * 0.5f);
   const float camera_h = std::round(h * 0.68f);
-  const float top_down_h = std::round(h * 0.6f);
+  const float top_down_h = std::round(h * 0.46f);
+  const float plots_h = std::round(h * 0.22f);
   const float health_w = std::round((w - left_w) * 0.5f);
   DashboardLayout l;
   l.cameras[0] = {0, 0, std::round(left_w * 0.5f), camera_h};
   l.cameras[1] = {l.cameras[0].width, 0, left_w - l.cameras[0].width, camera_h};
   l.legend = {0, camera_h, left_w, h - camera_h};
   l.top_down = {left_w, 0, w - left_w, top_down_h};
-  l.health = {left_w, top_down_h, health_w, h - top_down_h};
-  l.controls = {left_w + health_w, top_down_h, w - left_w - health_w, h - top_down_h};
+  l.plots = {left_w, top_down_h, w - left_w, plots_h};
+  const float bottom_y = top_down_h + plots_h;
+  l.health = {left_w, bottom_y, health_w, h - bottom_y};
+  l.controls = {left_w + health_w, bottom_y, w - left_w - health_w, h - bottom_y};
   return l;
 }
 
@@ -57,20 +61,11 @@ void UploadTextures(const DashboardInput& in, const MonitorOptions& display,
       threshold == textures->dl_threshold_m) {
     return;
   }
-  RgbaImage sensor;
-  cv::Mat shown;
+  MakeCameraImages(s, *in.robot, display, &textures->images);
   for (int c = 0; c < engine::kCameraCount; ++c) {
-    const ImageOrientation o = in.robot->cameras[c].orientation;
-    auto& tex = textures->depth_dl_classes[c];
-    ColorizeDepth(s.frames[c].distance_m, display.depth_min_m, display.depth_max_m, &sensor);
-    OrientImage(sensor, o, &shown);
-    tex[static_cast<int>(CameraImage::kDepth)].Upload(RgbaImage(shown));
-    ColorizeUncertainty(s.results[c].dl_m, threshold, &sensor);
-    OrientImage(sensor, o, &shown);
-    tex[static_cast<int>(CameraImage::kUncertainty)].Upload(RgbaImage(shown));
-    ColorizeClasses(s.results[c].classes, &sensor);
-    OrientImage(sensor, o, &shown);
-    tex[static_cast<int>(CameraImage::kClasses)].Upload(RgbaImage(shown));
+    for (int k = 0; k < kCameraImageCount; ++k) {
+      textures->depth_dl_classes[c][k].Upload(RgbaImage(textures->images.shown[c][k]));
+    }
   }
   textures->valid = true;
   textures->seq = s.seq;
@@ -97,6 +92,22 @@ void MarkPixels(const ViewState& view) {
 }
 
 }  // namespace
+
+void MakeCameraImages(const engine::CycleSnapshot& s, const RobotView& robot,
+                      const MonitorOptions& display, CameraImages* images) {
+  const double threshold = s.options.uncertainty.threshold_m;
+  RgbaImage& sensor = images->sensor;
+  for (int c = 0; c < engine::kCameraCount; ++c) {
+    const ImageOrientation o = robot.cameras[c].orientation;
+    auto& shown = images->shown[c];
+    ColorizeDepth(s.frames[c].distance_m, display.depth_min_m, display.depth_max_m, &sensor);
+    OrientImage(sensor, o, &shown[static_cast<int>(CameraImage::kDepth)]);
+    ColorizeUncertainty(s.results[c].dl_m, threshold, &sensor);
+    OrientImage(sensor, o, &shown[static_cast<int>(CameraImage::kUncertainty)]);
+    ColorizeClasses(s.results[c].classes, &sensor);
+    OrientImage(sensor, o, &shown[static_cast<int>(CameraImage::kClasses)]);
+  }
+}
 
 void BeginPanel(const char* title, const cv::Rect2f& r) {
   ImGui::SetNextWindowPos(ImVec2(r.x, r.y), ImGuiCond_Always);
@@ -135,6 +146,14 @@ DashboardActions DrawDashboard(const DashboardInput& in, DashboardState* state) 
   view.placements.clear();
   view.hovered.reset();
   if (in.snapshot->valid) UploadTextures(in, view.display, &state->textures);
+  state->history.Record(*in.snapshot, in.config->rate_hz);
+  if (!state->controls.wizard) state->controls.wizard.emplace(*in.config);
+  state->controls.wizard->Feed(*in.snapshot);
+  // While the engine runs, a snapshot that is not replaced ages on the wall clock too.
+  const bool running = in.interactive && !in.paused && !in.finished;
+  const double extra_age_s =
+      running ? std::max<int64_t>(0, in.now_wall_ns - in.snapshot->out_wall_ns) * 1e-9 : 0.0;
+  const HealthModel health = ComputeHealth(*in.snapshot, in.config->rate_hz, extra_age_s);
 
   for (int c = 0; c < engine::kCameraCount; ++c) {
     BeginPanel(("Camera " + in.config->cameras[c].name + "###camera" + std::to_string(c)).c_str(),
@@ -146,10 +165,13 @@ DashboardActions DrawDashboard(const DashboardInput& in, DashboardState* state) 
   DrawLegendPanel(in, view);
   ImGui::End();
   BeginPanel("Top-down, robot frame###topdown", layout.top_down);
-  DrawTopDownPanel(in, view);
+  DrawTopDownPanel(in, view, health);
+  ImGui::End();
+  BeginPanel("Last minute###plots", layout.plots);
+  DrawPlotsPanel(in, state->history);
   ImGui::End();
   BeginPanel("Health###health", layout.health);
-  DrawHealthPanel(in);
+  DrawHealthPanel(in, health);
   ImGui::End();
   BeginPanel("Controls###controls", layout.controls);
   const DashboardActions actions = DrawControlsPanel(in, &state->controls, &view.display);

@@ -15,9 +15,12 @@
 #include <opencv2/core.hpp>
 
 #include "engine/config.h"
+#include "engine/floor_calibration_wizard.h"
 #include "engine/latest_snapshot_sink.h"
 #include "engine/stats.h"
+#include "monitor/colormap.h"
 #include "monitor/gl_util.h"
+#include "monitor/history.h"
 #include "monitor/image_orientation.h"
 #include "monitor/monitor_options.h"
 #include "monitor/robot_view.h"
@@ -36,6 +39,7 @@ struct DashboardInput {
   bool paused = false;
   bool finished = false;                     // the engine ran all its cycles
   engine::ProcessingOptions engine_options;  // in force in the engine now
+  std::vector<std::string> step_names;       // of CycleSnapshot::step_ns (Engine::StepNames())
 };
 
 enum class CameraImage { kDepth = 0, kUncertainty = 1, kClasses = 2 };
@@ -74,13 +78,35 @@ struct ControlsState {
   engine::ProcessingOptions edit;
   bool edit_loaded = false;  // edit holds the engine's options (loaded on first draw)
   std::string options_path = "processing_options.yaml";
+  // The preset the edit is compared with ("" = none; first the robot's own preset) and its
+  // processing options (monitor/preset_options.h), loaded when the selection changes.
+  std::string preset;
+  bool preset_chosen = false;
+  std::string preset_loaded;
+  std::optional<engine::ProcessingOptions> preset_options;
+  // The floor-calibration wizard (made on first draw, for the input's robot), fed every new
+  // snapshot; its commit is an action.
+  std::optional<engine::FloorCalibrationWizard> wizard;
+  int wizard_frames = 15;
+  std::string floor_model_path = "floor_model.yaml";
   std::string message;  // the outcome of the last action
   bool message_is_error = false;
 };
 
+// The camera images as shown (upright, RGBA), made on the CPU from a snapshot.
+struct CameraImages {
+  std::array<std::array<cv::Mat, kCameraImageCount>, engine::kCameraCount> shown;
+  RgbaImage sensor;  // scratch, in the sensor's orientation
+};
+// Colours and turns upright every camera's depth, dL and classification images of `snapshot`:
+// the CPU work of a new snapshot in the GUI, buffers reused.
+void MakeCameraImages(const engine::CycleSnapshot& snapshot, const RobotView& robot,
+                      const MonitorOptions& display, CameraImages* images);
+
 // The camera images on the GPU, for the snapshot they were made from.
 struct CameraTextures {
   std::array<std::array<GlTexture, kCameraImageCount>, engine::kCameraCount> depth_dl_classes;
+  CameraImages images;  // what was uploaded
   uint64_t seq = 0;
   bool valid = false;
   MonitorOptions display;
@@ -91,6 +117,7 @@ struct DashboardState {
   ViewState view;
   ControlsState controls;
   CameraTextures textures;
+  MonitorHistory history;  // every new snapshot drawn is recorded
 };
 
 // What the operator asked for in this frame.
@@ -100,6 +127,7 @@ struct DashboardActions {
   std::optional<engine::ProcessingOptions> apply;  // validated by the engine when applied
   bool save_options = false;                       // controls.edit to controls.options_path
   bool load_options = false;                       // from controls.options_path into edit
+  bool commit_floor = false;  // the wizard's models into the engine and controls.floor_model_path
 };
 
 // Panels laid out on a display of `size` pixels.
@@ -107,6 +135,7 @@ struct DashboardLayout {
   std::array<cv::Rect2f, engine::kCameraCount> cameras;
   cv::Rect2f legend;
   cv::Rect2f top_down;
+  cv::Rect2f plots;
   cv::Rect2f health;
   cv::Rect2f controls;
 };

@@ -6,7 +6,26 @@
 
 namespace tofguard::monitor {
 
-void DrawHealthPanel(const DashboardInput& in) {
+namespace {
+
+const ImVec4 kRed(1.0f, 0.35f, 0.35f, 1.0f);
+const ImVec4 kAmber(1.0f, 0.75f, 0.3f, 1.0f);
+
+ImVec4 StateColour(SourceState state) {
+  switch (state) {
+    case SourceState::kOk:
+      return ImGui::GetStyleColorVec4(ImGuiCol_Text);
+    case SourceState::kRefused:
+      return kAmber;
+    case SourceState::kStale:
+      return kRed;
+  }
+  return kRed;
+}
+
+}  // namespace
+
+void DrawHealthPanel(const DashboardInput& in, const HealthModel& health) {
   const engine::CycleSnapshot& s = *in.snapshot;
   if (!s.valid) {
     ImGui::TextUnformatted("waiting for the first cycle");
@@ -14,50 +33,60 @@ void DrawHealthPanel(const DashboardInput& in) {
   }
   if (ImGui::BeginTable("sources", 5,
                         ImGuiTableFlags_BordersInnerH | ImGuiTableFlags_SizingStretchProp)) {
-    for (const char* h : {"source", "age ms", "rate Hz", "ok", "failed"}) {
+    for (const char* h : {"source", "age ms", "rate/expected Hz", "drops", "state"}) {
       ImGui::TableSetupColumn(h);
     }
     ImGui::TableHeadersRow();
     for (int i = 0; i <= engine::kCameraCount; ++i) {
-      const engine::SourceHealth& h = s.sources[i];
+      const SourceStatus& h = health.sources[i];
+      const ImVec4 colour = StateColour(h.state);
       ImGui::TableNextRow();
       ImGui::TableSetColumnIndex(0);
-      const Rgba colour = i < engine::kCameraCount ? CameraColor(i) : kLaserColor;
-      Swatch(colour, i < engine::kCameraCount ? in.config->cameras[i].name.c_str()
+      const Rgba swatch = h.state == SourceState::kStale ? kStaleColor
+                          : i < engine::kCameraCount     ? CameraColor(i)
+                                                         : kLaserColor;
+      Swatch(swatch, i < engine::kCameraCount ? in.config->cameras[i].name.c_str()
                                               : in.config->laser.name.c_str());
       ImGui::TableSetColumnIndex(1);
-      if (h.last_ok_wall_ns > 0) {
-        ImGui::Text("%.0f", std::max<int64_t>(0, in.now_wall_ns - h.last_ok_wall_ns) * 1e-6);
+      if (h.ever_delivered) {
+        ImGui::TextColored(colour, "%.0f", h.age_s * 1e3);
       } else {
-        ImGui::TextUnformatted("never");
+        ImGui::TextColored(colour, "never");
       }
       ImGui::TableSetColumnIndex(2);
-      ImGui::Text("%.1f", h.rate_hz);
+      ImGui::Text("%.1f / %.1f", h.rate_hz, h.expected_rate_hz);
       ImGui::TableSetColumnIndex(3);
-      ImGui::Text("%llu", static_cast<unsigned long long>(h.delivered));
+      ImGui::TextColored(h.drops > 0 ? kRed : ImGui::GetStyleColorVec4(ImGuiCol_Text), "%llu",
+                         static_cast<unsigned long long>(h.drops));
       ImGui::TableSetColumnIndex(4);
-      if (h.failed > 0) {
-        ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.4f, 1.0f), "%llu",
-                           static_cast<unsigned long long>(h.failed));
+      if (h.reason.empty()) {
+        ImGui::TextColored(colour, "%s", SourceStateName(h.state));
       } else {
-        ImGui::TextUnformatted("0");
+        ImGui::TextColored(colour, "%s: %s", SourceStateName(h.state), h.reason.c_str());
       }
     }
     ImGui::EndTable();
+  }
+  if (health.degraded) {
+    ImGui::TextColored(kRed, "scan DEGRADED: %d source(s) out, %d beam(s) blocked",
+                       health.sources_out, health.degraded_beams);
+  } else {
+    ImGui::TextUnformatted("scan complete: every source in");
   }
   ImGui::Text("cycle %llu, %.1f Hz, dropped %llu", static_cast<unsigned long long>(s.cycle),
               s.cycle_rate_hz, static_cast<unsigned long long>(in.engine_dropped));
   ImGui::Text("latency p50 %.1f ms, p99 %.1f ms", in.latency.p50_s * 1e3, in.latency.p99_s * 1e3);
   ImGui::Text("this scan %.1f ms, reaction %.0f ms", s.latency_s * 1e3,
               s.scan.reaction_time_s * 1e3);
-  ImGui::Text("max safe speed %.2f m/s", s.scan.max_speed_mps);
+  ImGui::TextColored(health.degraded ? kRed : ImGui::GetStyleColorVec4(ImGuiCol_Text),
+                     "max safe speed %.2f m/s", health.max_speed_mps);
   float nearest = kInf;
   for (float r : s.scan.range_m) nearest = std::min(nearest, r);
   ImGui::Text("nearest %s", Metres(nearest, 2).c_str());
   if (in.finished) {
-    ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.3f, 1.0f), "run finished");
+    ImGui::TextColored(kAmber, "run finished");
   } else if (in.paused) {
-    ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.3f, 1.0f), "paused");
+    ImGui::TextColored(kAmber, "paused");
   }
 }
 

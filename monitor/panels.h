@@ -8,6 +8,7 @@
 
 #include "monitor/colormap.h"
 #include "monitor/dashboard.h"
+#include "monitor/source_health.h"
 
 namespace tofguard::monitor {
 
@@ -30,9 +31,15 @@ void DrawCameraPanel(int camera, const DashboardInput& input, const CameraTextur
 void DrawLegendPanel(const DashboardInput& input, const ViewState& view);
 // The robot frame from above: grid, range rings, footprint, laser points, the cameras' beams,
 // the merged scan by winning source, the detection distance and the simulator's hazards.
-void DrawTopDownPanel(const DashboardInput& input, const ViewState& view);
-// Per source age, rate and drops; cycle rate, latency, max safe speed.
-void DrawHealthPanel(const DashboardInput& input);
+// A source that is not in use (refused or stale) has its points in kStaleColor, and so have
+// the merged scan's blocked placeholders.
+void DrawTopDownPanel(const DashboardInput& input, const ViewState& view,
+                      const HealthModel& health);
+// Per source age, rate, drops and state with the reason; whether the scan is degraded; cycle
+// rate, latency, max safe speed.
+void DrawHealthPanel(const DashboardInput& input, const HealthModel& health);
+// Rolling plots with p50/p99: cycle rate, end-to-end latency, max speed, each step's time.
+void DrawPlotsPanel(const DashboardInput& input, const MonitorHistory& history);
 // Pause and step, display options, processing options (edit, apply, save, load).
 DashboardActions DrawControlsPanel(const DashboardInput& input, ControlsState* controls,
                                    MonitorOptions* display);

@@ -14,15 +14,19 @@ Session::Session(const engine::RunOptions& options)
     : config_(engine::LoadCommandConfig(options.config_path, options.preset, options.overrides)),
       view_(MakeRobotView(config_)),
       robot_(engine::MakeSimulatedRobot(config_, engine::LoadScene(options.scene_path))) {
-  // The floor models the config needs, as `run` prepares them (calibrated on the scene's free
-  // floor when no model file is configured).
+  // Floor models as `run` prepares them (loaded from the configured file, else calibrated on the
+  // scene's free floor), for both cameras whatever their floor test, so that the operator can
+  // switch a camera to "calibrated" (or apply a preset that uses it) while running.
+  engine::RobotConfig calibrated = config_;
+  calibrated.processing.floor_method.fill(nodes::FloorMethod::kCalibrated);
   std::string floor_note;
   const std::optional<engine::FloorModels> floor_models =
-      engine::PrepareFloorModels(config_, *robot_.scene, &floor_note);
+      engine::PrepareFloorModels(calibrated, *robot_.scene, &floor_note);
   engine_ = std::make_unique<engine::Engine>(config_, robot_.sensors(),
                                              engine::RunSettings{options.threads, options.realtime},
                                              floor_models ? &*floor_models : nullptr);
   engine_->AddSink(&sink_);
+  step_names_ = engine_->StepNames();
 }
 
 DashboardInput Session::Input(const engine::CycleSnapshot& snapshot) const {
@@ -34,6 +38,7 @@ DashboardInput Session::Input(const engine::CycleSnapshot& snapshot) const {
   in.engine_dropped = engine_->live().dropped.load();
   in.now_wall_ns = engine::SteadyNowNs();
   in.engine_options = engine_->processing_options();
+  in.step_names = step_names_;
   return in;
 }
 
@@ -127,6 +132,16 @@ void CarryOut(const DashboardActions& actions, Session* session, EngineRunner* r
       tell("saved to " + controls->options_path, false);
     } else {
       tell(controls->options_path + ": cannot write", true);
+    }
+  }
+  if (actions.commit_floor && controls->wizard) {
+    const std::string problem =
+        controls->wizard->Commit(&session->engine(), controls->floor_model_path);
+    if (problem.empty()) {
+      tell("floor models in use from the next cycle, saved to " + controls->floor_model_path,
+           false);
+    } else {
+      tell("floor models: " + problem, true);
     }
   }
   if (actions.load_options) {

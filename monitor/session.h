@@ -8,7 +8,9 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "engine/engine.h"
 #include "engine/latest_snapshot_sink.h"
@@ -37,7 +39,8 @@ class Session {
   RobotView view_;
   engine::SimulatedRobot robot_;
   engine::LatestSnapshotSink sink_;
-  std::unique_ptr<engine::Engine> engine_;  // last: stops before the sensors and sink go
+  std::unique_ptr<engine::Engine> engine_;  // stops before the sensors and sink go
+  std::vector<std::string> step_names_;
 };
 
 // Runs an engine on its own thread in short Run() calls of `chunk` cycles (in real time each
@@ -81,7 +84,8 @@ class EngineRunner {
 // Carries out what the operator asked for in the dashboard; the outcome, good or bad, goes to
 // controls->message. Save writes the whole robot config with the edited processing options
 // (loadable by `tofguard run --config`); load reads the processing options of such a file
-// into the editor, for Apply.
+// into the editor, for Apply. Commit hands the floor-calibration wizard's models to the engine
+// and writes them to controls->floor_model_path.
 void CarryOut(const DashboardActions& actions, Session* session, EngineRunner* runner,
               ControlsState* controls);
 

@@ -108,7 +108,8 @@ void DrawDetectionDistance(const Canvas& c, ImDrawList* dl, const DashboardInput
   dl->AddText(ImVec2(at.x + 4.0f, at.y - ImGui::GetTextLineHeight() * 0.5f), colour, label);
 }
 
-void DrawScans(const Canvas& c, ImDrawList* dl, const DashboardInput& in, const LaserPose& laser) {
+void DrawScans(const Canvas& c, ImDrawList* dl, const DashboardInput& in, const LaserPose& laser,
+               const HealthModel& health) {
   const engine::CycleSnapshot& s = *in.snapshot;
   const VirtualScan& scan = s.scan;
   const int beams = static_cast<int>(scan.range_m.size());
@@ -130,7 +131,8 @@ void DrawScans(const Canvas& c, ImDrawList* dl, const DashboardInput& in, const 
   // The merged scan's outline, each beam in the colour of the source that won it.
   for (int i = 0; i < beams; ++i) {
     if (!std::isfinite(scan.range_m[i])) continue;
-    const ImU32 colour = ToU32(SourceColor(scan.source[i]));
+    const bool blocked = i < static_cast<int>(scan.degraded.size()) && scan.degraded[i];
+    const ImU32 colour = ToU32(blocked ? kStaleColor : SourceColor(scan.source[i]));
     const cv::Point2d a = BeamPoint(laser, scan, i, scan.range_m[i]);
     if (i + 1 < beams && std::isfinite(scan.range_m[i + 1]) &&
         std::abs(scan.range_m[i + 1] - scan.range_m[i]) < 0.1f) {
@@ -139,22 +141,25 @@ void DrawScans(const Canvas& c, ImDrawList* dl, const DashboardInput& in, const 
     }
     dl->AddCircleFilled(c.ToScreen(a.x, a.y), 2.5f, colour);
   }
-  // The laser's own points and each camera's obstacle beams.
+  // The laser's own points and each camera's obstacle beams, grey while the source is not in use.
+  auto in_use = [&](int source) { return health.sources[source].state == SourceState::kOk; };
+  const ImU32 laser_colour =
+      in_use(engine::kLaserSource) ? IM_COL32(255, 255, 255, 255) : ToU32(kStaleColor);
   for (int i = 0; i < beams && i < static_cast<int>(scan.laser_range_m.size()); ++i) {
     if (!std::isfinite(scan.laser_range_m[i])) continue;
     const cv::Point2d p = BeamPoint(laser, scan, i, scan.laser_range_m[i]);
-    dl->AddCircleFilled(c.ToScreen(p.x, p.y), 1.5f, IM_COL32(255, 255, 255, 255));
+    dl->AddCircleFilled(c.ToScreen(p.x, p.y), 1.5f, laser_colour);
   }
   for (int cam = 0; cam < engine::kCameraCount; ++cam) {
     const std::vector<float>& ranges = s.results[cam].beam_range_m;
+    const ImU32 colour = ToU32(in_use(cam) ? CameraColor(cam) : kStaleColor);
     for (int i = 0; i < beams && i < static_cast<int>(ranges.size()); ++i) {
       if (!std::isfinite(ranges[i])) continue;
       const ImVec2 p = [&] {
         const cv::Point2d m = BeamPoint(laser, scan, i, ranges[i]);
         return c.ToScreen(m.x, m.y);
       }();
-      dl->AddRect(ImVec2(p.x - 2.0f, p.y - 2.0f), ImVec2(p.x + 2.0f, p.y + 2.0f),
-                  ToU32(CameraColor(cam)));
+      dl->AddRect(ImVec2(p.x - 2.0f, p.y - 2.0f), ImVec2(p.x + 2.0f, p.y + 2.0f), colour);
     }
   }
   // The simulator's ground truth: the nearest real hazard per beam.
@@ -178,12 +183,13 @@ void DrawKey(const DashboardInput& in) {
     Swatch(CameraColor(i), label.c_str());
   }
   Swatch(kTruthColor, "simulator's hazards (x)");
+  Swatch(kStaleColor, "source not in use / blocked placeholder");
   ImGui::EndGroup();
 }
 
 }  // namespace
 
-void DrawTopDownPanel(const DashboardInput& in, const ViewState& view) {
+void DrawTopDownPanel(const DashboardInput& in, const ViewState& view, const HealthModel& health) {
   Canvas c;
   c.p0 = ImGui::GetCursorScreenPos();
   c.size = ImGui::GetContentRegionAvail();
@@ -202,7 +208,7 @@ void DrawTopDownPanel(const DashboardInput& in, const ViewState& view) {
   DrawGrid(c, dl, laser);
   DrawRobot(c, dl, in, laser);
   if (in.snapshot->valid) {
-    DrawScans(c, dl, in, laser);
+    DrawScans(c, dl, in, laser, health);
     DrawDetectionDistance(c, dl, in);
   }
   dl->PopClipRect();

@@ -11,7 +11,12 @@ namespace {
 CycleSlot Slot(uint64_t cycle, float distance_m, bool left_ok = true) {
   CycleSlot s;
   s.cycle = cycle;
+  const int64_t stamp_ns = static_cast<int64_t>(cycle) * 100'000'000;  // 10 Hz, sensor clock
+  s.timing.laser_stamp_ns = stamp_ns;
+  s.laser.stamp_ns = stamp_ns;
   for (int i = 0; i < kCameraCount; ++i) {
+    s.timing.camera[i].exposure_start_ns = stamp_ns;
+    s.frames[i].exposure_start_ns = stamp_ns;
     s.frames[i].distance_m = cv::Mat_<float>(2, 3, distance_m);
     s.frames[i].amplitude = cv::Mat_<float>(2, 3, 100.0f);
     s.frames[i].intensity = cv::Mat_<float>(2, 3, 200.0f);
@@ -22,6 +27,7 @@ CycleSlot Slot(uint64_t cycle, float distance_m, bool left_ok = true) {
     s.frame_ok[i] = true;
   }
   s.frame_ok[0] = left_ok;
+  if (!left_ok) s.frame_fault[0] = nodes::InputFault::kFrozen;
   s.laser.ranges_m = {1.0f, 2.0f, 3.0f};
   s.laser_ok = true;
   s.truth.valid = true;
@@ -72,6 +78,18 @@ TEST(LatestSnapshotSinkTest, WhatTheViewerHoldsDoesNotChangeUntilItAsksAgain) {
   EXPECT_EQ(sink.Latest().cycle, 5u);
 }
 
+TEST(LatestSnapshotSinkTest, SaysWhyASourcesInputWasNotUsedAndHowOldItsDataIs) {
+  LatestSnapshotSink sink;
+  sink.Consume(Slot(0, 0.5f));
+  sink.Consume(Slot(1, 0.5f, /*left_ok=*/false));
+  const CycleSnapshot& s = sink.Latest();
+  EXPECT_FALSE(s.sources[0].used);
+  EXPECT_EQ(s.sources[0].fault, nodes::InputFault::kFrozen);
+  EXPECT_EQ(s.sources[0].expected_stamp_ns - s.sources[0].last_ok_stamp_ns, 100'000'000);
+  EXPECT_TRUE(s.sources[1].used);
+  EXPECT_EQ(s.sources[1].fault, nodes::InputFault::kOk);
+}
+
 TEST(LatestSnapshotSinkTest, CountsDeliveriesAndFailuresPerSource) {
   LatestSnapshotSink sink;
   sink.Consume(Slot(0, 0.5f));
@@ -81,9 +99,13 @@ TEST(LatestSnapshotSinkTest, CountsDeliveriesAndFailuresPerSource) {
   EXPECT_EQ(s.sources[0].delivered, 2u);
   EXPECT_EQ(s.sources[0].failed, 1u);
   EXPECT_EQ(s.sources[0].last_ok_wall_ns, 300'000'000);
+  EXPECT_EQ(s.sources[0].last_ok_stamp_ns, 200'000'000);
+  EXPECT_EQ(s.sources[0].expected_stamp_ns, 200'000'000);
+  EXPECT_TRUE(s.sources[0].used);
   EXPECT_EQ(s.sources[1].delivered, 3u);
   EXPECT_EQ(s.sources[kLaserSource].delivered, 3u);
-  EXPECT_NEAR(s.sources[1].rate_hz, 10.0, 1e-9);
+  EXPECT_NEAR(s.sources[1].rate_hz, 10.0, 1e-9);  // from the sensor's stamps
+  EXPECT_NEAR(s.sources[0].rate_hz, 5.0, 1e-9);   // usable at 0 and 0.2 s only
   EXPECT_NEAR(s.cycle_rate_hz, 10.0, 1e-9);
   EXPECT_EQ(sink.latency().count, 3u);
   EXPECT_NEAR(sink.latency().p50_s, 0.1, 0.001);

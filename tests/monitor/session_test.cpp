@@ -12,11 +12,13 @@
 #include <gtest/gtest.h>
 
 #include "engine/config.h"
+#include "monitor/preset_options.h"
 
 namespace tofguard::monitor {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::IsEmpty;
 
 // Polls until `done` holds, at most 10 s.
 template <typename Done>
@@ -76,6 +78,21 @@ TEST(CarryOutTest, AppliesValidOptionsAndReportsInvalidOnes) {
   CarryOut(apply, &session, &runner, &controls);
   EXPECT_FALSE(controls.message_is_error) << controls.message;
   EXPECT_DOUBLE_EQ(session.engine().processing_options().floor.threshold, 0.1);
+}
+
+TEST(CarryOutTest, APresetIsAppliedThroughTheEnginesValidatedSwap) {
+  Session session(Fast());
+  EngineRunner runner(&session.engine(), 0, 1, true);
+  ControlsState controls;
+  for (const char* preset : {"C", "A"}) {  // A's floor calibration: the session has the models
+    DashboardActions apply;
+    apply.apply = PresetRobot(session.config(), preset).processing;
+    CarryOut(apply, &session, &runner, &controls);
+    EXPECT_FALSE(controls.message_is_error) << preset << ": " << controls.message;
+    EXPECT_THAT(DifferingOptions(session.engine().processing_options(), *apply.apply), IsEmpty())
+        << preset;
+  }
+  EXPECT_EQ(session.engine().processing_options().floor_method[0], nodes::FloorMethod::kCalibrated);
 }
 
 TEST(CarryOutTest, SavedOptionsLoadBackInTheEngineConfigFormat) {

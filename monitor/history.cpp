@@ -1,0 +1,41 @@
+#include "monitor/history.h"
+
+#include <cmath>
+#include <utility>
+
+namespace tofguard::monitor {
+
+namespace {
+
+template <size_t... I>
+std::array<RollingSeries, sizeof...(I)> MakeSeries(size_t capacity, std::index_sequence<I...>) {
+  return {((void)I, RollingSeries(capacity))...};
+}
+
+}  // namespace
+
+HistorySeries::HistorySeries(size_t capacity)
+    : cycle_rate_hz(capacity),
+      latency_ms(capacity),
+      max_speed_mps(capacity),
+      step_us(MakeSeries(capacity, std::make_index_sequence<engine::kStepTimeCount>())) {}
+
+size_t MonitorHistory::CapacityFor(double rate_hz) {
+  return static_cast<size_t>(std::ceil(kHistorySeconds * rate_hz)) + 1;
+}
+
+void MonitorHistory::Record(const engine::CycleSnapshot& s, double rate_hz) {
+  if (!s.valid || s.seq == last_seq_) return;
+  last_seq_ = s.seq;
+  if (!series_) series_.emplace(CapacityFor(rate_hz));
+  // The sensor clock: evenly spaced at the robot's rate, whatever the GUI's frame rate.
+  const double t_s = s.timing.start_ns * 1e-9;
+  series_->cycle_rate_hz.Add(t_s, static_cast<float>(s.cycle_rate_hz));
+  series_->latency_ms.Add(t_s, static_cast<float>(s.latency_s * 1e3));
+  series_->max_speed_mps.Add(t_s, static_cast<float>(s.scan.max_speed_mps));
+  for (int k = 0; k < engine::kStepTimeCount; ++k) {
+    series_->step_us[k].Add(t_s, static_cast<float>(s.step_ns[k] * 1e-3));
+  }
+}
+
+}  // namespace tofguard::monitor

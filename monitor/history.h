@@ -1,0 +1,41 @@
+// What the rolling plots show: per finished cycle its cycle rate, end-to-end latency, the speed
+// governor's max speed and each step's time, over the last kHistorySeconds at the robot's rate
+// (fixed memory: the rings are sized once, on the first cycle). Fed from the snapshots the GUI
+// sees (a cycle the GUI skipped is not recorded). Not thread-safe (the GUI thread's).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+
+#include "engine/engine.h"
+#include "engine/latest_snapshot_sink.h"
+#include "monitor/rolling_series.h"
+
+namespace tofguard::monitor {
+
+inline constexpr double kHistorySeconds = 60.0;
+
+struct HistorySeries {
+  explicit HistorySeries(size_t capacity);
+  RollingSeries cycle_rate_hz;
+  RollingSeries latency_ms;
+  RollingSeries max_speed_mps;
+  std::array<RollingSeries, engine::kStepTimeCount> step_us;
+};
+
+class MonitorHistory {
+ public:
+  // Samples kept per series for a robot cycling at `rate_hz`: kHistorySeconds of cycles.
+  static size_t CapacityFor(double rate_hz);
+  // Records `snapshot` unless it is invalid or already recorded (same seq).
+  void Record(const engine::CycleSnapshot& snapshot, double rate_hz);
+  // Nothing recorded yet: no series.
+  const HistorySeries* series() const { return series_ ? &*series_ : nullptr; }
+
+ private:
+  std::optional<HistorySeries> series_;
+  uint64_t last_seq_ = 0;
+};
+
+}  // namespace tofguard::monitor

@@ -1,0 +1,67 @@
+#include "monitor/source_health.h"
+
+#include <algorithm>
+
+namespace tofguard::monitor {
+
+const char* SourceStateName(SourceState state) {
+  switch (state) {
+    case SourceState::kOk:
+      return "ok";
+    case SourceState::kRefused:
+      return "refused";
+    case SourceState::kStale:
+      return "stale";
+  }
+  return "?";
+}
+
+namespace {
+
+SourceStatus Status(const engine::SourceHealth& h, double rate_hz, double extra_age_s) {
+  SourceStatus s;
+  s.ever_delivered = h.delivered > 0;
+  s.rate_hz = h.rate_hz;
+  s.expected_rate_hz = rate_hz;
+  s.drops = h.failed;
+  s.age_s = extra_age_s;
+  if (s.ever_delivered) {
+    s.age_s += std::max<int64_t>(0, h.expected_stamp_ns - h.last_ok_stamp_ns) * 1e-9;
+  }
+  const std::string why = h.used                              ? ""
+                          : h.fault != nodes::InputFault::kOk ? nodes::InputFaultName(h.fault)
+                                                              : "processing step failed";
+  if (!s.ever_delivered) {
+    s.state = SourceState::kStale;
+    s.reason = why.empty() ? "never delivered" : "never delivered (" + why + ")";
+  } else if (s.age_s > kStalePeriods / rate_hz) {
+    s.state = SourceState::kStale;
+    s.reason = why.empty() ? "no new cycle" : why;
+  } else if (!h.used) {
+    s.state = SourceState::kRefused;
+    s.reason = why;
+  } else {
+    s.state = SourceState::kOk;
+  }
+  return s;
+}
+
+}  // namespace
+
+HealthModel ComputeHealth(const engine::CycleSnapshot& snapshot, double rate_hz,
+                          double extra_age_s) {
+  HealthModel m;
+  m.valid = snapshot.valid;
+  if (!snapshot.valid) return m;
+  for (int i = 0; i <= engine::kCameraCount; ++i) {
+    m.sources[i] = Status(snapshot.sources[i], rate_hz, extra_age_s);
+  }
+  const VirtualScan& scan = snapshot.scan;
+  m.degraded = scan.degraded_any;
+  m.degraded_beams = static_cast<int>(std::count(scan.degraded.begin(), scan.degraded.end(), 1));
+  m.sources_out = scan.sources_out;
+  m.max_speed_mps = scan.max_speed_mps;
+  return m;
+}
+
+}  // namespace tofguard::monitor
