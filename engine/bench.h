@@ -3,12 +3,26 @@
 // thread count runs warm-up cycles, then `repeats` timed runs, and reports the median run.
 #pragma once
 
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 namespace tofguard::engine {
+
+struct CycleSnapshot;
+struct RobotConfig;
+
+// What a viewer does with each new snapshot it takes: the monitor's per-frame work, for the
+// monitor-attached bench. Called from the viewer's thread only.
+class SnapshotViewer {
+ public:
+  virtual ~SnapshotViewer() = default;
+  virtual void View(const CycleSnapshot& snapshot) = 0;
+};
+using SnapshotViewerFactory = std::function<std::unique_ptr<SnapshotViewer>(const RobotConfig&)>;
 
 struct BenchOptions {
   std::string config_path;  // "" = embedded default robot
@@ -21,6 +35,12 @@ struct BenchOptions {
   int repeats = 3;
   int frames = 8;  // distinct pre-rendered frames per camera
   std::string json_path;
+  // Also measure every point with the monitor attached: a LatestSnapshotSink on the engine and a
+  // viewer thread taking the newest snapshot viewer_hz times a second and handing it, when new,
+  // to a viewer made by `viewer` (none: the take alone). Runs alternate with the headless ones.
+  bool monitor = false;
+  double viewer_hz = 60.0;
+  SnapshotViewerFactory viewer;
 };
 
 struct BenchResult {
@@ -33,6 +53,8 @@ struct BenchResult {
   double latency_p50_ms = 0.0;
   double latency_p99_ms = 0.0;
   double allocations_per_cycle = -1.0;  // -1 = not counted in this build
+  bool monitor = false;                 // measured with the monitor attached
+  uint64_t viewer_frames = 0;           // monitor: new snapshots the viewer took (median run)
 };
 
 std::vector<BenchResult> RunBench(const BenchOptions& options);

@@ -7,10 +7,11 @@
 #include <CLI/CLI.hpp>
 
 #include "engine/bench.h"
-#include "engine/robot_options.h"
 #include "engine/evaluate.h"
+#include "engine/robot_options.h"
 #include "engine/run.h"
 #include "engine/yaml_reader.h"
+#include "monitor/bench_viewer.h"
 #include "monitor/commands.h"
 
 namespace {
@@ -101,6 +102,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 101))
       ->capture_default_str();
   bench_cmd->add_option("--json", bench.json_path, "Write the results as JSON to FILE");
+  bench_cmd->add_flag("--monitor", bench.monitor,
+                      "Also measure with the monitor's snapshot sink and a 60 Hz viewer attached");
+  bench.viewer = tofguard::monitor::MakeMonitorViewer;
 
   tofguard::engine::CalibrateFloorOptions calibrate;
   CLI::App* calibrate_cmd = app.add_subcommand(

@@ -1,0 +1,16 @@
+// The monitor's per-snapshot CPU work without a window, for `tofguard bench --monitor`: what
+// the GUI does with each new snapshot before OpenGL sees it (the camera images coloured and
+// turned upright, the health model, the rolling plots' history). The texture upload and the
+// drawing are not included: they need a GL context and run on the GUI thread, not the engine's.
+#pragma once
+
+#include <memory>
+
+#include "engine/bench.h"
+#include "engine/config.h"
+
+namespace tofguard::monitor {
+
+std::unique_ptr<engine::SnapshotViewer> MakeMonitorViewer(const engine::RobotConfig& config);
+
+}  // namespace tofguard::monitor
