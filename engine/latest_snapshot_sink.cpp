@@ -89,8 +89,8 @@ double LatestSnapshotSink::RateWindow::RateHz() const {
   return newest > oldest ? (n - 1) * 1e9 / static_cast<double>(newest - oldest) : 0.0;
 }
 
-LatestSnapshotSink::LatestSnapshotSink()
-    : writing_(&buffers_[0]), reading_(&buffers_[1]), ready_(&buffers_[2]) {}
+LatestSnapshotSink::LatestSnapshotSink(uint64_t first_seq)
+    : writing_(&buffers_[0]), reading_(&buffers_[1]), ready_(&buffers_[2]), delivered_(first_seq) {}
 
 void LatestSnapshotSink::Consume(const CycleSlot& slot) {
   const int64_t now = slot.out_wall_ns;

@@ -62,7 +62,8 @@ void CopyCycle(const CycleSlot& slot, CycleSnapshot* out);
 
 class LatestSnapshotSink : public ScanSink {
  public:
-  LatestSnapshotSink();
+  // seq of the first cycle delivered is first_seq + 1.
+  explicit LatestSnapshotSink(uint64_t first_seq = 0);
   LatestSnapshotSink(const LatestSnapshotSink&) = delete;
   LatestSnapshotSink& operator=(const LatestSnapshotSink&) = delete;
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "engine/yaml_reader.h"
@@ -219,6 +220,21 @@ DashboardActions DrawControlsPanel(const DashboardInput& in, ControlsState* c,
         display->depth_max_m = range[1];
       }
       SliderDouble("top-down range", &display->top_down_range_m, 0.5, 8.0, "%.1f m");
+      // The simulated scene: choosing one restarts the sensors and the engine between cycles.
+      auto scene_name = [](const std::string& path) {
+        return path.empty() ? std::string("default (embedded)")
+                            : std::filesystem::path(path).stem().string();
+      };
+      ImGui::BeginDisabled(!in.interactive);
+      if (ImGui::BeginCombo("scene", scene_name(in.scene).c_str())) {
+        for (const std::string& path : in.scenes) {
+          if (ImGui::Selectable(scene_name(path).c_str(), path == in.scene) && path != in.scene) {
+            actions.scene = path;
+          }
+        }
+        ImGui::EndCombo();
+      }
+      ImGui::EndDisabled();
       ImGui::EndTabItem();
     }
     if (ImGui::BeginTabItem("Processing")) {

@@ -40,6 +40,8 @@ struct DashboardInput {
   bool finished = false;                     // the engine ran all its cycles
   engine::ProcessingOptions engine_options;  // in force in the engine now
   std::vector<std::string> step_names;       // of CycleSnapshot::step_ns (Engine::StepNames())
+  std::vector<std::string> scenes;  // scene files to choose from ("" = the embedded default)
+  std::string scene;                // the one running
 };
 
 enum class CameraImage { kDepth = 0, kUncertainty = 1, kClasses = 2 };
@@ -127,6 +129,7 @@ struct DashboardActions {
   std::optional<engine::ProcessingOptions> apply;  // validated by the engine when applied
   bool save_options = false;                       // controls.edit to controls.options_path
   bool load_options = false;                       // from controls.options_path into edit
+  std::optional<std::string> scene;                // restart the simulated sensors in this scene
   bool commit_floor = false;  // the wizard's models into the engine and controls.floor_model_path
 };
 

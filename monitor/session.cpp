@@ -1,6 +1,7 @@
 #include "monitor/session.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <string>
@@ -10,10 +11,39 @@
 
 namespace tofguard::monitor {
 
+namespace {
+
+// The scenes offered in the monitor: the *.yaml files beside the run's scene (config/scenes for
+// the embedded default, if the working directory has it), sorted, with the run's own first.
+std::vector<std::string> SceneChoices(const std::string& scene_path) {
+  std::vector<std::string> scenes;
+  const std::filesystem::path dir = scene_path.empty()
+                                        ? std::filesystem::path("config/scenes")
+                                        : std::filesystem::path(scene_path).parent_path();
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
+    if (entry.path().extension() == ".yaml" && entry.path() != scene_path) {
+      scenes.push_back(entry.path().string());
+    }
+  }
+  std::sort(scenes.begin(), scenes.end());
+  scenes.insert(scenes.begin(), scene_path);
+  return scenes;
+}
+
+}  // namespace
+
 Session::Session(const engine::RunOptions& options)
-    : config_(engine::LoadCommandConfig(options.config_path, options.preset, options.overrides)),
+    : options_(options),
+      config_(engine::LoadCommandConfig(options.config_path, options.preset, options.overrides)),
       view_(MakeRobotView(config_)),
-      robot_(engine::MakeSimulatedRobot(config_, engine::LoadScene(options.scene_path))) {
+      scenes_(SceneChoices(options.scene_path)) {
+  Build(options.scene_path, nullptr);
+}
+
+void Session::Build(const std::string& scene_path, const engine::ProcessingOptions* options) {
+  // Everything new first, so that a scene that fails to load leaves the session as it was.
+  engine::SimulatedRobot robot = engine::MakeSimulatedRobot(config_, engine::LoadScene(scene_path));
   // Floor models as `run` prepares them (loaded from the configured file, else calibrated on the
   // scene's free floor), for both cameras whatever their floor test, so that the operator can
   // switch a camera to "calibrated" (or apply a preset that uses it) while running.
@@ -21,12 +51,25 @@ Session::Session(const engine::RunOptions& options)
   calibrated.processing.floor_method.fill(nodes::FloorMethod::kCalibrated);
   std::string floor_note;
   const std::optional<engine::FloorModels> floor_models =
-      engine::PrepareFloorModels(calibrated, *robot_.scene, &floor_note);
-  engine_ = std::make_unique<engine::Engine>(config_, robot_.sensors(),
-                                             engine::RunSettings{options.threads, options.realtime},
-                                             floor_models ? &*floor_models : nullptr);
-  engine_->AddSink(&sink_);
+      engine::PrepareFloorModels(calibrated, *robot.scene, &floor_note);
+  // Its snapshots go on numbering after the last sink's, so that the viewer sees them as new.
+  auto sink = std::make_unique<engine::LatestSnapshotSink>(sink_ ? sink_->Latest().seq : 0);
+  auto engine = std::make_unique<engine::Engine>(
+      config_, robot.sensors(), engine::RunSettings{options_.threads, options_.realtime},
+      floor_models ? &*floor_models : nullptr);
+  engine->AddSink(sink.get());
+  if (options != nullptr) engine->SetProcessingOptions(*options);
+  engine_.reset();  // before the sensors and the sink it uses
+  robot_ = std::move(robot);
+  sink_ = std::move(sink);
+  engine_ = std::move(engine);
   step_names_ = engine_->StepNames();
+  scene_path_ = scene_path;
+}
+
+void Session::SwitchScene(const std::string& scene_path) {
+  const engine::ProcessingOptions options = engine_->processing_options();
+  Build(scene_path, &options);
 }
 
 DashboardInput Session::Input(const engine::CycleSnapshot& snapshot) const {
@@ -34,11 +77,13 @@ DashboardInput Session::Input(const engine::CycleSnapshot& snapshot) const {
   in.snapshot = &snapshot;
   in.config = &config_;
   in.robot = &view_;
-  in.latency = sink_.latency();
+  in.latency = sink_->latency();
   in.engine_dropped = engine_->live().dropped.load();
   in.now_wall_ns = engine::SteadyNowNs();
   in.engine_options = engine_->processing_options();
   in.step_names = step_names_;
+  in.scenes = scenes_;
+  in.scene = scene_path_;
   return in;
 }
 
@@ -51,6 +96,17 @@ EngineRunner::EngineRunner(engine::Engine* engine, uint64_t max_cycles, uint64_t
       thread_([this] { Loop(); }) {}
 
 EngineRunner::~EngineRunner() { Stop(); }
+
+void EngineRunner::Restart(engine::Engine* engine) {
+  Stop();
+  std::lock_guard<std::mutex> lock(mutex_);
+  engine_ = engine;
+  stop_ = false;
+  steps_ = 0;
+  finished_.store(false);
+  cycles_run_.store(0);
+  thread_ = std::thread([this] { Loop(); });
+}
 
 void EngineRunner::SetPaused(bool paused) {
   {
@@ -133,6 +189,19 @@ void CarryOut(const DashboardActions& actions, Session* session, EngineRunner* r
     } else {
       tell(controls->options_path + ": cannot write", true);
     }
+  }
+  if (actions.scene) {
+    runner->Stop();
+    try {
+      session->SwitchScene(*actions.scene);
+      tell("scene " +
+               (actions.scene->empty() ? std::string("default (embedded)") : *actions.scene) +
+               ": sensors and engine restarted, options kept",
+           false);
+    } catch (const ConfigError& e) {
+      tell(e.what(), true);
+    }
+    runner->Restart(&session->engine());
   }
   if (actions.commit_floor && controls->wizard) {
     const std::string problem =

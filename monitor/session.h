@@ -27,18 +27,31 @@ class Session {
   explicit Session(const engine::RunOptions& options);
 
   engine::Engine& engine() { return *engine_; }
-  engine::LatestSnapshotSink& sink() { return sink_; }
+  engine::LatestSnapshotSink& sink() { return *sink_; }
   const engine::RobotConfig& config() const { return config_; }
   const RobotView& robot_view() const { return view_; }
 
   // A dashboard input for `snapshot` (which must outlive it), with the engine's live figures.
   DashboardInput Input(const engine::CycleSnapshot& snapshot) const;
 
+  // Restarts the simulated sensors in scene `scene_path` ("" = the embedded default) with a new
+  // engine and sink, keeping the engine's processing options (floor models are prepared anew,
+  // on the new scene's free floor). The engine must not be running (stop its EngineRunner
+  // first); engine() and sink() change, and references from before are invalid. Throws
+  // ConfigError for a bad scene, leaving the session as it was.
+  void SwitchScene(const std::string& scene_path);
+  const std::string& scene_path() const { return scene_path_; }
+
  private:
+  void Build(const std::string& scene_path, const engine::ProcessingOptions* options);
+
+  engine::RunOptions options_;
   engine::RobotConfig config_;
   RobotView view_;
+  std::vector<std::string> scenes_;
+  std::string scene_path_;
   engine::SimulatedRobot robot_;
-  engine::LatestSnapshotSink sink_;
+  std::unique_ptr<engine::LatestSnapshotSink> sink_;
   std::unique_ptr<engine::Engine> engine_;  // stops before the sensors and sink go
   std::vector<std::string> step_names_;
 };
@@ -62,6 +75,9 @@ class EngineRunner {
   void Step();
   // Lets the cycle in progress finish and joins the thread.
   void Stop();
+  // After Stop(): runs `engine` from its next cycle, as if new (cycles_run() from 0), paused
+  // if it was.
+  void Restart(engine::Engine* engine);
   bool finished() const { return finished_.load(); }
   uint64_t cycles_run() const { return cycles_run_.load(); }
 

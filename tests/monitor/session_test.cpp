@@ -95,6 +95,43 @@ TEST(CarryOutTest, APresetIsAppliedThroughTheEnginesValidatedSwap) {
   EXPECT_EQ(session.engine().processing_options().floor_method[0], nodes::FloorMethod::kCalibrated);
 }
 
+TEST(CarryOutTest, ASceneSwitchRestartsTheSensorsAndKeepsTheOptions) {
+  Session session(Fast());
+  EngineRunner runner(&session.engine(), 0, 1, /*start_paused=*/true);
+  runner.Step();
+  ASSERT_TRUE(Eventually([&] { return runner.cycles_run() == 1; }));
+  const uint64_t seen = session.sink().Latest().seq;
+  ControlsState controls;
+  DashboardActions apply;
+  engine::ProcessingOptions options = session.engine().processing_options();
+  options.floor.threshold = 0.11;
+  apply.apply = options;
+  CarryOut(apply, &session, &runner, &controls);
+
+  DashboardActions bad;
+  bad.scene = "/nonexistent/scene.yaml";
+  CarryOut(bad, &session, &runner, &controls);
+  EXPECT_TRUE(controls.message_is_error);
+  EXPECT_THAT(controls.message, HasSubstr("/nonexistent/scene.yaml"));
+  EXPECT_EQ(session.scene_path(), Fast().scene_path) << "the old scene goes on";
+
+  DashboardActions scene;
+  scene.scene = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/default.yaml";
+  CarryOut(scene, &session, &runner, &controls);
+  EXPECT_FALSE(controls.message_is_error) << controls.message;
+  EXPECT_EQ(session.scene_path(), *scene.scene);
+  EXPECT_TRUE(runner.paused());
+  runner.Step();
+  ASSERT_TRUE(Eventually([&] { return runner.cycles_run() == 1; }));
+  const engine::CycleSnapshot& s = session.sink().Latest();
+  EXPECT_TRUE(s.valid);
+  EXPECT_EQ(s.cycle, 0u) << "a new run";
+  EXPECT_GT(s.seq, seen) << "numbered after the old sink's, so the viewer sees it as new";
+  EXPECT_DOUBLE_EQ(session.engine().processing_options().floor.threshold, 0.11);
+  // The default scene's cube stands in the left camera's view; the flat floor had nothing.
+  EXPECT_GT(s.results[0].class_count[static_cast<int>(PixelClass::kObstacle)], 300);
+}
+
 TEST(CarryOutTest, SavedOptionsLoadBackInTheEngineConfigFormat) {
   Session session(Fast());
   EngineRunner runner(&session.engine(), 0, 1, true);
