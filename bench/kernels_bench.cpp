@@ -14,6 +14,8 @@
 #include "engine/robot_model.h"
 #include "engine/types.h"
 #include "nodes/floor_simple.h"
+#include "nodes/floor_slope.h"
+#include "nodes/flying_pixels.h"
 #include "nodes/merge.h"
 #include "nodes/projection.h"
 #include "nodes/smoothing.h"
@@ -140,6 +142,45 @@ void BM_ClassifyFloorSimple(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * Pixels(state));
 }
 BENCHMARK(BM_ClassifyFloorSimple)->Apply(Resolutions);
+
+// The slope test's second pass on the window test's classes. Arg 2 = 1: every pixel reads 8 %
+// short (the worst case: each is an obstacle candidate whose surface must be fitted, as on a
+// ramp filling the view); 0: the synthetic frame above (5 % of the pixels a box).
+void BM_AcceptDrivableInclines(benchmark::State& state) {
+  Frame f = MakeFrame(state.range(0), state.range(1));
+  if (state.range(2) == 1) f.distance_m = f.geometry.floor_range_m * 0.92f;
+  cv::Mat_<uint8_t> window;
+  const std::array<int, kPixelClassCount> window_count =
+      ClassifyFloorSimple(f.distance_m, f.dl_m, f.geometry.floor_range_m, {}, {}, &window);
+  std::array<int, kPixelClassCount> count{};
+  const uint64_t allocations = engine::AllocationCount();
+  for (auto _ : state) {
+    window.copyTo(f.classes);
+    count = window_count;
+    AcceptDrivableInclines(f.distance_m, f.dl_m, f.geometry, f.geometry.floor_range_m, {}, 0.4,
+                           &f.classes, &count);
+    benchmark::DoNotOptimize(count);
+    benchmark::ClobberMemory();
+  }
+  ReportAllocations(state, allocations);
+  state.counters["candidates_pct"] = 100.0 * window_count[3] / Pixels(state);
+  state.SetItemsProcessed(state.iterations() * Pixels(state));
+}
+BENCHMARK(BM_AcceptDrivableInclines)->Args({64, 48, 0})->Args({64, 48, 1})->Args({640, 480, 1});
+
+void BM_RejectFlyingPixels(benchmark::State& state) {
+  Frame f = MakeFrame(state.range(0), state.range(1));
+  FlyingPixelOptions options;
+  options.enabled = true;
+  const uint64_t allocations = engine::AllocationCount();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(RejectFlyingPixels(f.distance_m, options, &f.dl_m));
+    benchmark::ClobberMemory();
+  }
+  ReportAllocations(state, allocations);
+  state.SetItemsProcessed(state.iterations() * Pixels(state));
+}
+BENCHMARK(BM_RejectFlyingPixels)->Apply(Resolutions);
 
 void BM_ProjectToBeams(benchmark::State& state) {
   Frame f = MakeFrame(state.range(0), state.range(1));

@@ -97,6 +97,14 @@ ProcessingOptions ReadProcessing(YamlMap m) {
     u.Finish();
   }
   {
+    YamlMap fp = m.Map("flying_pixels");
+    p.flying_pixels.enabled = fp.Bool("enabled", p.flying_pixels.enabled);
+    p.flying_pixels.jump_fraction =
+        fp.Double("jump_fraction", p.flying_pixels.jump_fraction,
+                  nodes::FlyingPixelOptions::kMinJump, nodes::FlyingPixelOptions::kMaxJump);
+    fp.Finish();
+  }
+  {
     YamlMap f = m.Map("floor");
     if (f.Has("method")) {
       // One method for both cameras, or a list with one per camera.
@@ -113,7 +121,7 @@ ProcessingOptions ReadProcessing(YamlMap m) {
       }
       for (int i = 0; i < kCameraCount; ++i) {
         if (!nodes::ParseFloorMethod(names[i], &p.floor_method[i])) {
-          f.Fail("method", "expected simple, calibrated or ransac, got '" + names[i] + "'");
+          f.Fail("method", "expected simple, calibrated, ransac or slope, got '" + names[i] + "'");
         }
       }
     }
@@ -145,12 +153,33 @@ ProcessingOptions ReadProcessing(YamlMap m) {
       r.seed = static_cast<uint64_t>(rm.Int("seed", static_cast<int>(r.seed), 0, 1 << 30));
       rm.Finish();
     }
+    {
+      using S = nodes::SlopeFloorOptions;
+      S& sl = p.slope;
+      YamlMap sm = f.Map("slope");
+      sl.max_incline_deg = sm.Double("max_incline_deg", sl.max_incline_deg, 0.0, S::kMaxInclineDeg);
+      sl.max_tilt_deg = sm.Double("max_tilt_deg", sl.max_tilt_deg, 0.0, S::kMaxTiltDeg);
+      sl.baseline_px = sm.Int("baseline_px", sl.baseline_px, 1, S::kMaxBaselinePx);
+      sl.height_tolerance_m = sm.Double("height_tolerance_m", sl.height_tolerance_m, 0.0, 0.5);
+      sm.Finish();
+    }
     f.Finish();
   }
   {
     YamlMap pr = m.Map("projection");
     p.projection.max_height_m = pr.Double("max_height_m", p.projection.max_height_m, 0.0, 5.0);
     pr.Finish();
+  }
+  {
+    using T = nodes::TemporalOptions;
+    YamlMap tm = m.Map("temporal");
+    p.temporal.confirm_cycles =
+        tm.Int("confirm_cycles", p.temporal.confirm_cycles, 1, T::kMaxConfirmCycles);
+    p.temporal.range_tolerance_m =
+        tm.Double("range_tolerance_m", p.temporal.range_tolerance_m, 0.0, 1.0);
+    p.temporal.beam_tolerance =
+        tm.Int("beam_tolerance", p.temporal.beam_tolerance, 0, T::kMaxBeamTolerance);
+    tm.Finish();
   }
   {
     YamlMap sp = m.Map("speed");
@@ -250,9 +279,10 @@ std::string EngineOptions::Validate() const {
 }
 
 std::string ProcessingOptions::Validate() const {
-  for (const std::string& problem : {smoothing.Validate(), uncertainty.Validate(), floor.Validate(),
-                                     ransac.Validate(), projection.Validate(), merge.Validate(),
-                                     speed.Validate()}) {
+  for (const std::string& problem :
+       {smoothing.Validate(), uncertainty.Validate(), flying_pixels.Validate(), floor.Validate(),
+        ransac.Validate(), slope.Validate(), projection.Validate(), temporal.Validate(),
+        merge.Validate(), speed.Validate()}) {
     if (!problem.empty()) return problem;
   }
   return "";
@@ -268,8 +298,8 @@ void ApplyOverride(YAML::Node root, const std::string& setting) {
   }
   std::string path = setting.substr(0, eq);
   const std::string value = setting.substr(eq + 1);
-  for (const char* step :
-       {"smoothing.", "uncertainty.", "floor.", "projection.", "merge.", "speed."}) {
+  for (const char* step : {"smoothing.", "uncertainty.", "flying_pixels.", "floor.", "projection.",
+                           "temporal.", "merge.", "speed."}) {
     if (path.rfind(step, 0) == 0) path = "processing." + path;
   }
   YAML::Node node = root;
@@ -486,6 +516,10 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   out << YAML::Key << "uncertainty" << YAML::Value << YAML::Flow << YAML::BeginMap;
   Pair(out, "threshold_m", p.uncertainty.threshold_m);
   out << YAML::EndMap;
+  out << YAML::Key << "flying_pixels" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  Pair(out, "enabled", p.flying_pixels.enabled);
+  Pair(out, "jump_fraction", p.flying_pixels.jump_fraction);
+  out << YAML::EndMap;
   out << YAML::Key << "floor" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "method" << YAML::Value;
   if (std::all_of(p.floor_method.begin(), p.floor_method.end(),
@@ -517,9 +551,23 @@ std::string RobotConfigYaml(const RobotConfig& c) {
     Pair(out, "seed", static_cast<int>(r.seed));
     out << YAML::EndMap;
   }
+  {
+    const nodes::SlopeFloorOptions& sl = p.slope;
+    out << YAML::Key << "slope" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    Pair(out, "max_incline_deg", sl.max_incline_deg);
+    Pair(out, "max_tilt_deg", sl.max_tilt_deg);
+    Pair(out, "baseline_px", sl.baseline_px);
+    Pair(out, "height_tolerance_m", sl.height_tolerance_m);
+    out << YAML::EndMap;
+  }
   out << YAML::EndMap;
   out << YAML::Key << "projection" << YAML::Value << YAML::Flow << YAML::BeginMap;
   Pair(out, "max_height_m", p.projection.max_height_m);
+  out << YAML::EndMap;
+  out << YAML::Key << "temporal" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  Pair(out, "confirm_cycles", p.temporal.confirm_cycles);
+  Pair(out, "range_tolerance_m", p.temporal.range_tolerance_m);
+  Pair(out, "beam_tolerance", p.temporal.beam_tolerance);
   out << YAML::EndMap;
   out << YAML::Key << "merge" << YAML::Value << YAML::Flow << YAML::BeginMap;
   Pair(out, "laser_blocked_range_m", p.merge.laser_blocked_range_m);

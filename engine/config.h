@@ -13,11 +13,13 @@
 #include "nodes/floor_calibration.h"
 #include "nodes/floor_classifier.h"
 #include "nodes/floor_simple.h"
+#include "nodes/flying_pixels.h"
 #include "nodes/input_check.h"
 #include "nodes/merge.h"
 #include "nodes/projection.h"
 #include "nodes/smoothing.h"
 #include "nodes/speed_governor.h"
+#include "nodes/temporal_confirm.h"
 #include "nodes/uncertainty.h"
 
 namespace tofguard::engine {
@@ -28,12 +30,17 @@ inline constexpr int kCameraCount = 2;
 struct ProcessingOptions {
   nodes::SmoothingOptions smoothing;
   nodes::UncertaintyOptions uncertainty;
+  // Applied after the dL step, on the raw distances: flying pixels become unreliable.
+  nodes::FlyingPixelOptions flying_pixels;
   nodes::FloorOptions floor;
   // The floor test per camera (config: processing.floor.method, one name for both cameras or a
   // list of one per camera).
   std::array<nodes::FloorMethod, kCameraCount> floor_method{};
   nodes::RansacFloorOptions ransac;  // config: processing.floor.ransac
+  nodes::SlopeFloorOptions slope;    // config: processing.floor.slope
   nodes::ProjectionOptions projection;
+  // Per camera, after the projection, in cycle order: one-cycle obstacle beams are dropped.
+  nodes::TemporalOptions temporal;
   nodes::MergeOptions merge;
   nodes::SpeedGovernorOptions speed;
 

@@ -16,11 +16,13 @@
 #include "engine/yaml_reader.h"
 #include "nodes/blocked_sector.h"
 #include "nodes/floor_classifier.h"
+#include "nodes/flying_pixels.h"
 #include "nodes/input_check.h"
 #include "nodes/merge.h"
 #include "nodes/projection.h"
 #include "nodes/smoothing.h"
 #include "nodes/speed_governor.h"
+#include "nodes/temporal_confirm.h"
 #include "nodes/uncertainty.h"
 
 namespace tofguard::engine {
@@ -78,6 +80,10 @@ struct Engine::Graph {
   std::unique_ptr<flow::broadcast_node<Tick>> trigger;
   std::array<std::unique_ptr<StepNode>, kCameraCount> acquire, uncertainty, smooth, classify,
       project;
+  // Per camera, the projected beams in cycle order into the temporal filter, which keeps state.
+  std::array<std::unique_ptr<flow::sequencer_node<Tick>>, kCameraCount> camera_order;
+  std::array<std::unique_ptr<StepNode>, kCameraCount> confirm;
+  std::array<nodes::BeamConfirmer, kCameraCount> confirmers;  // each touched by its serial node
   std::unique_ptr<StepNode> acquire_laser;
   std::unique_ptr<JoinNode> join;
   std::unique_ptr<flow::function_node<JoinNode::output_type, Tick>> merge;
@@ -224,6 +230,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
       NodeClock* t_smooth = gr.Clock("smooth " + cam);
       NodeClock* t_classify = gr.Clock("classify " + cam);
       NodeClock* t_project = gr.Clock("project " + cam);
+      NodeClock* t_confirm = gr.Clock("confirm " + cam);
 
       // The camera is a device: one acquisition at a time.
       gr.acquire[i] = std::make_unique<StepNode>(g, flow::serial, [this, i, t_acquire](Tick t) {
@@ -274,6 +281,8 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
               Guard(s, i, [&] {
                 nodes::ComputeUncertainty(s.frames[i].amplitude, s.frames[i].intensity,
                                           graph_->unambiguous_m[i], &s.results[i].dl_m);
+                nodes::RejectFlyingPixels(s.frames[i].distance_m, s.options.flying_pixels,
+                                          &s.results[i].dl_m);
               });
             }
             return t;
@@ -304,10 +313,10 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
                 // The sampler's stream: the same cycle and camera draw the same samples on any
                 // thread, so runs stay deterministic.
                 const uint64_t stream = s.cycle * 16 + static_cast<uint64_t>(i);
-                const nodes::FloorOutcome outcome =
-                    nodes::ClassifyFloor(s.options.floor_method[i], r.distance_m, r.dl_m, reference,
-                                         s.options.floor, s.options.ransac, s.options.uncertainty,
-                                         stream, &s.ransac_scratch[i], &r.classes);
+                const nodes::FloorOutcome outcome = nodes::ClassifyFloor(
+                    s.options.floor_method[i], r.distance_m, r.dl_m, reference, s.options.floor,
+                    s.options.ransac, s.options.slope, s.options.uncertainty, stream,
+                    &s.ransac_scratch[i], &r.classes);
                 r.class_count = outcome.class_count;
                 r.floor_fallback = outcome.fell_back;
                 s.floor_fit[i] = outcome.fit;
@@ -337,6 +346,24 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
         if (!s.frame_ok[i]) {
           // No frame is never free space: the camera's whole sector is blocked (SPEC §8).
           std::copy(graph_->blocked[i].begin(), graph_->blocked[i].end(), r.beam_range_m.begin());
+        }
+        return t;
+      });
+      gr.camera_order[i] = std::make_unique<flow::sequencer_node<Tick>>(
+          g, [](const Tick& t) { return static_cast<size_t>(t.seq); });
+      gr.confirmers[i] = nodes::BeamConfirmer(config.laser.beams);
+      // Stateful: one cycle at a time, in cycle order (the sequencer), so that the temporal
+      // filter's output does not depend on threads or scheduling.
+      gr.confirm[i] = std::make_unique<StepNode>(g, flow::serial, [this, i, t_confirm](Tick t) {
+        Timed timed(t_confirm);
+        CycleSlot& s = *t.slot;
+        CameraResult& r = s.results[i];
+        try {
+          graph_->confirmers[i].Process(s.options.temporal, r.source_failed, &r.beam_range_m);
+        } catch (const std::exception& e) {
+          // Unfiltered beams are the thesis's memoryless output: safe to pass on.
+          graph_->step_failures.fetch_add(1, std::memory_order_relaxed);
+          LogOnce(&graph_->logged_step_failure, std::string("confirm failed: ") + e.what());
         }
         return t;
       });
@@ -463,10 +490,12 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
       flow::make_edge(*gr.uncertainty[i], *gr.smooth[i]);
       flow::make_edge(*gr.smooth[i], *gr.classify[i]);
       flow::make_edge(*gr.classify[i], *gr.project[i]);
+      flow::make_edge(*gr.project[i], *gr.camera_order[i]);
+      flow::make_edge(*gr.camera_order[i], *gr.confirm[i]);
     }
     flow::make_edge(*gr.trigger, *gr.acquire_laser);
-    flow::make_edge(*gr.project[0], flow::input_port<0>(*gr.join));
-    flow::make_edge(*gr.project[1], flow::input_port<1>(*gr.join));
+    flow::make_edge(*gr.confirm[0], flow::input_port<0>(*gr.join));
+    flow::make_edge(*gr.confirm[1], flow::input_port<1>(*gr.join));
     flow::make_edge(*gr.acquire_laser, flow::input_port<2>(*gr.join));
     flow::make_edge(*gr.join, *gr.merge);
     flow::make_edge(*gr.merge, *gr.order);
@@ -508,10 +537,10 @@ void Engine::AddSink(ScanSink* sink) { sinks_.push_back(sink); }
 std::string Engine::CheckOptionsLocked(const ProcessingOptions& options) const {
   if (std::string problem = options.Validate(); !problem.empty()) return "processing: " + problem;
   for (int i = 0; i < kCameraCount; ++i) {
-    if (options.floor_method[i] == nodes::FloorMethod::kCalibrated && !current_floor_[i]) {
-      return "camera " + config_.cameras[i].name +
-             ": floor method 'calibrated' needs a floor model (floor_calibration.file, made "
-             "by tofguard calibrate-floor)";
+    if (nodes::NeedsFloorModel(options.floor_method[i]) && !current_floor_[i]) {
+      return "camera " + config_.cameras[i].name + ": floor method '" +
+             nodes::FloorMethodName(options.floor_method[i]) +
+             "' needs a floor model (floor_calibration.file, made by tofguard calibrate-floor)";
     }
   }
   return "";

@@ -100,10 +100,11 @@ std::unique_ptr<Replay> OpenReplay(const std::string& dir,
     config.floor_calibration.file = models_path;
   } else {
     for (int i = 0; i < kCameraCount; ++i) {
-      if (config.processing.floor_method[i] == nodes::FloorMethod::kCalibrated) {
-        throw ConfigError(models_path + ": missing, and camera " + config.cameras[i].name +
-                          " uses the calibrated floor method (record with it, or replay with "
-                          "--set floor.method=simple)");
+      if (nodes::NeedsFloorModel(config.processing.floor_method[i])) {
+        throw ConfigError(
+            models_path + ": missing, and camera " + config.cameras[i].name +
+            " uses a floor method that needs a floor model (record with it, or replay with "
+            "--set floor.method=simple)");
       }
     }
     config.floor_calibration.file.clear();

@@ -11,6 +11,7 @@
 #include <iomanip>
 #include <iostream>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "engine/floor_calibration_job.h"
@@ -244,6 +245,14 @@ hw::Scene FreeFloorOf(const hw::Scene& scene) {
   hw::SceneSpec spec;
   spec.name = "free floor of " + scene.name();
   spec.floor = scene.spec().floor;
+  if (spec.floor.calibration_reflectivity >= 0.0) {
+    // Calibrated on another covering than the one the run drives on (thesis Table 4.7).
+    std::ostringstream covering;
+    covering << ", another covering (reflectivity " << spec.floor.calibration_reflectivity << ")";
+    spec.name += covering.str();
+    spec.floor.reflectivity = spec.floor.calibration_reflectivity;
+  }
+  spec.floor.calibration_reflectivity = -1.0;
   return hw::Scene(spec);
 }
 
@@ -257,7 +266,7 @@ std::optional<FloorModels> PrepareFloorModels(const RobotConfig& config, const h
   }
   bool needed = false;
   for (nodes::FloorMethod m : config.processing.floor_method) {
-    needed = needed || m == nodes::FloorMethod::kCalibrated;
+    needed = needed || nodes::NeedsFloorModel(m);
   }
   if (!needed) {
     note->clear();

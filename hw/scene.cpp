@@ -562,6 +562,9 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
   {
     YamlMap f = root.Map("floor");
     s.floor.reflectivity = f.Double("reflectivity", s.floor.reflectivity, 0.0, 1.0);
+    if (f.Has("calibration_reflectivity")) {
+      s.floor.calibration_reflectivity = f.Double("calibration_reflectivity", 0.5, 0.0, 1.0);
+    }
     f.Finish();
   }
   for (YamlMap& m : root.MapList("drops")) {

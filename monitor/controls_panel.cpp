@@ -30,11 +30,11 @@ void ProcessingWidgets(engine::ProcessingOptions* o) {
   if (ImGui::Combo("kernel", &kernel_index, kernels, 3)) o->smoothing.kernel = 3 + 2 * kernel_index;
   // The floor test per camera, switched between cycles (the engine refuses "calibrated" for a
   // camera without a floor model, and says so).
-  const char* methods[] = {"simple", "calibrated", "ransac"};
+  const char* methods[] = {"simple", "calibrated", "ransac", "slope"};
   for (int i = 0; i < engine::kCameraCount; ++i) {
     int method = static_cast<int>(o->floor_method[i]);
     const std::string label = std::string("floor test ") + (i == 0 ? "A" : "B");
-    if (ImGui::Combo(label.c_str(), &method, methods, 3)) {
+    if (ImGui::Combo(label.c_str(), &method, methods, 4)) {
       o->floor_method[i] = static_cast<nodes::FloorMethod>(method);
     }
   }

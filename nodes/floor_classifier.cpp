@@ -12,12 +12,15 @@ const char* FloorMethodName(FloorMethod method) {
       return "calibrated";
     case FloorMethod::kRansac:
       return "ransac";
+    case FloorMethod::kSlope:
+      return "slope";
   }
   return "?";
 }
 
 bool ParseFloorMethod(const std::string& name, FloorMethod* method) {
-  for (FloorMethod m : {FloorMethod::kSimple, FloorMethod::kCalibrated, FloorMethod::kRansac}) {
+  for (FloorMethod m : {FloorMethod::kSimple, FloorMethod::kCalibrated, FloorMethod::kRansac,
+                        FloorMethod::kSlope}) {
     if (name == FloorMethodName(m)) {
       *method = m;
       return true;
@@ -26,11 +29,15 @@ bool ParseFloorMethod(const std::string& name, FloorMethod* method) {
   return false;
 }
 
+bool NeedsFloorModel(FloorMethod method) {
+  return method == FloorMethod::kCalibrated || method == FloorMethod::kSlope;
+}
+
 FloorOutcome ClassifyFloor(FloorMethod method, const cv::Mat_<float>& distance_m,
                            const cv::Mat_<float>& dl_m, const FloorReference& reference,
                            const FloorOptions& floor, const RansacFloorOptions& ransac,
-                           const UncertaintyOptions& uncertainty, uint64_t stream,
-                           RansacScratch* scratch, cv::Mat_<uint8_t>* classes) {
+                           const SlopeFloorOptions& slope, const UncertaintyOptions& uncertainty,
+                           uint64_t stream, RansacScratch* scratch, cv::Mat_<uint8_t>* classes) {
   if (reference.geometry == nullptr) throw std::invalid_argument("ClassifyFloor: no geometry");
   FloorOutcome out;
   out.used = method;
@@ -40,11 +47,17 @@ FloorOutcome ClassifyFloor(FloorMethod method, const cv::Mat_<float>& distance_m
                                             floor, uncertainty, classes);
       break;
     case FloorMethod::kCalibrated:
+    case FloorMethod::kSlope:
       if (reference.calibrated_range_m == nullptr || reference.calibrated_range_m->empty()) {
-        throw std::invalid_argument("floor method 'calibrated' without a floor model");
+        throw std::invalid_argument(std::string("floor method '") + FloorMethodName(method) +
+                                    "' without a floor model");
       }
       out.class_count = ClassifyFloorSimple(distance_m, dl_m, *reference.calibrated_range_m, floor,
                                             uncertainty, classes);
+      if (method == FloorMethod::kSlope) {
+        AcceptDrivableInclines(distance_m, dl_m, *reference.geometry, *reference.calibrated_range_m,
+                               slope, uncertainty.threshold_m, classes, &out.class_count);
+      }
       break;
     case FloorMethod::kRansac:
       out.fit = FitFloorPlane(distance_m, dl_m, *reference.geometry, ransac,

@@ -14,17 +14,20 @@
 #include "engine/robot_model.h"
 #include "engine/types.h"
 #include "nodes/floor_simple.h"
+#include "nodes/floor_slope.h"
 #include "nodes/ransac_floor.h"
 #include "nodes/uncertainty.h"
 
 namespace tofguard::nodes {
 
-enum class FloorMethod : uint8_t { kSimple, kCalibrated, kRansac };
+enum class FloorMethod : uint8_t { kSimple, kCalibrated, kRansac, kSlope };
 
-// "simple", "calibrated", "ransac" (the config file's names).
+// "simple", "calibrated", "ransac", "slope" (the config file's names).
 const char* FloorMethodName(FloorMethod method);
 // Sets *method and returns true for one of FloorMethodName's names; false otherwise.
 bool ParseFloorMethod(const std::string& name, FloorMethod* method);
+// Whether the method compares with a floor model (calibrated, slope): a camera using it needs one.
+bool NeedsFloorModel(FloorMethod method);
 
 // What one camera's classification needs besides the frame, fixed per camera and mount.
 struct FloorReference {
@@ -46,6 +49,8 @@ struct FloorOutcome {
 //   - kSimple: ClassifyFloorSimple against the mount geometry's d_T;
 //   - kCalibrated: ClassifyFloorSimple against the calibrated d_T; without one it throws
 //     std::invalid_argument (the engine refuses that configuration before a cycle runs);
+//   - kSlope: kCalibrated, then AcceptDrivableInclines with `slope` (a ramp is floor, a step is
+//     not); throws like kCalibrated without a floor model;
 //   - kRansac: FitFloorPlane (sampler stream `stream`, buffers in *scratch) and, if the plane is
 //     accepted, ClassifyFloorPlane against it; a refused plane (tilted, at the wrong height, too
 //     little support: a table top filling the view is not the floor) falls back to kSimple for
@@ -54,7 +59,7 @@ struct FloorOutcome {
 FloorOutcome ClassifyFloor(FloorMethod method, const cv::Mat_<float>& distance_m,
                            const cv::Mat_<float>& dl_m, const FloorReference& reference,
                            const FloorOptions& floor, const RansacFloorOptions& ransac,
-                           const UncertaintyOptions& uncertainty, uint64_t stream,
-                           RansacScratch* scratch, cv::Mat_<uint8_t>* classes);
+                           const SlopeFloorOptions& slope, const UncertaintyOptions& uncertainty,
+                           uint64_t stream, RansacScratch* scratch, cv::Mat_<uint8_t>* classes);
 
 }  // namespace tofguard::nodes

@@ -90,6 +90,9 @@ const Method kMethods[] = {
     {"simple", Join({"floor.method=simple"}, kNoSystematicErrors), 0.5, 0.9, 0.95},
     {"calibrated", {"preset=A"}, 3.0, 0.9, 0.95},
     {"ransac", {"preset=C"}, 50.0, 0.8, 0.85},
+    // Beyond the thesis: set A's window plus the slope test and 2-cycle confirmation
+    // (config/presets/slope.yaml); measured 0 false beams on the empty floor in 1000 cycles.
+    {"slope", {"preset=slope"}, 0.05, 0.9, 0.95},
 };
 
 BeamStats RunScene(const std::string& scene, int cycles, const std::vector<std::string>& settings) {
@@ -172,8 +175,9 @@ class ScanRecorder : public ScanSink {
   std::vector<float> ranges;
 };
 
-std::vector<float> RecordRun(int threads, int max_in_flight) {
-  RobotConfig config = LoadRobotConfig("");
+std::vector<float> RecordRun(int threads, int max_in_flight,
+                             const std::vector<std::string>& settings = {}) {
+  RobotConfig config = LoadRobotConfig("", settings);
   config.engine.max_in_flight = max_in_flight;
   SimulatedRun run(config, LoadScene(""), threads);
   Engine& engine = *run.engine;
@@ -272,6 +276,18 @@ TEST(EndToEndTest, RunsAreDeterministicWhateverTheThreadsAndPipelining) {
   ASSERT_EQ(reference.size(), 20u * 361u);
   EXPECT_EQ(RecordRun(2, 3), reference);
   EXPECT_EQ(RecordRun(2, 8), reference);
+}
+
+// The temporal filter keeps state from cycle to cycle while cycles run concurrently: it is fed
+// in cycle order, so its scans too are the same on any number of threads.
+TEST(EndToEndTest, TheTemporalFilterIsDeterministicWhateverTheThreadsAndPipelining) {
+  const std::vector<std::string> slope = {"preset=slope"};
+  const std::vector<float> reference = RecordRun(1, 1, slope);
+  ASSERT_EQ(reference.size(), 20u * 361u);
+  EXPECT_EQ(RecordRun(2, 3, slope), reference);
+  EXPECT_EQ(RecordRun(2, 8, slope), reference);
+  // And it does filter: the memoryless scans differ.
+  EXPECT_NE(RecordRun(2, 3, {"preset=slope", "temporal.confirm_cycles=1"}), reference);
 }
 
 }  // namespace

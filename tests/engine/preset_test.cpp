@@ -56,6 +56,31 @@ TEST(PresetTest, SetCIsTheRansacPlaneWithTheThesisBand) {
               HasSubstr("processing.floor.ransac.msac"));
 }
 
+TEST(PresetTest, TheSlopePresetIsSetAWithTheSlopeTestAndTwoCycleConfirmation) {
+  const RobotConfig c = LoadRobotConfig("", {"preset=slope"});
+  for (FloorMethod m : c.processing.floor_method) EXPECT_EQ(m, FloorMethod::kSlope);
+  EXPECT_DOUBLE_EQ(c.processing.floor.threshold, 0.07);
+  EXPECT_DOUBLE_EQ(c.processing.slope.max_incline_deg, 12.0);
+  // The flying-pixel filter is there, off (the preset says why); obstacles need 2 cycles.
+  EXPECT_FALSE(c.processing.flying_pixels.enabled);
+  EXPECT_EQ(c.processing.temporal.confirm_cycles, 2);
+  for (const CameraConfig& cam : c.cameras) EXPECT_DOUBLE_EQ(cam.integration_s, 450e-6);
+  // The thesis's sets keep the memoryless chain of the thesis.
+  for (const char* thesis : {"A", "B", "C", "drive"}) {
+    const RobotConfig t = LoadRobotConfig("", {std::string("preset=") + thesis});
+    EXPECT_FALSE(t.processing.flying_pixels.enabled) << thesis;
+    EXPECT_EQ(t.processing.temporal.confirm_cycles, 1) << thesis;
+  }
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.slope.max_incline_deg=80"}); }),
+              HasSubstr("processing.floor.slope.max_incline_deg: value 80 is out of range"));
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"temporal.confirm_cycles=9"}); }),
+              HasSubstr("processing.temporal.confirm_cycles: value 9 is out of range"));
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"flying_pixels.jump_fraction=0"}); }),
+              HasSubstr("processing.flying_pixels.jump_fraction: value 0 is out of range"));
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.slope.incline=5"}); }),
+              HasSubstr("incline"));
+}
+
 TEST(PresetTest, TheRobotConfigAndSetOverrideThePreset) {
   const std::string robot =
       std::string(kDefaultRobotYaml) + "\n# appended\n";  // default robot, preset A

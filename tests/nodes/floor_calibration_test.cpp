@@ -118,11 +118,11 @@ TEST(CalibratedFloorTest, RemovesASystematicErrorTheSimpleTestTakesForObstacles)
   FloorReference reference{&geometry, &calibrated};
   cv::Mat_<uint8_t> classes;
   RansacScratch scratch;
-  const FloorOutcome simple =
-      ClassifyFloor(FloorMethod::kSimple, frame, dl, reference, {}, {}, {}, 0, &scratch, &classes);
+  const FloorOutcome simple = ClassifyFloor(FloorMethod::kSimple, frame, dl, reference, {}, {}, {},
+                                            {}, 0, &scratch, &classes);
   EXPECT_GT(simple.class_count[static_cast<int>(PixelClass::kObstacle)], 64 * 48 * 9 / 10);
   const FloorOutcome calib = ClassifyFloor(FloorMethod::kCalibrated, frame, dl, reference, {}, {},
-                                           {}, 0, &scratch, &classes);
+                                           {}, {}, 0, &scratch, &classes);
   EXPECT_EQ(calib.used, FloorMethod::kCalibrated);
   EXPECT_EQ(calib.class_count[static_cast<int>(PixelClass::kObstacle)], 1);
   EXPECT_EQ(calib.class_count[static_cast<int>(PixelClass::kNegative)], 1);
@@ -142,9 +142,10 @@ TEST(CalibratedFloorTest, RefusesToClassifyWithoutAModel) {
   const cv::Mat_<float> dl(frame.size(), 0.1f);
   cv::Mat_<uint8_t> classes;
   RansacScratch scratch;
-  EXPECT_THROW(ClassifyFloor(FloorMethod::kCalibrated, frame, dl,
-                             FloorReference{&geometry, nullptr}, {}, {}, {}, 0, &scratch, &classes),
-               std::invalid_argument);
+  EXPECT_THROW(
+      ClassifyFloor(FloorMethod::kCalibrated, frame, dl, FloorReference{&geometry, nullptr}, {}, {},
+                    {}, {}, 0, &scratch, &classes),
+      std::invalid_argument);
 }
 
 TEST(FloorMethodTest, NamesRoundTrip) {

@@ -1,0 +1,37 @@
+// Flying (mixed) pixels at depth edges (SPEC §7): a pixel whose footprint covers a near
+// surface and the far one behind it sums both returns and reads a range between them, where
+// nothing is. Such a pixel stands out as a step down AND a step up along one image axis.
+// Marking it unreliable keeps it out of the smoothing and out of the obstacle points (the
+// thesis's "grown" objects, 5.1). Pure, thread-safe.
+#pragma once
+
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace tofguard::nodes {
+
+struct FlyingPixelOptions {
+  bool enabled = false;
+  // A pixel is flying when, along the image rows or columns, it lies strictly between its two
+  // neighbours and differs from each by more than this share of its own range. The floor's
+  // range grows by at most 2 % per pixel at the far edge of the default view; a mixed pixel
+  // between a 15 cm object and the floor behind it differs by 10 % or more on both sides.
+  double jump_fraction = 0.06;
+
+  static constexpr double kMinJump = 0.005;
+  static constexpr double kMaxJump = 1.0;
+  // The first problem, naming the option (flying_pixels.*), or "".
+  std::string Validate() const;
+};
+
+// Sets *dl_m to +inf (unreliable, eq. 4.2's "no usable measurement") at every flying pixel of
+// distance_m (the raw reading): finite, with both neighbours along u or along v finite, and
+// (d - a) and (b - d) of one sign and both larger than jump_fraction * d for the neighbours a
+// and b. Pixels on the image border and next to a hole are never flying. Does nothing when
+// not enabled. Returns the number of pixels marked. distance_m and *dl_m must have one size
+// (CV_Assert).
+int RejectFlyingPixels(const cv::Mat_<float>& distance_m, const FlyingPixelOptions& options,
+                       cv::Mat_<float>* dl_m);
+
+}  // namespace tofguard::nodes

@@ -1,0 +1,78 @@
+#include "nodes/temporal_confirm.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace tofguard::nodes {
+
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+// Whether `earlier` has a finite range within tolerance of r on a beam within reach of b.
+bool Confirms(const std::vector<float>& earlier, int b, float r, int reach, float tolerance_m) {
+  const int n = static_cast<int>(earlier.size());
+  for (int k = std::max(0, b - reach); k <= std::min(n - 1, b + reach); ++k) {
+    if (std::abs(earlier[k] - r) <= tolerance_m) return true;  // inf - r = inf: false
+  }
+  return false;
+}
+
+}  // namespace
+
+std::string TemporalOptions::Validate() const {
+  std::ostringstream s;
+  if (!(confirm_cycles >= 1 && confirm_cycles <= kMaxConfirmCycles)) {
+    s << "temporal.confirm_cycles must be in [1, " << kMaxConfirmCycles << "], got "
+      << confirm_cycles;
+  } else if (!(range_tolerance_m >= 0.0 && range_tolerance_m <= 1.0)) {
+    s << "temporal.range_tolerance_m must be in [0, 1], got " << range_tolerance_m;
+  } else if (!(beam_tolerance >= 0 && beam_tolerance <= kMaxBeamTolerance)) {
+    s << "temporal.beam_tolerance must be in [0, " << kMaxBeamTolerance << "], got "
+      << beam_tolerance;
+  }
+  return s.str();
+}
+
+BeamConfirmer::BeamConfirmer(int beams) {
+  for (std::vector<float>& h : history_) h.assign(beams, kInfinity);
+  current_.assign(beams, kInfinity);
+}
+
+void BeamConfirmer::Process(const TemporalOptions& options, bool source_failed,
+                            std::vector<float>* beam_range_m) {
+  if (beam_range_m->size() != current_.size()) {
+    throw std::invalid_argument("BeamConfirmer: beam count differs from its history");
+  }
+  const int n = static_cast<int>(current_.size());
+  const int slots = static_cast<int>(history_.size());
+  // This cycle as it came, to remember (a failed source's placeholder: nothing seen).
+  if (source_failed) {
+    std::fill(current_.begin(), current_.end(), kInfinity);
+  } else {
+    std::copy(beam_range_m->begin(), beam_range_m->end(), current_.begin());
+  }
+  const int needed = std::min(options.confirm_cycles - 1, slots);
+  if (!source_failed && needed > 0) {
+    const float tolerance_m = static_cast<float>(options.range_tolerance_m);
+    for (int b = 0; b < n; ++b) {
+      const float r = (*beam_range_m)[b];
+      if (!(r < kInfinity)) continue;
+      bool confirmed = true;
+      for (int age = 0; age < needed && confirmed; ++age) {
+        // Before the first cycles there is nothing to confirm with: not confirmed.
+        confirmed = age < filled_ && Confirms(history_[(head_ - age + slots) % slots], b, r,
+                                              options.beam_tolerance, tolerance_m);
+      }
+      if (!confirmed) (*beam_range_m)[b] = kInfinity;
+    }
+  }
+  head_ = (head_ + 1) % slots;
+  history_[head_].swap(current_);
+  filled_ = std::min(filled_ + 1, slots);
+}
+
+}  // namespace tofguard::nodes

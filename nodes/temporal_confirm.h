@@ -1,0 +1,56 @@
+// Temporal consistency of a camera's obstacle beams: an obstacle that a camera reports in one
+// cycle only (a burst of noise on the far floor, a frame disturbed by the other camera) is
+// not passed on until it has been seen again. Cycles run concurrently in the engine's flow
+// graph, so the one BeamConfirmer of a camera must be called in cycle order (the engine puts a
+// sequencer in front of it): then its output is a function of the cycles alone, not of the
+// threads or their scheduling.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace tofguard::nodes {
+
+struct TemporalOptions {
+  // Cycles in a row that must report an obstacle on a beam before it is passed on; 1 = off
+  // (every cycle's beams as they are, the thesis's memoryless chain).
+  int confirm_cycles = 1;
+  // How far the earlier cycles' obstacle may lie from this one's, in range and in beams, and
+  // still confirm it: the robot moves (0.4 m/s: 4 cm per cycle at 10 Hz) and the nearest point
+  // per beam jumps between an object's pixels.
+  double range_tolerance_m = 0.10;
+  int beam_tolerance = 2;
+
+  static constexpr int kMaxConfirmCycles = 4;
+  static constexpr int kMaxBeamTolerance = 10;
+  // The first problem, naming the option (temporal.*), or "".
+  std::string Validate() const;
+};
+
+// Keeps the last confirm_cycles - 1 cycles' beams of one camera. Not thread-safe; one per
+// camera, called once per cycle in cycle order.
+class BeamConfirmer {
+ public:
+  // Sizes the history for `beams` beams (the only allocation); empties it.
+  explicit BeamConfirmer(int beams = 0);
+
+  // Filters *beam_range_m in place: a finite beam stays when each of the last
+  // confirm_cycles - 1 cycles had a finite range within range_tolerance_m of it on one of the
+  // beams within beam_tolerance, and becomes +inf otherwise; then remembers this cycle's
+  // unfiltered beams. `source_failed`: the beams are a blocked placeholder, passed on as they
+  // are and remembered as nothing seen (a missing frame confirms nothing). With
+  // confirm_cycles = 1 nothing changes, but the cycle is still remembered, so that the option
+  // can be switched on between cycles. Size must be the constructor's (throws otherwise).
+  void Process(const TemporalOptions& options, bool source_failed,
+               std::vector<float>* beam_range_m);
+
+ private:
+  // Ring of earlier cycles' beams, newest at head_.
+  std::array<std::vector<float>, TemporalOptions::kMaxConfirmCycles - 1> history_;
+  std::vector<float> current_;
+  int head_ = 0;
+  int filled_ = 0;  // how many history entries are real cycles
+};
+
+}  // namespace tofguard::nodes

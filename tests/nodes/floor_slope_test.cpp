@@ -1,0 +1,185 @@
+#include "nodes/floor_slope.h"
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "nodes/floor_classifier.h"
+#include "tests/default_left_camera.h"
+
+namespace tofguard::nodes {
+namespace {
+
+constexpr uint8_t kFloor = static_cast<uint8_t>(PixelClass::kFloor);
+constexpr uint8_t kObstacle = static_cast<uint8_t>(PixelClass::kObstacle);
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// A height field z = height(x, y) in the base frame (vertical faces where it jumps).
+using HeightField = std::function<double(double x, double y)>;
+
+// The range along every ray of the default left camera to the height field, by marching in
+// 0.5 mm steps: an ideal camera, no noise, no mixed pixels.
+cv::Mat_<float> RenderRange(const PixelGeometry& g, const HeightField& height) {
+  cv::Mat_<float> range(g.height, g.width, kInf);
+  for (int v = 0; v < g.height; ++v) {
+    for (int u = 0; u < g.width; ++u) {
+      const cv::Vec3f r = g.ray(v, u);
+      for (double d = 0.05; d < 3.0; d += 0.0005) {
+        const double x = g.origin_m.x() + r[0] * d;
+        const double y = g.origin_m.y() + r[1] * d;
+        const double z = g.origin_m.z() + r[2] * d;
+        if (z <= height(x, y)) {
+          range(v, u) = static_cast<float>(d);
+          break;
+        }
+      }
+    }
+  }
+  return range;
+}
+
+struct Classified {
+  cv::Mat_<uint8_t> classes;
+  std::array<int, kPixelClassCount> count{};
+};
+
+// The slope test with the calibrated reference = the geometric floor (an ideal calibration).
+Classified ClassifySlope(const PixelGeometry& g, const cv::Mat_<float>& range,
+                         SlopeFloorOptions slope = {}) {
+  const cv::Mat_<float> dl(range.size(), 0.1f);
+  const FloorReference reference{&g, &g.floor_range_m};
+  Classified out;
+  RansacScratch scratch;
+  const FloorOutcome outcome = ClassifyFloor(FloorMethod::kSlope, range, dl, reference, {}, {},
+                                             slope, {}, 0, &scratch, &out.classes);
+  out.count = outcome.class_count;
+  return out;
+}
+
+int Count(const Classified& c, uint8_t cls) { return c.count[cls]; }
+
+// The pixels whose base-frame point (at the measured range) satisfies `where`, and of those
+// how many are obstacles.
+std::pair<int, int> ObstaclesWhere(const PixelGeometry& g, const cv::Mat_<float>& range,
+                                   const Classified& c,
+                                   const std::function<bool(const cv::Vec3f&)>& where) {
+  int pixels = 0, obstacles = 0;
+  for (int v = 0; v < g.height; ++v) {
+    for (int u = 0; u < g.width; ++u) {
+      if (!std::isfinite(range(v, u))) continue;
+      const cv::Vec3f p =
+          cv::Vec3f(static_cast<float>(g.origin_m.x()), static_cast<float>(g.origin_m.y()),
+                    static_cast<float>(g.origin_m.z())) +
+          g.ray(v, u) * range(v, u);
+      if (!where(p)) continue;
+      ++pixels;
+      obstacles += c.classes(v, u) == kObstacle;
+    }
+  }
+  return {pixels, obstacles};
+}
+
+// The ramp scene's incline: rising at 10 deg from 25 cm ahead of the robot front (x = 0.50 m).
+double Ramp10(double x, double) { return x < 0.5 ? 0.0 : (x - 0.5) * std::tan(10 * kDeg); }
+
+TEST(SlopeFloorTest, ATenDegreeRampIsFloor) {
+  const PixelGeometry g = test::DefaultLeftCameraGeometry();
+  const cv::Mat_<float> range = RenderRange(g, Ramp10);
+  // The calibrated window test alone reads most of the ramp as an obstacle (thesis sets A, B)...
+  cv::Mat_<uint8_t> window;
+  const auto window_count = ClassifyFloorSimple(range, cv::Mat_<float>(range.size(), 0.1f),
+                                                g.floor_range_m, {}, {}, &window);
+  EXPECT_GT(window_count[kObstacle], 64 * 48 / 4);
+  // ... the slope test none of it.
+  const Classified c = ClassifySlope(g, range);
+  EXPECT_EQ(Count(c, kObstacle), 0);
+  EXPECT_EQ(Count(c, kFloor), 64 * 48);
+}
+
+TEST(SlopeFloorTest, ARampSteeperThanTheLimitStaysAnObstacleWhereItRisesAboveTheIncline) {
+  const PixelGeometry g = test::DefaultLeftCameraGeometry();
+  const cv::Mat_<float> range = RenderRange(
+      g, [](double x, double) { return x < 0.5 ? 0.0 : (x - 0.5) * std::tan(25 * kDeg); });
+  const Classified c = ClassifySlope(g, range);
+  const auto [pixels, obstacles] =
+      ObstaclesWhere(g, range, c, [](const cv::Vec3f& p) { return p[0] > 0.56f; });
+  ASSERT_GT(pixels, 200);
+  EXPECT_GT(obstacles, pixels * 9 / 10);
+}
+
+TEST(SlopeFloorTest, AThreeCentimetreStepIsAnObstacleAtItsEdge) {
+  const PixelGeometry g = test::DefaultLeftCameraGeometry();
+  const cv::Mat_<float> range =
+      RenderRange(g, [](double x, double) { return x < 0.6 ? 0.0 : 0.03; });
+  const Classified c = ClassifySlope(g, range);
+  // Every image line along the floor (portrait: u runs along it) that crosses the step has an
+  // obstacle pixel within 2 cm of its edge.
+  int columns = 0, found = 0;
+  for (int v = 0; v < g.height; ++v) {
+    bool crosses = false, obstacle = false;
+    for (int u = 0; u < g.width; ++u) {
+      const cv::Vec3f p = g.ray(v, u) * range(v, u);
+      const double x = g.origin_m.x() + p[0];
+      if (std::abs(x - 0.6) < 0.02) {
+        crosses = true;
+        obstacle = obstacle || c.classes(v, u) == kObstacle;
+      }
+    }
+    columns += crosses;
+    found += crosses && obstacle;
+  }
+  ASSERT_GT(columns, 10);
+  EXPECT_EQ(found, columns);
+}
+
+TEST(SlopeFloorTest, AFlatBoxTopNearTheRobotIsNotFloor) {
+  // A 15 cm box 25 cm ahead, wide enough to fill the view's middle: its top is level, but no
+  // drivable incline from under the robot reaches 15 cm that soon.
+  const PixelGeometry g = test::DefaultLeftCameraGeometry();
+  const auto box = [](double x, double y) {
+    return (x >= 0.5 && x <= 0.8 && std::abs(y) < 0.5) ? 0.15 : 0.0;
+  };
+  const cv::Mat_<float> range = RenderRange(g, box);
+  const Classified c = ClassifySlope(g, range);
+  // Its top, and its front face above the lowest few cm (where the fitted surface bends
+  // round the foot of the face onto the floor; the face above stands in the same beams).
+  const auto [pixels, obstacles] =
+      ObstaclesWhere(g, range, c, [](const cv::Vec3f& p) { return p[2] > 0.05f; });
+  ASSERT_GT(pixels, 300);
+  EXPECT_EQ(obstacles, pixels);
+}
+
+TEST(SlopeFloorTest, OtherClassesAreLeftAlone) {
+  // Drops stay drops; floor stays floor; a flat floor is untouched.
+  const PixelGeometry g = test::DefaultLeftCameraGeometry();
+  const cv::Mat_<float> range =
+      RenderRange(g, [](double x, double) { return x < 0.6 ? 0.0 : -0.18; });
+  const Classified c = ClassifySlope(g, range);
+  EXPECT_GT(Count(c, static_cast<uint8_t>(PixelClass::kNegative)), 100);
+  EXPECT_EQ(Count(c, kObstacle), 0);
+}
+
+TEST(SlopeFloorTest, ValidatesItsOptionsByName) {
+  SlopeFloorOptions o;
+  EXPECT_EQ(o.Validate(), "");
+  o.max_incline_deg = 60;
+  EXPECT_NE(o.Validate().find("floor.slope.max_incline_deg"), std::string::npos);
+  o = {};
+  o.baseline_px = 0;
+  EXPECT_NE(o.Validate().find("floor.slope.baseline_px"), std::string::npos);
+  o = {};
+  o.height_tolerance_m = -1;
+  EXPECT_NE(o.Validate().find("floor.slope.height_tolerance_m"), std::string::npos);
+}
+
+TEST(SlopeFloorTest, NeedsAFloorModel) {
+  EXPECT_TRUE(NeedsFloorModel(FloorMethod::kSlope));
+  EXPECT_TRUE(NeedsFloorModel(FloorMethod::kCalibrated));
+  EXPECT_FALSE(NeedsFloorModel(FloorMethod::kSimple));
+  EXPECT_FALSE(NeedsFloorModel(FloorMethod::kRansac));
+}
+
+}  // namespace
+}  // namespace tofguard::nodes

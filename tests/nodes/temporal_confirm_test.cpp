@@ -1,0 +1,75 @@
+#include "nodes/temporal_confirm.h"
+
+#include <limits>
+
+#include <gtest/gtest.h>
+
+namespace tofguard::nodes {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+TemporalOptions Confirm(int cycles) {
+  TemporalOptions o;
+  o.confirm_cycles = cycles;
+  return o;
+}
+
+TEST(TemporalConfirmTest, AnObstacleSeenInOneCycleOnlyIsDropped) {
+  BeamConfirmer confirmer(5);
+  std::vector<float> first = {kInf, kInf, 0.6f, kInf, kInf};
+  confirmer.Process(Confirm(2), false, &first);
+  EXPECT_EQ(first[2], kInf);  // nothing before it to confirm it
+  std::vector<float> second = {kInf, kInf, kInf, kInf, kInf};
+  confirmer.Process(Confirm(2), false, &second);
+  std::vector<float> third = {kInf, kInf, kInf, kInf, 0.5f};
+  confirmer.Process(Confirm(2), false, &third);
+  EXPECT_EQ(third[4], kInf);  // a new one-cycle burst
+}
+
+TEST(TemporalConfirmTest, AnObstacleSeenAgainNearbyIsKept) {
+  BeamConfirmer confirmer(8);
+  std::vector<float> first = {kInf, 0.60f, kInf, kInf, kInf, kInf, kInf, kInf};
+  confirmer.Process(Confirm(2), false, &first);
+  // The robot drove 4 cm closer and the nearest point moved two beams over.
+  std::vector<float> second = {kInf, kInf, kInf, 0.56f, kInf, kInf, kInf, 0.60f};
+  confirmer.Process(Confirm(2), false, &second);
+  EXPECT_EQ(second[3], 0.56f);
+  EXPECT_EQ(second[7], kInf);  // five beams away: not the same obstacle
+}
+
+TEST(TemporalConfirmTest, OffPassesEverythingAndAFailedSourcePassesItsPlaceholder) {
+  BeamConfirmer confirmer(3);
+  std::vector<float> beams = {0.3f, kInf, 0.4f};
+  confirmer.Process(Confirm(1), false, &beams);
+  EXPECT_EQ(beams, (std::vector<float>{0.3f, kInf, 0.4f}));
+  std::vector<float> blocked = {0.2f, 0.2f, 0.2f};
+  confirmer.Process(Confirm(2), true, &blocked);
+  EXPECT_EQ(blocked, (std::vector<float>{0.2f, 0.2f, 0.2f}));
+  // The placeholder confirms nothing.
+  std::vector<float> next = {0.2f, kInf, kInf};
+  confirmer.Process(Confirm(2), false, &next);
+  EXPECT_EQ(next[0], kInf);
+}
+
+TEST(TemporalConfirmTest, ThreeCyclesNeedTwoEarlierSightings) {
+  BeamConfirmer confirmer(1);
+  std::vector<float> a = {0.5f}, b = {0.5f}, c = {0.5f};
+  confirmer.Process(Confirm(3), false, &a);
+  confirmer.Process(Confirm(3), false, &b);
+  confirmer.Process(Confirm(3), false, &c);
+  EXPECT_EQ(a[0], kInf);
+  EXPECT_EQ(b[0], kInf);
+  EXPECT_EQ(c[0], 0.5f);
+}
+
+TEST(TemporalConfirmTest, ValidatesItsOptionsByName) {
+  EXPECT_EQ(TemporalOptions{}.Validate(), "");
+  EXPECT_NE(Confirm(0).Validate().find("temporal.confirm_cycles"), std::string::npos);
+  TemporalOptions o;
+  o.beam_tolerance = -1;
+  EXPECT_NE(o.Validate().find("temporal.beam_tolerance"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tofguard::nodes
