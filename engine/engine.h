@@ -41,9 +41,10 @@ struct CalibratedFloor {
 };
 
 // The processing steps timed per cycle (CycleSlot::step_ns), in Engine::StepNames() order: per
-// camera acquire, uncertainty, smooth, classify, project; then the laser's acquire and the merge.
-// (The deliver node's time includes the sinks, so a sink cannot see it for its own cycle.)
-inline constexpr int kStepTimeCount = 5 * kCameraCount + 2;
+// camera acquire, uncertainty, smooth, classify, project, confirm; then the laser's acquire and
+// the merge. (The deliver node's time includes the sinks, so a sink cannot see it for its own
+// cycle.) The engine's constructor checks that its timed steps are these.
+inline constexpr int kStepTimeCount = 6 * kCameraCount + 2;
 
 // Everything one cycle carries through the graph, preallocated once per token.
 struct CycleSlot {

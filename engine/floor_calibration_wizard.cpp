@@ -150,10 +150,10 @@ void FloorCalibrationWizard::Finish() {
     const nodes::FloorReference reference{&geometry_[i], &expected};
     nodes::RansacScratch scratch;
     cv::Mat_<uint8_t> classes;
-    r.after =
-        nodes::ClassifyFloor(nodes::FloorMethod::kCalibrated, last_distance_m_[i], last_dl_m_[i],
-                             reference, o.floor, o.ransac, o.uncertainty, 0, &scratch, &classes)
-            .class_count;
+    r.after = nodes::ClassifyFloor(nodes::FloorMethod::kCalibrated, last_distance_m_[i],
+                                   last_dl_m_[i], reference, o.floor, o.ransac, o.slope,
+                                   o.uncertainty, 0, &scratch, &classes)
+                  .class_count;
     r.verdict = Verdict(r, limits_);
     r.pass = r.verdict == "pass";
   }
