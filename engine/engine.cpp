@@ -13,6 +13,7 @@
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/task_arena.h>
 
+#include "engine/tsan_annotations.h"
 #include "engine/yaml_reader.h"
 #include "nodes/blocked_sector.h"
 #include "nodes/floor_classifier.h"
@@ -60,6 +61,41 @@ class Timed {
 void LogOnce(std::atomic<bool>* logged, const std::string& message) {
   if (!logged->exchange(true)) std::fprintf(stderr, "tofguard: %s\n", message.c_str());
 }
+
+// ThreadSanitizer's view of the hand-offs oneTBB orders inside libtbb (engine/tsan_annotations.h).
+// Up to the join a cycle runs as three parallel chains, camera 0's, camera 1's and the laser's;
+// from the merge on as one. Each chain's sync address is the part of the slot it fills.
+const void* CameraChain(const CycleSlot& s, int camera) { return &s.results[camera]; }
+const void* LaserChain(const CycleSlot& s) { return &s.laser; }
+const void* MergedChain(const CycleSlot& s) { return &s.scan; }
+// Released at the end of every engine's construction and acquired first thing in every node
+// body, before it reads its captures: a body runs only after its graph was built, but a worker
+// thread that an earlier engine started learns of the new graph inside libtbb. Only its address
+// is used, fixed at link time, so that taking it reads nothing the constructor wrote.
+char graph_built;
+
+// One node body's place in its chain: it happens after what the chain's previous node did and
+// before what its next node does, as oneTBB orders a message's put before the successor's body.
+// A serial node's bodies also follow each other (on `serial_node`), as oneTBB runs them; an
+// unlimited node's bodies for different cycles stay unordered, as they really are.
+class HandOff {
+ public:
+  explicit HandOff(const void* chain, const void* serial_node = nullptr)
+      : chain_(chain), serial_node_(serial_node) {
+    TsanAcquire(chain_);
+    if (serial_node_ != nullptr) TsanAcquire(serial_node_);
+  }
+  ~HandOff() {
+    if (serial_node_ != nullptr) TsanRelease(serial_node_);
+    TsanRelease(chain_);
+  }
+  HandOff(const HandOff&) = delete;
+  HandOff& operator=(const HandOff&) = delete;
+
+ private:
+  const void* chain_;
+  const void* serial_node_;
+};
 
 int ResolveThreads(int threads) {
   return threads > 0 ? threads : std::max(1, tbb::info::default_concurrency());
@@ -227,8 +263,10 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
 
       // The camera is a device: one acquisition at a time.
       gr.acquire[i] = std::make_unique<StepNode>(g, flow::serial, [this, i, t_acquire](Tick t) {
+        TsanAcquire(&graph_built);
         Timed timed(t_acquire);
         CycleSlot& s = *t.slot;
+        HandOff hand_off(CameraChain(s, i), &graph_->acquire[i]);
         TofFrame& frame = s.frames[i];
         bool ok = false;
         try {
@@ -268,8 +306,10 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
       // Stateless steps: any number of cycles at once.
       gr.uncertainty[i] =
           std::make_unique<StepNode>(g, flow::unlimited, [this, i, t_uncertainty](Tick t) {
+            TsanAcquire(&graph_built);
             Timed timed(t_uncertainty);
             CycleSlot& s = *t.slot;
+            HandOff hand_off(CameraChain(s, i));
             if (s.frame_ok[i]) {
               Guard(s, i, [&] {
                 nodes::ComputeUncertainty(s.frames[i].amplitude, s.frames[i].intensity,
@@ -279,8 +319,10 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             return t;
           });
       gr.smooth[i] = std::make_unique<StepNode>(g, flow::unlimited, [this, i, t_smooth](Tick t) {
+        TsanAcquire(&graph_built);
         Timed timed(t_smooth);
         CycleSlot& s = *t.slot;
+        HandOff hand_off(CameraChain(s, i));
         if (s.frame_ok[i]) {
           Guard(s, i, [&] {
             nodes::SmoothDistance(s.frames[i].distance_m, s.results[i].dl_m,
@@ -292,8 +334,10 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
       });
       gr.classify[i] =
           std::make_unique<StepNode>(g, flow::unlimited, [this, i, t_classify](Tick t) {
+            TsanAcquire(&graph_built);
             Timed timed(t_classify);
             CycleSlot& s = *t.slot;
+            HandOff hand_off(CameraChain(s, i));
             CameraResult& r = s.results[i];
             r.cycle = s.cycle;
             if (s.frame_ok[i]) {
@@ -324,8 +368,10 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             return t;
           });
       gr.project[i] = std::make_unique<StepNode>(g, flow::unlimited, [this, i, t_project](Tick t) {
+        TsanAcquire(&graph_built);
         Timed timed(t_project);
         CycleSlot& s = *t.slot;
+        HandOff hand_off(CameraChain(s, i));
         CameraResult& r = s.results[i];
         if (s.frame_ok[i]) {
           Guard(s, i, [&] {
@@ -344,8 +390,10 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
 
     NodeClock* t_laser = gr.Clock("acquire " + config.laser.name);
     gr.acquire_laser = std::make_unique<StepNode>(g, flow::serial, [this, t_laser](Tick t) {
+      TsanAcquire(&graph_built);
       Timed timed(t_laser);
       CycleSlot& s = *t.slot;
+      HandOff hand_off(LaserChain(s), &graph_->acquire_laser);
       bool ok = false;
       try {
         ok = sensors_.laser->Acquire(s.cycle, s.timing.laser_stamp_ns, &s.laser);
@@ -390,9 +438,14 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
     NodeClock* t_merge = gr.Clock("merge");
     gr.merge = std::make_unique<flow::function_node<JoinNode::output_type, Tick>>(
         g, flow::unlimited, [this, t_merge](const JoinNode::output_type& in) {
+          TsanAcquire(&graph_built);
           Timed timed(t_merge);
           Tick t = std::get<0>(in);
           CycleSlot& s = *t.slot;
+          // The join hands on all three chains of the cycle.
+          for (int c = 0; c < kCameraCount; ++c) TsanAcquire(CameraChain(s, c));
+          TsanAcquire(LaserChain(s));
+          HandOff hand_off(MergedChain(s));
           const std::array<const CameraResult*, kCameraCount> cams = {&s.results[0], &s.results[1]};
           try {
             nodes::MergeScan(s.laser, cams, s.options.merge, &s.scan);
@@ -414,9 +467,11 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
     NodeClock* t_deliver = gr.Clock("deliver");
     gr.deliver = std::make_unique<flow::function_node<Tick, flow::continue_msg>>(
         g, flow::serial, [this, t_deliver](Tick t) {
+          TsanAcquire(&graph_built);
           {
             Timed timed(t_deliver);
             CycleSlot& s = *t.slot;
+            HandOff hand_off(MergedChain(s), &graph_->deliver);  // after the sequencer
             s.out_wall_ns = SteadyNowNs();
             const int64_t first_exposure = std::min(s.timing.camera[0].exposure_start_ns,
                                                     s.timing.camera[1].exposure_start_ns);
@@ -453,6 +508,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             live_.cycles.fetch_add(1, std::memory_order_relaxed);
           }
           ReleaseSlot(t.slot);
+          TsanRelease(graph_.get());  // before wait_for_all() returns
           return flow::continue_msg();
         });
 
@@ -475,6 +531,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
   pending_.resize(config.engine.pending_depth);
   // One clock thread for the engine's life, so that a Run() allocates nothing.
   clock_ = std::thread([this] { ClockThread(); });
+  TsanRelease(&graph_built);
 }
 
 template <typename Step>
@@ -500,6 +557,7 @@ Engine::~Engine() {
   if (clock_.joinable()) clock_.join();
   if (graph_ && graph_->g) {
     graph_->arena.execute([&] { graph_->g->wait_for_all(); });
+    TsanAcquire(graph_.get());
   }
 }
 
@@ -590,6 +648,9 @@ void Engine::Post(uint64_t cycle, int64_t due_wall_ns, CycleSlot* slot) {
   slot->timing = chain_.Timing(cycle);
   slot->due_wall_ns = due_wall_ns;
   slot->post_wall_ns = SteadyNowNs();
+  // The broadcast hands the slot to the three chains.
+  for (int c = 0; c < kCameraCount; ++c) TsanRelease(CameraChain(*slot, c));
+  TsanRelease(LaserChain(*slot));
   graph_->trigger->try_put(Tick{slot->seq, slot});
 }
 
@@ -602,6 +663,7 @@ void Engine::ClockThread() {
     requested_cycles_ = 0;
     ClockLoop(count, lock);
     lock.unlock();
+    TsanRelease(graph_.get());  // before wait_for_all() returns
     graph_->g->release_wait();  // matches the reserve_wait in Run()
     lock.lock();
   }
@@ -678,6 +740,7 @@ void Engine::Run(uint64_t count) {
     clock_wake_.notify_one();
   }
   gr.arena.execute([&] { gr.g->wait_for_all(); });
+  TsanAcquire(graph_.get());
   std::lock_guard<std::mutex> lock(mutex_);
   counters_.wall_s += (SteadyNowNs() - wall_start) * 1e-9;
 }
