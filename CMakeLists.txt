@@ -97,15 +97,21 @@ if(TOFGUARD_BUILD_TESTS)
       add_executable(tests_${area} ${test_sources})
       target_link_libraries(tests_${area} PRIVATE tofguard_${area} GTest::gtest_main GTest::gmock)
       target_compile_definitions(tests_${area} PRIVATE TOFGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-      set(test_properties "")
+      # Labelled by layer, so that a sanitizer run can pick its binaries (ctest -L).
+      set(test_properties PROPERTIES LABELS ${area})
       if(TOFGUARD_SANITIZE AND area STREQUAL "monitor")
         # Mesa's OpenGL driver leaves blocks referenced only from its own globals, which
         # eglTerminate and glfwTerminate unload, so LeakSanitizer reports them at exit.
-        set(test_properties PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+        list(APPEND test_properties ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
       endif()
       gtest_discover_tests(tests_${area} DISCOVERY_TIMEOUT 60 ${test_properties})
     endif()
   endforeach()
+  if(TOFGUARD_SANITIZE MATCHES "thread")
+    # A deliberate race that scripts/tsan.sh requires ThreadSanitizer to report.
+    add_executable(tsan_canary tests/sanitizers/tsan_canary.cpp)
+    target_link_libraries(tsan_canary PRIVATE tofguard_engine)
+  endif()
   foreach(area engine monitor)
     if(TARGET tests_${area})
       target_compile_definitions(tests_${area} PRIVATE TOFGUARD_BINARY="$<TARGET_FILE:tofguard>")
