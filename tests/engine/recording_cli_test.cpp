@@ -124,7 +124,9 @@ pid_t StartLongRecording(const std::string& dir, const std::string& out) {
           dir.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  // Generous: under ThreadSanitizer on a busy 2-core machine the run takes over 20 s to start
+  // recording (it calibrates the floor first); the loop ends as soon as it has.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (pid > 0 && std::chrono::steady_clock::now() < deadline) {
     const std::string laser = ReadFile(dir + "/laser.csv");
     if (std::count(laser.begin(), laser.end(), '\n') > 3) break;
