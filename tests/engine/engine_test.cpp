@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/config.h"
+#include "tests/engine/uniform_frame.h"
 
 namespace tofguard::engine {
 namespace {
@@ -22,17 +23,10 @@ class CycleStampCamera : public hw::TofCamera {
   void SetFrameRate(double) override {}
   void SetTriggerMode(hw::TriggerMode) override {}
   bool Acquire(uint64_t cycle, const hw::ExposureTiming& timing, TofFrame* frame) override {
-    const CameraIntrinsics& in = config_.intrinsics;
-    frame->distance_m.create(in.height, in.width);
-    frame->amplitude.create(in.height, in.width);
-    frame->intensity.create(in.height, in.width);
     // Far beyond the floor: every pixel looks into a drop; a little different every cycle, as a
     // real camera's noise is, so that the frozen-input check does not refuse it.
-    frame->distance_m.setTo(5.0f + 1e-3f * static_cast<float>(cycle % 512));
-    frame->amplitude.setTo(static_cast<float>(cycle));
-    frame->intensity.setTo(1.0f);
-    hw::StampFrame(config_.sensor_id, cycle, timing, frame);
-    frame->flags = 0;
+    FillUniformFrame(config_, cycle, timing, 5.0f + 1e-3f * static_cast<float>(cycle % 512),
+                     static_cast<float>(cycle), 1.0f, frame);
     return !fail;
   }
   bool fail = false;

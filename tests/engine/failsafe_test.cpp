@@ -17,6 +17,7 @@
 #include "hw/deadline_sensors.h"
 #include "nodes/blocked_sector.h"
 #include "nodes/speed_governor.h"
+#include "tests/engine/uniform_frame.h"
 
 namespace tofguard::engine {
 namespace {
@@ -39,16 +40,9 @@ class FaultyCamera : public hw::TofCamera {
   void SetFrameRate(double) override {}
   void SetTriggerMode(hw::TriggerMode) override {}
   bool Acquire(uint64_t cycle, const hw::ExposureTiming& timing, TofFrame* frame) override {
-    const CameraIntrinsics& in = config_.intrinsics;
-    frame->distance_m.create(in.height, in.width);
-    frame->amplitude.create(in.height, in.width);
-    frame->intensity.create(in.height, in.width);
-    frame->distance_m.setTo(1.0f + 1e-3f * static_cast<float>(cycle % 512));
-    frame->amplitude.setTo(100.0f);
-    frame->intensity.setTo(200.0f);
-    hw::StampFrame(config_.sensor_id, cycle, timing, frame);
+    FillUniformFrame(config_, cycle, timing, 1.0f + 1e-3f * static_cast<float>(cycle % 512), 100.0f,
+                     200.0f, frame);
     frame->integration_s = config_.integration_s;
-    frame->flags = 0;
     if (fault && cycle >= kFaultStart && cycle < kFaultEnd) return fault(cycle, frame, last_good_);
     last_good_ = *frame;
     last_good_.distance_m = frame->distance_m.clone();
