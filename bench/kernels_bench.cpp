@@ -143,9 +143,10 @@ void BM_ClassifyFloorSimple(benchmark::State& state) {
 }
 BENCHMARK(BM_ClassifyFloorSimple)->Apply(Resolutions);
 
-// The slope test's second pass on the window test's classes. Arg 2 = 1: every pixel reads 8 %
-// short (the worst case: each is an obstacle candidate whose surface must be fitted, as on a
-// ramp filling the view); 0: the synthetic frame above (5 % of the pixels a box).
+// The slope test's incline search on the window test's classes. Arg 2 = 1: every pixel reads
+// 8 % short (the worst case: each is an obstacle candidate, the RANSAC runs on all of them and
+// finds one plane, which is then refused as not rising from the floor); 0: the synthetic frame
+// above (5 % of the pixels a box, too few candidates for a search).
 void BM_AcceptDrivableInclines(benchmark::State& state) {
   Frame f = MakeFrame(state.range(0), state.range(1));
   if (state.range(2) == 1) f.distance_m = f.geometry.floor_range_m * 0.92f;
@@ -153,12 +154,17 @@ void BM_AcceptDrivableInclines(benchmark::State& state) {
   const std::array<int, kPixelClassCount> window_count =
       ClassifyFloorSimple(f.distance_m, f.dl_m, f.geometry.floor_range_m, {}, {}, &window);
   std::array<int, kPixelClassCount> count{};
+  RansacScratch scratch;  // sized by a first call, as in the engine's steady state
+  uint64_t stream = 0;
+  window.copyTo(f.classes);
+  AcceptDrivableInclines(f.distance_m, f.dl_m, f.geometry, f.geometry.floor_range_m, {}, 0.07, 0.4,
+                         stream, &scratch, &f.classes, &count);
   const uint64_t allocations = engine::AllocationCount();
   for (auto _ : state) {
     window.copyTo(f.classes);
     count = window_count;
-    AcceptDrivableInclines(f.distance_m, f.dl_m, f.geometry, f.geometry.floor_range_m, {}, 0.4,
-                           &f.classes, &count);
+    AcceptDrivableInclines(f.distance_m, f.dl_m, f.geometry, f.geometry.floor_range_m, {}, 0.07,
+                           0.4, ++stream, &scratch, &f.classes, &count);
     benchmark::DoNotOptimize(count);
     benchmark::ClobberMemory();
   }

@@ -158,9 +158,11 @@ ProcessingOptions ReadProcessing(YamlMap m) {
       S& sl = p.slope;
       YamlMap sm = f.Map("slope");
       sl.max_incline_deg = sm.Double("max_incline_deg", sl.max_incline_deg, 0.0, S::kMaxInclineDeg);
-      sl.max_tilt_deg = sm.Double("max_tilt_deg", sl.max_tilt_deg, 0.0, S::kMaxTiltDeg);
-      sl.baseline_px = sm.Int("baseline_px", sl.baseline_px, 1, S::kMaxBaselinePx);
       sl.height_tolerance_m = sm.Double("height_tolerance_m", sl.height_tolerance_m, 0.0, 0.5);
+      sl.inlier_distance_m = sm.Double("inlier_distance_m", sl.inlier_distance_m, 0.001, 0.2);
+      sl.min_support = sm.Double("min_support", sl.min_support, 0.001, 1.0);
+      sl.iterations = sm.Int("iterations", sl.iterations, 1, S::kMaxIterations);
+      sl.max_points = sm.Int("max_points", sl.max_points, 3, nodes::RansacFloorOptions::kMaxPoints);
       sm.Finish();
     }
     f.Finish();
@@ -556,9 +558,11 @@ std::string RobotConfigYaml(const RobotConfig& c) {
     const nodes::SlopeFloorOptions& sl = p.slope;
     out << YAML::Key << "slope" << YAML::Value << YAML::Flow << YAML::BeginMap;
     Pair(out, "max_incline_deg", sl.max_incline_deg);
-    Pair(out, "max_tilt_deg", sl.max_tilt_deg);
-    Pair(out, "baseline_px", sl.baseline_px);
     Pair(out, "height_tolerance_m", sl.height_tolerance_m);
+    Pair(out, "inlier_distance_m", sl.inlier_distance_m);
+    Pair(out, "min_support", sl.min_support);
+    Pair(out, "iterations", sl.iterations);
+    Pair(out, "max_points", sl.max_points);
     out << YAML::EndMap;
   }
   out << YAML::EndMap;

@@ -55,8 +55,9 @@ FloorOutcome ClassifyFloor(FloorMethod method, const cv::Mat_<float>& distance_m
       out.class_count = ClassifyFloorSimple(distance_m, dl_m, *reference.calibrated_range_m, floor,
                                             uncertainty, classes);
       if (method == FloorMethod::kSlope) {
-        AcceptDrivableInclines(distance_m, dl_m, *reference.geometry, *reference.calibrated_range_m,
-                               slope, uncertainty.threshold_m, classes, &out.class_count);
+        out.incline = AcceptDrivableInclines(
+            distance_m, dl_m, *reference.geometry, *reference.calibrated_range_m, slope,
+            floor.threshold, uncertainty.threshold_m, stream, scratch, classes, &out.class_count);
       }
       break;
     case FloorMethod::kRansac:

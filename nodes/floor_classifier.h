@@ -43,6 +43,7 @@ struct FloorOutcome {
   // frame instead (used = kSimple).
   RansacFloorFit fit;
   bool fell_back = false;
+  InclineFit incline;  // kSlope only: the incline search
 };
 
 // Classifies distance_m (smoothed) with dl_m into *classes by `method`:
@@ -50,7 +51,8 @@ struct FloorOutcome {
 //   - kCalibrated: ClassifyFloorSimple against the calibrated d_T; without one it throws
 //     std::invalid_argument (the engine refuses that configuration before a cycle runs);
 //   - kSlope: kCalibrated, then AcceptDrivableInclines with `slope` (a ramp is floor, a step is
-//     not); throws like kCalibrated without a floor model;
+//     not; sampler stream `stream`, buffers in *scratch); throws like kCalibrated without a
+//     floor model;
 //   - kRansac: FitFloorPlane (sampler stream `stream`, buffers in *scratch) and, if the plane is
 //     accepted, ClassifyFloorPlane against it; a refused plane (tilted, at the wrong height, too
 //     little support: a table top filling the view is not the floor) falls back to kSimple for

@@ -6,6 +6,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "nodes/plane_fit.h"
+
 namespace tofguard::nodes {
 
 namespace {
@@ -50,29 +52,6 @@ class PointReader {
   cv::Vec3f origin_;
 };
 
-// The tangent of the surface along one image axis through (v, u): the least-squares slope of
-// the valid points at offsets j = -k..k along (dv, du) against j, sum (j - j_mean) (P_j -
-// P_mean) / sum (j - j_mean)^2. Uses whatever side is valid (one-sided at the border or next to
-// a hole); false with fewer than two valid points.
-bool Tangent(const PointReader& reader, int v, int u, int dv, int du, int k, cv::Vec3f* t) {
-  cv::Vec3f p, sum_p(0.0f, 0.0f, 0.0f), sum_jp(0.0f, 0.0f, 0.0f);
-  float n = 0.0f, sum_j = 0.0f, sum_jj = 0.0f;
-  for (int j = -k; j <= k; ++j) {
-    if (!reader.Point(v + j * dv, u + j * du, &p)) continue;
-    const float jf = static_cast<float>(j);
-    n += 1.0f;
-    sum_j += jf;
-    sum_jj += jf * jf;
-    sum_p += p;
-    sum_jp += jf * p;
-  }
-  if (n < 2.0f) return false;
-  const float var = sum_jj - sum_j * sum_j / n;
-  if (!(var > 0.0f)) return false;
-  *t = (sum_jp - sum_p * (sum_j / n)) * (1.0f / var);
-  return true;
-}
-
 // The horizontal distance from the camera's foot point to the nearest floor point it sees: the
 // robot stands on flat floor at least that far, so an incline can only start beyond it.
 float NearestFloorDistance(const PixelGeometry& g) {
@@ -95,59 +74,184 @@ std::string SlopeFloorOptions::Validate() const {
   if (!(max_incline_deg >= 0.0 && max_incline_deg <= kMaxInclineDeg)) {
     s << "floor.slope.max_incline_deg must be in [0, " << kMaxInclineDeg << "], got "
       << max_incline_deg;
-  } else if (!(max_tilt_deg >= 0.0 && max_tilt_deg <= kMaxTiltDeg)) {
-    s << "floor.slope.max_tilt_deg must be in [0, " << kMaxTiltDeg << "], got " << max_tilt_deg;
-  } else if (!(baseline_px >= 1 && baseline_px <= kMaxBaselinePx)) {
-    s << "floor.slope.baseline_px must be in [1, " << kMaxBaselinePx << "], got " << baseline_px;
   } else if (!(height_tolerance_m >= 0.0 && height_tolerance_m <= 0.5)) {
     s << "floor.slope.height_tolerance_m must be in [0, 0.5], got " << height_tolerance_m;
+  } else if (!(inlier_distance_m > 0.0 && inlier_distance_m <= 0.2)) {
+    s << "floor.slope.inlier_distance_m must be in (0, 0.2], got " << inlier_distance_m;
+  } else if (!(min_support > 0.0 && min_support <= 1.0)) {
+    s << "floor.slope.min_support must be in (0, 1], got " << min_support;
+  } else if (!(iterations >= 1 && iterations <= kMaxIterations)) {
+    s << "floor.slope.iterations must be in [1, " << kMaxIterations << "], got " << iterations;
+  } else if (!(max_points >= 3 && max_points <= RansacFloorOptions::kMaxPoints)) {
+    s << "floor.slope.max_points must be in [3, " << RansacFloorOptions::kMaxPoints << "], got "
+      << max_points;
   }
   return s.str();
 }
 
-void AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
-                            const PixelGeometry& geometry,
-                            const cv::Mat_<float>& calibrated_range_m,
-                            const SlopeFloorOptions& options, double dl_threshold_m,
-                            cv::Mat_<uint8_t>* classes, std::array<int, kPixelClassCount>* count) {
+InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+                                  const PixelGeometry& geometry,
+                                  const cv::Mat_<float>& calibrated_range_m,
+                                  const SlopeFloorOptions& options, double floor_threshold,
+                                  double dl_threshold_m, uint64_t stream, RansacScratch* scratch,
+                                  cv::Mat_<uint8_t>* classes,
+                                  std::array<int, kPixelClassCount>* count) {
   CV_Assert(dl_m.size() == distance_m.size() && classes->size() == distance_m.size() &&
             geometry.ray.size() == distance_m.size() &&
             geometry.floor_range_m.size() == distance_m.size() &&
             (calibrated_range_m.empty() || calibrated_range_m.size() == distance_m.size()));
   constexpr uint8_t kObstacle = static_cast<uint8_t>(PixelClass::kObstacle);
   constexpr uint8_t kFloor = static_cast<uint8_t>(PixelClass::kFloor);
+  InclineFit fit;
+  const int width = distance_m.cols;
+  const int height = distance_m.rows;
   const double incline_rad = options.max_incline_deg * std::numbers::pi / 180.0;
   const float tan_incline = static_cast<float>(std::tan(incline_rad));
-  // cos^2 of the steepest drivable tilt: a normal n is drivable when n_z^2 >= cos^2 |n|^2.
-  const double tilt_rad = options.max_tilt_deg * std::numbers::pi / 180.0;
-  const float cos2_tilt = static_cast<float>(std::cos(tilt_rad) * std::cos(tilt_rad));
+  const float cos_incline = static_cast<float>(std::cos(incline_rad));
   const float tolerance_m = static_cast<float>(options.height_tolerance_m);
-  const int k = options.baseline_px;
   const PointReader reader(distance_m, dl_m, geometry, calibrated_range_m, dl_threshold_m);
+  const cv::Vec3f origin = reader.origin();
   const float near_m = NearestFloorDistance(geometry);
-  int moved = 0;
-  for (int v = 0; v < distance_m.rows; ++v) {
-    uint8_t* c = (*classes)[v];
-    for (int u = 0; u < distance_m.cols; ++u) {
-      if (c[u] != kObstacle) continue;
-      cv::Vec3f p0, t_u, t_v;
-      if (!reader.Point(v, u, &p0)) continue;
-      const float dx = p0[0] - reader.origin()[0];
-      const float dy = p0[1] - reader.origin()[1];
+
+  // 1. The candidates of the sampling grid, and their count on the whole image.
+  const int k = plane_fit::GridStep(width, height, options.max_points);
+  const size_t capacity = static_cast<size_t>((width + k - 1) / k) * ((height + k - 1) / k);
+  scratch->Reserve(capacity);
+  float* x = scratch->x.data();
+  float* y = scratch->y.data();
+  float* z = scratch->z.data();
+  int n = 0;
+  for (int v = 0; v < height; ++v) {
+    const uint8_t* c = (*classes)[v];
+    for (int u = 0; u < width; ++u) {
+      cv::Vec3f p;
+      if (c[u] != kObstacle || !reader.Point(v, u, &p)) continue;
+      const float dx = p[0] - origin[0];
+      const float dy = p[1] - origin[1];
       const float s = std::sqrt(dx * dx + dy * dy);
-      if (!(p0[2] <= tan_incline * std::max(0.0f, s - near_m) + tolerance_m)) continue;
-      if (!Tangent(reader, v, u, 0, 1, k, &t_u) || !Tangent(reader, v, u, 1, 0, k, &t_v)) {
-        continue;
-      }
-      const cv::Vec3f n = t_u.cross(t_v);
-      const float n2 = n.dot(n);
-      if (!(n2 > 0.0f) || !(n[2] * n[2] >= cos2_tilt * n2)) continue;
-      c[u] = kFloor;
-      ++moved;
+      if (!(p[2] <= tan_incline * std::max(0.0f, s - near_m) + tolerance_m)) continue;
+      ++fit.candidates;
+      if (v % k != (k - 1) / 2 || u % k != (k - 1) / 2) continue;
+      x[n] = p[0];
+      y[n] = p[1];
+      z[n] = p[2];
+      ++n;
     }
   }
-  (*count)[kObstacle] -= moved;
-  (*count)[kFloor] += moved;
+  const int grid_pixels = ((width + k - 1) / k) * ((height + k - 1) / k);
+  const int min_inliers =
+      std::max(3, static_cast<int>(std::ceil(options.min_support * grid_pixels)));
+  if (n < min_inliers) return fit;
+
+  // 2. RANSAC (MSAC scores: among the planes a short strip of ramp fits within the band, the
+  // one that fits it best) among the planes no steeper than the incline.
+  const float t = static_cast<float>(options.inlier_distance_m);
+  const float t2 = t * t;
+  const uint64_t key = plane_fit::SplitMix64(plane_fit::SplitMix64(0x51094E, 0), stream);
+  uint64_t counter = 0;
+  plane_fit::Plane best{0.0f, 0.0f, 1.0f, 0.0f};
+  float best_score = -1.0f;  // below any real score
+  for (int it = 0; it < options.iterations; ++it) {
+    int i[3];
+    for (int& index : i) index = plane_fit::UniformIndex(plane_fit::SplitMix64(key, counter++), n);
+    if (i[0] == i[1] || i[0] == i[2] || i[1] == i[2]) continue;
+    plane_fit::Plane h;
+    if (!plane_fit::PlaneThrough({x[i[0]], y[i[0]], z[i[0]]}, {x[i[1]], y[i[1]], z[i[1]]},
+                                 {x[i[2]], y[i[2]], z[i[2]]}, &h) ||
+        !(h.c >= cos_incline)) {
+      continue;
+    }
+    const float score = plane_fit::MsacScore(h, x, y, z, n, t2);
+    if (score > best_score) {
+      best = h;
+      best_score = score;
+    }
+  }
+  if (!(best_score >= 0.0f)) return fit;
+  // The least-squares refit is kept when it is still a drivable incline and scores no worse
+  // (on a short strip of ramp seen past an object on it, the object's foot can tip it over).
+  plane_fit::Plane refit = best;
+  if (plane_fit::RefitPlane(x, y, z, n, t2, scratch->weight.data(), &refit) &&
+      refit.c >= cos_incline && plane_fit::MsacScore(refit, x, y, z, n, t2) >= best_score) {
+    best = refit;
+  }
+  fit.inliers = plane_fit::CountInliers(best, x, y, z, n, t2);
+  fit.tilt_deg =
+      static_cast<float>(std::acos(std::clamp(best.c, -1.0f, 1.0f)) * 180.0 / std::numbers::pi);
+
+  // 3. Accepted only as an incline that rises from the floor at the near edge of the view.
+  const auto plane_z = [&](float px, float py) {
+    return -(best.a * px + best.b * py + best.d) / best.c;
+  };
+  if (!(best.c >= cos_incline) || fit.inliers < min_inliers) return fit;
+  const auto residual = [&](const cv::Vec3f& p) {
+    return best.a * p[0] + best.b * p[1] + best.c * p[2] + best.d;
+  };
+  // The inliers on the whole image: their centroid and their bounding box in the image.
+  float cx = 0.0f, cy = 0.0f, w = 0.0f;
+  int u0 = width, u1 = -1, v0 = height, v1 = -1;
+  for (int v = 0; v < height; ++v) {
+    const uint8_t* c = (*classes)[v];
+    for (int u = 0; u < width; ++u) {
+      cv::Vec3f p;
+      if (c[u] != kObstacle || !reader.Point(v, u, &p) || !(std::abs(residual(p)) <= t)) continue;
+      cx += p[0];
+      cy += p[1];
+      w += 1.0f;
+      u0 = std::min(u0, u);
+      u1 = std::max(u1, u);
+      v0 = std::min(v0, v);
+      v1 = std::max(v1, v);
+    }
+  }
+  if (!(w > 0.0f)) return fit;
+  cx /= w;
+  cy /= w;
+  const float ox = cx - origin[0], oy = cy - origin[1];
+  const float reach = std::sqrt(ox * ox + oy * oy);
+  if (!(reach > near_m)) return fit;
+  const float near_z =
+      plane_z(origin[0] + ox * (near_m / reach), origin[1] + oy * (near_m / reach));
+  if (!(near_z <= tolerance_m) || !(plane_z(cx, cy) > near_z)) return fit;
+  // A surface is not there where the camera sees the floor beneath it: among the inliers'
+  // image region, the pixels the window calls floor that lie more than inlier_distance_m below
+  // the plane where it stands above the floor (the floor between and around a few low objects
+  // whose tops and feet happen to fit a plane) must not be more than a tenth of its inliers.
+  int contradictions = 0;
+  for (int v = v0; v <= v1; ++v) {
+    const uint8_t* c = (*classes)[v];
+    for (int u = u0; u <= u1; ++u) {
+      cv::Vec3f p;
+      if (c[u] != kFloor || !reader.Point(v, u, &p)) continue;
+      contradictions += plane_z(p[0], p[1]) > t && residual(p) < -t;
+    }
+  }
+  fit.contradictions = contradictions;
+  if (!(contradictions * 10 <= w)) return fit;
+  fit.accepted = true;
+
+  // 4. The plane as the window's reference for every obstacle pixel.
+  const float threshold = static_cast<float>(floor_threshold);
+  const float plane_at_origin =
+      best.a * origin[0] + best.b * origin[1] + best.c * origin[2] + best.d;
+  for (int v = 0; v < height; ++v) {
+    uint8_t* c = (*classes)[v];
+    const cv::Vec3f* ray = geometry.ray[v];
+    for (int u = 0; u < width; ++u) {
+      cv::Vec3f p;
+      if (c[u] != kObstacle || !reader.Point(v, u, &p)) continue;
+      const float descent = best.a * ray[u][0] + best.b * ray[u][1] + best.c * ray[u][2];
+      if (!(descent < 0.0f)) continue;  // the ray never meets the plane
+      const float d_p = -plane_at_origin / descent;
+      const float d = cv::norm(p - origin);
+      if (!(std::abs(d - d_p) <= threshold * d_p)) continue;
+      c[u] = kFloor;
+      ++fit.moved;
+    }
+  }
+  (*count)[kObstacle] -= fit.moved;
+  (*count)[kFloor] += fit.moved;
+  return fit;
 }
 
 }  // namespace tofguard::nodes

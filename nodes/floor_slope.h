@@ -1,64 +1,96 @@
-// The slope floor test, the normal-vector test the thesis hoped for (6.2, after Klasing et al.
-// 2009): a pixel the calibrated window test (thesis 4.5.5.2) calls an obstacle is floor after
-// all when the surface around it is a drivable incline, so that a ramp is floor while a step,
-// a box or a table top stays an obstacle. Pure, thread-safe.
+// The slope floor test: a floor test that accepts ramps, which the thesis hoped for (6.2) and
+// whose RANSAC (set C) took a ramp filling the view for the floor plane. A drivable ramp is one
+// plane, tilted no more than the robot can climb, that rises from the floor the robot stands
+// on. So the pixels the calibrated window test (thesis 4.5.5.2) calls obstacles are searched
+// for such a plane; when one is found with enough support, it takes the calibrated floor's
+// place as the window's reference for those pixels: a pixel on the ramp is floor, an object on
+// the ramp is still an obstacle. A step, a box top or a table top is never such a plane (level,
+// or not rising from the floor), a wall or a box face is too steep, and without an accepted
+// plane nothing changes (set A exactly). Pure, thread-safe as long as each caller has its own
+// RansacScratch.
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
 
 #include <opencv2/core.hpp>
 
 #include "engine/robot_model.h"
 #include "engine/types.h"
+#include "nodes/ransac_floor.h"
 
 namespace tofguard::nodes {
 
 struct SlopeFloorOptions {
-  // The steepest incline the robot drives (the ramp scene is 10 deg): a drivable surface rises
-  // at most this steeply from the floor the robot stands on.
+  // The steepest incline the robot drives (the ramp scene is 10 deg). An accepted plane is
+  // tilted at most this much, and a candidate point lies no higher than an incline this steep
+  // could lift it, starting at the near edge of the camera's floor view.
   double max_incline_deg = 12.0;
-  // The steepest local surface tilt (its normal from vertical) still taken for floor: the
-  // incline plus the scatter of the fitted normal at the far edge of the view, where the
-  // smoothed floor still scatters by about 1 cm in height. Steps, box faces and object sides
-  // stand at 60-90 deg.
-  double max_tilt_deg = 20.0;
-  // The local surface of a pixel is fitted through its neighbours up to this many pixels away
-  // along both image axes (least squares: at the far edge of the view the smoothed floor still
-  // scatters by about 1 cm in height, which over +-2 px reads as 15 deg of tilt, over +-8 px
-  // as a few).
-  int baseline_px = 4;
-  // How far a drivable surface may lie above the steepest incline that starts at the near edge
-  // of the camera's floor view (range noise, the calibration's residue).
+  // How far a candidate may lie above that steepest incline, and an accepted plane above the
+  // floor at the near edge of the view (range noise, the calibration's residue).
   double height_tolerance_m = 0.01;
+  // The band around a plane hypothesis whose points support it (RANSAC inliers): the far
+  // edge's range noise after smoothing (about 1 cm) plus the ramp surface's own.
+  double inlier_distance_m = 0.02;
+  // Support an accepted plane needs, as a share of the image's pixels: a ramp fills a good
+  // part of the view; the tops of a few small objects do not.
+  double min_support = 0.05;
+  int iterations = 64;  // plane hypotheses drawn per frame (3 candidates each)
+  // Points the hypotheses are scored on: above this many candidates they are sampled on a
+  // regular grid (plane_fit::GridStep), so the cost stops growing with the resolution.
+  int max_points = 3072;
 
   static constexpr double kMaxInclineDeg = 45.0;
-  static constexpr double kMaxTiltDeg = 60.0;
-  static constexpr int kMaxBaselinePx = 8;
+  static constexpr int kMaxIterations = 10000;
   // The first problem, naming the option (floor.slope.*), or "".
   std::string Validate() const;
 };
 
-// Reconsiders every kObstacle pixel of *classes (the calibrated window test's result; other
-// classes are left as they are, drops included) and makes it kFloor when both hold:
-//   - the local surface is drivable: the normal of the two least-squares tangents through the
-//     valid points within +-baseline_px along each image axis (one-sided where a side is not
-//     valid; kept an obstacle where an axis has fewer than two valid points) is within
-//     max_tilt_deg of vertical;
-//   - the point lies on a surface that can be reached by driving: its height above the z = 0
-//     floor is at most tan(max_incline) * (its horizontal distance from the camera's foot point
-//     - that of the nearest floor point in view) + height_tolerance_m (a 15 cm box top 25 cm
-//     ahead is not; the tops of objects right next to the robot never are, however flat; a
-//     level top far ahead is, and its front face is what the test keeps as the obstacle).
-// Points are taken in the base frame on the calibration-corrected range d * d_T,geometry /
-// d_T,calibrated (a calibrated floor pixel maps onto the z = 0 floor, the systematic error is
-// taken out before the geometry is read); a pixel without both references uses its reading.
-// Valid = finite distance and dL <= dl_threshold_m. Updates *count (pixels per class) for the
+// What the incline search found in one frame.
+struct InclineFit {
+  bool accepted = false;
+  int candidates = 0;      // obstacle pixels low enough to lie on a drivable incline
+  int inliers = 0;         // of the best plane within inlier_distance_m
+  float tilt_deg = 0.0f;   // of the best plane (accepted or not)
+  int contradictions = 0;  // floor pixels seen beneath it (step 3)
+  int moved = 0;           // pixels made floor
+};
+
+// Reconsiders the kObstacle pixels of *classes (the calibrated window test's result, with
+// floor_threshold its relative window; other classes are left as they are, drops included):
+//   1. Candidates: the valid ones (finite distance, dL <= dl_threshold_m) whose base-frame
+//      point p lies no higher than tan(max_incline) * (its horizontal distance from the
+//      camera's foot point - that of the nearest floor point in view) + height_tolerance_m.
+//      Points are taken on the calibration-corrected range d * d_T,geometry / d_T,calibrated
+//      (a calibrated floor pixel lands on z = 0); a pixel without both references uses its
+//      reading.
+//   2. RANSAC over the candidates (those of a sampling grid above max_points): `iterations`
+//      planes through 3 of them, of those tilted at most max_incline_deg the one with the best
+//      MSAC score (truncated quadratic cost, band inlier_distance_m), refitted by least squares
+//      on its inliers (kept if still tilted at most max_incline_deg and scoring no worse).
+//   3. The plane is accepted when it is tilted at most max_incline_deg, has at least
+//      min_support of the image's pixels (scaled to the sampling grid) within
+//      inlier_distance_m, lies at most height_tolerance_m above z = 0 at the near edge of the
+//      view (toward its inliers' centroid), and rises from there to the centroid: an incline
+//      that starts on the floor ahead and climbs away from the robot. And the camera must not
+//      see through it: of the pixels in its inliers' image bounding box that the window calls
+//      floor, those lying more than inlier_distance_m below the plane where the plane stands
+//      more than that above z = 0 may number at most a tenth of its inliers (a few low objects
+//      whose tops and feet fit a plane, with the floor visible between them, are refused).
+//   4. With an accepted plane, every valid kObstacle pixel whose corrected range d lies within
+//      the window of the range d_P along its ray to the plane, |d - d_P| <= floor_threshold *
+//      d_P, becomes kFloor; one the plane's window calls nearer (an object on the ramp) stays
+//      an obstacle, and so does one that reads beyond it.
+// The sampler is counter-based on `stream` (cycle * 16 + camera in the engine): the same inputs
+// and stream give the same result on any thread. Updates *count (pixels per class) for the
 // pixels it moves. All images must have one size (CV_Assert).
-void AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
-                            const PixelGeometry& geometry,
-                            const cv::Mat_<float>& calibrated_range_m,
-                            const SlopeFloorOptions& options, double dl_threshold_m,
-                            cv::Mat_<uint8_t>* classes, std::array<int, kPixelClassCount>* count);
+InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+                                  const PixelGeometry& geometry,
+                                  const cv::Mat_<float>& calibrated_range_m,
+                                  const SlopeFloorOptions& options, double floor_threshold,
+                                  double dl_threshold_m, uint64_t stream, RansacScratch* scratch,
+                                  cv::Mat_<uint8_t>* classes,
+                                  std::array<int, kPixelClassCount>* count);
 
 }  // namespace tofguard::nodes

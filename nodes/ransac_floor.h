@@ -86,6 +86,8 @@ const char* ReasonName(RansacFloorFit::Reason reason);
 struct RansacScratch {
   std::vector<float> x, y, z;  // the candidate points, base frame, metres
   std::vector<float> weight;   // 1 for an inlier of the plane being refitted, else 0
+  // Grows every buffer to at least `points` entries.
+  void Reserve(size_t points);
 };
 
 // Fits a plane to the candidate points (pixels with a finite distance and dl_m <= dl_threshold_m;

@@ -13,7 +13,7 @@ processing:
   floor:
     method: slope
     threshold: 0.07
-    slope: {max_incline_deg: 12, max_tilt_deg: 20, baseline_px: 4, height_tolerance_m: 0.01}
+    slope: {max_incline_deg: 12, height_tolerance_m: 0.01, inlier_distance_m: 0.02, min_support: 0.05}
   # Off: on the simulated scenes the jump test took the specular tin's and the bottle's
   # readings for flying pixels (tin hit rate 0.60 -> 0.40) and removed nothing that mattered.
   flying_pixels: {enabled: false, jump_fraction: 0.06}

@@ -161,17 +161,89 @@ TEST(SlopeFloorTest, OtherClassesAreLeftAlone) {
   EXPECT_EQ(Count(c, kObstacle), 0);
 }
 
+TEST(SlopeFloorTest, AnObjectOnTheRampStaysAnObstacle) {
+  // A 10 cm box standing on the ramp 20-30 cm up it: the ramp is floor, the box is not.
+  const PixelGeometry g = test::DefaultLeftCameraGeometry();
+  const auto scene = [](double x, double y) {
+    const double ramp = Ramp10(x, y);
+    return (x >= 0.70 && x <= 0.80 && std::abs(y) < 0.3) ? ramp + 0.10 : ramp;
+  };
+  const cv::Mat_<float> range = RenderRange(g, scene);
+  const Classified c = ClassifySlope(g, range);
+  // Above its lowest 5 cm, which the 7 % window cannot tell from the surface it stands on (on
+  // the flat floor as on the ramp).
+  const auto [box_pixels, box_obstacles] = ObstaclesWhere(
+      g, range, c, [&](const cv::Vec3f& p) { return p[2] > Ramp10(p[0], p[1]) + 0.05; });
+  ASSERT_GT(box_pixels, 30);
+  EXPECT_EQ(box_obstacles, box_pixels);
+  const auto [ramp_pixels, ramp_obstacles] = ObstaclesWhere(g, range, c, [&](const cv::Vec3f& p) {
+    return p[0] < 0.68 && std::abs(p[2] - Ramp10(p[0], p[1])) < 0.005;
+  });
+  ASSERT_GT(ramp_pixels, 300);
+  EXPECT_EQ(ramp_obstacles, 0);
+}
+
+TEST(SlopeFloorTest, ANoisyRampIsStillFloor) {
+  // 1 cm of range noise, about the far edge's after the 5 x 5 mean: the fitted plane is one
+  // for the whole ramp, so the noise of single pixels does not tilt it.
+  const PixelGeometry g = test::DefaultLeftCameraGeometry();
+  cv::Mat_<float> range = RenderRange(g, Ramp10);
+  cv::Mat_<float> noise(range.size());
+  cv::RNG rng(7);
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, 0.01);
+  range += noise;
+  const Classified c = ClassifySlope(g, range);
+  EXPECT_LT(Count(c, kObstacle), 64 * 48 / 100);
+}
+
+TEST(SlopeFloorTest, AnInclineThatDoesNotRiseFromTheFloorIsNotFloor) {
+  // A plate tilted by 8 deg, 12 cm up at its near edge 25 cm ahead and falling away from the
+  // robot: drivable in tilt, but nothing leads onto it from the floor (a tilted table top).
+  const PixelGeometry g = test::DefaultLeftCameraGeometry();
+  const auto plate = [](double x, double) {
+    return (x >= 0.5 && x <= 1.2) ? 0.12 - (x - 0.5) * std::tan(8 * kDeg) : 0.0;
+  };
+  const cv::Mat_<float> range = RenderRange(g, plate);
+  const Classified c = ClassifySlope(g, range);
+  const auto [pixels, obstacles] =
+      ObstaclesWhere(g, range, c, [](const cv::Vec3f& p) { return p[2] > 0.04f; });
+  ASSERT_GT(pixels, 300);
+  EXPECT_EQ(obstacles, pixels);
+}
+
+TEST(SlopeFloorTest, WithoutAnInclineTheResultIsTheCalibratedWindowTest) {
+  // A 15 cm cube on the flat floor: no incline, so not one pixel differs from set A's test.
+  const PixelGeometry g = test::DefaultLeftCameraGeometry();
+  const cv::Mat_<float> range = RenderRange(g, [](double x, double y) {
+    return (x >= 0.5 && x <= 0.65 && std::abs(y) < 0.075) ? 0.15 : 0.0;
+  });
+  cv::Mat_<uint8_t> window;
+  ClassifyFloorSimple(range, cv::Mat_<float>(range.size(), 0.1f), g.floor_range_m, {}, {}, &window);
+  ASSERT_GT(cv::countNonZero(window == kObstacle), 50);
+  const Classified c = ClassifySlope(g, range);
+  EXPECT_EQ(cv::countNonZero(c.classes != window), 0);
+}
+
 TEST(SlopeFloorTest, ValidatesItsOptionsByName) {
   SlopeFloorOptions o;
   EXPECT_EQ(o.Validate(), "");
   o.max_incline_deg = 60;
   EXPECT_NE(o.Validate().find("floor.slope.max_incline_deg"), std::string::npos);
   o = {};
-  o.baseline_px = 0;
-  EXPECT_NE(o.Validate().find("floor.slope.baseline_px"), std::string::npos);
-  o = {};
   o.height_tolerance_m = -1;
   EXPECT_NE(o.Validate().find("floor.slope.height_tolerance_m"), std::string::npos);
+  o = {};
+  o.inlier_distance_m = 0;
+  EXPECT_NE(o.Validate().find("floor.slope.inlier_distance_m"), std::string::npos);
+  o = {};
+  o.min_support = 0;
+  EXPECT_NE(o.Validate().find("floor.slope.min_support"), std::string::npos);
+  o = {};
+  o.iterations = 0;
+  EXPECT_NE(o.Validate().find("floor.slope.iterations"), std::string::npos);
+  o = {};
+  o.max_points = 2;
+  EXPECT_NE(o.Validate().find("floor.slope.max_points"), std::string::npos);
 }
 
 TEST(SlopeFloorTest, NeedsAFloorModel) {
