@@ -704,9 +704,10 @@ void Engine::ReleaseSlot(CycleSlot* slot) {
   slot_freed_.notify_one();
 }
 
-void Engine::Post(uint64_t cycle, int64_t due_wall_ns, CycleSlot* slot) {
+void Engine::Post(uint64_t cycle, int64_t due_wall_ns, bool last_of_run, CycleSlot* slot) {
   slot->seq = next_seq_++;
   slot->cycle = cycle;
+  slot->last_of_run = last_of_run;  // slots are reused: set for every cycle
   slot->timing = chain_.Timing(cycle);
   slot->due_wall_ns = due_wall_ns;
   slot->post_wall_ns = SteadyNowNs();
@@ -750,7 +751,7 @@ void Engine::ClockLoop(uint64_t count, std::unique_lock<std::mutex>& lock) {
       pending_head = (pending_head + 1) % depth;
       --pending_size;
       lock.unlock();
-      Post(waiting.cycle, waiting.due_wall_ns, slot);
+      Post(waiting.cycle, waiting.due_wall_ns, waiting.cycle + 1 == end, slot);
       lock.lock();
     }
     if (next_cycle_ >= end) {

@@ -50,6 +50,11 @@ inline constexpr int kStepTimeCount = 6 * kCameraCount + 2;
 struct CycleSlot {
   uint64_t seq = 0;    // order of entry into the graph, contiguous from 0 within a run
   uint64_t cycle = 0;  // sensor cycle number (gaps where cycles were dropped)
+  // The last cycle of its Run(count) call: the one numbered (first of the run) + count - 1, and
+  // as it is the newest it is never dropped for overload. A Run() ended by RequestStop() may have
+  // none: the flag is set when a cycle enters the graph, and the stop can come after the
+  // cycle that turns out to be the last has entered.
+  bool last_of_run = false;
   hw::CycleTiming timing;
   ProcessingOptions options;  // the options in force when the cycle entered the graph
   // The floor models in force then (null: none loaded for that camera).
@@ -189,7 +194,7 @@ class Engine {
   void ClockLoop(uint64_t count, std::unique_lock<std::mutex>& lock);
   CycleSlot* AcquireSlotLocked();
   void ReleaseSlot(CycleSlot* slot);
-  void Post(uint64_t cycle, int64_t due_wall_ns, CycleSlot* slot);
+  void Post(uint64_t cycle, int64_t due_wall_ns, bool last_of_run, CycleSlot* slot);
   template <typename Step>
   void Guard(CycleSlot& slot, int camera, Step&& step);
   std::string CheckOptionsLocked(const ProcessingOptions& options) const;

@@ -58,6 +58,7 @@ class CheckingSink : public ScanSink {
  public:
   void Consume(const CycleSlot& slot) override {
     cycles.push_back(slot.cycle);
+    if (slot.last_of_run) last_of_run.push_back(slot.cycle);
     for (int i = 0; i < kCameraCount; ++i) {
       if (slot.frames[i].cycle != slot.cycle) ++mixed;
       if (slot.frames[i].amplitude(0, 0) != static_cast<float>(slot.cycle)) ++mixed;
@@ -70,6 +71,7 @@ class CheckingSink : public ScanSink {
     }
   }
   std::vector<uint64_t> cycles;
+  std::vector<uint64_t> last_of_run;  // the cycles flagged CycleSlot::last_of_run
   int mixed = 0;
   int busy_ms = 0;
 };
@@ -120,6 +122,19 @@ TEST(EngineTest, DeliversScansInCycleOrder) {
   for (size_t i = 0; i < sink.cycles.size(); ++i) EXPECT_EQ(sink.cycles[i], i);
 }
 
+TEST(EngineTest, MarksTheLastCycleOfEveryRunAndNoOther) {
+  RobotConfig config = SmallConfig();
+  config.engine.max_in_flight = 4;  // slots are reused: a flag once set must be cleared
+  Rig rig(config);
+  Engine engine(rig.config, rig.sensors(), RunSettings{2, false});
+  CheckingSink sink;
+  engine.AddSink(&sink);
+  engine.Run(100);
+  engine.Run(1);
+  engine.Run(50);
+  EXPECT_EQ(sink.last_of_run, (std::vector<uint64_t>{99, 100, 150}));
+}
+
 TEST(EngineTest, RunsWithASingleThread) {
   Rig rig(SmallConfig());
   Engine engine(rig.config, rig.sensors(), RunSettings{1, false});
@@ -168,6 +183,7 @@ TEST(EngineTest, OverloadDropsTheOldestCyclesAndStaysBounded) {
   EXPECT_LE(stats.max_in_flight_seen, 2);
   ASSERT_FALSE(sink.cycles.empty());
   EXPECT_EQ(sink.cycles.back(), 299u) << "drop-oldest keeps the newest cycle";
+  EXPECT_EQ(sink.last_of_run, std::vector<uint64_t>{299}) << "and flags it the last of the run";
   for (size_t i = 1; i < sink.cycles.size(); ++i) EXPECT_LT(sink.cycles[i - 1], sink.cycles[i]);
   EXPECT_EQ(sink.mixed, 0);
 }
