@@ -89,8 +89,13 @@ double LatestSnapshotSink::RateWindow::RateHz() const {
   return newest > oldest ? (n - 1) * 1e9 / static_cast<double>(newest - oldest) : 0.0;
 }
 
-LatestSnapshotSink::LatestSnapshotSink(uint64_t first_seq)
-    : writing_(&buffers_[0]), reading_(&buffers_[1]), ready_(&buffers_[2]), delivered_(first_seq) {}
+LatestSnapshotSink::LatestSnapshotSink(uint64_t first_seq,
+                                       std::chrono::nanoseconds min_copy_interval)
+    : writing_(&buffers_[0]),
+      reading_(&buffers_[1]),
+      ready_(&buffers_[2]),
+      min_copy_interval_ns_(min_copy_interval.count()),
+      delivered_(first_seq) {}
 
 void LatestSnapshotSink::Consume(const CycleSlot& slot) {
   const int64_t now = slot.out_wall_ns;
@@ -115,9 +120,18 @@ void LatestSnapshotSink::Consume(const CycleSlot& slot) {
   }
   cycle_rate_.Add(now);
   latency_.Record(static_cast<int64_t>(std::llround(slot.latency_s * 1e9)));
+  ++delivered_;
 
+  const uint64_t copies = copies_.load(std::memory_order_relaxed);
+  // Copied: the first cycle, the last of a Run(), and one per interval; a cycle in between would
+  // most likely be replaced by a newer one before a viewer looked.
+  const bool copy =
+      copies == 0 || slot.last_of_run || now - last_copy_wall_ns_ >= min_copy_interval_ns_;
+  if (!copy) return;
+  copies_.store(copies + 1, std::memory_order_relaxed);
+  last_copy_wall_ns_ = now;
   CopyCycle(slot, writing_);
-  writing_->seq = ++delivered_;
+  writing_->seq = delivered_;
   writing_->sources = health_;
   writing_->cycle_rate_hz = cycle_rate_.RateHz();
   {

@@ -3,10 +3,23 @@
 // with the "ready" buffer under a mutex held for two pointer moves; the viewer swaps "ready" with
 // the buffer it reads under the same mutex and then reads at leisure. The engine never waits for
 // the viewer, older cycles are simply overwritten, and once the buffers have their sizes (after
-// the first three cycles) nothing is allocated.
+// the first three copies) nothing is allocated.
+//
+// A viewer draws at most some 60 frames a second, so the deep copy (~125 KB at 64x48) is made
+// only for a cycle that can be seen: the first, one at least min_copy_interval (steady clock,
+// the slot's out_wall_ns) after the last copy, and the last of every Engine::Run() call
+// (CycleSlot::last_of_run), so that a paused engine shows the last cycle it delivered. In
+// real-time runs (10 Hz, cycles 100 ms apart) every cycle is copied; in fast mode (thousands a
+// second) about one per interval. The health counters, rates and latency histogram are updated
+// on every cycle all the same. Edge: a Run() ended by Engine::RequestStop() may mark no cycle as
+// its last, so after a stop the snapshot can be up to min_copy_interval older than the last
+// cycle delivered. (Cycles dropped for overload, real-time only, never reach a sink, and the
+// last of a run is never one of them.)
 #pragma once
 
 #include <array>
+#include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <mutex>
 
@@ -38,7 +51,9 @@ inline constexpr int kLaserSource = kCameraCount;
 // A deep copy of one finished cycle: what the monitor draws.
 struct CycleSnapshot {
   bool valid = false;  // false until the first cycle arrived
-  uint64_t seq = 0;    // sink's delivery counter, 1 for the first cycle: changes with every cycle
+  // The sink's delivery counter at this cycle, 1 for the first cycle delivered: grows with every
+  // copy, with gaps for the cycles delivered but not copied (so never assume seq + 1 is next).
+  uint64_t seq = 0;
   uint64_t cycle = 0;
   hw::CycleTiming timing;
   ProcessingOptions options;  // in force for this cycle
@@ -60,10 +75,14 @@ struct CycleSnapshot {
 // reusing out's buffers.
 void CopyCycle(const CycleSlot& slot, CycleSnapshot* out);
 
+inline constexpr std::chrono::nanoseconds kDefaultMinCopyInterval = std::chrono::milliseconds(5);
+
 class LatestSnapshotSink : public ScanSink {
  public:
-  // seq of the first cycle delivered is first_seq + 1.
-  explicit LatestSnapshotSink(uint64_t first_seq = 0);
+  // seq of the first cycle delivered is first_seq + 1. A cycle is copied for the viewer at most
+  // once per min_copy_interval, besides the first and the last of every Run() (see above).
+  explicit LatestSnapshotSink(uint64_t first_seq = 0,
+                              std::chrono::nanoseconds min_copy_interval = kDefaultMinCopyInterval);
   LatestSnapshotSink(const LatestSnapshotSink&) = delete;
   LatestSnapshotSink& operator=(const LatestSnapshotSink&) = delete;
 
@@ -75,6 +94,8 @@ class LatestSnapshotSink : public ScanSink {
   const CycleSnapshot& Latest();
   // End-to-end latency of every cycle seen; thread-safe.
   TimingSummary latency() const { return latency_.Summary(); }
+  // Cycles copied for the viewer so far (at most the cycles delivered); thread-safe.
+  uint64_t copies() const { return copies_.load(std::memory_order_relaxed); }
 
  private:
   // Wall stamps of the last kWindow events, for a rate.
@@ -93,8 +114,12 @@ class LatestSnapshotSink : public ScanSink {
   CycleSnapshot* ready_;
   bool fresh_ = false;
 
+  const int64_t min_copy_interval_ns_;
+  std::atomic<uint64_t> copies_{0};  // written on the engine side only
+
   // Engine side only.
   uint64_t delivered_ = 0;
+  int64_t last_copy_wall_ns_ = 0;  // out_wall_ns of the last cycle copied (when copies_ > 0)
   std::array<SourceHealth, kCameraCount + 1> health_;
   std::array<RateWindow, kCameraCount + 1> source_rates_;
   RateWindow cycle_rate_;

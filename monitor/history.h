@@ -1,7 +1,8 @@
 // What the rolling plots show: per finished cycle its cycle rate, end-to-end latency, the speed
 // governor's max speed and each step's time, over the last kHistorySeconds at the robot's rate
 // (fixed memory: the rings are sized once, on the first cycle). Fed from the snapshots the GUI
-// sees (a cycle the GUI skipped is not recorded). Not thread-safe (the GUI thread's).
+// sees (a cycle the GUI skipped, or the sink did not copy, is not recorded: seq has gaps and is
+// only compared for equality). Not thread-safe (the GUI thread's).
 #pragma once
 
 #include <array>

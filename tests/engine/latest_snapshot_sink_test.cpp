@@ -1,8 +1,13 @@
 // The monitor's sink: the newest cycle, a deep copy the engine never writes into while the
-// viewer holds it.
+// viewer holds it, made only for cycles a viewer can see.
 #include "engine/latest_snapshot_sink.h"
 
+#include <chrono>
+
 #include <gtest/gtest.h>
+
+#include "engine/config.h"
+#include "engine/run.h"
 
 namespace tofguard::engine {
 namespace {
@@ -109,6 +114,64 @@ TEST(LatestSnapshotSinkTest, CountsDeliveriesAndFailuresPerSource) {
   EXPECT_NEAR(s.cycle_rate_hz, 10.0, 1e-9);
   EXPECT_EQ(sink.latency().count, 3u);
   EXPECT_NEAR(sink.latency().p50_s, 0.1, 0.001);
+}
+
+TEST(LatestSnapshotSinkTest, CopiesEveryCycleSpacedMoreThanTheIntervalApart) {
+  LatestSnapshotSink sink;  // 5 ms; the cycles leave 100 ms apart, as in a real-time run
+  for (uint64_t c = 0; c < 6; ++c) {
+    sink.Consume(Slot(c, 0.5f));
+    EXPECT_EQ(sink.Latest().cycle, c);
+    EXPECT_EQ(sink.Latest().seq, c + 1);
+  }
+  EXPECT_EQ(sink.copies(), 6u);
+}
+
+TEST(LatestSnapshotSinkTest, CopiesOncePerIntervalAndTheLastOfTheRun) {
+  LatestSnapshotSink sink(0, std::chrono::milliseconds(5));
+  for (uint64_t c = 0; c < 20; ++c) {
+    CycleSlot slot = Slot(c, 0.5f);
+    slot.out_wall_ns = static_cast<int64_t>(c) * 1'000'000;  // 1 ms apart
+    slot.last_of_run = c == 19;
+    sink.Consume(slot);
+    if (c == 3) EXPECT_EQ(sink.Latest().cycle, 0u) << "cycle 3 comes 3 ms after the copy of 0";
+  }
+  EXPECT_EQ(sink.copies(), 5u);  // cycles 0, 5, 10 and 15, then 19, the last
+  const CycleSnapshot& s = sink.Latest();
+  EXPECT_EQ(s.cycle, 19u);
+  EXPECT_EQ(s.seq, 20u) << "seq counts every cycle delivered, copied or not";
+  // The health counters and the latency histogram see every cycle.
+  EXPECT_EQ(s.sources[1].delivered, 20u);
+  EXPECT_EQ(s.sources[kLaserSource].delivered, 20u);
+  EXPECT_NEAR(s.cycle_rate_hz, 1000.0, 1e-6);
+  EXPECT_EQ(sink.latency().count, 20u);
+}
+
+TEST(LatestSnapshotSinkTest, InFastModeCopiesFewCyclesYetShowsTheLastDelivered) {
+  RobotConfig config = LoadRobotConfig("");
+  config.processing.floor_method.fill(nodes::FloorMethod::kSimple);  // no floor model needed
+  SimulatedRobot robot = MakeSimulatedRobot(
+      config, LoadScene(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/flat_floor.yaml"));
+  Engine engine(config, robot.sensors(), RunSettings{2, /*realtime=*/false});
+  const auto interval = std::chrono::milliseconds(50);  // long: sanitizer builds run slowly
+  LatestSnapshotSink sink(0, interval);
+  engine.AddSink(&sink);
+  uint64_t cycles = 0;
+  for (uint64_t count : {uint64_t{1000}, uint64_t{500}}) {
+    const uint64_t copies_before = sink.copies();
+    const auto start = std::chrono::steady_clock::now();
+    engine.Run(count);
+    const auto wall = std::chrono::steady_clock::now() - start;
+    cycles += count;
+    const CycleSnapshot& s = sink.Latest();
+    EXPECT_EQ(s.cycle, cycles - 1) << "the last cycle of the run, whatever the interval";
+    EXPECT_EQ(s.seq, cycles);
+    EXPECT_EQ(s.sources[kLaserSource].delivered, cycles);
+    EXPECT_EQ(sink.latency().count, cycles);
+    // At most one copy per interval of the run's wall time, plus the first and the last.
+    EXPECT_LE(sink.copies() - copies_before, 2 + static_cast<uint64_t>(wall / interval))
+        << "run ending at cycle " << cycles;
+  }
+  EXPECT_LT(sink.copies() * 4, cycles) << "far fewer copies than cycles: " << sink.copies();
 }
 
 }  // namespace
