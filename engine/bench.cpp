@@ -62,6 +62,7 @@ struct Measured {
   double p99_ms = 0.0;
   double allocations_per_cycle = -1.0;
   uint64_t viewer_frames = 0;
+  uint64_t sink_copies = 0;
 };
 
 // A viewer thread as the monitor's GUI loop: every 1/hz s it takes the newest snapshot and, when
@@ -115,6 +116,7 @@ struct BenchEngine {
     std::optional<ViewerThread> thread;
     if (sink) thread.emplace(sink.get(), viewer.get(), viewer_hz);
     engine.ResetStats();
+    const uint64_t copies_before = sink ? sink->copies() : 0;
     const uint64_t allocations_before = AllocationCount();
     engine.Run(cycles);
     const uint64_t allocations = AllocationCount() - allocations_before;
@@ -128,6 +130,7 @@ struct BenchEngine {
       m.allocations_per_cycle = static_cast<double>(allocations) / stats.cycles;
     }
     if (thread) m.viewer_frames = thread->frames();
+    if (sink) m.sink_copies = sink->copies() - copies_before;
     return m;
   }
   Engine engine;
@@ -192,6 +195,7 @@ std::vector<BenchResult> RunBench(const BenchOptions& options) {
           result.allocations_per_cycle = median.allocations_per_cycle;
           result.monitor = e == 1;
           result.viewer_frames = median.viewer_frames;
+          result.sink_copies = median.sink_copies;
           results.push_back(result);
         }
       }
@@ -227,6 +231,7 @@ nlohmann::json BenchJson(const std::vector<BenchResult>& results) {
                     {"allocations_per_cycle", r.allocations_per_cycle},
                     {"monitor", r.monitor},
                     {"viewer_frames", r.viewer_frames},
+                    {"sink_copies", r.sink_copies},
                     {"speedup_vs_1_thread", SpeedupOf(results, r)}});
   }
   return {{"results", rows}};
@@ -259,10 +264,11 @@ int BenchCommand(const BenchOptions& options) {
     if (!a.monitor || h.monitor || h.cycles_per_s <= 0 || h.latency_p99_ms <= 0) continue;
     std::printf(
         "monitor attached, %dx%d, %d thread(s): rate %.1f %% of headless, latency p99 "
-        "%+.1f %%, viewer took %llu snapshots\n",
+        "%+.1f %%, viewer took %llu snapshots, sink copied %llu of %llu cycles\n",
         a.width, a.height, a.threads, 100.0 * a.cycles_per_s / h.cycles_per_s,
         100.0 * (a.latency_p99_ms / h.latency_p99_ms - 1.0),
-        static_cast<unsigned long long>(a.viewer_frames));
+        static_cast<unsigned long long>(a.viewer_frames),
+        static_cast<unsigned long long>(a.sink_copies), static_cast<unsigned long long>(a.cycles));
   }
   if (!options.json_path.empty()) {
     std::ofstream out(options.json_path);

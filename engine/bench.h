@@ -55,6 +55,7 @@ struct BenchResult {
   double allocations_per_cycle = -1.0;  // -1 = not counted in this build
   bool monitor = false;                 // measured with the monitor attached
   uint64_t viewer_frames = 0;           // monitor: new snapshots the viewer took (median run)
+  uint64_t sink_copies = 0;             // monitor: cycles the sink copied (median run)
 };
 
 std::vector<BenchResult> RunBench(const BenchOptions& options);

@@ -47,6 +47,10 @@ TEST(BenchTest, MeasuresEachPointHeadlessAndWithTheMonitorAttached) {
   // The viewer's first take comes at once, after the warm-up's cycles.
   EXPECT_GE(results[1].viewer_frames, 1u);
   EXPECT_GE(views.load(), 1);
+  // The sink copies the last cycle of the run at least, never more than it was given.
+  EXPECT_GE(results[1].sink_copies, 1u);
+  EXPECT_LE(results[1].sink_copies, results[1].cycles);
+  EXPECT_EQ(results[0].sink_copies, 0u);
   EXPECT_EQ(BenchJson(results)["results"][1]["monitor"], true);
 }
 
