@@ -181,6 +181,8 @@ ProcessingOptions ReadProcessing(YamlMap m) {
         tm.Double("range_tolerance_m", p.temporal.range_tolerance_m, 0.0, 1.0);
     p.temporal.beam_tolerance =
         tm.Int("beam_tolerance", p.temporal.beam_tolerance, 0, T::kMaxBeamTolerance);
+    p.temporal.spatial_support =
+        tm.Int("spatial_support", p.temporal.spatial_support, 0, 2 * T::kMaxBeamTolerance);
     tm.Finish();
   }
   {
@@ -573,6 +575,7 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   Pair(out, "confirm_cycles", p.temporal.confirm_cycles);
   Pair(out, "range_tolerance_m", p.temporal.range_tolerance_m);
   Pair(out, "beam_tolerance", p.temporal.beam_tolerance);
+  Pair(out, "spatial_support", p.temporal.spatial_support);
   out << YAML::EndMap;
   out << YAML::Key << "merge" << YAML::Value << YAML::Flow << YAML::BeginMap;
   Pair(out, "laser_blocked_range_m", p.merge.laser_blocked_range_m);

@@ -21,6 +21,16 @@ bool Confirms(const std::vector<float>& earlier, int b, float r, int reach, floa
   return false;
 }
 
+// How many beams other than b within reach of it have a range within tolerance of r.
+int Neighbours(const std::vector<float>& beams, int b, float r, int reach, float tolerance_m) {
+  const int n = static_cast<int>(beams.size());
+  int count = 0;
+  for (int k = std::max(0, b - reach); k <= std::min(n - 1, b + reach); ++k) {
+    count += k != b && std::abs(beams[k] - r) <= tolerance_m;
+  }
+  return count;
+}
+
 }  // namespace
 
 std::string TemporalOptions::Validate() const {
@@ -33,6 +43,9 @@ std::string TemporalOptions::Validate() const {
   } else if (!(beam_tolerance >= 0 && beam_tolerance <= kMaxBeamTolerance)) {
     s << "temporal.beam_tolerance must be in [0, " << kMaxBeamTolerance << "], got "
       << beam_tolerance;
+  } else if (!(spatial_support >= 0 && spatial_support <= 2 * kMaxBeamTolerance)) {
+    s << "temporal.spatial_support must be in [0, " << 2 * kMaxBeamTolerance << "], got "
+      << spatial_support;
   }
   return s.str();
 }
@@ -61,6 +74,10 @@ void BeamConfirmer::Process(const TemporalOptions& options, bool source_failed,
     for (int b = 0; b < n; ++b) {
       const float r = (*beam_range_m)[b];
       if (!(r < kInfinity)) continue;
+      if (options.spatial_support > 0 && Neighbours(current_, b, r, options.beam_tolerance,
+                                                    tolerance_m) >= options.spatial_support) {
+        continue;  // seen on its neighbours: an object, not noise
+      }
       bool confirmed = true;
       for (int age = 0; age < needed && confirmed; ++age) {
         // Before the first cycles there is nothing to confirm with: not confirmed.

@@ -21,6 +21,10 @@ struct TemporalOptions {
   // per beam jumps between an object's pixels.
   double range_tolerance_m = 0.10;
   int beam_tolerance = 2;
+  // An obstacle seen on this many of the beams within beam_tolerance in the same cycle (within
+  // range_tolerance_m of it) needs no earlier cycle: an object spans neighbouring beams from
+  // the first cycle it is seen, a burst of noise rarely does. 0 = every beam waits.
+  int spatial_support = 0;
 
   static constexpr int kMaxConfirmCycles = 4;
   static constexpr int kMaxBeamTolerance = 10;
@@ -37,7 +41,9 @@ class BeamConfirmer {
 
   // Filters *beam_range_m in place: a finite beam stays when each of the last
   // confirm_cycles - 1 cycles had a finite range within range_tolerance_m of it on one of the
-  // beams within beam_tolerance, and becomes +inf otherwise; then remembers this cycle's
+  // beams within beam_tolerance, or when spatial_support > 0 and at least that many other
+  // beams within beam_tolerance have a range within range_tolerance_m of it in this cycle
+  // (unfiltered), and becomes +inf otherwise; then remembers this cycle's
   // unfiltered beams. `source_failed`: the beams are a blocked placeholder, passed on as they
   // are and remembered as nothing seen (a missing frame confirms nothing). With
   // confirm_cycles = 1 nothing changes, but the cycle is still remembered, so that the option

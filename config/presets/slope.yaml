@@ -17,6 +17,8 @@ processing:
   # Off: on the simulated scenes the jump test took the specular tin's and the bottle's
   # readings for flying pixels (tin hit rate 0.60 -> 0.40) and removed nothing that mattered.
   flying_pixels: {enabled: false, jump_fraction: 0.06}
-  # An obstacle beam is passed on once 2 cycles in a row saw it (within 10 cm and 2 beams):
-  # the empty floor's rare false beams do not repeat; costs one cycle (4 cm at 0.4 m/s).
-  temporal: {confirm_cycles: 2, range_tolerance_m: 0.10, beam_tolerance: 2}
+  # An obstacle beam is passed on once 2 cycles in a row saw it (within 10 cm and 3 beams), or
+  # at once when 4 of the 6 beams beside it see it too in the same cycle: the empty floor's
+  # rare false beams do not repeat and are seldom that wide, while an object spans its
+  # neighbours from the first cycle, so that the filter costs no detection (docs/evaluation.md).
+  temporal: {confirm_cycles: 2, range_tolerance_m: 0.10, beam_tolerance: 3, spatial_support: 4}

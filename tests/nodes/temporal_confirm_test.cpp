@@ -63,12 +63,53 @@ TEST(TemporalConfirmTest, ThreeCyclesNeedTwoEarlierSightings) {
   EXPECT_EQ(c[0], 0.5f);
 }
 
+TEST(TemporalConfirmTest, AnObjectWideEnoughPassesInTheFirstCycleANarrowBurstDoesNot) {
+  TemporalOptions o = Confirm(2);
+  o.beam_tolerance = 3;
+  o.spatial_support = 4;
+  BeamConfirmer confirmer(12);
+  // An object on beams 1-5 (within 10 cm of each other), a burst of noise on beams 9-10.
+  std::vector<float> first = {kInf, 0.60f, 0.58f, 0.57f, 0.58f, 0.61f,
+                              kInf, kInf,  kInf,  0.90f, 0.92f, kInf};
+  confirmer.Process(o, false, &first);
+  // Beams 2, 3 and 4 each have the other four within 3 beams; beams 1 and 5 only three.
+  EXPECT_EQ(first[1], kInf);
+  EXPECT_EQ(first[2], 0.58f);
+  EXPECT_EQ(first[3], 0.57f);
+  EXPECT_EQ(first[4], 0.58f);
+  EXPECT_EQ(first[5], kInf);
+  EXPECT_EQ(first[9], kInf);
+  EXPECT_EQ(first[10], kInf);
+  // In the next cycle the object's edges are confirmed by the first cycle's (unfiltered) beams.
+  std::vector<float> second = first;
+  second[1] = 0.60f;
+  second[5] = 0.61f;
+  confirmer.Process(o, false, &second);
+  EXPECT_EQ(second[1], 0.60f);
+  EXPECT_EQ(second[5], 0.61f);
+}
+
+TEST(TemporalConfirmTest, NeighboursAtAnotherRangeGiveNoSupport) {
+  TemporalOptions o = Confirm(2);
+  o.beam_tolerance = 3;
+  o.spatial_support = 2;
+  BeamConfirmer confirmer(5);
+  // Beam 2 at 0.5 m between beams at 0.8 m: a different surface, not its support.
+  std::vector<float> beams = {0.8f, 0.8f, 0.5f, 0.8f, kInf};
+  confirmer.Process(o, false, &beams);
+  EXPECT_EQ(beams[2], kInf);
+  EXPECT_EQ(beams[0], 0.8f);
+}
+
 TEST(TemporalConfirmTest, ValidatesItsOptionsByName) {
   EXPECT_EQ(TemporalOptions{}.Validate(), "");
   EXPECT_NE(Confirm(0).Validate().find("temporal.confirm_cycles"), std::string::npos);
   TemporalOptions o;
   o.beam_tolerance = -1;
   EXPECT_NE(o.Validate().find("temporal.beam_tolerance"), std::string::npos);
+  o = {};
+  o.spatial_support = -1;
+  EXPECT_NE(o.Validate().find("temporal.spatial_support"), std::string::npos);
 }
 
 }  // namespace
