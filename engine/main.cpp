@@ -45,7 +45,8 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = app.add_subcommand(
       "run", "Run the engine headless on the simulated robot and print a summary");
   const std::string preset_help =
-      "Processing preset: A, B, C, drive (thesis chapter 5, config/presets/) or a preset file; "
+      "Processing preset: A, B, C, drive (thesis chapter 5), slope (beyond it; config/presets/) "
+      "or a preset file; "
       "the config's own options and --set override it";
   tofguard::engine::AddRobotOptions(run_cmd, &run);
   run_cmd->add_flag("--print-config", run.print_config,
