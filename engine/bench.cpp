@@ -138,6 +138,39 @@ struct BenchEngine {
   std::unique_ptr<SnapshotViewer> viewer;
 };
 
+double Ratio(double attached, double headless) { return headless > 0 ? attached / headless : 0.0; }
+
+std::vector<PairedRun> Pairs(const std::vector<Measured>& headless,
+                             const std::vector<Measured>& attached,
+                             const std::vector<bool>& attached_first) {
+  std::vector<PairedRun> out;
+  for (size_t r = 0; r < headless.size(); ++r) {
+    PairedRun p;
+    p.attached_first = attached_first[r];
+    p.headless_cycles_per_s = headless[r].rate;
+    p.attached_cycles_per_s = attached[r].rate;
+    p.headless_latency_p99_ms = headless[r].p99_ms;
+    p.attached_latency_p99_ms = attached[r].p99_ms;
+    p.rate_ratio = Ratio(attached[r].rate, headless[r].rate);
+    p.latency_p99_ratio = Ratio(attached[r].p99_ms, headless[r].p99_ms);
+    out.push_back(p);
+  }
+  return out;
+}
+
+RatioSummary Summarize(const std::vector<PairedRun>& paired, double PairedRun::*ratio) {
+  std::vector<double> v;
+  for (const PairedRun& p : paired) v.push_back(p.*ratio);
+  RatioSummary s;
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  s.median = n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  s.min = v.front();
+  s.max = v.back();
+  return s;
+}
+
 }  // namespace
 
 std::vector<BenchResult> RunBench(const BenchOptions& options) {
@@ -164,21 +197,33 @@ std::vector<BenchResult> RunBench(const BenchOptions& options) {
           engines.push_back(std::make_unique<BenchEngine>(
               config, sensors, threads, floor_models ? &*floor_models : nullptr, options, true));
         }
-        // Warm-up: sizes every buffer and the task pools, and estimates the rate.
-        for (auto& e : engines) e->engine.Run(50);
-        engines[0]->engine.ResetStats();
-        engines[0]->engine.Run(200);
+        // Warm-up, the same for every engine: sizes every buffer and the task pools, and
+        // estimates the rate (the headless one sets the length of every timed run).
+        for (auto& e : engines) {
+          e->engine.Run(50);
+          e->engine.ResetStats();
+          e->engine.Run(200);
+        }
         const double warm_rate = std::max(1.0, engines[0]->engine.Stats().rate_hz);
         const uint64_t cycles =
             std::max<uint64_t>(100, static_cast<uint64_t>(warm_rate * options.seconds));
 
-        // Headless and attached runs alternate, so that drift in the machine's load hits both.
+        // With the monitor each repeat is a pair, headless and attached back to back, headless
+        // first in even repeats and attached first in odd ones, so that a load swing within a
+        // pair does not always land on the same side.
         std::vector<std::vector<Measured>> runs(engines.size());
+        std::vector<bool> attached_first;
         for (int r = 0; r < options.repeats; ++r) {
-          for (size_t e = 0; e < engines.size(); ++e) {
+          const bool reversed = engines.size() > 1 && r % 2 == 1;
+          attached_first.push_back(reversed);
+          for (size_t k = 0; k < engines.size(); ++k) {
+            const size_t e = reversed ? engines.size() - 1 - k : k;
+            if (options.on_timed_run) options.on_timed_run(r, e == 1);
             runs[e].push_back(engines[e]->Run(cycles, options.viewer_hz));
           }
         }
+        std::vector<PairedRun> paired;
+        if (engines.size() > 1) paired = Pairs(runs[0], runs[1], attached_first);
         for (size_t e = 0; e < engines.size(); ++e) {
           std::sort(runs[e].begin(), runs[e].end(),
                     [](const Measured& a, const Measured& b) { return a.rate < b.rate; });
@@ -196,6 +241,11 @@ std::vector<BenchResult> RunBench(const BenchOptions& options) {
           result.monitor = e == 1;
           result.viewer_frames = median.viewer_frames;
           result.sink_copies = median.sink_copies;
+          if (e == 1) {
+            result.paired = paired;
+            result.rate_ratio = Summarize(paired, &PairedRun::rate_ratio);
+            result.latency_p99_ratio = Summarize(paired, &PairedRun::latency_p99_ratio);
+          }
           results.push_back(result);
         }
       }
@@ -216,23 +266,44 @@ double SpeedupOf(const std::vector<BenchResult>& results, const BenchResult& r) 
   return 0.0;
 }
 
+nlohmann::json RatioJson(const RatioSummary& s) {
+  return {{"median", s.median}, {"min", s.min}, {"max", s.max}};
+}
+
 }  // namespace
 
 nlohmann::json BenchJson(const std::vector<BenchResult>& results) {
   nlohmann::json rows = nlohmann::json::array();
   for (const BenchResult& r : results) {
-    rows.push_back({{"preset", r.preset},
-                    {"width", r.width},
-                    {"height", r.height},
-                    {"threads", r.threads},
-                    {"cycles", r.cycles},
-                    {"cycles_per_s", r.cycles_per_s},
-                    {"latency_ms", {{"p50", r.latency_p50_ms}, {"p99", r.latency_p99_ms}}},
-                    {"allocations_per_cycle", r.allocations_per_cycle},
-                    {"monitor", r.monitor},
-                    {"viewer_frames", r.viewer_frames},
-                    {"sink_copies", r.sink_copies},
-                    {"speedup_vs_1_thread", SpeedupOf(results, r)}});
+    nlohmann::json row({{"preset", r.preset},
+                        {"width", r.width},
+                        {"height", r.height},
+                        {"threads", r.threads},
+                        {"cycles", r.cycles},
+                        {"cycles_per_s", r.cycles_per_s},
+                        {"latency_ms", {{"p50", r.latency_p50_ms}, {"p99", r.latency_p99_ms}}},
+                        {"allocations_per_cycle", r.allocations_per_cycle},
+                        {"monitor", r.monitor},
+                        {"viewer_frames", r.viewer_frames},
+                        {"sink_copies", r.sink_copies},
+                        {"speedup_vs_1_thread", SpeedupOf(results, r)}});
+    if (r.monitor) {
+      nlohmann::json pairs = nlohmann::json::array();
+      for (const PairedRun& p : r.paired) {
+        pairs.push_back({{"attached_first", p.attached_first},
+                         {"headless_cycles_per_s", p.headless_cycles_per_s},
+                         {"attached_cycles_per_s", p.attached_cycles_per_s},
+                         {"headless_latency_p99_ms", p.headless_latency_p99_ms},
+                         {"attached_latency_p99_ms", p.attached_latency_p99_ms},
+                         {"rate_ratio", p.rate_ratio},
+                         {"latency_p99_ratio", p.latency_p99_ratio}});
+      }
+      // The verdict: medians of the per-repeat attached / headless ratios.
+      row["paired"] = {{"repeats", pairs},
+                       {"rate_ratio", RatioJson(r.rate_ratio)},
+                       {"latency_p99_ratio", RatioJson(r.latency_p99_ratio)}};
+    }
+    rows.push_back(row);
   }
   return {{"results", rows}};
 }
@@ -257,18 +328,28 @@ int BenchCommand(const BenchOptions& options) {
                 r.threads, r.cycles_per_s, r.latency_p50_ms, r.latency_p99_ms, allocs,
                 SpeedupOf(results, r));
   }
-  // The attached runs against the headless ones of the same point.
-  for (size_t k = 1; k < results.size(); ++k) {
-    const BenchResult& a = results[k];
-    const BenchResult& h = results[k - 1];
-    if (!a.monitor || h.monitor || h.cycles_per_s <= 0 || h.latency_p99_ms <= 0) continue;
+  // The verdict per point: the median (min..max) of the per-repeat attached / headless ratios,
+  // each repeat a headless and an attached run back to back in alternating order.
+  for (const BenchResult& a : results) {
+    if (!a.monitor || a.paired.empty()) continue;
     std::printf(
-        "monitor attached, %dx%d, %d thread(s): rate %.1f %% of headless, latency p99 "
-        "%+.1f %%, viewer took %llu snapshots, sink copied %llu of %llu cycles\n",
-        a.width, a.height, a.threads, 100.0 * a.cycles_per_s / h.cycles_per_s,
-        100.0 * (a.latency_p99_ms / h.latency_p99_ms - 1.0),
-        static_cast<unsigned long long>(a.viewer_frames),
+        "monitor attached, %dx%d, %d thread(s), median of %zu paired ratios: rate %.1f %% of "
+        "headless (%.1f..%.1f), latency p99 %+.1f %% (%+.1f..%+.1f), viewer took %llu "
+        "snapshots, sink copied %llu of %llu cycles\n",
+        a.width, a.height, a.threads, a.paired.size(), 100.0 * a.rate_ratio.median,
+        100.0 * a.rate_ratio.min, 100.0 * a.rate_ratio.max,
+        100.0 * (a.latency_p99_ratio.median - 1.0), 100.0 * (a.latency_p99_ratio.min - 1.0),
+        100.0 * (a.latency_p99_ratio.max - 1.0), static_cast<unsigned long long>(a.viewer_frames),
         static_cast<unsigned long long>(a.sink_copies), static_cast<unsigned long long>(a.cycles));
+    for (size_t r = 0; r < a.paired.size(); ++r) {
+      const PairedRun& p = a.paired[r];
+      std::printf(
+          "  repeat %zu (%s first): cycles/s %.0f / %.0f = %.1f %%, lat p99 ms %.3f / %.3f = "
+          "%+.1f %%\n",
+          r, p.attached_first ? "attached" : "headless", p.attached_cycles_per_s,
+          p.headless_cycles_per_s, 100.0 * p.rate_ratio, p.attached_latency_p99_ms,
+          p.headless_latency_p99_ms, 100.0 * (p.latency_p99_ratio - 1.0));
+    }
   }
   if (!options.json_path.empty()) {
     std::ofstream out(options.json_path);

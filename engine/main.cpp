@@ -103,7 +103,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bench_cmd->add_option("--json", bench.json_path, "Write the results as JSON to FILE");
   bench_cmd->add_flag("--monitor", bench.monitor,
-                      "Also measure with the monitor's snapshot sink and a 60 Hz viewer attached");
+                      "Also measure with the monitor's snapshot sink and a 60 Hz viewer attached, "
+                      "each repeat a headless and an attached run in alternating order");
   bench.viewer = tofguard::monitor::MakeMonitorViewer;
 
   tofguard::engine::CalibrateFloorOptions calibrate;
