@@ -183,6 +183,8 @@ ProcessingOptions ReadProcessing(YamlMap m) {
         tm.Int("beam_tolerance", p.temporal.beam_tolerance, 0, T::kMaxBeamTolerance);
     p.temporal.spatial_support =
         tm.Int("spatial_support", p.temporal.spatial_support, 0, 2 * T::kMaxBeamTolerance);
+    p.temporal.pixel_support =
+        tm.Int("pixel_support", p.temporal.pixel_support, 0, T::kMaxPixelSupport);
     tm.Finish();
   }
   {
@@ -576,6 +578,7 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   Pair(out, "range_tolerance_m", p.temporal.range_tolerance_m);
   Pair(out, "beam_tolerance", p.temporal.beam_tolerance);
   Pair(out, "spatial_support", p.temporal.spatial_support);
+  Pair(out, "pixel_support", p.temporal.pixel_support);
   out << YAML::EndMap;
   out << YAML::Key << "merge" << YAML::Value << YAML::Flow << YAML::BeginMap;
   Pair(out, "laser_blocked_range_m", p.merge.laser_blocked_range_m);

@@ -257,6 +257,8 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
       slot->results[c].dl_m.create(in.height, in.width);
       slot->results[c].classes.create(in.height, in.width);
       slot->results[c].beam_range_m.assign(config.laser.beams, kInf);
+      slot->results[c].supported_classes.create(in.height, in.width);
+      slot->results[c].supported_beam_range_m.assign(config.laser.beams, kInf);
     }
     slot->laser.ranges_m.assign(config.laser.beams, kNaN);
     slot->truth.hazard_range_m.assign(config.laser.beams, kInf);
@@ -409,6 +411,12 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
           Guard(s, i, [&] {
             nodes::ProjectToBeams(r.distance_m, r.classes, graph_->geometry[i], graph_->beams,
                                   s.options.projection, &r.beam_range_m);
+            if (s.options.temporal.pixel_support > 0) {
+              nodes::KeepSupportedPixels(r.classes, s.options.temporal.pixel_support,
+                                         &r.supported_classes);
+              nodes::ProjectToBeams(r.distance_m, r.supported_classes, graph_->geometry[i],
+                                    graph_->beams, s.options.projection, &r.supported_beam_range_m);
+            }
           });
         }
         r.source_failed = !s.frame_ok[i];
@@ -430,7 +438,9 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
         Timed timed(t_confirm, t.slot);
         CameraResult& r = s.results[i];
         try {
-          graph_->confirmers[i].Process(s.options.temporal, r.source_failed, &r.beam_range_m);
+          graph_->confirmers[i].Process(
+              s.options.temporal, r.source_failed, &r.beam_range_m,
+              s.options.temporal.pixel_support > 0 ? &r.supported_beam_range_m : nullptr);
         } catch (const std::exception& e) {
           // Unfiltered beams are the thesis's memoryless output: safe to pass on.
           graph_->step_failures.fetch_add(1, std::memory_order_relaxed);

@@ -75,6 +75,10 @@ struct CameraResult {
   cv::Mat_<float> dl_m;             // range uncertainty per pixel (eq. 4.2)
   cv::Mat_<uint8_t> classes;        // PixelClass per pixel
   std::vector<float> beam_range_m;  // nearest ToF obstacle per laser beam, +inf = none
+  // With temporal.pixel_support: the classes with the obstacle and drop pixels that have fewer
+  // such neighbours made floor, and the nearest of the remaining (supported) ones per beam.
+  cv::Mat_<uint8_t> supported_classes;
+  std::vector<float> supported_beam_range_m;
   std::array<int, kPixelClassCount> class_count{};  // pixels per PixelClass
   // The configured floor test could not be used for this frame (a refused RANSAC plane) and the
   // simple distance test classified it instead.

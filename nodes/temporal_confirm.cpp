@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "engine/types.h"
+
 namespace tofguard::nodes {
 
 namespace {
@@ -46,6 +48,8 @@ std::string TemporalOptions::Validate() const {
   } else if (!(spatial_support >= 0 && spatial_support <= 2 * kMaxBeamTolerance)) {
     s << "temporal.spatial_support must be in [0, " << 2 * kMaxBeamTolerance << "], got "
       << spatial_support;
+  } else if (!(pixel_support >= 0 && pixel_support <= kMaxPixelSupport)) {
+    s << "temporal.pixel_support must be in [0, " << kMaxPixelSupport << "], got " << pixel_support;
   }
   return s.str();
 }
@@ -56,8 +60,9 @@ BeamConfirmer::BeamConfirmer(int beams) {
 }
 
 void BeamConfirmer::Process(const TemporalOptions& options, bool source_failed,
-                            std::vector<float>* beam_range_m) {
-  if (beam_range_m->size() != current_.size()) {
+                            std::vector<float>* beam_range_m, const std::vector<float>* supported) {
+  if (beam_range_m->size() != current_.size() ||
+      (supported != nullptr && supported->size() != current_.size())) {
     throw std::invalid_argument("BeamConfirmer: beam count differs from its history");
   }
   const int n = static_cast<int>(current_.size());
@@ -78,6 +83,7 @@ void BeamConfirmer::Process(const TemporalOptions& options, bool source_failed,
                                                     tolerance_m) >= options.spatial_support) {
         continue;  // seen on its neighbours: an object, not noise
       }
+      if (supported != nullptr && (*supported)[b] <= r + tolerance_m) continue;  // a blob
       bool confirmed = true;
       for (int age = 0; age < needed && confirmed; ++age) {
         // Before the first cycles there is nothing to confirm with: not confirmed.
@@ -90,6 +96,33 @@ void BeamConfirmer::Process(const TemporalOptions& options, bool source_failed,
   head_ = (head_ + 1) % slots;
   history_[head_].swap(current_);
   filled_ = std::min(filled_ + 1, slots);
+}
+
+void KeepSupportedPixels(const cv::Mat_<uint8_t>& classes, int min_neighbours,
+                         cv::Mat_<uint8_t>* supported) {
+  constexpr uint8_t kObstacle = static_cast<uint8_t>(PixelClass::kObstacle);
+  constexpr uint8_t kNegative = static_cast<uint8_t>(PixelClass::kNegative);
+  constexpr uint8_t kFloor = static_cast<uint8_t>(PixelClass::kFloor);
+  const auto projected = [&](int v, int u) {
+    const uint8_t c = classes(v, u);
+    return c == kObstacle || c == kNegative;
+  };
+  supported->create(classes.rows, classes.cols);
+  for (int v = 0; v < classes.rows; ++v) {
+    for (int u = 0; u < classes.cols; ++u) {
+      uint8_t c = classes(v, u);
+      if (projected(v, u)) {
+        int neighbours = 0;
+        for (int dv = std::max(0, v - 1); dv <= std::min(classes.rows - 1, v + 1); ++dv) {
+          for (int du = std::max(0, u - 1); du <= std::min(classes.cols - 1, u + 1); ++du) {
+            neighbours += (dv != v || du != u) && projected(dv, du);
+          }
+        }
+        if (neighbours < min_neighbours) c = kFloor;
+      }
+      (*supported)(v, u) = c;
+    }
+  }
 }
 
 }  // namespace tofguard::nodes

@@ -7,8 +7,11 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
+
+#include <opencv2/core.hpp>
 
 namespace tofguard::nodes {
 
@@ -25,8 +28,15 @@ struct TemporalOptions {
   // range_tolerance_m of it) needs no earlier cycle: an object spans neighbouring beams from
   // the first cycle it is seen, a burst of noise rarely does. 0 = every beam waits.
   int spatial_support = 0;
+  // An obstacle whose nearest point per beam is backed by an obstacle (or drop) pixel with at
+  // least this many of its 8 neighbours also obstacles or drops needs no earlier cycle: an
+  // object is a blob of pixels from the first cycle it is seen, the empty floor's noise is
+  // mostly lone pixels. 0 = off. The engine projects the supported pixels separately
+  // (KeepSupportedPixels) and passes their beams to Process.
+  int pixel_support = 0;
 
   static constexpr int kMaxConfirmCycles = 4;
+  static constexpr int kMaxPixelSupport = 8;
   static constexpr int kMaxBeamTolerance = 10;
   // The first problem, naming the option (temporal.*), or "".
   std::string Validate() const;
@@ -43,13 +53,15 @@ class BeamConfirmer {
   // confirm_cycles - 1 cycles had a finite range within range_tolerance_m of it on one of the
   // beams within beam_tolerance, or when spatial_support > 0 and at least that many other
   // beams within beam_tolerance have a range within range_tolerance_m of it in this cycle
-  // (unfiltered), and becomes +inf otherwise; then remembers this cycle's
+  // (unfiltered), or when `supported` (the beams of the pixel-supported obstacles, see
+  // TemporalOptions::pixel_support; may be null) has a range within range_tolerance_m of it on
+  // the same beam, and becomes +inf otherwise; then remembers this cycle's
   // unfiltered beams. `source_failed`: the beams are a blocked placeholder, passed on as they
   // are and remembered as nothing seen (a missing frame confirms nothing). With
   // confirm_cycles = 1 nothing changes, but the cycle is still remembered, so that the option
   // can be switched on between cycles. Size must be the constructor's (throws otherwise).
-  void Process(const TemporalOptions& options, bool source_failed,
-               std::vector<float>* beam_range_m);
+  void Process(const TemporalOptions& options, bool source_failed, std::vector<float>* beam_range_m,
+               const std::vector<float>* supported = nullptr);
 
  private:
   // Ring of earlier cycles' beams, newest at head_.
@@ -58,5 +70,11 @@ class BeamConfirmer {
   int head_ = 0;
   int filled_ = 0;  // how many history entries are real cycles
 };
+
+// Copies `classes` into *supported (created only if its size differs) with every kObstacle and
+// kNegative pixel that has fewer than `min_neighbours` kObstacle or kNegative pixels among its
+// 8 neighbours (inside the image) made kFloor.
+void KeepSupportedPixels(const cv::Mat_<uint8_t>& classes, int min_neighbours,
+                         cv::Mat_<uint8_t>* supported);
 
 }  // namespace tofguard::nodes

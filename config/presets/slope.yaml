@@ -18,7 +18,7 @@ processing:
   # readings for flying pixels (tin hit rate 0.60 -> 0.40) and removed nothing that mattered.
   flying_pixels: {enabled: false, jump_fraction: 0.06}
   # An obstacle beam is passed on once 2 cycles in a row saw it (within 10 cm and 3 beams), or
-  # at once when 4 of the 6 beams beside it see it too in the same cycle: the empty floor's
-  # rare false beams do not repeat and are seldom that wide, while an object spans its
-  # neighbours from the first cycle, so that the filter costs no detection (docs/evaluation.md).
-  temporal: {confirm_cycles: 2, range_tolerance_m: 0.10, beam_tolerance: 3, spatial_support: 4}
+  # at once when its nearest point is backed by an obstacle pixel with at least 4 of its 8
+  # neighbours obstacles too: the empty floor's rare false obstacles are lone pixels that do
+  # not repeat, an object is a blob from the first cycle it is seen (docs/evaluation.md).
+  temporal: {confirm_cycles: 2, range_tolerance_m: 0.10, beam_tolerance: 3, pixel_support: 4}

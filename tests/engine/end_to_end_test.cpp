@@ -91,9 +91,10 @@ const Method kMethods[] = {
     {"calibrated", {"preset=A"}, 3.0, 0.9, 0.95},
     {"ransac", {"preset=C"}, 50.0, 0.8, 0.85},
     // Beyond the thesis: set A's window plus the incline test and the 2-cycle confirmation
-    // that lets a beam with 4 of its 6 neighbours pass at once (config/presets/slope.yaml);
-    // measured 0.1-0.2 false beams per scan on the empty floor (18 in these 100 cycles).
-    {"slope", {"preset=slope"}, 0.4, 0.9, 0.95},
+    // that lets a beam backed by a blob of obstacle pixels pass at once
+    // (config/presets/slope.yaml); measured 0.07 false beams per scan on the empty floor over
+    // 1000 cycles (docs/evaluation.md).
+    {"slope", {"preset=slope"}, 0.15, 0.9, 0.95},
 };
 
 BeamStats RunScene(const std::string& scene, int cycles, const std::vector<std::string>& settings) {

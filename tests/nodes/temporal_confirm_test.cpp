@@ -1,8 +1,11 @@
 #include "nodes/temporal_confirm.h"
 
 #include <limits>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
+
+#include "engine/types.h"
 
 namespace tofguard::nodes {
 namespace {
@@ -101,6 +104,41 @@ TEST(TemporalConfirmTest, NeighboursAtAnotherRangeGiveNoSupport) {
   EXPECT_EQ(beams[0], 0.8f);
 }
 
+TEST(TemporalConfirmTest, ABeamBackedByABlobOfPixelsPassesInTheFirstCycle) {
+  TemporalOptions o = Confirm(2);
+  o.pixel_support = 4;
+  BeamConfirmer confirmer(4);
+  std::vector<float> beams = {0.60f, 0.90f, kInf, 0.70f};
+  // The supported pixels' beams: beam 0's nearest point is theirs, beam 1 only has a supported
+  // pixel farther away (its nearest is a lone pixel), beam 3 none.
+  const std::vector<float> supported = {0.62f, 1.20f, kInf, kInf};
+  confirmer.Process(o, false, &beams, &supported);
+  EXPECT_EQ(beams, (std::vector<float>{0.60f, kInf, kInf, kInf}));
+  const std::vector<float> wrong_size(3, kInf);
+  EXPECT_THROW(confirmer.Process(o, false, &beams, &wrong_size), std::invalid_argument);
+}
+
+TEST(TemporalConfirmTest, KeepsOnlyObstaclePixelsWithEnoughObstacleNeighbours) {
+  constexpr uint8_t F = static_cast<uint8_t>(PixelClass::kFloor);
+  constexpr uint8_t O = static_cast<uint8_t>(PixelClass::kObstacle);
+  constexpr uint8_t N = static_cast<uint8_t>(PixelClass::kNegative);
+  constexpr uint8_t U = static_cast<uint8_t>(PixelClass::kUnreliable);
+  // A 3 x 3 blob (one of its pixels a drop) on the left, a lone obstacle and an unreliable pixel
+  // on the right.
+  const cv::Mat_<uint8_t> classes = (cv::Mat_<uint8_t>(4, 6) << O, O, O, F, F, F,  //
+                                     O, N, O, F, O, F,                             //
+                                     O, O, O, F, F, U,                             //
+                                     F, F, F, F, F, F);
+  cv::Mat_<uint8_t> supported;
+  KeepSupportedPixels(classes, 4, &supported);
+  // Corners of the blob have 3 neighbours in it, edges 5, the centre 8.
+  const cv::Mat_<uint8_t> expected = (cv::Mat_<uint8_t>(4, 6) << F, O, F, F, F, F,  //
+                                      O, N, O, F, F, F,                             //
+                                      F, O, F, F, F, U,                             //
+                                      F, F, F, F, F, F);
+  EXPECT_EQ(cv::countNonZero(supported != expected), 0);
+}
+
 TEST(TemporalConfirmTest, ValidatesItsOptionsByName) {
   EXPECT_EQ(TemporalOptions{}.Validate(), "");
   EXPECT_NE(Confirm(0).Validate().find("temporal.confirm_cycles"), std::string::npos);
@@ -110,6 +148,9 @@ TEST(TemporalConfirmTest, ValidatesItsOptionsByName) {
   o = {};
   o.spatial_support = -1;
   EXPECT_NE(o.Validate().find("temporal.spatial_support"), std::string::npos);
+  o = {};
+  o.pixel_support = 9;
+  EXPECT_NE(o.Validate().find("temporal.pixel_support"), std::string::npos);
 }
 
 }  // namespace
