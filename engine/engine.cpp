@@ -411,7 +411,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
           Guard(s, i, [&] {
             nodes::ProjectToBeams(r.distance_m, r.classes, graph_->geometry[i], graph_->beams,
                                   s.options.projection, &r.beam_range_m);
-            if (s.options.temporal.pixel_support > 0) {
+            if (s.options.temporal.UsesPixelSupport()) {
               nodes::KeepSupportedPixels(r.classes, s.options.temporal.pixel_support,
                                          &r.supported_classes);
               nodes::ProjectToBeams(r.distance_m, r.supported_classes, graph_->geometry[i],
@@ -440,7 +440,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
         try {
           graph_->confirmers[i].Process(
               s.options.temporal, r.source_failed, &r.beam_range_m,
-              s.options.temporal.pixel_support > 0 ? &r.supported_beam_range_m : nullptr);
+              s.options.temporal.UsesPixelSupport() ? &r.supported_beam_range_m : nullptr);
         } catch (const std::exception& e) {
           // Unfiltered beams are the thesis's memoryless output: safe to pass on.
           graph_->step_failures.fetch_add(1, std::memory_order_relaxed);

@@ -115,8 +115,8 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
 
   // 1. The candidates of the sampling grid, and their count on the whole image.
   const int k = plane_fit::GridStep(width, height, options.max_points);
-  const size_t capacity = static_cast<size_t>((width + k - 1) / k) * ((height + k - 1) / k);
-  scratch->Reserve(capacity);
+  const int grid_pixels = ((width + k - 1) / k) * ((height + k - 1) / k);
+  scratch->Reserve(static_cast<size_t>(grid_pixels));
   float* x = scratch->x.data();
   float* y = scratch->y.data();
   float* z = scratch->z.data();
@@ -138,7 +138,6 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
       ++n;
     }
   }
-  const int grid_pixels = ((width + k - 1) / k) * ((height + k - 1) / k);
   const int min_inliers =
       std::max(3, static_cast<int>(std::ceil(options.min_support * grid_pixels)));
   if (n < min_inliers) return fit;

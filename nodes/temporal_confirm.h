@@ -35,6 +35,10 @@ struct TemporalOptions {
   // (KeepSupportedPixels) and passes their beams to Process.
   int pixel_support = 0;
 
+  // Whether Process uses the supported pixels' beams: pixel support on, and something to
+  // confirm (with confirm_cycles = 1 every beam passes anyway).
+  bool UsesPixelSupport() const { return confirm_cycles > 1 && pixel_support > 0; }
+
   static constexpr int kMaxConfirmCycles = 4;
   static constexpr int kMaxPixelSupport = 8;
   static constexpr int kMaxBeamTolerance = 10;

@@ -43,6 +43,7 @@ cv::Mat_<float> RenderRange(const PixelGeometry& g, const HeightField& height) {
 struct Classified {
   cv::Mat_<uint8_t> classes;
   std::array<int, kPixelClassCount> count{};
+  InclineFit incline;
 };
 
 // The slope test with the calibrated reference = the geometric floor (an ideal calibration).
@@ -55,6 +56,7 @@ Classified ClassifySlope(const PixelGeometry& g, const cv::Mat_<float>& range,
   const FloorOutcome outcome = ClassifyFloor(FloorMethod::kSlope, range, dl, reference, {}, {},
                                              slope, {}, 0, &scratch, &out.classes);
   out.count = outcome.class_count;
+  out.incline = outcome.incline;
   return out;
 }
 
@@ -94,6 +96,8 @@ TEST(SlopeFloorTest, ATenDegreeRampIsFloor) {
   EXPECT_GT(window_count[kObstacle], 64 * 48 / 4);
   // ... the slope test none of it.
   const Classified c = ClassifySlope(g, range);
+  EXPECT_TRUE(c.incline.accepted);
+  EXPECT_NEAR(c.incline.tilt_deg, 10.0, 0.5);
   EXPECT_EQ(Count(c, kObstacle), 0);
   EXPECT_EQ(Count(c, kFloor), 64 * 48);
 }
@@ -205,9 +209,27 @@ TEST(SlopeFloorTest, AnInclineThatDoesNotRiseFromTheFloorIsNotFloor) {
   };
   const cv::Mat_<float> range = RenderRange(g, plate);
   const Classified c = ClassifySlope(g, range);
+  EXPECT_FALSE(c.incline.accepted);
   const auto [pixels, obstacles] =
       ObstaclesWhere(g, range, c, [](const cv::Vec3f& p) { return p[2] > 0.04f; });
   ASSERT_GT(pixels, 300);
+  EXPECT_EQ(obstacles, pixels);
+}
+
+TEST(SlopeFloorTest, LowObjectsWhoseTopsFitAnInclineAreNotARampWhenTheFloorShowsBetweenThem) {
+  // Slats 3 cm deep every 12 cm, their tops on a 10 deg incline from 25 cm ahead: the tops fit
+  // a drivable plane, but the camera sees the floor between them, beneath that plane.
+  const PixelGeometry g = test::DefaultLeftCameraGeometry();
+  const auto slats = [](double x, double y) {
+    return (x >= 0.5 && std::fmod(x - 0.5, 0.12) < 0.03) ? Ramp10(x, y) : 0.0;
+  };
+  const cv::Mat_<float> range = RenderRange(g, slats);
+  const Classified c = ClassifySlope(g, range);
+  EXPECT_GT(c.incline.contradictions, 0);
+  EXPECT_FALSE(c.incline.accepted);
+  const auto [pixels, obstacles] =
+      ObstaclesWhere(g, range, c, [](const cv::Vec3f& p) { return p[2] > 0.05f; });
+  ASSERT_GT(pixels, 50);
   EXPECT_EQ(obstacles, pixels);
 }
 
