@@ -130,18 +130,33 @@ const char* ThesisNote(const std::string& scene, const std::string& preset) {
   return t != nullptr && column >= 0 ? t->note[column] : "";
 }
 
-double ComboResult::hit_rate() const {
+double HitRate(const DetectionScore& score) {
   return score.hazard_beams > 0
              ? static_cast<double>(score.hit) / static_cast<double>(score.hazard_beams)
              : NAN;
 }
 
-double ComboResult::per_scan(uint64_t count) const {
+double PerScan(const DetectionScore& score, uint64_t count) {
   return score.scans > 0 ? static_cast<double>(count) / static_cast<double>(score.scans) : 0.0;
 }
 
-bool DetectedInCycle(const DetectionScore& s) {
-  return s.hazard_beams > 0 && s.hit >= 2 && 2 * s.hit >= s.hazard_beams;
+double ComboResult::hit_rate() const { return HitRate(score); }
+
+double ComboResult::per_scan(uint64_t count) const { return PerScan(score, count); }
+
+double DetectingShare(const DetectionScore& score) {
+  return score.scans_seeing > 0
+             ? static_cast<double>(score.scans_detecting) / static_cast<double>(score.scans_seeing)
+             : NAN;
+}
+
+std::optional<bool> EveryCameraDetects(const ComboResult& combo, const VerdictRules& rules) {
+  std::optional<bool> all;
+  for (const DetectionScore& c : combo.camera_score) {
+    if (c.scans == 0 || 2 * c.scans_seeing < c.scans) continue;
+    all = all.value_or(true) && DetectingShare(c) >= rules.camera_detected_share;
+  }
+  return all;
 }
 
 std::optional<double> FirstConsecutiveDetection(const std::vector<double>& distance_m,
@@ -232,6 +247,8 @@ ComboResult EvaluateCombo(const std::string& scene_path, const std::string& pres
   r.scene_path = scene_path;
   r.preset = preset;
   r.score = score.score();
+  r.camera_score = score.camera_scores();
+  for (size_t c = 0; c < r.camera_name.size(); ++c) r.camera_name[c] = config.cameras[c].name;
   r.verdict = JudgeScore(r.score, options.rules);
   r.thesis = ThesisVerdict(r.scene, preset);
   r.wall_s = SecondsSince(start);
@@ -517,6 +534,56 @@ EvaluateReport Evaluate(const EvaluateOptions& options) {
   return report;
 }
 
+namespace {
+
+// Per camera, the runs in which some camera's floor view holds a hazard.
+void PrintCameraTable(const EvaluateReport& report, const VerdictRules& rules,
+                      std::ostringstream& s) {
+  const ComboResult* first = nullptr;
+  for (const ComboResult& c : report.combos) {
+    if (EveryCameraDetects(c, rules).has_value()) {
+      first = &c;
+      break;
+    }
+  }
+  if (first == nullptr) return;
+  s << "\nper camera: each camera's own beams against the hazards it can see; scans detecting = "
+       "of the scans with at least 2 such hazard beams, the share in which at least half of them "
+       "were hits; every camera = each camera that sees hazards in at least half of the scans "
+       "detects them in at least "
+    << std::setprecision(0) << rules.camera_detected_share * 100.0 << " % of them\n";
+  s << "| scene | preset |";
+  for (const std::string& name : first->camera_name) {
+    s << " " << name << " hazard/scan | hit rate | missed/scan | scans detecting |";
+  }
+  s << " every camera |\n|---|---|";
+  for (size_t c = 0; c < first->camera_name.size(); ++c) s << "---:|---:|---:|---:|";
+  s << "---|\n";
+  for (const ComboResult& c : report.combos) {
+    const std::optional<bool> every = EveryCameraDetects(c, rules);
+    if (!every) continue;
+    s << "| " << c.scene << " | " << c.preset << " |";
+    for (const DetectionScore& d : c.camera_score) {
+      s << " " << std::setprecision(1) << PerScan(d, d.hazard_beams) << " | ";
+      if (std::isfinite(HitRate(d))) {
+        s << std::setprecision(2) << HitRate(d);
+      } else {
+        s << "-";
+      }
+      s << " | " << std::setprecision(1) << PerScan(d, d.missed) << " | ";
+      if (std::isfinite(DetectingShare(d))) {
+        s << std::setprecision(2) << DetectingShare(d);
+      } else {
+        s << "-";
+      }
+      s << " |";
+    }
+    s << " " << (*every ? "yes" : "no") << " |\n";
+  }
+}
+
+}  // namespace
+
 void PrintEvaluation(const EvaluateReport& report, const EvaluateOptions& options,
                      std::ostream& out) {
   std::ostringstream s;
@@ -552,6 +619,7 @@ void PrintEvaluation(const EvaluateReport& report, const EvaluateOptions& option
       agree += c.thesis == c.verdict ? 1 : 0;
     }
     s << "verdict as the thesis's in " << agree << " of " << compared << " compared runs\n";
+    PrintCameraTable(report, options.rules, s);
   }
   if (!report.approaches.empty()) {
     const ApproachResult& first = report.approaches.front();
@@ -594,6 +662,23 @@ nlohmann::json EvaluationJson(const EvaluateReport& report, const EvaluateOption
   nlohmann::json combos = nlohmann::json::array();
   for (const ComboResult& c : report.combos) {
     const DetectionScore& d = c.score;
+    nlohmann::json cameras = nlohmann::json::array();
+    for (size_t k = 0; k < c.camera_score.size(); ++k) {
+      const DetectionScore& e = c.camera_score[k];
+      cameras.push_back({{"name", c.camera_name[k]},
+                         {"hazard_beams", e.hazard_beams},
+                         {"hit", e.hit},
+                         {"missed", e.missed},
+                         {"false_obstacle", e.false_obstacle},
+                         {"hit_rate", NumberOrNull(HitRate(e))},
+                         {"scans_seeing", e.scans_seeing},
+                         {"scans_detecting", e.scans_detecting},
+                         {"detecting_share", NumberOrNull(DetectingShare(e))},
+                         {"hazard_per_scan", PerScan(e, e.hazard_beams)},
+                         {"missed_per_scan", PerScan(e, e.missed)},
+                         {"false_per_scan", PerScan(e, e.false_obstacle)}});
+    }
+    const std::optional<bool> every = EveryCameraDetects(c, r);
     combos.push_back({{"scene", c.scene},
                       {"scene_file", c.scene_path},
                       {"preset", c.preset},
@@ -611,6 +696,8 @@ nlohmann::json EvaluationJson(const EvaluateReport& report, const EvaluateOption
                       {"verdict", VerdictName(c.verdict)},
                       {"thesis", VerdictName(c.thesis)},
                       {"thesis_note", ThesisNote(c.scene, c.preset)},
+                      {"cameras", cameras},
+                      {"every_camera_detects", every ? nlohmann::json(*every) : nullptr},
                       {"wall_s", c.wall_s}});
   }
   nlohmann::json approaches = nlohmann::json::array();
@@ -643,7 +730,8 @@ nlohmann::json EvaluationJson(const EvaluateReport& report, const EvaluateOption
             {"enough_hit_rate", r.enough_hit_rate},
             {"detected_false_per_scan", r.detected_false_per_scan},
             {"fails_false_per_scan", r.fails_false_per_scan},
-            {"enough_false_per_scan_free", r.enough_false_per_scan_free}}},
+            {"enough_false_per_scan_free", r.enough_false_per_scan_free},
+            {"camera_detected_share", r.camera_detected_share}}},
           {"results", combos},
           {"approach",
            {{"speed_mps", options.approach_speed_mps},

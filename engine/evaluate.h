@@ -39,6 +39,10 @@ struct VerdictRules {
   // No hazards (free floor, a drivable ramp, where any blocked beam is false): "drivable" up to
   // detected_false_per_scan, "enough" up to this, "fails" beyond.
   double enough_false_per_scan_free = 36.1;
+  // "Every camera that sees it" (EveryCameraDetects): a camera sees the scene's hazards when at
+  // least 2 of its beams are hazards in at least half of the scans, and detects them when it
+  // finds them (DetectedInCycle) in at least this share of those scans.
+  double camera_detected_share = 0.9;
 };
 
 // The verdict of one scene x preset score. Scans without hazard beams but with hazards
@@ -84,6 +88,9 @@ struct ComboResult {
   std::string scene_path;
   std::string preset;
   DetectionScore score;
+  // Each camera's own beams against the hazards in its own floor view (ScoreSink), by name.
+  std::array<DetectionScore, kCameraCount> camera_score{};
+  std::array<std::string, kCameraCount> camera_name;
   Verdict verdict = Verdict::kNone;
   Verdict thesis = Verdict::kNone;
   double wall_s = 0.0;
@@ -91,6 +98,14 @@ struct ComboResult {
   double hit_rate() const;  // hit / hazard beams; NaN without hazards
   double per_scan(uint64_t count) const;
 };
+
+double HitRate(const DetectionScore& score);         // hit / hazard beams; NaN without hazards
+double DetectingShare(const DetectionScore& score);  // scans_detecting / scans_seeing; NaN if 0
+double PerScan(const DetectionScore& score, uint64_t count);  // 0 without scans
+
+// Whether every camera that sees the scene's hazards detects them (rules.camera_detected_share);
+// nullopt when no camera sees any.
+std::optional<bool> EveryCameraDetects(const ComboResult& combo, const VerdictRules& rules = {});
 
 // One drive of the approach test: per cycle the object front's distance ahead of the robot
 // front and whether the object was found (DetectedInCycle).
@@ -114,9 +129,6 @@ struct ApproachResult {
   double view_far_m = 0.0;
 };
 
-// Whether one cycle's scan found the object: at least half of the cycle's hazard beams, and at
-// least two, are hits.
-bool DetectedInCycle(const DetectionScore& cycle_score);
 // The distance at the first of `run` consecutive detections, if any.
 std::optional<double> FirstConsecutiveDetection(const std::vector<double>& distance_m,
                                                 const std::vector<bool>& detected, int run = 3);

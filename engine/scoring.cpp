@@ -7,13 +7,20 @@ namespace tofguard::engine {
 
 double HitTolerance(double hazard_range_m) { return std::max(0.05, 0.10 * hazard_range_m); }
 
-void ScoreScan(const VirtualScan& scan, const GroundTruth& truth, DetectionScore* score) {
-  ++score->scans;
-  const size_t n = std::min(scan.range_m.size(), truth.hazard_range_m.size());
+bool DetectedInCycle(const DetectionScore& s) {
+  return s.hazard_beams > 0 && s.hit >= 2 && 2 * s.hit >= s.hazard_beams;
+}
+
+void ScoreRanges(const std::vector<float>& range_m, const std::vector<float>& truth_m,
+                 DetectionScore* total) {
+  DetectionScore scan;
+  DetectionScore* score = &scan;
+  scan.scans = 1;
+  const size_t n = std::min(range_m.size(), truth_m.size());
   for (size_t i = 0; i < n; ++i) {
-    const double t = truth.hazard_range_m[i];
+    const double t = truth_m[i];
     // A NaN in the scan would be read as free by a naive consumer: score it as +inf.
-    const double r = std::isnan(scan.range_m[i]) ? INFINITY : scan.range_m[i];
+    const double r = std::isnan(range_m[i]) ? INFINITY : range_m[i];
     if (std::isinf(t)) {
       ++score->free_beams;
       if (std::isfinite(r)) ++score->false_obstacle;
@@ -30,10 +37,32 @@ void ScoreScan(const VirtualScan& scan, const GroundTruth& truth, DetectionScore
       ++score->false_obstacle;
     }
   }
+  if (scan.hazard_beams >= 2) {
+    scan.scans_seeing = 1;
+    scan.scans_detecting = DetectedInCycle(scan) ? 1 : 0;
+  }
+  total->scans += scan.scans;
+  total->scans_seeing += scan.scans_seeing;
+  total->scans_detecting += scan.scans_detecting;
+  total->hazard_beams += scan.hazard_beams;
+  total->hit += scan.hit;
+  total->missed += scan.missed;
+  total->false_obstacle += scan.false_obstacle;
+  total->free_beams += scan.free_beams;
+  total->sum_error_m += scan.sum_error_m;
+}
+
+void ScoreScan(const VirtualScan& scan, const GroundTruth& truth, DetectionScore* score) {
+  ScoreRanges(scan.range_m, truth.hazard_range_m, score);
 }
 
 void ScoreSink::Consume(const CycleSlot& slot) {
-  if (slot.truth.valid) ScoreScan(slot.scan, slot.truth, &score_);
+  if (!slot.truth.valid) return;
+  ScoreScan(slot.scan, slot.truth, &score_);
+  const size_t cameras = std::min(slot.truth.camera_hazard_range_m.size(), camera_.size());
+  for (size_t c = 0; c < cameras; ++c) {
+    ScoreRanges(slot.results[c].beam_range_m, slot.truth.camera_hazard_range_m[c], &camera_[c]);
+  }
 }
 
 }  // namespace tofguard::engine

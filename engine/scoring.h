@@ -5,7 +5,9 @@
 // The mean location error is over hits. Pure accumulation, not thread-safe.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <vector>
 
 #include "engine/engine.h"
 #include "engine/types.h"
@@ -14,6 +16,10 @@ namespace tofguard::engine {
 
 struct DetectionScore {
   uint64_t scans = 0;
+  // Scans with at least 2 hazard beams (the sensor sees something), and of those the ones
+  // that found it (DetectedInCycle).
+  uint64_t scans_seeing = 0;
+  uint64_t scans_detecting = 0;
   uint64_t hazard_beams = 0;
   uint64_t hit = 0;
   uint64_t missed = 0;
@@ -27,17 +33,31 @@ struct DetectionScore {
 // Tolerance of a hit at hazard range t.
 double HitTolerance(double hazard_range_m);
 
-// Adds one scan's beams to *score. Beams beyond the truth's size are ignored.
+// Adds one scan's beams to *score (and the scan to scans_seeing / scans_detecting). Beams
+// beyond the truth's size are ignored.
 void ScoreScan(const VirtualScan& scan, const GroundTruth& truth, DetectionScore* score);
+// The same for any per-beam ranges against any per-beam truth (one scan).
+void ScoreRanges(const std::vector<float>& range_m, const std::vector<float>& truth_m,
+                 DetectionScore* score);
 
-// A sink that scores every cycle that carries valid ground truth.
+// Whether one scan found what its hazard beams cover: at least half of them, and at least two,
+// are hits.
+bool DetectedInCycle(const DetectionScore& cycle_score);
+
+// A sink that scores every cycle that carries valid ground truth: the virtual scan against the
+// whole truth, and, where the truth has a part per camera, each camera's own beams (its
+// CameraResult::beam_range_m, after temporal confirmation) against the hazards in its own
+// floor view. A camera's false obstacles include what it sees of a hazard whose floor point
+// lies outside its view (a tall object's top), as the truth ignores occlusion.
 class ScoreSink : public ScanSink {
  public:
   void Consume(const CycleSlot& slot) override;
   const DetectionScore& score() const { return score_; }
+  const std::array<DetectionScore, kCameraCount>& camera_scores() const { return camera_; }
 
  private:
   DetectionScore score_;
+  std::array<DetectionScore, kCameraCount> camera_;
 };
 
 }  // namespace tofguard::engine

@@ -93,6 +93,10 @@ struct CameraResult {
 struct GroundTruth {
   bool valid = false;
   std::vector<float> hazard_range_m;
+  // Optional, per camera (in sensor order): the same ranges counting only the hazards in that
+  // camera's floor view (no laser plane); empty when the source does not know them. Scores
+  // each camera's own beams (ScoreSink::camera_scores).
+  std::vector<std::vector<float>> camera_hazard_range_m;
 };
 
 // Which sensor determined a beam of the merged scan.

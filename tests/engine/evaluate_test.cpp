@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -57,6 +58,25 @@ TEST(VerdictRulesTest, AFreeFloorOrRampIsJudgedByItsFalseObstaclesOnly) {
   EXPECT_EQ(JudgeScore(Score(100, 0, 0, 100)), Verdict::kDrivable);
   EXPECT_EQ(JudgeScore(Score(100, 0, 0, 2000)), Verdict::kEnough);
   EXPECT_EQ(JudgeScore(Score(100, 0, 0, 13000)), Verdict::kFails);  // a ramp read as obstacle
+}
+
+// "Every camera that sees it": a camera that sees hazards in most scans must find them itself.
+TEST(VerdictRulesTest, EveryCameraThatSeesAHazardMustFindIt) {
+  const auto camera = [](uint64_t seeing, uint64_t detecting) {
+    DetectionScore d = Score(100, 5 * seeing, 4 * seeing, 0);
+    d.scans_seeing = seeing;
+    d.scans_detecting = detecting;
+    return d;
+  };
+  ComboResult c;
+  c.camera_score = {camera(100, 95), camera(100, 90)};
+  EXPECT_EQ(EveryCameraDetects(c), true);
+  c.camera_score[1] = camera(100, 89);  // the other camera may cover it: this one fails
+  EXPECT_EQ(EveryCameraDetects(c), false);
+  c.camera_score[1] = camera(49, 0);  // sees something in under half of the scans
+  EXPECT_EQ(EveryCameraDetects(c), true);
+  c.camera_score[0] = camera(0, 0);
+  EXPECT_EQ(EveryCameraDetects(c), std::nullopt) << "no camera sees a hazard";
 }
 
 TEST(VerdictRulesTest, NoScansHaveNoVerdict) {
@@ -148,6 +168,17 @@ TEST(EvaluateTest, ATinyRunPrintsOneTableRowAndWellFormedJson) {
   EXPECT_EQ(r["verdict"], VerdictName(c.verdict));
   EXPECT_NEAR(r["hit_rate"].get<double>(), c.hit_rate(), 1e-12);
   EXPECT_TRUE(json["rules"].contains("detected_hit_rate"));
+
+  // Both cameras see the cube: each is scored on its own beams.
+  for (size_t k = 0; k < c.camera_score.size(); ++k) {
+    EXPECT_EQ(c.camera_score[k].scans, 5u);
+    EXPECT_GT(c.camera_score[k].hazard_beams, 0u) << k;
+    EXPECT_LE(c.camera_score[k].hazard_beams, c.score.hazard_beams);
+    EXPECT_EQ(r["cameras"][k]["hit"], c.camera_score[k].hit);
+  }
+  EXPECT_EQ(r["cameras"][0]["name"], c.camera_name[0]);
+  EXPECT_TRUE(r["every_camera_detects"].is_boolean());
+  EXPECT_NE(text.str().find("every camera |"), std::string::npos) << text.str();
 }
 
 TEST(EvaluateTest, AShortDriveAtTheCubeFindsItInsideTheFloorView) {

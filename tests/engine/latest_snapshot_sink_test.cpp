@@ -133,7 +133,9 @@ TEST(LatestSnapshotSinkTest, CopiesOncePerIntervalAndTheLastOfTheRun) {
     slot.out_wall_ns = static_cast<int64_t>(c) * 1'000'000;  // 1 ms apart
     slot.last_of_run = c == 19;
     sink.Consume(slot);
-    if (c == 3) EXPECT_EQ(sink.Latest().cycle, 0u) << "cycle 3 comes 3 ms after the copy of 0";
+    if (c == 3) {
+      EXPECT_EQ(sink.Latest().cycle, 0u) << "cycle 3 comes 3 ms after the copy of 0";
+    }
   }
   EXPECT_EQ(sink.copies(), 5u);  // cycles 0, 5, 10 and 15, then 19, the last
   const CycleSnapshot& s = sink.Latest();

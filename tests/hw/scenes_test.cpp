@@ -1,4 +1,5 @@
 // The shipped scenes put their objects where the default robot's sensors can see them.
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <set>
@@ -64,6 +65,32 @@ TEST(ShippedScenesTest, BoxLeftCubeIsSeenByTheLeftCameraOnly) {
   int below = 0;
   EXPECT_TRUE(SeenBy(scene, DefaultCamera(true), &below).count("styrofoam_cube"));
   EXPECT_FALSE(SeenBy(scene, DefaultCamera(false), &below).count("styrofoam_cube"));
+}
+
+// Each camera's part of the truth holds the hazards in its own view: box_left's cube is the
+// left camera's alone, and the whole truth is, beam by beam, the nearer of the two parts and
+// what the laser's plane hits.
+TEST(ShippedScenesTest, EachCamerasTruthHoldsOnlyTheHazardsInItsView) {
+  const auto scene = std::make_shared<const Scene>(LoadSceneFile(SceneFile("box_left.yaml")));
+  const SceneTruth truth(scene, {DefaultCamera(true), DefaultCamera(false)},
+                         testing::DefaultLaser());
+  const std::vector<float>& left = truth.camera_hazard_range_m(0);
+  const std::vector<float>& right = truth.camera_hazard_range_m(1);
+  ASSERT_EQ(left.size(), truth.hazard_range_m().size());
+  ASSERT_EQ(right.size(), truth.hazard_range_m().size());
+  int left_beams = 0;
+  for (size_t i = 0; i < left.size(); ++i) {
+    left_beams += std::isfinite(left[i]) ? 1 : 0;
+    EXPECT_TRUE(std::isinf(right[i])) << "beam " << i;
+    EXPECT_LE(truth.hazard_range_m()[i], std::min(left[i], right[i])) << "beam " << i;
+  }
+  EXPECT_GT(left_beams, 10);
+  GroundTruth filled;
+  SceneTruth served = truth;
+  served.Fill(0, &filled);
+  ASSERT_EQ(filled.camera_hazard_range_m.size(), 2u);
+  EXPECT_EQ(filled.camera_hazard_range_m[0], left);
+  EXPECT_EQ(filled.camera_hazard_range_m[1], right);
 }
 
 TEST(ShippedScenesTest, StairsEdgeIsInBothCameraViews) {
