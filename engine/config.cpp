@@ -130,6 +130,10 @@ ProcessingOptions ReadProcessing(YamlMap m) {
     p.floor.unreliable_negative_threshold =
         f.Double("unreliable_negative_threshold", p.floor.unreliable_negative_threshold,
                  nodes::FloorOptions::kMinThreshold, nodes::FloorOptions::kMaxThreshold);
+    p.floor.noise_sigmas =
+        f.Double("noise_sigmas", p.floor.noise_sigmas, 0.0, nodes::FloorOptions::kMaxNoiseSigmas);
+    p.floor.frame_offset_max_m = f.Double("frame_offset_max_m", p.floor.frame_offset_max_m, 0.0,
+                                          nodes::FloorOptions::kMaxFrameOffset);
     {
       using R = nodes::RansacFloorOptions;
       R& r = p.ransac;
@@ -161,6 +165,7 @@ ProcessingOptions ReadProcessing(YamlMap m) {
       sl.height_tolerance_m = sm.Double("height_tolerance_m", sl.height_tolerance_m, 0.0, 0.5);
       sl.inlier_distance_m = sm.Double("inlier_distance_m", sl.inlier_distance_m, 0.001, 0.2);
       sl.min_support = sm.Double("min_support", sl.min_support, 0.001, 1.0);
+      sl.plane_threshold = sm.Double("plane_threshold", sl.plane_threshold, 0.0, 0.5);
       sl.iterations = sm.Int("iterations", sl.iterations, 1, S::kMaxIterations);
       sl.max_points = sm.Int("max_points", sl.max_points, 3, nodes::RansacFloorOptions::kMaxPoints);
       sm.Finish();
@@ -539,6 +544,8 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   }
   Pair(out, "threshold", p.floor.threshold);
   Pair(out, "unreliable_negative_threshold", p.floor.unreliable_negative_threshold);
+  Pair(out, "noise_sigmas", p.floor.noise_sigmas);
+  Pair(out, "frame_offset_max_m", p.floor.frame_offset_max_m);
   {
     const nodes::RansacFloorOptions& r = p.ransac;
     out << YAML::Key << "ransac" << YAML::Value << YAML::Flow << YAML::BeginMap;
@@ -565,6 +572,7 @@ std::string RobotConfigYaml(const RobotConfig& c) {
     Pair(out, "height_tolerance_m", sl.height_tolerance_m);
     Pair(out, "inlier_distance_m", sl.inlier_distance_m);
     Pair(out, "min_support", sl.min_support);
+    Pair(out, "plane_threshold", sl.plane_threshold);
     Pair(out, "iterations", sl.iterations);
     Pair(out, "max_points", sl.max_points);
     out << YAML::EndMap;

@@ -377,7 +377,10 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
               Guard(s, i, [&] {
                 nodes::FloorReference reference;
                 reference.geometry = &graph_->geometry[i];
-                if (s.floor[i]) reference.calibrated_range_m = &s.floor[i]->expected_range_m;
+                if (s.floor[i]) {
+                  reference.calibrated_range_m = &s.floor[i]->expected_range_m;
+                  reference.calibrated_sd_m = &s.floor[i]->noise_sd_m;
+                }
                 // The sampler's stream: the same cycle and camera draw the same samples on any
                 // thread, so runs stay deterministic.
                 const uint64_t stream = s.cycle * 16 + static_cast<uint64_t>(i);
@@ -661,6 +664,7 @@ std::string Engine::MakeCalibratedFloor(int camera, const nodes::FloorModel& mod
   floor->model = model;
   floor->expected_range_m =
       nodes::CalibratedFloorRange(model, graph_->geometry[camera].floor_range_m);
+  floor->noise_sd_m = nodes::PooledFloorNoise(model);
   *out = std::move(floor);
   return "";
 }

@@ -38,6 +38,7 @@ namespace tofguard::engine {
 struct CalibratedFloor {
   nodes::FloorModel model;
   cv::Mat_<float> expected_range_m;
+  cv::Mat_<float> noise_sd_m;  // nodes::PooledFloorNoise(model), for floor.noise_sigmas
 };
 
 // The processing steps timed per cycle (CycleSlot::step_ns), in Engine::StepNames() order: per

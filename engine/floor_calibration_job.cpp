@@ -47,7 +47,7 @@ FloorModels CalibrateFloor(const RobotConfig& config,
       nodes::ComputeUncertainty(frame.amplitude, frame.intensity, unambiguous_m, &dl);
       nodes::SmoothDistance(frame.distance_m, dl, p.uncertainty.threshold_m, p.smoothing, &scratch,
                             &smoothed);
-      calibrator.Add(smoothed);
+      calibrator.Add(smoothed, dl, p.uncertainty.threshold_m);
     }
     models[i] = calibrator.Finish();
     if (report != nullptr) {

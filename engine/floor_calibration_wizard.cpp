@@ -115,7 +115,7 @@ bool FloorCalibrationWizard::Feed(const CycleSnapshot& s) {
         r.distance_m.size() != geometry_[i].ray.size()) {
       continue;
     }
-    calibrators_[i].Add(r.distance_m);
+    calibrators_[i].Add(r.distance_m, r.dl_m, s.options.uncertainty.threshold_m);
     r.distance_m.copyTo(last_distance_m_[i]);
     r.dl_m.copyTo(last_dl_m_[i]);
     last_counts_[i] = r.class_count;

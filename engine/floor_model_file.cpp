@@ -74,6 +74,7 @@ void SaveFloorModels(const FloorModels& models, const std::string& path, const s
     out << "    invalid_pixels: " << model.InvalidPixels() << "\n";
     WriteImage(out, "range_m", model.range_m);
     WriteImage(out, "sd_m", model.sd_m);
+    if (!model.reliable_sd_m.empty()) WriteImage(out, "reliable_sd_m", model.reliable_sd_m);
   }
   out.flush();
   if (!out) throw ConfigError(path + ": write failed");
@@ -126,6 +127,10 @@ FloorModels LoadFloorModels(const std::string& path, const RobotConfig& config) 
     }
     model.range_m = ReadImage(m, "range_m", k.width, k.height);
     model.sd_m = ReadImage(m, "sd_m", k.width, k.height);
+    // Optional: a model written before it was kept has none (no noise-aware window).
+    if (m.Has("reliable_sd_m")) {
+      model.reliable_sd_m = ReadImage(m, "reliable_sd_m", k.width, k.height);
+    }
     m.Int("invalid_pixels", 0, 0, k.width * k.height);  // informational; recounted
     m.Finish();
   }

@@ -77,6 +77,9 @@ void ProcessingWidgets(const engine::ProcessingOptions* preset, engine::Processi
          nodes::FloorOptions::kMinThreshold, 0.3, "%.3f");
   slider("floor.unreliable_negative_threshold", "drop thr. unreliable",
          &o->floor.unreliable_negative_threshold, 0.05, 0.5, "%.2f");
+  slider("floor.noise_sigmas", "noise window (sd)", &o->floor.noise_sigmas, 0.0, 10.0, "%.1f");
+  slider("floor.frame_offset_max_m", "frame offset max", &o->floor.frame_offset_max_m, 0.0,
+         nodes::FloorOptions::kMaxFrameOffset, "%.3f m");
   slider("floor.ransac.inlier_distance_m", "RANSAC band", &o->ransac.inlier_distance_m, 0.002, 0.05,
          "%.3f m");
   Marked("floor.ransac.max_iterations", preset, o,

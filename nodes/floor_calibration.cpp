@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "engine/types.h"
+#include "nodes/floor_simple.h"
 
 namespace tofguard::nodes {
 
@@ -93,7 +94,42 @@ FloorCalibrator::FloorCalibrator(const FloorModelKey& key)
     : key_(key),
       sum_(key.height, key.width, 0.0),
       sum_sq_(key.height, key.width, 0.0),
-      count_(key.height, key.width, 0) {}
+      count_(key.height, key.width, 0),
+      reliable_sum_(key.height, key.width, 0.0),
+      reliable_sum_sq_(key.height, key.width, 0.0),
+      reliable_count_(key.height, key.width, 0) {}
+
+void FloorCalibrator::Add(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+                          double dl_threshold_m) {
+  CV_Assert(dl_m.size() == distance_m.size() && reliable_frames_ == frames_);
+  Add(distance_m);
+  // The frame's common offset against the first frame (its jitter, FrameFloorOffset), taken out
+  // of the reliable readings: the floor test removes it from every frame, so the noise it
+  // faces is the rest.
+  float offset = 0.0f;
+  if (reliable_frames_ == 0) {
+    first_frame_ = distance_m.clone();
+  } else {
+    FloorOptions window;
+    window.frame_offset_max_m = FloorOptions::kMaxFrameOffset;
+    UncertaintyOptions reliable;
+    reliable.threshold_m = dl_threshold_m;
+    offset = FrameFloorOffset(distance_m, dl_m, first_frame_, window, reliable);
+  }
+  const float threshold = static_cast<float>(dl_threshold_m);
+  for (int v = 0; v < distance_m.rows; ++v) {
+    const float* d = distance_m[v];
+    const float* dl = dl_m[v];
+    for (int u = 0; u < distance_m.cols; ++u) {
+      if (!std::isfinite(d[u]) || !(dl[u] <= threshold)) continue;
+      const double x = d[u] - offset;
+      reliable_sum_(v, u) += x;
+      reliable_sum_sq_(v, u) += x * x;
+      ++reliable_count_(v, u);
+    }
+  }
+  ++reliable_frames_;
+}
 
 void FloorCalibrator::Add(const cv::Mat_<float>& distance_m) {
   CV_Assert(distance_m.rows == key_.height && distance_m.cols == key_.width);
@@ -130,6 +166,22 @@ FloorModel FloorCalibrator::Finish(double min_valid_share) const {
       m.sd_m(v, u) = static_cast<float>(std::sqrt(var));
     }
   }
+  if (frames_ > 0 && reliable_frames_ == frames_) {
+    m.reliable_sd_m.create(key_.height, key_.width);
+    const int half = std::max(2, (frames_ + 1) / 2);
+    for (int v = 0; v < key_.height; ++v) {
+      for (int u = 0; u < key_.width; ++u) {
+        const int n = reliable_count_(v, u);
+        if (n < half || std::isnan(m.range_m(v, u))) {
+          m.reliable_sd_m(v, u) = kNaN;
+          continue;
+        }
+        const double mean = reliable_sum_(v, u) / n;
+        const double var = std::max(0.0, reliable_sum_sq_(v, u) / n - mean * mean);
+        m.reliable_sd_m(v, u) = static_cast<float>(std::sqrt(var));
+      }
+    }
+  }
   return m;
 }
 
@@ -141,6 +193,33 @@ cv::Mat_<float> CalibratedFloorRange(const FloorModel& model,
     for (int u = 0; u < out.cols; ++u) {
       const float d = model.range_m(v, u);
       if (std::isfinite(d) && d > 0.0f) out(v, u) = d;
+    }
+  }
+  return out;
+}
+
+cv::Mat_<float> PooledFloorNoise(const FloorModel& model, int radius) {
+  CV_Assert(radius >= 0);
+  const cv::Mat_<float>& sd = model.reliable_sd_m;
+  if (sd.empty()) return {};
+  cv::Mat_<float> out(sd.size(), std::numeric_limits<float>::quiet_NaN());
+  for (int v = 0; v < sd.rows; ++v) {
+    for (int u = 0; u < sd.cols; ++u) {
+      double sum_sq = 0.0;
+      int n = 0;
+      for (int y = std::max(0, v - radius); y <= std::min(sd.rows - 1, v + radius); ++y) {
+        for (int x = std::max(0, u - radius); x <= std::min(sd.cols - 1, u + radius); ++x) {
+          const double s = sd(y, x);
+          if (!std::isfinite(s)) continue;
+          sum_sq += s * s;
+          ++n;
+        }
+      }
+      if (n == 0) continue;
+      // Never below the pixel's own: at the image border the smoothing's cut window makes a
+      // pixel noisier than the neighbours it is pooled with.
+      const float pooled = static_cast<float>(std::sqrt(sum_sq / n));
+      out(v, u) = std::isfinite(sd(v, u)) ? std::max(pooled, sd(v, u)) : pooled;
     }
   }
   return out;

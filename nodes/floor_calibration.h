@@ -44,6 +44,12 @@ struct FloorModel {
   cv::Mat_<float> range_m;
   // Standard deviation of that pixel's readings over the frames, NaN where range_m is.
   cv::Mat_<float> sd_m;
+  // Standard deviation of its reliable readings only (dL within the threshold: the ones the
+  // floor test compares, smoothed; an unreliable reading is raw and far noisier), each frame's
+  // common offset (FrameFloorOffset against the first frame: its jitter) taken out, NaN where
+  // fewer than half of the frames had one. Empty when the frames came without dL (and in a
+  // model file written before it was kept): the noise-aware window is then not used.
+  cv::Mat_<float> reliable_sd_m;
 
   int InvalidPixels() const;
 };
@@ -57,6 +63,9 @@ class FloorCalibrator {
   // reading counts, reliable or not: the mean of N noisy readings is good where one is not.
   // The size must be the key's (CV_Assert, throws cv::Exception otherwise).
   void Add(const cv::Mat_<float>& distance_m);
+  // The same, and a reading with dl_m <= dl_threshold_m also counts toward reliable_sd_m. Either
+  // every frame comes with dL or none does (CV_Assert on the sizes, throws cv::Exception).
+  void Add(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m, double dl_threshold_m);
   int frames() const { return frames_; }
 
   // The model: a pixel with a finite reading in at least min_valid_share of the frames gets
@@ -69,6 +78,10 @@ class FloorCalibrator {
   int frames_ = 0;
   cv::Mat_<double> sum_, sum_sq_;
   cv::Mat_<int> count_;
+  int reliable_frames_ = 0;      // frames that came with dL
+  cv::Mat_<float> first_frame_;  // the reference of each frame's common offset
+  cv::Mat_<double> reliable_sum_, reliable_sum_sq_;
+  cv::Mat_<int> reliable_count_;
 };
 
 // The expected floor distance per pixel for the calibrated floor test: the model's mean
@@ -78,6 +91,14 @@ class FloorCalibrator {
 // toward floor; treating it as unreliable would hide whatever stands there.
 cv::Mat_<float> CalibratedFloorRange(const FloorModel& model,
                                      const cv::Mat_<float>& geometric_floor_range_m);
+
+// The floor noise per pixel for the noise-aware window (FloorOptions::noise_sigmas): the RMS of
+// the model's reliable_sd_m over the pixel's (2 radius + 1)^2 neighbourhood, of the pixels that
+// have one. 15 frames give one pixel's sd only to about 20 %, and neighbours see
+// nearly the same noise (the same floor, amplitude and smoothing), so the pool is the steadier
+// estimate. NaN where no pixel of the neighbourhood has one; empty if the model has no
+// reliable_sd_m. radius >= 0 (CV_Assert).
+cv::Mat_<float> PooledFloorNoise(const FloorModel& model, int radius = 2);
 
 // Relative floor error of a distance image against an expected floor range, over the pixels
 // where both are finite: mean and max of |d - d_T| / d_T, and the mean signed (d - d_T) / d_T

@@ -34,6 +34,8 @@ struct FloorReference {
   const PixelGeometry* geometry = nullptr;  // rays and the mount geometry's d_T
   // Calibrated d_T per pixel (CalibratedFloorRange), empty when no floor model is loaded.
   const cv::Mat_<float>* calibrated_range_m = nullptr;
+  // The model's floor noise per pixel (PooledFloorNoise), for floor.noise_sigmas; may be null.
+  const cv::Mat_<float>* calibrated_sd_m = nullptr;
 };
 
 struct FloorOutcome {
@@ -48,7 +50,8 @@ struct FloorOutcome {
 
 // Classifies distance_m (smoothed) with dl_m into *classes by `method`:
 //   - kSimple: ClassifyFloorSimple against the mount geometry's d_T;
-//   - kCalibrated: ClassifyFloorSimple against the calibrated d_T; without one it throws
+//   - kCalibrated: ClassifyFloorSimple against the calibrated d_T (and its noise, where
+//     floor.noise_sigmas asks for it and the reference has it); without one it throws
 //     std::invalid_argument (the engine refuses that configuration before a cycle runs);
 //   - kSlope: kCalibrated, then AcceptDrivableInclines with `slope` (a ramp is floor, a step is
 //     not; sampler stream `stream`, buffers in *scratch); throws like kCalibrated without a

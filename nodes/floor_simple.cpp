@@ -16,14 +16,15 @@ constexpr float kInfinity = std::numeric_limits<float>::infinity();
 // The window test d_T (1 - t) <= d_M <= d_T (1 + t) is eq. 4.5's dd <= t multiplied out, so
 // there is no division per pixel. Every comparison is written so that a NaN falls to the safe
 // side: a NaN dL is unreliable, never floor.
-inline uint8_t PixelTests(float d_m, float dl_m, float d_t, float lower, float upper,
-                          float upper_unreliable, float dl_threshold_m) {
+// floor_min and negative_min bound the window (d_T (1 -/+ t), or widened by the noise).
+inline uint8_t PixelTests(float d_m, float dl_m, float d_t, float floor_min, float negative_min,
+                          float negative_min_unreliable, float dl_threshold_m) {
   // d_T = +inf would make the window [+inf, +inf]; such a ray sees something above the floor.
-  const bool floor = (d_t < kInfinity) & (d_m >= d_t * lower);
+  const bool floor = (d_t < kInfinity) & (d_m >= floor_min);
   const bool unreliable = !(dl_m <= dl_threshold_m);
   // d_T = +inf makes d_T (1 + t) = +inf, so a ray that never meets the floor is never negative.
   const bool negative =
-      ((d_m > d_t * upper) & !unreliable) | ((d_m > d_t * upper_unreliable) & unreliable);
+      ((d_m > negative_min) & !unreliable) | ((d_m > negative_min_unreliable) & unreliable);
   const bool no_return = std::isnan(d_m);
   return (floor * kTestFloor) | (unreliable * kTestUnreliable) | (negative * kTestNegative) |
          (no_return * kTestNoReturn);
@@ -45,27 +46,81 @@ std::string FloorOptions::Validate() const {
       << kMaxThreshold << "], got " << unreliable_negative_threshold;
     return s.str();
   }
+  if (!(frame_offset_max_m >= 0.0 && frame_offset_max_m <= kMaxFrameOffset)) {
+    std::ostringstream s;
+    s << "floor.frame_offset_max_m must be in [0, " << kMaxFrameOffset << "], got "
+      << frame_offset_max_m;
+    return s.str();
+  }
+  if (!(noise_sigmas >= 0.0 && noise_sigmas <= kMaxNoiseSigmas)) {
+    std::ostringstream s;
+    s << "floor.noise_sigmas must be in [0, " << kMaxNoiseSigmas << "], got " << noise_sigmas;
+    return s.str();
+  }
   return "";
 }
 
-std::array<int, kPixelClassCount> ClassifyFloorSimple(const cv::Mat_<float>& distance_m,
-                                                      const cv::Mat_<float>& dl_m,
-                                                      const cv::Mat_<float>& floor_range_m,
-                                                      const FloorOptions& floor,
-                                                      const UncertaintyOptions& uncertainty,
-                                                      cv::Mat_<uint8_t>* classes) {
+float FrameFloorOffset(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+                       const cv::Mat_<float>& floor_range_m, const FloorOptions& floor,
+                       const UncertaintyOptions& uncertainty) {
   CV_Assert(dl_m.size() == distance_m.size() && floor_range_m.size() == distance_m.size());
+  if (!(floor.frame_offset_max_m > 0.0)) return 0.0f;
+  // 0.5 mm bins over +/- 0.25 m: wider than any window the options allow at these ranges;
+  // a difference beyond is not counted.
+  constexpr float kBin = 0.0005f;
+  constexpr int kHalfBins = 500;
+  std::array<int, 2 * kHalfBins + 1> histogram{};
+  const float t = static_cast<float>(floor.threshold);
+  const float max_offset = static_cast<float>(floor.frame_offset_max_m);
+  const float dl_threshold_m = static_cast<float>(uncertainty.threshold_m);
+  int n = 0;
+  for (int v = 0; v < distance_m.rows; ++v) {
+    const float* d = distance_m[v];
+    const float* dl = dl_m[v];
+    const float* d_t = floor_range_m[v];
+    for (int u = 0; u < distance_m.cols; ++u) {
+      const float diff = d[u] - d_t[u];
+      // NaN and infinite readings or floors fail these comparisons.
+      if (!(dl[u] <= dl_threshold_m) || !(std::abs(diff) <= t * d_t[u] + max_offset)) continue;
+      const int bin = static_cast<int>(std::lround(diff / kBin));
+      if (bin < -kHalfBins || bin > kHalfBins) continue;
+      ++histogram[bin + kHalfBins];
+      ++n;
+    }
+  }
+  const int pixels = distance_m.rows * distance_m.cols;
+  if (n == 0 || n < FloorOptions::kFrameOffsetMinShare * pixels) return 0.0f;
+  int below = 0;
+  for (int i = 0; i < static_cast<int>(histogram.size()); ++i) {
+    below += histogram[i];
+    if (2 * below >= n) return std::clamp((i - kHalfBins) * kBin, -max_offset, max_offset);
+  }
+  return 0.0f;
+}
+
+std::array<int, kPixelClassCount> ClassifyFloorSimple(
+    const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+    const cv::Mat_<float>& floor_range_m, const FloorOptions& floor,
+    const UncertaintyOptions& uncertainty, cv::Mat_<uint8_t>* classes,
+    const cv::Mat_<float>* floor_sd_m, float* frame_offset_m) {
+  CV_Assert(dl_m.size() == distance_m.size() && floor_range_m.size() == distance_m.size());
+  const float offset = FrameFloorOffset(distance_m, dl_m, floor_range_m, floor, uncertainty);
+  if (frame_offset_m != nullptr) *frame_offset_m = offset;
+  const bool noise_aware = floor_sd_m != nullptr && floor.noise_sigmas > 0.0;
+  CV_Assert(!noise_aware || floor_sd_m->size() == distance_m.size());
   classes->create(distance_m.size());
-  const float lower = static_cast<float>(1.0 - floor.threshold);
-  const float upper = static_cast<float>(1.0 + floor.threshold);
+  const float t = static_cast<float>(floor.threshold);
+  const float lower = 1.0f - t;
+  const float upper = 1.0f + t;
   const float upper_unreliable =
       static_cast<float>(1.0 + std::max(floor.threshold, floor.unreliable_negative_threshold));
+  const float sigmas = static_cast<float>(floor.noise_sigmas);
   const float dl_threshold_m = static_cast<float>(uncertainty.threshold_m);
 
   int rows = distance_m.rows;
   int cols = distance_m.cols;
   if (distance_m.isContinuous() && dl_m.isContinuous() && floor_range_m.isContinuous() &&
-      classes->isContinuous()) {
+      classes->isContinuous() && (!noise_aware || floor_sd_m->isContinuous())) {
     cols *= rows;
     rows = 1;
   }
@@ -75,8 +130,21 @@ std::array<int, kPixelClassCount> ClassifyFloorSimple(const cv::Mat_<float>& dis
     const float* dl = dl_m[v];
     const float* d_t = floor_range_m[v];
     uint8_t* c = (*classes)[v];
-    for (int u = 0; u < cols; ++u) {
-      c[u] = PixelTests(d[u], dl[u], d_t[u], lower, upper, upper_unreliable, dl_threshold_m);
+    if (noise_aware) {
+      const float* sd = (*floor_sd_m)[v];
+      for (int u = 0; u < cols; ++u) {
+        // A NaN sd (noise unknown) leaves the relative window: the comparison is false.
+        const float noise = sigmas * sd[u];
+        const float half_width = noise > t * d_t[u] ? noise : t * d_t[u];
+        const float floor_m = d_t[u] + offset;
+        c[u] = PixelTests(d[u], dl[u], d_t[u], floor_m - half_width, floor_m + half_width,
+                          d_t[u] * upper_unreliable + offset, dl_threshold_m);
+      }
+    } else {
+      for (int u = 0; u < cols; ++u) {
+        c[u] = PixelTests(d[u], dl[u], d_t[u], d_t[u] * lower + offset, d_t[u] * upper + offset,
+                          d_t[u] * upper_unreliable + offset, dl_threshold_m);
+      }
     }
     for (int u = 0; u < cols; ++u) c[u] = ClassOfTests(c[u]);
     CountClasses(c, cols, &count);

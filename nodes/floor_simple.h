@@ -21,6 +21,24 @@ struct FloorOptions {
   // the floor on every pixel's ray, so 0.2 keeps drops from 8 cm deep at 0.40 m camera height
   // even where the floor is too dark or far to trust; reliable pixels see 3 cm drops.
   double unreliable_negative_threshold = 0.2;
+  // A noise-aware window (beyond the thesis; off at 0): where the floor model knows each pixel's
+  // floor noise (the sd of its calibration readings, PooledFloorNoise), a reliable pixel is
+  // floor while it reads within max(threshold * d_T, noise_sigmas * sd) of d_T. The relative
+  // window alone is a fixed height above the floor (a point z above it on a ray reads z / h_C
+  // short), which the dark, far corners of the view cross by noise; there the window widens to
+  // the noise, and where the floor is bright and near it stays threshold * d_T.
+  double noise_sigmas = 0.0;
+  static constexpr double kMaxNoiseSigmas = 20.0;
+  // Per-frame floor offset (beyond the thesis; off at 0): the whole image's range jitters from
+  // frame to frame (modulation clock, illumination temperature), which no spatial filter
+  // removes and which moves every floor pixel by the same distance, at the near edge a larger
+  // share of the window. Up to this magnitude, the frame's median d_M - d_T over its floor-like
+  // pixels (FrameFloorOffset) is added to d_T before the tests.
+  double frame_offset_max_m = 0.0;
+  static constexpr double kMaxFrameOffset = 0.1;
+  // The offset is estimated only when at least this share of the image is floor-like
+  // (reliable and within threshold * d_T + frame_offset_max_m of d_T), else it is 0.
+  static constexpr double kFrameOffsetMinShare = 0.2;
 
   static constexpr double kMinThreshold = 0.005;
   static constexpr double kMaxThreshold = 0.5;
@@ -37,14 +55,26 @@ struct FloorOptions {
 //   - dd <= threshold                                -> kFloor
 //   - otherwise (d_M < d_T * (1 - threshold), or d_T = +inf: the ray never meets the floor,
 //     so whatever it sees stands above it)           -> kObstacle
-// A NaN dL counts as unreliable. The three inputs must have one size (CV_Assert, throws
-// cv::Exception otherwise); *classes is created only if its size differs. Returns the number of
-// pixels per class, indexed by PixelClass.
-std::array<int, kPixelClassCount> ClassifyFloorSimple(const cv::Mat_<float>& distance_m,
-                                                      const cv::Mat_<float>& dl_m,
-                                                      const cv::Mat_<float>& floor_range_m,
-                                                      const FloorOptions& floor,
-                                                      const UncertaintyOptions& uncertainty,
-                                                      cv::Mat_<uint8_t>* classes);
+// A NaN dL counts as unreliable. With floor.frame_offset_max_m > 0, d_T is d_T +
+// FrameFloorOffset throughout (the window's width stays threshold * d_T), and the offset is
+// written to *frame_offset_m if given (0 otherwise). With floor_sd_m (the floor noise per pixel,
+// NaN = unknown) and floor.noise_sigmas > 0, "threshold * d_T" above is max(threshold * d_T,
+// noise_sigmas * sd) for the floor and reliable-negative tests. The inputs must have one size
+// (CV_Assert, throws cv::Exception otherwise); *classes is created only if its size differs.
+// Returns the number of pixels per class, indexed by PixelClass. The frame's common range offset
+// against floor_range_m (see frame_offset_max_m): the median, to 0.5 mm, of d_M - d_T over the
+// reliable pixels with finite d_M and d_T reading within threshold * d_T + frame_offset_max_m of
+// d_T, clamped to +/- frame_offset_max_m; 0 when the option is off or fewer than
+// kFrameOffsetMinShare of the pixels count. No allocation. The inputs must have one size
+// (CV_Assert).
+float FrameFloorOffset(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+                       const cv::Mat_<float>& floor_range_m, const FloorOptions& floor,
+                       const UncertaintyOptions& uncertainty);
+
+std::array<int, kPixelClassCount> ClassifyFloorSimple(
+    const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+    const cv::Mat_<float>& floor_range_m, const FloorOptions& floor,
+    const UncertaintyOptions& uncertainty, cv::Mat_<uint8_t>* classes,
+    const cv::Mat_<float>* floor_sd_m = nullptr, float* frame_offset_m = nullptr);
 
 }  // namespace tofguard::nodes

@@ -80,6 +80,8 @@ std::string SlopeFloorOptions::Validate() const {
     s << "floor.slope.inlier_distance_m must be in (0, 0.2], got " << inlier_distance_m;
   } else if (!(min_support > 0.0 && min_support <= 1.0)) {
     s << "floor.slope.min_support must be in (0, 1], got " << min_support;
+  } else if (!(plane_threshold >= 0.0 && plane_threshold <= 0.5)) {
+    s << "floor.slope.plane_threshold must be in [0, 0.5], got " << plane_threshold;
   } else if (!(iterations >= 1 && iterations <= kMaxIterations)) {
     s << "floor.slope.iterations must be in [1, " << kMaxIterations << "], got " << iterations;
   } else if (!(max_points >= 3 && max_points <= RansacFloorOptions::kMaxPoints)) {
@@ -230,7 +232,8 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
   fit.accepted = true;
 
   // 4. The plane as the window's reference for every obstacle pixel.
-  const float threshold = static_cast<float>(floor_threshold);
+  const float threshold =
+      static_cast<float>(options.plane_threshold > 0.0 ? options.plane_threshold : floor_threshold);
   const float plane_at_origin =
       best.a * origin[0] + best.b * origin[1] + best.c * origin[2] + best.d;
   for (int v = 0; v < height; ++v) {

@@ -36,6 +36,10 @@ struct SlopeFloorOptions {
   // Support an accepted plane needs, as a share of the image's pixels: a ramp fills a good
   // part of the view; the tops of a few small objects do not.
   double min_support = 0.05;
+  // The relative window around an accepted plane (step 4); 0 = floor.threshold. The ramp is
+  // not the surface the floor was calibrated on, so its readings keep the systematic errors
+  // the calibration removes from the floor, and a narrow floor window is too narrow for it.
+  double plane_threshold = 0.0;
   int iterations = 64;  // plane hypotheses drawn per frame (3 candidates each)
   // Points the hypotheses are scored on: above this many candidates they are sampled on a
   // regular grid (plane_fit::GridStep), so the cost stops growing with the resolution.
@@ -79,9 +83,10 @@ struct InclineFit {
 //      more than that above z = 0 may number at most a tenth of its inliers (a few low objects
 //      whose tops and feet fit a plane, with the floor visible between them, are refused).
 //   4. With an accepted plane, every valid kObstacle pixel whose corrected range d lies within
-//      the window of the range d_P along its ray to the plane, |d - d_P| <= floor_threshold *
-//      d_P, becomes kFloor; one the plane's window calls nearer (an object on the ramp) stays
-//      an obstacle, and so does one that reads beyond it.
+//      the window of the range d_P along its ray to the plane, |d - d_P| <= t * d_P with t =
+//      plane_threshold (floor_threshold where that is 0), becomes kFloor; one the plane's window
+//      calls nearer (an object on the ramp) stays an obstacle, and so does one that reads beyond
+//      it.
 // The sampler is counter-based on `stream` (cycle * 16 + camera in the engine): the same inputs
 // and stream give the same result on any thread. Updates *count (pixels per class) for the
 // pixels it moves. All images must have one size (CV_Assert).

@@ -1,10 +1,7 @@
-# Beyond the thesis (issue 4): set A's calibrated floor window, plus the local-surface test the
-# thesis only hoped for (6.2, Klasing et al. 2009): a pixel the window calls an obstacle is
-# floor when its fitted local surface is tilted at most 20 deg (the fit scatters at range) and
-# it lies no higher than a 12 deg incline from the near edge of the view could reach, so most
-# of the drivable 10 deg ramp is floor while steps, boxes and table tops stay obstacles
-# (nodes/floor_slope.h). docs/evaluation.md: targets vs achieved. Any option can be overridden in the robot config or with --set.
-description: "slope: floor calibration + local surface slope (ramps to 12 deg), 450 us, 7 %, dL 0.4"
+# Beyond the thesis (issue 4): set A's calibrated floor (450 us, dL 0.4, 5 x 5 mean) with what
+# the thesis only hoped for (6.1/6.2). docs/evaluation.md: what each step buys, targets vs
+# achieved. Any option can be overridden in the robot config or with --set.
+description: "slope: calibrated floor 5 % or 6 sd, frame offset, drivable inclines to 12 deg, 2-cycle confirmation"
 integration_us: 450
 floor_calibration: {frames: 15}
 processing:
@@ -12,8 +9,22 @@ processing:
   uncertainty: {threshold_m: 0.4}
   floor:
     method: slope
-    threshold: 0.07
-    slope: {max_incline_deg: 12, height_tolerance_m: 0.01, inlier_distance_m: 0.02, min_support: 0.05}
+    # The window: 5 % of d_T, or 6 sd of the pixel's calibrated floor noise where that is wider
+    # (the dark, far corners and the image border), after taking out the frame's common offset
+    # (the camera's frame-to-frame jitter, up to 3 cm): the 7 % of set A is a fixed height
+    # above the floor that jitter and the noisiest pixels cross, so with both taken care of the
+    # window can shrink and see more of an object at the far edge of the view.
+    threshold: 0.05
+    noise_sigmas: 6
+    frame_offset_max_m: 0.03
+    # An unreliable pixel must read 25 % beyond its floor to count as a drop (10 cm deep at
+    # 0.40 m camera height; reliable pixels still see 3 cm): at 20 % the noisiest far corners
+    # of the view made lone phantom drops that repeated on the next cycle.
+    unreliable_negative_threshold: 0.25
+    # A drivable plane among the window's obstacles (nodes/floor_slope.h) becomes floor,
+    # within 8 % of the range to it: the ramp's surface keeps the systematic errors the floor
+    # calibration removes from the floor.
+    slope: {max_incline_deg: 12, height_tolerance_m: 0.01, inlier_distance_m: 0.02, min_support: 0.05, plane_threshold: 0.08}
   # Off: on the simulated scenes the jump test took the specular tin's and the bottle's
   # readings for flying pixels (tin hit rate 0.60 -> 0.40) and removed nothing that mattered.
   flying_pixels: {enabled: false, jump_fraction: 0.06}

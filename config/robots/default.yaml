@@ -76,8 +76,7 @@ floor_calibration:
   file: ""                   # a model from tofguard calibrate-floor; "": calibrate on the
                              # simulated scene's free floor before the run
 
-processing:                  # smoothing, uncertainty, floor method and threshold: the preset
-  floor: {unreliable_negative_threshold: 0.2}
+processing:                  # smoothing, uncertainty, floor tests and thresholds: the preset
   projection: {max_height_m: 0.6}
   merge: {laser_blocked_range_m: 0.05}
   speed: {detection_distance_m: 0.25, deceleration_mps2: 0.5}   # eq. 4.1; thesis 5.3, 4.1

@@ -90,10 +90,10 @@ const Method kMethods[] = {
     {"simple", Join({"floor.method=simple"}, kNoSystematicErrors), 0.5, 0.9, 0.95},
     {"calibrated", {"preset=A"}, 3.0, 0.9, 0.95},
     {"ransac", {"preset=C"}, 50.0, 0.8, 0.85},
-    // Beyond the thesis: set A's window plus the incline test and the 2-cycle confirmation
-    // that lets a beam backed by a blob of obstacle pixels pass at once
-    // (config/presets/slope.yaml); measured 0.07 false beams per scan on the empty floor over
-    // 1000 cycles (docs/evaluation.md).
+    // Beyond the thesis: a 5 % window widened to the floor noise after the frame's offset, the
+    // incline test and the 2-cycle confirmation that lets a beam backed by a blob of obstacle
+    // pixels pass at once (config/presets/slope.yaml); measured 0 false beams on the empty
+    // floor over 1000 cycles (docs/evaluation.md).
     {"slope", {"preset=slope"}, 0.15, 0.9, 0.95},
 };
 
@@ -283,13 +283,18 @@ TEST(EndToEndTest, RunsAreDeterministicWhateverTheThreadsAndPipelining) {
 // The temporal filter keeps state from cycle to cycle while cycles run concurrently: it is fed
 // in cycle order, so its scans too are the same on any number of threads.
 TEST(EndToEndTest, TheTemporalFilterIsDeterministicWhateverTheThreadsAndPipelining) {
-  const std::vector<std::string> slope = {"preset=slope"};
+  // A window narrow enough for lone false obstacles that the filter holds back (with the
+  // preset's own window the default scene has none in 20 cycles).
+  const std::vector<std::string> slope = {"preset=slope", "floor.threshold=0.02",
+                                          "floor.noise_sigmas=0"};
   const std::vector<float> reference = RecordRun(1, 1, slope);
   ASSERT_EQ(reference.size(), 20u * 361u);
   EXPECT_EQ(RecordRun(2, 3, slope), reference);
   EXPECT_EQ(RecordRun(2, 8, slope), reference);
   // And it does filter: the memoryless scans differ.
-  EXPECT_NE(RecordRun(2, 3, {"preset=slope", "temporal.confirm_cycles=1"}), reference);
+  std::vector<std::string> memoryless = slope;
+  memoryless.push_back("temporal.confirm_cycles=1");
+  EXPECT_NE(RecordRun(2, 3, memoryless), reference);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // Floor calibration end to end: the job, the model file, the checks against the camera, and
 // the engine's use of the model (including switching methods between cycles).
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -50,6 +51,48 @@ TEST(FloorModelFileTest, SavedModelsLoadBackForTheSameCameras) {
         EXPECT_NEAR(back[i].range_m(v, u), models[i].range_m(v, u), 1e-5);
       }
     }
+    ASSERT_EQ(back[i].reliable_sd_m.size(), models[i].range_m.size());
+    for (int v = 0; v < back[i].reliable_sd_m.rows; ++v) {
+      for (int u = 0; u < back[i].reliable_sd_m.cols; ++u) {
+        const float sd = models[i].reliable_sd_m(v, u);
+        if (std::isnan(sd)) {
+          EXPECT_TRUE(std::isnan(back[i].reliable_sd_m(v, u)));
+        } else {
+          EXPECT_NEAR(back[i].reliable_sd_m(v, u), sd, 1e-7);
+        }
+      }
+    }
+  }
+  std::filesystem::remove(path);
+}
+
+// A model file written before the reliable readings' noise was kept still loads: without it
+// the noise-aware window falls back to the relative one (PooledFloorNoise is empty).
+TEST(FloorModelFileTest, AModelWithoutTheReliableNoiseLoadsWithoutIt) {
+  const RobotConfig config = LoadRobotConfig("");
+  const std::string path = TempPath("old_model.yaml");
+  SaveFloorModels(Calibrate(config), path, "test");
+  std::stringstream kept;
+  {
+    std::ifstream in(path);
+    std::string line;
+    bool skipping = false;
+    while (std::getline(in, line)) {
+      if (line.rfind("    reliable_sd_m:", 0) == 0) {
+        skipping = true;
+        continue;
+      }
+      if (skipping && line.rfind("      - ", 0) == 0) continue;
+      skipping = false;
+      kept << line << "\n";
+    }
+  }
+  std::ofstream(path) << kept.str();
+  const FloorModels back = LoadFloorModels(path, config);
+  for (int i = 0; i < kCameraCount; ++i) {
+    EXPECT_TRUE(back[i].reliable_sd_m.empty());
+    EXPECT_FALSE(back[i].sd_m.empty());
+    EXPECT_TRUE(nodes::PooledFloorNoise(back[i]).empty());
   }
   std::filesystem::remove(path);
 }

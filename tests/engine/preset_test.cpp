@@ -59,8 +59,13 @@ TEST(PresetTest, SetCIsTheRansacPlaneWithTheThesisBand) {
 TEST(PresetTest, TheSlopePresetIsSetAWithTheSlopeTestAndTwoCycleConfirmation) {
   const RobotConfig c = LoadRobotConfig("", {"preset=slope"});
   for (FloorMethod m : c.processing.floor_method) EXPECT_EQ(m, FloorMethod::kSlope);
-  EXPECT_DOUBLE_EQ(c.processing.floor.threshold, 0.07);
+  // A 5 % window widened to 6 sd of the floor noise, after the frame's offset (up to 3 cm).
+  EXPECT_DOUBLE_EQ(c.processing.floor.threshold, 0.05);
+  EXPECT_DOUBLE_EQ(c.processing.floor.noise_sigmas, 6.0);
+  EXPECT_DOUBLE_EQ(c.processing.floor.frame_offset_max_m, 0.03);
+  EXPECT_DOUBLE_EQ(c.processing.floor.unreliable_negative_threshold, 0.25);
   EXPECT_DOUBLE_EQ(c.processing.slope.max_incline_deg, 12.0);
+  EXPECT_DOUBLE_EQ(c.processing.slope.plane_threshold, 0.08);
   // The flying-pixel filter is there, off (the preset says why); obstacles need 2 cycles.
   EXPECT_FALSE(c.processing.flying_pixels.enabled);
   EXPECT_EQ(c.processing.temporal.confirm_cycles, 2);
@@ -70,7 +75,14 @@ TEST(PresetTest, TheSlopePresetIsSetAWithTheSlopeTestAndTwoCycleConfirmation) {
     const RobotConfig t = LoadRobotConfig("", {std::string("preset=") + thesis});
     EXPECT_FALSE(t.processing.flying_pixels.enabled) << thesis;
     EXPECT_EQ(t.processing.temporal.confirm_cycles, 1) << thesis;
+    EXPECT_EQ(t.processing.floor.noise_sigmas, 0.0) << thesis;
+    EXPECT_EQ(t.processing.floor.frame_offset_max_m, 0.0) << thesis;
+    EXPECT_DOUBLE_EQ(t.processing.floor.unreliable_negative_threshold, 0.2) << thesis;
   }
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.noise_sigmas=-1"}); }),
+              HasSubstr("processing.floor.noise_sigmas"));
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.frame_offset_max_m=1"}); }),
+              HasSubstr("processing.floor.frame_offset_max_m"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.slope.max_incline_deg=80"}); }),
               HasSubstr("processing.floor.slope.max_incline_deg: value 80 is out of range"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"temporal.confirm_cycles=9"}); }),

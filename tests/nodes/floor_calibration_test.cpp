@@ -161,3 +161,49 @@ TEST(FloorMethodTest, NamesRoundTrip) {
 
 }  // namespace
 }  // namespace tofguard::nodes
+
+namespace tofguard::nodes {
+namespace {
+
+// The noise the floor test faces: the reliable readings' spread, the frame's common jitter
+// taken out; unreliable (raw) readings and frames given without dL do not count.
+TEST(FloorCalibratorTest, KeepsTheReliableReadingsSpreadWithoutTheFramesJitter) {
+  FloorModelKey key = FloorModelKey::Of(Camera());
+  key.width = 10;
+  key.height = 10;
+  FloorCalibrator calibrator(key);
+  const float jitter[] = {0.0f, 0.02f, -0.01f, 0.03f};
+  for (int k = 0; k < 4; ++k) {
+    cv::Mat_<float> frame(10, 10, 0.6f + jitter[k]);
+    frame(0, 0) += k % 2 == 0 ? 0.005f : -0.005f;  // this pixel's own noise: sd 5 mm
+    cv::Mat_<float> dl(10, 10, 0.1f);
+    dl(9, 9) = 0.9f;  // unreliable in every frame
+    calibrator.Add(frame, dl, 0.4);
+  }
+  const FloorModel m = calibrator.Finish();
+  ASSERT_FALSE(m.reliable_sd_m.empty());
+  EXPECT_NEAR(m.reliable_sd_m(0, 0), 0.005, 0.0006);
+  EXPECT_NEAR(m.reliable_sd_m(5, 5), 0.0, 0.0006);
+  EXPECT_TRUE(std::isnan(m.reliable_sd_m(9, 9)));
+  EXPECT_GT(m.sd_m(5, 5), 0.01) << "the plain sd keeps the jitter";
+
+  FloorCalibrator without_dl(key);
+  without_dl.Add(cv::Mat_<float>(10, 10, 0.6f));
+  EXPECT_TRUE(without_dl.Finish().reliable_sd_m.empty());
+  EXPECT_TRUE(PooledFloorNoise(without_dl.Finish()).empty());
+}
+
+TEST(PooledFloorNoiseTest, IsTheNeighbourhoodsRmsButNeverBelowThePixelsOwn) {
+  FloorModel m;
+  m.reliable_sd_m = cv::Mat_<float>(5, 5, 0.003f);
+  m.reliable_sd_m(2, 2) = 0.009f;
+  m.reliable_sd_m(0, 0) = kNaN;
+  const cv::Mat_<float> pooled = PooledFloorNoise(m, 1);
+  EXPECT_NEAR(pooled(2, 2), 0.009, 1e-6) << "its own sd is the larger";
+  EXPECT_NEAR(pooled(2, 1), std::sqrt((8 * 9e-6 + 81e-6) / 9), 1e-6);
+  EXPECT_NEAR(pooled(0, 0), 0.003, 1e-6) << "no sd of its own: its neighbours'";
+  EXPECT_NEAR(pooled(4, 4), 0.003, 1e-6);
+}
+
+}  // namespace
+}  // namespace tofguard::nodes

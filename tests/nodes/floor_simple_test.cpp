@@ -204,3 +204,92 @@ TEST(FloorSimpleUnreliableDropTest, ValidateNamesTheOption) {
 
 }  // namespace
 }  // namespace tofguard::nodes
+
+namespace tofguard::nodes {
+namespace {
+
+// A 10 x 10 floor at 1 m read `offset_m` long (the frame's jitter), plus `obstacles` pixels of
+// the first rows 20 cm short.
+struct OffsetFrame {
+  cv::Mat_<float> distance = cv::Mat_<float>(10, 10, 1.0f);
+  cv::Mat_<float> dl = cv::Mat_<float>(10, 10, 0.1f);
+  cv::Mat_<float> floor = cv::Mat_<float>(10, 10, 1.0f);
+  OffsetFrame(float offset_m, int obstacles) {
+    distance += offset_m;
+    for (int i = 0; i < obstacles; ++i) distance(i / 10, i % 10) = 0.8f;
+  }
+};
+
+TEST(FrameFloorOffsetTest, IsTheMedianOffsetOfTheFloorLikePixels) {
+  FloorOptions floor;
+  floor.frame_offset_max_m = 0.03;
+  const OffsetFrame f(0.02f, 30);  // 30 obstacle pixels do not move the median
+  EXPECT_NEAR(FrameFloorOffset(f.distance, f.dl, f.floor, floor, UncertaintyOptions{}), 0.02,
+              0.0006);
+  floor.frame_offset_max_m = 0.0;
+  EXPECT_EQ(FrameFloorOffset(f.distance, f.dl, f.floor, floor, UncertaintyOptions{}), 0.0f)
+      << "off";
+}
+
+TEST(FrameFloorOffsetTest, IsClampedAndNeedsAFifthOfTheImageToBeFloor) {
+  FloorOptions floor;
+  floor.frame_offset_max_m = 0.01;
+  const OffsetFrame jitter(0.03f, 0);
+  EXPECT_NEAR(
+      FrameFloorOffset(jitter.distance, jitter.dl, jitter.floor, floor, UncertaintyOptions{}), 0.01,
+      1e-6);
+  const OffsetFrame wall(0.01f, 81);  // 19 floor-like pixels of 100
+  EXPECT_EQ(FrameFloorOffset(wall.distance, wall.dl, wall.floor, floor, UncertaintyOptions{}),
+            0.0f);
+}
+
+// The jitter moves the near floor (where 7 % is 2.8 cm at 40 cm) out of the window; with the
+// offset taken out it is floor again, and an object stays an object.
+TEST(FrameFloorOffsetTest, AFrameReadingLongIsStillFloorAndObjectsStayObjects) {
+  OffsetFrame f(0.0f, 10);
+  f.floor = 0.40f;
+  f.distance = 0.43f;                                             // 3 cm long: beyond 7 %
+  for (int u = 0; u < 10; ++u) f.distance(0, u) = 0.39f + 0.03f;  // 1 cm short + jitter
+  for (int u = 0; u < 3; ++u) f.distance(1, u) = 0.34f + 0.03f;   // 6 cm short + jitter
+  FloorOptions floor;
+  cv::Mat_<uint8_t> classes;
+  ClassifyFloorSimple(f.distance, f.dl, f.floor, floor, UncertaintyOptions{}, &classes);
+  EXPECT_EQ(classes(5, 5), kNegative) << "without the offset the whole floor is a drop";
+  floor.frame_offset_max_m = 0.05;
+  float offset = 0.0f;
+  ClassifyFloorSimple(f.distance, f.dl, f.floor, floor, UncertaintyOptions{}, &classes, nullptr,
+                      &offset);
+  EXPECT_NEAR(offset, 0.03, 0.0006);
+  EXPECT_EQ(classes(5, 5), kFloor);
+  EXPECT_EQ(classes(0, 5), kFloor);
+  EXPECT_EQ(classes(1, 1), kObstacle);
+}
+
+TEST(NoiseAwareWindowTest, ANoisyPixelGetsAWindowOfItsNoiseAQuietOneKeepsTheRelativeOne) {
+  // Both read 9 cm short of a 1 m floor; one is known to be noisy (2.5 cm sd), one quiet.
+  const cv::Mat_<float> distance = (cv::Mat_<float>(1, 3) << 0.91f, 0.91f, 0.91f);
+  const cv::Mat_<float> dl(1, 3, 0.1f);
+  const cv::Mat_<float> d_t(1, 3, 1.0f);
+  const cv::Mat_<float> sd = (cv::Mat_<float>(1, 3) << 0.025f, 0.002f, kNaN);
+  FloorOptions floor;
+  floor.noise_sigmas = 4.0;
+  cv::Mat_<uint8_t> classes;
+  ClassifyFloorSimple(distance, dl, d_t, floor, UncertaintyOptions{}, &classes, &sd);
+  EXPECT_EQ(Row(classes), (std::vector<uint8_t>{kFloor, kObstacle, kObstacle}))
+      << "4 x 2.5 cm = 10 cm > 9 cm; 4 x 0.2 cm < 7 cm; unknown noise: 7 %";
+  floor.noise_sigmas = 0.0;
+  ClassifyFloorSimple(distance, dl, d_t, floor, UncertaintyOptions{}, &classes, &sd);
+  EXPECT_EQ(classes(0, 0), kObstacle) << "off";
+}
+
+TEST(NoiseAwareWindowTest, ValidateNamesTheOptions) {
+  FloorOptions floor;
+  floor.noise_sigmas = -1.0;
+  EXPECT_NE(floor.Validate().find("floor.noise_sigmas"), std::string::npos);
+  floor.noise_sigmas = 0.0;
+  floor.frame_offset_max_m = 0.5;
+  EXPECT_NE(floor.Validate().find("floor.frame_offset_max_m"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tofguard::nodes
