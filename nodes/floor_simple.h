@@ -33,7 +33,9 @@ struct FloorOptions {
   // frame to frame (modulation clock, illumination temperature), which no spatial filter
   // removes and which moves every floor pixel by the same distance, at the near edge a larger
   // share of the window. Up to this magnitude, the frame's median d_M - d_T over its floor-like
-  // pixels (FrameFloorOffset) is added to d_T before the tests.
+  // pixels (FrameFloorOffset) is added to d_T before the tests. The median assumes most of
+  // those pixels are floor: a low step (window < height < window + this) filling most of the
+  // view would be read as the floor shifted (docs/evaluation.md); keep this near the jitter.
   double frame_offset_max_m = 0.0;
   static constexpr double kMaxFrameOffset = 0.1;
   // The offset is estimated only when at least this share of the image is floor-like
