@@ -80,8 +80,11 @@ float FrameFloorOffset(const cv::Mat_<float>& distance_m, const cv::Mat_<float>&
     const float* d_t = floor_range_m[v];
     for (int u = 0; u < distance_m.cols; ++u) {
       const float diff = d[u] - d_t[u];
-      // NaN and infinite readings or floors fail these comparisons.
-      if (!(dl[u] <= dl_threshold_m) || !(std::abs(diff) <= t * d_t[u] + max_offset)) continue;
+      // NaN readings and floors fail these comparisons, and so do infinite ones.
+      if (!(dl[u] <= dl_threshold_m) || !(d_t[u] < kInfinity) ||
+          !(std::abs(diff) <= t * d_t[u] + max_offset)) {
+        continue;
+      }
       const int bin = static_cast<int>(std::lround(diff / kBin));
       if (bin < -kHalfBins || bin > kHalfBins) continue;
       ++histogram[bin + kHalfBins];

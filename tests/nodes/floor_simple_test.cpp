@@ -229,6 +229,16 @@ TEST(FrameFloorOffsetTest, IsTheMedianOffsetOfTheFloorLikePixels) {
   floor.frame_offset_max_m = 0.0;
   EXPECT_EQ(FrameFloorOffset(f.distance, f.dl, f.floor, floor, UncertaintyOptions{}), 0.0f)
       << "off";
+  // Rays that never meet the floor, and unreliable pixels, do not count.
+  floor.frame_offset_max_m = 0.03;
+  OffsetFrame sky(0.02f, 0);
+  for (int i = 0; i < 40; ++i) sky.floor(i / 10, i % 10) = kInf;
+  for (int i = 40; i < 60; ++i) {
+    sky.distance(i / 10, i % 10) = 1.0f;
+    sky.dl(i / 10, i % 10) = 0.9f;
+  }
+  EXPECT_NEAR(FrameFloorOffset(sky.distance, sky.dl, sky.floor, floor, UncertaintyOptions{}), 0.02,
+              0.0006);
 }
 
 TEST(FrameFloorOffsetTest, IsClampedAndNeedsAFifthOfTheImageToBeFloor) {
