@@ -536,7 +536,7 @@ EvaluateReport Evaluate(const EvaluateOptions& options) {
 
 namespace {
 
-// Per camera, the runs in which some camera's floor view holds a hazard.
+// Per camera, the runs in which some camera sees hazards (EveryCameraDetects has a value).
 void PrintCameraTable(const EvaluateReport& report, const VerdictRules& rules,
                       std::ostringstream& s) {
   const ComboResult* first = nullptr;

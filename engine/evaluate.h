@@ -88,7 +88,7 @@ struct ComboResult {
   std::string scene_path;
   std::string preset;
   DetectionScore score;
-  // Each camera's own beams against the hazards in its own floor view (ScoreSink), by name.
+  // Each camera's own beams against the hazards it can see (ScoreSink), by name.
   std::array<DetectionScore, kCameraCount> camera_score{};
   std::array<std::string, kCameraCount> camera_name;
   Verdict verdict = Verdict::kNone;

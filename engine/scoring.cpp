@@ -11,10 +11,21 @@ bool DetectedInCycle(const DetectionScore& s) {
   return s.hazard_beams > 0 && s.hit >= 2 && 2 * s.hit >= s.hazard_beams;
 }
 
+void DetectionScore::Add(const DetectionScore& o) {
+  scans += o.scans;
+  scans_seeing += o.scans_seeing;
+  scans_detecting += o.scans_detecting;
+  hazard_beams += o.hazard_beams;
+  hit += o.hit;
+  missed += o.missed;
+  false_obstacle += o.false_obstacle;
+  free_beams += o.free_beams;
+  sum_error_m += o.sum_error_m;
+}
+
 void ScoreRanges(const std::vector<float>& range_m, const std::vector<float>& truth_m,
                  DetectionScore* total) {
   DetectionScore scan;
-  DetectionScore* score = &scan;
   scan.scans = 1;
   const size_t n = std::min(range_m.size(), truth_m.size());
   for (size_t i = 0; i < n; ++i) {
@@ -22,34 +33,26 @@ void ScoreRanges(const std::vector<float>& range_m, const std::vector<float>& tr
     // A NaN in the scan would be read as free by a naive consumer: score it as +inf.
     const double r = std::isnan(range_m[i]) ? INFINITY : range_m[i];
     if (std::isinf(t)) {
-      ++score->free_beams;
-      if (std::isfinite(r)) ++score->false_obstacle;
+      ++scan.free_beams;
+      if (std::isfinite(r)) ++scan.false_obstacle;
       continue;
     }
-    ++score->hazard_beams;
+    ++scan.hazard_beams;
     const double error = r - t;
     if (std::abs(error) <= HitTolerance(t)) {
-      ++score->hit;
-      score->sum_error_m += std::abs(error);
+      ++scan.hit;
+      scan.sum_error_m += std::abs(error);
     } else if (error > 0.0) {
-      ++score->missed;
+      ++scan.missed;
     } else {
-      ++score->false_obstacle;
+      ++scan.false_obstacle;
     }
   }
   if (scan.hazard_beams >= 2) {
     scan.scans_seeing = 1;
     scan.scans_detecting = DetectedInCycle(scan) ? 1 : 0;
   }
-  total->scans += scan.scans;
-  total->scans_seeing += scan.scans_seeing;
-  total->scans_detecting += scan.scans_detecting;
-  total->hazard_beams += scan.hazard_beams;
-  total->hit += scan.hit;
-  total->missed += scan.missed;
-  total->false_obstacle += scan.false_obstacle;
-  total->free_beams += scan.free_beams;
-  total->sum_error_m += scan.sum_error_m;
+  total->Add(scan);
 }
 
 void ScoreScan(const VirtualScan& scan, const GroundTruth& truth, DetectionScore* score) {

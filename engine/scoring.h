@@ -28,6 +28,7 @@ struct DetectionScore {
   double sum_error_m = 0.0;
 
   double mean_error_m() const { return hit > 0 ? sum_error_m / static_cast<double>(hit) : 0.0; }
+  void Add(const DetectionScore& other);
 };
 
 // Tolerance of a hit at hazard range t.
@@ -46,9 +47,9 @@ bool DetectedInCycle(const DetectionScore& cycle_score);
 
 // A sink that scores every cycle that carries valid ground truth: the virtual scan against the
 // whole truth, and, where the truth has a part per camera, each camera's own beams (its
-// CameraResult::beam_range_m, after temporal confirmation) against the hazards in its own
-// floor view. A camera's false obstacles include what it sees of a hazard whose floor point
-// lies outside its view (a tall object's top), as the truth ignores occlusion.
+// CameraResult::beam_range_m, after temporal confirmation) against the hazards it can see
+// (GroundTruth::camera_hazard_range_m). A camera's false obstacles include what it sees of a hazard
+// whose floor point lies outside its view (a tall object's top), as the truth ignores occlusion.
 class ScoreSink : public ScanSink {
  public:
   void Consume(const CycleSlot& slot) override;

@@ -93,9 +93,9 @@ struct CameraResult {
 struct GroundTruth {
   bool valid = false;
   std::vector<float> hazard_range_m;
-  // Optional, per camera (in sensor order): the same ranges counting only the hazards in that
-  // camera's floor view (no laser plane); empty when the source does not know them. Scores
-  // each camera's own beams (ScoreSink::camera_scores).
+  // Optional, per camera (in sensor order): the same ranges counting only the hazards that
+  // camera can see (no laser plane; hw::SceneTruth says what that is); empty when the source
+  // does not know them. Scores each camera's own beams (ScoreSink::camera_scores).
   std::vector<std::vector<float>> camera_hazard_range_m;
 };
 

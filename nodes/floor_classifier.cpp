@@ -52,11 +52,8 @@ FloorOutcome ClassifyFloor(FloorMethod method, const cv::Mat_<float>& distance_m
         throw std::invalid_argument(std::string("floor method '") + FloorMethodName(method) +
                                     "' without a floor model");
       }
-      out.class_count = ClassifyFloorSimple(
-          distance_m, dl_m, *reference.calibrated_range_m, floor, uncertainty, classes,
-          reference.calibrated_sd_m != nullptr && !reference.calibrated_sd_m->empty()
-              ? reference.calibrated_sd_m
-              : nullptr);
+      out.class_count = ClassifyFloorSimple(distance_m, dl_m, *reference.calibrated_range_m, floor,
+                                            uncertainty, classes, reference.calibrated_sd_m);
       if (method == FloorMethod::kSlope) {
         out.incline = AcceptDrivableInclines(
             distance_m, dl_m, *reference.geometry, *reference.calibrated_range_m, slope,

@@ -109,7 +109,8 @@ std::array<int, kPixelClassCount> ClassifyFloorSimple(
   CV_Assert(dl_m.size() == distance_m.size() && floor_range_m.size() == distance_m.size());
   const float offset = FrameFloorOffset(distance_m, dl_m, floor_range_m, floor, uncertainty);
   if (frame_offset_m != nullptr) *frame_offset_m = offset;
-  const bool noise_aware = floor_sd_m != nullptr && floor.noise_sigmas > 0.0;
+  const bool noise_aware =
+      floor_sd_m != nullptr && !floor_sd_m->empty() && floor.noise_sigmas > 0.0;
   CV_Assert(!noise_aware || floor_sd_m->size() == distance_m.size());
   classes->create(distance_m.size());
   const float t = static_cast<float>(floor.threshold);

@@ -47,6 +47,15 @@ struct FloorOptions {
   std::string Validate() const;
 };
 
+// The frame's common range offset against floor_range_m (see frame_offset_max_m): the median,
+// to 0.5 mm, of d_M - d_T over the reliable pixels with finite d_M and d_T reading within
+// threshold * d_T + frame_offset_max_m of d_T, clamped to +/- frame_offset_max_m; 0 when the
+// option is off or fewer than kFrameOffsetMinShare of the pixels count. No allocation. The
+// inputs must have one size (CV_Assert).
+float FrameFloorOffset(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+                       const cv::Mat_<float>& floor_range_m, const FloorOptions& floor,
+                       const UncertaintyOptions& uncertainty);
+
 // Classifies every pixel into *classes (PixelClass values, sized like distance_m), in this
 // order of precedence:
 //   - NaN distance                                   -> kNoReturn
@@ -60,19 +69,10 @@ struct FloorOptions {
 // A NaN dL counts as unreliable. With floor.frame_offset_max_m > 0, d_T is d_T +
 // FrameFloorOffset throughout (the window's width stays threshold * d_T), and the offset is
 // written to *frame_offset_m if given (0 otherwise). With floor_sd_m (the floor noise per pixel,
-// NaN = unknown) and floor.noise_sigmas > 0, "threshold * d_T" above is max(threshold * d_T,
-// noise_sigmas * sd) for the floor and reliable-negative tests. The inputs must have one size
-// (CV_Assert, throws cv::Exception otherwise); *classes is created only if its size differs.
-// Returns the number of pixels per class, indexed by PixelClass. The frame's common range offset
-// against floor_range_m (see frame_offset_max_m): the median, to 0.5 mm, of d_M - d_T over the
-// reliable pixels with finite d_M and d_T reading within threshold * d_T + frame_offset_max_m of
-// d_T, clamped to +/- frame_offset_max_m; 0 when the option is off or fewer than
-// kFrameOffsetMinShare of the pixels count. No allocation. The inputs must have one size
-// (CV_Assert).
-float FrameFloorOffset(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
-                       const cv::Mat_<float>& floor_range_m, const FloorOptions& floor,
-                       const UncertaintyOptions& uncertainty);
-
+// NaN = unknown; null or empty = none) and floor.noise_sigmas > 0, "threshold * d_T" above is
+// max(threshold * d_T, noise_sigmas * sd) for the floor and reliable-negative tests. The inputs
+// must have one size (CV_Assert, throws cv::Exception otherwise); *classes is created only if
+// its size differs. Returns the number of pixels per class, indexed by PixelClass.
 std::array<int, kPixelClassCount> ClassifyFloorSimple(
     const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
     const cv::Mat_<float>& floor_range_m, const FloorOptions& floor,
