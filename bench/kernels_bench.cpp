@@ -157,13 +157,13 @@ void BM_AcceptDrivableInclines(benchmark::State& state) {
   RansacScratch scratch;  // sized by a first call, as in the engine's steady state
   uint64_t stream = 0;
   window.copyTo(f.classes);
-  AcceptDrivableInclines(f.distance_m, f.dl_m, f.geometry, f.geometry.floor_range_m, {}, 0.07, 0.4,
-                         stream, &scratch, &f.classes, &count);
+  AcceptDrivableInclines(f.distance_m, f.dl_m, f.geometry, f.geometry.floor_range_m, {}, {}, {},
+                         0.4, stream, &scratch, &f.classes, &count);
   const uint64_t allocations = engine::AllocationCount();
   for (auto _ : state) {
     window.copyTo(f.classes);
     count = window_count;
-    AcceptDrivableInclines(f.distance_m, f.dl_m, f.geometry, f.geometry.floor_range_m, {}, 0.07,
+    AcceptDrivableInclines(f.distance_m, f.dl_m, f.geometry, f.geometry.floor_range_m, {}, {}, {},
                            0.4, ++stream, &scratch, &f.classes, &count);
     benchmark::DoNotOptimize(count);
     benchmark::ClobberMemory();

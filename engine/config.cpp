@@ -134,6 +134,7 @@ ProcessingOptions ReadProcessing(YamlMap m) {
         f.Double("noise_sigmas", p.floor.noise_sigmas, 0.0, nodes::FloorOptions::kMaxNoiseSigmas);
     p.floor.frame_offset_max_m = f.Double("frame_offset_max_m", p.floor.frame_offset_max_m, 0.0,
                                           nodes::FloorOptions::kMaxFrameOffset);
+    p.floor.extrapolate_reference = f.Bool("extrapolate_reference", p.floor.extrapolate_reference);
     {
       using R = nodes::RansacFloorOptions;
       R& r = p.ransac;
@@ -546,6 +547,7 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   Pair(out, "unreliable_negative_threshold", p.floor.unreliable_negative_threshold);
   Pair(out, "noise_sigmas", p.floor.noise_sigmas);
   Pair(out, "frame_offset_max_m", p.floor.frame_offset_max_m);
+  Pair(out, "extrapolate_reference", p.floor.extrapolate_reference);
   {
     const nodes::RansacFloorOptions& r = p.ransac;
     out << YAML::Key << "ransac" << YAML::Value << YAML::Flow << YAML::BeginMap;

@@ -113,6 +113,27 @@ int ResolveThreads(int threads) {
 
 }  // namespace
 
+CalibratedFloor CalibratedFloor::Of(const nodes::FloorModel& model,
+                                    const cv::Mat_<float>& geometric_floor_range_m) {
+  CalibratedFloor f;
+  f.model = model;
+  f.expected_range_m = nodes::CalibratedFloorRange(model, geometric_floor_range_m);
+  f.extrapolated_range_m = nodes::ExtrapolatedFloorRange(model, geometric_floor_range_m);
+  f.noise_sd_m = nodes::PooledFloorNoise(model);
+  f.noise_per_dl = nodes::FloorNoisePerDl(model);
+  return f;
+}
+
+nodes::FloorReference CalibratedFloor::Reference(const nodes::FloorOptions& options,
+                                                 const PixelGeometry* geometry) const {
+  nodes::FloorReference r;
+  r.geometry = geometry;
+  const bool extrapolate = options.extrapolate_reference;
+  r.calibrated_range_m = extrapolate ? &extrapolated_range_m : &expected_range_m;
+  r.calibrated_noise = {&noise_sd_m, extrapolate ? noise_per_dl : 0.0f};
+  return r;
+}
+
 struct Engine::Graph {
   explicit Graph(int threads)
       : control(tbb::global_control::max_allowed_parallelism, threads), arena(threads) {}
@@ -377,10 +398,8 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
               Guard(s, i, [&] {
                 nodes::FloorReference reference;
                 reference.geometry = &graph_->geometry[i];
-                if (s.floor[i]) {
-                  reference.calibrated_range_m = &s.floor[i]->expected_range_m;
-                  reference.calibrated_sd_m = &s.floor[i]->noise_sd_m;
-                }
+                if (s.floor[i])
+                  reference = s.floor[i]->Reference(s.options.floor, reference.geometry);
                 // The sampler's stream: the same cycle and camera draw the same samples on any
                 // thread, so runs stay deterministic.
                 const uint64_t stream = s.cycle * 16 + static_cast<uint64_t>(i);
@@ -660,12 +679,8 @@ std::string Engine::MakeCalibratedFloor(int camera, const nodes::FloorModel& mod
   if (model.range_m.rows != cam.intrinsics.height || model.range_m.cols != cam.intrinsics.width) {
     return "floor model for camera " + cam.name + ": image size differs from its key";
   }
-  auto floor = std::make_shared<CalibratedFloor>();
-  floor->model = model;
-  floor->expected_range_m =
-      nodes::CalibratedFloorRange(model, graph_->geometry[camera].floor_range_m);
-  floor->noise_sd_m = nodes::PooledFloorNoise(model);
-  *out = std::move(floor);
+  *out = std::make_shared<CalibratedFloor>(
+      CalibratedFloor::Of(model, graph_->geometry[camera].floor_range_m));
   return "";
 }
 

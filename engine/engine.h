@@ -36,9 +36,19 @@ namespace tofguard::engine {
 // A camera's floor model ready for the classification: the model and its expected floor range
 // per pixel (nodes::CalibratedFloorRange against the mount geometry).
 struct CalibratedFloor {
+  static CalibratedFloor Of(const nodes::FloorModel& model,
+                            const cv::Mat_<float>& geometric_floor_range_m);
+
   nodes::FloorModel model;
   cv::Mat_<float> expected_range_m;
-  cv::Mat_<float> noise_sd_m;  // nodes::PooledFloorNoise(model), for floor.noise_sigmas
+  cv::Mat_<float> extrapolated_range_m;  // nodes::ExtrapolatedFloorRange
+  cv::Mat_<float> noise_sd_m;            // nodes::PooledFloorNoise(model), for floor.noise_sigmas
+  float noise_per_dl = 0.0f;             // nodes::FloorNoisePerDl(model), where noise_sd_m is NaN
+
+  // The reference and noise the classification of a camera with `geometry` uses under
+  // `options` (floor.extrapolate_reference). Points into *this.
+  nodes::FloorReference Reference(const nodes::FloorOptions& options,
+                                  const PixelGeometry* geometry) const;
 };
 
 // The processing steps timed per cycle (CycleSlot::step_ns), in Engine::StepNames() order: per

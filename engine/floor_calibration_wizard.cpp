@@ -145,9 +145,8 @@ void FloorCalibrationWizard::Finish() {
     r.frames = models_[i].frames;
     MeasurePlane(models_[i], geometry_[i], config_.cameras[i].mount.yaw_rad, &r);
     r.before = last_counts_[i];
-    const cv::Mat_<float> expected =
-        nodes::CalibratedFloorRange(models_[i], geometry_[i].floor_range_m);
-    const nodes::FloorReference reference{&geometry_[i], &expected};
+    const CalibratedFloor floor = CalibratedFloor::Of(models_[i], geometry_[i].floor_range_m);
+    const nodes::FloorReference reference = floor.Reference(o.floor, &geometry_[i]);
     nodes::RansacScratch scratch;
     cv::Mat_<uint8_t> classes;
     r.after = nodes::ClassifyFloor(nodes::FloorMethod::kCalibrated, last_distance_m_[i],

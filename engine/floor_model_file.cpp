@@ -75,6 +75,7 @@ void SaveFloorModels(const FloorModels& models, const std::string& path, const s
     WriteImage(out, "range_m", model.range_m);
     WriteImage(out, "sd_m", model.sd_m);
     if (!model.reliable_sd_m.empty()) WriteImage(out, "reliable_sd_m", model.reliable_sd_m);
+    if (!model.reliable_dl_m.empty()) WriteImage(out, "reliable_dl_m", model.reliable_dl_m);
   }
   out.flush();
   if (!out) throw ConfigError(path + ": write failed");
@@ -127,9 +128,13 @@ FloorModels LoadFloorModels(const std::string& path, const RobotConfig& config) 
     }
     model.range_m = ReadImage(m, "range_m", k.width, k.height);
     model.sd_m = ReadImage(m, "sd_m", k.width, k.height);
-    // Optional: a model written before it was kept has none (no noise-aware window).
+    // Optional: a model written before they were kept has none (no noise-aware window, or no
+    // noise for the pixels whose calibration readings were unreliable).
     if (m.Has("reliable_sd_m")) {
       model.reliable_sd_m = ReadImage(m, "reliable_sd_m", k.width, k.height);
+    }
+    if (m.Has("reliable_dl_m")) {
+      model.reliable_dl_m = ReadImage(m, "reliable_dl_m", k.width, k.height);
     }
     m.Int("invalid_pixels", 0, 0, k.width * k.height);  // informational; recounted
     m.Finish();

@@ -70,9 +70,9 @@ struct SimOptions {
   double wiggling_amplitude_m = 0.02;
   double wiggling_phase_rad = M_PI;
   // Amplitude-dependent error (non-linear pixel response): amplitude_bias_m * ln(A_ref / A),
-  // A the pixel's raw amplitude, so weak pixels read long and bright ones short; the log is
-  // clamped to +/- 3. This is what makes a floor calibrated on one covering wrong on another
-  // (thesis Table 4.7).
+  // A the pixel's raw amplitude: with the negative default, weak pixels read short and bright
+  // ones long (docs/simulator.md); the log is clamped to +/- 3. This is what makes a floor
+  // calibrated on one covering wrong on another (thesis Table 4.7).
   double amplitude_bias_m = -0.02;
   double amplitude_reference = 150.0;
   // Frame-to-frame jitter of the whole image's range (modulation clock phase noise, the

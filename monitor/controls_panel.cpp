@@ -80,6 +80,8 @@ void ProcessingWidgets(const engine::ProcessingOptions* preset, engine::Processi
   slider("floor.noise_sigmas", "noise window (sd)", &o->floor.noise_sigmas, 0.0, 10.0, "%.1f");
   slider("floor.frame_offset_max_m", "frame offset max", &o->floor.frame_offset_max_m, 0.0,
          nodes::FloorOptions::kMaxFrameOffset, "%.3f m");
+  Marked("floor.extrapolate_reference", preset, o,
+         [&] { ImGui::Checkbox("extrapolated reference", &o->floor.extrapolate_reference); });
   slider("floor.ransac.inlier_distance_m", "RANSAC band", &o->ransac.inlier_distance_m, 0.002, 0.05,
          "%.3f m");
   Marked("floor.ransac.max_iterations", preset, o,

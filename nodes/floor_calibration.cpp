@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <limits>
+#include <vector>
 
 #include "engine/types.h"
 #include "nodes/floor_simple.h"
@@ -97,6 +99,7 @@ FloorCalibrator::FloorCalibrator(const FloorModelKey& key)
       count_(key.height, key.width, 0),
       reliable_sum_(key.height, key.width, 0.0),
       reliable_sum_sq_(key.height, key.width, 0.0),
+      reliable_dl_sum_(key.height, key.width, 0.0),
       reliable_count_(key.height, key.width, 0) {}
 
 void FloorCalibrator::Add(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
@@ -125,6 +128,7 @@ void FloorCalibrator::Add(const cv::Mat_<float>& distance_m, const cv::Mat_<floa
       const double x = d[u] - offset;
       reliable_sum_(v, u) += x;
       reliable_sum_sq_(v, u) += x * x;
+      reliable_dl_sum_(v, u) += dl[u];
       ++reliable_count_(v, u);
     }
   }
@@ -168,17 +172,20 @@ FloorModel FloorCalibrator::Finish(double min_valid_share) const {
   }
   if (frames_ > 0 && reliable_frames_ == frames_) {
     m.reliable_sd_m.create(key_.height, key_.width);
+    m.reliable_dl_m.create(key_.height, key_.width);
     const int half = std::max(2, (frames_ + 1) / 2);
     for (int v = 0; v < key_.height; ++v) {
       for (int u = 0; u < key_.width; ++u) {
         const int n = reliable_count_(v, u);
         if (n < half || std::isnan(m.range_m(v, u))) {
           m.reliable_sd_m(v, u) = kNaN;
+          m.reliable_dl_m(v, u) = kNaN;
           continue;
         }
         const double mean = reliable_sum_(v, u) / n;
         const double var = std::max(0.0, reliable_sum_sq_(v, u) / n - mean * mean);
         m.reliable_sd_m(v, u) = static_cast<float>(std::sqrt(var));
+        m.reliable_dl_m(v, u) = static_cast<float>(reliable_dl_sum_(v, u) / n);
       }
     }
   }
@@ -223,6 +230,57 @@ cv::Mat_<float> PooledFloorNoise(const FloorModel& model, int radius) {
     }
   }
   return out;
+}
+
+cv::Mat_<float> ExtrapolatedFloorRange(const FloorModel& model,
+                                       const cv::Mat_<float>& geometric_floor_range_m) {
+  cv::Mat_<float> out = CalibratedFloorRange(model, geometric_floor_range_m);
+  const cv::Mat_<float>& sd = model.reliable_sd_m;
+  if (sd.empty()) return out;
+  const cv::Mat_<float>& geometry = geometric_floor_range_m;
+  const auto calibrated = [&](int v, int u) {
+    return std::isfinite(sd(v, u)) && std::isfinite(model.range_m(v, u)) &&
+           std::isfinite(geometry(v, u)) && geometry(v, u) > 0.0f;
+  };
+  std::vector<float> ratios;
+  ratios.reserve((2 * kExtrapolationRadius + 1) * (2 * kExtrapolationRadius + 1));
+  for (int v = 0; v < out.rows; ++v) {
+    for (int u = 0; u < out.cols; ++u) {
+      if (calibrated(v, u) || !std::isfinite(geometry(v, u))) continue;
+      for (int r = 1; r <= kExtrapolationRadius; ++r) {
+        ratios.clear();
+        for (int y = std::max(0, v - r); y <= std::min(out.rows - 1, v + r); ++y) {
+          for (int x = std::max(0, u - r); x <= std::min(out.cols - 1, u + r); ++x) {
+            if (calibrated(y, x)) ratios.push_back(model.range_m(y, x) / geometry(y, x));
+          }
+        }
+        if (static_cast<int>(ratios.size()) < kExtrapolationMinPixels) continue;
+        const auto mid = ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2);
+        std::nth_element(ratios.begin(), mid, ratios.end());
+        out(v, u) = geometry(v, u) * *mid;
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+float FloorNoisePerDl(const FloorModel& model) {
+  const cv::Mat_<float>& sd = model.reliable_sd_m;
+  const cv::Mat_<float>& dl = model.reliable_dl_m;
+  if (sd.empty() || dl.size() != sd.size()) return 0.0f;
+  std::vector<float> ratios;
+  ratios.reserve(sd.total());
+  for (int v = 0; v < sd.rows; ++v) {
+    for (int u = 0; u < sd.cols; ++u) {
+      const float s = sd(v, u), l = dl(v, u);
+      if (std::isfinite(s) && std::isfinite(l) && l > 0.0f) ratios.push_back(s / l);
+    }
+  }
+  if (ratios.empty()) return 0.0f;
+  const auto at = ratios.begin() + static_cast<std::ptrdiff_t>(0.95 * (ratios.size() - 1));
+  std::nth_element(ratios.begin(), at, ratios.end());
+  return *at;
 }
 
 RelativeFloorError MeasureRelativeFloorError(const cv::Mat_<float>& distance_m,

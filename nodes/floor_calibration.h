@@ -50,6 +50,9 @@ struct FloorModel {
   // fewer than half of the frames had one. Empty when the frames came without dL (and in a
   // model file written before it was kept): the noise-aware window is then not used.
   cv::Mat_<float> reliable_sd_m;
+  // The mean dL of those reliable readings, NaN where reliable_sd_m is, empty when it is: with
+  // reliable_sd_m it gives the noise per metre of dL (FloorNoisePerDl).
+  cv::Mat_<float> reliable_dl_m;
 
   int InvalidPixels() const;
 };
@@ -80,7 +83,7 @@ class FloorCalibrator {
   cv::Mat_<int> count_;
   int reliable_frames_ = 0;      // frames that came with dL
   cv::Mat_<float> first_frame_;  // the reference of each frame's common offset
-  cv::Mat_<double> reliable_sum_, reliable_sum_sq_;
+  cv::Mat_<double> reliable_sum_, reliable_sum_sq_, reliable_dl_sum_;
   cv::Mat_<int> reliable_count_;
 };
 
@@ -92,6 +95,23 @@ class FloorCalibrator {
 cv::Mat_<float> CalibratedFloorRange(const FloorModel& model,
                                      const cv::Mat_<float>& geometric_floor_range_m);
 
+// The reference for a RELIABLE reading (FloorOptions::extrapolate_reference): CalibratedFloorRange,
+// except at the pixels without a reliable_sd_m (reliable in fewer than half of the calibration
+// frames: the dark far corners of the view). Their model range is the mean of raw, unsmoothed
+// readings (an unreliable reading is not smoothed), while a reliable reading there is a 5 x 5
+// mean over the valid pixels around it, which at the edge of the valid region are the nearer
+// ones: the two differ by up to 10 % (the thesis's uncalibrated floor reads 6-13 % short; the
+// raw far-corner mean only 2 %), so a reliable reading there, on a brighter floor, a ramp or a
+// bright wall, looked like an obstacle. Such a pixel takes the mount geometry's d_T times the
+// median calibrated / geometric ratio of the calibrated pixels (with a reliable_sd_m) nearest to
+// it: those in the smallest square of radius 1 to kExtrapolationRadius that holds at least
+// kExtrapolationMinPixels of them (none: CalibratedFloorRange's value). Without reliable_sd_m
+// (a model kept without dL) the same as CalibratedFloorRange.
+inline constexpr int kExtrapolationRadius = 8;
+inline constexpr int kExtrapolationMinPixels = 3;
+cv::Mat_<float> ExtrapolatedFloorRange(const FloorModel& model,
+                                       const cv::Mat_<float>& geometric_floor_range_m);
+
 // The floor noise per pixel for the noise-aware window (FloorOptions::noise_sigmas): the RMS of
 // the model's reliable_sd_m over the pixel's (2 radius + 1)^2 neighbourhood, of the pixels that
 // have one. 15 frames give one pixel's sd only to about 20 %, and neighbours see
@@ -99,6 +119,17 @@ cv::Mat_<float> CalibratedFloorRange(const FloorModel& model,
 // estimate. NaN where no pixel of the neighbourhood has one; empty if the model has no
 // reliable_sd_m. radius >= 0 (CV_Assert).
 cv::Mat_<float> PooledFloorNoise(const FloorModel& model, int radius = 2);
+
+// The floor noise per metre of dL, for a pixel that PooledFloorNoise has no noise for: one
+// reliable in fewer than half of the calibration frames and with no such neighbour (the far
+// corners, whose floor is too dark), which an object or a ramp can make reliable. The
+// smoothed reading's noise follows the raw dL (eq. 4.2) divided by the root of the valid
+// pixels its window averages; those pixels lie where that window is cut by unreliable
+// neighbours and the image's edge, so the ratio is taken where the known pixels' is highest:
+// the 95th percentile of reliable_sd_m / reliable_dl_m over the pixels that have both (the
+// image border and the rim of the far corner's unreliable region). 0 (none) when the model has
+// no reliable_dl_m or no such pixel.
+float FloorNoisePerDl(const FloorModel& model);
 
 // Relative floor error of a distance image against an expected floor range, over the pixels
 // where both are finite: mean and max of |d - d_T| / d_T, and the mean signed (d - d_T) / d_T

@@ -53,11 +53,12 @@ FloorOutcome ClassifyFloor(FloorMethod method, const cv::Mat_<float>& distance_m
                                     "' without a floor model");
       }
       out.class_count = ClassifyFloorSimple(distance_m, dl_m, *reference.calibrated_range_m, floor,
-                                            uncertainty, classes, reference.calibrated_sd_m);
+                                            uncertainty, classes, reference.calibrated_noise);
       if (method == FloorMethod::kSlope) {
-        out.incline = AcceptDrivableInclines(
-            distance_m, dl_m, *reference.geometry, *reference.calibrated_range_m, slope,
-            floor.threshold, uncertainty.threshold_m, stream, scratch, classes, &out.class_count);
+        out.incline = AcceptDrivableInclines(distance_m, dl_m, *reference.geometry,
+                                             *reference.calibrated_range_m, slope, floor,
+                                             reference.calibrated_noise, uncertainty.threshold_m,
+                                             stream, scratch, classes, &out.class_count);
       }
       break;
     case FloorMethod::kRansac:

@@ -34,8 +34,8 @@ struct FloorReference {
   const PixelGeometry* geometry = nullptr;  // rays and the mount geometry's d_T
   // Calibrated d_T per pixel (CalibratedFloorRange), empty when no floor model is loaded.
   const cv::Mat_<float>* calibrated_range_m = nullptr;
-  // The model's floor noise per pixel (PooledFloorNoise), for floor.noise_sigmas; may be null.
-  const cv::Mat_<float>* calibrated_sd_m = nullptr;
+  // The model's floor noise (PooledFloorNoise, FloorNoisePerDl), for floor.noise_sigmas.
+  FloorNoise calibrated_noise;
 };
 
 struct FloorOutcome {

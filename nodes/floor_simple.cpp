@@ -104,14 +104,13 @@ float FrameFloorOffset(const cv::Mat_<float>& distance_m, const cv::Mat_<float>&
 std::array<int, kPixelClassCount> ClassifyFloorSimple(
     const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
     const cv::Mat_<float>& floor_range_m, const FloorOptions& floor,
-    const UncertaintyOptions& uncertainty, cv::Mat_<uint8_t>* classes,
-    const cv::Mat_<float>* floor_sd_m, float* frame_offset_m) {
+    const UncertaintyOptions& uncertainty, cv::Mat_<uint8_t>* classes, const FloorNoise& noise,
+    float* frame_offset_m) {
   CV_Assert(dl_m.size() == distance_m.size() && floor_range_m.size() == distance_m.size());
   const float offset = FrameFloorOffset(distance_m, dl_m, floor_range_m, floor, uncertainty);
   if (frame_offset_m != nullptr) *frame_offset_m = offset;
-  const bool noise_aware =
-      floor_sd_m != nullptr && !floor_sd_m->empty() && floor.noise_sigmas > 0.0;
-  CV_Assert(!noise_aware || floor_sd_m->size() == distance_m.size());
+  const bool noise_aware = !noise.empty() && floor.noise_sigmas > 0.0;
+  CV_Assert(!noise_aware || noise.sd_m->size() == distance_m.size());
   classes->create(distance_m.size());
   const float t = static_cast<float>(floor.threshold);
   const float lower = 1.0f - t;
@@ -124,7 +123,7 @@ std::array<int, kPixelClassCount> ClassifyFloorSimple(
   int rows = distance_m.rows;
   int cols = distance_m.cols;
   if (distance_m.isContinuous() && dl_m.isContinuous() && floor_range_m.isContinuous() &&
-      classes->isContinuous() && (!noise_aware || floor_sd_m->isContinuous())) {
+      classes->isContinuous() && (!noise_aware || noise.sd_m->isContinuous())) {
     cols *= rows;
     rows = 1;
   }
@@ -135,11 +134,11 @@ std::array<int, kPixelClassCount> ClassifyFloorSimple(
     const float* d_t = floor_range_m[v];
     uint8_t* c = (*classes)[v];
     if (noise_aware) {
-      const float* sd = (*floor_sd_m)[v];
+      const float* sd = (*noise.sd_m)[v];
       for (int u = 0; u < cols; ++u) {
-        // A NaN sd (noise unknown) leaves the relative window: the comparison is false.
-        const float noise = sigmas * sd[u];
-        const float half_width = noise > t * d_t[u] ? noise : t * d_t[u];
+        // A NaN noise (unknown) leaves the relative window: the comparison is false.
+        const float width = sigmas * noise.At(sd[u], dl[u], dl_threshold_m);
+        const float half_width = width > t * d_t[u] ? width : t * d_t[u];
         const float floor_m = d_t[u] + offset;
         c[u] = PixelTests(d[u], dl[u], d_t[u], floor_m - half_width, floor_m + half_width,
                           d_t[u] * upper_unreliable + offset, dl_threshold_m);

@@ -41,10 +41,32 @@ struct FloorOptions {
   // The offset is estimated only when at least this share of the image is floor-like
   // (reliable and within threshold * d_T + frame_offset_max_m of d_T), else it is 0.
   static constexpr double kFrameOffsetMinShare = 0.2;
+  // For the pixels the calibration saw reliable in fewer than half of its frames (beyond the
+  // thesis; off: the model's mean reading, as the thesis): compare a reading with the floor
+  // range and noise the reliably calibrated pixels imply there (ExtrapolatedFloorRange,
+  // FloorNoisePerDl) instead of the mean of the raw readings. The caller (the engine) picks the
+  // reference and the noise this says; the tests here use what they are given.
+  bool extrapolate_reference = false;
 
   static constexpr double kMinThreshold = 0.005;
   static constexpr double kMaxThreshold = 0.5;
   std::string Validate() const;
+};
+
+// The floor noise the noise-aware window uses (FloorOptions::noise_sigmas).
+struct FloorNoise {
+  // Per pixel (PooledFloorNoise), NaN = unknown; null or empty = none: no noise-aware window.
+  const cv::Mat_<float>* sd_m = nullptr;
+  // For a reliable pixel whose sd is unknown, its noise is per_dl times its dL in this frame
+  // (FloorNoisePerDl); 0 leaves such a pixel the relative window.
+  float per_dl = 0.0f;
+
+  bool empty() const { return sd_m == nullptr || sd_m->empty(); }
+  // The noise of a pixel with sd `sd` and dL `dl`, NaN where unknown.
+  float At(float sd, float dl, float dl_threshold_m) const {
+    if (sd == sd) return sd;
+    return per_dl > 0.0f && dl <= dl_threshold_m ? per_dl * dl : sd;
+  }
 };
 
 // The frame's common range offset against floor_range_m (see frame_offset_max_m): the median,
@@ -68,15 +90,15 @@ float FrameFloorOffset(const cv::Mat_<float>& distance_m, const cv::Mat_<float>&
 //     so whatever it sees stands above it)           -> kObstacle
 // A NaN dL counts as unreliable. With floor.frame_offset_max_m > 0, d_T is d_T +
 // FrameFloorOffset throughout (the window's width stays threshold * d_T), and the offset is
-// written to *frame_offset_m if given (0 otherwise). With floor_sd_m (the floor noise per pixel,
-// NaN = unknown; null or empty = none) and floor.noise_sigmas > 0, "threshold * d_T" above is
-// max(threshold * d_T, noise_sigmas * sd) for the floor and reliable-negative tests. The inputs
-// must have one size (CV_Assert, throws cv::Exception otherwise); *classes is created only if
-// its size differs. Returns the number of pixels per class, indexed by PixelClass.
+// written to *frame_offset_m if given (0 otherwise). With a noise (not empty) and
+// floor.noise_sigmas > 0, "threshold * d_T" above is max(threshold * d_T, noise_sigmas * sd) for
+// the floor and reliable-negative tests, sd = noise.At(...) (unknown: the relative window). The
+// inputs must have one size (CV_Assert, throws cv::Exception otherwise); *classes is created only
+// if its size differs. Returns the number of pixels per class, indexed by PixelClass.
 std::array<int, kPixelClassCount> ClassifyFloorSimple(
     const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
     const cv::Mat_<float>& floor_range_m, const FloorOptions& floor,
-    const UncertaintyOptions& uncertainty, cv::Mat_<uint8_t>* classes,
-    const cv::Mat_<float>* floor_sd_m = nullptr, float* frame_offset_m = nullptr);
+    const UncertaintyOptions& uncertainty, cv::Mat_<uint8_t>* classes, const FloorNoise& noise = {},
+    float* frame_offset_m = nullptr);
 
 }  // namespace tofguard::nodes

@@ -94,14 +94,15 @@ std::string SlopeFloorOptions::Validate() const {
 InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
                                   const PixelGeometry& geometry,
                                   const cv::Mat_<float>& calibrated_range_m,
-                                  const SlopeFloorOptions& options, double floor_threshold,
-                                  double dl_threshold_m, uint64_t stream, RansacScratch* scratch,
-                                  cv::Mat_<uint8_t>* classes,
+                                  const SlopeFloorOptions& options, const FloorOptions& floor,
+                                  const FloorNoise& noise, double dl_threshold_m, uint64_t stream,
+                                  RansacScratch* scratch, cv::Mat_<uint8_t>* classes,
                                   std::array<int, kPixelClassCount>* count) {
   CV_Assert(dl_m.size() == distance_m.size() && classes->size() == distance_m.size() &&
             geometry.ray.size() == distance_m.size() &&
             geometry.floor_range_m.size() == distance_m.size() &&
-            (calibrated_range_m.empty() || calibrated_range_m.size() == distance_m.size()));
+            (calibrated_range_m.empty() || calibrated_range_m.size() == distance_m.size()) &&
+            (noise.empty() || noise.sd_m->size() == distance_m.size()));
   constexpr uint8_t kObstacle = static_cast<uint8_t>(PixelClass::kObstacle);
   constexpr uint8_t kFloor = static_cast<uint8_t>(PixelClass::kFloor);
   InclineFit fit;
@@ -233,7 +234,9 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
 
   // 4. The plane as the window's reference for every obstacle pixel.
   const float threshold =
-      static_cast<float>(options.plane_threshold > 0.0 ? options.plane_threshold : floor_threshold);
+      static_cast<float>(options.plane_threshold > 0.0 ? options.plane_threshold : floor.threshold);
+  const float sigmas = noise.empty() ? 0.0f : static_cast<float>(floor.noise_sigmas);
+  const float dl_max = static_cast<float>(dl_threshold_m);
   const float plane_at_origin =
       best.a * origin[0] + best.b * origin[1] + best.c * origin[2] + best.d;
   for (int v = 0; v < height; ++v) {
@@ -246,7 +249,11 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
       if (!(descent < 0.0f)) continue;  // the ray never meets the plane
       const float d_p = -plane_at_origin / descent;
       const float d = cv::norm(p - origin);
-      if (!(std::abs(d - d_p) <= threshold * d_p)) continue;
+      // A NaN noise (unknown) leaves the relative window: the comparison is false.
+      const float width =
+          sigmas > 0.0f ? sigmas * noise.At((*noise.sd_m)(v, u), dl_m(v, u), dl_max) : 0.0f;
+      const float half_width = width > threshold * d_p ? width : threshold * d_p;
+      if (!(std::abs(d - d_p) <= half_width)) continue;
       c[u] = kFloor;
       ++fit.moved;
     }

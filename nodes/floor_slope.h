@@ -18,6 +18,7 @@
 
 #include "engine/robot_model.h"
 #include "engine/types.h"
+#include "nodes/floor_simple.h"
 #include "nodes/ransac_floor.h"
 
 namespace tofguard::nodes {
@@ -62,7 +63,8 @@ struct InclineFit {
 };
 
 // Reconsiders the kObstacle pixels of *classes (the calibrated window test's result, with
-// floor_threshold its relative window; other classes are left as they are, drops included):
+// floor.threshold its relative window and `noise` its noise; other classes are left as they
+// are, drops included):
 //   1. Candidates: the valid ones (finite distance, dL <= dl_threshold_m) whose base-frame
 //      point p lies no higher than tan(max_incline) * (its horizontal distance from the
 //      camera's foot point - that of the nearest floor point in view) + height_tolerance_m.
@@ -84,18 +86,20 @@ struct InclineFit {
 //      whose tops and feet fit a plane, with the floor visible between them, are refused).
 //   4. With an accepted plane, every valid kObstacle pixel whose corrected range d lies within
 //      the window of the range d_P along its ray to the plane, |d - d_P| <= t * d_P with t =
-//      plane_threshold (floor_threshold where that is 0), becomes kFloor; one the plane's window
+//      plane_threshold (floor.threshold where that is 0), becomes kFloor; one the plane's window
 //      calls nearer (an object on the ramp) stays an obstacle, and so does one that reads beyond
-//      it.
+//      it. With a noise (not empty) and floor.noise_sigmas > 0 the window is max(t * d_P,
+//      noise_sigmas * the pixel's floor noise), as the floor's (ClassifyFloorSimple): the floor
+//      noise of a pixel bounds its noise on a ramp, which is nearer and brighter.
 // The sampler is counter-based on `stream` (cycle * 16 + camera in the engine): the same inputs
 // and stream give the same result on any thread. Updates *count (pixels per class) for the
 // pixels it moves. All images must have one size (CV_Assert).
 InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
                                   const PixelGeometry& geometry,
                                   const cv::Mat_<float>& calibrated_range_m,
-                                  const SlopeFloorOptions& options, double floor_threshold,
-                                  double dl_threshold_m, uint64_t stream, RansacScratch* scratch,
-                                  cv::Mat_<uint8_t>* classes,
+                                  const SlopeFloorOptions& options, const FloorOptions& floor,
+                                  const FloorNoise& noise, double dl_threshold_m, uint64_t stream,
+                                  RansacScratch* scratch, cv::Mat_<uint8_t>* classes,
                                   std::array<int, kPixelClassCount>* count);
 
 }  // namespace tofguard::nodes

@@ -17,6 +17,11 @@ processing:
     threshold: 0.05
     noise_sigmas: 6
     frame_offset_max_m: 0.03
+    # Where the calibration saw the floor mostly unreliable (the dark far corners), a reliable
+    # reading is compared with the range and noise the reliably calibrated pixels around it
+    # imply, not with the mean of raw readings: those read up to 10 % longer than a smoothed
+    # reading there, so on a brighter floor, a ramp or a bright wall they made false obstacles.
+    extrapolate_reference: true
     # An unreliable pixel must read 25 % beyond its floor to count as a drop (10 cm deep at
     # 0.40 m camera height; reliable pixels still see 3 cm): at 20 % the noisiest far corners
     # of the view made lone phantom drops that repeated on the next cycle.

@@ -60,6 +60,12 @@ TEST(FloorModelFileTest, SavedModelsLoadBackForTheSameCameras) {
         } else {
           EXPECT_NEAR(back[i].reliable_sd_m(v, u), sd, 1e-7);
         }
+        const float dl = models[i].reliable_dl_m(v, u);
+        if (std::isnan(dl)) {
+          EXPECT_TRUE(std::isnan(back[i].reliable_dl_m(v, u)));
+        } else {
+          EXPECT_NEAR(back[i].reliable_dl_m(v, u), dl, 1e-6);  // 6 digits
+        }
       }
     }
   }
@@ -78,7 +84,7 @@ TEST(FloorModelFileTest, AModelWithoutTheReliableNoiseLoadsWithoutIt) {
     std::string line;
     bool skipping = false;
     while (std::getline(in, line)) {
-      if (line.rfind("    reliable_sd_m:", 0) == 0) {
+      if (line.rfind("    reliable_sd_m:", 0) == 0 || line.rfind("    reliable_dl_m:", 0) == 0) {
         skipping = true;
         continue;
       }
@@ -91,8 +97,10 @@ TEST(FloorModelFileTest, AModelWithoutTheReliableNoiseLoadsWithoutIt) {
   const FloorModels back = LoadFloorModels(path, config);
   for (int i = 0; i < kCameraCount; ++i) {
     EXPECT_TRUE(back[i].reliable_sd_m.empty());
+    EXPECT_TRUE(back[i].reliable_dl_m.empty());
     EXPECT_FALSE(back[i].sd_m.empty());
     EXPECT_TRUE(nodes::PooledFloorNoise(back[i]).empty());
+    EXPECT_EQ(nodes::FloorNoisePerDl(back[i]), 0.0f);
   }
   std::filesystem::remove(path);
 }
@@ -171,6 +179,61 @@ struct ObstaclePixels : ScanSink {
   }
   int64_t count = 0;
 };
+
+TEST(CalibratedFloorTest, TheOptionPicksTheExtrapolatedReferenceAndTheNoiseFromDl) {
+  const RobotConfig config = LoadRobotConfig("");
+  const FloorModels models = Calibrate(config);
+  const CameraConfig& cam = config.cameras[0];
+  const PixelGeometry geometry = ComputePixelGeometry(cam.intrinsics, cam.mount);
+  const CalibratedFloor floor = CalibratedFloor::Of(models[0], geometry.floor_range_m);
+  nodes::FloorOptions options;
+  nodes::FloorReference r = floor.Reference(options, &geometry);
+  EXPECT_EQ(r.geometry, &geometry);
+  EXPECT_EQ(r.calibrated_range_m, &floor.expected_range_m);
+  EXPECT_EQ(r.calibrated_noise.sd_m, &floor.noise_sd_m);
+  EXPECT_EQ(r.calibrated_noise.per_dl, 0.0f) << "the thesis's model: no noise from dL";
+  options.extrapolate_reference = true;
+  r = floor.Reference(options, &geometry);
+  EXPECT_EQ(r.calibrated_range_m, &floor.extrapolated_range_m);
+  EXPECT_GT(floor.noise_per_dl, 0.0f);
+  EXPECT_EQ(r.calibrated_noise.per_dl, floor.noise_per_dl);
+  // The default camera's far corners are mostly unreliable on this floor: there the two
+  // references differ, and the extrapolated one reads shorter (the smoothed readings' floor).
+  int differ = 0, shorter = 0;
+  for (int v = 0; v < geometry.height; ++v) {
+    for (int u = 0; u < geometry.width; ++u) {
+      const float a = floor.expected_range_m(v, u), b = floor.extrapolated_range_m(v, u);
+      differ += a != b;
+      shorter += b < a;
+    }
+  }
+  EXPECT_GT(differ, 20);
+  EXPECT_GT(shorter, differ / 2);
+}
+
+// A floor brighter than the one calibrated makes the far corners' readings reliable, and
+// compared with the mean of their raw calibration readings they looked like obstacles.
+TEST(CalibratedFloorTest, OnABrighterCoveringTheFarCornersStayFloorWithTheExtrapolatedReference) {
+  const auto scene =
+      LoadScene(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/floor_covering.yaml");
+  const auto obstacles = [&](const char* extrapolate) {
+    const RobotConfig config =
+        LoadCommandConfig("", "slope", {std::string("floor.extrapolate_reference=") + extrapolate});
+    SimulatedRobot robot = MakeSimulatedRobot(config, scene);
+    std::string note;
+    const auto models = PrepareFloorModels(config, *scene, &note);
+    EXPECT_TRUE(models.has_value()) << note;
+    Engine engine(config, robot.sensors(), RunSettings{2, false}, &*models);
+    ObstaclePixels sink;
+    engine.AddSink(&sink);
+    engine.Run(20);
+    return sink.count;
+  };
+  const int64_t mean_reading = obstacles("false");
+  const int64_t extrapolated = obstacles("true");
+  EXPECT_GT(mean_reading, 40) << "20 cycles x 2 cameras";
+  EXPECT_LT(extrapolated, mean_reading / 4);
+}
 
 TEST(FloorCalibrationEngineTest, TheMethodSwitchesBetweenCyclesAndNeedsAModel) {
   // A camera with a strong fixed pattern, unsmoothed: the simple test sees obstacles on the free

@@ -64,6 +64,7 @@ TEST(PresetTest, TheSlopePresetIsSetAWithTheSlopeTestAndTwoCycleConfirmation) {
   EXPECT_DOUBLE_EQ(c.processing.floor.noise_sigmas, 6.0);
   EXPECT_DOUBLE_EQ(c.processing.floor.frame_offset_max_m, 0.03);
   EXPECT_DOUBLE_EQ(c.processing.floor.unreliable_negative_threshold, 0.25);
+  EXPECT_TRUE(c.processing.floor.extrapolate_reference);
   EXPECT_DOUBLE_EQ(c.processing.slope.max_incline_deg, 12.0);
   EXPECT_DOUBLE_EQ(c.processing.slope.plane_threshold, 0.08);
   // The flying-pixel filter is there, off (the preset says why); obstacles need 2 cycles.
@@ -78,11 +79,14 @@ TEST(PresetTest, TheSlopePresetIsSetAWithTheSlopeTestAndTwoCycleConfirmation) {
     EXPECT_EQ(t.processing.floor.noise_sigmas, 0.0) << thesis;
     EXPECT_EQ(t.processing.floor.frame_offset_max_m, 0.0) << thesis;
     EXPECT_DOUBLE_EQ(t.processing.floor.unreliable_negative_threshold, 0.2) << thesis;
+    EXPECT_FALSE(t.processing.floor.extrapolate_reference) << thesis;
   }
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.noise_sigmas=-1"}); }),
               HasSubstr("processing.floor.noise_sigmas"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.frame_offset_max_m=1"}); }),
               HasSubstr("processing.floor.frame_offset_max_m"));
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.extrapolate_reference=2"}); }),
+              HasSubstr("processing.floor.extrapolate_reference"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.slope.max_incline_deg=80"}); }),
               HasSubstr("processing.floor.slope.max_incline_deg: value 80 is out of range"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"temporal.confirm_cycles=9"}); }),

@@ -115,7 +115,7 @@ TEST(CalibratedFloorTest, RemovesASystematicErrorTheSimpleTestTakesForObstacles)
   frame(10, 10) *= 0.8f;  // something 20 % nearer than the floor
   frame(40, 30) *= 1.3f;  // a drop: 30 % beyond
   const cv::Mat_<float> dl(frame.size(), 0.1f);
-  FloorReference reference{&geometry, &calibrated};
+  FloorReference reference{&geometry, &calibrated, {}};
   cv::Mat_<uint8_t> classes;
   RansacScratch scratch;
   const FloorOutcome simple = ClassifyFloor(FloorMethod::kSimple, frame, dl, reference, {}, {}, {},
@@ -143,8 +143,8 @@ TEST(CalibratedFloorTest, RefusesToClassifyWithoutAModel) {
   cv::Mat_<uint8_t> classes;
   RansacScratch scratch;
   EXPECT_THROW(
-      ClassifyFloor(FloorMethod::kCalibrated, frame, dl, FloorReference{&geometry, nullptr}, {}, {},
-                    {}, {}, 0, &scratch, &classes),
+      ClassifyFloor(FloorMethod::kCalibrated, frame, dl, FloorReference{&geometry, nullptr, {}}, {},
+                    {}, {}, {}, 0, &scratch, &classes),
       std::invalid_argument);
 }
 
@@ -177,7 +177,8 @@ TEST(FloorCalibratorTest, KeepsTheReliableReadingsSpreadWithoutTheFramesJitter) 
     cv::Mat_<float> frame(10, 10, 0.6f + jitter[k]);
     frame(0, 0) += k % 2 == 0 ? 0.005f : -0.005f;  // this pixel's own noise: sd 5 mm
     cv::Mat_<float> dl(10, 10, 0.1f);
-    dl(9, 9) = 0.9f;  // unreliable in every frame
+    dl(0, 0) = 0.2f + 0.1f * (k % 2);  // reliable, mean dL 0.25
+    dl(9, 9) = 0.9f;                   // unreliable in every frame
     calibrator.Add(frame, dl, 0.4);
   }
   const FloorModel m = calibrator.Finish();
@@ -186,11 +187,62 @@ TEST(FloorCalibratorTest, KeepsTheReliableReadingsSpreadWithoutTheFramesJitter) 
   EXPECT_NEAR(m.reliable_sd_m(5, 5), 0.0, 0.0006);
   EXPECT_TRUE(std::isnan(m.reliable_sd_m(9, 9)));
   EXPECT_GT(m.sd_m(5, 5), 0.01) << "the plain sd keeps the jitter";
+  ASSERT_EQ(m.reliable_dl_m.size(), m.reliable_sd_m.size());
+  EXPECT_NEAR(m.reliable_dl_m(0, 0), 0.25, 1e-6);
+  EXPECT_NEAR(m.reliable_dl_m(5, 5), 0.1, 1e-6);
+  EXPECT_TRUE(std::isnan(m.reliable_dl_m(9, 9)));
 
   FloorCalibrator without_dl(key);
   without_dl.Add(cv::Mat_<float>(10, 10, 0.6f));
   EXPECT_TRUE(without_dl.Finish().reliable_sd_m.empty());
+  EXPECT_TRUE(without_dl.Finish().reliable_dl_m.empty());
   EXPECT_TRUE(PooledFloorNoise(without_dl.Finish()).empty());
+  EXPECT_EQ(FloorNoisePerDl(without_dl.Finish()), 0.0f);
+}
+
+// The noise per metre of dL is taken where the known pixels' is highest (the cut windows of
+// the border): the 95th percentile, so that one odd pixel does not set it.
+TEST(FloorNoisePerDlTest, IsTheHighRatioOfTheKnownPixels) {
+  FloorModel m;
+  m.reliable_sd_m = cv::Mat_<float>(10, 10, 0.002f);  // 0.02 per metre of dL inside
+  m.reliable_dl_m = cv::Mat_<float>(10, 10, 0.1f);
+  for (int u = 0; u < 10; ++u) m.reliable_sd_m(0, u) = 0.004f;  // the border row: 0.04
+  m.reliable_sd_m(5, 5) = 0.05f;                                // one odd pixel: 0.5
+  m.reliable_sd_m(9, 9) = kNaN;                                 // unknown: not counted
+  EXPECT_NEAR(FloorNoisePerDl(m), 0.04, 1e-6);
+  m.reliable_dl_m = cv::Mat_<float>();
+  EXPECT_EQ(FloorNoisePerDl(m), 0.0f) << "without the dL a ratio is not known";
+}
+
+// A pixel the calibration saw mostly unreliable takes the calibrated / geometric ratio of the
+// reliably calibrated pixels nearest to it, not its mean of raw readings.
+TEST(ExtrapolatedFloorRangeTest, APixelWithoutReliableReadingsTakesItsNeighboursRatio) {
+  const cv::Mat_<float> geometry(6, 8, 1.0f);
+  FloorModel m;
+  m.range_m = cv::Mat_<float>(6, 8, 0.9f);  // the calibrated floor reads 10 % short
+  m.reliable_sd_m = cv::Mat_<float>(6, 8, 0.003f);
+  m.range_m(3, 5) = 0.88f;  // one odd ratio among the neighbours: the median ignores it
+  for (int v = 0; v < 6; ++v) {
+    for (int u = 6; u < 8; ++u) {
+      m.reliable_sd_m(v, u) = kNaN;  // the far columns: mostly unreliable,
+      m.range_m(v, u) = 0.98f;       // raw readings reading only 2 % short
+    }
+  }
+  m.range_m(0, 7) = kNaN;  // never a valid reading
+  const cv::Mat_<float> calibrated = CalibratedFloorRange(m, geometry);
+  const cv::Mat_<float> extrapolated = ExtrapolatedFloorRange(m, geometry);
+  EXPECT_FLOAT_EQ(calibrated(3, 7), 0.98f) << "the thesis's model: the mean reading";
+  EXPECT_FLOAT_EQ(extrapolated(3, 7), 0.9f) << "nearest known pixels: columns 5 (radius 2)";
+  EXPECT_FLOAT_EQ(extrapolated(3, 6), 0.9f);
+  EXPECT_FLOAT_EQ(calibrated(0, 7), 1.0f) << "never valid: the geometry";
+  EXPECT_FLOAT_EQ(extrapolated(0, 7), 0.9f);
+  EXPECT_FLOAT_EQ(extrapolated(3, 5), 0.88f) << "a calibrated pixel keeps its own";
+  EXPECT_FLOAT_EQ(extrapolated(4, 3), 0.9f);
+
+  FloorModel without_dl = m;
+  without_dl.reliable_sd_m = cv::Mat_<float>();
+  const cv::Mat_<float> same = ExtrapolatedFloorRange(without_dl, geometry);
+  EXPECT_EQ(cv::norm(same, calibrated, cv::NORM_INF), 0.0) << "nothing known: the model's";
 }
 
 TEST(PooledFloorNoiseTest, IsTheNeighbourhoodsRmsButNeverBelowThePixelsOwn) {

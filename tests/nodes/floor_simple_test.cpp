@@ -267,7 +267,7 @@ TEST(FrameFloorOffsetTest, AFrameReadingLongIsStillFloorAndObjectsStayObjects) {
   EXPECT_EQ(classes(5, 5), kNegative) << "without the offset the whole floor is a drop";
   floor.frame_offset_max_m = 0.05;
   float offset = 0.0f;
-  ClassifyFloorSimple(f.distance, f.dl, f.floor, floor, UncertaintyOptions{}, &classes, nullptr,
+  ClassifyFloorSimple(f.distance, f.dl, f.floor, floor, UncertaintyOptions{}, &classes, {},
                       &offset);
   EXPECT_NEAR(offset, 0.03, 0.0006);
   EXPECT_EQ(classes(5, 5), kFloor);
@@ -284,12 +284,33 @@ TEST(NoiseAwareWindowTest, ANoisyPixelGetsAWindowOfItsNoiseAQuietOneKeepsTheRela
   FloorOptions floor;
   floor.noise_sigmas = 4.0;
   cv::Mat_<uint8_t> classes;
-  ClassifyFloorSimple(distance, dl, d_t, floor, UncertaintyOptions{}, &classes, &sd);
+  ClassifyFloorSimple(distance, dl, d_t, floor, UncertaintyOptions{}, &classes, FloorNoise{&sd});
   EXPECT_EQ(Row(classes), (std::vector<uint8_t>{kFloor, kObstacle, kObstacle}))
       << "4 x 2.5 cm = 10 cm > 9 cm; 4 x 0.2 cm < 7 cm; unknown noise: 7 %";
   floor.noise_sigmas = 0.0;
-  ClassifyFloorSimple(distance, dl, d_t, floor, UncertaintyOptions{}, &classes, &sd);
+  ClassifyFloorSimple(distance, dl, d_t, floor, UncertaintyOptions{}, &classes, FloorNoise{&sd});
   EXPECT_EQ(classes(0, 0), kObstacle) << "off";
+}
+
+// A reliable pixel the model knows no noise for gets per_dl times its dL; an unreliable one
+// keeps its own drop rule.
+TEST(NoiseAwareWindowTest, APixelOfUnknownNoiseTakesItFromItsDl) {
+  // 9 cm short and 9 cm long of a 1 m floor, noise unknown.
+  const cv::Mat_<float> distance = (cv::Mat_<float>(1, 4) << 0.91f, 0.91f, 1.09f, 1.09f);
+  const cv::Mat_<float> dl = (cv::Mat_<float>(1, 4) << 0.35f, 0.1f, 0.35f, 0.6f);
+  const cv::Mat_<float> d_t(1, 4, 1.0f);
+  const cv::Mat_<float> sd(1, 4, kNaN);
+  FloorOptions floor;
+  floor.noise_sigmas = 6.0;
+  cv::Mat_<uint8_t> classes;
+  ClassifyFloorSimple(distance, dl, d_t, floor, UncertaintyOptions{}, &classes,
+                      FloorNoise{&sd, 0.05f});
+  EXPECT_EQ(Row(classes), (std::vector<uint8_t>{kFloor, kObstacle, kFloor, kUnreliable}))
+      << "6 x 0.05 x 0.35 m = 10.5 cm > 9 cm; 6 x 0.05 x 0.1 m = 3 cm < 7 cm; "
+         "unreliable: 9 % is below the unreliable drop rule's 20 %";
+  ClassifyFloorSimple(distance, dl, d_t, floor, UncertaintyOptions{}, &classes, FloorNoise{&sd});
+  EXPECT_EQ(Row(classes), (std::vector<uint8_t>{kObstacle, kObstacle, kNegative, kUnreliable}))
+      << "without per_dl: the relative 7 %";
 }
 
 TEST(NoiseAwareWindowTest, ValidateNamesTheOptions) {

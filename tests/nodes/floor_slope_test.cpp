@@ -50,7 +50,7 @@ struct Classified {
 Classified ClassifySlope(const PixelGeometry& g, const cv::Mat_<float>& range,
                          SlopeFloorOptions slope = {}) {
   const cv::Mat_<float> dl(range.size(), 0.1f);
-  const FloorReference reference{&g, &g.floor_range_m};
+  const FloorReference reference{&g, &g.floor_range_m, {}};
   Classified out;
   RansacScratch scratch;
   const FloorOutcome outcome = ClassifyFloor(FloorMethod::kSlope, range, dl, reference, {}, {},
@@ -198,6 +198,42 @@ TEST(SlopeFloorTest, ANoisyRampIsStillFloor) {
   range += noise;
   const Classified c = ClassifySlope(g, range);
   EXPECT_LT(Count(c, kObstacle), 64 * 48 / 100);
+}
+
+// The window around an accepted plane widens to the pixel's floor noise as the floor's does
+// (a far-edge pixel the calibrated window knows to be noisy).
+TEST(SlopeFloorTest, ThePlanesWindowWidensToTheFloorNoiseAsTheFloorsDoes) {
+  const PixelGeometry g = test::DefaultLeftCameraGeometry();
+  cv::Mat_<float> range = RenderRange(g, Ramp10);
+  int pv = -1, pu = -1;  // a pixel high on the ramp: 15 % nearer than the floor
+  for (int v = 0; v < g.height && pv < 0; ++v) {
+    for (int u = g.width - 1; u >= 0; --u) {
+      if (range(v, u) < 0.85f * g.floor_range_m(v, u)) {
+        pv = v;
+        pu = u;
+        break;
+      }
+    }
+  }
+  ASSERT_GE(pv, 0);
+  range(pv, pu) *= 0.9f;  // 10 % nearer than the ramp: beyond the 7 % window
+  cv::Mat_<float> sd(range.size(), kNaN);
+  sd(pv, pu) = 0.015f;  // 6 sd = 9 cm, more than 10 % of its range to the ramp
+  const cv::Mat_<float> dl(range.size(), 0.1f);
+  const FloorReference reference{&g, &g.floor_range_m, {&sd}};
+  FloorOptions floor;
+  floor.noise_sigmas = 6.0;
+  RansacScratch scratch;
+  cv::Mat_<uint8_t> classes;
+  const FloorOutcome noisy = ClassifyFloor(FloorMethod::kSlope, range, dl, reference, floor, {}, {},
+                                           {}, 0, &scratch, &classes);
+  ASSERT_TRUE(noisy.incline.accepted);
+  EXPECT_EQ(classes(pv, pu), kFloor);
+  floor.noise_sigmas = 0.0;
+  const FloorOutcome plain = ClassifyFloor(FloorMethod::kSlope, range, dl, reference, floor, {}, {},
+                                           {}, 0, &scratch, &classes);
+  ASSERT_TRUE(plain.incline.accepted);
+  EXPECT_EQ(classes(pv, pu), kObstacle);
 }
 
 TEST(SlopeFloorTest, AnInclineThatDoesNotRiseFromTheFloorIsNotFloor) {
