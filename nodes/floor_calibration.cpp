@@ -238,28 +238,44 @@ cv::Mat_<float> ExtrapolatedFloorRange(const FloorModel& model,
   const cv::Mat_<float>& sd = model.reliable_sd_m;
   if (sd.empty()) return out;
   const cv::Mat_<float>& geometry = geometric_floor_range_m;
-  const auto calibrated = [&](int v, int u) {
-    return std::isfinite(sd(v, u)) && std::isfinite(model.range_m(v, u)) &&
-           std::isfinite(geometry(v, u)) && geometry(v, u) > 0.0f;
-  };
-  std::vector<float> ratios;
-  ratios.reserve((2 * kExtrapolationRadius + 1) * (2 * kExtrapolationRadius + 1));
+  // The calibrated / geometric ratio of each reliably calibrated pixel, NaN elsewhere.
+  cv::Mat_<float> ratio(out.size(), kNaN);
+  int known = 0;
   for (int v = 0; v < out.rows; ++v) {
     for (int u = 0; u < out.cols; ++u) {
-      if (calibrated(v, u) || !std::isfinite(geometry(v, u))) continue;
-      for (int r = 1; r <= kExtrapolationRadius; ++r) {
-        ratios.clear();
-        for (int y = std::max(0, v - r); y <= std::min(out.rows - 1, v + r); ++y) {
-          for (int x = std::max(0, u - r); x <= std::min(out.cols - 1, u + r); ++x) {
-            if (calibrated(y, x)) ratios.push_back(model.range_m(y, x) / geometry(y, x));
-          }
-        }
-        if (static_cast<int>(ratios.size()) < kExtrapolationMinPixels) continue;
-        const auto mid = ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2);
-        std::nth_element(ratios.begin(), mid, ratios.end());
-        out(v, u) = geometry(v, u) * *mid;
-        break;
+      const float d = model.range_m(v, u), g = geometry(v, u);
+      if (!std::isfinite(sd(v, u)) || !std::isfinite(d) || !std::isfinite(g) || !(g > 0.0f)) {
+        continue;
       }
+      ratio(v, u) = d / g;
+      ++known;
+    }
+  }
+  if (known < kExtrapolationMinPixels) return out;
+  std::vector<float> found;
+  const auto take = [&](int y, int x) {
+    if (y >= 0 && y < out.rows && x >= 0 && x < out.cols && !std::isnan(ratio(y, x))) {
+      found.push_back(ratio(y, x));
+    }
+  };
+  for (int v = 0; v < out.rows; ++v) {
+    for (int u = 0; u < out.cols; ++u) {
+      if (!std::isnan(ratio(v, u)) || !std::isfinite(geometry(v, u))) continue;
+      // Squares of growing radius, one ring at a time, until one holds enough of them.
+      found.clear();
+      for (int r = 1; static_cast<int>(found.size()) < kExtrapolationMinPixels; ++r) {
+        for (int x = u - r; x <= u + r; ++x) {
+          take(v - r, x);
+          take(v + r, x);
+        }
+        for (int y = v - r + 1; y <= v + r - 1; ++y) {
+          take(y, u - r);
+          take(y, u + r);
+        }
+      }
+      const auto mid = found.begin() + static_cast<std::ptrdiff_t>(found.size() / 2);
+      std::nth_element(found.begin(), mid, found.end());
+      out(v, u) = geometry(v, u) * *mid;
     }
   }
   return out;

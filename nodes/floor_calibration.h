@@ -104,10 +104,10 @@ cv::Mat_<float> CalibratedFloorRange(const FloorModel& model,
 // raw far-corner mean only 2 %), so a reliable reading there, on a brighter floor, a ramp or a
 // bright wall, looked like an obstacle. Such a pixel takes the mount geometry's d_T times the
 // median calibrated / geometric ratio of the calibrated pixels (with a reliable_sd_m) nearest to
-// it: those in the smallest square of radius 1 to kExtrapolationRadius that holds at least
-// kExtrapolationMinPixels of them (none: CalibratedFloorRange's value). Without reliable_sd_m
-// (a model kept without dL) the same as CalibratedFloorRange.
-inline constexpr int kExtrapolationRadius = 8;
+// it: those in the smallest square around it that holds at least kExtrapolationMinPixels of
+// them. Without reliable_sd_m (a model kept without dL), or with fewer such pixels in the whole
+// image, the same as CalibratedFloorRange. A pixel whose ray never meets the floor keeps its
+// value (+inf).
 inline constexpr int kExtrapolationMinPixels = 3;
 cv::Mat_<float> ExtrapolatedFloorRange(const FloorModel& model,
                                        const cv::Mat_<float>& geometric_floor_range_m);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -64,7 +65,7 @@ struct FloorNoise {
   bool empty() const { return sd_m == nullptr || sd_m->empty(); }
   // The noise of a pixel with sd `sd` and dL `dl`, NaN where unknown.
   float At(float sd, float dl, float dl_threshold_m) const {
-    if (sd == sd) return sd;
+    if (!std::isnan(sd)) return sd;
     return per_dl > 0.0f && dl <= dl_threshold_m ? per_dl * dl : sd;
   }
 };

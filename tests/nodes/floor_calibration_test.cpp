@@ -239,6 +239,16 @@ TEST(ExtrapolatedFloorRangeTest, APixelWithoutReliableReadingsTakesItsNeighbours
   EXPECT_FLOAT_EQ(extrapolated(3, 5), 0.88f) << "a calibrated pixel keeps its own";
   EXPECT_FLOAT_EQ(extrapolated(4, 3), 0.9f);
 
+  // However far the nearest calibrated pixels are (a large image's wide far corner).
+  FloorModel wide;
+  wide.range_m = cv::Mat_<float>(20, 40, 0.95f);
+  wide.reliable_sd_m = cv::Mat_<float>(20, 40, kNaN);
+  for (int v = 0; v < 3; ++v) {
+    wide.range_m(v, 0) = 0.9f;
+    wide.reliable_sd_m(v, 0) = 0.003f;
+  }
+  EXPECT_FLOAT_EQ(ExtrapolatedFloorRange(wide, cv::Mat_<float>(20, 40, 1.0f))(19, 39), 0.9f);
+
   FloorModel without_dl = m;
   without_dl.reliable_sd_m = cv::Mat_<float>();
   const cv::Mat_<float> same = ExtrapolatedFloorRange(without_dl, geometry);
