@@ -398,8 +398,9 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
               Guard(s, i, [&] {
                 nodes::FloorReference reference;
                 reference.geometry = &graph_->geometry[i];
-                if (s.floor[i])
+                if (s.floor[i]) {
                   reference = s.floor[i]->Reference(s.options.floor, reference.geometry);
+                }
                 // The sampler's stream: the same cycle and camera draw the same samples on any
                 // thread, so runs stay deterministic.
                 const uint64_t stream = s.cycle * 16 + static_cast<uint64_t>(i);

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
-#include <limits>
 #include <vector>
 
 #include "engine/types.h"
@@ -209,7 +208,7 @@ cv::Mat_<float> PooledFloorNoise(const FloorModel& model, int radius) {
   CV_Assert(radius >= 0);
   const cv::Mat_<float>& sd = model.reliable_sd_m;
   if (sd.empty()) return {};
-  cv::Mat_<float> out(sd.size(), std::numeric_limits<float>::quiet_NaN());
+  cv::Mat_<float> out(sd.size(), kNaN);
   for (int v = 0; v < sd.rows; ++v) {
     for (int u = 0; u < sd.cols; ++u) {
       double sum_sq = 0.0;

@@ -136,9 +136,7 @@ std::array<int, kPixelClassCount> ClassifyFloorSimple(
     if (noise_aware) {
       const float* sd = (*noise.sd_m)[v];
       for (int u = 0; u < cols; ++u) {
-        // A NaN noise (unknown) leaves the relative window: the comparison is false.
-        const float width = sigmas * noise.At(sd[u], dl[u], dl_threshold_m);
-        const float half_width = width > t * d_t[u] ? width : t * d_t[u];
+        const float half_width = noise.HalfWidth(sd[u], dl[u], dl_threshold_m, sigmas, t * d_t[u]);
         const float floor_m = d_t[u] + offset;
         c[u] = PixelTests(d[u], dl[u], d_t[u], floor_m - half_width, floor_m + half_width,
                           d_t[u] * upper_unreliable + offset, dl_threshold_m);

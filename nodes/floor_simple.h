@@ -68,6 +68,12 @@ struct FloorNoise {
     if (!std::isnan(sd)) return sd;
     return per_dl > 0.0f && dl <= dl_threshold_m ? per_dl * dl : sd;
   }
+  // The window's half-width there: relative_m (the relative window at that range), or sigmas
+  // times the pixel's noise where that is wider; unknown noise leaves relative_m.
+  float HalfWidth(float sd, float dl, float dl_threshold_m, float sigmas, float relative_m) const {
+    const float width = sigmas * At(sd, dl, dl_threshold_m);
+    return width > relative_m ? width : relative_m;
+  }
 };
 
 // The frame's common range offset against floor_range_m (see frame_offset_max_m): the median,

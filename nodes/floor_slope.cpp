@@ -249,10 +249,9 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
       if (!(descent < 0.0f)) continue;  // the ray never meets the plane
       const float d_p = -plane_at_origin / descent;
       const float d = cv::norm(p - origin);
-      // A NaN noise (unknown) leaves the relative window: the comparison is false.
-      const float width =
-          sigmas > 0.0f ? sigmas * noise.At((*noise.sd_m)(v, u), dl_m(v, u), dl_max) : 0.0f;
-      const float half_width = width > threshold * d_p ? width : threshold * d_p;
+      const float half_width = sigmas > 0.0f ? noise.HalfWidth((*noise.sd_m)(v, u), dl_m(v, u),
+                                                               dl_max, sigmas, threshold * d_p)
+                                             : threshold * d_p;
       if (!(std::abs(d - d_p) <= half_width)) continue;
       c[u] = kFloor;
       ++fit.moved;

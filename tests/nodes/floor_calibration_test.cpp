@@ -159,12 +159,6 @@ TEST(FloorMethodTest, NamesRoundTrip) {
   EXPECT_EQ(unchanged, FloorMethod::kCalibrated);
 }
 
-}  // namespace
-}  // namespace tofguard::nodes
-
-namespace tofguard::nodes {
-namespace {
-
 // The noise the floor test faces: the reliable readings' spread, the frame's common jitter
 // taken out; unreliable (raw) readings and frames given without dL do not count.
 TEST(FloorCalibratorTest, KeepsTheReliableReadingsSpreadWithoutTheFramesJitter) {

@@ -172,12 +172,6 @@ TEST(FloorSimpleTest, ThresholdOutOfRangeIsNamedInTheError) {
   EXPECT_NE(options.Validate(), "");
 }
 
-}  // namespace
-}  // namespace tofguard::nodes
-
-namespace tofguard::nodes {
-namespace {
-
 TEST(FloorSimpleUnreliableDropTest, UnreliablePixelNeedsTheLargerMarginToCountAsADrop) {
   // d_T = 1 m for all three; dL 1.0 is above the 0.4 threshold: unreliable.
   const cv::Mat_<float> distance = (cv::Mat_<float>(1, 3) << 1.10f, 1.25f, 1.10f);
@@ -201,12 +195,6 @@ TEST(FloorSimpleUnreliableDropTest, ValidateNamesTheOption) {
   floor.unreliable_negative_threshold = 2.0;
   EXPECT_NE(floor.Validate().find("floor.unreliable_negative_threshold"), std::string::npos);
 }
-
-}  // namespace
-}  // namespace tofguard::nodes
-
-namespace tofguard::nodes {
-namespace {
 
 // A 10 x 10 floor at 1 m read `offset_m` long (the frame's jitter), plus `obstacles` pixels of
 // the first rows 20 cm short.
