@@ -113,9 +113,13 @@ void KeepSupportedPixels(const cv::Mat_<uint8_t>& classes, int min_neighbours,
       uint8_t c = classes(v, u);
       if (projected(v, u)) {
         int neighbours = 0;
-        for (int dv = std::max(0, v - 1); dv <= std::min(classes.rows - 1, v + 1); ++dv) {
-          for (int du = std::max(0, u - 1); du <= std::min(classes.cols - 1, u + 1); ++du) {
-            neighbours += (dv != v || du != u) && projected(dv, du);
+        for (int dv = -1; dv <= 1; ++dv) {
+          for (int du = -1; du <= 1; ++du) {
+            // A neighbour beyond the border is the border pixel next to it, but never the
+            // pixel itself.
+            const int nv = std::clamp(v + dv, 0, classes.rows - 1);
+            const int nu = std::clamp(u + du, 0, classes.cols - 1);
+            neighbours += (nv != v || nu != u) && projected(nv, nu);
           }
         }
         if (neighbours < min_neighbours) c = kFloor;

@@ -31,8 +31,9 @@ struct TemporalOptions {
   // An obstacle whose nearest point per beam is backed by an obstacle (or drop) pixel with at
   // least this many of its 8 neighbours also obstacles or drops needs no earlier cycle: an
   // object is a blob of pixels from the first cycle it is seen, the empty floor's noise is
-  // mostly lone pixels. 0 = off. The engine projects the supported pixels separately
-  // (KeepSupportedPixels) and passes their beams to Process.
+  // mostly lone pixels. At the image border an object is cut off, so the neighbours beyond it
+  // are the border pixels next to them (KeepSupportedPixels). 0 = off. The engine projects
+  // the supported pixels separately and passes their beams to Process.
   int pixel_support = 0;
 
   // Whether Process uses the supported pixels' beams: pixel support on, and something to
@@ -77,7 +78,10 @@ class BeamConfirmer {
 
 // Copies `classes` into *supported (created only if its size differs) with every kObstacle and
 // kNegative pixel that has fewer than `min_neighbours` kObstacle or kNegative pixels among its
-// 8 neighbours (inside the image) made kFloor.
+// 8 neighbours made kFloor. A neighbour beyond the image border is the border pixel next to it
+// (the object continues as the border cuts it: an object far ahead on the centre line is seen
+// as one column at the side of each camera's image), but never the pixel itself: a lone pixel
+// at the border has no support, as inside the image.
 void KeepSupportedPixels(const cv::Mat_<uint8_t>& classes, int min_neighbours,
                          cv::Mat_<uint8_t>* supported);
 

@@ -35,6 +35,7 @@ processing:
   flying_pixels: {enabled: false, jump_fraction: 0.06}
   # An obstacle beam is passed on once 2 cycles in a row saw it (within 10 cm and 3 beams), or
   # at once when its nearest point is backed by an obstacle pixel with at least 4 of its 8
-  # neighbours obstacles too: the empty floor's rare false obstacles are lone pixels that do
-  # not repeat, an object is a blob from the first cycle it is seen (docs/evaluation.md).
+  # neighbours obstacles too (beyond the image border, the border pixels: an object the border
+  # cuts off): the empty floor's rare false obstacles are lone pixels that do not repeat, an
+  # object is a blob from the first cycle it is seen (docs/evaluation.md).
   temporal: {confirm_cycles: 2, range_tolerance_m: 0.10, beam_tolerance: 3, pixel_support: 4}

@@ -124,18 +124,45 @@ TEST(TemporalConfirmTest, KeepsOnlyObstaclePixelsWithEnoughObstacleNeighbours) {
   constexpr uint8_t N = static_cast<uint8_t>(PixelClass::kNegative);
   constexpr uint8_t U = static_cast<uint8_t>(PixelClass::kUnreliable);
   // A 3 x 3 blob (one of its pixels a drop) on the left, a lone obstacle and an unreliable pixel
-  // on the right.
-  const cv::Mat_<uint8_t> classes = (cv::Mat_<uint8_t>(4, 6) << O, O, O, F, F, F,  //
-                                     O, N, O, F, O, F,                             //
-                                     O, O, O, F, F, U,                             //
-                                     F, F, F, F, F, F);
+  // on the right, all away from the border.
+  const cv::Mat_<uint8_t> classes = (cv::Mat_<uint8_t>(5, 8) << F, F, F, F, F, F, F, F,  //
+                                     F, O, O, O, F, F, F, F,                             //
+                                     F, O, N, O, F, O, F, F,                             //
+                                     F, O, O, O, F, F, U, F,                             //
+                                     F, F, F, F, F, F, F, F);
   cv::Mat_<uint8_t> supported;
   KeepSupportedPixels(classes, 4, &supported);
   // Corners of the blob have 3 neighbours in it, edges 5, the centre 8.
-  const cv::Mat_<uint8_t> expected = (cv::Mat_<uint8_t>(4, 6) << F, O, F, F, F, F,  //
-                                      O, N, O, F, F, F,                             //
-                                      F, O, F, F, F, U,                             //
-                                      F, F, F, F, F, F);
+  const cv::Mat_<uint8_t> expected = (cv::Mat_<uint8_t>(5, 8) << F, F, F, F, F, F, F, F,  //
+                                      F, F, O, F, F, F, F, F,                             //
+                                      F, O, N, O, F, F, F, F,                             //
+                                      F, F, O, F, F, F, U, F,                             //
+                                      F, F, F, F, F, F, F, F);
+  EXPECT_EQ(cv::countNonZero(supported != expected), 0);
+}
+
+TEST(TemporalConfirmTest, AnObjectCutByTheImageBorderIsSupportedALonePixelThereIsNot) {
+  constexpr uint8_t F = static_cast<uint8_t>(PixelClass::kFloor);
+  constexpr uint8_t O = static_cast<uint8_t>(PixelClass::kObstacle);
+  // The right border column holds an object's last column of pixels (an object half out of
+  // the view, as the cube far ahead on the centre line is); the left border a lone pixel, the
+  // bottom-left corner a pair: noise. Beyond the border the neighbours are the border pixels
+  // next to it, so the strip's inner pixels have 4 (2 along it, 2 beyond it), its ends 2, the
+  // lone pixel none and the pair's pixels 2 each: a pixel does not support itself.
+  const cv::Mat_<uint8_t> classes = (cv::Mat_<uint8_t>(6, 5) << F, F, F, F, F,  //
+                                     F, F, F, F, O,                             //
+                                     O, F, F, F, O,                             //
+                                     F, F, F, F, O,                             //
+                                     F, F, F, F, O,                             //
+                                     O, O, F, F, F);
+  cv::Mat_<uint8_t> supported;
+  KeepSupportedPixels(classes, 4, &supported);
+  const cv::Mat_<uint8_t> expected = (cv::Mat_<uint8_t>(6, 5) << F, F, F, F, F,  //
+                                      F, F, F, F, F,                             //
+                                      F, F, F, F, O,                             //
+                                      F, F, F, F, O,                             //
+                                      F, F, F, F, F,                             //
+                                      F, F, F, F, F);
   EXPECT_EQ(cv::countNonZero(supported != expected), 0);
 }
 
