@@ -80,6 +80,8 @@ std::string SlopeFloorOptions::Validate() const {
     s << "floor.slope.inlier_distance_m must be in (0, 0.2], got " << inlier_distance_m;
   } else if (!(min_support > 0.0 && min_support <= 1.0)) {
     s << "floor.slope.min_support must be in (0, 1], got " << min_support;
+  } else if (!(min_width_m >= 0.0 && min_width_m <= kMaxWidth)) {
+    s << "floor.slope.min_width_m must be in [0, " << kMaxWidth << "], got " << min_width_m;
   } else if (!(plane_threshold >= 0.0 && plane_threshold <= 0.5)) {
     s << "floor.slope.plane_threshold must be in [0, 0.5], got " << plane_threshold;
   } else if (!(iterations >= 1 && iterations <= kMaxIterations)) {
@@ -189,8 +191,14 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
   const auto residual = [&](const cv::Vec3f& p) {
     return best.a * p[0] + best.b * p[1] + best.c * p[2] + best.d;
   };
-  // The inliers on the whole image: their centroid and their bounding box in the image.
+  // The inliers on the whole image: their centroid, their bounding box in the image and their
+  // extent across the incline (horizontally at right angles to its gradient, the normal's
+  // (a, b); y for a level plane).
+  const float gradient = std::hypot(best.a, best.b);
+  const float across_x = gradient > 1e-6f ? -best.b / gradient : 0.0f;
+  const float across_y = gradient > 1e-6f ? best.a / gradient : 1.0f;
   float cx = 0.0f, cy = 0.0f, w = 0.0f;
+  float s0 = std::numeric_limits<float>::infinity(), s1 = -s0;
   int u0 = width, u1 = -1, v0 = height, v1 = -1;
   for (int v = 0; v < height; ++v) {
     const uint8_t* c = (*classes)[v];
@@ -200,6 +208,9 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
       cx += p[0];
       cy += p[1];
       w += 1.0f;
+      const float s = across_x * p[0] + across_y * p[1];
+      s0 = std::min(s0, s);
+      s1 = std::max(s1, s);
       u0 = std::min(u0, u);
       u1 = std::max(u1, u);
       v0 = std::min(v0, v);
@@ -207,6 +218,8 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
     }
   }
   if (!(w > 0.0f)) return fit;
+  fit.width_m = s1 - s0;
+  if (!(fit.width_m >= options.min_width_m)) return fit;
   cx /= w;
   cy /= w;
   const float ox = cx - origin[0], oy = cy - origin[1];

@@ -37,6 +37,12 @@ struct SlopeFloorOptions {
   // Support an accepted plane needs, as a share of the image's pixels: a ramp fills a good
   // part of the view; the tops of a few small objects do not.
   double min_support = 0.05;
+  // The width an accepted plane's inliers span across its incline (horizontally, at right
+  // angles to the way it rises): a ramp the robot drives onto is wider than a wheel (the
+  // catalog's spans 28-38 cm in each camera's view), while a small object's face that mixed
+  // pixels smear into a slope is not (the semi-transparent cup: 6-7 cm, with enough pixels
+  // near the robot to reach min_support). 0 = any width.
+  double min_width_m = 0.15;
   // The relative window around an accepted plane (step 4); 0 = floor.threshold. The ramp is
   // not the surface the floor was calibrated on, so its readings keep the systematic errors
   // the calibration removes from the floor, and a narrow floor window is too narrow for it.
@@ -47,6 +53,7 @@ struct SlopeFloorOptions {
   int max_points = 3072;
 
   static constexpr double kMaxInclineDeg = 45.0;
+  static constexpr double kMaxWidth = 2.0;
   static constexpr int kMaxIterations = 10000;
   // The first problem, naming the option (floor.slope.*), or "".
   std::string Validate() const;
@@ -58,6 +65,7 @@ struct InclineFit {
   int candidates = 0;      // obstacle pixels low enough to lie on a drivable incline
   int inliers = 0;         // of the best plane within inlier_distance_m
   float tilt_deg = 0.0f;   // of the best plane (accepted or not)
+  float width_m = 0.0f;    // its inliers' extent across the incline (0 if not measured)
   int contradictions = 0;  // floor pixels seen beneath it (step 3)
   int moved = 0;           // pixels made floor
 };
@@ -77,10 +85,11 @@ struct InclineFit {
 //      on its inliers (kept if still tilted at most max_incline_deg and scoring no worse).
 //   3. The plane is accepted when it is tilted at most max_incline_deg, has at least
 //      min_support of the image's pixels (scaled to the sampling grid) within
-//      inlier_distance_m, lies at most height_tolerance_m above z = 0 at the near edge of the
-//      view (toward its inliers' centroid), and rises from there to the centroid: an incline
-//      that starts on the floor ahead and climbs away from the robot. And the camera must not
-//      see through it: of the pixels in its inliers' image bounding box that the window calls
+//      inlier_distance_m, spanning at least min_width_m across the incline (a level plane:
+//      across y, the base frame's left), lies at most height_tolerance_m above z = 0 at the near
+//      edge of the view (toward its inliers' centroid), and rises from there to the centroid: an
+//      incline that starts on the floor ahead and climbs away from the robot. And the camera must
+//      not see through it: of the pixels in its inliers' image bounding box that the window calls
 //      floor, those lying more than inlier_distance_m below the plane where the plane stands
 //      more than that above z = 0 may number at most a tenth of its inliers (a few low objects
 //      whose tops and feet fit a plane, with the floor visible between them, are refused).

@@ -98,6 +98,7 @@ TEST(SlopeFloorTest, ATenDegreeRampIsFloor) {
   const Classified c = ClassifySlope(g, range);
   EXPECT_TRUE(c.incline.accepted);
   EXPECT_NEAR(c.incline.tilt_deg, 10.0, 0.5);
+  EXPECT_GT(c.incline.width_m, 0.25);
   EXPECT_EQ(Count(c, kObstacle), 0);
   EXPECT_EQ(Count(c, kFloor), 64 * 48);
 }
@@ -269,6 +270,37 @@ TEST(SlopeFloorTest, LowObjectsWhoseTopsFitAnInclineAreNotARampWhenTheFloorShows
   EXPECT_EQ(obstacles, pixels);
 }
 
+TEST(SlopeFloorTest, AnInclineNarrowerThanARampIsNotFloor) {
+  // A 12 cm wide strip rising at 10 deg between two black blocks that return no light (no
+  // floor seen beside it, as the cup's face, which mixed pixels smear into a slope, hides the
+  // floor behind it): enough pixels for min_support and nothing seen beneath it, but too
+  // narrow to drive onto.
+  const PixelGeometry g = test::DefaultLeftCameraGeometry();
+  const auto on_strip = [](double y) { return std::abs(y - 0.14) < 0.06; };
+  const auto blocks = [&](double x, double y) {
+    return on_strip(y) ? Ramp10(x, y) : (x < 0.3 ? 0.0 : 0.3);
+  };
+  cv::Mat_<float> range = RenderRange(g, blocks);
+  for (int v = 0; v < g.height; ++v) {
+    for (int u = 0; u < g.width; ++u) {
+      const cv::Vec3f p = g.ray(v, u) * range(v, u);
+      const double x = g.origin_m.x() + p[0], y = g.origin_m.y() + p[1];
+      if (x >= 0.3 - 1e-3 && !on_strip(y)) range(v, u) = kNaN;
+    }
+  }
+  SlopeFloorOptions any_width;
+  any_width.min_width_m = 0.0;
+  const Classified fooled = ClassifySlope(g, range, any_width);
+  ASSERT_TRUE(fooled.incline.accepted);
+  EXPECT_NEAR(fooled.incline.width_m, 0.12, 0.02);
+  const Classified c = ClassifySlope(g, range);
+  EXPECT_FALSE(c.incline.accepted);
+  const auto [pixels, obstacles] =
+      ObstaclesWhere(g, range, c, [](const cv::Vec3f& p) { return p[0] > 0.6f && p[2] > 0.03f; });
+  ASSERT_GT(pixels, 50);
+  EXPECT_EQ(obstacles, pixels);
+}
+
 TEST(SlopeFloorTest, WithoutAnInclineTheResultIsTheCalibratedWindowTest) {
   // A 15 cm cube on the flat floor: no incline, so not one pixel differs from set A's test.
   const PixelGeometry g = test::DefaultLeftCameraGeometry();
@@ -296,6 +328,9 @@ TEST(SlopeFloorTest, ValidatesItsOptionsByName) {
   o = {};
   o.min_support = 0;
   EXPECT_NE(o.Validate().find("floor.slope.min_support"), std::string::npos);
+  o = {};
+  o.min_width_m = -0.1;
+  EXPECT_NE(o.Validate().find("floor.slope.min_width_m"), std::string::npos);
   o = {};
   o.iterations = 0;
   EXPECT_NE(o.Validate().find("floor.slope.iterations"), std::string::npos);
