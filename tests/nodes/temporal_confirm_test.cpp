@@ -144,8 +144,8 @@ TEST(TemporalConfirmTest, KeepsOnlyObstaclePixelsWithEnoughObstacleNeighbours) {
 TEST(TemporalConfirmTest, AnObjectCutByTheImageBorderIsSupportedALonePixelThereIsNot) {
   constexpr uint8_t F = static_cast<uint8_t>(PixelClass::kFloor);
   constexpr uint8_t O = static_cast<uint8_t>(PixelClass::kObstacle);
-  // The right border column holds an object's last column of pixels (an object half out of
-  // the view, as the cube far ahead on the centre line is); the left border a lone pixel, the
+  // The right border column holds the only column of an object the border cuts (as the cube
+  // at the far edge of the view, in the image's last column); the left border a lone pixel, the
   // bottom-left corner a pair: noise. Beyond the border the neighbours are the border pixels
   // next to it, so the strip's inner pixels have 4 (2 along it, 2 beyond it), its ends 2, the
   // lone pixel none and the pair's pixels 2 each: a pixel does not support itself.
