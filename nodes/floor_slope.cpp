@@ -82,6 +82,11 @@ std::string SlopeFloorOptions::Validate() const {
     s << "floor.slope.min_support must be in (0, 1], got " << min_support;
   } else if (!(min_width_m >= 0.0 && min_width_m <= kMaxWidth)) {
     s << "floor.slope.min_width_m must be in [0, " << kMaxWidth << "], got " << min_width_m;
+  } else if (!(support_to_carry > 0.0 && support_to_carry <= 1.0)) {
+    s << "floor.slope.support_to_carry must be in (0, 1], got " << support_to_carry;
+  } else if (!(max_above_share >= 0.0 && max_above_share <= kMaxAboveShare)) {
+    s << "floor.slope.max_above_share must be in [0, " << kMaxAboveShare << "], got "
+      << max_above_share;
   } else if (!(plane_threshold >= 0.0 && plane_threshold <= 0.5)) {
     s << "floor.slope.plane_threshold must be in [0, 0.5], got " << plane_threshold;
   } else if (!(iterations >= 1 && iterations <= kMaxIterations)) {
@@ -145,6 +150,7 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
   }
   const int min_inliers =
       std::max(3, static_cast<int>(std::ceil(options.min_support * grid_pixels)));
+  const int carry_inliers = static_cast<int>(std::ceil(options.support_to_carry * grid_pixels));
   if (n < min_inliers) return fit;
 
   // 2. RANSAC (MSAC scores: among the planes a short strip of ramp fits within the band, the
@@ -193,18 +199,25 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
   };
   // The inliers on the whole image: their centroid, their bounding box in the image and their
   // extent across the incline (horizontally at right angles to its gradient, the normal's
-  // (a, b); y for a level plane).
+  // (a, b); y for a level plane); and the obstacles standing above the plane.
   const float gradient = std::hypot(best.a, best.b);
   const float across_x = gradient > 1e-6f ? -best.b / gradient : 0.0f;
   const float across_y = gradient > 1e-6f ? best.a / gradient : 1.0f;
   float cx = 0.0f, cy = 0.0f, w = 0.0f;
+  int above = 0;
   float s0 = std::numeric_limits<float>::infinity(), s1 = -s0;
   int u0 = width, u1 = -1, v0 = height, v1 = -1;
   for (int v = 0; v < height; ++v) {
     const uint8_t* c = (*classes)[v];
     for (int u = 0; u < width; ++u) {
       cv::Vec3f p;
-      if (c[u] != kObstacle || !reader.Point(v, u, &p) || !(std::abs(residual(p)) <= t)) continue;
+      if (c[u] != kObstacle || !reader.Point(v, u, &p)) continue;
+      const float r = residual(p);
+      if (r > t) {
+        ++above;
+        continue;
+      }
+      if (!(std::abs(r) <= t)) continue;
       cx += p[0];
       cy += p[1];
       w += 1.0f;
@@ -220,6 +233,11 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
   if (!(w > 0.0f)) return fit;
   fit.width_m = s1 - s0;
   if (!(fit.width_m >= options.min_width_m)) return fit;
+  fit.above = above;
+  if (fit.inliers < carry_inliers &&
+      !(static_cast<float>(above) <= static_cast<float>(options.max_above_share) * w)) {
+    return fit;
+  }
   cx /= w;
   cy /= w;
   const float ox = cx - origin[0], oy = cy - origin[1];

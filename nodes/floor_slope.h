@@ -36,7 +36,16 @@ struct SlopeFloorOptions {
   double inlier_distance_m = 0.02;
   // Support an accepted plane needs, as a share of the image's pixels: a ramp fills a good
   // part of the view; the tops of a few small objects do not.
-  double min_support = 0.05;
+  double min_support = 0.03;
+  // A plane with less support than this must be bare: at most max_above_share times its
+  // inliers' count of obstacle pixels may stand above it (more than inlier_distance_m). Seen
+  // from 45 cm before its foot a ramp's near part lies in the floor window and only its far
+  // part is obstacles, about 5 % of the image, with nothing above; a plane that small through
+  // an object's lowest pixels (the 15 cm cube's foot, smeared into the floor by mixed pixels
+  // and the 5 x 5 mean) or through a see-through object's readings of the floor behind it (the
+  // bottle) has the object above it. A ramp with more support may carry objects (a box on it).
+  double support_to_carry = 0.05;
+  double max_above_share = 0.1;
   // The width an accepted plane's inliers span across its incline (horizontally, at right
   // angles to the way it rises): a ramp the robot drives onto is wider than a wheel (the
   // catalog's spans 28-38 cm in each camera's view), while a small object's face that mixed
@@ -54,6 +63,7 @@ struct SlopeFloorOptions {
 
   static constexpr double kMaxInclineDeg = 45.0;
   static constexpr double kMaxWidth = 2.0;
+  static constexpr double kMaxAboveShare = 100.0;
   static constexpr int kMaxIterations = 10000;
   // The first problem, naming the option (floor.slope.*), or "".
   std::string Validate() const;
@@ -66,6 +76,7 @@ struct InclineFit {
   int inliers = 0;         // of the best plane within inlier_distance_m
   float tilt_deg = 0.0f;   // of the best plane (accepted or not)
   float width_m = 0.0f;    // its inliers' extent across the incline (0 if not measured)
+  int above = 0;           // obstacle pixels standing above it (0 if not measured)
   int contradictions = 0;  // floor pixels seen beneath it (step 3)
   int moved = 0;           // pixels made floor
 };
@@ -86,7 +97,8 @@ struct InclineFit {
 //   3. The plane is accepted when it is tilted at most max_incline_deg, has at least
 //      min_support of the image's pixels (scaled to the sampling grid) within
 //      inlier_distance_m, spanning at least min_width_m across the incline (a level plane:
-//      across y, the base frame's left), lies at most height_tolerance_m above z = 0 at the near
+//      across y, the base frame's left), bare (max_above_share) unless it has support_to_carry
+//      of them, lies at most height_tolerance_m above z = 0 at the near
 //      edge of the view (toward its inliers' centroid), and rises from there to the centroid: an
 //      incline that starts on the floor ahead and climbs away from the robot. And the camera must
 //      not see through it: of the pixels in its inliers' image bounding box that the window calls

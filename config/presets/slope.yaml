@@ -27,9 +27,10 @@ processing:
     # of the view made lone phantom drops that repeated on the next cycle.
     unreliable_negative_threshold: 0.25
     # A drivable plane among the window's obstacles (nodes/floor_slope.h), at least 15 cm wide
-    # across its incline, becomes floor, within 8 % of the range to it: the ramp's surface
-    # keeps the systematic errors the floor calibration removes from the floor.
-    slope: {max_incline_deg: 12, height_tolerance_m: 0.01, inlier_distance_m: 0.02, min_support: 0.05, min_width_m: 0.15, plane_threshold: 0.08}
+    # across its incline, with 3 % of the image's pixels, and bare below 5 %, becomes floor,
+    # within 8 % of the range to it: the ramp's surface keeps the systematic errors the floor
+    # calibration removes from the floor.
+    slope: {max_incline_deg: 12, height_tolerance_m: 0.01, inlier_distance_m: 0.02, min_support: 0.03, support_to_carry: 0.05, max_above_share: 0.1, min_width_m: 0.15, plane_threshold: 0.08}
   # Off: on the simulated scenes the jump test took the specular tin's and the bottle's
   # readings for flying pixels (tin hit rate 0.60 -> 0.40) and removed nothing that mattered.
   flying_pixels: {enabled: false, jump_fraction: 0.06}

@@ -301,6 +301,53 @@ TEST(SlopeFloorTest, AnInclineNarrowerThanARampIsNotFloor) {
   EXPECT_EQ(obstacles, pixels);
 }
 
+// The ramp with its foot 51 cm ahead of the robot front: only its far part rises out of the
+// 7 % window, 132 pixels, between min_support (3 %: 92) and support_to_carry (5 %: 154).
+double FarRamp(double x, double) { return x < 0.76 ? 0.0 : (x - 0.76) * std::tan(10 * kDeg); }
+
+TEST(SlopeFloorTest, AFarRampSeenOnlyWhereItRisesOutOfTheWindowIsFloorWhenBare) {
+  const PixelGeometry g = test::DefaultLeftCameraGeometry();
+  const cv::Mat_<float> range = RenderRange(g, FarRamp);
+  const Classified c = ClassifySlope(g, range);
+  EXPECT_GT(c.incline.inliers, 92);
+  EXPECT_LT(c.incline.inliers, 154);
+  EXPECT_EQ(c.incline.above, 0);
+  EXPECT_TRUE(c.incline.accepted);
+  EXPECT_EQ(Count(c, kObstacle), 0);
+  SlopeFloorOptions five_percent;
+  five_percent.min_support = 0.05;
+  EXPECT_FALSE(ClassifySlope(g, range, five_percent).incline.accepted);
+}
+
+TEST(SlopeFloorTest, ASmallPlaneWithAnObjectStandingAboveItIsNotFloor) {
+  // The far ramp with an object standing in front of it: a 6 x 6 pixel blob reading 30 % short
+  // of the floor (12 cm up, too high for an incline to reach). The ramp's plane, of under 5 %
+  // support, has those 36 pixels above it, more than a tenth of its inliers, as the foot of an
+  // object (its lowest pixels smeared into the floor by mixed pixels and the 5 x 5 mean) has the
+  // object above it. A plane that small must be bare; with support_to_carry at min_support it
+  // is accepted.
+  const PixelGeometry g = test::DefaultLeftCameraGeometry();
+  cv::Mat_<float> range = RenderRange(g, FarRamp);
+  int blob = 0;
+  for (int v = 20; v < 26; ++v) {
+    for (int u = 20; u < 26; ++u) {
+      range(v, u) = 0.7f * g.floor_range_m(v, u);
+      ++blob;
+    }
+  }
+  const Classified c = ClassifySlope(g, range);
+  EXPECT_EQ(c.incline.above, blob);
+  EXPECT_GT(c.incline.inliers, 92);
+  EXPECT_LT(c.incline.inliers, 154);
+  EXPECT_FALSE(c.incline.accepted);
+  EXPECT_GT(Count(c, kObstacle), blob + 100);
+  SlopeFloorOptions carry_any;
+  carry_any.support_to_carry = 0.03;
+  const Classified carried = ClassifySlope(g, range, carry_any);
+  EXPECT_TRUE(carried.incline.accepted);
+  EXPECT_EQ(Count(carried, kObstacle), blob);
+}
+
 TEST(SlopeFloorTest, WithoutAnInclineTheResultIsTheCalibratedWindowTest) {
   // A 15 cm cube on the flat floor: no incline, so not one pixel differs from set A's test.
   const PixelGeometry g = test::DefaultLeftCameraGeometry();
@@ -331,6 +378,12 @@ TEST(SlopeFloorTest, ValidatesItsOptionsByName) {
   o = {};
   o.min_width_m = -0.1;
   EXPECT_NE(o.Validate().find("floor.slope.min_width_m"), std::string::npos);
+  o = {};
+  o.support_to_carry = 0;
+  EXPECT_NE(o.Validate().find("floor.slope.support_to_carry"), std::string::npos);
+  o = {};
+  o.max_above_share = -1;
+  EXPECT_NE(o.Validate().find("floor.slope.max_above_share"), std::string::npos);
   o = {};
   o.iterations = 0;
   EXPECT_NE(o.Validate().find("floor.slope.iterations"), std::string::npos);
