@@ -166,9 +166,9 @@ ProcessingOptions ReadProcessing(YamlMap m) {
       sl.height_tolerance_m = sm.Double("height_tolerance_m", sl.height_tolerance_m, 0.0, 0.5);
       sl.inlier_distance_m = sm.Double("inlier_distance_m", sl.inlier_distance_m, 0.001, 0.2);
       sl.min_support = sm.Double("min_support", sl.min_support, 0.001, 1.0);
-      sl.min_width_m = sm.Double("min_width_m", sl.min_width_m, 0.0, S::kMaxWidth);
       sl.support_to_carry = sm.Double("support_to_carry", sl.support_to_carry, 0.001, 1.0);
       sl.max_above_share = sm.Double("max_above_share", sl.max_above_share, 0.0, S::kMaxAboveShare);
+      sl.min_width_m = sm.Double("min_width_m", sl.min_width_m, 0.0, S::kMaxWidth);
       sl.plane_threshold = sm.Double("plane_threshold", sl.plane_threshold, 0.0, 0.5);
       sl.iterations = sm.Int("iterations", sl.iterations, 1, S::kMaxIterations);
       sl.max_points = sm.Int("max_points", sl.max_points, 3, nodes::RansacFloorOptions::kMaxPoints);
@@ -577,9 +577,9 @@ std::string RobotConfigYaml(const RobotConfig& c) {
     Pair(out, "height_tolerance_m", sl.height_tolerance_m);
     Pair(out, "inlier_distance_m", sl.inlier_distance_m);
     Pair(out, "min_support", sl.min_support);
-    Pair(out, "min_width_m", sl.min_width_m);
     Pair(out, "support_to_carry", sl.support_to_carry);
     Pair(out, "max_above_share", sl.max_above_share);
+    Pair(out, "min_width_m", sl.min_width_m);
     Pair(out, "plane_threshold", sl.plane_threshold);
     Pair(out, "iterations", sl.iterations);
     Pair(out, "max_points", sl.max_points);

@@ -98,10 +98,10 @@ struct InclineFit {
 //      min_support of the image's pixels (scaled to the sampling grid) within
 //      inlier_distance_m, spanning at least min_width_m across the incline (a level plane:
 //      across y, the base frame's left), bare (max_above_share) unless it has support_to_carry
-//      of them, lies at most height_tolerance_m above z = 0 at the near
-//      edge of the view (toward its inliers' centroid), and rises from there to the centroid: an
-//      incline that starts on the floor ahead and climbs away from the robot. And the camera must
-//      not see through it: of the pixels in its inliers' image bounding box that the window calls
+//      of them, lies at most height_tolerance_m above z = 0 at the near edge of the view
+//      (toward its inliers' centroid), and rises from there to the centroid: an incline that
+//      starts on the floor ahead and climbs away from the robot. And the camera must not see
+//      through it: of the pixels in its inliers' image bounding box that the window calls
 //      floor, those lying more than inlier_distance_m below the plane where the plane stands
 //      more than that above z = 0 may number at most a tenth of its inliers (a few low objects
 //      whose tops and feet fit a plane, with the floor visible between them, are refused).

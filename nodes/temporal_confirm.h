@@ -80,8 +80,8 @@ class BeamConfirmer {
 // kNegative pixel that has fewer than `min_neighbours` kObstacle or kNegative pixels among its
 // 8 neighbours made kFloor. A neighbour beyond the image border is the border pixel next to it
 // (the object continues as the border cuts it: an object at the far edge of the view is first
-// seen in one column, the image's last), but never the pixel itself: a lone pixel
-// at the border has no support, as inside the image.
+// seen in one column, the image's last), but never the pixel itself: a lone pixel at the border
+// has no support, as inside the image.
 void KeepSupportedPixels(const cv::Mat_<uint8_t>& classes, int min_neighbours,
                          cv::Mat_<uint8_t>* supported);
 

@@ -67,6 +67,11 @@ TEST(PresetTest, TheSlopePresetIsSetAWithTheSlopeTestAndTwoCycleConfirmation) {
   EXPECT_TRUE(c.processing.floor.extrapolate_reference);
   EXPECT_DOUBLE_EQ(c.processing.slope.max_incline_deg, 12.0);
   EXPECT_DOUBLE_EQ(c.processing.slope.plane_threshold, 0.08);
+  // Planes of 3 % support, bare below 5 %, at least 15 cm across.
+  EXPECT_DOUBLE_EQ(c.processing.slope.min_support, 0.03);
+  EXPECT_DOUBLE_EQ(c.processing.slope.support_to_carry, 0.05);
+  EXPECT_DOUBLE_EQ(c.processing.slope.max_above_share, 0.1);
+  EXPECT_DOUBLE_EQ(c.processing.slope.min_width_m, 0.15);
   // The flying-pixel filter is there, off (the preset says why); obstacles need 2 cycles.
   EXPECT_FALSE(c.processing.flying_pixels.enabled);
   EXPECT_EQ(c.processing.temporal.confirm_cycles, 2);
@@ -89,6 +94,12 @@ TEST(PresetTest, TheSlopePresetIsSetAWithTheSlopeTestAndTwoCycleConfirmation) {
               HasSubstr("processing.floor.extrapolate_reference"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.slope.max_incline_deg=80"}); }),
               HasSubstr("processing.floor.slope.max_incline_deg: value 80 is out of range"));
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.slope.min_width_m=-1"}); }),
+              HasSubstr("processing.floor.slope.min_width_m: value -1 is out of range"));
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.slope.support_to_carry=0"}); }),
+              HasSubstr("processing.floor.slope.support_to_carry: value 0 is out of range"));
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.slope.max_above_share=-0.5"}); }),
+              HasSubstr("processing.floor.slope.max_above_share: value -0.5 is out of range"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"temporal.confirm_cycles=9"}); }),
               HasSubstr("processing.temporal.confirm_cycles: value 9 is out of range"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"flying_pixels.jump_fraction=0"}); }),
