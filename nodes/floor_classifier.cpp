@@ -1,5 +1,6 @@
 #include "nodes/floor_classifier.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace tofguard::nodes {
@@ -52,13 +53,37 @@ FloorOutcome ClassifyFloor(FloorMethod method, const cv::Mat_<float>& distance_m
         throw std::invalid_argument(std::string("floor method '") + FloorMethodName(method) +
                                     "' without a floor model");
       }
-      out.class_count = ClassifyFloorSimple(distance_m, dl_m, *reference.calibrated_range_m, floor,
-                                            uncertainty, classes, reference.calibrated_noise);
+      out.class_count =
+          ClassifyFloorSimple(distance_m, dl_m, *reference.calibrated_range_m, floor, uncertainty,
+                              classes, reference.calibrated_noise, &out.frame_offset_m);
       if (method == FloorMethod::kSlope) {
-        out.incline = AcceptDrivableInclines(distance_m, dl_m, *reference.geometry,
-                                             *reference.calibrated_range_m, slope, floor,
-                                             reference.calibrated_noise, uncertainty.threshold_m,
-                                             stream, scratch, classes, &out.class_count);
+        const auto incline = [&] {
+          return AcceptDrivableInclines(distance_m, dl_m, *reference.geometry,
+                                        *reference.calibrated_range_m, slope, floor,
+                                        reference.calibrated_noise, uncertainty.threshold_m, stream,
+                                        scratch, classes, &out.class_count, out.frame_offset_m);
+        };
+        out.incline = incline();
+        // The offset once more without the incline's pixels (a ramp filling much of the view
+        // reads short and draws the median with it), and with it the window and the incline,
+        // when it moved by more than the median's 0.5 mm step. Near the ramp's foot, where the
+        // incline is within the range noise of the floor, its pixels stay in: one round takes
+        // most of the bias out, more rounds do not converge much further.
+        if (out.incline.accepted && floor.frame_offset_max_m > 0.0) {
+          MarkInclinePixels(distance_m, dl_m, *reference.geometry, *reference.calibrated_range_m,
+                            slope, uncertainty.threshold_m, out.incline.plane, out.frame_offset_m,
+                            &scratch->mask);
+          const float offset = FrameFloorOffset(distance_m, dl_m, *reference.calibrated_range_m,
+                                                floor, uncertainty, scratch->mask);
+          if (std::abs(offset - out.frame_offset_m) > 0.00075f) {
+            out.frame_offset_m = offset;
+            out.offset_reestimated = true;
+            out.class_count =
+                ClassifyFloorWindow(distance_m, dl_m, *reference.calibrated_range_m, floor,
+                                    uncertainty, offset, classes, reference.calibrated_noise);
+            out.incline = incline();
+          }
+        }
       }
       break;
     case FloorMethod::kRansac:

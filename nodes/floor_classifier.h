@@ -46,6 +46,12 @@ struct FloorOutcome {
   RansacFloorFit fit;
   bool fell_back = false;
   InclineFit incline;  // kSlope only: the incline search
+  // kCalibrated and kSlope: the frame's common range offset the window took out
+  // (FrameFloorOffset; 0 when floor.frame_offset_max_m is 0 or it was not estimated).
+  float frame_offset_m = 0.0f;
+  // kSlope: the offset was estimated again without an accepted incline's pixels
+  // (MarkInclinePixels), and the frame classified again with it.
+  bool offset_reestimated = false;
 };
 
 // Classifies distance_m (smoothed) with dl_m into *classes by `method`:
@@ -53,9 +59,9 @@ struct FloorOutcome {
 //   - kCalibrated: ClassifyFloorSimple against the calibrated d_T (and its noise, where
 //     floor.noise_sigmas asks for it and the reference has it); without one it throws
 //     std::invalid_argument (the engine refuses that configuration before a cycle runs);
-//   - kSlope: kCalibrated, then AcceptDrivableInclines with `slope` (a ramp is floor, a step is
-//     not; sampler stream `stream`, buffers in *scratch); throws like kCalibrated without a
-//     floor model;
+//   - kSlope: kCalibrated, then AcceptDrivableInclines with `slope` on the ranges less the
+//     frame offset the window took out (a ramp is floor, a step is not; sampler stream
+//     `stream`, buffers in *scratch); throws like kCalibrated without a floor model;
 //   - kRansac: FitFloorPlane (sampler stream `stream`, buffers in *scratch) and, if the plane is
 //     accepted, ClassifyFloorPlane against it; a refused plane (tilted, at the wrong height, too
 //     little support: a table top filling the view is not the floor) falls back to kSimple for

@@ -62,8 +62,9 @@ std::string FloorOptions::Validate() const {
 
 float FrameFloorOffset(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
                        const cv::Mat_<float>& floor_range_m, const FloorOptions& floor,
-                       const UncertaintyOptions& uncertainty) {
-  CV_Assert(dl_m.size() == distance_m.size() && floor_range_m.size() == distance_m.size());
+                       const UncertaintyOptions& uncertainty, const cv::Mat_<uint8_t>& exclude) {
+  CV_Assert(dl_m.size() == distance_m.size() && floor_range_m.size() == distance_m.size() &&
+            (exclude.empty() || exclude.size() == distance_m.size()));
   if (!(floor.frame_offset_max_m > 0.0)) return 0.0f;
   // 0.5 mm bins over +/- 0.25 m: wider than any window the options allow at these ranges;
   // a difference beyond is not counted.
@@ -78,7 +79,9 @@ float FrameFloorOffset(const cv::Mat_<float>& distance_m, const cv::Mat_<float>&
     const float* d = distance_m[v];
     const float* dl = dl_m[v];
     const float* d_t = floor_range_m[v];
+    const uint8_t* excluded = exclude.empty() ? nullptr : exclude[v];
     for (int u = 0; u < distance_m.cols; ++u) {
+      if (excluded != nullptr && excluded[u] != 0) continue;
       const float diff = d[u] - d_t[u];
       // NaN readings and floors fail these comparisons, and so do infinite ones.
       if (!(dl[u] <= dl_threshold_m) || !(d_t[u] < kInfinity) ||
@@ -106,9 +109,20 @@ std::array<int, kPixelClassCount> ClassifyFloorSimple(
     const cv::Mat_<float>& floor_range_m, const FloorOptions& floor,
     const UncertaintyOptions& uncertainty, cv::Mat_<uint8_t>* classes, const FloorNoise& noise,
     float* frame_offset_m) {
-  CV_Assert(dl_m.size() == distance_m.size() && floor_range_m.size() == distance_m.size());
   const float offset = FrameFloorOffset(distance_m, dl_m, floor_range_m, floor, uncertainty);
   if (frame_offset_m != nullptr) *frame_offset_m = offset;
+  return ClassifyFloorWindow(distance_m, dl_m, floor_range_m, floor, uncertainty, offset, classes,
+                             noise);
+}
+
+std::array<int, kPixelClassCount> ClassifyFloorWindow(const cv::Mat_<float>& distance_m,
+                                                      const cv::Mat_<float>& dl_m,
+                                                      const cv::Mat_<float>& floor_range_m,
+                                                      const FloorOptions& floor,
+                                                      const UncertaintyOptions& uncertainty,
+                                                      float offset, cv::Mat_<uint8_t>* classes,
+                                                      const FloorNoise& noise) {
+  CV_Assert(dl_m.size() == distance_m.size() && floor_range_m.size() == distance_m.size());
   const bool noise_aware = !noise.empty() && floor.noise_sigmas > 0.0;
   CV_Assert(!noise_aware || noise.sd_m->size() == distance_m.size());
   classes->create(distance_m.size());

@@ -79,11 +79,13 @@ struct FloorNoise {
 // The frame's common range offset against floor_range_m (see frame_offset_max_m): the median,
 // to 0.5 mm, of d_M - d_T over the reliable pixels with finite d_M and d_T reading within
 // threshold * d_T + frame_offset_max_m of d_T, clamped to +/- frame_offset_max_m; 0 when the
-// option is off or fewer than kFrameOffsetMinShare of the pixels count. No allocation. The
-// inputs must have one size (CV_Assert).
+// option is off or fewer than kFrameOffsetMinShare of the pixels count. Pixels where `exclude`
+// (if not empty) is not 0 are not counted: those known to see something other than the floor.
+// No allocation. The inputs must have one size (CV_Assert).
 float FrameFloorOffset(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
                        const cv::Mat_<float>& floor_range_m, const FloorOptions& floor,
-                       const UncertaintyOptions& uncertainty);
+                       const UncertaintyOptions& uncertainty,
+                       const cv::Mat_<uint8_t>& exclude = cv::Mat_<uint8_t>());
 
 // Classifies every pixel into *classes (PixelClass values, sized like distance_m), in this
 // order of precedence:
@@ -107,5 +109,13 @@ std::array<int, kPixelClassCount> ClassifyFloorSimple(
     const cv::Mat_<float>& floor_range_m, const FloorOptions& floor,
     const UncertaintyOptions& uncertainty, cv::Mat_<uint8_t>* classes, const FloorNoise& noise = {},
     float* frame_offset_m = nullptr);
+
+// ClassifyFloorSimple with the frame offset given instead of estimated: d_T is d_T +
+// frame_offset_m throughout (0: the plain window).
+std::array<int, kPixelClassCount> ClassifyFloorWindow(
+    const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+    const cv::Mat_<float>& floor_range_m, const FloorOptions& floor,
+    const UncertaintyOptions& uncertainty, float frame_offset_m, cv::Mat_<uint8_t>* classes,
+    const FloorNoise& noise = {});
 
 }  // namespace tofguard::nodes

@@ -17,12 +17,13 @@ class PointReader {
  public:
   PointReader(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
               const PixelGeometry& geometry, const cv::Mat_<float>& calibrated_range_m,
-              double dl_threshold_m)
+              double dl_threshold_m, float frame_offset_m)
       : distance_m_(distance_m),
         dl_m_(dl_m),
         geometry_(geometry),
         calibrated_(calibrated_range_m),
         dl_threshold_m_(static_cast<float>(dl_threshold_m)),
+        frame_offset_m_(frame_offset_m),
         origin_(static_cast<float>(geometry.origin_m.x()),
                 static_cast<float>(geometry.origin_m.y()),
                 static_cast<float>(geometry.origin_m.z())) {}
@@ -32,6 +33,7 @@ class PointReader {
     if (v < 0 || u < 0 || v >= distance_m_.rows || u >= distance_m_.cols) return false;
     float d = distance_m_(v, u);
     if (!std::isfinite(d) || !(dl_m_(v, u) <= dl_threshold_m_)) return false;
+    d -= frame_offset_m_;
     if (!calibrated_.empty()) {
       const float g = geometry_.floor_range_m(v, u);
       const float c = calibrated_(v, u);
@@ -49,6 +51,7 @@ class PointReader {
   const PixelGeometry& geometry_;
   const cv::Mat_<float>& calibrated_;
   float dl_threshold_m_;
+  float frame_offset_m_;
   cv::Vec3f origin_;
 };
 
@@ -104,7 +107,7 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
                                   const SlopeFloorOptions& options, const FloorOptions& floor,
                                   const FloorNoise& noise, double dl_threshold_m, uint64_t stream,
                                   RansacScratch* scratch, cv::Mat_<uint8_t>* classes,
-                                  std::array<int, kPixelClassCount>* count) {
+                                  std::array<int, kPixelClassCount>* count, float frame_offset_m) {
   CV_Assert(dl_m.size() == distance_m.size() && classes->size() == distance_m.size() &&
             geometry.ray.size() == distance_m.size() &&
             geometry.floor_range_m.size() == distance_m.size() &&
@@ -119,7 +122,8 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
   const float tan_incline = static_cast<float>(std::tan(incline_rad));
   const float cos_incline = static_cast<float>(std::cos(incline_rad));
   const float tolerance_m = static_cast<float>(options.height_tolerance_m);
-  const PointReader reader(distance_m, dl_m, geometry, calibrated_range_m, dl_threshold_m);
+  const PointReader reader(distance_m, dl_m, geometry, calibrated_range_m, dl_threshold_m,
+                           frame_offset_m);
   const cv::Vec3f origin = reader.origin();
   const float near_m = NearestFloorDistance(geometry);
 
@@ -185,6 +189,7 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
       refit.c >= cos_incline && plane_fit::MsacScore(refit, x, y, z, n, t2) >= best_score) {
     best = refit;
   }
+  fit.plane = best;
   fit.inliers = plane_fit::CountInliers(best, x, y, z, n, t2);
   fit.tilt_deg =
       static_cast<float>(std::acos(std::clamp(best.c, -1.0f, 1.0f)) * 180.0 / std::numbers::pi);
@@ -291,6 +296,35 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
   (*count)[kObstacle] -= fit.moved;
   (*count)[kFloor] += fit.moved;
   return fit;
+}
+
+int MarkInclinePixels(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+                      const PixelGeometry& geometry, const cv::Mat_<float>& calibrated_range_m,
+                      const SlopeFloorOptions& options, double dl_threshold_m,
+                      const plane_fit::Plane& plane, float frame_offset_m,
+                      cv::Mat_<uint8_t>* mask) {
+  CV_Assert(dl_m.size() == distance_m.size() && geometry.ray.size() == distance_m.size() &&
+            geometry.floor_range_m.size() == distance_m.size() &&
+            (calibrated_range_m.empty() || calibrated_range_m.size() == distance_m.size()) &&
+            plane.c > 0.0f);
+  mask->create(distance_m.size());
+  const PointReader reader(distance_m, dl_m, geometry, calibrated_range_m, dl_threshold_m,
+                           frame_offset_m);
+  const float t = static_cast<float>(options.inlier_distance_m);
+  int marked = 0;
+  for (int v = 0; v < distance_m.rows; ++v) {
+    uint8_t* m = (*mask)[v];
+    for (int u = 0; u < distance_m.cols; ++u) {
+      cv::Vec3f p;
+      const bool on_plane =
+          reader.Point(v, u, &p) &&
+          std::abs(plane.a * p[0] + plane.b * p[1] + plane.c * p[2] + plane.d) <= t &&
+          -(plane.a * p[0] + plane.b * p[1] + plane.d) / plane.c > 0.0f;
+      m[u] = on_plane ? 1 : 0;
+      marked += on_plane;
+    }
+  }
+  return marked;
 }
 
 }  // namespace tofguard::nodes

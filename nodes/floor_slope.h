@@ -19,6 +19,7 @@
 #include "engine/robot_model.h"
 #include "engine/types.h"
 #include "nodes/floor_simple.h"
+#include "nodes/plane_fit.h"
 #include "nodes/ransac_floor.h"
 
 namespace tofguard::nodes {
@@ -79,6 +80,7 @@ struct InclineFit {
   int above = 0;           // obstacle pixels standing above it (0 if not measured)
   int contradictions = 0;  // floor pixels seen beneath it (step 3)
   int moved = 0;           // pixels made floor
+  plane_fit::Plane plane{0.0f, 0.0f, 1.0f, 0.0f};  // the best plane, base frame (a x + ... = 0)
 };
 
 // Reconsiders the kObstacle pixels of *classes (the calibrated window test's result, with
@@ -87,9 +89,10 @@ struct InclineFit {
 //   1. Candidates: the valid ones (finite distance, dL <= dl_threshold_m) whose base-frame
 //      point p lies no higher than tan(max_incline) * (its horizontal distance from the
 //      camera's foot point - that of the nearest floor point in view) + height_tolerance_m.
-//      Points are taken on the calibration-corrected range d * d_T,geometry / d_T,calibrated
-//      (a calibrated floor pixel lands on z = 0); a pixel without both references uses its
-//      reading.
+//      Points are taken on the calibration-corrected range (d - frame_offset_m) *
+//      d_T,geometry / d_T,calibrated (a calibrated floor pixel lands on z = 0 in any frame:
+//      frame_offset_m is the frame's common offset the window test took out, the camera's
+//      frame-to-frame jitter); a pixel without both references uses d - frame_offset_m.
 //   2. RANSAC over the candidates (those of a sampling grid above max_points): `iterations`
 //      planes through 3 of them, of those tilted at most max_incline_deg the one with the best
 //      MSAC score (truncated quadratic cost, band inlier_distance_m), refitted by least squares
@@ -121,6 +124,17 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
                                   const SlopeFloorOptions& options, const FloorOptions& floor,
                                   const FloorNoise& noise, double dl_threshold_m, uint64_t stream,
                                   RansacScratch* scratch, cv::Mat_<uint8_t>* classes,
-                                  std::array<int, kPixelClassCount>* count);
+                                  std::array<int, kPixelClassCount>* count,
+                                  float frame_offset_m = 0.0f);
+
+// Marks into *mask (created at distance_m's size if it differs) with 1 the pixels that see the
+// plane of `fit` rather than the floor, 0 the others: the valid ones (as step 1 reads them,
+// frame_offset_m included) within inlier_distance_m of the plane where it stands above z = 0.
+// The frame offset is estimated again without them (ClassifyFloor): a ramp filling much of the
+// view reads short against the floor and draws the median with it. Returns how many it marked.
+int MarkInclinePixels(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+                      const PixelGeometry& geometry, const cv::Mat_<float>& calibrated_range_m,
+                      const SlopeFloorOptions& options, double dl_threshold_m,
+                      const plane_fit::Plane& plane, float frame_offset_m, cv::Mat_<uint8_t>* mask);
 
 }  // namespace tofguard::nodes

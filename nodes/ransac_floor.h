@@ -86,6 +86,7 @@ const char* ReasonName(RansacFloorFit::Reason reason);
 struct RansacScratch {
   std::vector<float> x, y, z;  // the candidate points, base frame, metres
   std::vector<float> weight;   // 1 for an inlier of the plane being refitted, else 0
+  cv::Mat_<uint8_t> mask;      // the slope floor test's pixels on an accepted incline
   // Grows every buffer to at least `points` entries.
   void Reserve(size_t points);
 };

@@ -11,7 +11,8 @@ processing:
     method: slope
     # The window: 5 % of d_T, or 6 sd of the pixel's calibrated floor noise where that is wider
     # (the dark, far corners and the image border), after taking out the frame's common offset
-    # (the camera's frame-to-frame jitter, up to 3 cm): the 7 % of set A is a fixed height
+    # (the camera's frame-to-frame jitter, up to 3 cm; estimated again without the pixels of
+    # an accepted incline, which read short of the floor): the 7 % of set A is a fixed height
     # above the floor that jitter and the noisiest pixels cross, so with both taken care of the
     # window can shrink and see more of an object at the far edge of the view.
     threshold: 0.05

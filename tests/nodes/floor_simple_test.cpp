@@ -241,6 +241,27 @@ TEST(FrameFloorOffsetTest, IsClampedAndNeedsAFifthOfTheImageToBeFloor) {
             0.0f);
 }
 
+TEST(FrameFloorOffsetTest, PixelsMarkedAsSomethingElseDoNotCount) {
+  // 60 pixels of a surface reading 2 cm short (within the window: it counts) outvote the 40 of
+  // the floor reading 1 cm long, until the mask names them.
+  FloorOptions floor;
+  floor.frame_offset_max_m = 0.03;
+  OffsetFrame f(0.01f, 0);
+  cv::Mat_<uint8_t> exclude(f.distance.size(), uint8_t{0});
+  for (int i = 0; i < 60; ++i) {
+    f.distance(i / 10, i % 10) = 0.98f;
+    exclude(i / 10, i % 10) = 1;
+  }
+  EXPECT_NEAR(FrameFloorOffset(f.distance, f.dl, f.floor, floor, UncertaintyOptions{}), -0.02,
+              0.0006);
+  EXPECT_NEAR(FrameFloorOffset(f.distance, f.dl, f.floor, floor, UncertaintyOptions{}, exclude),
+              0.01, 0.0006);
+  // The 40 left are a fifth of the image or more; 19 are not.
+  for (int i = 60; i < 81; ++i) exclude(i / 10, i % 10) = 1;
+  EXPECT_EQ(FrameFloorOffset(f.distance, f.dl, f.floor, floor, UncertaintyOptions{}, exclude),
+            0.0f);
+}
+
 // The jitter moves the near floor (where 7 % is 2.8 cm at 40 cm) out of the window; with the
 // offset taken out it is floor again, and an object stays an object.
 TEST(FrameFloorOffsetTest, AFrameReadingLongIsStillFloorAndObjectsStayObjects) {

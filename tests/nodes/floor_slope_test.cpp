@@ -348,6 +348,47 @@ TEST(SlopeFloorTest, ASmallPlaneWithAnObjectStandingAboveItIsNotFloor) {
   EXPECT_EQ(Count(carried, kObstacle), blob);
 }
 
+TEST(SlopeFloorTest, TheFloorBeforeARampFillingTheViewIsNotADrop) {
+  // The ramp with its foot 15 cm ahead of the robot front, in a frame that reads 2.5 cm long
+  // (the camera's jitter). Most of the window's floor-like pixels are the ramp's lower part,
+  // reading short of the floor: their median puts the frame's offset 2 cm short of the jitter,
+  // and the floor between the robot and the ramp's foot then reads beyond the shifted window,
+  // a drop (a row of phantom obstacles in front of the ramp). Estimated again without the
+  // accepted incline's pixels the offset is near the jitter, and no pixel is a drop.
+  const PixelGeometry g = test::DefaultLeftCameraGeometry();
+  cv::Mat_<float> range = RenderRange(
+      g, [](double x, double) { return x < 0.40 ? 0.0 : (x - 0.40) * std::tan(10 * kDeg); });
+  range += 0.025f;
+  const cv::Mat_<float> dl(range.size(), 0.1f);
+  FloorOptions floor;
+  floor.threshold = 0.05;
+  floor.frame_offset_max_m = 0.03;
+  const float biased = FrameFloorOffset(range, dl, g.floor_range_m, floor, {});
+  EXPECT_LT(biased, 0.005f);
+
+  const FloorReference reference{&g, &g.floor_range_m, {}};
+  const SlopeFloorOptions slope;
+  // The incline test on the first estimate alone: the floor before the ramp is a drop.
+  {
+    cv::Mat_<uint8_t> classes;
+    auto count = ClassifyFloorSimple(range, dl, g.floor_range_m, floor, {}, &classes);
+    RansacScratch scratch;
+    const InclineFit fit = AcceptDrivableInclines(range, dl, g, g.floor_range_m, slope, floor, {},
+                                                  0.4, 0, &scratch, &classes, &count, biased);
+    EXPECT_TRUE(fit.accepted);
+    EXPECT_GT(count[static_cast<int>(PixelClass::kNegative)], 20);
+  }
+  cv::Mat_<uint8_t> classes;
+  RansacScratch scratch;
+  const FloorOutcome out = ClassifyFloor(FloorMethod::kSlope, range, dl, reference, floor, {},
+                                         slope, {}, 0, &scratch, &classes);
+  EXPECT_TRUE(out.incline.accepted);
+  EXPECT_TRUE(out.offset_reestimated);
+  EXPECT_NEAR(out.frame_offset_m, 0.025, 0.01);
+  EXPECT_EQ(out.class_count[static_cast<int>(PixelClass::kNegative)], 0);
+  EXPECT_EQ(out.class_count[kObstacle], 0);
+}
+
 TEST(SlopeFloorTest, WithoutAnInclineTheResultIsTheCalibratedWindowTest) {
   // A 15 cm cube on the flat floor: no incline, so not one pixel differs from set A's test.
   const PixelGeometry g = test::DefaultLeftCameraGeometry();
