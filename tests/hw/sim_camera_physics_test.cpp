@@ -206,6 +206,33 @@ TEST(SimMaterialTest, CupReadsBetweenItsFrontAndTheFloorBehind) {
   EXPECT_EQ(between, cup);
 }
 
+// The cup's wall is calibrated to the thesis's cup (5.1.2, 5.1.3): its readings lay inside set
+// A's window (7 % of the floor's range: read as floor), and enough of them beyond set B's 3 %
+// for B to detect it. On the ideal camera none of its pixels reads more than 7 % short of the
+// floor, and about half more than 3 %.
+TEST(SimMaterialTest, CupReadsInsideSetAsWindowAndPartlyBeyondSetBs) {
+  const auto scene = SceneNamed("cup.yaml");
+  int cup = 0, beyond_3 = 0, beyond_7 = 0;
+  for (const bool left : {true, false}) {
+    const CameraConfig config = DefaultCamera(left);
+    const PixelGeometry g = ComputePixelGeometry(config.intrinsics, config.mount);
+    const TofFrame frame = Render(config, scene, Ideal());
+    for (int v = 0; v < 48; ++v) {
+      for (int u = 0; u < 64; ++u) {
+        if (scene->ObjectName(ObjectSeen(*scene, g, v, u)) != "cup") continue;
+        ++cup;
+        const double shortfall = 1.0 - frame.distance_m(v, u) / g.floor_range_m(v, u);
+        beyond_3 += shortfall > 0.03;
+        beyond_7 += shortfall > 0.07;
+      }
+    }
+  }
+  ASSERT_GT(cup, 100);
+  EXPECT_LE(beyond_7, cup / 50);
+  EXPECT_GE(beyond_3, cup * 2 / 5);
+  EXPECT_LE(beyond_3, cup * 3 / 4);
+}
+
 // ---- Multipath ----
 
 TEST(SimMultipathTest, FlatFloorHasNone) {
