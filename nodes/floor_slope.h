@@ -50,8 +50,8 @@ struct SlopeFloorOptions {
   // The width an accepted plane's inliers span across its incline (horizontally, at right
   // angles to the way it rises): a ramp the robot drives onto is wider than a wheel (the
   // catalog's spans 28-38 cm in each camera's view), while a small object's face that mixed
-  // pixels smear into a slope is not (the semi-transparent cup: 6-7 cm, with enough pixels
-  // near the robot to reach min_support). 0 = any width.
+  // pixels smear into a slope is not (the semi-transparent cup with its first, milkier wall:
+  // 6-7 cm, with enough pixels near the robot to reach min_support). 0 = any width.
   double min_width_m = 0.15;
   // The relative window around an accepted plane (step 4); 0 = floor.threshold. The ramp is
   // not the surface the floor was calibrated on, so its readings keep the systematic errors
