@@ -70,7 +70,7 @@ struct EvaluateOptions {
   std::string scene_dir = "config/scenes";
   std::vector<std::string> scenes;   // names in scene_dir or paths to .yaml; empty = all
   std::vector<std::string> presets;  // empty = A, B, C, drive
-  uint64_t cycles = 500;             // the full catalog (68 runs) in about a minute on 2 cores
+  uint64_t cycles = 500;             // the full catalog, 5 presets: 100 runs in about a minute
   int threads = 2;
   std::string json_path;
   bool approach = false;  // also run the approach test
