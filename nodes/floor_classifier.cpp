@@ -75,7 +75,7 @@ FloorOutcome ClassifyFloor(FloorMethod method, const cv::Mat_<float>& distance_m
                             &scratch->mask);
           const float offset = FrameFloorOffset(distance_m, dl_m, *reference.calibrated_range_m,
                                                 floor, uncertainty, scratch->mask);
-          if (std::abs(offset - out.frame_offset_m) > 0.00075f) {
+          if (std::abs(offset - out.frame_offset_m) > 1.5f * FloorOptions::kFrameOffsetStep) {
             out.frame_offset_m = offset;
             out.offset_reestimated = true;
             out.class_count =

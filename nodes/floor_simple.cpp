@@ -68,7 +68,7 @@ float FrameFloorOffset(const cv::Mat_<float>& distance_m, const cv::Mat_<float>&
   if (!(floor.frame_offset_max_m > 0.0)) return 0.0f;
   // 0.5 mm bins over +/- 0.25 m: wider than any window the options allow at these ranges;
   // a difference beyond is not counted.
-  constexpr float kBin = 0.0005f;
+  constexpr float kBin = FloorOptions::kFrameOffsetStep;
   constexpr int kHalfBins = 500;
   std::array<int, 2 * kHalfBins + 1> histogram{};
   const float t = static_cast<float>(floor.threshold);

@@ -42,6 +42,7 @@ struct FloorOptions {
   // The offset is estimated only when at least this share of the image is floor-like
   // (reliable and within threshold * d_T + frame_offset_max_m of d_T), else it is 0.
   static constexpr double kFrameOffsetMinShare = 0.2;
+  static constexpr float kFrameOffsetStep = 0.0005f;  // the estimate's resolution, metres
   // For the pixels the calibration saw reliable in fewer than half of its frames (beyond the
   // thesis; off: the model's mean reading, as the thesis): compare a reading with the floor
   // range and noise the reliably calibrated pixels imply there (ExtrapolatedFloorRange,

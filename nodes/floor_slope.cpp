@@ -55,6 +55,14 @@ class PointReader {
   cv::Vec3f origin_;
 };
 
+// The plane's height z over (x, y), and a point's signed distance above it (c > 0, unit normal).
+float PlaneHeight(const plane_fit::Plane& plane, float x, float y) {
+  return -(plane.a * x + plane.b * y + plane.d) / plane.c;
+}
+float PlaneResidual(const plane_fit::Plane& plane, const cv::Vec3f& p) {
+  return plane.a * p[0] + plane.b * p[1] + plane.c * p[2] + plane.d;
+}
+
 // The horizontal distance from the camera's foot point to the nearest floor point it sees: the
 // robot stands on flat floor at least that far, so an incline can only start beyond it.
 float NearestFloorDistance(const PixelGeometry& g) {
@@ -195,13 +203,9 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
       static_cast<float>(std::acos(std::clamp(best.c, -1.0f, 1.0f)) * 180.0 / std::numbers::pi);
 
   // 3. Accepted only as an incline that rises from the floor at the near edge of the view.
-  const auto plane_z = [&](float px, float py) {
-    return -(best.a * px + best.b * py + best.d) / best.c;
-  };
+  const auto plane_z = [&](float px, float py) { return PlaneHeight(best, px, py); };
   if (!(best.c >= cos_incline) || fit.inliers < min_inliers) return fit;
-  const auto residual = [&](const cv::Vec3f& p) {
-    return best.a * p[0] + best.b * p[1] + best.c * p[2] + best.d;
-  };
+  const auto residual = [&](const cv::Vec3f& p) { return PlaneResidual(best, p); };
   // The inliers on the whole image: their centroid, their bounding box in the image and their
   // extent across the incline (horizontally at right angles to its gradient, the normal's
   // (a, b); y for a level plane); and the obstacles standing above the plane.
@@ -298,11 +302,11 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
   return fit;
 }
 
-int MarkInclinePixels(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
-                      const PixelGeometry& geometry, const cv::Mat_<float>& calibrated_range_m,
-                      const SlopeFloorOptions& options, double dl_threshold_m,
-                      const plane_fit::Plane& plane, float frame_offset_m,
-                      cv::Mat_<uint8_t>* mask) {
+void MarkInclinePixels(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+                       const PixelGeometry& geometry, const cv::Mat_<float>& calibrated_range_m,
+                       const SlopeFloorOptions& options, double dl_threshold_m,
+                       const plane_fit::Plane& plane, float frame_offset_m,
+                       cv::Mat_<uint8_t>* mask) {
   CV_Assert(dl_m.size() == distance_m.size() && geometry.ray.size() == distance_m.size() &&
             geometry.floor_range_m.size() == distance_m.size() &&
             (calibrated_range_m.empty() || calibrated_range_m.size() == distance_m.size()) &&
@@ -311,20 +315,15 @@ int MarkInclinePixels(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& 
   const PointReader reader(distance_m, dl_m, geometry, calibrated_range_m, dl_threshold_m,
                            frame_offset_m);
   const float t = static_cast<float>(options.inlier_distance_m);
-  int marked = 0;
   for (int v = 0; v < distance_m.rows; ++v) {
     uint8_t* m = (*mask)[v];
     for (int u = 0; u < distance_m.cols; ++u) {
       cv::Vec3f p;
-      const bool on_plane =
-          reader.Point(v, u, &p) &&
-          std::abs(plane.a * p[0] + plane.b * p[1] + plane.c * p[2] + plane.d) <= t &&
-          -(plane.a * p[0] + plane.b * p[1] + plane.d) / plane.c > 0.0f;
+      const bool on_plane = reader.Point(v, u, &p) && std::abs(PlaneResidual(plane, p)) <= t &&
+                            PlaneHeight(plane, p[0], p[1]) > 0.0f;
       m[u] = on_plane ? 1 : 0;
-      marked += on_plane;
     }
   }
-  return marked;
 }
 
 }  // namespace tofguard::nodes

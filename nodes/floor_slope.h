@@ -127,14 +127,15 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
                                   std::array<int, kPixelClassCount>* count,
                                   float frame_offset_m = 0.0f);
 
-// Marks into *mask (created at distance_m's size if it differs) with 1 the pixels that see the
-// plane of `fit` rather than the floor, 0 the others: the valid ones (as step 1 reads them,
-// frame_offset_m included) within inlier_distance_m of the plane where it stands above z = 0.
-// The frame offset is estimated again without them (ClassifyFloor): a ramp filling much of the
-// view reads short against the floor and draws the median with it. Returns how many it marked.
-int MarkInclinePixels(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
-                      const PixelGeometry& geometry, const cv::Mat_<float>& calibrated_range_m,
-                      const SlopeFloorOptions& options, double dl_threshold_m,
-                      const plane_fit::Plane& plane, float frame_offset_m, cv::Mat_<uint8_t>* mask);
+// Marks into *mask (created at distance_m's size if it differs) with 1 the pixels that see
+// `plane` (an accepted InclineFit's) rather than the floor, 0 the others: the valid ones (as
+// step 1 reads them, frame_offset_m included) within inlier_distance_m of the plane where it
+// stands above z = 0. The frame offset is estimated again without them (ClassifyFloor): a
+// ramp filling much of the view reads short against the floor and draws the median with it.
+void MarkInclinePixels(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+                       const PixelGeometry& geometry, const cv::Mat_<float>& calibrated_range_m,
+                       const SlopeFloorOptions& options, double dl_threshold_m,
+                       const plane_fit::Plane& plane, float frame_offset_m,
+                       cv::Mat_<uint8_t>* mask);
 
 }  // namespace tofguard::nodes

@@ -14,6 +14,7 @@ namespace {
 
 constexpr uint8_t kFloor = static_cast<uint8_t>(PixelClass::kFloor);
 constexpr uint8_t kObstacle = static_cast<uint8_t>(PixelClass::kObstacle);
+constexpr uint8_t kNegative = static_cast<uint8_t>(PixelClass::kNegative);
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 // A height field z = height(x, y) in the base frame (vertical faces where it jumps).
@@ -162,7 +163,7 @@ TEST(SlopeFloorTest, OtherClassesAreLeftAlone) {
   const cv::Mat_<float> range =
       RenderRange(g, [](double x, double) { return x < 0.6 ? 0.0 : -0.18; });
   const Classified c = ClassifySlope(g, range);
-  EXPECT_GT(Count(c, static_cast<uint8_t>(PixelClass::kNegative)), 100);
+  EXPECT_GT(Count(c, kNegative), 100);
   EXPECT_EQ(Count(c, kObstacle), 0);
 }
 
@@ -376,7 +377,7 @@ TEST(SlopeFloorTest, TheFloorBeforeARampFillingTheViewIsNotADrop) {
     const InclineFit fit = AcceptDrivableInclines(range, dl, g, g.floor_range_m, slope, floor, {},
                                                   0.4, 0, &scratch, &classes, &count, biased);
     EXPECT_TRUE(fit.accepted);
-    EXPECT_GT(count[static_cast<int>(PixelClass::kNegative)], 20);
+    EXPECT_GT(count[kNegative], 20);
   }
   cv::Mat_<uint8_t> classes;
   RansacScratch scratch;
@@ -385,7 +386,7 @@ TEST(SlopeFloorTest, TheFloorBeforeARampFillingTheViewIsNotADrop) {
   EXPECT_TRUE(out.incline.accepted);
   EXPECT_TRUE(out.offset_reestimated);
   EXPECT_NEAR(out.frame_offset_m, 0.025, 0.01);
-  EXPECT_EQ(out.class_count[static_cast<int>(PixelClass::kNegative)], 0);
+  EXPECT_EQ(out.class_count[kNegative], 0);
   EXPECT_EQ(out.class_count[kObstacle], 0);
 }
 
