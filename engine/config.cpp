@@ -135,6 +135,8 @@ ProcessingOptions ReadProcessing(YamlMap m) {
     p.floor.frame_offset_max_m = f.Double("frame_offset_max_m", p.floor.frame_offset_max_m, 0.0,
                                           nodes::FloorOptions::kMaxFrameOffset);
     p.floor.extrapolate_reference = f.Bool("extrapolate_reference", p.floor.extrapolate_reference);
+    p.floor.amplitude_correction_below =
+        f.Double("amplitude_correction_below", p.floor.amplitude_correction_below, 0.0, 1.0);
     {
       using R = nodes::RansacFloorOptions;
       R& r = p.ransac;
@@ -402,6 +404,8 @@ RobotConfig ParseRobotConfig(const std::string& yaml_text, const std::string& so
     YamlMap fc = root.Map("floor_calibration");
     c.floor_calibration.file = fc.String("file", c.floor_calibration.file);
     c.floor_calibration.frames = fc.Int("frames", c.floor_calibration.frames, 1, 1000);
+    c.floor_calibration.card_reflectivity =
+        fc.Double("card_reflectivity", c.floor_calibration.card_reflectivity, 0.0, 1.0);
     fc.Finish();
   }
   c.simulation = hw::ReadSimOptions(root.Map("simulation"));
@@ -499,6 +503,7 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   out << YAML::Key << "floor_calibration" << YAML::Value << YAML::Flow << YAML::BeginMap;
   out << YAML::Key << "file" << YAML::Value << YAML::DoubleQuoted << c.floor_calibration.file;
   Pair(out, "frames", c.floor_calibration.frames);
+  Pair(out, "card_reflectivity", c.floor_calibration.card_reflectivity);
   out << YAML::EndMap;
   const hw::SimOptions& sim = c.simulation;
   out << YAML::Key << "simulation" << YAML::Value << YAML::BeginMap;
@@ -551,6 +556,7 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   Pair(out, "noise_sigmas", p.floor.noise_sigmas);
   Pair(out, "frame_offset_max_m", p.floor.frame_offset_max_m);
   Pair(out, "extrapolate_reference", p.floor.extrapolate_reference);
+  Pair(out, "amplitude_correction_below", p.floor.amplitude_correction_below);
   {
     const nodes::RansacFloorOptions& r = p.ransac;
     out << YAML::Key << "ransac" << YAML::Value << YAML::Flow << YAML::BeginMap;

@@ -16,6 +16,7 @@
 
 #include "engine/tsan_annotations.h"
 #include "engine/yaml_reader.h"
+#include "nodes/amplitude_correction.h"
 #include "nodes/blocked_sector.h"
 #include "nodes/floor_classifier.h"
 #include "nodes/flying_pixels.h"
@@ -121,6 +122,7 @@ CalibratedFloor CalibratedFloor::Of(const nodes::FloorModel& model,
   f.extrapolated_range_m = nodes::ExtrapolatedFloorRange(model, geometric_floor_range_m);
   f.noise_sd_m = nodes::PooledFloorNoise(model);
   f.noise_per_dl = nodes::FloorNoisePerDl(model);
+  if (!model.log_amplitude.empty()) f.floor_amplitude = nodes::FloorAmplitude(model);
   return f;
 }
 
@@ -275,6 +277,8 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
       slot->frames[c].intensity.create(in.height, in.width);
       slot->results[c].sensor_id = c;
       slot->results[c].distance_m.create(in.height, in.width);
+      slot->results[c].corrected_m.create(in.height, in.width);
+      slot->corrected_raw_m[c].create(in.height, in.width);
       slot->results[c].dl_m.create(in.height, in.width);
       slot->results[c].classes.create(in.height, in.width);
       slot->results[c].beam_range_m.assign(config.laser.beams, kInf);
@@ -381,6 +385,23 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             nodes::SmoothDistance(s.frames[i].distance_m, s.results[i].dl_m,
                                   s.options.uncertainty.threshold_m, s.options.smoothing,
                                   &s.smoothing_scratch[i], &s.results[i].distance_m);
+            const CalibratedFloor* floor = s.floor[i].get();
+            CameraResult& r = s.results[i];
+            r.amplitude_corrected = false;
+            if (s.options.floor.amplitude_correction_below > 0.0 && floor != nullptr &&
+                !floor->floor_amplitude.empty() && floor->model.amplitude_slope_m != 0.0f) {
+              // Smoothed a second time only when a pixel was corrected (none: the same image).
+              r.amplitude_corrected =
+                  nodes::CorrectAmplitude(s.frames[i].distance_m, s.frames[i].amplitude, r.dl_m,
+                                          s.options.uncertainty.threshold_m, floor->floor_amplitude,
+                                          floor->model.amplitude_slope_m,
+                                          s.options.floor.amplitude_correction_below,
+                                          &s.corrected_raw_m[i]) > 0;
+            }
+            if (r.amplitude_corrected) {
+              nodes::SmoothDistance(s.corrected_raw_m[i], r.dl_m, s.options.uncertainty.threshold_m,
+                                    s.options.smoothing, &s.smoothing_scratch[i], &r.corrected_m);
+            }
           });
         }
         return t;
@@ -405,9 +426,9 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
                 // thread, so runs stay deterministic.
                 const uint64_t stream = s.cycle * 16 + static_cast<uint64_t>(i);
                 const nodes::FloorOutcome outcome = nodes::ClassifyFloor(
-                    s.options.floor_method[i], r.distance_m, r.dl_m, reference, s.options.floor,
-                    s.options.ransac, s.options.slope, s.options.uncertainty, stream,
-                    &s.ransac_scratch[i], &r.classes);
+                    s.options.floor_method[i], r.amplitude_corrected ? r.corrected_m : r.distance_m,
+                    r.dl_m, reference, s.options.floor, s.options.ransac, s.options.slope,
+                    s.options.uncertainty, stream, &s.ransac_scratch[i], &r.classes);
                 r.class_count = outcome.class_count;
                 r.floor_fallback = outcome.fell_back;
                 s.floor_fit[i] = outcome.fit;
@@ -680,6 +701,9 @@ std::string Engine::MakeCalibratedFloor(int camera, const nodes::FloorModel& mod
   if (model.range_m.rows != cam.intrinsics.height || model.range_m.cols != cam.intrinsics.width) {
     return "floor model for camera " + cam.name + ": image size differs from its key";
   }
+  if (!model.log_amplitude.empty() && model.log_amplitude.size() != model.range_m.size()) {
+    return "floor model for camera " + cam.name + ": amplitude image size differs from its key";
+  }
   *out = std::make_shared<CalibratedFloor>(
       CalibratedFloor::Of(model, graph_->geometry[camera].floor_range_m));
   return "";
@@ -706,6 +730,12 @@ std::string Engine::SetFloorModel(int camera, const nodes::FloorModel& model) {
 bool Engine::has_floor_model(int camera) const {
   std::lock_guard<std::mutex> lock(mutex_);
   return camera >= 0 && camera < kCameraCount && current_floor_[camera] != nullptr;
+}
+
+float Engine::floor_amplitude_slope(int camera) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (camera < 0 || camera >= kCameraCount || current_floor_[camera] == nullptr) return 0.0f;
+  return current_floor_[camera]->model.amplitude_slope_m;
 }
 
 ProcessingOptions Engine::processing_options() const {

@@ -44,6 +44,7 @@ struct CalibratedFloor {
   cv::Mat_<float> extrapolated_range_m;  // nodes::ExtrapolatedFloorRange
   cv::Mat_<float> noise_sd_m;            // nodes::PooledFloorNoise(model), for floor.noise_sigmas
   float noise_per_dl = 0.0f;             // nodes::FloorNoisePerDl(model), where noise_sd_m is NaN
+  cv::Mat_<float> floor_amplitude;       // nodes::FloorAmplitude(model), empty without one
 
   // The reference and noise the classification of a camera with `geometry` uses under
   // `options` (floor.extrapolate_reference). Points into *this.
@@ -76,6 +77,9 @@ struct CycleSlot {
   std::array<nodes::InputFault, kCameraCount> frame_fault{};
   std::array<CameraResult, kCameraCount> results;
   std::array<nodes::SmoothingScratch, kCameraCount> smoothing_scratch;
+  // floor.amplitude_correction_below: each camera's raw reading corrected to its floor's amplitude,
+  // before smoothing into CameraResult::corrected_m.
+  std::array<cv::Mat_<float>, kCameraCount> corrected_raw_m;
   std::array<nodes::RansacScratch, kCameraCount> ransac_scratch;
   std::array<nodes::RansacFloorFit, kCameraCount> floor_fit;  // kRansac: the plane fit
   LaserScan laser;
@@ -191,6 +195,9 @@ class Engine {
   // commit). Returns why it was refused (the model does not fit the camera), or "".
   std::string SetFloorModel(int camera, const nodes::FloorModel& model);
   bool has_floor_model(int camera) const;
+  // The amplitude slope of camera `camera`'s floor model in use (nodes::FloorModel::
+  // amplitude_slope_m), 0 without one.
+  float floor_amplitude_slope(int camera) const;
   int threads() const { return settings_.threads; }
   // Names of the steps of CycleSlot::step_ns ("acquire left", ..., "merge").
   std::vector<std::string> StepNames() const;

@@ -116,6 +116,9 @@ bool FloorCalibrationWizard::Feed(const CycleSnapshot& s) {
       continue;
     }
     calibrators_[i].Add(r.distance_m, r.dl_m, s.options.uncertainty.threshold_m);
+    if (s.frames[i].amplitude.size() == r.distance_m.size()) {
+      calibrators_[i].AddAmplitude(s.frames[i].amplitude);
+    }
     r.distance_m.copyTo(last_distance_m_[i]);
     r.dl_m.copyTo(last_dl_m_[i]);
     last_counts_[i] = r.class_count;
@@ -168,6 +171,11 @@ bool FloorCalibrationWizard::pass() const {
 std::string FloorCalibrationWizard::Commit(Engine* engine, const std::string& path) {
   if (state_ != State::kReview) return "no calibration to commit";
   for (int i = 0; i < kCameraCount; ++i) {
+    // The amplitude slope is the camera's, not the floor's: the wizard has no card step, so the
+    // new model keeps the one the camera's model in use measured (0 without one).
+    if (!models_[i].log_amplitude.empty()) {
+      models_[i].amplitude_slope_m = engine->floor_amplitude_slope(i);
+    }
     const std::string problem = engine->SetFloorModel(i, models_[i]);
     if (!problem.empty()) return "camera " + config_.cameras[i].name + ": " + problem;
   }

@@ -74,8 +74,10 @@ class FloorCalibrationWizard {
   const FloorModels& models() const { return models_; }
 
   // Uses the models from the next cycle on (Engine::SetFloorModel for each camera) and, if
-  // `path` is not empty, writes them there. Returns "" or the problem (the engine refused a
-  // model, the file could not be written); the wizard goes back to kIdle only on success.
+  // `path` is not empty, writes them there. Each keeps the amplitude slope of the camera's model
+  // in use (Engine::floor_amplitude_slope; the wizard has no card step). Returns "" or the
+  // problem (the engine refused a model, the file could not be written); the wizard goes back
+  // to kIdle only on success.
   std::string Commit(Engine* engine, const std::string& path);
   // Drops the result (or stops collecting); the engine's models stay as they were.
   void Discard();

@@ -76,6 +76,11 @@ void SaveFloorModels(const FloorModels& models, const std::string& path, const s
     WriteImage(out, "sd_m", model.sd_m);
     if (!model.reliable_sd_m.empty()) WriteImage(out, "reliable_sd_m", model.reliable_sd_m);
     if (!model.reliable_dl_m.empty()) WriteImage(out, "reliable_dl_m", model.reliable_dl_m);
+    if (!model.log_amplitude.empty()) {
+      WriteImage(out, "log_amplitude", model.log_amplitude);
+      std::snprintf(line, sizeof(line), "    amplitude_slope_m: %.9g\n", model.amplitude_slope_m);
+      out << line;
+    }
   }
   out.flush();
   if (!out) throw ConfigError(path + ": write failed");
@@ -135,6 +140,11 @@ FloorModels LoadFloorModels(const std::string& path, const RobotConfig& config) 
     }
     if (m.Has("reliable_dl_m")) {
       model.reliable_dl_m = ReadImage(m, "reliable_dl_m", k.width, k.height);
+    }
+    // Optional as well: without them no amplitude correction.
+    if (m.Has("log_amplitude")) {
+      model.log_amplitude = ReadImage(m, "log_amplitude", k.width, k.height);
+      model.amplitude_slope_m = static_cast<float>(m.Double("amplitude_slope_m", 0.0, -0.5, 0.5));
     }
     m.Int("invalid_pixels", 0, 0, k.width * k.height);  // informational; recounted
     m.Finish();

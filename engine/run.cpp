@@ -258,7 +258,33 @@ hw::Scene FreeFloorOf(const hw::Scene& scene) {
   return hw::Scene(spec);
 }
 
+// The same free floor under the calibration's darker card (floor_calibration.card_reflectivity).
+hw::Scene CardOf(const hw::Scene& free_floor, double card_reflectivity) {
+  hw::SceneSpec spec = free_floor.spec();
+  std::ostringstream name;
+  name << free_floor.name() << " under a card (reflectivity " << card_reflectivity << ")";
+  spec.name = name.str();
+  spec.floor.reflectivity = card_reflectivity;
+  return hw::Scene(spec);
+}
+
 }  // namespace
+
+FloorModels CalibrateOnFloor(const RobotConfig& config,
+                             const std::shared_ptr<const hw::Scene>& free_floor, int frames,
+                             FloorCalibrationReport* report) {
+  SimulatedRobot robot = MakeSimulatedRobot(config, free_floor);
+  if (config.floor_calibration.card_reflectivity <= 0.0) {
+    return CalibrateFloor(config, {robot.cameras[0].get(), robot.cameras[1].get()}, frames, report);
+  }
+  SimulatedRobot card =
+      MakeSimulatedRobot(config, std::make_shared<const hw::Scene>(CardOf(
+                                     *free_floor, config.floor_calibration.card_reflectivity)));
+  const std::array<hw::TofCamera*, kCameraCount> card_cameras = {card.cameras[0].get(),
+                                                                 card.cameras[1].get()};
+  return CalibrateFloor(config, {robot.cameras[0].get(), robot.cameras[1].get()}, frames, report,
+                        1ull << 40, &card_cameras);
+}
 
 std::optional<FloorModels> PrepareFloorModels(const RobotConfig& config, const hw::Scene& scene,
                                               std::string* note) {
@@ -275,10 +301,8 @@ std::optional<FloorModels> PrepareFloorModels(const RobotConfig& config, const h
     return std::nullopt;
   }
   const auto free_floor = std::make_shared<const hw::Scene>(FreeFloorOf(scene));
-  SimulatedRobot robot = MakeSimulatedRobot(config, free_floor);
   FloorCalibrationReport report;
-  FloorModels models =
-      CalibrateFloor(config, {robot.cameras[0].get(), robot.cameras[1].get()}, 0, &report);
+  FloorModels models = CalibrateOnFloor(config, free_floor, 0, &report);
   *note = "calibrated on the " + free_floor->name() + ", " +
           std::to_string(config.floor_calibration.frames) + " frames";
   return models;
@@ -364,10 +388,8 @@ int CalibrateFloorCommand(const CalibrateFloorOptions& options) {
   } else {
     scene = LoadScene(options.scene_path);
   }
-  SimulatedRobot robot = MakeSimulatedRobot(config, scene);
   FloorCalibrationReport report;
-  const FloorModels models = CalibrateFloor(
-      config, {robot.cameras[0].get(), robot.cameras[1].get()}, options.frames, &report);
+  const FloorModels models = CalibrateOnFloor(config, scene, options.frames, &report);
   SaveFloorModels(models, options.out_path,
                   "made by tofguard calibrate-floor from " + config.source + " on scene " +
                       scene->name() + ", " + std::to_string(models[0].frames) + " frames");

@@ -13,6 +13,7 @@
 
 #include "engine/config.h"
 #include "engine/engine.h"
+#include "engine/floor_calibration_job.h"
 #include "engine/scoring.h"
 #include "hw/scene.h"
 
@@ -57,6 +58,13 @@ SimulatedRobot MakeSimulatedRobot(const RobotConfig& config,
 // chosen on the command line (if any) and the --set overrides. Throws ConfigError.
 RobotConfig LoadCommandConfig(const std::string& config_path, const std::string& preset,
                               const std::vector<std::string>& overrides);
+
+// Calibrates both simulated cameras of `config` on `free_floor` (CalibrateFloor, frames as
+// there), and, with floor_calibration.card_reflectivity > 0, on the same floor under that card
+// for the amplitude slope.
+FloorModels CalibrateOnFloor(const RobotConfig& config,
+                             const std::shared_ptr<const hw::Scene>& free_floor, int frames,
+                             FloorCalibrationReport* report);
 
 // The floor models the engine needs for `config`: loaded from floor_calibration.file when set
 // (and checked against the cameras), else, if a camera's floor method is "calibrated",

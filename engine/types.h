@@ -71,7 +71,13 @@ inline constexpr int kPixelClassCount = 5;
 struct CameraResult {
   int sensor_id = -1;
   uint64_t cycle = 0;
-  cv::Mat_<float> distance_m;       // smoothed distance the classification used
+  cv::Mat_<float> distance_m;  // smoothed distance, projected (and classified, see below)
+  // With floor.amplitude_correction_below and a floor model that has an amplitude slope: the
+  // smoothed distance corrected to the floor's calibrated amplitude (nodes::CorrectAmplitude),
+  // which the classification compared instead of distance_m; amplitude_corrected says whether it
+  // was.
+  cv::Mat_<float> corrected_m;
+  bool amplitude_corrected = false;
   cv::Mat_<float> dl_m;             // range uncertainty per pixel (eq. 4.2)
   cv::Mat_<uint8_t> classes;        // PixelClass per pixel
   std::vector<float> beam_range_m;  // nearest ToF obstacle per laser beam, +inf = none

@@ -82,6 +82,8 @@ void ProcessingWidgets(const engine::ProcessingOptions* preset, engine::Processi
          nodes::FloorOptions::kMaxFrameOffset, "%.3f m");
   Marked("floor.extrapolate_reference", preset, o,
          [&] { ImGui::Checkbox("extrapolated reference", &o->floor.extrapolate_reference); });
+  slider("floor.amplitude_correction_below", "amplitude corr. below",
+         &o->floor.amplitude_correction_below, 0.0, 1.0, "%.2f");
   slider("floor.ransac.inlier_distance_m", "RANSAC band", &o->ransac.inlier_distance_m, 0.002, 0.05,
          "%.3f m");
   Marked("floor.ransac.max_iterations", preset, o,

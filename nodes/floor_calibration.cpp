@@ -99,7 +99,23 @@ FloorCalibrator::FloorCalibrator(const FloorModelKey& key)
       reliable_sum_(key.height, key.width, 0.0),
       reliable_sum_sq_(key.height, key.width, 0.0),
       reliable_dl_sum_(key.height, key.width, 0.0),
-      reliable_count_(key.height, key.width, 0) {}
+      reliable_count_(key.height, key.width, 0),
+      log_amplitude_sum_(key.height, key.width, 0.0),
+      amplitude_count_(key.height, key.width, 0) {}
+
+void FloorCalibrator::AddAmplitude(const cv::Mat_<float>& amplitude) {
+  CV_Assert(amplitude.rows == key_.height && amplitude.cols == key_.width &&
+            amplitude_frames_ == frames_ - 1);
+  for (int v = 0; v < amplitude.rows; ++v) {
+    const float* a = amplitude[v];
+    for (int u = 0; u < amplitude.cols; ++u) {
+      if (!(a[u] > 0.0f) || !std::isfinite(a[u])) continue;
+      log_amplitude_sum_(v, u) += std::log(static_cast<double>(a[u]));
+      ++amplitude_count_(v, u);
+    }
+  }
+  ++amplitude_frames_;
+}
 
 void FloorCalibrator::Add(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
                           double dl_threshold_m) {
@@ -185,6 +201,17 @@ FloorModel FloorCalibrator::Finish(double min_valid_share) const {
         const double var = std::max(0.0, reliable_sum_sq_(v, u) / n - mean * mean);
         m.reliable_sd_m(v, u) = static_cast<float>(std::sqrt(var));
         m.reliable_dl_m(v, u) = static_cast<float>(reliable_dl_sum_(v, u) / n);
+      }
+    }
+  }
+  if (frames_ > 0 && amplitude_frames_ > 0) {
+    CV_Assert(amplitude_frames_ == frames_);
+    m.log_amplitude.create(key_.height, key_.width);
+    for (int v = 0; v < key_.height; ++v) {
+      for (int u = 0; u < key_.width; ++u) {
+        const int n = amplitude_count_(v, u);
+        m.log_amplitude(v, u) =
+            n < needed ? kNaN : static_cast<float>(log_amplitude_sum_(v, u) / n);
       }
     }
   }

@@ -53,6 +53,14 @@ struct FloorModel {
   // The mean dL of those reliable readings, NaN where reliable_sd_m is, empty when it is: with
   // reliable_sd_m it gives the noise per metre of dL (FloorNoisePerDl).
   cv::Mat_<float> reliable_dl_m;
+  // The mean natural log of the raw amplitude per pixel over the frames with a return (the
+  // floor's brightness where it was calibrated), NaN where fewer than min_valid_share of them
+  // had one; empty when the frames came without amplitude (and in older model files).
+  cv::Mat_<float> log_amplitude;
+  // The camera's range change per e-fold of amplitude, metres (negative: a darker surface reads
+  // short), measured on the same floor under a darker card (EstimateAmplitudeSlope,
+  // nodes/amplitude_correction.h); 0 when not measured: no amplitude correction.
+  float amplitude_slope_m = 0.0f;
 
   int InvalidPixels() const;
 };
@@ -69,6 +77,9 @@ class FloorCalibrator {
   // The same, and a reading with dl_m <= dl_threshold_m also counts toward reliable_sd_m. Either
   // every frame comes with dL or none does (CV_Assert on the sizes, throws cv::Exception).
   void Add(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m, double dl_threshold_m);
+  // The same frame's raw amplitude, toward log_amplitude: after its Add, for every frame or for
+  // none (CV_Assert on the size and the count, throws cv::Exception).
+  void AddAmplitude(const cv::Mat_<float>& amplitude);
   int frames() const { return frames_; }
 
   // The model: a pixel with a finite reading in at least min_valid_share of the frames gets
@@ -85,6 +96,9 @@ class FloorCalibrator {
   cv::Mat_<float> first_frame_;  // the reference of each frame's common offset
   cv::Mat_<double> reliable_sum_, reliable_sum_sq_, reliable_dl_sum_;
   cv::Mat_<int> reliable_count_;
+  int amplitude_frames_ = 0;
+  cv::Mat_<double> log_amplitude_sum_;
+  cv::Mat_<int> amplitude_count_;
 };
 
 // The expected floor distance per pixel for the calibrated floor test: the model's mean

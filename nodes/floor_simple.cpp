@@ -57,6 +57,11 @@ std::string FloorOptions::Validate() const {
     s << "floor.noise_sigmas must be in [0, " << kMaxNoiseSigmas << "], got " << noise_sigmas;
     return s.str();
   }
+  if (!(amplitude_correction_below >= 0.0 && amplitude_correction_below <= 1.0)) {
+    std::ostringstream s;
+    s << "floor.amplitude_correction_below must be in [0, 1], got " << amplitude_correction_below;
+    return s.str();
+  }
   return "";
 }
 

@@ -49,6 +49,15 @@ struct FloorOptions {
   // FloorNoisePerDl) instead of the mean of the raw readings. The caller (the engine) picks the
   // reference and the noise this says; the tests here use what they are given.
   bool extrapolate_reference = false;
+  // Compare readings corrected for the amplitude-dependent error (beyond the thesis; 0 = off, as
+  // read): where the floor model carries an amplitude slope (a calibration with the card,
+  // nodes/amplitude_correction.h), a reliable pixel whose amplitude is below this share of its
+  // floor's calibrated amplitude is corrected for the error beyond that share (CorrectAmplitude),
+  // then smoothed, and the classification compares that. A dark mat on the calibrated floor
+  // reads short by the error's change with amplitude, and without this looks like an obstacle
+  // (thesis Table 4.7). The projection keeps the readings as read. The caller (the engine) does
+  // it. In [0, 1].
+  double amplitude_correction_below = 0.0;
 
   static constexpr double kMinThreshold = 0.005;
   static constexpr double kMaxThreshold = 0.5;

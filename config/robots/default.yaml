@@ -75,6 +75,7 @@ simulation:                  # physics of the simulated cameras (hw/sim_options.
 floor_calibration:
   file: ""                   # a model from tofguard calibrate-floor; "": calibrate on the
                              # simulated scene's free floor before the run
+  card_reflectivity: 0.15    # then again under a darker card: the amplitude slope
 
 processing:                  # smoothing, uncertainty, floor tests and thresholds: the preset
   projection: {max_height_m: 0.6}

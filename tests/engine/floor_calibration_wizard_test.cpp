@@ -103,6 +103,24 @@ TEST_F(FloorCalibrationWizardTest, CommitSetsTheEnginesModelsAndWritesTheFile) {
   std::filesystem::remove(path);
 }
 
+// The wizard has no card step: a new model keeps the amplitude slope of the camera's model in
+// use (the camera's, not the floor's), with the new floor's own amplitude.
+TEST_F(FloorCalibrationWizardTest, ANewModelKeepsTheCamerasAmplitudeSlope) {
+  wizard_.Start(2);
+  while (wizard_.state() != State::kReview) Cycle();
+  EXPECT_FALSE(wizard_.models()[0].log_amplitude.empty());
+  ASSERT_EQ(wizard_.Commit(&engine_, ""), "");
+  EXPECT_EQ(engine_.floor_amplitude_slope(0), 0.0f) << "none measured yet";
+  nodes::FloorModel measured = wizard_.models()[0];
+  measured.amplitude_slope_m = -0.021f;
+  ASSERT_EQ(engine_.SetFloorModel(0, measured), "");
+  wizard_.Start(2);
+  while (wizard_.state() != State::kReview) Cycle();
+  ASSERT_EQ(wizard_.Commit(&engine_, ""), "");
+  EXPECT_EQ(engine_.floor_amplitude_slope(0), -0.021f);
+  EXPECT_EQ(engine_.floor_amplitude_slope(1), 0.0f);
+}
+
 TEST_F(FloorCalibrationWizardTest, DiscardLeavesTheEnginesModelsAlone) {
   wizard_.Start(2);
   while (wizard_.state() != State::kReview) Cycle();

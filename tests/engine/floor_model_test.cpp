@@ -72,6 +72,25 @@ TEST(FloorModelFileTest, SavedModelsLoadBackForTheSameCameras) {
   std::filesystem::remove(path);
 }
 
+TEST(FloorModelFileTest, TheAmplitudeCalibrationLoadsBack) {
+  const RobotConfig config = LoadRobotConfig("");
+  FloorModels models = CalibrateOnFloor(config, FlatFloor(), 0, nullptr);
+  const std::string path = TempPath("amplitude.yaml");
+  SaveFloorModels(models, path, "test");
+  const FloorModels back = LoadFloorModels(path, config);
+  for (int i = 0; i < kCameraCount; ++i) {
+    EXPECT_NE(models[i].amplitude_slope_m, 0.0f);
+    EXPECT_NEAR(back[i].amplitude_slope_m, models[i].amplitude_slope_m, 1e-8);
+    ASSERT_EQ(back[i].log_amplitude.size(), models[i].log_amplitude.size());
+    for (int v = 0; v < back[i].log_amplitude.rows; ++v) {
+      for (int u = 0; u < back[i].log_amplitude.cols; ++u) {
+        EXPECT_NEAR(back[i].log_amplitude(v, u), models[i].log_amplitude(v, u), 1e-5);
+      }
+    }
+  }
+  std::filesystem::remove(path);
+}
+
 // A model file written before the reliable readings' noise was kept still loads: without it
 // the noise-aware window falls back to the relative one (PooledFloorNoise is empty).
 TEST(FloorModelFileTest, AModelWithoutTheReliableNoiseLoadsWithoutIt) {
@@ -170,6 +189,35 @@ TEST(FloorCalibrationJobTest, CalibratedFloorErrorIsBelowTheUncalibrated) {
   }
 }
 
+// The floor once more under a darker card measures the simulated camera's amplitude term (its
+// range change per e-fold of amplitude) to within the frames' common jitter, and finds none
+// where the simulator has none.
+TEST(FloorCalibrationJobTest, TheCardMeasuresTheCamerasRangeChangePerEFoldOfAmplitude) {
+  const RobotConfig config = LoadRobotConfig("");
+  FloorCalibrationReport report;
+  const FloorModels models = CalibrateOnFloor(config, FlatFloor(), 0, &report);
+  const double truth = config.simulation.amplitude_bias_m;
+  ASSERT_LT(truth, 0.0);
+  for (int i = 0; i < kCameraCount; ++i) {
+    EXPECT_TRUE(report.cameras[i].card);
+    EXPECT_GT(report.cameras[i].amplitude.pixels, 1000);
+    EXPECT_NEAR(models[i].amplitude_slope_m, truth, 0.25 * -truth) << config.cameras[i].name;
+  }
+  EXPECT_THAT(FormatFloorCalibrationReport(report), HasSubstr("per e-fold of amplitude"));
+  const FloorModels none = CalibrateOnFloor(LoadRobotConfig("", {"simulation.amplitude_bias_m=0"}),
+                                            FlatFloor(), 0, nullptr);
+  for (int i = 0; i < kCameraCount; ++i) {
+    EXPECT_LT(std::abs(none[i].amplitude_slope_m), 0.25 * -truth) << config.cameras[i].name;
+  }
+  const FloorModels no_card = CalibrateOnFloor(
+      LoadRobotConfig("", {"floor_calibration.card_reflectivity=0"}), FlatFloor(), 0, &report);
+  for (int i = 0; i < kCameraCount; ++i) {
+    EXPECT_EQ(no_card[i].amplitude_slope_m, 0.0f);
+    EXPECT_FALSE(no_card[i].log_amplitude.empty());
+    EXPECT_FALSE(report.cameras[i].card);
+  }
+}
+
 // Counts obstacle pixels over a run.
 struct ObstaclePixels : ScanSink {
   void Consume(const CycleSlot& slot) override {
@@ -211,28 +259,52 @@ TEST(CalibratedFloorTest, TheOptionPicksTheExtrapolatedReferenceAndTheNoiseFromD
   EXPECT_GT(shorter, differ / 2);
 }
 
+// The obstacle pixels of both cameras over 20 cycles of `scene` under the slope preset with
+// one override, the floor models calibrated on its free floor.
+int64_t SlopeObstaclePixels(const std::shared_ptr<const hw::Scene>& scene,
+                            const std::string& override) {
+  const RobotConfig config = LoadCommandConfig("", "slope", {override});
+  SimulatedRobot robot = MakeSimulatedRobot(config, scene);
+  std::string note;
+  const auto models = PrepareFloorModels(config, *scene, &note);
+  EXPECT_TRUE(models.has_value()) << note;
+  Engine engine(config, robot.sensors(), RunSettings{2, false}, &*models);
+  ObstaclePixels sink;
+  engine.AddSink(&sink);
+  engine.Run(20);
+  return sink.count;
+}
+
 // A floor brighter than the one calibrated makes the far corners' readings reliable, and
 // compared with the mean of their raw calibration readings they looked like obstacles.
 TEST(CalibratedFloorTest, OnABrighterCoveringTheFarCornersStayFloorWithTheExtrapolatedReference) {
   const auto scene =
       LoadScene(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/floor_covering.yaml");
   const auto obstacles = [&](const char* extrapolate) {
-    const RobotConfig config =
-        LoadCommandConfig("", "slope", {std::string("floor.extrapolate_reference=") + extrapolate});
-    SimulatedRobot robot = MakeSimulatedRobot(config, scene);
-    std::string note;
-    const auto models = PrepareFloorModels(config, *scene, &note);
-    EXPECT_TRUE(models.has_value()) << note;
-    Engine engine(config, robot.sensors(), RunSettings{2, false}, &*models);
-    ObstaclePixels sink;
-    engine.AddSink(&sink);
-    engine.Run(20);
-    return sink.count;
+    return SlopeObstaclePixels(scene, std::string("floor.extrapolate_reference=") + extrapolate);
   };
   const int64_t mean_reading = obstacles("false");
   const int64_t extrapolated = obstacles("true");
   EXPECT_GT(mean_reading, 40) << "20 cycles x 2 cameras";
   EXPECT_LT(extrapolated, mean_reading / 4);
+}
+
+// A mat a third as bright as the floor it lies on reads short by the amplitude term, which the
+// floor model of the bare floor does not hold: an obstacle, unless the reading is corrected.
+TEST(AmplitudeCorrectionTest, ADarkMatOnTheCalibratedFloorIsFloorWithTheCorrection) {
+  const std::string path = TempPath("dark_mat.yaml");
+  std::ofstream(path) << "name: dark_mat\nfloor: {reflectivity: 0.5}\nboxes:\n"
+                         "  - {name: mat, x_m: 0.55, y_m: 0.15, size_x_m: 0.30, size_y_m: 0.25, "
+                         "height_m: 0.003, reflectivity: 0.15}\n";
+  const auto scene = LoadScene(path);
+  std::filesystem::remove(path);
+  const auto obstacles = [&](const char* below) {
+    return SlopeObstaclePixels(scene, std::string("floor.amplitude_correction_below=") + below);
+  };
+  const int64_t as_read = obstacles("0");
+  const int64_t corrected = obstacles("0.6");
+  EXPECT_GT(as_read, 400) << "20 cycles x 2 cameras";
+  EXPECT_LT(corrected, as_read / 10);
 }
 
 TEST(FloorCalibrationEngineTest, TheMethodSwitchesBetweenCyclesAndNeedsAModel) {

@@ -1,0 +1,86 @@
+#include "nodes/amplitude_correction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace tofguard::nodes {
+
+AmplitudeSlopeEstimate EstimateAmplitudeSlope(const FloorModel& floor, const FloorModel& card) {
+  AmplitudeSlopeEstimate out;
+  const cv::Size size = floor.range_m.size();
+  if (floor.log_amplitude.empty() || card.log_amplitude.empty() || floor.reliable_sd_m.empty() ||
+      card.reliable_sd_m.empty() || card.range_m.size() != size) {
+    return out;
+  }
+  std::vector<float> slopes;
+  std::vector<float> log_ratios;
+  for (int v = 0; v < size.height; ++v) {
+    for (int u = 0; u < size.width; ++u) {
+      const float ratio = floor.log_amplitude(v, u) - card.log_amplitude(v, u);
+      if (!std::isfinite(ratio) || !std::isfinite(floor.reliable_sd_m(v, u)) ||
+          !std::isfinite(card.reliable_sd_m(v, u)) || std::abs(ratio) < kMinLogRatio) {
+        continue;
+      }
+      const float change = card.range_m(v, u) - floor.range_m(v, u);
+      if (!std::isfinite(change)) continue;
+      slopes.push_back(change / ratio);
+      log_ratios.push_back(ratio);
+    }
+  }
+  out.pixels = static_cast<int>(slopes.size());
+  if (out.pixels == 0 || out.pixels < kMinSlopeShare * size.area()) return out;
+  const auto median = [](std::vector<float>& x) {
+    const auto mid = x.begin() + x.size() / 2;
+    std::nth_element(x.begin(), mid, x.end());
+    return *mid;
+  };
+  out.slope_m = median(slopes);
+  out.log_ratio = median(log_ratios);
+  return out;
+}
+
+cv::Mat_<float> FloorAmplitude(const FloorModel& model) {
+  cv::Mat_<float> out(model.log_amplitude.size());
+  for (int v = 0; v < out.rows; ++v) {
+    for (int u = 0; u < out.cols; ++u) out(v, u) = std::exp(model.log_amplitude(v, u));
+  }
+  return out;
+}
+
+int CorrectAmplitude(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& amplitude,
+                     const cv::Mat_<float>& dl_m, double dl_threshold_m,
+                     const cv::Mat_<float>& floor_amplitude, float slope_m, double below,
+                     cv::Mat_<float>* out) {
+  CV_Assert(amplitude.size() == distance_m.size() && dl_m.size() == distance_m.size() &&
+            floor_amplitude.size() == distance_m.size());
+  CV_Assert(below > 0.0 && below <= 1.0);
+  CV_Assert(out->data != distance_m.data && out->data != amplitude.data);
+  out->create(distance_m.size());
+  const float threshold = static_cast<float>(dl_threshold_m);
+  const float share = static_cast<float>(below);
+  const float start = -std::log(share);
+  int corrected = 0;
+  for (int v = 0; v < distance_m.rows; ++v) {
+    const float* d = distance_m[v];
+    const float* a = amplitude[v];
+    const float* dl = dl_m[v];
+    const float* floor = floor_amplitude[v];
+    float* o = (*out)[v];
+    for (int u = 0; u < distance_m.cols; ++u) {
+      o[u] = d[u];
+      // Darker than the margin (false for a NaN floor amplitude or a NaN reading's comparisons),
+      // with a reading, reliable, with a positive amplitude.
+      if (!(a[u] < share * floor[u]) || !(a[u] > 0.0f) || !(dl[u] <= threshold) ||
+          !std::isfinite(d[u])) {
+        continue;
+      }
+      const float ratio = std::min(std::log(floor[u] / a[u]), kMaxLogRatio);
+      o[u] = d[u] - slope_m * (ratio - start);
+      ++corrected;
+    }
+  }
+  return corrected;
+}
+
+}  // namespace tofguard::nodes

@@ -1,0 +1,66 @@
+// The amplitude-dependent range error (thesis 3.1.3.2 and Table 4.7: a floor calibrated on one
+// covering reads wrong on another). A PMD pixel's range error depends on how much light it
+// receives: a darker surface reads shorter than a brighter one at the same distance. The floor
+// calibration takes out the error at the floor's own amplitude, pixel by pixel; a dark mat on
+// that floor still reads short, by the error's change between the two amplitudes, and looks
+// like an obstacle. Measured as one number per camera, the range change per e-fold of amplitude
+// (the log of the amplitude, as the error grows with the amplitude's ratio, not its difference),
+// from the same floor calibrated a second time under a darker card, it lets each reading be
+// brought to what it would read at the floor's calibrated amplitude at that pixel.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "nodes/floor_calibration.h"
+
+namespace tofguard::nodes {
+
+struct AmplitudeSlopeEstimate {
+  float slope_m = 0.0f;    // range change per e-fold of amplitude, 0 when not estimated
+  int pixels = 0;          // pixels it was estimated from
+  float log_ratio = 0.0f;  // their median ln(A_floor / A_card)
+};
+
+// A pixel takes part when both models have its log_amplitude and a reliable_sd_m (reliable in at
+// least half of each calibration's frames) and the card changed its amplitude by at least
+// kMinLogRatio (either way).
+inline constexpr float kMinLogRatio = 0.2f;
+// At least this share of the image's pixels must take part, or the slope is 0 (not estimated).
+inline constexpr double kMinSlopeShare = 0.1;
+
+// The slope from two calibrations of one camera on the same floor, `floor` on the bare floor and
+// `card` under the card (same key): the median over the pixels of (d_card - d_floor) /
+// (ln A_floor - ln A_card). The median, because the card's far pixels are dim and noisy. Both
+// calibrations carry their frames' common offset (the frame jitter averaged over the frames:
+// 2 mm for 15 frames of 8 mm sd), which the uniform card cannot tell from the slope: it is the
+// estimate's main error (about 10 % for a card a third as bright as the floor).
+AmplitudeSlopeEstimate EstimateAmplitudeSlope(const FloorModel& floor, const FloorModel& card);
+
+// The floor's calibrated amplitude per pixel, exp(log_amplitude) (NaN where that is NaN), what
+// CorrectAmplitude compares with.
+cv::Mat_<float> FloorAmplitude(const FloorModel& model);
+
+// A reading corrected toward what it would read at the floor's calibrated amplitude A_floor
+// (FloorAmplitude) at its pixel, for the part of its darkening beyond `below` (in (0, 1],
+// CV_Assert) of that amplitude:
+//   r = min(ln(A_floor / A), kMaxLogRatio),  r0 = ln(1 / below),
+//   d' = d - slope * (r - r0)  where r > r0,  d' = d elsewhere
+// (a dark pixel, slope < 0, is moved farther). Only darker pixels, and only beyond the margin:
+// a semi-transparent or transparent object returns less light than the floor behind it and
+// reads short (the cup: 0.67-0.80 of the floor's amplitude, docs/evaluation.md), and that short
+// lean is what shows it; the correction is for a surface far darker than the floor, a dark mat.
+// A brighter pixel is left as read: it reads long, toward the floor, only where it is brighter
+// than its own floor (an object, or floor lit by a wall's multipath), and pulling it nearer
+// would make obstacles of that lit floor. A pixel without a finite reading, a reliable dL
+// (<= dl_threshold_m: an unreliable pixel's amplitude is mostly noise, and it keeps its raw
+// reading), a positive amplitude or a calibrated amplitude keeps its reading. The clamp bounds
+// the correction where the linear model is extrapolated far beyond the card's ratio. Returns
+// the number of pixels corrected (0: *out is distance_m). *out is created only if its size
+// differs; it must not be an input.
+inline constexpr float kMaxLogRatio = 3.0f;
+int CorrectAmplitude(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& amplitude,
+                     const cv::Mat_<float>& dl_m, double dl_threshold_m,
+                     const cv::Mat_<float>& floor_amplitude, float slope_m, double below,
+                     cv::Mat_<float>* out);
+
+}  // namespace tofguard::nodes
