@@ -137,6 +137,13 @@ ProcessingOptions ReadProcessing(YamlMap m) {
     p.floor.extrapolate_reference = f.Bool("extrapolate_reference", p.floor.extrapolate_reference);
     p.floor.amplitude_correction_below =
         f.Double("amplitude_correction_below", p.floor.amplitude_correction_below, 0.0, 1.0);
+    p.floor.amplitude_correction_above =
+        f.Double("amplitude_correction_above", p.floor.amplitude_correction_above, 0.0,
+                 nodes::FloorOptions::kMaxAmplitudeAbove);
+    if (p.floor.amplitude_correction_above > 0.0 && p.floor.amplitude_correction_above < 1.0) {
+      f.Fail("amplitude_correction_above", "expected 0 (off) or a factor of at least 1, got " +
+                                               std::to_string(p.floor.amplitude_correction_above));
+    }
     {
       using R = nodes::RansacFloorOptions;
       R& r = p.ransac;
@@ -557,6 +564,7 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   Pair(out, "frame_offset_max_m", p.floor.frame_offset_max_m);
   Pair(out, "extrapolate_reference", p.floor.extrapolate_reference);
   Pair(out, "amplitude_correction_below", p.floor.amplitude_correction_below);
+  Pair(out, "amplitude_correction_above", p.floor.amplitude_correction_above);
   {
     const nodes::RansacFloorOptions& r = p.ransac;
     out << YAML::Key << "ransac" << YAML::Value << YAML::Flow << YAML::BeginMap;

@@ -76,7 +76,7 @@ struct FloorCalibrationConfig {
   // Simulation: after the bare floor, the same floor under a darker card of this reflectivity
   // (a sheet covering the view; the floor's is 0.5), as many frames, from which each camera's
   // range change per e-fold of amplitude is measured (nodes/amplitude_correction.h) for
-  // floor.amplitude_correction_below. 0 = no card: the models carry no amplitude slope.
+  // floor.amplitude_correction_below / _above. 0 = no card: the models carry no amplitude slope.
   double card_reflectivity = 0.15;
 };
 

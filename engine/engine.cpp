@@ -388,15 +388,17 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             const CalibratedFloor* floor = s.floor[i].get();
             CameraResult& r = s.results[i];
             r.amplitude_corrected = false;
-            if (s.options.floor.amplitude_correction_below > 0.0 && floor != nullptr &&
-                !floor->floor_amplitude.empty() && floor->model.amplitude_slope_m != 0.0f) {
+            const nodes::FloorOptions& fo = s.options.floor;
+            if ((fo.amplitude_correction_below > 0.0 || fo.amplitude_correction_above > 0.0) &&
+                floor != nullptr && !floor->floor_amplitude.empty() &&
+                floor->model.amplitude_slope_m != 0.0f) {
               // Smoothed a second time only when a pixel was corrected (none: the same image).
               r.amplitude_corrected =
                   nodes::CorrectAmplitude(s.frames[i].distance_m, s.frames[i].amplitude, r.dl_m,
                                           s.options.uncertainty.threshold_m, floor->floor_amplitude,
                                           floor->model.amplitude_slope_m,
-                                          s.options.floor.amplitude_correction_below,
-                                          &s.corrected_raw_m[i]) > 0;
+                                          fo.amplitude_correction_below,
+                                          fo.amplitude_correction_above, &s.corrected_raw_m[i]) > 0;
             }
             if (r.amplitude_corrected) {
               nodes::SmoothDistance(s.corrected_raw_m[i], r.dl_m, s.options.uncertainty.threshold_m,

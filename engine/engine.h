@@ -77,7 +77,7 @@ struct CycleSlot {
   std::array<nodes::InputFault, kCameraCount> frame_fault{};
   std::array<CameraResult, kCameraCount> results;
   std::array<nodes::SmoothingScratch, kCameraCount> smoothing_scratch;
-  // floor.amplitude_correction_below: each camera's raw reading corrected to its floor's amplitude,
+  // floor.amplitude_correction_below / _above: each camera's raw reading corrected to its floor's amplitude,
   // before smoothing into CameraResult::corrected_m.
   std::array<cv::Mat_<float>, kCameraCount> corrected_raw_m;
   std::array<nodes::RansacScratch, kCameraCount> ransac_scratch;

@@ -84,6 +84,8 @@ void ProcessingWidgets(const engine::ProcessingOptions* preset, engine::Processi
          [&] { ImGui::Checkbox("extrapolated reference", &o->floor.extrapolate_reference); });
   slider("floor.amplitude_correction_below", "amplitude corr. below",
          &o->floor.amplitude_correction_below, 0.0, 1.0, "%.2f");
+  slider("floor.amplitude_correction_above", "amplitude corr. above",
+         &o->floor.amplitude_correction_above, 0.0, 10.0, "%.1f");
   slider("floor.ransac.inlier_distance_m", "RANSAC band", &o->ransac.inlier_distance_m, 0.002, 0.05,
          "%.3f m");
   Marked("floor.ransac.max_iterations", preset, o,

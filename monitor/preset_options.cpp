@@ -42,6 +42,7 @@ const std::vector<LiveOption>& Options() {
       TOFGUARD_LIVE_OPTION("floor.frame_offset_max_m", floor.frame_offset_max_m),
       TOFGUARD_LIVE_OPTION("floor.extrapolate_reference", floor.extrapolate_reference),
       TOFGUARD_LIVE_OPTION("floor.amplitude_correction_below", floor.amplitude_correction_below),
+      TOFGUARD_LIVE_OPTION("floor.amplitude_correction_above", floor.amplitude_correction_above),
       TOFGUARD_LIVE_OPTION("floor.ransac.inlier_distance_m", ransac.inlier_distance_m),
       TOFGUARD_LIVE_OPTION("floor.ransac.max_iterations", ransac.max_iterations),
       TOFGUARD_LIVE_OPTION("projection.max_height_m", projection.max_height_m),

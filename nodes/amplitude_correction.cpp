@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include "engine/types.h"
+
 namespace tofguard::nodes {
 
 AmplitudeSlopeEstimate EstimateAmplitudeSlope(const FloorModel& floor, const FloorModel& card) {
@@ -51,15 +53,18 @@ cv::Mat_<float> FloorAmplitude(const FloorModel& model) {
 int CorrectAmplitude(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& amplitude,
                      const cv::Mat_<float>& dl_m, double dl_threshold_m,
                      const cv::Mat_<float>& floor_amplitude, float slope_m, double below,
-                     cv::Mat_<float>* out) {
+                     double above, cv::Mat_<float>* out) {
   CV_Assert(amplitude.size() == distance_m.size() && dl_m.size() == distance_m.size() &&
             floor_amplitude.size() == distance_m.size());
-  CV_Assert(below > 0.0 && below <= 1.0);
+  CV_Assert(below >= 0.0 && below <= 1.0 && (above == 0.0 || above >= 1.0));
   CV_Assert(out->data != distance_m.data && out->data != amplitude.data);
   out->create(distance_m.size());
   const float threshold = static_cast<float>(dl_threshold_m);
-  const float share = static_cast<float>(below);
-  const float start = -std::log(share);
+  // A share of 0 corrects no darker pixel, a factor of +inf no brighter one.
+  const float dark = static_cast<float>(below);
+  const float bright = above > 0.0 ? static_cast<float>(above) : kInf;
+  const float dark_start = below > 0.0 ? -std::log(dark) : 0.0f;
+  const float bright_start = above > 0.0 ? std::log(bright) : 0.0f;
   int corrected = 0;
   for (int v = 0; v < distance_m.rows; ++v) {
     const float* d = distance_m[v];
@@ -69,14 +74,17 @@ int CorrectAmplitude(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& a
     float* o = (*out)[v];
     for (int u = 0; u < distance_m.cols; ++u) {
       o[u] = d[u];
-      // Darker than the margin (false for a NaN floor amplitude or a NaN reading's comparisons),
-      // with a reading, reliable, with a positive amplitude.
-      if (!(a[u] < share * floor[u]) || !(a[u] > 0.0f) || !(dl[u] <= threshold) ||
-          !std::isfinite(d[u])) {
+      // Beyond a margin (false for a NaN floor amplitude), with a reading, reliable, with a
+      // positive amplitude.
+      const bool darker = a[u] < dark * floor[u];
+      const bool brighter = a[u] > bright * floor[u];
+      if (!(darker || brighter) || !(a[u] > 0.0f) || !(dl[u] <= threshold) ||
+          !std::isfinite(d[u]) || !std::isfinite(a[u])) {
         continue;
       }
-      const float ratio = std::min(std::log(floor[u] / a[u]), kMaxLogRatio);
-      o[u] = d[u] - slope_m * (ratio - start);
+      // ln(A_floor / A), positive for a darker pixel.
+      const float ratio = std::clamp(std::log(floor[u] / a[u]), -kMaxLogRatio, kMaxLogRatio);
+      o[u] = d[u] - slope_m * (darker ? ratio - dark_start : ratio + bright_start);
       ++corrected;
     }
   }

@@ -41,18 +41,20 @@ AmplitudeSlopeEstimate EstimateAmplitudeSlope(const FloorModel& floor, const Flo
 cv::Mat_<float> FloorAmplitude(const FloorModel& model);
 
 // A reading corrected toward what it would read at the floor's calibrated amplitude A_floor
-// (FloorAmplitude) at its pixel, for the part of its darkening beyond `below` (in (0, 1],
-// CV_Assert) of that amplitude:
-//   r = min(ln(A_floor / A), kMaxLogRatio),  r0 = ln(1 / below),
-//   d' = d - slope * (r - r0)  where r > r0,  d' = d elsewhere
-// (a dark pixel, slope < 0, is moved farther). Only darker pixels, and only beyond the margin:
-// a semi-transparent or transparent object returns less light than the floor behind it and
-// reads short (the cup: 0.67-0.80 of the floor's amplitude, docs/evaluation.md), and that short
-// lean is what shows it; the correction is for a surface far darker than the floor, a dark mat.
-// A brighter pixel is left as read: it reads long, toward the floor, only where it is brighter
-// than its own floor (an object, or floor lit by a wall's multipath), and pulling it nearer
-// would make obstacles of that lit floor. A pixel without a finite reading, a reliable dL
-// (<= dl_threshold_m: an unreliable pixel's amplitude is mostly noise, and it keeps its raw
+// (FloorAmplitude) at its pixel, for the part of its darkening beyond `below` (in [0, 1]; 0 =
+// none) or its brightening beyond `above` (0 = none, else >= 1) of that amplitude
+// (CV_Assert):
+//   r = clamp(ln(A_floor / A), +-kMaxLogRatio)
+//   d' = d - slope * (r - ln(1 / below))  where A < below * A_floor  (darker: moved farther)
+//   d' = d - slope * (r + ln(above))      where A > above * A_floor  (brighter: moved nearer)
+//   d' = d elsewhere.
+// Only beyond the margins: a semi-transparent or transparent object returns less light than
+// the floor behind it and reads short (the cup: 0.67-0.80 of the floor's amplitude,
+// docs/evaluation.md), and that short lean is what shows it; the floor in front of bright
+// walls returns more than calibrated (their multipath and scattered light) and, pulled nearer,
+// would read as obstacles. Far darker than the floor is a dark mat, far brighter a white object,
+// whose reading the error moved toward the floor. A pixel without a finite reading, a reliable
+// dL (<= dl_threshold_m: an unreliable pixel's amplitude is mostly noise, and it keeps its raw
 // reading), a positive amplitude or a calibrated amplitude keeps its reading. The clamp bounds
 // the correction where the linear model is extrapolated far beyond the card's ratio. Returns
 // the number of pixels corrected (0: *out is distance_m). *out is created only if its size
@@ -61,6 +63,6 @@ inline constexpr float kMaxLogRatio = 3.0f;
 int CorrectAmplitude(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& amplitude,
                      const cv::Mat_<float>& dl_m, double dl_threshold_m,
                      const cv::Mat_<float>& floor_amplitude, float slope_m, double below,
-                     cv::Mat_<float>* out);
+                     double above, cv::Mat_<float>* out);
 
 }  // namespace tofguard::nodes

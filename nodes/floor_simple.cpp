@@ -62,6 +62,13 @@ std::string FloorOptions::Validate() const {
     s << "floor.amplitude_correction_below must be in [0, 1], got " << amplitude_correction_below;
     return s.str();
   }
+  if (!(amplitude_correction_above == 0.0 ||
+        (amplitude_correction_above >= 1.0 && amplitude_correction_above <= kMaxAmplitudeAbove))) {
+    std::ostringstream s;
+    s << "floor.amplitude_correction_above must be 0 or in [1, " << kMaxAmplitudeAbove << "], got "
+      << amplitude_correction_above;
+    return s.str();
+  }
   return "";
 }
 

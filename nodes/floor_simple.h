@@ -51,13 +51,17 @@ struct FloorOptions {
   bool extrapolate_reference = false;
   // Compare readings corrected for the amplitude-dependent error (beyond the thesis; 0 = off, as
   // read): where the floor model carries an amplitude slope (a calibration with the card,
-  // nodes/amplitude_correction.h), a reliable pixel whose amplitude is below this share of its
-  // floor's calibrated amplitude is corrected for the error beyond that share (CorrectAmplitude),
-  // then smoothed, and the classification compares that. A dark mat on the calibrated floor
-  // reads short by the error's change with amplitude, and without this looks like an obstacle
-  // (thesis Table 4.7). The projection keeps the readings as read. The caller (the engine) does
-  // it. In [0, 1].
+  // nodes/amplitude_correction.h), a reliable pixel whose amplitude is below `below` times its
+  // floor's calibrated amplitude, or above `above` times it, is corrected for the error beyond
+  // that margin (CorrectAmplitude), then smoothed, and the classification compares that. A dark
+  // mat on the calibrated floor reads short by the error's change with amplitude, and without
+  // this looks like an obstacle (thesis Table 4.7); a white object reads long, toward the
+  // floor, and its lowest part at the far edge of the view is lost in the window. The
+  // projection keeps the readings as read. The caller (the engine) does it. below in [0, 1],
+  // above 0 or in [1, kMaxAmplitudeAbove].
   double amplitude_correction_below = 0.0;
+  double amplitude_correction_above = 0.0;
+  static constexpr double kMaxAmplitudeAbove = 20.0;
 
   static constexpr double kMinThreshold = 0.005;
   static constexpr double kMaxThreshold = 0.5;

@@ -1,7 +1,7 @@
 # Beyond the thesis (issue 4): set A's calibrated floor (450 us, dL 0.4, 5 x 5 mean) with what
 # the thesis only hoped for (6.1/6.2). docs/evaluation.md: what each step buys, targets vs
 # achieved. Any option can be overridden in the robot config or with --set.
-description: "slope: calibrated floor 5 % or 6 sd, frame offset, dark-floor amplitude correction, drivable inclines to 12 deg, 2-cycle confirmation"
+description: "slope: calibrated floor 5 % or 6 sd, frame offset, amplitude correction beyond 0.6x / 3x the floor, drivable inclines to 12 deg, 2-cycle confirmation"
 integration_us: 450
 floor_calibration: {frames: 15}
 processing:
@@ -24,10 +24,13 @@ processing:
     # reading there, so on a brighter floor, a ramp or a bright wall they made false obstacles.
     extrapolate_reference: true
     # A reliable pixel darker than 0.6 of its floor's calibrated amplitude (a dark mat, not the
-    # cup's 0.67-0.80) is compared as it would read at 0.6 of it: the camera's range error per
-    # e-fold of amplitude, measured in the floor calibration under a darker card, corrected
-    # beyond that margin (nodes/amplitude_correction.h; docs/evaluation.md).
+    # cup's 0.67-0.80) is compared as it would read at 0.6 of it, one brighter than 3 times it
+    # (a white object, not the floor lit by a bright wall) as it would read at 3 times: the
+    # camera's range error per e-fold of amplitude, measured in the floor calibration under a
+    # darker card, corrected beyond those margins (nodes/amplitude_correction.h;
+    # docs/evaluation.md).
     amplitude_correction_below: 0.6
+    amplitude_correction_above: 3
     # An unreliable pixel must read 25 % beyond its floor to count as a drop (10 cm deep at
     # 0.40 m camera height; reliable pixels still see 3 cm): at 20 % the noisiest far corners
     # of the view made lone phantom drops that repeated on the next cycle.

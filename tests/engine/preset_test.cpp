@@ -65,8 +65,10 @@ TEST(PresetTest, TheSlopePresetIsSetAWithTheSlopeTestAndTwoCycleConfirmation) {
   EXPECT_DOUBLE_EQ(c.processing.floor.frame_offset_max_m, 0.03);
   EXPECT_DOUBLE_EQ(c.processing.floor.unreliable_negative_threshold, 0.25);
   EXPECT_TRUE(c.processing.floor.extrapolate_reference);
-  // Pixels darker than 0.6 of their floor's amplitude corrected beyond that; the card is there.
+  // Pixels darker than 0.6 or brighter than 3 times their floor's amplitude corrected beyond
+  // that; the card is there.
   EXPECT_DOUBLE_EQ(c.processing.floor.amplitude_correction_below, 0.6);
+  EXPECT_DOUBLE_EQ(c.processing.floor.amplitude_correction_above, 3.0);
   EXPECT_GT(c.floor_calibration.card_reflectivity, 0.0);
   EXPECT_DOUBLE_EQ(c.processing.slope.max_incline_deg, 12.0);
   EXPECT_DOUBLE_EQ(c.processing.slope.plane_threshold, 0.08);
@@ -89,6 +91,7 @@ TEST(PresetTest, TheSlopePresetIsSetAWithTheSlopeTestAndTwoCycleConfirmation) {
     EXPECT_DOUBLE_EQ(t.processing.floor.unreliable_negative_threshold, 0.2) << thesis;
     EXPECT_FALSE(t.processing.floor.extrapolate_reference) << thesis;
     EXPECT_EQ(t.processing.floor.amplitude_correction_below, 0.0) << thesis;
+    EXPECT_EQ(t.processing.floor.amplitude_correction_above, 0.0) << thesis;
   }
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.noise_sigmas=-1"}); }),
               HasSubstr("processing.floor.noise_sigmas"));
@@ -98,6 +101,8 @@ TEST(PresetTest, TheSlopePresetIsSetAWithTheSlopeTestAndTwoCycleConfirmation) {
               HasSubstr("processing.floor.extrapolate_reference"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.amplitude_correction_below=1.5"}); }),
               HasSubstr("processing.floor.amplitude_correction_below: value 1.5 is out of range"));
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.amplitude_correction_above=0.5"}); }),
+              HasSubstr("processing.floor.amplitude_correction_above: expected 0 (off)"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor_calibration.card_reflectivity=-0.1"}); }),
               HasSubstr("floor_calibration.card_reflectivity"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.slope.max_incline_deg=80"}); }),

@@ -75,7 +75,7 @@ TEST(AmplitudeSlopeTest, NotEstimatedWithoutEnoughPixelsTheCardChanged) {
   EXPECT_EQ(EstimateAmplitudeSlope(old, Model(w, 0.58f, 40.0f)).slope_m, 0.0f);
 }
 
-TEST(CorrectAmplitudeTest, OnlyPixelsDarkerThanTheMarginMoveAndOnlyByTheErrorBeyondIt) {
+TEST(CorrectAmplitudeTest, OnlyPixelsBeyondTheMarginsMoveAndOnlyByTheErrorBeyondThem) {
   // Floor amplitude 100 everywhere; each pixel reads 0.60 m.
   const cv::Mat_<float> floor_amplitude(1, 7, 100.0f);
   cv::Mat_<float> d(1, 7, 0.60f);
@@ -91,7 +91,7 @@ TEST(CorrectAmplitudeTest, OnlyPixelsDarkerThanTheMarginMoveAndOnlyByTheErrorBey
   a(0, 6) = 30.0f;
   d(0, 6) = kNaN;  // no reading
   cv::Mat_<float> out;
-  EXPECT_EQ(CorrectAmplitude(d, a, dl, 0.4, floor_amplitude, kSlope, 0.6, &out), 2);
+  EXPECT_EQ(CorrectAmplitude(d, a, dl, 0.4, floor_amplitude, kSlope, 0.6, 0.0, &out), 2);
   EXPECT_NEAR(out(0, 0), 0.60f - kSlope * std::log(0.6f / 0.3f), 1e-6);  // 1.39 cm farther
   EXPECT_FLOAT_EQ(out(0, 1), 0.60f);
   EXPECT_FLOAT_EQ(out(0, 2), 0.60f);
@@ -100,14 +100,25 @@ TEST(CorrectAmplitudeTest, OnlyPixelsDarkerThanTheMarginMoveAndOnlyByTheErrorBey
   EXPECT_NEAR(out(0, 5), 0.60f - kSlope * (kMaxLogRatio - std::log(1.0f / 0.6f)), 1e-6);
   EXPECT_TRUE(std::isnan(out(0, 6)));
   // Without a margin (below = 1) the whole darkening is corrected, still only toward darker.
-  EXPECT_EQ(CorrectAmplitude(d, a, dl, 0.4, floor_amplitude, kSlope, 1.0, &out), 3);
+  EXPECT_EQ(CorrectAmplitude(d, a, dl, 0.4, floor_amplitude, kSlope, 1.0, 0.0, &out), 3);
   EXPECT_NEAR(out(0, 0), 0.60f - kSlope * std::log(100.0f / 30.0f), 1e-6);
   EXPECT_NEAR(out(0, 1), 0.60f - kSlope * std::log(100.0f / 70.0f), 1e-6);
   EXPECT_FLOAT_EQ(out(0, 2), 0.60f);
+  // A pixel 3 times as bright as the floor, with a margin of 2: pulled nearer by the error
+  // between 2 and 3 times; the darker ones as before.
+  EXPECT_EQ(CorrectAmplitude(d, a, dl, 0.4, floor_amplitude, kSlope, 0.6, 2.0, &out), 3);
+  EXPECT_NEAR(out(0, 2), 0.60f + kSlope * std::log(3.0f / 2.0f), 1e-6);
+  EXPECT_LT(out(0, 2), 0.60f);
+  EXPECT_NEAR(out(0, 0), 0.60f - kSlope * std::log(0.6f / 0.3f), 1e-6);
+  // Only the bright side.
+  EXPECT_EQ(CorrectAmplitude(d, a, dl, 0.4, floor_amplitude, kSlope, 0.0, 2.0, &out), 1);
+  EXPECT_FLOAT_EQ(out(0, 0), 0.60f);
+  // A margin of 4: the pixel 3 times as bright stays as read.
+  EXPECT_EQ(CorrectAmplitude(d, a, dl, 0.4, floor_amplitude, kSlope, 0.0, 4.0, &out), 0);
   // No calibrated amplitude at a pixel: as read.
   cv::Mat_<float> unknown = floor_amplitude.clone();
   unknown(0, 0) = kNaN;
-  EXPECT_EQ(CorrectAmplitude(d, a, dl, 0.4, unknown, kSlope, 0.6, &out), 1);
+  EXPECT_EQ(CorrectAmplitude(d, a, dl, 0.4, unknown, kSlope, 0.6, 0.0, &out), 1);
   EXPECT_FLOAT_EQ(out(0, 0), 0.60f);
   // The floor's amplitude from the model's log, NaN where it is NaN.
   FloorModel m = Model(2, 0.6f, 100.0f);
