@@ -77,8 +77,8 @@ struct CycleSlot {
   std::array<nodes::InputFault, kCameraCount> frame_fault{};
   std::array<CameraResult, kCameraCount> results;
   std::array<nodes::SmoothingScratch, kCameraCount> smoothing_scratch;
-  // floor.amplitude_correction_below / _above: each camera's raw reading corrected to its floor's amplitude,
-  // before smoothing into CameraResult::corrected_m.
+  // floor.amplitude_correction_below / _above: each camera's raw reading corrected to its floor's
+  // amplitude, before smoothing into CameraResult::corrected_m.
   std::array<cv::Mat_<float>, kCameraCount> corrected_raw_m;
   std::array<nodes::RansacScratch, kCameraCount> ransac_scratch;
   std::array<nodes::RansacFloorFit, kCameraCount> floor_fit;  // kRansac: the plane fit

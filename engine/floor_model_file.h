@@ -2,7 +2,8 @@
 // the robot config's `floor_calibration.file`. YAML, one entry per camera with the key it was
 // made with (camera, sensor id, resolution, mount, integration time, modulation) and the
 // per-pixel mean floor reading and its sd, one image row per line, ".nan" for pixels that
-// never gave a valid floor reading.
+// never gave a valid floor reading; optionally the reliable readings' sd and mean dL, and the
+// mean log amplitude per pixel with the camera's amplitude slope (nodes::FloorModel).
 #pragma once
 
 #include <array>

@@ -72,10 +72,10 @@ struct CameraResult {
   int sensor_id = -1;
   uint64_t cycle = 0;
   cv::Mat_<float> distance_m;  // smoothed distance, projected (and classified, see below)
-  // With floor.amplitude_correction_below / _above and a floor model that has an amplitude slope: the
-  // smoothed distance corrected to the floor's calibrated amplitude (nodes::CorrectAmplitude),
-  // which the classification compared instead of distance_m; amplitude_corrected says whether it
-  // was.
+  // With floor.amplitude_correction_below / _above, a floor model that has an amplitude slope
+  // and a pixel beyond a margin: the smoothed distance corrected to the floor's calibrated
+  // amplitude (nodes::CorrectAmplitude), which the classification compared instead of
+  // distance_m; amplitude_corrected says whether it was.
   cv::Mat_<float> corrected_m;
   bool amplitude_corrected = false;
   cv::Mat_<float> dl_m;             // range uncertainty per pixel (eq. 4.2)

@@ -82,9 +82,12 @@ int CorrectAmplitude(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& a
           !std::isfinite(d[u]) || !std::isfinite(a[u])) {
         continue;
       }
-      // ln(A_floor / A), positive for a darker pixel.
+      // ln(A_floor / A), positive for a darker pixel; the excess beyond the margin keeps its
+      // side where the clamp cuts the ratio below the margin (a margin beyond e^+-3).
       const float ratio = std::clamp(std::log(floor[u] / a[u]), -kMaxLogRatio, kMaxLogRatio);
-      o[u] = d[u] - slope_m * (darker ? ratio - dark_start : ratio + bright_start);
+      const float excess =
+          darker ? std::max(0.0f, ratio - dark_start) : std::min(0.0f, ratio + bright_start);
+      o[u] = d[u] - slope_m * excess;
       ++corrected;
     }
   }

@@ -115,6 +115,10 @@ TEST(CorrectAmplitudeTest, OnlyPixelsBeyondTheMarginsMoveAndOnlyByTheErrorBeyond
   EXPECT_FLOAT_EQ(out(0, 0), 0.60f);
   // A margin of 4: the pixel 3 times as bright stays as read.
   EXPECT_EQ(CorrectAmplitude(d, a, dl, 0.4, floor_amplitude, kSlope, 0.0, 4.0, &out), 0);
+  // A margin beyond the clamp (0.01 of the floor, e^-4.6): the pixel at the noise floor is
+  // counted but not moved, never toward the robot.
+  CorrectAmplitude(d, a, dl, 0.4, floor_amplitude, kSlope, 0.01, 0.0, &out);
+  EXPECT_FLOAT_EQ(out(0, 5), 0.60f);
   // No calibrated amplitude at a pixel: as read.
   cv::Mat_<float> unknown = floor_amplitude.clone();
   unknown(0, 0) = kNaN;
