@@ -389,9 +389,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             CameraResult& r = s.results[i];
             r.amplitude_corrected = false;
             const nodes::FloorOptions& fo = s.options.floor;
-            if ((fo.amplitude_correction_below > 0.0 || fo.amplitude_correction_above > 0.0) &&
-                floor != nullptr && !floor->floor_amplitude.empty() &&
-                floor->model.amplitude_slope_m != 0.0f) {
+            if (floor != nullptr && nodes::CorrectsAmplitude(fo, floor->model)) {
               // Smoothed a second time only when a pixel was corrected (none: the same image).
               r.amplitude_corrected =
                   nodes::CorrectAmplitude(s.frames[i].distance_m, s.frames[i].amplitude, r.dl_m,

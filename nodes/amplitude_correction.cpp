@@ -42,6 +42,11 @@ AmplitudeSlopeEstimate EstimateAmplitudeSlope(const FloorModel& floor, const Flo
   return out;
 }
 
+bool CorrectsAmplitude(const FloorOptions& options, const FloorModel& model) {
+  return (options.amplitude_correction_below > 0.0 || options.amplitude_correction_above > 0.0) &&
+         !model.log_amplitude.empty() && model.amplitude_slope_m != 0.0f;
+}
+
 cv::Mat_<float> FloorAmplitude(const FloorModel& model) {
   cv::Mat_<float> out(model.log_amplitude.size());
   for (int v = 0; v < out.rows; ++v) {
@@ -87,6 +92,7 @@ int CorrectAmplitude(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& a
       const float ratio = std::clamp(std::log(floor[u] / a[u]), -kMaxLogRatio, kMaxLogRatio);
       const float excess =
           darker ? std::max(0.0f, ratio - dark_start) : std::min(0.0f, ratio + bright_start);
+      if (excess == 0.0f) continue;
       o[u] = d[u] - slope_m * excess;
       ++corrected;
     }

@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "nodes/floor_calibration.h"
+#include "nodes/floor_simple.h"
 
 namespace tofguard::nodes {
 
@@ -36,6 +37,10 @@ inline constexpr double kMinSlopeShare = 0.1;
 // estimate's main error (about 10 % for a card a third as bright as the floor).
 AmplitudeSlopeEstimate EstimateAmplitudeSlope(const FloorModel& floor, const FloorModel& card);
 
+// Whether `options` ask for the correction (FloorOptions::amplitude_correction_below or _above)
+// and `model` can give it (a log_amplitude and a non-zero amplitude_slope_m).
+bool CorrectsAmplitude(const FloorOptions& options, const FloorModel& model);
+
 // The floor's calibrated amplitude per pixel, exp(log_amplitude) (NaN where that is NaN), what
 // CorrectAmplitude compares with.
 cv::Mat_<float> FloorAmplitude(const FloorModel& model);
@@ -57,7 +62,7 @@ cv::Mat_<float> FloorAmplitude(const FloorModel& model);
 // dL (<= dl_threshold_m: an unreliable pixel's amplitude is mostly noise, and it keeps its raw
 // reading), a positive amplitude or a calibrated amplitude keeps its reading. The clamp bounds
 // the correction where the linear model is extrapolated far beyond the card's ratio. Returns
-// the number of pixels corrected (0: *out is distance_m). *out is created only if its size
+// the number of pixels it moved (0: *out is distance_m). *out is created only if its size
 // differs; it must not be an input.
 inline constexpr float kMaxLogRatio = 3.0f;
 int CorrectAmplitude(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& amplitude,

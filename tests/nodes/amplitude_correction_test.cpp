@@ -115,9 +115,9 @@ TEST(CorrectAmplitudeTest, OnlyPixelsBeyondTheMarginsMoveAndOnlyByTheErrorBeyond
   EXPECT_FLOAT_EQ(out(0, 0), 0.60f);
   // A margin of 4: the pixel 3 times as bright stays as read.
   EXPECT_EQ(CorrectAmplitude(d, a, dl, 0.4, floor_amplitude, kSlope, 0.0, 4.0, &out), 0);
-  // A margin beyond the clamp (0.01 of the floor, e^-4.6): the pixel at the noise floor is
-  // counted but not moved, never toward the robot.
-  CorrectAmplitude(d, a, dl, 0.4, floor_amplitude, kSlope, 0.01, 0.0, &out);
+  // A margin beyond the clamp (0.01 of the floor, e^-4.6): the pixel at the noise floor is not
+  // moved, never toward the robot, and not counted (no second smoothing for it).
+  EXPECT_EQ(CorrectAmplitude(d, a, dl, 0.4, floor_amplitude, kSlope, 0.01, 0.0, &out), 0);
   EXPECT_FLOAT_EQ(out(0, 5), 0.60f);
   // No calibrated amplitude at a pixel: as read.
   cv::Mat_<float> unknown = floor_amplitude.clone();
@@ -130,6 +130,23 @@ TEST(CorrectAmplitudeTest, OnlyPixelsBeyondTheMarginsMoveAndOnlyByTheErrorBeyond
   const cv::Mat_<float> back = FloorAmplitude(m);
   EXPECT_NEAR(back(0, 0), 100.0f, 1e-3);
   EXPECT_TRUE(std::isnan(back(0, 1)));
+}
+
+TEST(CorrectAmplitudeTest, AppliesWhenAskedForAndTheModelHasASlope) {
+  FloorOptions options;
+  FloorModel model = Model(2, 0.6f, 100.0f);
+  model.amplitude_slope_m = kSlope;
+  EXPECT_FALSE(CorrectsAmplitude(options, model)) << "off by default";
+  options.amplitude_correction_above = 3.0;
+  EXPECT_TRUE(CorrectsAmplitude(options, model));
+  options = {};
+  options.amplitude_correction_below = 0.6;
+  EXPECT_TRUE(CorrectsAmplitude(options, model));
+  model.amplitude_slope_m = 0.0f;  // no card pass
+  EXPECT_FALSE(CorrectsAmplitude(options, model));
+  model.amplitude_slope_m = kSlope;
+  model.log_amplitude.release();  // a model kept without amplitude
+  EXPECT_FALSE(CorrectsAmplitude(options, model));
 }
 
 }  // namespace
