@@ -170,6 +170,25 @@ std::optional<double> FirstConsecutiveDetection(const std::vector<double>& dista
   return std::nullopt;
 }
 
+FalseBeamSummary SummarizeFalseBeams(const ApproachResult& approach) {
+  FalseBeamSummary f;
+  for (const ApproachPass& p : approach.passes) {
+    const size_t n = std::min(p.distance_m.size(), p.false_beams.size());
+    for (size_t i = 0; i < n; ++i) {
+      ++f.scans;
+      const int k = p.false_beams[i];
+      f.false_beams += static_cast<uint64_t>(k);
+      f.most_in_one_scan = std::max(f.most_in_one_scan, k);
+      if (k == 0) continue;
+      ++f.scans_with_false;
+      const double d = p.distance_m[i];
+      if (std::isnan(f.nearest_m) || d < f.nearest_m) f.nearest_m = d;
+      if (std::isnan(f.farthest_m) || d > f.farthest_m) f.farthest_m = d;
+    }
+  }
+  return f;
+}
+
 hw::SceneSpec ShiftedScene(const hw::SceneSpec& spec, double dx) {
   hw::SceneSpec s = spec;
   for (hw::Drop& d : s.drops) {
@@ -199,8 +218,8 @@ double RectangleMinX(double x, double size_along, double size_across, double yaw
 
 std::optional<NearestObject> FindNearestObject(const hw::SceneSpec& spec) {
   std::optional<NearestObject> best;
-  auto consider = [&](const std::string& name, double front_x, double y) {
-    if (!best || front_x < best->front_x_m) best = NearestObject{name, front_x, y};
+  auto consider = [&](const std::string& name, double front_x, double y, bool drivable = false) {
+    if (!best || front_x < best->front_x_m) best = NearestObject{name, front_x, y, drivable};
   };
   for (const hw::Box& b : spec.boxes) {
     consider(b.name, RectangleMinX(b.x_m, b.size_x_m, b.size_y_m, b.yaw_rad), b.y_m);
@@ -213,6 +232,12 @@ std::optional<NearestObject> FindNearestObject(const hw::SceneSpec& spec) {
     consider(c.name, RectangleMinX(c.x_m, c.length_m, 2.0 * c.radius_m, c.yaw_rad), c.y_m);
   }
   for (const hw::Tube& t : spec.tubes) consider(t.name, t.x_m - t.outer_radius_m, t.y_m);
+  for (const hw::Wedge& w : spec.wedges) {
+    // (x, y) is the low edge's centre; the footprint runs length_m along yaw from there.
+    const double front_x = w.x_m + std::min(0.0, w.length_m * std::cos(w.yaw_rad)) -
+                           0.5 * w.width_m * std::abs(std::sin(w.yaw_rad));
+    consider(w.name, front_x, w.y_m, w.drivable);
+  }
   return best;
 }
 
@@ -389,6 +414,7 @@ ApproachResult ApproachTest(const std::string& scene_path, const std::string& pr
   r.scene = scene->name();
   r.object = object->name;
   r.preset = preset;
+  r.drivable = object->drivable;
   r.speed_mps = options.approach_speed_mps;
   r.step_m = options.approach_speed_mps / config.rate_hz;
   const double front = config.footprint.front_m;
@@ -442,7 +468,9 @@ ApproachResult ApproachTest(const std::string& scene_path, const std::string& pr
     for (int k = 0; k < steps; ++k) {
       const size_t i = static_cast<size_t>(p * steps + k);
       pass.distance_m.push_back(distances[i]);
-      pass.detected.push_back(i < score.cycles.size() && DetectedInCycle(score.cycles[i]));
+      const bool scored = i < score.cycles.size();
+      pass.detected.push_back(!r.drivable && scored && DetectedInCycle(score.cycles[i]));
+      pass.false_beams.push_back(scored ? static_cast<int>(score.cycles[i].false_obstacle) : 0);
     }
     pass.first_detected_m = FirstConsecutiveDetection(pass.distance_m, pass.detected);
     if (pass.first_detected_m) {
@@ -621,8 +649,12 @@ void PrintEvaluation(const EvaluateReport& report, const EvaluateOptions& option
     s << "verdict as the thesis's in " << agree << " of " << compared << " compared runs\n";
     PrintCameraTable(report, options.rules, s);
   }
-  if (!report.approaches.empty()) {
-    const ApproachResult& first = report.approaches.front();
+  const auto drivable = [](const ApproachResult& a) { return a.drivable; };
+  const size_t drives_onto_inclines =
+      std::count_if(report.approaches.begin(), report.approaches.end(), drivable);
+  if (drives_onto_inclines < report.approaches.size()) {
+    const ApproachResult& first =
+        *std::find_if_not(report.approaches.begin(), report.approaches.end(), drivable);
     s << "\napproach test: the robot drives at " << std::setprecision(2) << first.speed_mps
       << " m/s (" << std::setprecision(1) << first.step_m * 100.0 << " cm per cycle) from "
       << std::setprecision(2) << options.approach_start_m << " m to " << options.approach_end_m
@@ -634,6 +666,7 @@ void PrintEvaluation(const EvaluateReport& report, const EvaluateOptions& option
          "min..max | drives detecting | cycles lost after |\n";
     s << "|---|---|---|---|---:|---|---:|---:|\n";
     for (const ApproachResult& a : report.approaches) {
+      if (a.drivable) continue;
       const std::vector<double> d = Detections(a);
       s << "| " << a.scene << " | " << a.object << " | " << a.preset << " | "
         << std::setprecision(0) << a.view_near_m * 100.0 << "-" << a.view_far_m * 100.0 << " | ";
@@ -651,6 +684,32 @@ void PrintEvaluation(const EvaluateReport& report, const EvaluateOptions& option
         after += p.cycles_after;
       }
       s << d.size() << "/" << a.passes.size() << " | " << lost << "/" << after << " |\n";
+    }
+  }
+  if (drives_onto_inclines > 0) {
+    const ApproachResult& first =
+        *std::find_if(report.approaches.begin(), report.approaches.end(), drivable);
+    s << "\ndrive onto a drivable incline: the robot drives at " << std::setprecision(2)
+      << first.speed_mps << " m/s from " << options.approach_start_m << " m to "
+      << options.approach_end_m << " m, " << options.approach_passes
+      << " drive(s) each; false obstacle beams the scan puts on the way, and the distances of "
+         "the incline's low edge ahead of the robot front at which a scan had any\n";
+    s << "| scene | incline | preset | floor view on its line, cm | false/scan | scans with "
+         "false beams | at, cm (nearest..farthest) | most in one scan |\n";
+    s << "|---|---|---|---|---:|---:|---|---:|\n";
+    for (const ApproachResult& a : report.approaches) {
+      if (!a.drivable) continue;
+      const FalseBeamSummary f = SummarizeFalseBeams(a);
+      s << "| " << a.scene << " | " << a.object << " | " << a.preset << " | "
+        << std::setprecision(0) << a.view_near_m * 100.0 << "-" << a.view_far_m * 100.0 << " | "
+        << std::setprecision(1) << f.per_scan() << " | " << f.scans_with_false << "/" << f.scans
+        << " | ";
+      if (f.scans_with_false > 0) {
+        s << std::setprecision(0) << f.nearest_m * 100.0 << ".." << f.farthest_m * 100.0;
+      } else {
+        s << "-";
+      }
+      s << " | " << f.most_in_one_scan << " |\n";
     }
   }
   s << "(" << std::setprecision(1) << report.wall_s << " s)\n";
@@ -707,15 +766,22 @@ nlohmann::json EvaluationJson(const EvaluateReport& report, const EvaluateOption
       passes.push_back(
           {{"distance_m", p.distance_m},
            {"detected", p.detected},
+           {"false_beams", p.false_beams},
            {"first_detected_m",
             p.first_detected_m ? nlohmann::json(*p.first_detected_m) : nlohmann::json(nullptr)},
            {"cycles_after", p.cycles_after},
            {"lost_after", p.lost_after}});
     }
     const std::vector<double> d = Detections(a);
+    const FalseBeamSummary f = SummarizeFalseBeams(a);
     approaches.push_back({{"scene", a.scene},
                           {"object", a.object},
                           {"preset", a.preset},
+                          {"drivable", a.drivable},
+                          {"false_per_scan", f.per_scan()},
+                          {"scans_with_false", f.scans_with_false},
+                          {"false_nearest_m", NumberOrNull(f.nearest_m)},
+                          {"false_farthest_m", NumberOrNull(f.farthest_m)},
                           {"speed_mps", a.speed_mps},
                           {"step_m", a.step_m},
                           {"view_near_m", a.view_near_m},

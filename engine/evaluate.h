@@ -1,11 +1,13 @@
 // The `tofguard evaluate` job (docs/evaluation.md): every scene under every preset, many cycles
 // each with fresh noise, scored against the simulator's ground truth and judged in the thesis's
 // words next to the thesis's own verdict (SPEC §6); optionally an approach test, in which the
-// robot drives straight at the scene's objects and the distance at which each is first found
-// in three consecutive cycles is reported.
+// robot drives straight at the scene's nearest object and the distance at which it is first
+// found in three consecutive cycles is reported, or, for a drivable ramp, where on the way the
+// scan blocks it.
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <iosfwd>
 #include <optional>
@@ -75,7 +77,7 @@ struct EvaluateOptions {
   std::string json_path;
   bool approach = false;  // also run the approach test
   bool matrix = true;     // run the scene x preset table
-  std::vector<std::string> approach_scenes = {"cube", "tape"};
+  std::vector<std::string> approach_scenes = {"cube", "tape", "ramp"};
   double approach_speed_mps = 0.4;  // the thesis's test drive
   double approach_start_m = 1.0;    // object front ahead of the robot front at the start
   double approach_end_m = 0.25;     // ... and where the drive stops
@@ -108,10 +110,11 @@ double PerScan(const DetectionScore& score, uint64_t count);  // 0 without scans
 std::optional<bool> EveryCameraDetects(const ComboResult& combo, const VerdictRules& rules = {});
 
 // One drive of the approach test: per cycle the object front's distance ahead of the robot
-// front and whether the object was found (DetectedInCycle).
+// front, whether the object was found (DetectedInCycle) and the scan's false obstacle beams.
 struct ApproachPass {
   std::vector<double> distance_m;
   std::vector<bool> detected;
+  std::vector<int> false_beams;
   std::optional<double> first_detected_m;  // first of 3 consecutive detections
   int cycles_after = 0;                    // cycles from that detection to the end of the drive
   int lost_after = 0;                      // ... of which did not detect the object
@@ -121,6 +124,9 @@ struct ApproachResult {
   std::string scene;
   std::string object;  // the nearest object's name
   std::string preset;
+  // The nearest thing is a drivable incline (a ramp): nothing to detect, and what the drive
+  // shows is where on the way the scan blocks it (ApproachPass::false_beams).
+  bool drivable = false;
   double speed_mps = 0.0;
   double step_m = 0.0;  // travel per cycle
   std::vector<ApproachPass> passes;
@@ -129,6 +135,23 @@ struct ApproachResult {
   double view_far_m = 0.0;
 };
 
+// The false obstacle beams of a drive onto a drivable incline, over all its passes.
+struct FalseBeamSummary {
+  uint64_t scans = 0;
+  uint64_t false_beams = 0;
+  uint64_t scans_with_false = 0;
+  int most_in_one_scan = 0;
+  // The nearest and farthest distance (the incline's low edge ahead of the robot front) of a
+  // scan with false beams; NaN without one.
+  double nearest_m = NAN;
+  double farthest_m = NAN;
+
+  double per_scan() const {
+    return scans > 0 ? static_cast<double>(false_beams) / static_cast<double>(scans) : 0.0;
+  }
+};
+FalseBeamSummary SummarizeFalseBeams(const ApproachResult& approach);
+
 // The distance at the first of `run` consecutive detections, if any.
 std::optional<double> FirstConsecutiveDetection(const std::vector<double>& distance_m,
                                                 const std::vector<bool>& detected, int run = 3);
@@ -136,11 +159,13 @@ std::optional<double> FirstConsecutiveDetection(const std::vector<double>& dista
 // The scene moved by dx_m along x (every object, wall and drop).
 hw::SceneSpec ShiftedScene(const hw::SceneSpec& spec, double dx_m);
 // The smallest x of any standing object's footprint (boxes, cylinders, lying cylinders,
-// tubes), and the name and centre y of that object; nullopt if the scene has none.
+// tubes, wedges), and the name and centre y of that object and whether it is a drivable
+// incline; nullopt if the scene has none.
 struct NearestObject {
   std::string name;
   double front_x_m = 0.0;
   double y_m = 0.0;
+  bool drivable = false;
 };
 std::optional<NearestObject> FindNearestObject(const hw::SceneSpec& spec);
 

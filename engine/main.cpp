@@ -148,8 +148,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   evaluate_cmd->add_option("--json", evaluate.json_path, "Write everything as JSON to FILE");
-  evaluate_cmd->add_flag("--approach", evaluate.approach,
-                         "Also drive at the objects of --approach-scenes (approach test)");
+  evaluate_cmd->add_flag(
+      "--approach", evaluate.approach,
+      "Also drive at the nearest object (or onto the ramp) of each --approach-scenes");
   evaluate_cmd->add_flag("!--no-matrix", evaluate.matrix, "Skip the scene x preset table");
   evaluate_cmd->add_option("--approach-scenes", evaluate.approach_scenes, "Scenes to drive at")
       ->capture_default_str();

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -136,6 +137,99 @@ TEST(ApproachDriveTest, ShiftsEveryObjectAndFindsTheNearestFront) {
   ASSERT_TRUE(nearest);
   EXPECT_EQ(nearest->name, "cube");
   EXPECT_NEAR(nearest->front_x_m, 0.75, 1e-12);
+}
+
+TEST(ApproachDriveTest, DrivesOntoARampWhenItIsTheNearestThing) {
+  hw::SceneSpec spec;
+  hw::Wedge ramp;
+  ramp.name = "ramp";
+  ramp.x_m = 0.50;
+  ramp.y_m = 0.1;
+  ramp.length_m = 1.0;
+  ramp.width_m = 1.2;
+  ramp.height_m = 0.176;
+  spec.wedges.push_back(ramp);
+  std::optional<NearestObject> nearest = FindNearestObject(spec);
+  ASSERT_TRUE(nearest);
+  EXPECT_EQ(nearest->name, "ramp");
+  EXPECT_NEAR(nearest->front_x_m, 0.50, 1e-12);
+  EXPECT_NEAR(nearest->y_m, 0.1, 1e-12);
+  EXPECT_TRUE(nearest->drivable);
+
+  // Rising towards the robot, its high end is its front; a box ahead of it is nearer.
+  spec.wedges[0].yaw_rad = std::numbers::pi;
+  spec.wedges[0].drivable = false;
+  nearest = FindNearestObject(spec);
+  ASSERT_TRUE(nearest);
+  EXPECT_NEAR(nearest->front_x_m, -0.50, 1e-9);
+  EXPECT_FALSE(nearest->drivable);
+  hw::Box box;
+  box.name = "box";
+  box.x_m = -0.6;
+  box.size_x_m = box.size_y_m = box.height_m = 0.1;
+  spec.boxes.push_back(box);
+  nearest = FindNearestObject(spec);
+  ASSERT_TRUE(nearest);
+  EXPECT_EQ(nearest->name, "box");
+  EXPECT_FALSE(nearest->drivable);
+}
+
+TEST(ApproachDriveTest, SummarizesWhereOnTheDriveTheScanHadFalseBeams) {
+  ApproachResult a;
+  a.drivable = true;
+  ApproachPass p;
+  p.distance_m = {0.60, 0.56, 0.52, 0.48};
+  p.false_beams = {0, 3, 0, 7};
+  a.passes.push_back(p);
+  p.distance_m = {0.58, 0.54, 0.50, 0.46};
+  p.false_beams = {0, 0, 2, 0};
+  a.passes.push_back(p);
+  const FalseBeamSummary f = SummarizeFalseBeams(a);
+  EXPECT_EQ(f.scans, 8u);
+  EXPECT_EQ(f.false_beams, 12u);
+  EXPECT_DOUBLE_EQ(f.per_scan(), 1.5);
+  EXPECT_EQ(f.scans_with_false, 3u);
+  EXPECT_EQ(f.most_in_one_scan, 7);
+  EXPECT_DOUBLE_EQ(f.nearest_m, 0.48);
+  EXPECT_DOUBLE_EQ(f.farthest_m, 0.56);
+
+  const FalseBeamSummary none = SummarizeFalseBeams(ApproachResult{});
+  EXPECT_EQ(none.scans, 0u);
+  EXPECT_DOUBLE_EQ(none.per_scan(), 0.0);
+  EXPECT_TRUE(std::isnan(none.nearest_m));
+}
+
+// The thesis's ramp fails under set A (5.1.1); `slope` takes it for floor from its foot 45 cm
+// ahead onwards (docs/evaluation.md: the drive onto it).
+TEST(EvaluateTest, ADriveOntoTheRampCountsTheFalseBeamsSetAPutsOnIt) {
+  EvaluateOptions options;
+  options.approach_start_m = 0.45;
+  options.approach_end_m = 0.25;
+  options.approach_passes = 1;
+  const std::string ramp = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/ramp.yaml";
+  const ApproachResult a = ApproachTest(ramp, "A", options);
+  EXPECT_TRUE(a.drivable);
+  EXPECT_EQ(a.object, "ramp");
+  ASSERT_EQ(a.passes.size(), 1u);
+  ASSERT_EQ(a.passes[0].false_beams.size(), 6u);  // 0.45, 0.41, ... 0.25
+  EXPECT_FALSE(a.passes[0].first_detected_m);
+  const FalseBeamSummary under_a = SummarizeFalseBeams(a);
+  EXPECT_EQ(under_a.scans_with_false, 6u);
+  EXPECT_GT(under_a.per_scan(), 50.0);
+
+  const FalseBeamSummary under_slope = SummarizeFalseBeams(ApproachTest(ramp, "slope", options));
+  EXPECT_EQ(under_slope.scans, 6u);
+  EXPECT_EQ(under_slope.false_beams, 0u);
+
+  EvaluateReport report;
+  report.approaches.push_back(a);
+  std::ostringstream text;
+  PrintEvaluation(report, options, text);
+  EXPECT_NE(text.str().find("| ramp | ramp | A | "), std::string::npos) << text.str();
+  EXPECT_EQ(text.str().find("first detected"), std::string::npos) << text.str();
+  const nlohmann::json json = EvaluationJson(report, options);
+  EXPECT_EQ(json["approach"]["results"][0]["drivable"], true);
+  EXPECT_EQ(json["approach"]["results"][0]["scans_with_false"], 6);
 }
 
 TEST(EvaluateTest, ATinyRunPrintsOneTableRowAndWellFormedJson) {
