@@ -188,6 +188,17 @@ ProcessingOptions ReadProcessing(YamlMap m) {
   {
     YamlMap pr = m.Map("projection");
     p.projection.max_height_m = pr.Double("max_height_m", p.projection.max_height_m, 0.0, 5.0);
+    using P = nodes::ProjectionOptions;
+    p.projection.range_correction_above =
+        pr.Double("range_correction_above", p.projection.range_correction_above, 0.0,
+                  P::kMaxRangeCorrectionAbove);
+    if (p.projection.range_correction_above > 0.0 && p.projection.range_correction_above < 1.0) {
+      pr.Fail("range_correction_above", "expected 0 (off) or a factor of at least 1, got " +
+                                            std::to_string(p.projection.range_correction_above));
+    }
+    p.projection.range_correction_margin_m =
+        pr.Double("range_correction_margin_m", p.projection.range_correction_margin_m, 0.0,
+                  P::kMaxRangeCorrectionMargin);
     pr.Finish();
   }
   {
@@ -602,6 +613,8 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   out << YAML::EndMap;
   out << YAML::Key << "projection" << YAML::Value << YAML::Flow << YAML::BeginMap;
   Pair(out, "max_height_m", p.projection.max_height_m);
+  Pair(out, "range_correction_above", p.projection.range_correction_above);
+  Pair(out, "range_correction_margin_m", p.projection.range_correction_margin_m);
   out << YAML::EndMap;
   out << YAML::Key << "temporal" << YAML::Value << YAML::Flow << YAML::BeginMap;
   Pair(out, "confirm_cycles", p.temporal.confirm_cycles);

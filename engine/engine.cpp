@@ -278,6 +278,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
       slot->results[c].sensor_id = c;
       slot->results[c].distance_m.create(in.height, in.width);
       slot->results[c].corrected_m.create(in.height, in.width);
+      slot->results[c].projected_m.create(in.height, in.width);
       slot->corrected_raw_m[c].create(in.height, in.width);
       slot->results[c].dl_m.create(in.height, in.width);
       slot->results[c].classes.create(in.height, in.width);
@@ -430,6 +431,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
                     r.dl_m, reference, s.options.floor, s.options.ransac, s.options.slope,
                     s.options.uncertainty, stream, &s.ransac_scratch[i], &r.classes);
                 r.class_count = outcome.class_count;
+                r.frame_offset_m = outcome.frame_offset_m;
                 r.floor_fallback = outcome.fell_back;
                 s.floor_fit[i] = outcome.fit;
                 if (outcome.fell_back) {
@@ -439,6 +441,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
             }
             if (!s.frame_ok[i]) {
               r.class_count = {};
+              r.frame_offset_m = 0.0f;
               r.floor_fallback = false;
               r.classes.setTo(static_cast<uint8_t>(PixelClass::kNoReturn));
             }
@@ -451,15 +454,30 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
         HandOff hand_off(CameraChain(s, i));
         Timed timed(t_project, t.slot);
         CameraResult& r = s.results[i];
+        r.range_corrected = false;
         if (s.frame_ok[i]) {
           Guard(s, i, [&] {
-            nodes::ProjectToBeams(r.distance_m, r.classes, graph_->geometry[i], graph_->beams,
-                                  s.options.projection, &r.beam_range_m);
+            const CalibratedFloor* floor = s.floor[i].get();
+            const nodes::ProjectionOptions& po = s.options.projection;
+            if (floor != nullptr && po.range_correction_above > 0.0 &&
+                !floor->floor_amplitude.empty()) {
+              const nodes::FloorReference reference =
+                  floor->Reference(s.options.floor, &graph_->geometry[i]);
+              r.range_corrected =
+                  nodes::CorrectObstacleRanges(
+                      r.distance_m, s.frames[i].amplitude, r.classes,
+                      graph_->geometry[i].floor_range_m, *reference.calibrated_range_m,
+                      r.frame_offset_m, floor->floor_amplitude, floor->model.amplitude_slope_m,
+                      po.range_correction_above, po.range_correction_margin_m, &r.projected_m) > 0;
+            }
+            const cv::Mat_<float>& projected = r.range_corrected ? r.projected_m : r.distance_m;
+            nodes::ProjectToBeams(projected, r.classes, graph_->geometry[i], graph_->beams, po,
+                                  &r.beam_range_m);
             if (s.options.temporal.UsesPixelSupport()) {
               nodes::KeepSupportedPixels(r.classes, s.options.temporal.pixel_support,
                                          &r.supported_classes);
-              nodes::ProjectToBeams(r.distance_m, r.supported_classes, graph_->geometry[i],
-                                    graph_->beams, s.options.projection, &r.supported_beam_range_m);
+              nodes::ProjectToBeams(projected, r.supported_classes, graph_->geometry[i],
+                                    graph_->beams, po, &r.supported_beam_range_m);
             }
           });
         }

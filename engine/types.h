@@ -78,8 +78,16 @@ struct CameraResult {
   // distance_m; amplitude_corrected says whether it was.
   cv::Mat_<float> corrected_m;
   bool amplitude_corrected = false;
-  cv::Mat_<float> dl_m;             // range uncertainty per pixel (eq. 4.2)
-  cv::Mat_<uint8_t> classes;        // PixelClass per pixel
+  cv::Mat_<float> dl_m;       // range uncertainty per pixel (eq. 4.2)
+  cv::Mat_<uint8_t> classes;  // PixelClass per pixel
+  // The frame's common range offset the floor window took out (floor.frame_offset_max_m; 0
+  // without one).
+  float frame_offset_m = 0.0f;
+  // With projection.range_correction_above and a floor model with amplitudes: distance_m with
+  // the bright obstacle pixels at their calibrated range (nodes::CorrectObstacleRanges), which
+  // the projection used instead of distance_m; range_corrected says whether it was.
+  cv::Mat_<float> projected_m;
+  bool range_corrected = false;
   std::vector<float> beam_range_m;  // nearest ToF obstacle per laser beam, +inf = none
   // With temporal.pixel_support: the classes with the obstacle and drop pixels that have fewer
   // such neighbours made floor, and the nearest of the remaining (supported) ones per beam.

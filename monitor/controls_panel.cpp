@@ -91,6 +91,10 @@ void ProcessingWidgets(const engine::ProcessingOptions* preset, engine::Processi
   Marked("floor.ransac.max_iterations", preset, o,
          [&] { ImGui::SliderInt("RANSAC iterations", &o->ransac.max_iterations, 1, 500); });
   slider("projection.max_height_m", "max height", &o->projection.max_height_m, 0.05, 2.0, "%.2f m");
+  slider("projection.range_correction_above", "range corr. above",
+         &o->projection.range_correction_above, 0.0, 10.0, "%.1f");
+  slider("projection.range_correction_margin_m", "range corr. margin",
+         &o->projection.range_correction_margin_m, 0.0, 0.2, "%.3f m");
   slider("speed.detection_distance_m", "detection dist.", &o->speed.detection_distance_m, 0.05, 1.0,
          "%.2f m");
   slider("speed.deceleration_mps2", "deceleration", &o->speed.deceleration_mps2, 0.1, 3.0,

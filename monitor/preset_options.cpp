@@ -46,6 +46,9 @@ const std::vector<LiveOption>& Options() {
       TOFGUARD_LIVE_OPTION("floor.ransac.inlier_distance_m", ransac.inlier_distance_m),
       TOFGUARD_LIVE_OPTION("floor.ransac.max_iterations", ransac.max_iterations),
       TOFGUARD_LIVE_OPTION("projection.max_height_m", projection.max_height_m),
+      TOFGUARD_LIVE_OPTION("projection.range_correction_above", projection.range_correction_above),
+      TOFGUARD_LIVE_OPTION("projection.range_correction_margin_m",
+                           projection.range_correction_margin_m),
       TOFGUARD_LIVE_OPTION("speed.detection_distance_m", speed.detection_distance_m),
       TOFGUARD_LIVE_OPTION("speed.deceleration_mps2", speed.deceleration_mps2),
   };

@@ -100,4 +100,49 @@ int CorrectAmplitude(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& a
   return corrected;
 }
 
+int CorrectObstacleRanges(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& amplitude,
+                          const cv::Mat_<uint8_t>& classes,
+                          const cv::Mat_<float>& geometric_range_m,
+                          const cv::Mat_<float>& reference_range_m, float frame_offset_m,
+                          const cv::Mat_<float>& floor_amplitude, float slope_m, double above,
+                          double margin_m, cv::Mat_<float>* out) {
+  CV_Assert(amplitude.size() == distance_m.size() && classes.size() == distance_m.size() &&
+            geometric_range_m.size() == distance_m.size() &&
+            reference_range_m.size() == distance_m.size() &&
+            floor_amplitude.size() == distance_m.size());
+  CV_Assert(above >= 1.0 && margin_m >= 0.0);
+  CV_Assert(out->data != distance_m.data && out->data != amplitude.data &&
+            out->data != geometric_range_m.data && out->data != reference_range_m.data);
+  out->create(distance_m.size());
+  constexpr uint8_t kObstacle = static_cast<uint8_t>(PixelClass::kObstacle);
+  const float bright = static_cast<float>(above);
+  const float margin = static_cast<float>(margin_m);
+  int moved = 0;
+  for (int v = 0; v < distance_m.rows; ++v) {
+    const float* d = distance_m[v];
+    const float* a = amplitude[v];
+    const uint8_t* c = classes[v];
+    const float* g = geometric_range_m[v];
+    const float* ref = reference_range_m[v];
+    const float* floor = floor_amplitude[v];
+    float* o = (*out)[v];
+    for (int u = 0; u < distance_m.cols; ++u) {
+      o[u] = d[u];
+      // Bright enough (false for a NaN floor amplitude), with a reading and both references.
+      if (c[u] != kObstacle || !(a[u] >= bright * floor[u]) || !(floor[u] > 0.0f) ||
+          !std::isfinite(a[u]) || !std::isfinite(d[u]) || !std::isfinite(g[u]) ||
+          !std::isfinite(ref[u])) {
+        continue;
+      }
+      const float log_ratio = std::min(std::log(a[u] / floor[u]), kMaxLogRatio);
+      const float error = (g[u] - ref[u]) - frame_offset_m + slope_m * log_ratio;
+      const float shift = error - margin;
+      if (!(shift > 0.0f)) continue;
+      o[u] = d[u] + shift;
+      ++moved;
+    }
+  }
+  return moved;
+}
+
 }  // namespace tofguard::nodes

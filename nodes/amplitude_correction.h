@@ -70,4 +70,29 @@ int CorrectAmplitude(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& a
                      const cv::Mat_<float>& floor_amplitude, float slope_m, double below,
                      double above, cv::Mat_<float>* out);
 
+// The range an obstacle pixel much brighter than its floor is projected at
+// (ProjectionOptions::range_correction_above and _margin_m). The floor calibration measures each
+// pixel's systematic error at the floor's range and amplitude (d_T,reference - d_T,geometry:
+// latency, fixed pattern, wiggling and amplitude terms, most of the thesis's 6-13 % short), the
+// window takes out the frame's common offset, and the card the amplitude slope; an obstacle
+// pixel is projected at its reading all the same, short by that error. Where the pixel returns
+// at least `above` times its floor's calibrated amplitude it sees an opaque surface facing the
+// camera (a wall, a box face): a see-through or mirroring object (the cup, the bottle, the tin)
+// returns what lies behind it or what it mirrors, and reads long for reasons no calibration of
+// the floor holds, so it keeps its reading and its short lean. For those bright pixels, of class
+// kObstacle in `classes`,
+//   c = (d_T,geometry - d_T,reference) - frame_offset_m + slope * ln(A / A_floor)
+//   d' = d + max(0, c - margin_m)
+// (ln(A / A_floor) clamped to kMaxLogRatio): moved farther by the calibrated error beyond the
+// margin, never nearer. Every other pixel, and one without a finite reading, a finite
+// geometric range and reference, a positive amplitude or a calibrated amplitude, keeps d.
+// `above` must be >= 1 and margin_m >= 0 (CV_Assert). Returns the number of pixels it moved
+// (0: *out is distance_m). *out is created only if its size differs; it must not be an input.
+int CorrectObstacleRanges(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& amplitude,
+                          const cv::Mat_<uint8_t>& classes,
+                          const cv::Mat_<float>& geometric_range_m,
+                          const cv::Mat_<float>& reference_range_m, float frame_offset_m,
+                          const cv::Mat_<float>& floor_amplitude, float slope_m, double above,
+                          double margin_m, cv::Mat_<float>* out);
+
 }  // namespace tofguard::nodes

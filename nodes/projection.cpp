@@ -222,6 +222,20 @@ std::string ProjectionOptions::Validate() const {
       << "], got " << max_height_m;
     return s.str();
   }
+  if (!(range_correction_above == 0.0 ||
+        (range_correction_above >= 1.0 && range_correction_above <= kMaxRangeCorrectionAbove))) {
+    std::ostringstream s;
+    s << "projection.range_correction_above must be 0 or in [1, " << kMaxRangeCorrectionAbove
+      << "], got " << range_correction_above;
+    return s.str();
+  }
+  if (!(range_correction_margin_m >= 0.0 &&
+        range_correction_margin_m <= kMaxRangeCorrectionMargin)) {
+    std::ostringstream s;
+    s << "projection.range_correction_margin_m must be in [0, " << kMaxRangeCorrectionMargin
+      << "], got " << range_correction_margin_m;
+    return s.str();
+  }
   return "";
 }
 

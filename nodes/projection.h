@@ -35,6 +35,14 @@ struct BeamGeometry {
 struct ProjectionOptions {
   // Points above this height (base frame) cannot hit the robot and are not projected.
   double max_height_m = 0.6;
+  // With a floor model that has amplitudes: an obstacle pixel at least this many times as bright
+  // as its floor's calibrated amplitude is projected at its calibrated range, less
+  // range_correction_margin_m toward the robot (nodes::CorrectObstacleRanges). 0 = off, else
+  // >= 1.
+  double range_correction_above = 0.0;
+  double range_correction_margin_m = 0.04;
+  static constexpr double kMaxRangeCorrectionAbove = 100.0;
+  static constexpr double kMaxRangeCorrectionMargin = 0.5;
 
   static constexpr double kMinMaxHeight = 0.05;
   static constexpr double kMaxMaxHeight = 5.0;

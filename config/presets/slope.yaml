@@ -1,7 +1,7 @@
 # Beyond the thesis (issue 4): set A's calibrated floor (450 us, dL 0.4, 5 x 5 mean) with what
 # the thesis only hoped for (6.1/6.2). docs/evaluation.md: what each step buys, targets vs
 # achieved. Any option can be overridden in the robot config or with --set.
-description: "slope: calibrated floor 5 % or 6 sd, frame offset, amplitude correction beyond 0.6x / 3x the floor, drivable inclines to 12 deg, 2-cycle confirmation"
+description: "slope: calibrated floor 5 % or 6 sd, frame offset, amplitude correction beyond 0.6x / 3x the floor, drivable inclines to 12 deg, bright obstacles at their calibrated range, 2-cycle confirmation"
 integration_us: 450
 floor_calibration: {frames: 15}
 processing:
@@ -40,6 +40,13 @@ processing:
     # within 8 % of the range to it: the ramp's surface keeps the systematic errors the floor
     # calibration removes from the floor.
     slope: {max_incline_deg: 12, height_tolerance_m: 0.01, inlier_distance_m: 0.02, min_support: 0.03, support_to_carry: 0.05, max_above_share: 0.1, min_width_m: 0.15, plane_threshold: 0.08}
+  # An obstacle pixel at least twice as bright as its floor's calibrated amplitude sees an
+  # opaque surface facing the camera (a wall, a box face; a see-through or mirroring object
+  # returns what lies behind it): it is projected at its calibrated range (the floor
+  # calibration's offset at the pixel, the frame's offset and the amplitude slope) less 4 cm
+  # toward the robot, not at its reading, short by most of the thesis's 6-13 %: the corner's
+  # walls were seen 5-12 cm in front of themselves (docs/evaluation.md).
+  projection: {range_correction_above: 2, range_correction_margin_m: 0.04}
   # Off: on the simulated scenes the jump test took the specular tin's and the bottle's
   # readings for flying pixels (tin hit rate 0.60 -> 0.40) and removed nothing that mattered.
   flying_pixels: {enabled: false, jump_fraction: 0.06}

@@ -232,6 +232,30 @@ TEST(EvaluateTest, ADriveOntoTheRampCountsTheFalseBeamsSetAPutsOnIt) {
   EXPECT_EQ(json["approach"]["results"][0]["scans_with_false"], 6);
 }
 
+// The corner's bright walls read 5-12 cm short of themselves (the camera's uncalibrated range);
+// projected at their calibrated range less 4 cm they are where they are. The cup returns less
+// than twice its floor's light and keeps its reading, and with it its hits.
+TEST(EvaluateTest, BrightObstaclePixelsAtTheirCalibratedRangeTakeTheCornersFalseBeams) {
+  EvaluateOptions options;
+  options.cycles = 30;
+  const std::string scenes = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/";
+  const auto run = [&](const std::string& scene, const char* above) {
+    options.overrides = {std::string("projection.range_correction_above=") + above};
+    return EvaluateCombo(scenes + scene + ".yaml", "slope", options);
+  };
+  const ComboResult as_read = run("corner", "0");
+  const ComboResult calibrated = run("corner", "2");
+  EXPECT_GT(as_read.per_scan(as_read.score.false_obstacle), 0.8);
+  EXPECT_LT(calibrated.per_scan(calibrated.score.false_obstacle),
+            as_read.per_scan(as_read.score.false_obstacle) / 4);
+  EXPECT_GE(calibrated.hit_rate(), as_read.hit_rate());
+  EXPECT_EQ(calibrated.score.missed, 0u);
+  const ComboResult cup_as_read = run("cup", "0");
+  const ComboResult cup = run("cup", "2");
+  EXPECT_EQ(cup.score.hit, cup_as_read.score.hit);
+  EXPECT_EQ(cup.score.missed, cup_as_read.score.missed);
+}
+
 TEST(EvaluateTest, ATinyRunPrintsOneTableRowAndWellFormedJson) {
   EvaluateOptions options;
   options.scene_dir = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes";

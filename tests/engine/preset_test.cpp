@@ -70,6 +70,10 @@ TEST(PresetTest, TheSlopePresetIsSetAWithTheSlopeTestAndTwoCycleConfirmation) {
   EXPECT_DOUBLE_EQ(c.processing.floor.amplitude_correction_below, 0.6);
   EXPECT_DOUBLE_EQ(c.processing.floor.amplitude_correction_above, 3.0);
   EXPECT_GT(c.floor_calibration.card_reflectivity, 0.0);
+  // Obstacle pixels twice as bright as their floor projected at their calibrated range, less
+  // 4 cm.
+  EXPECT_DOUBLE_EQ(c.processing.projection.range_correction_above, 2.0);
+  EXPECT_DOUBLE_EQ(c.processing.projection.range_correction_margin_m, 0.04);
   EXPECT_DOUBLE_EQ(c.processing.slope.max_incline_deg, 12.0);
   EXPECT_DOUBLE_EQ(c.processing.slope.plane_threshold, 0.08);
   // Planes of 3 % support, bare below 5 %, at least 15 cm across.
@@ -92,6 +96,7 @@ TEST(PresetTest, TheSlopePresetIsSetAWithTheSlopeTestAndTwoCycleConfirmation) {
     EXPECT_FALSE(t.processing.floor.extrapolate_reference) << thesis;
     EXPECT_EQ(t.processing.floor.amplitude_correction_below, 0.0) << thesis;
     EXPECT_EQ(t.processing.floor.amplitude_correction_above, 0.0) << thesis;
+    EXPECT_EQ(t.processing.projection.range_correction_above, 0.0) << thesis;
   }
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.noise_sigmas=-1"}); }),
               HasSubstr("processing.floor.noise_sigmas"));
@@ -103,6 +108,11 @@ TEST(PresetTest, TheSlopePresetIsSetAWithTheSlopeTestAndTwoCycleConfirmation) {
               HasSubstr("processing.floor.amplitude_correction_below: value 1.5 is out of range"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.amplitude_correction_above=0.5"}); }),
               HasSubstr("processing.floor.amplitude_correction_above: expected 0 (off)"));
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"projection.range_correction_above=0.5"}); }),
+              HasSubstr("processing.projection.range_correction_above: expected 0 (off)"));
+  EXPECT_THAT(
+      ErrorOf([] { LoadRobotConfig("", {"projection.range_correction_margin_m=-0.01"}); }),
+      HasSubstr("processing.projection.range_correction_margin_m: value -0.01 is out of range"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor_calibration.card_reflectivity=-0.1"}); }),
               HasSubstr("floor_calibration.card_reflectivity"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.slope.max_incline_deg=80"}); }),

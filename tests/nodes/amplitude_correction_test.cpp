@@ -149,5 +149,55 @@ TEST(CorrectAmplitudeTest, AppliesWhenAskedForAndTheModelHasASlope) {
   EXPECT_FALSE(CorrectsAmplitude(options, model));
 }
 
+TEST(CorrectObstacleRangesTest, MovesBrightObstaclePixelsToTheirCalibratedRangeLessTheMargin) {
+  // Every pixel's floor reads 5 cm short of the geometry (1.00 m reference, 1.05 m geometric),
+  // and this frame reads 1 cm long on top of that (the frame offset).
+  constexpr int kW = 8;
+  const cv::Mat_<float> floor_amplitude(1, kW, 100.0f);
+  const cv::Mat_<float> geometric(1, kW, 1.05f);
+  cv::Mat_<float> reference(1, kW, 1.00f);
+  cv::Mat_<float> d(1, kW, 0.60f);
+  cv::Mat_<float> a(1, kW, 300.0f);  // three times the floor
+  cv::Mat_<uint8_t> classes(1, kW, static_cast<uint8_t>(PixelClass::kObstacle));
+  a(0, 1) = 150.0f;  // 1.5 times: a cup, a bottle, a mirror: left as read
+  classes(0, 2) = static_cast<uint8_t>(PixelClass::kFloor);
+  classes(0, 3) = static_cast<uint8_t>(PixelClass::kNegative);  // projected at d_T anyway
+  reference(0, 4) = kNaN;                                       // no reference
+  d(0, 5) = kNaN;                                               // no reading
+  reference(0, 6) = 1.10f;  // this pixel's floor reads long: never pulled nearer
+  a(0, 7) = 1e9f;           // beyond the log ratio's clamp, with a floor 10 cm short
+  reference(0, 7) = 0.95f;
+  cv::Mat_<float> out;
+  const float offset = 0.01f;
+  EXPECT_EQ(CorrectObstacleRanges(d, a, classes, geometric, reference, offset, floor_amplitude,
+                                  kSlope, 2.0, 0.005, &out),
+            2);
+  // Error: 5 cm of floor offset, less the frame's 1 cm, less the 2.2 cm its brightness reads
+  // long (ln 3 e-folds); moved by what exceeds the 5 mm margin.
+  const float error = 0.05f - offset + kSlope * std::log(3.0f);
+  EXPECT_NEAR(out(0, 0), 0.60f + error - 0.005f, 1e-6);
+  EXPECT_GT(out(0, 0), 0.60f);
+  for (int u : {1, 2, 3, 4, 6}) EXPECT_FLOAT_EQ(out(0, u), 0.60f) << u;
+  EXPECT_TRUE(std::isnan(out(0, 5)));
+  EXPECT_NEAR(out(0, 7), 0.60f + 0.10f - offset + kSlope * kMaxLogRatio - 0.005f, 1e-6);
+  // A margin as large as the error: nothing moves. A lower factor takes the 1.5 times pixel too.
+  EXPECT_EQ(CorrectObstacleRanges(d, a, classes, geometric, reference, offset, floor_amplitude,
+                                  kSlope, 2.0, 0.05, &out),
+            0);
+  EXPECT_FLOAT_EQ(out(0, 0), 0.60f);
+  EXPECT_FLOAT_EQ(out(0, 7), 0.60f);
+  EXPECT_EQ(CorrectObstacleRanges(d, a, classes, geometric, reference, offset, floor_amplitude,
+                                  kSlope, 1.2, 0.0, &out),
+            3);
+  EXPECT_NEAR(out(0, 1), 0.60f + 0.05f - offset + kSlope * std::log(1.5f), 1e-6);
+  // Without a calibrated amplitude at a pixel, as read.
+  cv::Mat_<float> unknown = floor_amplitude.clone();
+  unknown(0, 0) = kNaN;
+  EXPECT_EQ(CorrectObstacleRanges(d, a, classes, geometric, reference, offset, unknown, kSlope, 2.0,
+                                  0.005, &out),
+            1);
+  EXPECT_FLOAT_EQ(out(0, 0), 0.60f);
+}
+
 }  // namespace
 }  // namespace tofguard::nodes
