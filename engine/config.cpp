@@ -76,6 +76,15 @@ hw::TriggerOptions ReadTrigger(YamlMap m) {
   return t;
 }
 
+// A factor that is 0 (off) or at least 1, at most max.
+double OffOrFactor(YamlMap& m, const std::string& key, double fallback, double max) {
+  const double value = m.Double(key, fallback, 0.0, max);
+  if (value > 0.0 && value < 1.0) {
+    m.Fail(key, "expected 0 (off) or a factor of at least 1, got " + std::to_string(value));
+  }
+  return value;
+}
+
 ProcessingOptions ReadProcessing(YamlMap m) {
   ProcessingOptions p;
   {
@@ -138,12 +147,8 @@ ProcessingOptions ReadProcessing(YamlMap m) {
     p.floor.amplitude_correction_below =
         f.Double("amplitude_correction_below", p.floor.amplitude_correction_below, 0.0, 1.0);
     p.floor.amplitude_correction_above =
-        f.Double("amplitude_correction_above", p.floor.amplitude_correction_above, 0.0,
-                 nodes::FloorOptions::kMaxAmplitudeAbove);
-    if (p.floor.amplitude_correction_above > 0.0 && p.floor.amplitude_correction_above < 1.0) {
-      f.Fail("amplitude_correction_above", "expected 0 (off) or a factor of at least 1, got " +
-                                               std::to_string(p.floor.amplitude_correction_above));
-    }
+        OffOrFactor(f, "amplitude_correction_above", p.floor.amplitude_correction_above,
+                    nodes::FloorOptions::kMaxAmplitudeAbove);
     {
       using R = nodes::RansacFloorOptions;
       R& r = p.ransac;
@@ -190,12 +195,8 @@ ProcessingOptions ReadProcessing(YamlMap m) {
     p.projection.max_height_m = pr.Double("max_height_m", p.projection.max_height_m, 0.0, 5.0);
     using P = nodes::ProjectionOptions;
     p.projection.range_correction_above =
-        pr.Double("range_correction_above", p.projection.range_correction_above, 0.0,
-                  P::kMaxRangeCorrectionAbove);
-    if (p.projection.range_correction_above > 0.0 && p.projection.range_correction_above < 1.0) {
-      pr.Fail("range_correction_above", "expected 0 (off) or a factor of at least 1, got " +
-                                            std::to_string(p.projection.range_correction_above));
-    }
+        OffOrFactor(pr, "range_correction_above", p.projection.range_correction_above,
+                    P::kMaxRangeCorrectionAbove);
     p.projection.range_correction_margin_m =
         pr.Double("range_correction_margin_m", p.projection.range_correction_margin_m, 0.0,
                   P::kMaxRangeCorrectionMargin);

@@ -459,8 +459,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
           Guard(s, i, [&] {
             const CalibratedFloor* floor = s.floor[i].get();
             const nodes::ProjectionOptions& po = s.options.projection;
-            if (floor != nullptr && po.range_correction_above > 0.0 &&
-                !floor->floor_amplitude.empty()) {
+            if (floor != nullptr && nodes::CorrectsObstacleRanges(po, floor->model)) {
               const nodes::FloorReference reference =
                   floor->Reference(s.options.floor, &graph_->geometry[i]);
               r.range_corrected =

@@ -47,6 +47,10 @@ bool CorrectsAmplitude(const FloorOptions& options, const FloorModel& model) {
          !model.log_amplitude.empty() && model.amplitude_slope_m != 0.0f;
 }
 
+bool CorrectsObstacleRanges(const ProjectionOptions& options, const FloorModel& model) {
+  return options.range_correction_above > 0.0 && !model.log_amplitude.empty();
+}
+
 cv::Mat_<float> FloorAmplitude(const FloorModel& model) {
   cv::Mat_<float> out(model.log_amplitude.size());
   for (int v = 0; v < out.rows; ++v) {

@@ -13,6 +13,7 @@
 
 #include "nodes/floor_calibration.h"
 #include "nodes/floor_simple.h"
+#include "nodes/projection.h"
 
 namespace tofguard::nodes {
 
@@ -69,6 +70,11 @@ int CorrectAmplitude(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& a
                      const cv::Mat_<float>& dl_m, double dl_threshold_m,
                      const cv::Mat_<float>& floor_amplitude, float slope_m, double below,
                      double above, cv::Mat_<float>* out);
+
+// Whether `options` ask for CorrectObstacleRanges (ProjectionOptions::range_correction_above)
+// and `model` can give it (a log_amplitude; without an amplitude slope the correction is the
+// floor's and the frame's offsets alone).
+bool CorrectsObstacleRanges(const ProjectionOptions& options, const FloorModel& model);
 
 // The range an obstacle pixel much brighter than its floor is projected at
 // (ProjectionOptions::range_correction_above and _margin_m). The floor calibration measures each

@@ -149,6 +149,18 @@ TEST(CorrectAmplitudeTest, AppliesWhenAskedForAndTheModelHasASlope) {
   EXPECT_FALSE(CorrectsAmplitude(options, model));
 }
 
+TEST(CorrectObstacleRangesTest, AppliesWhenAskedForAndTheModelHasAmplitudes) {
+  ProjectionOptions options;
+  FloorModel model = Model(2, 0.6f, 100.0f);
+  EXPECT_FALSE(CorrectsObstacleRanges(options, model)) << "off by default";
+  options.range_correction_above = 2.0;
+  EXPECT_TRUE(CorrectsObstacleRanges(options, model));
+  model.amplitude_slope_m = 0.0f;  // no card pass: the offsets alone
+  EXPECT_TRUE(CorrectsObstacleRanges(options, model));
+  model.log_amplitude.release();  // a model kept without amplitude
+  EXPECT_FALSE(CorrectsObstacleRanges(options, model));
+}
+
 TEST(CorrectObstacleRangesTest, MovesBrightObstaclePixelsToTheirCalibratedRangeLessTheMargin) {
   // Every pixel's floor reads 5 cm short of the geometry (1.00 m reference, 1.05 m geometric),
   // and this frame reads 1 cm long on top of that (the frame offset).
