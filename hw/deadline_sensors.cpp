@@ -46,7 +46,9 @@ bool DeadlineCaller::busy() const {
 bool DeadlineCaller::WaitLocked(std::unique_lock<std::mutex>& lock) {
   const auto timeout = std::chrono::nanoseconds(std::llround(timeout_s_ * 1e9));
   if (!wake_caller_.wait_for(lock, timeout, [this] { return state_ == State::kDone; })) {
-    state_ = State::kAbandoned;
+    // A call the device thread has not taken yet is withdrawn: nothing runs inside the device,
+    // so the next call is passed on. Only a call running inside the device blocks later ones.
+    state_ = state_ == State::kRequested ? State::kIdle : State::kAbandoned;
     ++timeouts_;
     throw std::runtime_error(device_ + ": Acquire did not return within " +
                              std::to_string(std::lround(timeout_s_ * 1e3)) + " ms");
@@ -59,8 +61,12 @@ bool DeadlineCaller::WaitLocked(std::unique_lock<std::mutex>& lock) {
 void DeadlineCaller::Loop() {
   std::unique_lock<std::mutex> lock(mutex_);
   while (true) {
+    lock.unlock();
+    BeforeWaiting();
+    lock.lock();
     wake_device_.wait(lock, [this] { return stop_ || state_ == State::kRequested; });
     if (state_ != State::kRequested) return;  // stop_ with no call pending
+    state_ = State::kRunning;
     lock.unlock();
     bool result = false;
     std::exception_ptr error;

@@ -64,11 +64,15 @@ class DeadlineCaller {
   }
   // The device's call, run on the device thread.
   virtual bool Invoke() = 0;
+  // Runs on the device thread before each wait for a call, with no lock held: a thread the
+  // scheduler starves is here while calls arrive (tests hold it here).
+  virtual void BeforeWaiting() {}
 
  private:
   enum class State {
     kIdle,       // no call
-    kRequested,  // a caller waits for Invoke()
+    kRequested,  // a caller waits; the device thread has not taken the call yet
+    kRunning,    // a caller waits; Invoke() is running
     kDone,       // Invoke() returned to a waiting caller
     kAbandoned,  // the caller gave up; Invoke() is still running
   };

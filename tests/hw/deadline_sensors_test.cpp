@@ -3,10 +3,12 @@
 // reaches the caller, and the driver's own errors keep their message.
 #include "hw/deadline_sensors.h"
 
+#include <atomic>
 #include <condition_variable>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -157,6 +159,74 @@ TEST(DeadlineCameraTest, RefusesANonsensicalTimeout) {
   TestCamera device;
   EXPECT_THROW(DeadlineCamera(&device, 0.0), std::invalid_argument);
   EXPECT_THROW(DeadlineCamera(&device, -1.0), std::invalid_argument);
+}
+
+// A device whose thread gets no CPU until the test opens the gate (SCHED_IDLE under load, say):
+// a call arrives while it is not waiting for one.
+class StarvedDevice final : public DeadlineCaller {
+ public:
+  StarvedDevice() : DeadlineCaller("camera starved", kTimeoutS) { Start(); }
+  ~StarvedDevice() {
+    Open();
+    Stop();
+  }
+  bool Acquire() {
+    return Call([] {});
+  }
+  void Open() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      open_ = true;
+    }
+    opened_.notify_all();
+  }
+  int invoked() const { return invoked_.load(); }
+
+ private:
+  void BeforeWaiting() override {
+    std::unique_lock<std::mutex> lock(mutex_);
+    opened_.wait(lock, [this] { return open_; });
+  }
+  bool Invoke() override {
+    ++invoked_;
+    return true;
+  }
+  std::mutex mutex_;
+  std::condition_variable opened_;
+  bool open_ = false;
+  std::atomic<int> invoked_{0};
+};
+
+TEST(DeadlineCallerTest, ACallGivenUpOnBeforeTheDeviceTookItIsWithdrawnNotLeftRefused) {
+  StarvedDevice device;
+  try {
+    device.Acquire();
+    FAIL() << "the device thread never took the call";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("did not return within 30 ms"));
+  }
+  EXPECT_FALSE(device.busy()) << "nothing runs inside the device";
+  device.Open();  // the starvation ends
+  EXPECT_TRUE(device.Acquire()) << "a starved thread must not leave the device refused for good";
+  EXPECT_TRUE(device.Acquire());
+  EXPECT_EQ(device.invoked(), 2) << "the withdrawn call never ran";
+  EXPECT_EQ(device.timeouts(), 1u);
+  EXPECT_EQ(device.refused_busy(), 0u);
+}
+
+TEST(DeadlineCameraTest, ACallThatReturnsAfterItsDeadlineLeavesLaterCallsPassedOn) {
+  TestCamera device;
+  device.hang_at = 1;
+  DeadlineCamera camera(&device, kTimeoutS);
+  TofFrame frame;
+  EXPECT_THROW(camera.Acquire(1, {}, &frame), std::runtime_error);
+  device.Release();  // the call returns, late
+  while (camera.busy()) std::this_thread::yield();
+  for (uint64_t cycle = 2; cycle < 6; ++cycle) {
+    ASSERT_TRUE(camera.Acquire(cycle, {}, &frame));
+    EXPECT_EQ(frame.cycle, cycle);
+  }
+  EXPECT_EQ(camera.timeouts(), 1u);
 }
 
 class TestLaser : public LaserScanner {
