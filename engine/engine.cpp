@@ -785,7 +785,9 @@ void Engine::Post(uint64_t cycle, int64_t due_wall_ns, bool last_of_run, CycleSl
   slot->seq = next_seq_++;
   slot->cycle = cycle;
   slot->last_of_run = last_of_run;  // slots are reused: set for every cycle
-  slot->timing = chain_.Timing(cycle);
+  // The timing the inputs were taken with; the wall-clock pacing stays by cycle (a replay does
+  // not wait out the live run's gaps).
+  slot->timing = chain_.Timing(sensors_.cycle_map ? sensors_.cycle_map->SensorCycle(cycle) : cycle);
   slot->due_wall_ns = due_wall_ns;
   slot->post_wall_ns = SteadyNowNs();
   // The broadcast hands the slot to the three chains.

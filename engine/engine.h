@@ -106,6 +106,9 @@ struct Sensors {
   std::array<hw::TofCamera*, kCameraCount> cameras{};
   hw::LaserScanner* laser = nullptr;
   hw::TruthSource* truth = nullptr;  // optional
+  // Optional: the trigger-chain cycle each cycle's inputs were taken in (a replay's recorded
+  // seq); without one, cycle n is expected at cycle n's timing.
+  const hw::CycleMap* cycle_map = nullptr;
 };
 
 struct RunSettings {

@@ -74,6 +74,7 @@ Sensors Replay::sensors() const {
   for (int i = 0; i < kCameraCount; ++i) s.cameras[i] = cameras[i].get();
   s.laser = laser.get();
   s.truth = truth.get();
+  s.cycle_map = index.get();
   return s;
 }
 

@@ -433,6 +433,9 @@ std::string DecodePng16(const uint8_t* data, size_t size, int width, int height,
   }
   try {
     const cv::Mat buffer(1, static_cast<int>(size), CV_8U, const_cast<uint8_t*>(data));
+    // imdecode leaves its output untouched when the header does not decode (a damaged IHDR
+    // CRC, say): emptied first, the previous frame's pixels can never pass for this one's.
+    scratch->release();
     cv::imdecode(buffer, cv::IMREAD_UNCHANGED, scratch);
   } catch (const std::exception& e) {
     return std::string("cannot decode: ") + e.what();

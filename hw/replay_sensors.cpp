@@ -137,6 +137,12 @@ bool RecordingIndex::CycleIsWhole(size_t cycle) const {
   return true;
 }
 
+uint64_t RecordingIndex::SensorCycle(uint64_t cycle) const {
+  if (scans_.empty()) return cycle;
+  if (cycle < scans_.size()) return scans_[cycle].seq;
+  return scans_.back().seq + (cycle - (scans_.size() - 1));
+}
+
 const FrameRow* RecordingIndex::frame(int camera, size_t cycle) const {
   if (camera < 0 || camera >= static_cast<int>(frames_.size()) || cycle >= scans_.size()) {
     return nullptr;

@@ -33,7 +33,7 @@ struct RecordingLayout {
 
 // The CSV files of a recording, read once by Open() and read-only afterwards, plus thread-safe
 // counters of the frames that could not be served (the cameras are acquired concurrently).
-class RecordingIndex {
+class RecordingIndex final : public CycleMap {
  public:
   // Reads laser.csv, every camera's frames.csv and, if present, truth.csv. The cycles are
   // laser.csv's rows (the writer ends every cycle with its laser row); trailing cycles that are
@@ -44,6 +44,8 @@ class RecordingIndex {
   const RecordingLayout& layout() const { return layout_; }
   size_t cycles() const { return scans_.size(); }
   uint64_t seq(size_t cycle) const { return scans_[cycle].seq; }
+  // The recorded seq of `cycle`; past the end, the last seq plus the cycles beyond it.
+  uint64_t SensorCycle(uint64_t cycle) const override;
   // Camera `camera`'s row for `cycle`, or null when its frames.csv has none.
   const recording::FrameRow* frame(int camera, size_t cycle) const;
   const recording::RangesRow& scan(size_t cycle) const { return scans_[cycle]; }

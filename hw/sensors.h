@@ -67,6 +67,17 @@ class LaserScanner {
   virtual bool Acquire(uint64_t cycle, int64_t stamp_ns, LaserScan* scan) = 0;
 };
 
+// Which of the trigger chain's cycles the inputs of a cycle were taken in, for the timing the
+// engine expects of them. Live sensors take cycle n in cycle n (no map); a replay serves its
+// n-th recorded cycle, taken in the cycle its seq names: a live run that dropped cycles left
+// gaps in seq, and each later frame must be expected at its own time, not n periods in.
+// Thread-safe (const).
+class CycleMap {
+ public:
+  virtual ~CycleMap() = default;
+  virtual uint64_t SensorCycle(uint64_t cycle) const = 0;
+};
+
 // Ground truth for scoring: the simulator knows the scene. Not thread-safe.
 class TruthSource {
  public:

@@ -281,6 +281,56 @@ TEST(RecordingTest, ATruncatedOrForeignPngIsACountedSkip) {
   EXPECT_EQ(r.stats.acquire_failures, 2u);
 }
 
+// A bit flipped in the IHDR chunk's CRC: libpng refuses the header, and the frame must be a
+// counted skip, not the previous PNG's pixels read as this one's distances.
+TEST(RecordingTest, APngWithADamagedHeaderIsACountedSkipNotThePreviousImage) {
+  const std::string dir = CopyOfRecording("bad_ihdr_crc");
+  const std::string damaged = FramePath(dir, "left", 3, "distance");
+  std::string png = ReadFile(damaged);
+  ASSERT_GT(png.size(), 33u);
+  png[29] = static_cast<char>(png[29] ^ 0x01);
+  WriteFile(damaged, png);
+  const Replayed r = ReplayAll(dir);
+  EXPECT_EQ(r.replay->index->skipped_frames(), 1u);
+  EXPECT_THAT(r.replay->index->first_skip(), HasSubstr(damaged + ": cannot decode"));
+  EXPECT_FALSE(r.capture.frame_ok[3][0]);
+  EXPECT_TRUE(r.capture.frame_ok[3][1]);
+  EXPECT_EQ(r.stats.acquire_failures, 1u);
+}
+
+// Removes the rows of `seqs` from a CSV file whose first column is the seq.
+void DropRows(const std::string& path, const std::vector<int>& seqs) {
+  std::istringstream in(ReadFile(path));
+  std::string out;
+  std::string line;
+  while (std::getline(in, line)) {
+    bool drop = false;
+    for (int seq : seqs) drop = drop || line.rfind(std::to_string(seq) + ",", 0) == 0;
+    if (!drop) out += line + "\n";
+  }
+  WriteFile(path, out);
+}
+
+// A live run that dropped cycles (a stall, a full recorder backlog) leaves gaps in seq: every
+// later frame is expected at the time of its own seq, so the replay refuses none of them.
+TEST(RecordingTest, ARecordingWithGapsInSeqReplaysWithoutAStopScan) {
+  const std::string dir = CopyOfRecording("seq_gap");
+  const std::vector<int> gap = {2, 3, 4};
+  for (const char* file :
+       {"/laser.csv", "/truth.csv", "/cameras/left/frames.csv", "/cameras/right/frames.csv"}) {
+    DropRows(dir + file, gap);
+  }
+  const Replayed r = ReplayAll(dir);
+  ASSERT_EQ(r.replay->cycles(), static_cast<uint64_t>(kCycles) - gap.size());
+  EXPECT_EQ(r.replay->index->seq(2), 5u);
+  EXPECT_EQ(r.stats.stop_scans, 0u);
+  EXPECT_EQ(r.stats.degraded_scans, 0u);
+  for (int k = 1; k < nodes::kInputFaultCount; ++k) {
+    EXPECT_EQ(r.stats.input_faults[k], 0u)
+        << nodes::InputFaultName(static_cast<nodes::InputFault>(k));
+  }
+}
+
 std::string OpenError(const std::string& dir) {
   return ErrorOf([&] { OpenReplay(dir); });
 }

@@ -7,8 +7,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -59,15 +61,25 @@ inline int FuzzRecordingYaml(const uint8_t* data, size_t size) {
   return 0;
 }
 
-// A frame PNG of the default 64 x 48 camera, as each of the three streams.
+// A frame PNG of the default 64 x 48 camera, as each of the three streams. The decode buffer
+// lives across inputs as the replay's does, and every result must equal a decode into a fresh
+// buffer: an input that leaves the previous image in the buffer is a finding.
 inline int FuzzPngFrame(const uint8_t* data, size_t size) {
   if (size > hw::recording::MaxPngBytes(64, 48)) return 0;  // the reader refuses these unread
-  cv::Mat scratch;
-  cv::Mat_<float> image;
-  const std::string problem =
-      hw::recording::DecodePng16(data, size, 64, 48, 1000.0, true, &scratch, &image);
-  if (problem.empty() && (image.rows != 48 || image.cols != 64)) __builtin_trap();
-  hw::recording::DecodePng16(data, size, 64, 48, 4.0, false, &scratch, &image);
+  static cv::Mat kept_scratch;
+  for (const auto& [scale, zero_is_nan] : {std::pair{1000.0, true}, std::pair{4.0, false}}) {
+    cv::Mat_<float> kept;
+    const std::string kept_problem =
+        hw::recording::DecodePng16(data, size, 64, 48, scale, zero_is_nan, &kept_scratch, &kept);
+    cv::Mat fresh_scratch;
+    cv::Mat_<float> fresh;
+    const std::string fresh_problem =
+        hw::recording::DecodePng16(data, size, 64, 48, scale, zero_is_nan, &fresh_scratch, &fresh);
+    if (kept_problem != fresh_problem) __builtin_trap();
+    if (!kept_problem.empty()) continue;
+    if (kept.rows != 48 || kept.cols != 64) __builtin_trap();
+    if (std::memcmp(kept.data, fresh.data, kept.total() * sizeof(float)) != 0) __builtin_trap();
+  }
   return 0;
 }
 

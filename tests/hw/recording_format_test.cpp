@@ -219,6 +219,34 @@ TEST(RecordingFormatTest, DecodeRefusesDamagedAndForeignPngs) {
               HasSubstr("not a 16-bit grayscale PNG"));
 }
 
+// The replay reuses one decode buffer for every PNG it reads: a PNG that does not decode must
+// fail, not leave the previous image in the buffer to be read as this one.
+TEST(RecordingFormatTest, ADamagedPngAfterAGoodOneIsRefusedNotReplacedByTheGoodOne) {
+  std::vector<uint8_t> good;
+  std::vector<uint8_t> next;
+  uint64_t clipped = 0;
+  ASSERT_EQ(EncodePng16(Image({1, 2, 3, 4, 5, 6}), 1000.0, true, &good, &clipped), "");
+  ASSERT_EQ(EncodePng16(Image({6, 5, 4, 3, 2, 1}), 1000.0, true, &next, &clipped), "");
+  std::vector<std::pair<std::string, std::vector<uint8_t>>> damaged;
+  for (size_t byte = 29; byte < 33; ++byte) {  // the IHDR chunk's CRC
+    std::vector<uint8_t> flipped = next;
+    flipped[byte] ^= 0x10;
+    damaged.emplace_back("IHDR CRC bit flip at byte " + std::to_string(byte), flipped);
+  }
+  for (size_t cut = 33; cut <= 40; ++cut) {
+    damaged.emplace_back("cut to " + std::to_string(cut) + " bytes",
+                         std::vector<uint8_t>(next.begin(), next.begin() + cut));
+  }
+  cv::Mat scratch;
+  cv::Mat_<float> out;
+  for (const auto& [what, png] : damaged) {
+    ASSERT_EQ(DecodePng16(good.data(), good.size(), 3, 2, 1000.0, true, &scratch, &out), "");
+    EXPECT_THAT(DecodePng16(png.data(), png.size(), 3, 2, 1000.0, true, &scratch, &out),
+                HasSubstr("cannot decode"))
+        << what;
+  }
+}
+
 TEST(RecordingFormatTest, ReadFileBytesRefusesMissingOversizedAndSpecialFiles) {
   std::vector<uint8_t> bytes;
   EXPECT_THAT(ReadFileBytes("/nonexistent/x.png", 100, &bytes), HasSubstr("cannot open"));
