@@ -86,8 +86,29 @@ void SaveFloorModels(const FloorModels& models, const std::string& path, const s
   if (!out) throw ConfigError(path + ": write failed");
 }
 
+namespace {
+
+// What a floor model file for `config`'s cameras may hold: five images of every camera's
+// pixels, at most 16 bytes a value as SaveFloorModels writes them, and the keys around them;
+// twice that, so that a model of another resolution is still read far enough to say so.
+std::pair<size_t, YamlLimits> FloorModelFileLimits(const RobotConfig& config) {
+  size_t values = 0;
+  for (const CameraConfig& cam : config.cameras) {
+    const size_t w = static_cast<size_t>(cam.intrinsics.width);
+    const size_t h = static_cast<size_t>(cam.intrinsics.height);
+    values += 5 * (w * h + h) + 100;
+  }
+  YamlLimits limits;
+  limits.max_nodes = 2 * values + 1000;
+  limits.max_depth = 8;
+  return {16 * limits.max_nodes + (size_t{64} << 10), limits};
+}
+
+}  // namespace
+
 FloorModels LoadFloorModels(const std::string& path, const RobotConfig& config) {
-  YamlMap root(LoadYamlFile(path), path, "");
+  const auto [max_bytes, limits] = FloorModelFileLimits(config);
+  YamlMap root(LoadYamlFile(path, max_bytes, limits), path, "");
   root.RejectUnknown({"format", "cameras"});
   if (root.String("format", "") != kFormat) {
     root.Fail("format", std::string("not a tofguard floor model (expected format: ") + kFormat +

@@ -1,35 +1,117 @@
 #include "engine/yaml_reader.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
-#include <fstream>
+#include <cstring>
 #include <limits>
 #include <set>
 #include <sstream>
+#include <utility>
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 namespace tofguard {
 
-std::string ReadTextFile(const std::string& path) {
-  // Bounded: a config named by a file (a preset path, say) may be /dev/zero or a pipe that never
-  // ends. The largest real one, a floor model of two 640x480 cameras, is about 10 MB.
-  constexpr size_t kMaxBytes = size_t{64} << 20;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open file");
+std::string ReadTextFile(const std::string& path, size_t max_bytes) {
+  // Opened without blocking and checked to be a regular file before a byte is read: a FIFO
+  // would block open() until a writer comes, a directory or a device never ends.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) throw ConfigError(path + ": cannot open file: " + std::strerror(errno));
+  struct stat st {};
   std::string text;
-  char chunk[65536];
-  while (in.read(chunk, sizeof(chunk)) || in.gcount() > 0) {
-    text.append(chunk, static_cast<size_t>(in.gcount()));
-    if (text.size() > kMaxBytes) {
-      throw ConfigError(path + ": more than " + std::to_string(kMaxBytes >> 20) +
-                        " MiB, not a configuration file");
+  std::string problem;
+  if (::fstat(fd, &st) != 0) {
+    problem = std::string("cannot stat: ") + std::strerror(errno);
+  } else if (!S_ISREG(st.st_mode)) {
+    problem = S_ISDIR(st.st_mode) ? "a directory, not a file" : "not a regular file";
+  } else if (static_cast<uint64_t>(st.st_size) > max_bytes) {
+    problem = std::to_string(st.st_size) + " bytes, more than the " + std::to_string(max_bytes) +
+              " this file may have";
+  } else {
+    text.resize(static_cast<size_t>(st.st_size));
+    size_t done = 0;
+    while (done < text.size()) {
+      const ssize_t n = ::read(fd, text.data() + done, text.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        problem = n < 0 ? std::string("read error: ") + std::strerror(errno)
+                        : std::string("file shrank while read");
+        break;
+      }
+      done += static_cast<size_t>(n);
     }
   }
-  if (in.bad()) throw ConfigError(path + ": read error");
+  ::close(fd);
+  if (!problem.empty()) throw ConfigError(path + ": " + problem);
   return text;
 }
 
-YAML::Node ParseYaml(const std::string& text, const std::string& source) {
+namespace {
+
+// Counts a document's values and nesting depth from the parser's events, without building the
+// tree: yaml-cpp's tree takes some 500 bytes a value, so a small file of short list entries
+// could otherwise ask for gigabytes before any key is checked.
+class NodeCounter final : public YAML::EventHandler {
+ public:
+  NodeCounter(const YamlLimits& limits, std::string source)
+      : limits_(limits), source_(std::move(source)) {}
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { Count(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { Count(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    Count(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    Open(mark);
+  }
+  void OnSequenceEnd() override { --depth_; }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    Open(mark);
+  }
+  void OnMapEnd() override { --depth_; }
+
+ private:
+  void Count(const YAML::Mark& mark) {
+    if (++nodes_ > limits_.max_nodes) {
+      throw ConfigError(source_ + ":" + std::to_string(mark.line + 1) + ": more than " +
+                        std::to_string(limits_.max_nodes) + " YAML values, more than this " +
+                        "file may have");
+    }
+  }
+  void Open(const YAML::Mark& mark) {
+    Count(mark);
+    if (++depth_ > limits_.max_depth) {
+      throw ConfigError(source_ + ":" + std::to_string(mark.line + 1) + ": nested deeper than " +
+                        std::to_string(limits_.max_depth) + " levels");
+    }
+  }
+  const YamlLimits limits_;
+  const std::string source_;
+  size_t nodes_ = 0;
+  int depth_ = 0;
+};
+
+}  // namespace
+
+YAML::Node ParseYaml(const std::string& text, const std::string& source, const YamlLimits& limits) {
   try {
+    {
+      std::istringstream in(text);
+      YAML::Parser parser(in);
+      NodeCounter counter(limits, source);
+      while (parser.HandleNextDocument(counter)) {
+      }
+    }
     YAML::Node node = YAML::Load(text);
     if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
     if (!node.IsMap()) throw ConfigError(source + ":1: the document must be a mapping of keys");
@@ -40,7 +122,9 @@ YAML::Node ParseYaml(const std::string& text, const std::string& source) {
   }
 }
 
-YAML::Node LoadYamlFile(const std::string& path) { return ParseYaml(ReadTextFile(path), path); }
+YAML::Node LoadYamlFile(const std::string& path, size_t max_bytes, const YamlLimits& limits) {
+  return ParseYaml(ReadTextFile(path, max_bytes), path, limits);
+}
 
 YamlMap::YamlMap(const YAML::Node& node, std::string source, std::string path)
     : node_(node), source_(std::move(source)), path_(std::move(path)) {

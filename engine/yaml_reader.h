@@ -18,11 +18,24 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Parses a YAML document; `source` names it in errors (a path or "<embedded default>").
-YAML::Node ParseYaml(const std::string& text, const std::string& source);
-// Reads and parses a file; a missing or unreadable file is a ConfigError.
-YAML::Node LoadYamlFile(const std::string& path);
-std::string ReadTextFile(const std::string& path);
+// What a YAML document may hold before it is parsed into a tree (about 500 bytes a value):
+// configs, scenes and presets have hundreds of values; a floor model file's limits come from
+// its cameras' sizes (engine/floor_model_file.cpp).
+struct YamlLimits {
+  size_t max_nodes = 100000;
+  int max_depth = 64;
+};
+inline constexpr size_t kMaxConfigBytes = size_t{1} << 20;  // 1 MiB; real ones are a few kB
+
+// Parses a YAML document; `source` names it in errors (a path or "<embedded default>"). A
+// document beyond `limits` is refused, naming the line, before its tree is built.
+YAML::Node ParseYaml(const std::string& text, const std::string& source,
+                     const YamlLimits& limits = {});
+// Reads a regular file of at most max_bytes; anything else (missing, a directory, a FIFO, a
+// device, too large) is a ConfigError naming the path. Never blocks on a FIFO.
+std::string ReadTextFile(const std::string& path, size_t max_bytes = kMaxConfigBytes);
+YAML::Node LoadYamlFile(const std::string& path, size_t max_bytes = kMaxConfigBytes,
+                        const YamlLimits& limits = {});
 
 // A view of one YAML mapping that records which keys were read. Finish() rejects the rest,
 // so a misspelled key is an error, never silently ignored.

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <exception>
 #include <fstream>
+#include <ios>
 #include <tuple>
 #include <utility>
 
@@ -25,11 +26,21 @@ bool IsRegularFile(const std::string& path) {
 
 template <typename Read>
 auto ReadCsvFile(const std::string& path, Read read) {
+  // Checked first: opening a FIFO blocks until a writer comes, reading a directory fails deep in
+  // the stream.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw ConfigError(path + ": cannot open file");
+  if (S_ISDIR(st.st_mode)) throw ConfigError(path + ": a directory, not a file");
+  if (!S_ISREG(st.st_mode)) throw ConfigError(path + ": not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": cannot open file");
   bool cut_tail = false;
-  auto rows = read(in, path, &cut_tail);
-  return std::make_pair(std::move(rows), cut_tail);
+  try {
+    auto rows = read(in, path, &cut_tail);
+    return std::make_pair(std::move(rows), cut_tail);
+  } catch (const std::ios_base::failure& e) {
+    throw ConfigError(path + ": read error: " + e.what());
+  }
 }
 
 // For each of `cycles`' seqs, the index of the row with that seq in `rows` (both in increasing
@@ -99,7 +110,8 @@ std::shared_ptr<RecordingIndex> RecordingIndex::Open(const RecordingLayout& layo
   }
 
   const std::string truth_path = layout.dir + "/truth.csv";
-  if (IsRegularFile(truth_path)) {
+  struct stat truth_st {};
+  if (::stat(truth_path.c_str(), &truth_st) == 0) {  // optional; if there, read (or refused)
     x.has_truth_ = true;
     bool cut = false;
     std::tie(x.truths_, cut) =

@@ -1,6 +1,7 @@
 // Record and replay (engine/recording_writer.h, engine/recording_reader.h): a simulated run
 // recorded and replayed gives the same scans, a damaged recording fails clearly or degrades per
 // frame, the writer's backlog and disk errors never touch the live output.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
@@ -388,8 +389,32 @@ TEST(RecordingTest, ARecordedRobotNamingAPresetIsRefusedBeforeAnyFileIsRead) {
 }
 
 TEST(RecordingTest, AConfigFileThatNeverEndsIsRefused) {
-  EXPECT_EQ(ErrorOf([] { ReadTextFile("/dev/zero"); }),
-            "/dev/zero: more than 64 MiB, not a configuration file");
+  EXPECT_EQ(ErrorOf([] { ReadTextFile("/dev/zero"); }), "/dev/zero: not a regular file");
+}
+
+// A FIFO or a directory where a recording's CSV file belongs: refused at once, naming it (a FIFO
+// used to block open() forever, a directory to escape as an internal error).
+TEST(RecordingTest, AFifoOrADirectoryInPlaceOfACsvFileIsRefusedNamingIt) {
+  for (const char* file : {"/laser.csv", "/cameras/left/frames.csv", "/truth.csv"}) {
+    const std::string dir = CopyOfRecording("special_csv");
+    const std::string path = dir + file;
+    fs::remove(path);
+    ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+    EXPECT_EQ(OpenError(dir), path + ": not a regular file");
+    fs::remove(path);
+    fs::create_directory(path);
+    EXPECT_EQ(OpenError(dir), path + ": a directory, not a file");
+    fs::remove_all(dir);
+  }
+}
+
+TEST(RecordingTest, AFifoInPlaceOfTheFloorModelsIsRefusedNamingIt) {
+  const std::string dir = CopyOfRecording("special_models");
+  const std::string path = dir + "/floor_models.yaml";
+  ASSERT_TRUE(fs::exists(path));
+  fs::remove(path);
+  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  EXPECT_EQ(OpenError(dir), path + ": not a regular file");
 }
 
 // Replaces line `line` (1-based) of `path` with `text`.
