@@ -1,6 +1,7 @@
 #include "engine/config.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -329,6 +330,13 @@ namespace {
 
 // Sets one KEY=VALUE override in the document tree.
 void ApplyOverride(YAML::Node root, const std::string& setting) {
+  // No option's value is longer; the error would otherwise echo the whole of it.
+  constexpr size_t kMaxSetting = 4096;
+  if (setting.size() > kMaxSetting) {
+    throw ConfigError("--set '" + setting.substr(0, 40) +
+                      "...': " + std::to_string(setting.size()) + " characters, more than the " +
+                      std::to_string(kMaxSetting) + " a KEY=VALUE may have");
+  }
   const size_t eq = setting.find('=');
   if (eq == std::string::npos || eq == 0) {
     throw ConfigError("--set '" + setting + "': expected KEY=VALUE, e.g. floor.threshold=0.05");
@@ -347,9 +355,12 @@ void ApplyOverride(YAML::Node root, const std::string& setting) {
         path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     int index = -1;
     if (const size_t bracket = part.find('['); bracket != std::string::npos) {
-      char* end = nullptr;
-      index = static_cast<int>(std::strtol(part.c_str() + bracket + 1, &end, 10));
-      if (end == nullptr || *end != ']' || index < 0) {
+      // Digits only, then ']' closing the part; an index past any list is refused as such below,
+      // never wrapped into range.
+      const char* first = part.data() + bracket + 1;
+      const char* last = part.data() + part.size();
+      const auto [end, ec] = std::from_chars(first, last, index);
+      if (ec != std::errc() || end == first || end + 1 != last || *end != ']' || index < 0) {
         throw ConfigError("--set '" + setting + "': bad index in '" + part + "'");
       }
       part = part.substr(0, bracket);

@@ -144,6 +144,34 @@ TEST(ConfigOverrideTest, SetIsCheckedLikeTheFile) {
   EXPECT_THAT(error("cameras[5].seed=1"), HasSubstr("cameras[5] does not exist"));
 }
 
+std::string SetError(const std::string& setting) {
+  try {
+    LoadRobotConfig("", {setting});
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// An index is read as a number that fits, never wrapped: 2^32 + 1 is not cameras[1].
+TEST(ConfigOverrideTest, AnIndexBeyondAnyListIsRefusedNotWrappedIntoRange) {
+  for (const std::string index : {"4294967297", "99999999999999999999", "-1", "1x", "", "0x1"}) {
+    EXPECT_THAT(SetError("cameras[" + index + "].integration_us=1234"),
+                HasSubstr("bad index in 'cameras[" + index + "]'"))
+        << index;
+  }
+  EXPECT_THAT(SetError("cameras[2].integration_us=1234"), HasSubstr("cameras[2] does not exist"));
+  const RobotConfig c = LoadRobotConfig("", {"cameras[1].integration_us=1234"});
+  EXPECT_DOUBLE_EQ(c.cameras[1].integration_s, 1234e-6);
+}
+
+TEST(ConfigOverrideTest, AnOverlongSettingIsRefusedWithoutEchoingItWhole) {
+  const std::string value(120000, '9');
+  const std::string error = SetError("rate_hz=" + value);
+  EXPECT_THAT(error, HasSubstr("120008 characters, more than the 4096"));
+  EXPECT_LT(error.size(), 200u);
+}
+
 TEST(ConfigOverrideTest, PrintedConfigLoadsBackToTheSameOptions) {
   const RobotConfig c = LoadRobotConfig(
       "",
