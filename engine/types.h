@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -56,6 +57,14 @@ struct LaserScan {
   float range_max_m = 0.0f;
   std::vector<float> ranges_m;  // +inf = no return within range_max_m, NaN = invalid reading
 };
+
+// Whether a laser beam is no measurement (REP-117): NaN, a negative range, or a finite range
+// beyond range_max_m (when set), which no scanner measures; +inf (nothing within range) and
+// -inf (too near to measure) are readings.
+inline bool IsInvalidLaserRange(float range_m, float range_max_m) {
+  return std::isnan(range_m) || (std::isfinite(range_m) &&
+                                 (range_m < 0.0f || (range_max_m > 0.0f && range_m > range_max_m)));
+}
 
 // Per-pixel classification (SPEC §3 steps 3-5).
 enum class PixelClass : uint8_t {

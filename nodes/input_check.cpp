@@ -161,9 +161,15 @@ InputFault CheckScan(const LaserScan& scan, const ExpectedInput& expected,
       f != InputFault::kOk) {
     return f;
   }
-  if (options.laser_frozen_min_beams <= 0) return InputFault::kOk;
   int finite = 0;
-  for (float r : scan.ranges_m) finite += std::isfinite(r);
+  int invalid = 0;
+  for (float r : scan.ranges_m) {
+    finite += std::isfinite(r);
+    invalid += IsInvalidLaserRange(r, scan.range_max_m);
+  }
+  const double beams = static_cast<double>(scan.ranges_m.size());
+  if (beams == 0.0 || invalid / beams > options.max_invalid_share) return InputFault::kInvalidFlood;
+  if (options.laser_frozen_min_beams <= 0) return InputFault::kOk;
   if (finite < options.laser_frozen_min_beams) return InputFault::kOk;
   *hash = ScanHash(scan.ranges_m);
   if (history.has_previous && *hash == history.hash) return InputFault::kFrozen;

@@ -18,7 +18,8 @@ enum class InputFault : uint8_t {
   kOk = 0,
   kMissing,       // the sensor delivered nothing (Acquire false or threw)
   kWrongSize,     // image size or laser beam count differs from the configuration
-  kInvalidFlood,  // more than max_invalid_share of the pixels NaN, +/-inf or negative
+  kInvalidFlood,  // more than max_invalid_share of the pixels NaN, +/-inf or negative (laser:
+                  // of the beams NaN, negative or beyond range_max_m)
   kNoAmplitude,   // no pixel with amplitude > 0, or a negative amplitude
   kSaturated,     // saturation flag set and more than max_saturated_share of the pixels invalid
   kOverlap,       // exposure overlapped another camera's (interference), if refused
@@ -80,7 +81,8 @@ InputFault CheckFrame(const TofFrame& frame, const ExpectedInput& expected,
                       const InputHistory& history, const InputCheckOptions& options,
                       uint64_t* hash);
 // The same for a laser scan: beam count (expected.width), frozen by cycle or stamp, clock back,
-// future and stale against expected.exposure_start_ns, and last frozen by content: with at
+// future and stale against expected.exposure_start_ns, an invalid flood (more than
+// max_invalid_share of the beams IsInvalidLaserRange), and last frozen by content: with at
 // least options.laser_frozen_min_beams finite beams *hash gets ScanHash, and the same hash as
 // the previous is frozen; otherwise *hash is 0 and the content is not compared.
 InputFault CheckScan(const LaserScan& scan, const ExpectedInput& expected,

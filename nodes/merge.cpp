@@ -76,12 +76,13 @@ void MergeScan(const LaserScan& laser, std::span<const CameraResult* const> came
   bool any = false;
   for (size_t i = 0; i < n; ++i) {
     const float scanned = laser.ranges_m[i];
-    if (std::isnan(scanned)) out->degraded[i] = 1;
+    const bool invalid = IsInvalidLaserRange(scanned, laser.range_max_m);
+    if (invalid) out->degraded[i] = 1;
     any = any || out->degraded[i] != 0;
     out->laser_range_m[i] = scanned;
     // A beam the laser could not measure is blocked, never free: planners read NaN as free
     // space (SPEC §8). Its source stays the laser, so the monitor can tell why it is blocked.
-    const float laser_m = std::isnan(scanned) ? blocked_m : scanned;
+    const float laser_m = invalid ? blocked_m : scanned;
     const float tof_m = out->tof_range_m[i];
     if (tof_m < laser_m) {  // strictly nearer: ties go to the laser
       out->range_m[i] = tof_m;

@@ -25,11 +25,12 @@ struct MergeOptions {
 // scanned (NaN kept), tof_range_m / tof_sensor the nearest camera entry per beam over `cameras`
 // (+inf / -1 if none; between cameras a tie goes to the earlier one), range_m the smaller of the
 // two with source the winner:
-//   - a NaN laser beam counts as laser_blocked_range_m, source kLaser;
+//   - a laser beam that is no measurement (IsInvalidLaserRange: NaN, negative, beyond
+//     range_max_m) counts as laser_blocked_range_m, source kLaser;
 //   - the camera wins only if strictly nearer (ties go to the laser), source kCamera0 or kCamera1
 //     by its CameraResult::sensor_id;
 //   - laser +inf and no camera entry: range_m +inf, source kNone;
-//   - degraded 1 for a NaN laser beam and for every beam a camera with source_failed reports
+//   - degraded 1 for such a laser beam and for every beam a camera with source_failed reports
 //     (finite beam_range_m: its blocked placeholder), else 0; degraded_any if any is 1.
 // Copies cycle, stamp and beam layout from the laser scan. Every CameraResult must be non-null,
 // have sensor_id 0 or 1 (the two cameras BeamSource can name) and a beam_range_m of the laser's

@@ -479,6 +479,26 @@ TEST(FailsafeTest, LaserSeeingNothingInRangeIsNotFrozen) {
   for (uint64_t k = 0; k < kCycles; ++k) ExpectHealthy(out[k], k);
 }
 
+// A scan of nothing but NaN beams used to block every beam without a fault or a stop.
+TEST(FailsafeTest, LaserOfNothingButNaNIsRefusedAndStops) {
+  Rig rig;
+  rig.laser.fault = [](uint64_t, LaserScan* scan) {
+    scan->ranges_m.assign(scan->ranges_m.size(), std::nanf(""));
+    return true;
+  };
+  ExpectLaserFaultHandled(rig, InputFault::kInvalidFlood);
+}
+
+// 1e6 m from an 8 m scanner is no measurement: refused, not passed on as free space.
+TEST(FailsafeTest, LaserRangesBeyondItsMaximumAreRefused) {
+  Rig rig;
+  rig.laser.fault = [](uint64_t, LaserScan* scan) {
+    scan->ranges_m.assign(scan->ranges_m.size(), 1e6f);
+    return true;
+  };
+  ExpectLaserFaultHandled(rig, InputFault::kInvalidFlood);
+}
+
 TEST(FailsafeTest, LaserWithTheWrongBeamCountIsRefused) {
   Rig rig;
   rig.laser.fault = [](uint64_t, LaserScan* scan) {

@@ -50,6 +50,18 @@ TEST(MergeTest, NanLaserBeamIsBlockedNotFree) {
   EXPECT_TRUE(std::isnan(v.laser_range_m[0]));  // the scan itself is kept as scanned
 }
 
+TEST(MergeTest, ALaserRangeThatIsNoMeasurementIsBlockedNotPassedOn) {
+  // Beyond the scanner's 8 m, or negative: no scanner measures it; +inf and -inf are readings.
+  const VirtualScan v = Merge(Laser({1e6f, -0.5f, 8.0f, kInf, -kInf}), {});
+  EXPECT_FLOAT_EQ(v.range_m[0], 0.05f);
+  EXPECT_FLOAT_EQ(v.range_m[1], 0.05f);
+  EXPECT_EQ(v.range_m[2], 8.0f);
+  EXPECT_EQ(v.range_m[3], kInf);
+  EXPECT_EQ(v.range_m[4], -kInf);
+  EXPECT_EQ(v.degraded, (std::vector<uint8_t>{1, 1, 0, 0, 0}));
+  EXPECT_EQ(v.laser_range_m[0], 1e6f) << "the scan itself is kept as scanned";
+}
+
 TEST(MergeTest, NoReturnAnywhereIsFreeWithNoSource) {
   const CameraResult cam = Camera(0, {kInf});
   const VirtualScan v = Merge(Laser({kInf}), {&cam});
