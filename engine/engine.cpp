@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <limits>
 #include <stdexcept>
 #include <thread>
 #include <tuple>
@@ -187,6 +188,7 @@ struct Engine::Graph {
   std::atomic<uint64_t> stop_scans{0};
   std::unique_ptr<RecentP99> recent_latency;  // the deliver node's window
   std::atomic<int64_t> worst_reaction_p99_ns{0};
+  std::atomic<double> lowest_speed_mps{std::numeric_limits<double>::infinity()};
 
   // Counts an input that is not used and logs its kind once per run (the message is built only
   // then: steady state allocates nothing).
@@ -627,6 +629,9 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
                 cameras_out, kCameraCount, !s.laser_ok, config_.engine.degraded_speed_factor);
             if (s.scan.degraded_any) gr.degraded_scans.fetch_add(1, std::memory_order_relaxed);
             if (s.scan.max_speed_mps == 0.0) gr.stop_scans.fetch_add(1, std::memory_order_relaxed);
+            if (s.scan.max_speed_mps < gr.lowest_speed_mps.load(std::memory_order_relaxed)) {
+              gr.lowest_speed_mps.store(s.scan.max_speed_mps, std::memory_order_relaxed);
+            }
             latency_.Record(latency_ns);
             engine_latency_.Record(s.out_wall_ns - s.post_wall_ns);
             for (ScanSink* sink : sinks_) sink->Consume(s);
@@ -901,6 +906,7 @@ void Engine::ResetStats() {
   graph_->degraded_scans.store(0);
   graph_->stop_scans.store(0);
   graph_->worst_reaction_p99_ns.store(0);
+  graph_->lowest_speed_mps.store(std::numeric_limits<double>::infinity());
   graph_->recent_latency->Reset();
 }
 
@@ -933,8 +939,10 @@ RunStats Engine::Stats() const {
   s.degraded_scans = graph_->degraded_scans.load();
   s.stop_scans = graph_->stop_scans.load();
   s.reaction_time_s = chain_.period_s() + graph_->worst_reaction_p99_ns.load() * 1e-9;
-  s.max_speed_mps = nodes::MaxSafeSpeed(s.reaction_time_s, o.speed.detection_distance_m,
-                                        o.speed.deceleration_mps2);
+  s.reaction_speed_mps = nodes::MaxSafeSpeed(s.reaction_time_s, o.speed.detection_distance_m,
+                                             o.speed.deceleration_mps2);
+  const double lowest = graph_->lowest_speed_mps.load();
+  s.max_speed_mps = std::isfinite(lowest) ? lowest : 0.0;
   s.engine_latency = engine_latency_.Summary();
   for (const auto& clock : graph_->clocks) {
     s.nodes.push_back({clock->name, clock->histogram.Summary()});

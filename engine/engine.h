@@ -149,7 +149,10 @@ struct RunStats {
   // The worst reaction time the speed governor used: period + the latency p99 over the recent
   // engine.reaction_window_cycles, maximised over the run.
   double reaction_time_s = 0.0;
-  double max_speed_mps = 0.0;    // eq. 4.1 at reaction_time_s (all sources in)
+  double reaction_speed_mps = 0.0;  // eq. 4.1 at reaction_time_s, every source in (ungoverned)
+  // The speed the run commanded: the lowest VirtualScan::max_speed_mps of its scans (0 when any
+  // scan stopped, 0 with no scan).
+  double max_speed_mps = 0.0;
   TimingSummary engine_latency;  // entry into the graph to scan out
   std::vector<NodeTiming> nodes;
 };

@@ -169,6 +169,9 @@ nlohmann::json SummaryJson(const RunSummary& s) {
       {"rate_hz", s.stats.rate_hz},
       {"latency_ms", TimingJson(s.stats.latency, 1e3)},
       {"max_speed_mps", s.stats.max_speed_mps},
+      {"reaction_speed_mps", s.stats.reaction_speed_mps},
+      {"stop_scan_share",
+       s.stats.cycles > 0 ? static_cast<double>(s.stats.stop_scans) / s.stats.cycles : 0.0},
       {"engine_latency_ms", TimingJson(s.stats.engine_latency, 1e3)},
       {"nodes_us", nodes},
       {"detection",
@@ -213,9 +216,13 @@ void PrintSummary(const RunSummary& s, std::ostream& out) {
   out << "  degraded scans " << st.degraded_scans << "  stop scans " << st.stop_scans << "\n";
   out << std::setprecision(2) << "  latency exposure->scan  p50 " << Ms(st.latency.p50_s)
       << " ms  p99 " << Ms(st.latency.p99_s) << " ms  max " << Ms(st.latency.max_s) << " ms\n";
+  const double stop_percent = st.cycles > 0 ? 100.0 * st.stop_scans / st.cycles : 0.0;
   out << "  max safe speed " << std::setprecision(3) << st.max_speed_mps
-      << " m/s (eq. 4.1, reaction time " << std::setprecision(1) << Ms(st.reaction_time_s)
-      << " ms = cycle period + worst recent latency p99)\n"
+      << " m/s (the lowest commanded; " << st.stop_scans << " of " << st.cycles
+      << " scans stopped, " << std::setprecision(1) << stop_percent << " %)\n";
+  out << "  reaction time " << Ms(st.reaction_time_s)
+      << " ms = cycle period + worst recent latency p99: eq. 4.1 " << std::setprecision(3)
+      << st.reaction_speed_mps << " m/s with every source in\n"
       << std::setprecision(2);
   out << "  engine latency          p50 " << Ms(st.engine_latency.p50_s) << " ms  p99 "
       << Ms(st.engine_latency.p99_s) << " ms\n";

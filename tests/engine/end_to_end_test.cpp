@@ -237,9 +237,13 @@ TEST(EndToEndTest, EveryScanCarriesTheSpeedLimitForItsOwnReactionTime) {
   EXPECT_EQ(check.scans, 10);
   const RunStats stats = engine.Stats();
   EXPECT_GE(stats.reaction_time_s, 0.1 + stats.latency.p99_s - 1e-9);
-  EXPECT_NEAR(stats.max_speed_mps, nodes::MaxSafeSpeed(stats.reaction_time_s, 0.25, 0.5), 1e-9);
+  EXPECT_NEAR(stats.reaction_speed_mps, nodes::MaxSafeSpeed(stats.reaction_time_s, 0.25, 0.5),
+              1e-9);
   // At least 0.198 s of reaction time: no faster than thesis Table 5.2's 410 mm/s at 0.2 s.
-  EXPECT_LT(stats.max_speed_mps, 0.415);
+  EXPECT_LT(stats.reaction_speed_mps, 0.415);
+  // Every source in: the run commanded at worst its worst reaction's speed, and more than 0.
+  EXPECT_GE(stats.max_speed_mps, stats.reaction_speed_mps - 1e-9);
+  EXPECT_GT(stats.max_speed_mps, 0.0);
 }
 
 // The simulator's own fault: free-running cameras expose at once and light each other's frames

@@ -442,6 +442,29 @@ void ExpectLaserFaultHandled(Rig& rig, InputFault reason) {
   }
   EXPECT_EQ(stats.input_faults[static_cast<int>(reason)], kFaultEnd - kFaultStart);
   EXPECT_EQ(stats.stop_scans, recovered - kFaultStart);
+  EXPECT_EQ(stats.max_speed_mps, 0.0) << "the run stopped the robot: its commanded speed is 0";
+  EXPECT_GT(stats.reaction_speed_mps, 0.0);
+}
+
+// The run's max_speed_mps is the speed it commanded, not eq. 4.1 with every source in: one
+// camera out in every scan is half of it, every scan a stop is 0.
+TEST(FailsafeTest, TheRunReportsTheSpeedItCommandedNotTheUngovernedOne) {
+  {
+    Rig rig;
+    rig.a.fault = [](uint64_t, TofFrame*, const TofFrame&) { return false; };
+    RunStats stats;
+    rig.Run(&stats);
+    EXPECT_GT(stats.max_speed_mps, 0.0);
+    ASSERT_EQ(rig.config.engine.degraded_speed_factor, 0.5);
+    EXPECT_LT(stats.max_speed_mps, 0.6 * stats.reaction_speed_mps) << "halved, not full";
+  }
+  {
+    Rig rig;
+    rig.laser.fault = [](uint64_t, LaserScan*) { return false; };
+    RunStats stats;
+    rig.Run(&stats);
+    EXPECT_EQ(stats.max_speed_mps, 0.0);
+  }
 }
 
 TEST(FailsafeTest, LaserDeadBlocksEveryBeamAndStops) {
