@@ -306,6 +306,26 @@ EngineOptions ReadEngine(YamlMap m) {
 
 }  // namespace
 
+std::vector<std::string> EngineOptions::DisabledFailSafes() const {
+  std::vector<std::string> off;
+  if (input.max_invalid_share >= 1.0) {
+    off.push_back("engine.max_invalid_share 1: a frame of nothing but invalid pixels is used");
+  }
+  if (input.max_saturated_share >= 1.0) {
+    off.push_back("engine.max_saturated_share 1: saturated frames are never refused");
+  }
+  if (!input.reject_overlap) {
+    off.push_back("engine.reject_overlap false: frames lit by the other camera are used");
+  }
+  if (input.laser_frozen_min_beams == 0) {
+    off.push_back("engine.laser_frozen_min_beams 0: a laser repeating its ranges is not refused");
+  }
+  if (degraded_speed_factor >= 1.0) {
+    off.push_back("engine.degraded_speed_factor 1: one camera out does not slow the robot");
+  }
+  return off;
+}
+
 std::string EngineOptions::Validate() const {
   if (std::string problem = input.Validate(); !problem.empty()) return problem;
   if (!(degraded_speed_factor >= 0.0 && degraded_speed_factor <= 1.0)) {

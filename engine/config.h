@@ -60,6 +60,9 @@ struct EngineOptions {
   int reaction_window_cycles = 50;
 
   std::string Validate() const;
+  // The fail-safes these options turn off, one line each naming the key (empty when none): a
+  // value at the end of its range that disables a check is allowed, but said at start.
+  std::vector<std::string> DisabledFailSafes() const;
 };
 
 // One floor model per camera, in camera order.

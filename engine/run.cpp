@@ -324,6 +324,9 @@ int RunCommand(const RunOptions& options) {
     std::cout << "# effective configuration (" << config.source << ")\n" << RobotConfigYaml(config);
     return 0;
   }
+  const std::vector<std::string> unsafe = config.engine.DisabledFailSafes();
+  for (const std::string& line : unsafe)
+    std::cerr << "tofguard: warning: fail-safe off: " << line << "\n";
   std::shared_ptr<const hw::Scene> scene = replay ? nullptr : LoadScene(options.scene_path);
   SimulatedRobot robot = replay ? SimulatedRobot() : MakeSimulatedRobot(config, scene);
   const Sensors sensors = replay ? replay->sensors() : robot.sensors();
@@ -357,7 +360,16 @@ int RunCommand(const RunOptions& options) {
     engine.Run(RunCycles(options, replay.get()));
     record_replay.stop_signal = stop.signal();
   }
-  if (csv) csv->Close();
+  // A scan CSV that failed to write (a full disk) is reported after the summary, which the run
+  // still owes: its cycles ran.
+  std::string csv_error;
+  if (csv) {
+    try {
+      csv->Close();
+    } catch (const ConfigError& e) {
+      csv_error = e.what();
+    }
+  }
   if (recorder) record_replay.recording = recorder->Close();
 
   RunSummary summary;
@@ -377,11 +389,15 @@ int RunCommand(const RunOptions& options) {
   PrintRecordReplay(record_replay, std::cout);
   if (json_out.is_open()) {
     nlohmann::json json = SummaryJson(summary);
+    json["fail_safes_off"] = unsafe;
+    if (csv) json["scan_csv_error"] = csv_error;
     AddRecordReplayJson(record_replay, &json);
     json_out << json.dump(2) << "\n";
     if (!json_out) throw ConfigError(options.json_path + ": write failed");
   }
-  // The run itself completed; a recording that stopped on a write error is incomplete.
+  if (!csv_error.empty()) std::cout << "  SCAN CSV INCOMPLETE: " << csv_error << "\n";
+  // The run itself completed; a scan CSV or a recording that failed to write is incomplete.
+  if (!csv_error.empty()) return 1;
   return record_replay.recording && !record_replay.recording->error.empty() ? 1 : 0;
 }
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -182,13 +183,11 @@ bool ParseDouble(const YAML::Node& n, double* out) {
     *out = INFINITY;
     return true;
   }
-  try {
-    size_t used = 0;
-    *out = std::stod(s, &used);
-    return used == s.size();
-  } catch (const std::exception&) {
-    return false;
-  }
+  // Decimal only, the whole scalar: std::stod would also take hex (0xA as 10) and leading blanks.
+  const char* first = s.data() + (!s.empty() && s[0] == '+' ? 1 : 0);
+  const char* last = s.data() + s.size();
+  const auto [end, ec] = std::from_chars(first, last, *out, std::chars_format::general);
+  return first != last && ec == std::errc() && end == last;
 }
 
 std::string Describe(const YAML::Node& n) {

@@ -41,6 +41,39 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
+// A value that turns a fail-safe off is allowed, but said at start and in the JSON.
+TEST(CliTest, ASettingThatTurnsAFailSafeOffIsWarnedAbout) {
+  const std::string json = TempPath("unsafe.json");
+  const Result r = Tofguard("run --cycles 2 --set engine.degraded_speed_factor=1 --json " + json);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("warning: fail-safe off: engine.degraded_speed_factor 1"));
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(json));
+  ASSERT_EQ(j["fail_safes_off"].size(), 1u);
+  const Result safe = Tofguard("run --cycles 2");
+  EXPECT_THAT(safe.output, ::testing::Not(HasSubstr("fail-safe off")));
+  std::filesystem::remove(json);
+}
+
+TEST(CliTest, NumbersInAConfigAreDecimal) {
+  const Result r = Tofguard("run --cycles 1 --set rate_hz=0xA");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("rate_hz: expected a number, got '0xA'"));
+}
+
+// A full disk under the scan CSV: the cycles ran, so the summary and the JSON still come, then
+// the CSV's error, and the exit status says the output is incomplete.
+TEST(CliTest, AScanCsvOnAFullDiskStillGivesTheSummaryAndTheJson) {
+  const std::string json = TempPath("full_disk.json");
+  const Result r = Tofguard("run --cycles 3 --scan-csv /dev/full --json " + json);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("detection vs ground truth"));
+  EXPECT_THAT(r.output, HasSubstr("SCAN CSV INCOMPLETE: /dev/full: write failed"));
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(json));
+  EXPECT_EQ(j["cycles"], 3);
+  EXPECT_EQ(j["scan_csv_error"], "/dev/full: write failed");
+  std::filesystem::remove(json);
+}
+
 TEST(CliTest, RunWritesTheSummaryJsonAndTheScanCsv) {
   const std::string json = TempPath("summary.json");
   const std::string csv = TempPath("scans.csv");
