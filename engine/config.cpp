@@ -300,6 +300,7 @@ EngineOptions ReadEngine(YamlMap m) {
   in.laser_frozen_min_beams = m.Int("laser_frozen_min_beams", in.laser_frozen_min_beams, 0, 100000);
   e.degraded_speed_factor = m.Double("degraded_speed_factor", e.degraded_speed_factor, 0.0, 1.0);
   e.reaction_window_cycles = m.Int("reaction_window_cycles", e.reaction_window_cycles, 1, 10000);
+  e.memory_limit_mb = m.Int("memory_limit_mb", e.memory_limit_mb, 16, 1 << 20);
   m.Finish();
   return e;
 }
@@ -462,7 +463,41 @@ RobotConfig ParseRobotConfig(const std::string& yaml_text, const std::string& so
   c.processing = ReadProcessing(root.Map("processing"));
   c.engine = ReadEngine(root.Map("engine"));
   root.Finish();
+  CheckMemoryLimit(c);
   return c;
+}
+
+MemoryEstimate EstimateMemory(const RobotConfig& config, int record_backlog) {
+  uint64_t pixels = 0;
+  std::string sizes;
+  for (const CameraConfig& cam : config.cameras) {
+    pixels += static_cast<uint64_t>(cam.intrinsics.width) * cam.intrinsics.height;
+    sizes += (sizes.empty() ? "" : " + ") + std::to_string(cam.intrinsics.width) + "x" +
+             std::to_string(cam.intrinsics.height);
+  }
+  const uint64_t slots = static_cast<uint64_t>(config.engine.max_in_flight) +
+                         static_cast<uint64_t>(config.engine.pending_depth);
+  MemoryEstimate e;
+  e.bytes =
+      pixels *
+      (MemoryEstimate::kFixedBytesPerPixel + slots * MemoryEstimate::kSlotBytesPerPixel +
+       static_cast<uint64_t>(std::max(record_backlog, 0)) * MemoryEstimate::kBacklogBytesPerPixel);
+  e.what = "cameras " + sizes + " with " + std::to_string(slots) +
+           " cycle slots (engine.max_in_flight + engine.pending_depth)";
+  if (record_backlog > 0) e.what += " and a recording backlog of " + std::to_string(record_backlog);
+  return e;
+}
+
+void CheckMemoryLimit(const RobotConfig& config, int record_backlog) {
+  const MemoryEstimate e = EstimateMemory(config, record_backlog);
+  const uint64_t limit = static_cast<uint64_t>(config.engine.memory_limit_mb) << 20;
+  if (e.bytes > limit) {
+    throw ConfigError(config.source + ": " + e.what + " need about " +
+                      std::to_string((e.bytes + (1 << 20) - 1) >> 20) +
+                      " MB, more than engine.memory_limit_mb " +
+                      std::to_string(config.engine.memory_limit_mb) +
+                      "; lower the sizes or the slots, or raise the limit");
+  }
 }
 
 RobotConfig LoadRobotConfig(const std::string& path, const std::vector<std::string>& overrides) {
@@ -666,6 +701,7 @@ std::string RobotConfigYaml(const RobotConfig& c) {
   out << YAML::Key << "engine" << YAML::Value << YAML::Flow << YAML::BeginMap;
   Pair(out, "max_in_flight", c.engine.max_in_flight);
   Pair(out, "pending_depth", c.engine.pending_depth);
+  Pair(out, "memory_limit_mb", c.engine.memory_limit_mb);
   Pair(out, "max_invalid_share", c.engine.input.max_invalid_share);
   Pair(out, "max_saturated_share", c.engine.input.max_saturated_share);
   Pair(out, "reject_overlap", c.engine.input.reject_overlap);

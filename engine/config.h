@@ -58,6 +58,9 @@ struct EngineOptions {
   double degraded_speed_factor = 0.5;
   // Cycles whose latency p99 is the reaction time of the speed governor.
   int reaction_window_cycles = 50;
+  // A configuration whose estimated memory (MemoryEstimate) is larger is refused before anything
+  // is allocated.
+  int memory_limit_mb = 2048;
 
   std::string Validate() const;
   // The fail-safes these options turn off, one line each naming the key (empty when none): a
@@ -111,6 +114,22 @@ RobotConfig ParseRobotConfig(const std::string& yaml_text, const std::string& so
 // Loads `path`, or the embedded default when `path` is empty. Throws ConfigError.
 RobotConfig LoadRobotConfig(const std::string& path,
                             const std::vector<std::string>& overrides = {});
+
+// What a configuration needs in memory, estimated before anything is allocated from the sizes
+// it names: per camera pixel a fixed share (the simulator, the floor models and the calibration,
+// the pixel geometry) and a share per cycle slot (engine.max_in_flight + engine.pending_depth:
+// the frame, the result images, the scratch), plus the recorder's backlog of copied frames.
+// The per-pixel figures are measured peaks (slope at 640x480 and 1280x960) rounded up.
+struct MemoryEstimate {
+  static constexpr uint64_t kFixedBytesPerPixel = 256;
+  static constexpr uint64_t kSlotBytesPerPixel = 48;
+  static constexpr uint64_t kBacklogBytesPerPixel = 24;
+  uint64_t bytes = 0;
+  std::string what;  // "2 x 64x48 pixels, 4 slots", for the error
+};
+MemoryEstimate EstimateMemory(const RobotConfig& config, int record_backlog = 0);
+// Throws ConfigError naming the keys when the estimate exceeds engine.memory_limit_mb.
+void CheckMemoryLimit(const RobotConfig& config, int record_backlog = 0);
 
 // The configuration as YAML in the file format, every option written out: what
 // `tofguard run --print-config` prints, and what ParseRobotConfig reads back to the same options.

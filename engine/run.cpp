@@ -324,6 +324,7 @@ int RunCommand(const RunOptions& options) {
     std::cout << "# effective configuration (" << config.source << ")\n" << RobotConfigYaml(config);
     return 0;
   }
+  if (!options.record_dir.empty()) CheckMemoryLimit(config, options.record_backlog);
   const std::vector<std::string> unsafe = config.engine.DisabledFailSafes();
   for (const std::string& line : unsafe)
     std::cerr << "tofguard: warning: fail-safe off: " << line << "\n";

@@ -85,6 +85,7 @@ processing:                  # smoothing, uncertainty, floor tests and threshold
 engine:
   max_in_flight: 3           # cycles between acquisition and scan output
   pending_depth: 1           # acquired cycles that may wait for a free slot (drop-oldest beyond)
+  memory_limit_mb: 2048      # a config estimated to need more (camera sizes x slots) is refused
   # Fail-safe (docs/safety.md): a refused input is treated as missing, its view reported blocked.
   max_invalid_share: 0.5     # frame refused above this share of NaN/inf/negative distances
   max_saturated_share: 0.2   # saturation flag set and more invalid pixels than this: refused

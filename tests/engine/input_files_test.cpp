@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -109,6 +110,25 @@ TEST(InputFilesTest, AFloorModelFileIsBoundedByItsCamerasSizes) {
   text += "1]\n";
   const std::string path = s.File("floor_models.yaml", text);
   EXPECT_THAT(ErrorOf([&] { LoadFloorModels(path, config); }), HasSubstr(path + ":4: more than "));
+}
+
+// Memory is bounded from the config before anything is allocated: two 4096x4096 cameras with
+// 64 slots used to grow past 3.4 GB with no cycle after 45 s.
+TEST(InputFilesTest, AConfigNeedingMoreMemoryThanItsLimitIsRefusedNamingTheKeys) {
+  const std::vector<std::string> huge = {"cameras[0].width=4096", "cameras[0].height=4096",
+                                         "cameras[1].width=4096", "cameras[1].height=4096",
+                                         "engine.max_in_flight=64"};
+  const std::string error = ErrorOf([&] { LoadRobotConfig("", huge); });
+  EXPECT_THAT(error, HasSubstr("cameras 4096x4096 + 4096x4096 with 65 cycle slots"));
+  EXPECT_THAT(error, HasSubstr("more than engine.memory_limit_mb 2048"));
+  // The default robot, and two 640x480 cameras, fit the default limit; a recording's backlog
+  // counts too.
+  EXPECT_LT(EstimateMemory(LoadRobotConfig("")).bytes, size_t{16} << 20);
+  const RobotConfig vga = LoadRobotConfig("", {"cameras[0].width=640", "cameras[0].height=480",
+                                               "cameras[1].width=640", "cameras[1].height=480"});
+  EXPECT_NO_THROW(CheckMemoryLimit(vga, 16));
+  EXPECT_THAT(ErrorOf([&] { CheckMemoryLimit(vga, 4096); }),
+              HasSubstr("and a recording backlog of 4096"));
 }
 
 }  // namespace
