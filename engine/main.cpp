@@ -10,6 +10,7 @@
 #include "engine/evaluate.h"
 #include "engine/robot_options.h"
 #include "engine/run.h"
+#include "engine/soak.h"
 #include "engine/yaml_reader.h"
 #include "monitor/bench_viewer.h"
 #include "monitor/commands.h"
@@ -167,6 +168,23 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
 
+  tofguard::engine::SoakOptions soak;
+  CLI::App* soak_cmd = app.add_subcommand(
+      "soak",
+      "Chaos soak: the real-time engine on the simulated robot while seeded faults break one "
+      "sensor at a time; checks time to safe, recovery, lost cycles and memory");
+  soak_cmd->add_option("--seconds", soak.seconds, "Length of the run on the wall clock")
+      ->check(CLI::Range(1.0, 86400.0))
+      ->capture_default_str();
+  soak_cmd->add_option("--seed", soak.seed, "Seed of the fault schedule")->capture_default_str();
+  soak_cmd->add_option("--json", soak.json_path, "Write the results as JSON to FILE");
+  soak_cmd->add_option("--config", soak.config_path, "Robot config YAML (default: embedded)")
+      ->check(CLI::ExistingFile);
+  soak_cmd->add_option("--preset", soak.preset, preset_help);
+  soak_cmd->add_option("--set", soak.overrides, "Override one config option, KEY=VALUE");
+  soak_cmd->add_option("--threads", soak.threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 256));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -184,6 +202,7 @@ int main(int argc, char** argv) {
       run.cycles_given = cycles_option->count() > 0;
       return tofguard::engine::RunCommand(run);
     }
+    if (soak_cmd->parsed()) return tofguard::engine::SoakCommand(soak);
     if (evaluate_cmd->parsed()) return tofguard::engine::EvaluateCommand(evaluate);
     if (calibrate_cmd->parsed()) return tofguard::engine::CalibrateFloorCommand(calibrate);
     if (bench_cmd->parsed()) {
