@@ -138,8 +138,8 @@ nodes::FloorReference CalibratedFloor::Reference(const nodes::FloorOptions& opti
 }
 
 struct Engine::Graph {
-  explicit Graph(int threads)
-      : control(tbb::global_control::max_allowed_parallelism, threads), arena(threads) {}
+  explicit Graph(int slots)
+      : control(tbb::global_control::max_allowed_parallelism, slots), arena(slots) {}
 
   tbb::global_control control;
   tbb::task_arena arena;
@@ -245,7 +245,13 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
     sensors_.laser = deadline_laser_.get();
   }
   settings_.threads = ResolveThreads(settings.threads);
-  graph_ = std::make_unique<Graph>(settings_.threads);
+  // In real time an acquire node only waits for its sensor's deadline thread (the driver runs
+  // there), holding a worker for up to the deadline: the three waits get slots of their own, so
+  // that `threads` workers stay free for the laser and the processing of complete cycles. (With
+  // slow cameras, workers waiting in the next cycles' camera calls held back the scans of
+  // complete cycles until the tokens ran out: three scans at once, 250 ms late.)
+  const int wait_slots = settings_.realtime ? kCameraCount + 1 : 0;
+  graph_ = std::make_unique<Graph>(settings_.threads + wait_slots);
   Graph& gr = *graph_;
   gr.beams = nodes::BeamGeometry::FromLaser(config.laser);
   for (int i = 0; i < kCameraCount; ++i) {

@@ -2,6 +2,9 @@
 // documented output (docs/safety.md) from the first faulty cycle on, well within the 2 cycles
 // (200 ms at 10 Hz) allowed, and the source must be used again after engine.recovery_frames good
 // inputs once the fault ends. Fast mode: the graph runs on the simulated clock, no sleeps.
+#include <algorithm>
+#include <array>
+#include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <functional>
@@ -14,6 +17,7 @@
 
 #include "engine/config.h"
 #include "engine/engine.h"
+#include "engine/stats.h"
 #include "hw/deadline_sensors.h"
 #include "nodes/blocked_sector.h"
 #include "nodes/speed_governor.h"
@@ -91,6 +95,7 @@ struct Output {
   bool degraded_any = false;
   double reaction_time_s = 0.0;
   double max_speed_mps = 0.0;
+  int64_t out_wall_ns = 0;
 };
 
 class Recorder : public ScanSink {
@@ -107,6 +112,7 @@ class Recorder : public ScanSink {
     o.degraded_any = s.scan.degraded_any;
     o.reaction_time_s = s.scan.reaction_time_s;
     o.max_speed_mps = s.scan.max_speed_mps;
+    o.out_wall_ns = s.out_wall_ns;
     out.push_back(std::move(o));
     if (then) then(out.back());
   }
@@ -641,6 +647,35 @@ TEST(FailsafeTest, RealTimeRunsPutEverySensorBehindTheDeadline) {
   ExpectHungCameraHandled(rig, out, kRealTimeCycles);
   EXPECT_GE(stats.acquire_timeouts, 1u);
   EXPECT_EQ(stats.dropped, 0u);
+}
+
+// Overload: both cameras take 1.2 periods per frame in cycles 6-11, so cycles queue at their
+// acquire nodes. A scan must still leave as soon as its own inputs are in: the workers waiting
+// on the next cycle's camera calls must not keep the laser and the processing of a complete
+// cycle from running (that held three cycles' scans back until the tokens ran out).
+TEST(FailsafeTest, RealTimeScansLeaveAsSoonAsTheirSlowCamerasDeliver) {
+  Rig rig;
+  constexpr uint64_t kRealTimeCycles = kFaultStart + 8;
+  std::array<std::array<int64_t, kRealTimeCycles>, kCameraCount> returned_ns{};
+  auto slow = [&returned_ns](int camera) {
+    return [&returned_ns, camera](uint64_t cycle, TofFrame*, const TofFrame&) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(120));  // the sensor's 1.2 periods
+      returned_ns[camera][cycle] = SteadyNowNs();
+      return true;
+    };
+  };
+  rig.a.fault = slow(0);
+  rig.b.fault = slow(1);
+  RunStats stats;
+  const std::vector<Output> out = rig.Run(&stats, {2, true}, kRealTimeCycles);
+  int slow_cycles = 0;
+  for (const Output& o : out) {
+    if (o.cycle < kFaultStart || o.cycle >= kFaultEnd) continue;
+    ++slow_cycles;
+    const int64_t inputs_in = std::max(returned_ns[0][o.cycle], returned_ns[1][o.cycle]);
+    EXPECT_LT(o.out_wall_ns - inputs_in, 50'000'000) << "cycle " << o.cycle << ": scan held back";
+  }
+  EXPECT_GE(slow_cycles, 4);
 }
 
 }  // namespace
