@@ -448,6 +448,7 @@ SoakReport EvaluateSoak(const std::vector<ScheduledFault>& schedule,
     fail(-1, 0, std::to_string(report.lost_in_warmup) + " cycles lost before the first fault");
   }
   for (uint64_t c = 0; c < std::min<uint64_t>(first_fault, total); ++c) {
+    if (at[c] >= 0) report.warmup_full_speed_mps = cycles[at[c]].full_speed_mps;
     if (at[c] >= 0 && !AtFullSpeed(cycles[at[c]])) {
       fail(-1, c, "not at full speed before the first fault: " + Describe(cycles[at[c]]));
       break;
@@ -464,6 +465,13 @@ SoakReport EvaluateSoak(const std::vector<ScheduledFault>& schedule,
     const uint64_t window_end = i + 1 < schedule.size() ? schedule[i + 1].start_cycle : total;
     r.cycles_lost = lost_in(f.start_cycle, window_end);
     lost_total += r.cycles_lost;
+    for (uint64_t c = f.start_cycle; c < window_end; ++c) {
+      if (at[c] < 0) continue;
+      const double v = cycles[at[c]].full_speed_mps;
+      if (r.slowest_full_speed_mps == 0.0 || v < r.slowest_full_speed_mps) {
+        r.slowest_full_speed_mps = v;
+      }
+    }
     const bool overload = f.kind == FaultKind::kOverload;
     if (r.cycles_lost > 0 && !overload) {
       fail(index, f.start_cycle,
@@ -569,6 +577,9 @@ SoakReport EvaluateSoak(const std::vector<ScheduledFault>& schedule,
     k.full_speed_max_ms = std::max(k.full_speed_max_ms, r.full_speed_ms);
     k.full_speed_max_cycles = std::max(k.full_speed_max_cycles, r.full_speed_cycles);
     k.cycles_lost += r.cycles_lost;
+    if (k.slowest_full_speed_mps == 0.0 || r.slowest_full_speed_mps < k.slowest_full_speed_mps) {
+      k.slowest_full_speed_mps = r.slowest_full_speed_mps;
+    }
     if (!r.reason.empty() &&
         std::find(k.reasons.begin(), k.reasons.end(), r.reason) == k.reasons.end()) {
       k.reasons.push_back(r.reason);
@@ -649,8 +660,9 @@ void PrintSoakReport(const SoakReport& r, std::ostream& out) {
       << st.acquire_failures << " (" << st.acquire_timeouts
       << " past the deadline)  degraded scans " << st.degraded_scans << "  stop scans "
       << st.stop_scans << "  rate " << st.rate_hz << " Hz\n";
-  out << "  kind                faults  to safe max  to full speed max   lost  reason\n";
-  out << "                                     (ms)     (ms)  (cycles)\n";
+  out << "  kind                faults  to safe max  to full speed max   lost  eq. 4.1 min  "
+         "reason\n";
+  out << "                                     (ms)     (ms)  (cycles)             (m/s)\n";
   for (int k = 0; k < kFaultKindCount; ++k) {
     const KindSummary& s = r.kinds[k];
     if (s.faults == 0) continue;
@@ -659,8 +671,13 @@ void PrintSoakReport(const SoakReport& r, std::ostream& out) {
     out << "  " << std::left << std::setw(18) << FaultKindName(static_cast<FaultKind>(k))
         << std::right << std::setw(8) << s.faults << std::setw(13) << s.time_to_safe_max_ms
         << std::setw(9) << s.full_speed_max_ms << std::setw(10) << s.full_speed_max_cycles
-        << std::setw(7) << s.cycles_lost << "  " << (reasons.empty() ? "-" : reasons) << "\n";
+        << std::setw(7) << s.cycles_lost << std::setprecision(3) << std::setw(13)
+        << s.slowest_full_speed_mps << std::setprecision(1) << "  "
+        << (reasons.empty() ? "-" : reasons) << "\n";
   }
+  out << "  eq. 4.1 speed before the first fault " << std::setprecision(3)
+      << r.warmup_full_speed_mps << std::setprecision(1)
+      << " m/s; to full speed: all sources in, no beam degraded, at the scan's eq. 4.1 speed\n";
   out << "  memory: RSS " << r.rss_warmup_mib << " MiB after warm-up, peak " << r.rss_peak_mib
       << " MiB (bound " << r.rss_bound_mib << "), VmHWM " << r.hwm_mib << " MiB\n";
   if (r.passed()) {
@@ -689,6 +706,7 @@ nlohmann::json SoakJson(const SoakReport& r) {
         {"full_speed_max_ms", s.full_speed_max_ms},
         {"full_speed_max_cycles", s.full_speed_max_cycles},
         {"cycles_lost", s.cycles_lost},
+        {"slowest_full_speed_mps", s.slowest_full_speed_mps},
         {"reasons", s.reasons}};
   }
   nlohmann::json faults = nlohmann::json::array();
@@ -703,7 +721,8 @@ nlohmann::json SoakJson(const SoakReport& r) {
                       {"ended_cycle", f.ended_cycle},
                       {"full_speed_ms", f.full_speed_ms},
                       {"full_speed_cycles", f.full_speed_cycles},
-                      {"cycles_lost", f.cycles_lost}});
+                      {"cycles_lost", f.cycles_lost},
+                      {"slowest_full_speed_mps", f.slowest_full_speed_mps}});
   }
   nlohmann::json failures = nlohmann::json::array();
   for (const SoakFailure& f : r.failures) {
@@ -721,6 +740,7 @@ nlohmann::json SoakJson(const SoakReport& r) {
           {"degraded_scans", r.stats.degraded_scans},
           {"stop_scans", r.stats.stop_scans},
           {"recovery_frames", r.recovery_frames},
+          {"warmup_full_speed_mps", r.warmup_full_speed_mps},
           {"kinds", kinds},
           {"memory_mib",
            {{"rss_warmup", r.rss_warmup_mib},

@@ -125,6 +125,9 @@ struct FaultResult {
   double full_speed_ms = -1.0;    // first full-speed scan out - fault end; -1 = never
   int full_speed_cycles = -1;     // its cycle - ended_cycle
   uint64_t cycles_lost = 0;       // cycles dropped from the fault's start to the next fault
+  // The lowest eq. 4.1 speed (before the fail-safe's factor) from the fault's start to the next
+  // fault: latency the fault caused lowers it for engine.reaction_window_cycles.
+  double slowest_full_speed_mps = 0.0;
 };
 
 struct SoakFailure {
@@ -139,7 +142,8 @@ struct KindSummary {
   double full_speed_max_ms = 0.0;
   int full_speed_max_cycles = 0;
   uint64_t cycles_lost = 0;
-  std::vector<std::string> reasons;  // the engine's reasons seen, in order of first sight
+  double slowest_full_speed_mps = 0.0;  // 0 = no fault of the kind
+  std::vector<std::string> reasons;     // the engine's reasons seen, in order of first sight
 };
 
 struct SoakReport {
@@ -151,9 +155,10 @@ struct SoakReport {
   RunStats stats;
   uint64_t delivered = 0;
   uint64_t lost_in_warmup = 0;
-  double rss_warmup_mib = 0.0;  // the largest RSS sampled in the warm-up
-  double rss_peak_mib = 0.0;    // the largest RSS sampled in the whole run
-  double hwm_mib = 0.0;         // VmHWM at the end (the process's peak, start-up included)
+  double warmup_full_speed_mps = 0.0;  // eq. 4.1 in the last cycle before the first fault
+  double rss_warmup_mib = 0.0;         // the largest RSS sampled in the warm-up
+  double rss_peak_mib = 0.0;           // the largest RSS sampled in the whole run
+  double hwm_mib = 0.0;                // VmHWM at the end (the process's peak, start-up included)
   double rss_bound_mib = 0.0;
   std::vector<SoakFailure> failures;
   bool passed() const { return failures.empty(); }
