@@ -316,6 +316,9 @@ std::optional<FloorModels> PrepareFloorModels(const RobotConfig& config, const h
 }
 
 int RunCommand(const RunOptions& options) {
+  // From the start: a signal during the start-up (the floor calibration takes a second) ends the
+  // run before its first cycle, with the summary.
+  StopOnSignal stop;
   const std::unique_ptr<Replay> replay = OpenRunReplay(options);
   const RobotConfig config =
       replay ? replay->config
@@ -356,8 +359,13 @@ int RunCommand(const RunOptions& options) {
   record_replay.replay = replay.get();
   record_replay.recorder = recorder.get();
   {
+    // Declared after the engine, so it lets go of it first.
+    struct Detach {
+      StopOnSignal& stop;
+      ~Detach() { stop.Attach(nullptr); }
+    } detach{stop};
+    stop.Attach(&engine);
     StatusLine status(engine, options.status_line && isatty(STDERR_FILENO));
-    StopOnSignal stop(&engine);
     engine.Run(RunCycles(options, replay.get()));
     record_replay.stop_signal = stop.signal();
   }

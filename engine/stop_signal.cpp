@@ -11,6 +11,7 @@ namespace {
 // What the handler reaches. Lock-free atomics only: they are safe in a signal handler.
 std::atomic<Engine*> g_engine{nullptr};
 std::atomic<int> g_signal{0};
+std::atomic<bool> active_{false};  // one StopOnSignal at a time
 struct sigaction g_previous[2];
 constexpr int kSignals[2] = {SIGINT, SIGTERM};
 
@@ -24,11 +25,10 @@ void OnSignal(int signal) {
 StopOnSignal::StopOnSignal(Engine* engine) {
   static_assert(std::atomic<Engine*>::is_always_lock_free &&
                 std::atomic<bool>::is_always_lock_free);
-  Engine* expected = nullptr;
-  if (!g_engine.compare_exchange_strong(expected, engine)) {
+  if (active_.exchange(true))
     throw ConfigError("internal: a second StopOnSignal while one is active");
-  }
   g_signal.store(0);
+  g_engine.store(engine);
   struct sigaction action {};
   action.sa_handler = OnSignal;
   sigemptyset(&action.sa_mask);
@@ -39,6 +39,13 @@ StopOnSignal::StopOnSignal(Engine* engine) {
 StopOnSignal::~StopOnSignal() {
   for (int i = 0; i < 2; ++i) sigaction(kSignals[i], &g_previous[i], nullptr);
   g_engine.store(nullptr);
+  active_.store(false);
+}
+
+void StopOnSignal::Attach(Engine* engine) {
+  g_engine.store(engine);
+  // A signal between the store and here has stopped it already; one before it is seen here.
+  if (engine != nullptr && g_signal.load() != 0) engine->RequestStop();
 }
 
 int StopOnSignal::signal() const { return g_signal.load(); }

@@ -11,7 +11,12 @@ namespace tofguard::engine {
 
 class StopOnSignal {
  public:
-  explicit StopOnSignal(Engine* engine);
+  // Without an engine the handler only notes the signal: installed before a slow start-up (the
+  // floor calibration), so that a signal then ends the job with its summary too. Attach() hands
+  // it the engine, stopped at once if the signal came already; Attach(nullptr) before the engine
+  // goes.
+  explicit StopOnSignal(Engine* engine = nullptr);
+  void Attach(Engine* engine);
   ~StopOnSignal();  // restores the previous handlers
   StopOnSignal(const StopOnSignal&) = delete;
   StopOnSignal& operator=(const StopOnSignal&) = delete;

@@ -74,6 +74,21 @@ TEST(CliTest, AScanCsvOnAFullDiskStillGivesTheSummaryAndTheJson) {
   std::filesystem::remove(json);
 }
 
+// A signal during the start-up (here a floor calibration of 1000 frames, about 2 s)
+// ends the run before its first cycle with the summary, as one during the run does. SIGINT comes
+// to a background job of sh inherited as ignored; the run catches it all the same.
+TEST(CliTest, ASignalDuringTheStartUpEndsTheRunWithItsSummary) {
+  for (const char* signal : {"INT", "TERM"}) {
+    const Result r = tofguard::test::Shell(
+        std::string("(exec ") + TOFGUARD_BINARY +
+        " run --cycles 20 --set floor_calibration.frames=1000) & pid=$!; sleep 0.5; kill -" +
+        signal + " $pid; wait $pid");
+    EXPECT_EQ(r.status, 0) << signal << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr("stopped early by SIG" + std::string(signal))) << r.output;
+    EXPECT_THAT(r.output, HasSubstr("cycles 0 ")) << r.output;
+  }
+}
+
 TEST(CliTest, RunWritesTheSummaryJsonAndTheScanCsv) {
   const std::string json = TempPath("summary.json");
   const std::string csv = TempPath("scans.csv");
