@@ -36,6 +36,10 @@ TEST(FuzzCorpusTest, RecordingYamlInputsAreReadOrRefusedCleanly) {
   EXPECT_GT(RunCorpus("recording_yaml", FuzzRecordingYaml), 0);
 }
 
+TEST(FuzzCorpusTest, RecordingInputsReplayOrAreRefusedCleanly) {
+  EXPECT_GT(RunCorpus("recording", FuzzRecording), 0);
+}
+
 TEST(FuzzCorpusTest, PngFrameInputsAreDecodedOrRefusedCleanly) {
   EXPECT_GT(RunCorpus("png_frame", FuzzPngFrame), 0);
 }

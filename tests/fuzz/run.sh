@@ -9,7 +9,7 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 build=${TOFGUARD_FUZZ_DIR:-"$root/build-fuzz"}
 seconds=${1:-30}
-targets=(csv recording_yaml png_frame)
+targets=(csv recording_yaml png_frame recording)
 
 # -fbracket-depth: nodes/smoothing.cpp's median network is a fold over 319 operations, past
 # clang's default nesting limit of 256 (gcc has none).
