@@ -178,6 +178,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   soak_cmd->add_option("--seed", soak.seed, "Seed of the fault schedule")->capture_default_str();
   soak_cmd->add_option("--json", soak.json_path, "Write the results as JSON to FILE");
+  soak_cmd->add_option("--record", soak.record_dir,
+                       "Record the run into DIR and check that every cycle is on disk or counted");
   soak_cmd->add_option("--config", soak.config_path, "Robot config YAML (default: embedded)")
       ->check(CLI::ExistingFile);
   soak_cmd->add_option("--preset", soak.preset, preset_help);

@@ -16,6 +16,8 @@
 #include <sstream>
 #include <thread>
 
+#include "engine/recording_reader.h"
+#include "engine/recording_writer.h"
 #include "engine/run.h"
 #include "engine/stats.h"
 #include "engine/stop_signal.h"
@@ -613,6 +615,15 @@ SoakReport RunSoak(const SoakOptions& options) {
   SoakSink sink(config, so.cycles, so.warmup_cycles);
   std::vector<FaultRecord> records;
   RunStats stats;
+  // The recorder is made before the warm-up memory sample: its backlog is preallocated.
+  std::unique_ptr<RecordingWriter> recorder;
+  if (!options.record_dir.empty()) {
+    RecordingOptions ro;
+    ro.when_full = WhenBacklogFull::kDrop;  // as a real-time run records
+    recorder = std::make_unique<RecordingWriter>(options.record_dir, config,
+                                                 floor_models ? &*floor_models : nullptr, ro);
+  }
+  RecordingStats recording;
   MemorySampler memory(&sink.warm());
   {
     // The injector outlives the engine: destroying the engine waits for its deadline threads,
@@ -620,10 +631,12 @@ SoakReport RunSoak(const SoakOptions& options) {
     Engine engine(config, injector.sensors(), RunSettings{options.threads, true},
                   floor_models ? &*floor_models : nullptr);
     engine.AddSink(&sink);
+    if (recorder) engine.AddSink(recorder.get());
     StopOnSignal stop(&engine);
     engine.Run(so.cycles);
     stats = engine.Stats();
   }
+  if (recorder) recording = recorder->Close();
   memory.Stop();
   records = injector.records();
 
@@ -641,6 +654,32 @@ SoakReport RunSoak(const SoakOptions& options) {
          << " MiB above the bound " << report.rss_bound_mib << " MiB (warm-up + "
          << options.memory_margin_mib << ")";
     report.failures.push_back({-1, 0, what.str()});
+  }
+  if (recorder) {
+    report.recorded = true;
+    report.recorded_written = recording.cycles_written;
+    report.recorded_dropped = recording.dropped;
+    report.recorded_lost_after_error = recording.lost_after_error;
+    report.recording_error = recording.error;
+    const uint64_t accounted =
+        recording.cycles_written + recording.dropped + recording.lost_after_error;
+    if (accounted != report.delivered) {
+      report.failures.push_back({-1, 0,
+                                 "recording: " + std::to_string(accounted) +
+                                     " cycles written or counted of " +
+                                     std::to_string(report.delivered) + " delivered"});
+    }
+    try {
+      report.replayable_cycles = OpenReplay(options.record_dir)->cycles();
+    } catch (const ConfigError& e) {
+      report.failures.push_back({-1, 0, std::string("recording does not replay: ") + e.what()});
+    }
+    if (report.replayable_cycles != recording.cycles_written) {
+      report.failures.push_back({-1, 0,
+                                 "recording: " + std::to_string(report.replayable_cycles) +
+                                     " whole cycles replay of " +
+                                     std::to_string(recording.cycles_written) + " written"});
+    }
   }
   if (report.delivered + stats.dropped < so.cycles) {  // stopped by a signal
     report.failures.push_back({-1, report.delivered,
@@ -680,6 +719,11 @@ void PrintSoakReport(const SoakReport& r, std::ostream& out) {
       << " m/s; to full speed: all sources in, no beam degraded, at the scan's eq. 4.1 speed\n";
   out << "  memory: RSS " << r.rss_warmup_mib << " MiB after warm-up, peak " << r.rss_peak_mib
       << " MiB (bound " << r.rss_bound_mib << "), VmHWM " << r.hwm_mib << " MiB\n";
+  if (r.recorded) {
+    out << "  recording: cycles written " << r.recorded_written << "  dropped (backlog full) "
+        << r.recorded_dropped << "  lost after error " << r.recorded_lost_after_error
+        << "  whole cycles replayed back " << r.replayable_cycles << "\n";
+  }
   if (r.passed()) {
     out << "  every check passed (bounds: to safe " << kTimeToSafeBoundMs
         << " ms, to full speed recovery_frames + 2 = " << r.recovery_frames + 2
@@ -747,6 +791,13 @@ nlohmann::json SoakJson(const SoakReport& r) {
             {"rss_peak", r.rss_peak_mib},
             {"rss_bound", r.rss_bound_mib},
             {"vm_hwm", r.hwm_mib}}},
+          {"recording",
+           {{"recorded", r.recorded},
+            {"cycles_written", r.recorded_written},
+            {"dropped", r.recorded_dropped},
+            {"lost_after_error", r.recorded_lost_after_error},
+            {"replayable_cycles", r.replayable_cycles},
+            {"error", r.recording_error}}},
           {"faults", faults},
           {"failures", failures}};
 }

@@ -160,6 +160,15 @@ struct SoakReport {
   double rss_peak_mib = 0.0;           // the largest RSS sampled in the whole run
   double hwm_mib = 0.0;                // VmHWM at the end (the process's peak, start-up included)
   double rss_bound_mib = 0.0;
+  // With a recording (SoakOptions::record_dir): what the writer counted, and the whole cycles
+  // a replay reads back. Every delivered cycle is written or counted (dropped, lost after an
+  // error), and the replay reads every one written.
+  bool recorded = false;
+  uint64_t recorded_written = 0;
+  uint64_t recorded_dropped = 0;
+  uint64_t recorded_lost_after_error = 0;
+  uint64_t replayable_cycles = 0;
+  std::string recording_error;
   std::vector<SoakFailure> failures;
   bool passed() const { return failures.empty(); }
 };
@@ -175,6 +184,7 @@ struct SoakOptions {
   std::vector<FaultKind> kinds;  // empty = every kind
   int warmup_cycles = 20;
   double memory_margin_mib = 64.0;  // peak RSS allowed above the warm-up's
+  std::string record_dir;           // "" = no recording; else recorded there (drop when full)
 };
 
 // Judges a soak's delivered cycles (in cycle order) against its schedule and the injector's

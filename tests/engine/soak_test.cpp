@@ -2,6 +2,9 @@
 // source that does not come back, and a short real soak of the real-time engine passes.
 #include "engine/soak.h"
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -131,12 +134,20 @@ TEST(SoakTest, AShortRealSoakPassesItsChecks) {
                    FaultKind::kLaserDead, FaultKind::kClockJump};
   // AddressSanitizer's quarantine holds freed blocks (up to 256 MiB): RSS is not the engine's.
   if (kAddressSanitizer) options.memory_margin_mib = 1024.0;
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("tofguard_soak_test_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  options.record_dir = dir.string();
   const SoakReport r = RunSoak(options);
+  std::filesystem::remove_all(dir);
   std::ostringstream printed;
   PrintSoakReport(r, printed);
   EXPECT_TRUE(r.passed()) << printed.str();
   EXPECT_GE(r.faults.size(), 4u) << printed.str();
   EXPECT_EQ(r.delivered + r.stats.dropped, 150u);
+  ASSERT_TRUE(r.recorded);
+  EXPECT_EQ(r.recorded_written + r.recorded_dropped, r.delivered) << printed.str();
+  EXPECT_EQ(r.replayable_cycles, r.recorded_written);
 }
 
 }  // namespace
