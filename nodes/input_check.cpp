@@ -53,6 +53,8 @@ const char* InputFaultName(InputFault fault) {
       return "frozen";
     case InputFault::kLate:
       return "late";
+    case InputFault::kBadTiming:
+      return "bad_timing";
     case InputFault::kRecovering:
       return "recovering";
   }
@@ -116,6 +118,13 @@ InputFault CheckFrame(const TofFrame& frame, const ExpectedInput& expected,
           CheckStamps(frame.cycle, frame.exposure_start_ns, expected, history, options);
       f != InputFault::kOk) {
     return f;
+  }
+  // A camera exposes its four phase images between exposure start and end and is read out
+  // after: stamps that say otherwise come from a broken driver or clock.
+  const int64_t exposure_ns = frame.exposure_end_ns - frame.exposure_start_ns;
+  if (exposure_ns <= 0 || frame.ready_ns < frame.exposure_end_ns ||
+      (frame.integration_s > 0.0 && exposure_ns < SecondsToNs(4.0 * frame.integration_s) - 1000)) {
+    return InputFault::kBadTiming;
   }
   const int64_t deadline_ns =
       expected.exposure_end_ns + SecondsToNs(options.deadline_periods * expected.period_s);

@@ -28,9 +28,11 @@ enum class InputFault : uint8_t {
   kClockBack,     // stamped earlier than the previous plausible input
   kFrozen,        // same cycle, stamp or image content as the previous plausible input
   kLate,          // read out after the deadline (deadline_periods after the expected exposure)
+  kBadTiming,     // own stamps inconsistent: exposure end not after its start, read out before
+                  // its end, or shorter than its four integrations
   kRecovering,    // plausible, but fewer than recovery_frames good inputs in a row yet
 };
-inline constexpr int kInputFaultCount = 13;
+inline constexpr int kInputFaultCount = 14;
 // "ok", "missing", "wrong_size", ... (snake case, for logs and JSON).
 const char* InputFaultName(InputFault fault);
 
@@ -74,7 +76,8 @@ uint64_t ImageHash(const cv::Mat_<float>& image);
 
 // The first fault of a frame the camera delivered, kOk if usable; *hash gets its distance
 // image's ImageHash. Checked in this order: size, same cycle or stamp as the previous (frozen),
-// earlier than the previous (clock back), stamps against `expected` (future, stale, late), the
+// earlier than the previous (clock back), stamps against `expected` (future, stale), its own
+// stamps against each other and its integration time (bad timing), the deadline (late), the
 // content (invalid flood, saturated, no amplitude), the overlap flag, and last the content hash
 // against the previous (frozen). Does not touch the history.
 InputFault CheckFrame(const TofFrame& frame, const ExpectedInput& expected,

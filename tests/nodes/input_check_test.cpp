@@ -99,6 +99,21 @@ TEST(InputCheckTest, ChecksTheStampsAgainstThePreviousAndTheExpected) {
   EXPECT_EQ(Check(f), InputFault::kLate);
 }
 
+// A frame's own stamps must agree: exposure end after its start (four integrations at least),
+// read out after its end. Equal stamps or a 1 s integration in a 26 ms window are refused.
+TEST(InputCheckTest, RefusesAFrameWhoseOwnStampsDisagree) {
+  TofFrame f = Frame();
+  ASSERT_EQ(Check(f), InputFault::kOk);
+  f.exposure_end_ns = f.exposure_start_ns;
+  EXPECT_EQ(Check(f), InputFault::kBadTiming) << "exposure start = end";
+  f = Frame();
+  f.ready_ns = f.exposure_end_ns - 1;
+  EXPECT_EQ(Check(f), InputFault::kBadTiming) << "read out before the exposure ended";
+  f = Frame();
+  f.integration_s = 1.0;
+  EXPECT_EQ(Check(f), InputFault::kBadTiming) << "1 s integration in a short exposure";
+}
+
 TEST(InputCheckTest, RefusesTheSameImageAsThePrevious) {
   TofFrame f = Frame();
   InputHistory h = Previous();
