@@ -1,5 +1,6 @@
 #include "engine/soak.h"
 
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -89,6 +90,8 @@ const char* FaultKindName(FaultKind kind) {
       return "camera_nan_flood";
     case FaultKind::kCameraHang:
       return "camera_hang";
+    case FaultKind::kCameraStarved:
+      return "camera_starved";
     case FaultKind::kLaserDead:
       return "laser_dead";
     case FaultKind::kLaserFrozen:
@@ -144,6 +147,9 @@ class FaultInjector::Camera final : public hw::TofCamera {
 
   bool Acquire(uint64_t cycle, const hw::ExposureTiming& timing, TofFrame* frame) override {
     const int f = owner_->ActiveFault(index_, cycle);
+    if (idle_ && (f < 0 || owner_->schedule_[f].kind != FaultKind::kCameraStarved)) {
+      SetIdle(false);  // this is the driver's thread: back to the normal policy
+    }
     if (f < 0) {
       const bool ok = device_->Acquire(cycle, timing, frame);
       if (ok) CopyFrame(*frame, &last_good_);
@@ -170,6 +176,18 @@ class FaultInjector::Camera final : public hw::TofCamera {
         // A driver thread starved or stopped: back long after the engine's deadline; the
         // deadline wrapper discards what it then delivers.
         std::this_thread::sleep_for(std::chrono::nanoseconds(3 * period_ns));
+        return device_->Acquire(cycle, timing, frame);
+      case FaultKind::kCameraStarved:
+        // The first call of the fault loads every core for the fault's length and gives the
+        // driver's thread (this one) the idle policy: it gets no CPU until the load ends, so the
+        // engine's later calls wait untaken past their deadline (issue 18's defect 1).
+        if (starved_fault_ != owner_->ActiveFault(index_, cycle)) {
+          starved_fault_ = owner_->ActiveFault(index_, cycle);
+          const ScheduledFault& sf = owner_->schedule_[starved_fault_];
+          const int64_t left = static_cast<int64_t>(sf.end_cycle() - cycle) * period_ns;
+          owner_->LoadEveryCore(SteadyNowNs() + left);
+          SetIdle(true);
+        }
         return device_->Acquire(cycle, timing, frame);
       case FaultKind::kOverload: {
         Spin(period_ns * 6 / 5);
@@ -200,11 +218,19 @@ class FaultInjector::Camera final : public hw::TofCamera {
     return true;
   }
 
+  void SetIdle(bool idle) {
+    sched_param param{};
+    idle_ = idle && ::sched_setscheduler(0, SCHED_IDLE, &param) == 0;
+    if (!idle) ::sched_setscheduler(0, SCHED_OTHER, &param);
+  }
+
   FaultInjector* owner_;
   int index_;
   hw::TofCamera* device_;
   TofFrame last_good_;
   bool has_last_good_ = false;
+  bool idle_ = false;       // this (the driver's) thread runs with SCHED_IDLE
+  int starved_fault_ = -1;  // the starvation fault begun last
 };
 
 // The simulated laser behind the injector.
@@ -254,7 +280,20 @@ FaultInjector::FaultInjector(std::vector<ScheduledFault> schedule, double period
   laser_ = std::make_unique<Laser>(this, laser);
 }
 
-FaultInjector::~FaultInjector() = default;
+FaultInjector::~FaultInjector() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (std::thread& hog : hogs_) hog.join();
+}
+
+void FaultInjector::LoadEveryCore(int64_t until_ns) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (std::thread& hog : hogs_) hog.join();  // the last load ended long ago
+  hogs_.clear();
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  for (unsigned i = 0; i < cores; ++i) {
+    hogs_.emplace_back([until_ns] { Spin(until_ns - SteadyNowNs()); });
+  }
+}
 
 Sensors FaultInjector::sensors() const {
   Sensors s;
@@ -474,7 +513,11 @@ SoakReport EvaluateSoak(const std::vector<ScheduledFault>& schedule,
         r.slowest_full_speed_mps = v;
       }
     }
-    const bool overload = f.kind == FaultKind::kOverload;
+    // Load faults: every core busy. The sources still deliver, late or (starved) in time or
+    // not, and the engine itself runs behind, so cycles may be dropped (counted). What must hold
+    // is every scan's own safety (above) and the return to full speed after.
+    const bool starved = f.kind == FaultKind::kCameraStarved;
+    const bool overload = f.kind == FaultKind::kOverload || starved;
     if (r.cycles_lost > 0 && !overload) {
       fail(index, f.start_cycle,
            std::to_string(r.cycles_lost) + " cycles lost outside an overload");
@@ -500,7 +543,7 @@ SoakReport EvaluateSoak(const std::vector<ScheduledFault>& schedule,
     }
     const SoakCycle& s0 = cycles[first];
     r.time_to_safe_ms = (s0.out_wall_ns - r.record.begin_wall_ns) * 1e-6;
-    if (r.time_to_safe_ms > kTimeToSafeBoundMs) {
+    if (r.time_to_safe_ms > kTimeToSafeBoundMs && !starved) {  // starved: the engine too
       std::ostringstream what;
       what << "time to safe " << std::fixed << std::setprecision(1) << r.time_to_safe_ms << " ms > "
            << kTimeToSafeBoundMs << " ms";

@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -29,12 +30,15 @@ enum class FaultKind : uint8_t {
   kCameraFuture,    // stamps 1 s ahead
   kCameraNanFlood,  // every distance NaN
   kCameraHang,      // Acquire sleeps 3 periods: past the engine's deadline (1.5 periods)
+  kCameraStarved,   // the camera's driver thread SCHED_IDLE while every core is busy: calls
+                    // wait, some untaken past the deadline, until the load ends (a load fault,
+                    // judged as the overload: each scan safe, full speed after)
   kLaserDead,       // Acquire returns false
   kLaserFrozen,     // the last scan again, same ranges and stamp
   kClockJump,       // camera stamps 60 s back
   kOverload,        // every camera Acquire busy-spins 1.2 periods: the cycle cannot keep up
 };
-inline constexpr int kFaultKindCount = 10;
+inline constexpr int kFaultKindCount = 11;
 // "camera_dead", ... (snake case, for the table and JSON).
 const char* FaultKindName(FaultKind kind);
 
@@ -89,14 +93,18 @@ class FaultInjector {
   class Laser;
   // The fault scheduled for `source` at `cycle`, or -1.
   int ActiveFault(int source, uint64_t cycle) const;
+  // Busy threads on every core until `until_ns` (steady clock): the load a starved thread
+  // waits behind.
+  void LoadEveryCore(int64_t until_ns);
   void Note(int fault, int64_t begin_ns, int64_t end_ns);
 
   std::vector<ScheduledFault> schedule_;
   double period_s_;
   std::array<std::unique_ptr<Camera>, kCameraCount> cameras_;
   std::unique_ptr<Laser> laser_;
-  mutable std::mutex mutex_;  // guards records_
+  mutable std::mutex mutex_;  // guards records_ and hogs_
   std::vector<FaultRecord> records_;
+  std::vector<std::thread> hogs_;
 };
 
 // One delivered cycle as the soak's sink saw it.
