@@ -12,6 +12,8 @@ endif()
 option(TOFGUARD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TOFGUARD_BUILD_BENCH "Build the Google Benchmark kernels" ON)
 option(TOFGUARD_BUILD_FUZZ "Build the libFuzzer targets (clang; tests/fuzz/run.sh)" OFF)
+# Off: the headless robot binary, configured and built without Dear ImGui, GLFW, EGL or X11.
+option(TOFGUARD_MONITOR "Build the operator monitor (Dear ImGui, GLFW, EGL) into tofguard" ON)
 set(TOFGUARD_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
 
 add_compile_options(-Wall -Wextra)
@@ -48,43 +50,48 @@ string(APPEND embed_presets "};\n")
 file(CONFIGURE OUTPUT "${CMAKE_BINARY_DIR}/generated/engine/embedded_config.h"
      CONTENT "// Generated from config/ by CMake. Do not edit.\n#pragma once\nnamespace tofguard::engine {\n${embed_robot}${embed_scene}${embed_presets}}  // namespace tofguard::engine\n")
 
-# Data types, robot model and strict YAML reading: the vocabulary every layer shares.
-add_library(tofguard_core STATIC
-  engine/robot_model.cpp
-  engine/yaml_reader.cpp)
+# The layers, each folder one target, each including only the folders below it
+# (scripts/check_layers.sh): core <- nodes, hw <- engine <- monitor <- app (the CLI).
+# core/: data types, robot model and strict YAML reading, the vocabulary every layer shares.
+file(GLOB core_sources CONFIGURE_DEPENDS core/*.cpp)
+add_library(tofguard_core STATIC ${core_sources})
 target_include_directories(tofguard_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(tofguard_core PUBLIC Eigen3::Eigen opencv_core yaml-cpp)
 
 file(GLOB nodes_sources CONFIGURE_DEPENDS nodes/*.cpp)
-add_library(tofguard_nodes STATIC ${nodes_sources} engine/robot_model.h)
+add_library(tofguard_nodes STATIC ${nodes_sources})
 target_link_libraries(tofguard_nodes PUBLIC tofguard_core opencv_imgproc)
 
 file(GLOB hw_sources CONFIGURE_DEPENDS hw/*.cpp)
-add_library(tofguard_hw STATIC ${hw_sources} engine/robot_model.h)
+add_library(tofguard_hw STATIC ${hw_sources})
 target_link_libraries(tofguard_hw PUBLIC tofguard_core opencv_imgcodecs)
 
 file(GLOB engine_sources CONFIGURE_DEPENDS engine/*.cpp)
-list(REMOVE_ITEM engine_sources
-  ${CMAKE_SOURCE_DIR}/engine/robot_model.cpp
-  ${CMAKE_SOURCE_DIR}/engine/yaml_reader.cpp
-  ${CMAKE_SOURCE_DIR}/engine/main.cpp)
-add_library(tofguard_engine STATIC ${engine_sources} engine/types.h)
+add_library(tofguard_engine STATIC ${engine_sources})
 target_link_libraries(tofguard_engine PUBLIC tofguard_nodes tofguard_hw TBB::tbb
                       nlohmann_json::nlohmann_json CLI11::CLI11)
 
 # The operator monitor: Dear ImGui (Debian ships only a pkg-config file, and its static library
 # needs stb for the font atlas), GLFW for the window, EGL for off-screen snapshots.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
-find_package(glfw3 REQUIRED)
-find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
-file(GLOB monitor_sources CONFIGURE_DEPENDS monitor/*.cpp)
-add_library(tofguard_monitor STATIC ${monitor_sources})
-target_link_libraries(tofguard_monitor PUBLIC tofguard_engine opencv_imgcodecs PkgConfig::IMGUI
-                      glfw OpenGL::OpenGL OpenGL::EGL ${CMAKE_DL_LIBS})
+if(TOFGUARD_MONITOR)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+  find_package(glfw3 REQUIRED)
+  find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+  file(GLOB monitor_sources CONFIGURE_DEPENDS monitor/*.cpp)
+  add_library(tofguard_monitor STATIC ${monitor_sources})
+  target_link_libraries(tofguard_monitor PUBLIC tofguard_engine opencv_imgcodecs PkgConfig::IMGUI
+                        glfw OpenGL::OpenGL OpenGL::EGL ${CMAKE_DL_LIBS})
+endif()
 
-add_executable(tofguard engine/main.cpp)
-target_link_libraries(tofguard PRIVATE tofguard_engine tofguard_monitor)
+add_executable(tofguard app/main.cpp)
+target_link_libraries(tofguard PRIVATE tofguard_engine)
+if(TOFGUARD_MONITOR)
+  target_link_libraries(tofguard PRIVATE tofguard_monitor)
+  target_compile_definitions(tofguard PRIVATE TOFGUARD_MONITOR=1)
+else()
+  target_compile_definitions(tofguard PRIVATE TOFGUARD_MONITOR=0)
+endif()
 
 if(TOFGUARD_BUILD_TESTS)
   enable_testing()
@@ -93,7 +100,7 @@ if(TOFGUARD_BUILD_TESTS)
   # One test binary per layer, linked against that layer only.
   foreach(area engine nodes hw monitor)
     file(GLOB test_sources CONFIGURE_DEPENDS tests/${area}/*_test.cpp)
-    if(test_sources)
+    if(test_sources AND TARGET tofguard_${area})
       add_executable(tests_${area} ${test_sources})
       target_link_libraries(tests_${area} PRIVATE tofguard_${area} GTest::gtest_main GTest::gmock)
       target_compile_definitions(tests_${area} PRIVATE TOFGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

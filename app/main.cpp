@@ -6,14 +6,16 @@
 
 #include <CLI/CLI.hpp>
 
+#include "core/yaml_reader.h"
 #include "engine/bench.h"
 #include "engine/evaluate.h"
 #include "engine/robot_options.h"
 #include "engine/run.h"
 #include "engine/soak.h"
-#include "engine/yaml_reader.h"
+#if TOFGUARD_MONITOR
 #include "monitor/bench_viewer.h"
 #include "monitor/commands.h"
+#endif
 
 namespace {
 
@@ -104,10 +106,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 101))
       ->capture_default_str();
   bench_cmd->add_option("--json", bench.json_path, "Write the results as JSON to FILE");
+#if TOFGUARD_MONITOR
   bench_cmd->add_flag("--monitor", bench.monitor,
                       "Also measure with the monitor's snapshot sink and a 60 Hz viewer attached, "
                       "each repeat a headless and an attached run in alternating order");
   bench.viewer = tofguard::monitor::MakeMonitorViewer;
+#endif
 
   tofguard::engine::CalibrateFloorOptions calibrate;
   CLI::App* calibrate_cmd = app.add_subcommand(
@@ -128,7 +132,9 @@ int main(int argc, char** argv) {
                    "Frames to average (default: floor_calibration.frames, 15)")
       ->check(CLI::Range(1, 1000));
 
+#if TOFGUARD_MONITOR
   tofguard::monitor::Commands monitor_commands(&app);  // snapshot, monitor
+#endif
 
   tofguard::engine::EvaluateOptions evaluate;
   CLI::App* evaluate_cmd = app.add_subcommand(
@@ -211,7 +217,9 @@ int main(int argc, char** argv) {
       bench.sizes = ParseSizes(sizes);
       return tofguard::engine::BenchCommand(bench);
     }
+#if TOFGUARD_MONITOR
     if (monitor_commands.parsed()) return monitor_commands.Run();
+#endif
   } catch (const tofguard::ConfigError& e) {
     std::fprintf(stderr, "tofguard: %s\n", e.what());
     return kUsageError;

@@ -10,9 +10,9 @@
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 
+#include "core/robot_model.h"
+#include "core/types.h"
 #include "engine/alloc_count.h"
-#include "engine/robot_model.h"
-#include "engine/types.h"
 #include "nodes/floor_simple.h"
 #include "nodes/floor_slope.h"
 #include "nodes/flying_pixels.h"

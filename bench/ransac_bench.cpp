@@ -8,9 +8,9 @@
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 
+#include "core/robot_model.h"
+#include "core/types.h"
 #include "engine/alloc_count.h"
-#include "engine/robot_model.h"
-#include "engine/types.h"
 #include "hw/scene.h"
 #include "nodes/ransac_floor.h"
 #include "nodes/smoothing.h"

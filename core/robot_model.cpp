@@ -1,4 +1,4 @@
-#include "engine/robot_model.h"
+#include "core/robot_model.h"
 
 #include <algorithm>
 #include <cmath>

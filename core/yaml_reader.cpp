@@ -1,4 +1,4 @@
-#include "engine/yaml_reader.h"
+#include "core/yaml_reader.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>

@@ -10,12 +10,12 @@
 #include <optional>
 #include <thread>
 
+#include "core/yaml_reader.h"
 #include "engine/alloc_count.h"
 #include "engine/config.h"
 #include "engine/engine.h"
 #include "engine/latest_snapshot_sink.h"
 #include "engine/run.h"
-#include "engine/yaml_reader.h"
 #include "hw/memory_sensors.h"
 
 namespace tofguard::engine {

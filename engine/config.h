@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/robot_model.h"
+#include "core/robot_model.h"
 #include "hw/sim_options.h"
 #include "hw/trigger_chain.h"
 #include "nodes/floor_calibration.h"

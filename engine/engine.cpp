@@ -15,8 +15,8 @@
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/task_arena.h>
 
+#include "core/yaml_reader.h"
 #include "engine/tsan_annotations.h"
-#include "engine/yaml_reader.h"
 #include "nodes/amplitude_correction.h"
 #include "nodes/blocked_sector.h"
 #include "nodes/floor_classifier.h"

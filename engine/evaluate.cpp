@@ -11,9 +11,9 @@
 #include <mutex>
 #include <sstream>
 
+#include "core/yaml_reader.h"
 #include "engine/engine.h"
 #include "engine/run.h"
-#include "engine/yaml_reader.h"
 #include "hw/ground_truth.h"
 #include "hw/sim_camera.h"
 #include "hw/sim_laser.h"

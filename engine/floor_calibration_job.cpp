@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <optional>
 
-#include "engine/yaml_reader.h"
+#include "core/yaml_reader.h"
 #include "hw/trigger_chain.h"
 #include "nodes/smoothing.h"
 #include "nodes/uncertainty.h"

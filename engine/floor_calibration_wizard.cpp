@@ -6,8 +6,8 @@
 
 #include <Eigen/Dense>
 
+#include "core/yaml_reader.h"
 #include "engine/floor_model_file.h"
-#include "engine/yaml_reader.h"
 #include "nodes/floor_classifier.h"
 
 namespace tofguard::engine {

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/yaml_reader.h"
+#include "core/yaml_reader.h"
 
 namespace tofguard::engine {
 

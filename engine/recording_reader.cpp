@@ -2,8 +2,8 @@
 
 #include <sys/stat.h>
 
+#include "core/yaml_reader.h"
 #include "engine/floor_model_file.h"
-#include "engine/yaml_reader.h"
 
 namespace tofguard::engine {
 

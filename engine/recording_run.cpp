@@ -2,8 +2,8 @@
 
 #include <ostream>
 
+#include "core/yaml_reader.h"
 #include "engine/stop_signal.h"
-#include "engine/yaml_reader.h"
 
 namespace tofguard::engine {
 

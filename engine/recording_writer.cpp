@@ -13,8 +13,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "core/yaml_reader.h"
 #include "engine/floor_model_file.h"
-#include "engine/yaml_reader.h"
 
 namespace tofguard::engine {
 

@@ -14,12 +14,12 @@
 #include <sstream>
 #include <thread>
 
+#include "core/yaml_reader.h"
 #include "engine/floor_calibration_job.h"
 #include "engine/floor_model_file.h"
 #include "engine/recording_run.h"
 #include "engine/scan_csv_sink.h"
 #include "engine/stop_signal.h"
-#include "engine/yaml_reader.h"
 #include "hw/ground_truth.h"
 #include "hw/sim_camera.h"
 #include "hw/sim_laser.h"

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "engine/yaml_reader.h"
+#include "core/yaml_reader.h"
 
 namespace tofguard::engine {
 

@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/types.h"
 #include "engine/engine.h"
-#include "engine/types.h"
 
 namespace tofguard::engine {
 

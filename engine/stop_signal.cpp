@@ -2,7 +2,7 @@
 
 #include <csignal>
 
-#include "engine/yaml_reader.h"
+#include "core/yaml_reader.h"
 
 namespace tofguard::engine {
 

@@ -26,7 +26,7 @@
 
 #include <Eigen/Core>
 
-#include "engine/robot_model.h"
+#include "core/robot_model.h"
 #include "hw/scene.h"
 #include "hw/sensors.h"
 

@@ -9,7 +9,7 @@
 #include <tuple>
 #include <utility>
 
-#include "engine/yaml_reader.h"
+#include "core/yaml_reader.h"
 
 namespace tofguard::hw {
 

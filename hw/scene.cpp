@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "engine/yaml_reader.h"
+#include "core/yaml_reader.h"
 
 namespace tofguard::hw {
 

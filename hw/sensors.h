@@ -6,8 +6,8 @@
 #include <array>
 #include <cstdint>
 
-#include "engine/robot_model.h"
-#include "engine/types.h"
+#include "core/robot_model.h"
+#include "core/types.h"
 
 namespace tofguard::hw {
 

@@ -27,7 +27,7 @@
 #include <cmath>
 #include <string>
 
-#include "engine/yaml_reader.h"
+#include "core/yaml_reader.h"
 
 namespace tofguard::hw {
 

@@ -8,7 +8,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "engine/types.h"
+#include "core/types.h"
 
 namespace tofguard::monitor {
 

@@ -9,8 +9,8 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/yaml_reader.h"
 #include "engine/robot_options.h"
-#include "engine/yaml_reader.h"
 #include "monitor/offscreen_dashboard.h"
 #include "monitor/session.h"
 #include "monitor/window.h"

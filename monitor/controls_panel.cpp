@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-#include "engine/yaml_reader.h"
+#include "core/yaml_reader.h"
 #include "monitor/panels.h"
 #include "monitor/preset_options.h"
 

@@ -6,7 +6,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "engine/robot_model.h"
+#include "core/robot_model.h"
 
 namespace tofguard::monitor {
 

@@ -1,6 +1,6 @@
 #include "monitor/monitor_options.h"
 
-#include "engine/yaml_reader.h"
+#include "core/yaml_reader.h"
 
 namespace tofguard::monitor {
 

@@ -6,8 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "core/robot_model.h"
 #include "engine/latest_snapshot_sink.h"
-#include "engine/robot_model.h"
 
 namespace tofguard::monitor {
 

@@ -6,8 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "core/yaml_reader.h"
 #include "engine/config.h"
-#include "engine/yaml_reader.h"
 
 namespace tofguard::monitor {
 

@@ -12,7 +12,7 @@
 #include <backends/imgui_impl_opengl3.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "engine/yaml_reader.h"
+#include "core/yaml_reader.h"
 #include "monitor/dashboard.h"
 #include "monitor/gl_util.h"
 #include "monitor/gui_context.h"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "engine/types.h"
+#include "core/types.h"
 
 namespace tofguard::nodes {
 

@@ -1,6 +1,6 @@
 #include "nodes/blocked_sector.h"
 
-#include "engine/types.h"
+#include "core/types.h"
 
 namespace tofguard::nodes {
 

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "engine/robot_model.h"
+#include "core/robot_model.h"
 #include "nodes/projection.h"
 
 namespace tofguard::nodes {

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "engine/types.h"
+#include "core/types.h"
 #include "nodes/floor_simple.h"
 
 namespace tofguard::nodes {

@@ -9,7 +9,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "engine/types.h"
+#include "core/types.h"
 #include "nodes/uncertainty.h"
 
 namespace tofguard::nodes {

@@ -16,8 +16,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "engine/robot_model.h"
-#include "engine/types.h"
+#include "core/robot_model.h"
+#include "core/types.h"
 #include "nodes/floor_simple.h"
 #include "nodes/plane_fit.h"
 #include "nodes/ransac_floor.h"

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <string>
 
-#include "engine/types.h"
+#include "core/types.h"
 
 namespace tofguard::nodes {
 

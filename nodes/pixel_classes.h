@@ -6,7 +6,7 @@
 #include <array>
 #include <cstdint>
 
-#include "engine/types.h"
+#include "core/types.h"
 
 namespace tofguard::nodes {
 

@@ -8,8 +8,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "engine/robot_model.h"
-#include "engine/types.h"
+#include "core/robot_model.h"
+#include "core/types.h"
 
 namespace tofguard::nodes {
 

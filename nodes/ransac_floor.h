@@ -17,8 +17,8 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-#include "engine/robot_model.h"
-#include "engine/types.h"
+#include "core/robot_model.h"
+#include "core/types.h"
 #include "nodes/floor_simple.h"
 #include "nodes/uncertainty.h"
 

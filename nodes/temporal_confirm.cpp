@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "engine/types.h"
+#include "core/types.h"
 
 namespace tofguard::nodes {
 

@@ -5,7 +5,7 @@
 
 #include <numbers>
 
-#include "engine/robot_model.h"
+#include "core/robot_model.h"
 
 namespace tofguard::test {
 

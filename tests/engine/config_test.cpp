@@ -6,8 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/yaml_reader.h"
 #include "engine/embedded_config.h"
-#include "engine/yaml_reader.h"
 
 namespace tofguard::engine {
 namespace {

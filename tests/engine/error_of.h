@@ -4,7 +4,7 @@
 #include <functional>
 #include <string>
 
-#include "engine/yaml_reader.h"
+#include "core/yaml_reader.h"
 
 namespace tofguard::engine {
 

@@ -8,11 +8,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/yaml_reader.h"
 #include "engine/engine.h"
 #include "engine/floor_calibration_job.h"
 #include "engine/floor_model_file.h"
 #include "engine/run.h"
-#include "engine/yaml_reader.h"
 #include "tests/engine/error_of.h"
 
 namespace tofguard::engine {

@@ -13,10 +13,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/yaml_reader.h"
 #include "engine/config.h"
 #include "engine/floor_model_file.h"
 #include "engine/run.h"
-#include "engine/yaml_reader.h"
 #include "error_of.h"
 
 namespace tofguard::engine {

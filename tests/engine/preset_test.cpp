@@ -6,9 +6,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/yaml_reader.h"
 #include "engine/config.h"
 #include "engine/embedded_config.h"
-#include "engine/yaml_reader.h"
 #include "tests/engine/error_of.h"
 
 namespace tofguard::engine {

@@ -4,8 +4,8 @@
 
 #include <cstdint>
 
-#include "engine/robot_model.h"
-#include "engine/types.h"
+#include "core/robot_model.h"
+#include "core/types.h"
 #include "hw/sensors.h"
 
 namespace tofguard::engine {

@@ -23,10 +23,10 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/yaml_reader.h"
 #include "engine/config.h"
 #include "engine/engine.h"
 #include "engine/recording_reader.h"
-#include "engine/yaml_reader.h"
 #include "hw/recording_format.h"
 #include "hw/trigger_chain.h"
 

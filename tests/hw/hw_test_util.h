@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "engine/robot_model.h"
+#include "core/robot_model.h"
 #include "hw/scene.h"
 
 namespace tofguard::hw::testing {

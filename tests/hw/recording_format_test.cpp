@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "engine/types.h"
-#include "engine/yaml_reader.h"
+#include "core/types.h"
+#include "core/yaml_reader.h"
 
 namespace tofguard::hw::recording {
 namespace {

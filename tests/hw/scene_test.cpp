@@ -7,7 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "engine/yaml_reader.h"
+#include "core/yaml_reader.h"
 #include "hw_test_util.h"
 
 namespace tofguard::hw {

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/robot_model.h"
+#include "core/robot_model.h"
 #include "hw/ground_truth.h"
 #include "hw/scene.h"
 #include "hw_test_util.h"

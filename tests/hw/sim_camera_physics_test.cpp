@@ -11,8 +11,8 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/robot_model.h"
-#include "engine/yaml_reader.h"
+#include "core/robot_model.h"
+#include "core/yaml_reader.h"
 #include "hw/sim_camera.h"
 #include "hw_test_util.h"
 

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/robot_model.h"
+#include "core/robot_model.h"
 #include "hw_test_util.h"
 
 namespace tofguard::hw {

@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/robot_model.h"
+#include "core/robot_model.h"
 #include "hw/scene.h"
 #include "hw/sim_camera.h"
 #include "hw_test_util.h"

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/robot_model.h"
+#include "core/robot_model.h"
 
 namespace tofguard::nodes {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/types.h"
+#include "core/types.h"
 
 namespace tofguard::nodes {
 namespace {

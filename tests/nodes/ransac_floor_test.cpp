@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/robot_model.h"
+#include "core/robot_model.h"
 #include "nodes/ransac_iterations.h"
 #include "nodes/smoothing.h"
 #include "tests/default_left_camera.h"

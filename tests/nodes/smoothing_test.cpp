@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/types.h"
+#include "core/types.h"
 
 namespace tofguard::nodes {
 namespace {

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/types.h"
+#include "core/types.h"
 
 namespace tofguard::nodes {
 namespace {

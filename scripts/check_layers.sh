@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The one-way rule of the layout (STYLE.md, issue 19): a folder includes only itself and the
+# folders below it. Fails naming every include that points up or sideways.
+#   core/                     the shared vocabulary
+#   nodes/, hw/               perception steps; sensors (each sees core/ only)
+#   engine/                   the graph (and, until the composition layer is split off, the verbs)
+#   monitor/                  the operator GUI
+#   app/                      the command line
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+declare -A allowed=(
+  [core]="core"
+  [nodes]="core nodes"
+  [hw]="core hw"
+  [engine]="core nodes hw engine"
+  [monitor]="core nodes hw engine monitor"
+  [app]="core nodes hw engine monitor app"
+)
+status=0
+for folder in "${!allowed[@]}"; do
+  [[ -d "$root/$folder" ]] || continue
+  while IFS=: read -r file line include; do
+    target=$(sed -E 's/^#include "([a-z_]+)\/.*/\1/' <<<"$include")
+    if [[ " ${allowed[$folder]} " != *" $target "* ]]; then
+      echo "check_layers: ${file#"$root"/}:$line: $folder/ includes $target/ ($include)" >&2
+      status=1
+    fi
+  done < <(grep -rnE '^#include "[a-z_]+/' "$root/$folder" --include='*.h' --include='*.cpp' |
+           sed -E 's/^([^:]+):([0-9]+):(.*)$/\1:\2:\3/' || true)
+done
+exit $status
