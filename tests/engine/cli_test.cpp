@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -74,15 +75,19 @@ TEST(CliTest, AScanCsvOnAFullDiskStillGivesTheSummaryAndTheJson) {
   std::filesystem::remove(json);
 }
 
-// A signal during the start-up (here a floor calibration of 1000 frames, about 2 s)
-// ends the run before its first cycle with the summary, as one during the run does. SIGINT comes
+// A signal during the start-up (here a floor calibration of 1000 frames, 2 s or more) ends the
+// run before its first cycle with the summary, as one during the run does. The signal is sent
+// once /proc shows the process catching it (its handler is installed first thing). SIGINT comes
 // to a background job of sh inherited as ignored; the run catches it all the same.
 TEST(CliTest, ASignalDuringTheStartUpEndsTheRunWithItsSummary) {
-  for (const char* signal : {"INT", "TERM"}) {
+  for (const auto& [signal, mask] : {std::pair{"INT", "2"}, std::pair{"TERM", "0x4000"}}) {
     const Result r = tofguard::test::Shell(
         std::string("(exec ") + TOFGUARD_BINARY +
-        " run --cycles 20 --set floor_calibration.frames=1000) & pid=$!; sleep 0.5; kill -" +
-        signal + " $pid; wait $pid");
+        " run --cycles 20 --set floor_calibration.frames=1000) & pid=$!; "
+        "for i in $(seq 1 500); do "
+        "m=$(awk '/^SigCgt/ {print $2}' /proc/$pid/status 2>/dev/null); "
+        "[ -n \"$m\" ] && [ $((0x$m & " +
+        mask + ")) -ne 0 ] && break; sleep 0.01; done; kill -" + signal + " $pid; wait $pid");
     EXPECT_EQ(r.status, 0) << signal << ": " << r.output;
     EXPECT_THAT(r.output, HasSubstr("stopped early by SIG" + std::string(signal))) << r.output;
     EXPECT_THAT(r.output, HasSubstr("cycles 0 ")) << r.output;
