@@ -289,8 +289,10 @@ void FaultInjector::LoadEveryCore(int64_t until_ns) {
   std::lock_guard<std::mutex> lock(mutex_);
   for (std::thread& hog : hogs_) hog.join();  // the last load ended long ago
   hogs_.clear();
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  for (unsigned i = 0; i < cores; ++i) {
+  // Four per core: a SCHED_IDLE thread still gets its weight's share (3 of 1024 per busy
+  // thread), so that behind one hog a core gives it about half a millisecond in a deadline.
+  const unsigned hogs = 4 * std::max(1u, std::thread::hardware_concurrency());
+  for (unsigned i = 0; i < hogs; ++i) {
     hogs_.emplace_back([until_ns] { Spin(until_ns - SteadyNowNs()); });
   }
 }

@@ -93,7 +93,7 @@ class FaultInjector {
   class Laser;
   // The fault scheduled for `source` at `cycle`, or -1.
   int ActiveFault(int source, uint64_t cycle) const;
-  // Busy threads on every core until `until_ns` (steady clock): the load a starved thread
+  // Busy threads, four per core, until `until_ns` (steady clock): the load a starved thread
   // waits behind.
   void LoadEveryCore(int64_t until_ns);
   void Note(int fault, int64_t begin_ns, int64_t end_ns);
