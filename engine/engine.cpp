@@ -247,9 +247,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
   settings_.threads = ResolveThreads(settings.threads);
   // In real time an acquire node only waits for its sensor's deadline thread (the driver runs
   // there), holding a worker for up to the deadline: the three waits get slots of their own, so
-  // that `threads` workers stay free for the laser and the processing of complete cycles. (With
-  // slow cameras, workers waiting in the next cycles' camera calls held back the scans of
-  // complete cycles until the tokens ran out: three scans at once, 250 ms late.)
+  // that `threads` workers stay free for the laser and the processing of complete cycles.
   const int wait_slots = settings_.realtime ? kCameraCount + 1 : 0;
   graph_ = std::make_unique<Graph>(settings_.threads + wait_slots);
   Graph& gr = *graph_;

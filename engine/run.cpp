@@ -5,18 +5,17 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <mutex>
+#include <optional>
 #include <sstream>
-#include <thread>
 
 #include "core/yaml_reader.h"
 #include "engine/floor_calibration_job.h"
 #include "engine/floor_model_file.h"
+#include "engine/periodic.h"
 #include "engine/recording_run.h"
 #include "engine/scan_csv_sink.h"
 #include "engine/stop_signal.h"
@@ -76,58 +75,44 @@ nlohmann::json TimingJson(const TimingSummary& t, double scale) {
 class StatusLine {
  public:
   StatusLine(const Engine& engine, bool enabled) : engine_(engine) {
-    if (enabled) thread_ = std::thread([this] { Loop(); });
+    if (enabled) ticker_.emplace(std::chrono::milliseconds(500), false, [this] { Print(); });
   }
   ~StatusLine() { Stop(); }
   StatusLine(const StatusLine&) = delete;
   StatusLine& operator=(const StatusLine&) = delete;
 
   void Stop() {
-    if (!thread_.joinable()) return;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    wake_.notify_one();
-    thread_.join();
+    if (!ticker_) return;
+    ticker_.reset();
     std::fputs("\r\033[K", stderr);
   }
 
  private:
-  void Loop() {
-    using std::chrono::steady_clock;
-    const auto start = steady_clock::now();
-    uint64_t last_cycles = 0;
-    auto last = start;
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (!wake_.wait_for(lock, std::chrono::milliseconds(500), [this] { return stop_; })) {
-      const LiveStatus& live = engine_.live();
-      const uint64_t cycles = live.cycles.load();
-      const auto now = steady_clock::now();
-      const double dt = std::chrono::duration<double>(now - last).count();
-      const double rate = dt > 0 ? (cycles - last_cycles) / dt : 0.0;
-      last_cycles = cycles;
-      last = now;
-      const float nearest = live.nearest_m.load();
-      char nearest_text[32] = "none";
-      if (std::isfinite(nearest)) {
-        std::snprintf(nearest_text, sizeof(nearest_text), "%.2f m", nearest);
-      }
-      std::fprintf(stderr,
-                   "\r\033[Kcycle %llu  %.1f Hz  latency %.1f ms  nearest %s  max speed %.2f m/s  "
-                   "dropped %llu",
-                   static_cast<unsigned long long>(cycles), rate,
-                   live.last_latency_ns.load() * 1e-6, nearest_text, live.max_speed_mps.load(),
-                   static_cast<unsigned long long>(live.dropped.load()));
-      std::fflush(stderr);
-    }
+  void Print() {
+    const LiveStatus& live = engine_.live();
+    const uint64_t cycles = live.cycles.load();
+    const auto now = std::chrono::steady_clock::now();
+    const double dt = std::chrono::duration<double>(now - last_).count();
+    const double rate = dt > 0 ? (cycles - last_cycles_) / dt : 0.0;
+    last_cycles_ = cycles;
+    last_ = now;
+    const float nearest = live.nearest_m.load();
+    char nearest_text[32] = "none";
+    if (std::isfinite(nearest))
+      std::snprintf(nearest_text, sizeof(nearest_text), "%.2f m", nearest);
+    std::fprintf(stderr,
+                 "\r\033[Kcycle %llu  %.1f Hz  latency %.1f ms  nearest %s  max speed %.2f m/s  "
+                 "dropped %llu",
+                 static_cast<unsigned long long>(cycles), rate, live.last_latency_ns.load() * 1e-6,
+                 nearest_text, live.max_speed_mps.load(),
+                 static_cast<unsigned long long>(live.dropped.load()));
+    std::fflush(stderr);
   }
 
   const Engine& engine_;
-  std::thread thread_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool stop_ = false;
+  uint64_t last_cycles_ = 0;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  std::optional<Periodic> ticker_;  // last: ticks only once the members above exist
 };
 
 }  // namespace

@@ -7,7 +7,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -17,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "engine/periodic.h"
 #include "engine/recording_reader.h"
 #include "engine/recording_writer.h"
 #include "engine/run.h"
@@ -389,41 +389,23 @@ double ProcStatusMib(const std::string& key) {
 // largest before the warm-up ended and over the whole run.
 class MemorySampler {
  public:
-  explicit MemorySampler(const std::atomic<bool>* warm) : warm_(warm) {
-    thread_ = std::thread([this] { Loop(); });
-  }
-  ~MemorySampler() { Stop(); }
-  MemorySampler(const MemorySampler&) = delete;
-  MemorySampler& operator=(const MemorySampler&) = delete;
-  void Stop() {
-    if (!thread_.joinable()) return;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    wake_.notify_one();
-    thread_.join();
-  }
+  explicit MemorySampler(const std::atomic<bool>* warm)
+      : warm_(warm), ticker_(std::chrono::milliseconds(50), true, [this] { Sample(); }) {}
+  void Stop() { ticker_.Stop(); }
   double warmup_mib() const { return warmup_mib_; }  // after Stop()
   double peak_mib() const { return peak_mib_; }
 
  private:
-  void Loop() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    do {
-      const double rss = ProcStatusMib("VmRSS:");
-      if (!warm_->load(std::memory_order_relaxed)) warmup_mib_ = std::max(warmup_mib_, rss);
-      peak_mib_ = std::max(peak_mib_, rss);
-    } while (!wake_.wait_for(lock, std::chrono::milliseconds(50), [this] { return stop_; }));
+  void Sample() {
+    const double rss = ProcStatusMib("VmRSS:");
+    if (!warm_->load(std::memory_order_relaxed)) warmup_mib_ = std::max(warmup_mib_, rss);
+    peak_mib_ = std::max(peak_mib_, rss);
   }
 
   const std::atomic<bool>* warm_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool stop_ = false;
   double warmup_mib_ = 0.0;
   double peak_mib_ = 0.0;
-  std::thread thread_;
+  Periodic ticker_;  // last: samples only once the members above exist
 };
 
 bool AtFullSpeed(const SoakCycle& c) {

@@ -508,7 +508,7 @@ TEST(FailsafeTest, LaserSeeingNothingInRangeIsNotFrozen) {
   for (uint64_t k = 0; k < kCycles; ++k) ExpectHealthy(out[k], k);
 }
 
-// A scan of nothing but NaN beams used to block every beam without a fault or a stop.
+// A scan of nothing but NaN beams is refused: the laser is out, the robot stops.
 TEST(FailsafeTest, LaserOfNothingButNaNIsRefusedAndStops) {
   Rig rig;
   rig.laser.fault = [](uint64_t, LaserScan* scan) {

@@ -112,8 +112,7 @@ TEST(InputFilesTest, AFloorModelFileIsBoundedByItsCamerasSizes) {
   EXPECT_THAT(ErrorOf([&] { LoadFloorModels(path, config); }), HasSubstr(path + ":4: more than "));
 }
 
-// Memory is bounded from the config before anything is allocated: two 4096x4096 cameras with
-// 64 slots used to grow past 3.4 GB with no cycle after 45 s.
+// Memory is bounded from the config before anything is allocated, naming the sizes and keys.
 TEST(InputFilesTest, AConfigNeedingMoreMemoryThanItsLimitIsRefusedNamingTheKeys) {
   const std::vector<std::string> huge = {"cameras[0].width=4096", "cameras[0].height=4096",
                                          "cameras[1].width=4096", "cameras[1].height=4096",

@@ -392,8 +392,8 @@ TEST(RecordingTest, AConfigFileThatNeverEndsIsRefused) {
   EXPECT_EQ(ErrorOf([] { ReadTextFile("/dev/zero"); }), "/dev/zero: not a regular file");
 }
 
-// A FIFO or a directory where a recording's CSV file belongs: refused at once, naming it (a FIFO
-// used to block open() forever, a directory to escape as an internal error).
+// A FIFO or a directory where a recording's CSV file belongs: refused at once, naming it, never
+// waited on.
 TEST(RecordingTest, AFifoOrADirectoryInPlaceOfACsvFileIsRefusedNamingIt) {
   for (const char* file : {"/laser.csv", "/cameras/left/frames.csv", "/truth.csv"}) {
     const std::string dir = CopyOfRecording("special_csv");
