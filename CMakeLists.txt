@@ -47,17 +47,18 @@ foreach(preset_file ${preset_files})
   string(APPEND embed_presets "    {\"${preset_name}\", R\"tofguard_embed(${preset_content})tofguard_embed\"},\n")
 endforeach()
 string(APPEND embed_presets "};\n")
-file(CONFIGURE OUTPUT "${CMAKE_BINARY_DIR}/generated/engine/embedded_config.h"
-     CONTENT "// Generated from config/ by CMake. Do not edit.\n#pragma once\nnamespace tofguard::engine {\n${embed_robot}${embed_scene}${embed_presets}}  // namespace tofguard::engine\n")
+file(CONFIGURE OUTPUT "${CMAKE_BINARY_DIR}/generated/robot/embedded_config.h"
+     CONTENT "// Generated from config/ by CMake. Do not edit.\n#pragma once\nnamespace tofguard::robot {\n${embed_robot}${embed_scene}${embed_presets}}  // namespace tofguard::robot\n")
 
 # The layers, each folder one target, each including only the folders below it
-# (scripts/check_layers.sh): core <- nodes, hw <- engine <- monitor <- app (the CLI).
-# core/: data types, robot model and strict YAML reading, the vocabulary every layer shares.
+# (scripts/check_layers.sh): core <- nodes, hw <- engine <- robot <- monitor <- app (the CLI).
+# core/: data types, robot model, stats and strict YAML reading, the vocabulary every layer shares.
 file(GLOB core_sources CONFIGURE_DEPENDS core/*.cpp)
 add_library(tofguard_core STATIC ${core_sources})
-target_include_directories(tofguard_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(tofguard_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(tofguard_core PUBLIC Eigen3::Eigen opencv_core yaml-cpp)
 
+# nodes/: the perception steps. hw/: the sensor interfaces, the simulator and the recording format.
 file(GLOB nodes_sources CONFIGURE_DEPENDS nodes/*.cpp)
 add_library(tofguard_nodes STATIC ${nodes_sources})
 target_link_libraries(tofguard_nodes PUBLIC tofguard_core opencv_imgproc)
@@ -66,10 +67,17 @@ file(GLOB hw_sources CONFIGURE_DEPENDS hw/*.cpp)
 add_library(tofguard_hw STATIC ${hw_sources})
 target_link_libraries(tofguard_hw PUBLIC tofguard_core opencv_imgcodecs)
 
+# engine/: the flow graph and its options.
 file(GLOB engine_sources CONFIGURE_DEPENDS engine/*.cpp)
 add_library(tofguard_engine STATIC ${engine_sources})
-target_link_libraries(tofguard_engine PUBLIC tofguard_nodes tofguard_hw TBB::tbb
-                      nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(tofguard_engine PUBLIC tofguard_nodes tofguard_hw PRIVATE TBB::tbb)
+
+# robot/: the composition: config files and presets, floor-model files, the simulated robot,
+# recording writer and reader, the sinks.
+file(GLOB robot_sources CONFIGURE_DEPENDS robot/*.cpp)
+add_library(tofguard_robot STATIC ${robot_sources})
+target_include_directories(tofguard_robot PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(tofguard_robot PUBLIC tofguard_engine)
 
 # The operator monitor: Dear ImGui (Debian ships only a pkg-config file, and its static library
 # needs stb for the font atlas), GLFW for the window, EGL for off-screen snapshots.
@@ -80,29 +88,45 @@ if(TOFGUARD_MONITOR)
   find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
   file(GLOB monitor_sources CONFIGURE_DEPENDS monitor/*.cpp)
   add_library(tofguard_monitor STATIC ${monitor_sources})
-  target_link_libraries(tofguard_monitor PUBLIC tofguard_engine opencv_imgcodecs PkgConfig::IMGUI
-                        glfw OpenGL::OpenGL OpenGL::EGL ${CMAKE_DL_LIBS})
+  target_link_libraries(tofguard_monitor PUBLIC tofguard_robot PkgConfig::IMGUI glfw
+                        OpenGL::OpenGL OpenGL::EGL ${CMAKE_DL_LIBS})
 endif()
 
-add_executable(tofguard app/main.cpp)
-target_link_libraries(tofguard PRIVATE tofguard_engine)
+# app/: the command line. Its verbs are a library for the tests; the executable adds main, the
+# allocation counter (executables only) and, with the monitor, the monitor's verbs.
+file(GLOB app_sources CONFIGURE_DEPENDS app/*.cpp)
+list(FILTER app_sources EXCLUDE REGEX "/(main|alloc_hook|monitor_commands)\\.cpp$")
+add_library(tofguard_app STATIC ${app_sources})
+target_link_libraries(tofguard_app PUBLIC tofguard_robot nlohmann_json::nlohmann_json
+                      CLI11::CLI11)
+
+add_executable(tofguard app/main.cpp app/alloc_hook.cpp)
+target_link_libraries(tofguard PRIVATE tofguard_app)
 if(TOFGUARD_MONITOR)
+  target_sources(tofguard PRIVATE app/monitor_commands.cpp)
   target_link_libraries(tofguard PRIVATE tofguard_monitor)
   target_compile_definitions(tofguard PRIVATE TOFGUARD_MONITOR=1)
 else()
   target_compile_definitions(tofguard PRIVATE TOFGUARD_MONITOR=0)
 endif()
 
+
 if(TOFGUARD_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
   # One test binary per layer, linked against that layer only.
-  foreach(area engine nodes hw monitor)
+  foreach(area core nodes hw engine robot monitor app)
     file(GLOB test_sources CONFIGURE_DEPENDS tests/${area}/*_test.cpp)
     if(test_sources AND TARGET tofguard_${area})
       add_executable(tests_${area} ${test_sources})
-      target_link_libraries(tests_${area} PRIVATE tofguard_${area} GTest::gtest_main GTest::gmock)
+      # The engine's tests build their robots through robot/ (configs, the simulator).
+      set(test_lib tofguard_${area})
+      if(area STREQUAL "engine")
+        set(test_lib tofguard_robot)
+      endif()
+      target_link_libraries(tests_${area} PRIVATE ${test_lib} GTest::gtest_main GTest::gmock)
+      target_include_directories(tests_${area} PRIVATE ${CMAKE_BINARY_DIR}/generated)
       target_compile_definitions(tests_${area} PRIVATE TOFGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
       # Labelled by layer, so that a sanitizer run can pick its binaries (ctest -L).
       set(test_properties PROPERTIES LABELS ${area})
@@ -117,9 +141,9 @@ if(TOFGUARD_BUILD_TESTS)
   if(TOFGUARD_SANITIZE MATCHES "thread")
     # A deliberate race that scripts/tsan.sh requires ThreadSanitizer to report.
     add_executable(tsan_canary tests/sanitizers/tsan_canary.cpp)
-    target_link_libraries(tsan_canary PRIVATE tofguard_engine)
+    target_link_libraries(tsan_canary PRIVATE tofguard_robot)
   endif()
-  foreach(area engine monitor)
+  foreach(area app monitor)
     if(TARGET tests_${area})
       target_compile_definitions(tests_${area} PRIVATE TOFGUARD_BINARY="$<TARGET_FILE:tofguard>")
       add_dependencies(tests_${area} tofguard)
@@ -131,8 +155,8 @@ if(TOFGUARD_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB bench_sources CONFIGURE_DEPENDS bench/*_bench.cpp)
   if(bench_sources)
-    add_executable(tofguard_kernels_bench ${bench_sources})
-    target_link_libraries(tofguard_kernels_bench PRIVATE tofguard_engine benchmark::benchmark_main)
+    add_executable(tofguard_kernels_bench ${bench_sources} app/alloc_hook.cpp)
+    target_link_libraries(tofguard_kernels_bench PRIVATE tofguard_robot benchmark::benchmark_main)
     target_compile_definitions(tofguard_kernels_bench PRIVATE
                                TOFGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()

@@ -6,17 +6,19 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/bench.h"
+#include "app/evaluate.h"
+#include "app/robot_options.h"
+#include "app/run_command.h"
+#include "app/soak.h"
 #include "core/yaml_reader.h"
-#include "engine/bench.h"
-#include "engine/evaluate.h"
-#include "engine/robot_options.h"
-#include "engine/run.h"
-#include "engine/soak.h"
+#include "robot/simulated_robot.h"
 #if TOFGUARD_MONITOR
+#include "app/monitor_commands.h"
 #include "monitor/bench_viewer.h"
-#include "monitor/commands.h"
 #endif
 
+namespace tofguard::app {
 namespace {
 
 constexpr int kUsageError = 2;
@@ -37,21 +39,25 @@ std::vector<std::pair<int, int>> ParseSizes(const std::vector<std::string>& size
 }
 
 }  // namespace
+}  // namespace tofguard::app
+
+using namespace tofguard;
+using namespace tofguard::app;
 
 int main(int argc, char** argv) {
-  CLI::App app{
+  CLI::App cli{
       "tofguard: 3D collision avoidance from two tilted time-of-flight cameras and a 2D laser.\n"
       "Merges obstacles, drops and the laser scan into one virtual laser scan per cycle."};
-  app.require_subcommand(1);
+  cli.require_subcommand(1);
 
-  tofguard::engine::RunOptions run;
-  CLI::App* run_cmd = app.add_subcommand(
+  robot::RunOptions run;
+  CLI::App* run_cmd = cli.add_subcommand(
       "run", "Run the engine headless on the simulated robot and print a summary");
   const std::string preset_help =
       "Processing preset: A, B, C, drive (thesis chapter 5), slope (beyond it; config/presets/) "
       "or a preset file; "
       "the config's own options and --set override it";
-  tofguard::engine::AddRobotOptions(run_cmd, &run);
+  app::AddRobotOptions(run_cmd, &run);
   run_cmd->add_flag("--print-config", run.print_config,
                     "Print the effective configuration (file, defaults and --set) and exit");
   CLI::Option* cycles_option =
@@ -85,9 +91,9 @@ int main(int argc, char** argv) {
                    "Run on the recording in DIR instead of the simulator, with its robot config")
       ->check(CLI::ExistingDirectory);
 
-  tofguard::engine::BenchOptions bench;
+  app::BenchOptions bench;
   std::vector<std::string> sizes = {"64x48", "224x172", "640x480"};
-  CLI::App* bench_cmd = app.add_subcommand(
+  CLI::App* bench_cmd = cli.add_subcommand(
       "bench", "Measure engine throughput, latency and allocations with 1 and 2 threads");
   bench_cmd->add_option("--config", bench.config_path, "Robot config YAML (default: embedded)")
       ->check(CLI::ExistingFile);
@@ -113,8 +119,8 @@ int main(int argc, char** argv) {
   bench.viewer = tofguard::monitor::MakeMonitorViewer;
 #endif
 
-  tofguard::engine::CalibrateFloorOptions calibrate;
-  CLI::App* calibrate_cmd = app.add_subcommand(
+  app::CalibrateFloorOptions calibrate;
+  CLI::App* calibrate_cmd = cli.add_subcommand(
       "calibrate-floor",
       "Average N frames of free floor per pixel into a floor model (thesis 4.5.5.2) and write it");
   calibrate_cmd->add_option("--out", calibrate.out_path, "Floor model file to write")->required();
@@ -133,11 +139,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000));
 
 #if TOFGUARD_MONITOR
-  tofguard::monitor::Commands monitor_commands(&app);  // snapshot, monitor
+  tofguard::app::Commands monitor_commands(&cli);  // snapshot, monitor
 #endif
 
-  tofguard::engine::EvaluateOptions evaluate;
-  CLI::App* evaluate_cmd = app.add_subcommand(
+  app::EvaluateOptions evaluate;
+  CLI::App* evaluate_cmd = cli.add_subcommand(
       "evaluate",
       "Run every scene under every preset and judge each against the thesis (docs/evaluation.md)");
   evaluate_cmd->add_option("--config", evaluate.config_path, "Robot config YAML")
@@ -174,8 +180,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
 
-  tofguard::engine::SoakOptions soak;
-  CLI::App* soak_cmd = app.add_subcommand(
+  app::SoakOptions soak;
+  CLI::App* soak_cmd = cli.add_subcommand(
       "soak",
       "Chaos soak: the real-time engine on the simulated robot while seeded faults break one "
       "sensor at a time; checks time to safe, recovery, lost cycles and memory");
@@ -194,11 +200,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
 
   try {
-    app.parse(argc, argv);
+    cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return cli.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return cli.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "tofguard: %s\nRun 'tofguard --help' for usage.\n", e.what());
     return kUsageError;
@@ -208,14 +214,14 @@ int main(int argc, char** argv) {
     if (run_cmd->parsed()) {
       run.status_line = !no_status;
       run.cycles_given = cycles_option->count() > 0;
-      return tofguard::engine::RunCommand(run);
+      return app::RunCommand(run);
     }
-    if (soak_cmd->parsed()) return tofguard::engine::SoakCommand(soak);
-    if (evaluate_cmd->parsed()) return tofguard::engine::EvaluateCommand(evaluate);
-    if (calibrate_cmd->parsed()) return tofguard::engine::CalibrateFloorCommand(calibrate);
+    if (soak_cmd->parsed()) return app::SoakCommand(soak);
+    if (evaluate_cmd->parsed()) return app::EvaluateCommand(evaluate);
+    if (calibrate_cmd->parsed()) return app::CalibrateFloorCommand(calibrate);
     if (bench_cmd->parsed()) {
-      bench.sizes = ParseSizes(sizes);
-      return tofguard::engine::BenchCommand(bench);
+      bench.sizes = app::ParseSizes(sizes);
+      return app::BenchCommand(bench);
     }
 #if TOFGUARD_MONITOR
     if (monitor_commands.parsed()) return monitor_commands.Run();

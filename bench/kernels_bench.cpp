@@ -10,9 +10,9 @@
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 
+#include "core/alloc_count.h"
 #include "core/robot_model.h"
 #include "core/types.h"
-#include "engine/alloc_count.h"
 #include "nodes/floor_simple.h"
 #include "nodes/floor_slope.h"
 #include "nodes/flying_pixels.h"
@@ -69,9 +69,9 @@ Frame MakeFrame(int width, int height) {
 
 // Call right after the timing loop with the allocation count from before it.
 void ReportAllocations(benchmark::State& state, uint64_t before) {
-  if (!engine::AllocationCountingAvailable()) return;
+  if (!AllocationCountingAvailable()) return;
   state.counters["allocs_per_iter"] =
-      static_cast<double>(engine::AllocationCount() - before) / state.iterations();
+      static_cast<double>(AllocationCount() - before) / state.iterations();
 }
 
 void Resolutions(benchmark::internal::Benchmark* b) {
@@ -89,7 +89,7 @@ void BM_SmoothDistance(benchmark::State& state) {
   SmoothingScratch scratch;
   cv::Mat_<float> smoothed;
   SmoothDistance(f.distance_m, f.dl_m, 0.4, options, &scratch, &smoothed);  // sizes the buffers
-  const uint64_t allocations = engine::AllocationCount();
+  const uint64_t allocations = AllocationCount();
   for (auto _ : state) {
     SmoothDistance(f.distance_m, f.dl_m, 0.4, options, &scratch, &smoothed);
     benchmark::DoNotOptimize(smoothed.data);
@@ -116,7 +116,7 @@ BENCHMARK(BM_SmoothDistance)
 void BM_ComputeUncertainty(benchmark::State& state) {
   Frame f = MakeFrame(state.range(0), state.range(1));
   const double l_m = UnambiguousRange(20e6);
-  const uint64_t allocations = engine::AllocationCount();
+  const uint64_t allocations = AllocationCount();
   for (auto _ : state) {
     ComputeUncertainty(f.amplitude, f.intensity, l_m, &f.dl_m);
     benchmark::DoNotOptimize(f.dl_m.data);
@@ -130,7 +130,7 @@ BENCHMARK(BM_ComputeUncertainty)->Apply(Resolutions);
 void BM_ClassifyFloorSimple(benchmark::State& state) {
   Frame f = MakeFrame(state.range(0), state.range(1));
   std::array<int, kPixelClassCount> count{};
-  const uint64_t allocations = engine::AllocationCount();
+  const uint64_t allocations = AllocationCount();
   for (auto _ : state) {
     count = ClassifyFloorSimple(f.distance_m, f.dl_m, f.geometry.floor_range_m, {}, {}, &f.classes);
     benchmark::DoNotOptimize(count);
@@ -159,7 +159,7 @@ void BM_AcceptDrivableInclines(benchmark::State& state) {
   window.copyTo(f.classes);
   AcceptDrivableInclines(f.distance_m, f.dl_m, f.geometry, f.geometry.floor_range_m, {}, {}, {},
                          0.4, stream, &scratch, &f.classes, &count);
-  const uint64_t allocations = engine::AllocationCount();
+  const uint64_t allocations = AllocationCount();
   for (auto _ : state) {
     window.copyTo(f.classes);
     count = window_count;
@@ -178,7 +178,7 @@ void BM_RejectFlyingPixels(benchmark::State& state) {
   Frame f = MakeFrame(state.range(0), state.range(1));
   FlyingPixelOptions options;
   options.enabled = true;
-  const uint64_t allocations = engine::AllocationCount();
+  const uint64_t allocations = AllocationCount();
   for (auto _ : state) {
     benchmark::DoNotOptimize(RejectFlyingPixels(f.distance_m, options, &f.dl_m));
     benchmark::ClobberMemory();
@@ -190,7 +190,7 @@ BENCHMARK(BM_RejectFlyingPixels)->Apply(Resolutions);
 
 void BM_ProjectToBeams(benchmark::State& state) {
   Frame f = MakeFrame(state.range(0), state.range(1));
-  const uint64_t allocations = engine::AllocationCount();
+  const uint64_t allocations = AllocationCount();
   for (auto _ : state) {
     ProjectToBeams(f.distance_m, f.classes, f.geometry, f.beams, {}, &f.beam_range_m);
     benchmark::DoNotOptimize(f.beam_range_m.data());
@@ -206,7 +206,7 @@ void BM_ProjectToBeamsAllObstacle(benchmark::State& state) {
   Frame f = MakeFrame(state.range(0), state.range(1));
   f.classes.setTo(static_cast<uint8_t>(PixelClass::kObstacle));
   f.distance_m = f.geometry.floor_range_m * 0.5f;
-  const uint64_t allocations = engine::AllocationCount();
+  const uint64_t allocations = AllocationCount();
   for (auto _ : state) {
     ProjectToBeams(f.distance_m, f.classes, f.geometry, f.beams, {}, &f.beam_range_m);
     benchmark::DoNotOptimize(f.beam_range_m.data());
@@ -221,7 +221,7 @@ BENCHMARK(BM_ProjectToBeamsAllObstacle)->Apply(Resolutions);
 void BM_CameraKernels(benchmark::State& state) {
   Frame f = MakeFrame(state.range(0), state.range(1));
   const double l_m = UnambiguousRange(20e6);
-  const uint64_t allocations = engine::AllocationCount();
+  const uint64_t allocations = AllocationCount();
   for (auto _ : state) {
     ComputeUncertainty(f.amplitude, f.intensity, l_m, &f.dl_m);
     ClassifyFloorSimple(f.distance_m, f.dl_m, f.geometry.floor_range_m, {}, {}, &f.classes);
@@ -251,7 +251,7 @@ void BM_MergeScan(benchmark::State& state) {
   const CameraResult* cameras[] = {&left, &right};
   VirtualScan out;
   MergeScan(laser, cameras, {}, &out);  // sizes the output
-  const uint64_t allocations = engine::AllocationCount();
+  const uint64_t allocations = AllocationCount();
   for (auto _ : state) {
     MergeScan(laser, cameras, {}, &out);
     benchmark::DoNotOptimize(out.range_m.data());

@@ -8,9 +8,9 @@
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 
+#include "core/alloc_count.h"
 #include "core/robot_model.h"
 #include "core/types.h"
-#include "engine/alloc_count.h"
 #include "hw/scene.h"
 #include "nodes/ransac_floor.h"
 #include "nodes/smoothing.h"
@@ -89,9 +89,9 @@ const char* VariantName(int variant) {
 }
 
 void ReportAllocations(benchmark::State& state, uint64_t before) {
-  if (!engine::AllocationCountingAvailable()) return;
+  if (!AllocationCountingAvailable()) return;
   state.counters["allocs_per_iter"] =
-      static_cast<double>(engine::AllocationCount() - before) / state.iterations();
+      static_cast<double>(AllocationCount() - before) / state.iterations();
 }
 
 // range(0) the variant, range(1) x range(2) the resolution.
@@ -107,7 +107,7 @@ void BM_RansacFitFloorPlane(benchmark::State& state) {
   uint64_t stream = 0;
   double iterations = 0.0;
   double accepted = 0.0;
-  const uint64_t allocations = engine::AllocationCount();
+  const uint64_t allocations = AllocationCount();
   for (auto _ : state) {
     fit = FitFloorPlane(f.distance_m, f.dl_m, f.geometry, options, kDlThreshold_m, ++stream * 16,
                         &scratch);
@@ -138,7 +138,7 @@ void BM_RansacClassifyFloorPlane(benchmark::State& state) {
   cv::Mat_<uint8_t> classes;
   std::array<int, kPixelClassCount> count = ClassifyFloorPlane(
       f.distance_m, f.dl_m, f.geometry, fit.plane, {}, options, uncertainty, &classes);
-  const uint64_t allocations = engine::AllocationCount();
+  const uint64_t allocations = AllocationCount();
   for (auto _ : state) {
     count = ClassifyFloorPlane(f.distance_m, f.dl_m, f.geometry, fit.plane, {}, options,
                                uncertainty, &classes);

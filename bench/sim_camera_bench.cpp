@@ -10,6 +10,7 @@
 #include "engine/config.h"
 #include "hw/scene.h"
 #include "hw/sim_camera.h"
+#include "robot/config_file.h"
 
 namespace tofguard::hw {
 namespace {
@@ -22,7 +23,7 @@ std::shared_ptr<const Scene> BenchScene(int index) {
 }
 
 void BM_SimTofCameraConstruct(benchmark::State& state) {
-  const engine::RobotConfig robot = engine::LoadRobotConfig("");
+  const engine::RobotConfig robot = robot::LoadRobotConfig("");
   const auto scene = BenchScene(static_cast<int>(state.range(0)));
   for (auto _ : state) {
     SimTofCamera camera(robot.cameras[0], scene, robot.simulation);
@@ -34,7 +35,7 @@ void BM_SimTofCameraConstruct(benchmark::State& state) {
 BENCHMARK(BM_SimTofCameraConstruct)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 void BM_SimTofCameraAcquire(benchmark::State& state) {
-  const engine::RobotConfig robot = engine::LoadRobotConfig("");
+  const engine::RobotConfig robot = robot::LoadRobotConfig("");
   SimTofCamera camera(robot.cameras[0], BenchScene(static_cast<int>(state.range(0))),
                       robot.simulation);
   TofFrame frame;

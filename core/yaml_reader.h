@@ -20,7 +20,7 @@ class ConfigError : public std::runtime_error {
 
 // What a YAML document may hold before it is parsed into a tree (about 500 bytes a value):
 // configs, scenes and presets have hundreds of values; a floor model file's limits come from
-// its cameras' sizes (engine/floor_model_file.cpp).
+// its cameras' sizes (robot/floor_model_file.cpp).
 struct YamlLimits {
   size_t max_nodes = 100000;
   int max_depth = 64;

@@ -24,9 +24,9 @@
 #include <thread>
 #include <vector>
 
+#include "core/stats.h"
 #include "core/types.h"
 #include "engine/config.h"
-#include "engine/stats.h"
 #include "hw/deadline_sensors.h"
 #include "hw/sensors.h"
 #include "hw/trigger_chain.h"

@@ -1,5 +1,5 @@
 // The pieces of the recording format (docs/recording-format.md) that the writer
-// (engine/recording_writer.h) and the reader (hw/replay_sensors.h) share: file names, the CSV
+// (robot/recording_writer.h) and the reader (hw/replay_sensors.h) share: file names, the CSV
 // rows and their strict parsers, bounded line reading and the 16-bit PNG frames. Pure
 // functions over plain data, thread-safe; parsers return the problem instead of throwing, so
 // that callers can name the file and line, and never read past what they were given.

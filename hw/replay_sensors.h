@@ -2,7 +2,7 @@
 // by cycle, and TofCamera / LaserScanner / TruthSource twins that serve them, so the engine runs
 // on a recording as it runs on the simulator. The engine's cycle k is the recording's k-th whole
 // cycle (its seq differs where the recorded run dropped cycles). recording.yaml and the robot
-// config are read by engine/recording_reader.h, which hands this layer the sensor configs.
+// config are read by robot/recording_reader.h, which hands this layer the sensor configs.
 //
 // Errors at the edge: a malformed CSV row is a ConfigError naming the file and line when the
 // recording is opened; a frame that cannot be served later (PNG missing, truncated, of another

@@ -52,7 +52,7 @@ struct SceneFloor {
   double reflectivity = 0.5;  // Lambertian albedo in [0, 1] of the floor and of every drop
   // The covering the floor model is calibrated on before a run when the run does not load one
   // (thesis Table 4.7: calibrated on one covering, operated on another): its reflectivity, or
-  // negative for this floor itself. Not physics: only engine::PrepareFloorModels reads it.
+  // negative for this floor itself. Not physics: only robot::PrepareFloorModels reads it.
   double calibration_reflectivity = -1.0;
 };
 

@@ -9,11 +9,11 @@ namespace tofguard::monitor {
 
 namespace {
 
-class MonitorViewer : public engine::SnapshotViewer {
+class MonitorViewer : public robot::SnapshotViewer {
  public:
   explicit MonitorViewer(const engine::RobotConfig& config)
       : rate_hz_(config.rate_hz), robot_(MakeRobotView(config)) {}
-  void View(const engine::CycleSnapshot& s) override {
+  void View(const robot::CycleSnapshot& s) override {
     MakeCameraImages(s, robot_, display_, &images_);
     health_ = ComputeHealth(s, rate_hz_, 0.0);
     history_.Record(s, rate_hz_);
@@ -30,7 +30,7 @@ class MonitorViewer : public engine::SnapshotViewer {
 
 }  // namespace
 
-std::unique_ptr<engine::SnapshotViewer> MakeMonitorViewer(const engine::RobotConfig& config) {
+std::unique_ptr<robot::SnapshotViewer> MakeMonitorViewer(const engine::RobotConfig& config) {
   return std::make_unique<MonitorViewer>(config);
 }
 

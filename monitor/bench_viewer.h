@@ -6,11 +6,11 @@
 
 #include <memory>
 
-#include "engine/bench.h"
 #include "engine/config.h"
+#include "robot/latest_snapshot_sink.h"
 
 namespace tofguard::monitor {
 
-std::unique_ptr<engine::SnapshotViewer> MakeMonitorViewer(const engine::RobotConfig& config);
+std::unique_ptr<robot::SnapshotViewer> MakeMonitorViewer(const engine::RobotConfig& config);
 
 }  // namespace tofguard::monitor

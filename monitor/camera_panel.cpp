@@ -12,7 +12,7 @@ constexpr std::array<const char*, kCameraImageCount> kImageLabels = {
     "depth", "dL (range uncertainty)", "classification"};
 
 void DrawStats(int camera, const DashboardInput& in) {
-  const engine::CycleSnapshot& s = *in.snapshot;
+  const robot::CycleSnapshot& s = *in.snapshot;
   const CameraConfig& cfg = in.config->cameras[camera];
   const CameraResult& r = s.results[camera];
   ImGui::Text("%dx%d, %.0f us, %.0f MHz", cfg.intrinsics.width, cfg.intrinsics.height,
@@ -43,7 +43,7 @@ void DrawStats(int camera, const DashboardInput& in) {
 
 void DrawCameraPanel(int camera, const DashboardInput& in, const CameraTextures& textures,
                      ViewState* view) {
-  const engine::CycleSnapshot& s = *in.snapshot;
+  const robot::CycleSnapshot& s = *in.snapshot;
   if (!s.valid || !textures.valid) {
     ImGui::TextUnformatted("waiting for the first cycle");
     return;

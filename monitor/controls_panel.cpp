@@ -10,6 +10,7 @@
 #include "core/yaml_reader.h"
 #include "monitor/panels.h"
 #include "monitor/preset_options.h"
+#include "robot/config_file.h"
 
 namespace tofguard::monitor {
 
@@ -110,7 +111,7 @@ void PresetSelector(const DashboardInput& in, ControlsState* c) {
   }
   if (ImGui::BeginCombo("preset", c->preset.empty() ? "none" : c->preset.c_str())) {
     if (ImGui::Selectable("none", c->preset.empty())) c->preset.clear();
-    for (const std::string& name : engine::PresetNames()) {
+    for (const std::string& name : robot::PresetNames()) {
       if (ImGui::Selectable(name.c_str(), name == c->preset)) c->preset = name;
     }
     ImGui::EndCombo();
@@ -133,8 +134,8 @@ const char* const kClassShort[kPixelClassCount] = {"none", "unrel.", "floor", "o
 
 // The floor-calibration wizard: start, progress, the result per camera, commit or discard.
 void FloorWizard(const DashboardInput& in, ControlsState* c, DashboardActions* actions) {
-  engine::FloorCalibrationWizard& w = *c->wizard;
-  using State = engine::FloorCalibrationWizard::State;
+  robot::FloorCalibrationWizard& w = *c->wizard;
+  using State = robot::FloorCalibrationWizard::State;
   ImGui::TextWrapped(
       "Point both cameras at free, flat floor; the wizard averages the next "
       "frames into floor models and judges them before use.");
@@ -165,7 +166,7 @@ void FloorWizard(const DashboardInput& in, ControlsState* c, DashboardActions* a
         cell(w.results()[i], in.config->cameras[i]);
       }
     };
-    using Result = engine::CameraCalibrationResult;
+    using Result = robot::CameraCalibrationResult;
     row("valid pixels",
         [](const Result& r, auto&) { ImGui::Text("%.1f %%", 100 * r.valid_share); });
     row("residual RMS",

@@ -53,7 +53,7 @@ namespace {
 
 void UploadTextures(const DashboardInput& in, const MonitorOptions& display,
                     CameraTextures* textures) {
-  const engine::CycleSnapshot& s = *in.snapshot;
+  const robot::CycleSnapshot& s = *in.snapshot;
   const double threshold = s.options.uncertainty.threshold_m;
   if (textures->valid && s.seq == textures->seq &&
       display.depth_min_m == textures->display.depth_min_m &&
@@ -93,7 +93,7 @@ void MarkPixels(const ViewState& view) {
 
 }  // namespace
 
-void MakeCameraImages(const engine::CycleSnapshot& s, const RobotView& robot,
+void MakeCameraImages(const robot::CycleSnapshot& s, const RobotView& robot,
                       const MonitorOptions& display, CameraImages* images) {
   const double threshold = s.options.uncertainty.threshold_m;
   RgbaImage& sensor = images->sensor;

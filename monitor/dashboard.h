@@ -14,28 +14,28 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/stats.h"
 #include "engine/config.h"
-#include "engine/floor_calibration_wizard.h"
-#include "engine/latest_snapshot_sink.h"
-#include "engine/stats.h"
 #include "monitor/colormap.h"
 #include "monitor/gl_util.h"
 #include "monitor/history.h"
 #include "monitor/image_orientation.h"
 #include "monitor/monitor_options.h"
 #include "monitor/robot_view.h"
+#include "robot/floor_calibration_wizard.h"
+#include "robot/latest_snapshot_sink.h"
 
 namespace tofguard::monitor {
 
 // Everything one frame reads; the dashboard modifies none of it.
 struct DashboardInput {
-  const engine::CycleSnapshot* snapshot = nullptr;  // required; may be !valid (nothing yet)
-  const engine::RobotConfig* config = nullptr;      // required
-  const RobotView* robot = nullptr;                 // required, made from *config
-  engine::TimingSummary latency;                    // end-to-end, over the run
-  uint64_t engine_dropped = 0;                      // cycles dropped before the graph
-  int64_t now_wall_ns = 0;                          // steady clock, for ages
-  bool interactive = false;                         // run controls enabled
+  const robot::CycleSnapshot* snapshot = nullptr;  // required; may be !valid (nothing yet)
+  const engine::RobotConfig* config = nullptr;     // required
+  const RobotView* robot = nullptr;                // required, made from *config
+  TimingSummary latency;                           // end-to-end, over the run
+  uint64_t engine_dropped = 0;                     // cycles dropped before the graph
+  int64_t now_wall_ns = 0;                         // steady clock, for ages
+  bool interactive = false;                        // run controls enabled
   bool paused = false;
   bool finished = false;                     // the engine ran all its cycles
   engine::ProcessingOptions engine_options;  // in force in the engine now
@@ -88,7 +88,7 @@ struct ControlsState {
   std::optional<engine::ProcessingOptions> preset_options;
   // The floor-calibration wizard (made on first draw, for the input's robot), fed every new
   // snapshot; its commit is an action.
-  std::optional<engine::FloorCalibrationWizard> wizard;
+  std::optional<robot::FloorCalibrationWizard> wizard;
   int wizard_frames = 15;
   std::string floor_model_path = "floor_model.yaml";
   std::string message;  // the outcome of the last action
@@ -102,7 +102,7 @@ struct CameraImages {
 };
 // Colours and turns upright every camera's depth, dL and classification images of `snapshot`:
 // the CPU work of a new snapshot in the GUI, buffers reused.
-void MakeCameraImages(const engine::CycleSnapshot& snapshot, const RobotView& robot,
+void MakeCameraImages(const robot::CycleSnapshot& snapshot, const RobotView& robot,
                       const MonitorOptions& display, CameraImages* images);
 
 // The camera images on the GPU, for the snapshot they were made from.

@@ -26,7 +26,7 @@ ImVec4 StateColour(SourceState state) {
 }  // namespace
 
 void DrawHealthPanel(const DashboardInput& in, const HealthModel& health) {
-  const engine::CycleSnapshot& s = *in.snapshot;
+  const robot::CycleSnapshot& s = *in.snapshot;
   if (!s.valid) {
     ImGui::TextUnformatted("waiting for the first cycle");
     return;

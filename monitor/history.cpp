@@ -24,7 +24,7 @@ size_t MonitorHistory::CapacityFor(double rate_hz) {
   return static_cast<size_t>(std::ceil(kHistorySeconds * rate_hz)) + 1;
 }
 
-void MonitorHistory::Record(const engine::CycleSnapshot& s, double rate_hz) {
+void MonitorHistory::Record(const robot::CycleSnapshot& s, double rate_hz) {
   if (!s.valid || s.seq == last_seq_) return;
   last_seq_ = s.seq;
   if (!series_) series_.emplace(CapacityFor(rate_hz));

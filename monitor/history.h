@@ -10,8 +10,8 @@
 #include <optional>
 
 #include "engine/engine.h"
-#include "engine/latest_snapshot_sink.h"
 #include "monitor/rolling_series.h"
+#include "robot/latest_snapshot_sink.h"
 
 namespace tofguard::monitor {
 
@@ -30,7 +30,7 @@ class MonitorHistory {
   // Samples kept per series for a robot cycling at `rate_hz`: kHistorySeconds of cycles.
   static size_t CapacityFor(double rate_hz);
   // Records `snapshot` unless it is invalid or already recorded (same seq).
-  void Record(const engine::CycleSnapshot& snapshot, double rate_hz);
+  void Record(const robot::CycleSnapshot& snapshot, double rate_hz);
   // Nothing recorded yet: no series.
   const HistorySeries* series() const { return series_ ? &*series_ : nullptr; }
 

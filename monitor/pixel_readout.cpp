@@ -10,7 +10,7 @@ bool Inside(const cv::Mat& m, int u, int v) { return u >= 0 && v >= 0 && u < m.c
 
 }  // namespace
 
-std::optional<PixelReadout> ReadPixel(const engine::CycleSnapshot& snapshot,
+std::optional<PixelReadout> ReadPixel(const robot::CycleSnapshot& snapshot,
                                       const PixelGeometry& geometry, int camera, int u, int v) {
   if (!snapshot.valid || camera < 0 || camera >= engine::kCameraCount) return std::nullopt;
   const TofFrame& f = snapshot.frames[camera];

@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 
 #include "core/robot_model.h"
-#include "engine/latest_snapshot_sink.h"
+#include "robot/latest_snapshot_sink.h"
 
 namespace tofguard::monitor {
 
@@ -27,7 +27,7 @@ struct PixelReadout {
 };
 
 // Nothing for an invalid snapshot, a camera out of range or (u, v) outside its images.
-std::optional<PixelReadout> ReadPixel(const engine::CycleSnapshot& snapshot,
+std::optional<PixelReadout> ReadPixel(const robot::CycleSnapshot& snapshot,
                                       const PixelGeometry& geometry, int camera, int u, int v);
 
 }  // namespace tofguard::monitor

@@ -4,6 +4,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "robot/config_file.h"
+
 namespace tofguard::monitor {
 
 namespace {
@@ -68,12 +70,12 @@ const LiveOption& Find(const std::string& key) {
 
 engine::RobotConfig PresetRobot(const engine::RobotConfig& robot, const std::string& name) {
   // The robot written out in full, its processing section dropped, the preset put under it.
-  YAML::Node document = YAML::Load(engine::RobotConfigYaml(robot));
+  YAML::Node document = YAML::Load(robot::RobotConfigYaml(robot));
   document.remove("processing");
   document["preset"] = name;
   YAML::Emitter out;
   out << document;
-  return engine::ParseRobotConfig(out.c_str(), "<" + robot.source + " under preset " + name + ">");
+  return robot::ParseRobotConfig(out.c_str(), "<" + robot.source + " under preset " + name + ">");
 }
 
 const std::vector<std::string>& LiveOptionKeys() {

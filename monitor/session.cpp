@@ -8,6 +8,7 @@
 
 #include "core/yaml_reader.h"
 #include "engine/config.h"
+#include "robot/config_file.h"
 
 namespace tofguard::monitor {
 
@@ -33,9 +34,9 @@ std::vector<std::string> SceneChoices(const std::string& scene_path) {
 
 }  // namespace
 
-Session::Session(const engine::RunOptions& options)
+Session::Session(const robot::RunOptions& options)
     : options_(options),
-      config_(engine::LoadCommandConfig(options.config_path, options.preset, options.overrides)),
+      config_(robot::LoadCommandConfig(options.config_path, options.preset, options.overrides)),
       view_(MakeRobotView(config_)),
       scenes_(SceneChoices(options.scene_path)) {
   Build(options.scene_path, nullptr);
@@ -43,7 +44,7 @@ Session::Session(const engine::RunOptions& options)
 
 void Session::Build(const std::string& scene_path, const engine::ProcessingOptions* options) {
   // Everything new first, so that a scene that fails to load leaves the session as it was.
-  engine::SimulatedRobot robot = engine::MakeSimulatedRobot(config_, engine::LoadScene(scene_path));
+  robot::SimulatedRobot robot = robot::MakeSimulatedRobot(config_, robot::LoadScene(scene_path));
   // Floor models as `run` prepares them (loaded from the configured file, else calibrated on the
   // scene's free floor), for both cameras whatever their floor test, so that the operator can
   // switch a camera to "calibrated" (or apply a preset that uses it) while running.
@@ -51,9 +52,9 @@ void Session::Build(const std::string& scene_path, const engine::ProcessingOptio
   calibrated.processing.floor_method.fill(nodes::FloorMethod::kCalibrated);
   std::string floor_note;
   const std::optional<engine::FloorModels> floor_models =
-      engine::PrepareFloorModels(calibrated, *robot.scene, &floor_note);
+      robot::PrepareFloorModels(calibrated, *robot.scene, &floor_note);
   // Its snapshots go on numbering after the last sink's, so that the viewer sees them as new.
-  auto sink = std::make_unique<engine::LatestSnapshotSink>(sink_ ? sink_->Latest().seq : 0);
+  auto sink = std::make_unique<robot::LatestSnapshotSink>(sink_ ? sink_->Latest().seq : 0);
   auto engine = std::make_unique<engine::Engine>(
       config_, robot.sensors(), engine::RunSettings{options_.threads, options_.realtime},
       floor_models ? &*floor_models : nullptr);
@@ -72,14 +73,14 @@ void Session::SwitchScene(const std::string& scene_path) {
   Build(scene_path, &options);
 }
 
-DashboardInput Session::Input(const engine::CycleSnapshot& snapshot) const {
+DashboardInput Session::Input(const robot::CycleSnapshot& snapshot) const {
   DashboardInput in;
   in.snapshot = &snapshot;
   in.config = &config_;
   in.robot = &view_;
   in.latency = sink_->latency();
   in.engine_dropped = engine_->live().dropped.load();
-  in.now_wall_ns = engine::SteadyNowNs();
+  in.now_wall_ns = SteadyNowNs();
   in.engine_options = engine_->processing_options();
   in.step_names = step_names_;
   in.scenes = scenes_;
@@ -182,7 +183,7 @@ void CarryOut(const DashboardActions& actions, Session* session, EngineRunner* r
     engine::RobotConfig config = session->config();
     config.processing = controls->edit;
     std::ofstream out(controls->options_path);
-    out << "# tofguard robot config saved by the monitor\n" << engine::RobotConfigYaml(config);
+    out << "# tofguard robot config saved by the monitor\n" << robot::RobotConfigYaml(config);
     out.close();
     if (out) {
       tell("saved to " + controls->options_path, false);
@@ -215,7 +216,7 @@ void CarryOut(const DashboardActions& actions, Session* session, EngineRunner* r
   }
   if (actions.load_options) {
     try {
-      controls->edit = engine::LoadRobotConfig(controls->options_path).processing;
+      controls->edit = robot::LoadRobotConfig(controls->options_path).processing;
       tell("loaded from " + controls->options_path + "; Apply to use", false);
     } catch (const ConfigError& e) {
       tell(e.what(), true);

@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "engine/engine.h"
-#include "engine/latest_snapshot_sink.h"
-#include "engine/run.h"
 #include "monitor/dashboard.h"
 #include "monitor/robot_view.h"
+#include "robot/latest_snapshot_sink.h"
+#include "robot/simulated_robot.h"
 
 namespace tofguard::monitor {
 
@@ -24,15 +24,15 @@ class Session {
  public:
   // Loads the config and scene of `options` (config_path, overrides, scene_path, threads,
   // realtime) and builds the robot and the engine. Throws ConfigError.
-  explicit Session(const engine::RunOptions& options);
+  explicit Session(const robot::RunOptions& options);
 
   engine::Engine& engine() { return *engine_; }
-  engine::LatestSnapshotSink& sink() { return *sink_; }
+  robot::LatestSnapshotSink& sink() { return *sink_; }
   const engine::RobotConfig& config() const { return config_; }
   const RobotView& robot_view() const { return view_; }
 
   // A dashboard input for `snapshot` (which must outlive it), with the engine's live figures.
-  DashboardInput Input(const engine::CycleSnapshot& snapshot) const;
+  DashboardInput Input(const robot::CycleSnapshot& snapshot) const;
 
   // Restarts the simulated sensors in scene `scene_path` ("" = the embedded default) with a new
   // engine and sink, keeping the engine's processing options (floor models are prepared anew,
@@ -45,13 +45,13 @@ class Session {
  private:
   void Build(const std::string& scene_path, const engine::ProcessingOptions* options);
 
-  engine::RunOptions options_;
+  robot::RunOptions options_;
   engine::RobotConfig config_;
   RobotView view_;
   std::vector<std::string> scenes_;
   std::string scene_path_;
-  engine::SimulatedRobot robot_;
-  std::unique_ptr<engine::LatestSnapshotSink> sink_;
+  robot::SimulatedRobot robot_;
+  std::unique_ptr<robot::LatestSnapshotSink> sink_;
   std::unique_ptr<engine::Engine> engine_;  // stops before the sensors and sink go
   std::vector<std::string> step_names_;
 };

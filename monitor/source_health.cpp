@@ -18,7 +18,7 @@ const char* SourceStateName(SourceState state) {
 
 namespace {
 
-SourceStatus Status(const engine::SourceHealth& h, double rate_hz, double extra_age_s) {
+SourceStatus Status(const robot::SourceHealth& h, double rate_hz, double extra_age_s) {
   SourceStatus s;
   s.ever_delivered = h.delivered > 0;
   s.rate_hz = h.rate_hz;
@@ -48,7 +48,7 @@ SourceStatus Status(const engine::SourceHealth& h, double rate_hz, double extra_
 
 }  // namespace
 
-HealthModel ComputeHealth(const engine::CycleSnapshot& snapshot, double rate_hz,
+HealthModel ComputeHealth(const robot::CycleSnapshot& snapshot, double rate_hz,
                           double extra_age_s) {
   HealthModel m;
   m.valid = snapshot.valid;

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "engine/config.h"
-#include "engine/latest_snapshot_sink.h"
+#include "robot/latest_snapshot_sink.h"
 
 namespace tofguard::monitor {
 
@@ -47,7 +47,6 @@ inline constexpr double kStalePeriods = 2.0;
 // The health of `snapshot`'s sources for a robot cycling at `rate_hz`. `extra_age_s` is added to
 // every age: the wall time since the snapshot's cycle left the graph while the engine runs (a
 // stalled engine makes every source stale), 0 for a paused engine or a still picture.
-HealthModel ComputeHealth(const engine::CycleSnapshot& snapshot, double rate_hz,
-                          double extra_age_s);
+HealthModel ComputeHealth(const robot::CycleSnapshot& snapshot, double rate_hz, double extra_age_s);
 
 }  // namespace tofguard::monitor

@@ -91,7 +91,7 @@ void DrawRobot(const Canvas& c, ImDrawList* dl, const DashboardInput& in, const 
 }
 
 void DrawDetectionDistance(const Canvas& c, ImDrawList* dl, const DashboardInput& in) {
-  const engine::CycleSnapshot& s = *in.snapshot;
+  const robot::CycleSnapshot& s = *in.snapshot;
   const Footprint& f = in.config->footprint;
   const double x = f.front_m + s.options.speed.detection_distance_m;
   const ImU32 colour = IM_COL32(255, 80, 80, 230);
@@ -110,7 +110,7 @@ void DrawDetectionDistance(const Canvas& c, ImDrawList* dl, const DashboardInput
 
 void DrawScans(const Canvas& c, ImDrawList* dl, const DashboardInput& in, const LaserPose& laser,
                const HealthModel& health) {
-  const engine::CycleSnapshot& s = *in.snapshot;
+  const robot::CycleSnapshot& s = *in.snapshot;
   const VirtualScan& scan = s.scan;
   const int beams = static_cast<int>(scan.range_m.size());
   const double far_m = c.ahead_m + c.size.x / c.px_per_m;  // beyond the canvas
@@ -144,7 +144,7 @@ void DrawScans(const Canvas& c, ImDrawList* dl, const DashboardInput& in, const 
   // The laser's own points and each camera's obstacle beams, grey while the source is not in use.
   auto in_use = [&](int source) { return health.sources[source].state == SourceState::kOk; };
   const ImU32 laser_colour =
-      in_use(engine::kLaserSource) ? IM_COL32(255, 255, 255, 255) : ToU32(kStaleColor);
+      in_use(robot::kLaserSource) ? IM_COL32(255, 255, 255, 255) : ToU32(kStaleColor);
   for (int i = 0; i < beams && i < static_cast<int>(scan.laser_range_m.size()); ++i) {
     if (!std::isfinite(scan.laser_range_m[i])) continue;
     const cv::Point2d p = BeamPoint(laser, scan, i, scan.laser_range_m[i]);

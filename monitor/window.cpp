@@ -88,7 +88,7 @@ int RunWindow(Session* session, EngineRunner* runner, const MonitorOptions& disp
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
-    const engine::CycleSnapshot& snapshot = session->sink().Latest();
+    const robot::CycleSnapshot& snapshot = session->sink().Latest();
     DashboardInput input = session->Input(snapshot);
     input.interactive = true;
     input.paused = runner->paused();

@@ -6,7 +6,7 @@
 //
 // A model fits one camera as it was mounted and exposed: its id, resolution, mount and
 // integration time are recorded with it (FloorModelKey), and a model that does not match the
-// camera it is given to is refused (engine/floor_model_file.h checks).
+// camera it is given to is refused (robot/floor_model_file.h checks).
 #pragma once
 
 #include <string>

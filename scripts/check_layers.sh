@@ -3,7 +3,8 @@
 # folders below it. Fails naming every include that points up or sideways.
 #   core/                     the shared vocabulary
 #   nodes/, hw/               perception steps; sensors (each sees core/ only)
-#   engine/                   the graph (and, until the composition layer is split off, the verbs)
+#   engine/                   the flow graph and its options
+#   robot/                    the composition: config files, simulated robot, recording, sinks
 #   monitor/                  the operator GUI
 #   app/                      the command line
 set -euo pipefail
@@ -13,8 +14,9 @@ declare -A allowed=(
   [nodes]="core nodes"
   [hw]="core hw"
   [engine]="core nodes hw engine"
-  [monitor]="core nodes hw engine monitor"
-  [app]="core nodes hw engine monitor app"
+  [robot]="core nodes hw engine robot"
+  [monitor]="core nodes hw engine robot monitor"
+  [app]="core nodes hw engine robot monitor app"
 )
 status=0
 for folder in "${!allowed[@]}"; do

@@ -11,7 +11,8 @@ if [[ ! -f "$build/build.ninja" ]]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DTOFGUARD_MONITOR=OFF \
     -DTOFGUARD_BUILD_BENCH=OFF >/dev/null
 fi
-ninja -C "$build" -j "${TOFGUARD_JOBS:-2}" --quiet tofguard tests_engine tests_nodes tests_hw |
+ninja -C "$build" -j "${TOFGUARD_JOBS:-2}" --quiet tofguard tests_core tests_nodes tests_hw tests_engine \
+  tests_robot tests_app |
   { grep -v '^ninja: no work to do\.$' || true; }
 # Direct: nothing of the GUI. Transitive (ldd): no ImGui, GLFW, EGL or OpenGL; Debian's
 # libopencv_core itself needs libGLX and so libX11 (OpenCV is built with OpenGL support), which

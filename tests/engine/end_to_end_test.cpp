@@ -5,12 +5,14 @@
 #include <gtest/gtest.h>
 
 #include "engine/engine.h"
-#include "engine/run.h"
-#include "engine/scoring.h"
 #include "hw/scene.h"
 #include "nodes/speed_governor.h"
+#include "robot/config_file.h"
+#include "robot/scoring.h"
+#include "robot/simulated_robot.h"
 
 namespace tofguard::engine {
+using namespace tofguard::robot;
 namespace {
 
 std::string Scene(const std::string& name) {

@@ -8,9 +8,11 @@
 #include <gtest/gtest.h>
 
 #include "engine/config.h"
-#include "tests/engine/uniform_frame.h"
+#include "robot/config_file.h"
+#include "tests/uniform_frame.h"
 
 namespace tofguard::engine {
+using namespace tofguard::robot;
 namespace {
 
 // A camera that stamps the cycle number into every pixel's amplitude, so a mixed-up join

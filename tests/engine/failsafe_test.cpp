@@ -15,15 +15,17 @@
 
 #include <gtest/gtest.h>
 
+#include "core/stats.h"
 #include "engine/config.h"
 #include "engine/engine.h"
-#include "engine/stats.h"
 #include "hw/deadline_sensors.h"
 #include "nodes/blocked_sector.h"
 #include "nodes/speed_governor.h"
-#include "tests/engine/uniform_frame.h"
+#include "robot/config_file.h"
+#include "tests/uniform_frame.h"
 
 namespace tofguard::engine {
+using namespace tofguard::robot;
 namespace {
 
 using nodes::InputFault;

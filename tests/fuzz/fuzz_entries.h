@@ -1,6 +1,6 @@
 // The fuzz targets' bodies, shared by the libFuzzer binaries (tests/fuzz/*_fuzz.cpp, built by
 // tests/fuzz/run.sh) and by the corpus replay test of the normal build
-// (tests/engine/fuzz_corpus_test.cpp), so every committed seed and finding stays a regression
+// (tests/robot/fuzz_corpus_test.cpp), so every committed seed and finding stays a regression
 // test. Each one feeds untrusted bytes to a reader of recordings the way a replay does; a
 // ConfigError is the expected answer to bad input, anything else escaping is a finding.
 #pragma once
@@ -26,9 +26,10 @@
 #include "core/yaml_reader.h"
 #include "engine/config.h"
 #include "engine/engine.h"
-#include "engine/recording_reader.h"
 #include "hw/recording_format.h"
 #include "hw/trigger_chain.h"
+#include "robot/config_file.h"
+#include "robot/recording_reader.h"
 
 namespace tofguard::fuzz {
 
@@ -62,11 +63,11 @@ inline int FuzzCsv(const uint8_t* data, size_t size) {
 inline int FuzzRecordingYaml(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    engine::ParseRecordingManifest(text, "recording.yaml");
+    robot::ParseRecordingManifest(text, "recording.yaml");
   } catch (const ConfigError&) {
   }
   try {
-    engine::ParseRecordedRobot(text, "robot.yaml");
+    robot::ParseRecordedRobot(text, "robot.yaml");
   } catch (const ConfigError&) {
   }
   return 0;
@@ -123,9 +124,9 @@ inline void WriteBytes(const std::string& path, const void* bytes, size_t size) 
 inline int FuzzRecording(const uint8_t* data, size_t size) {
   namespace fs = std::filesystem;
   namespace rec = hw::recording;
-  static const engine::RobotConfig robot = engine::LoadRobotConfig(
-      "", {"cameras[0].width=8", "cameras[0].height=6", "cameras[1].width=8", "cameras[1].height=6",
-           "floor.method=simple"});
+  static const engine::RobotConfig robot =
+      robot::LoadRobotConfig("", {"cameras[0].width=8", "cameras[0].height=6", "cameras[1].width=8",
+                                  "cameras[1].height=6", "floor.method=simple"});
   const fs::path dir =
       fs::temp_directory_path() / ("tofguard_fuzz_recording_" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -136,7 +137,7 @@ inline int FuzzRecording(const uint8_t* data, size_t size) {
   WriteBytes((dir / "recording.yaml").string(), manifest.data(), manifest.size());
   engine::RobotConfig plain = robot;
   plain.preset.clear();
-  const std::string robot_yaml = engine::RobotConfigYaml(plain);
+  const std::string robot_yaml = robot::RobotConfigYaml(plain);
   WriteBytes((dir / "robot.yaml").string(), robot_yaml.data(), robot_yaml.size());
 
   static const hw::TriggerChain chain(
@@ -201,7 +202,7 @@ inline int FuzzRecording(const uint8_t* data, size_t size) {
   }
 
   try {
-    const std::unique_ptr<engine::Replay> replay = engine::OpenReplay(dir.string());
+    const std::unique_ptr<robot::Replay> replay = robot::OpenReplay(dir.string());
     struct NoNaN : engine::ScanSink {
       void Consume(const engine::CycleSlot& slot) override {
         ++scans;

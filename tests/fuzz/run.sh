@@ -3,7 +3,7 @@
 # and runs each for a bounded time (default 30 s, or the first argument) from its committed
 # corpus (tests/fuzz/corpus/<target>/). New inputs go to build-fuzz/corpus/<target>/, crashes
 # to build-fuzz/findings/<target>/; a fixed finding is copied into the committed corpus as
-# finding-<what>, where tests/engine/fuzz_corpus_test.cpp replays it in the normal build.
+# finding-<what>, where tests/robot/fuzz_corpus_test.cpp replays it in the normal build.
 # Prints the executions per target; exits non-zero if any target found a crash.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/config.h"
+#include "robot/config_file.h"
 
 namespace tofguard::monitor {
 namespace {
@@ -31,7 +32,7 @@ void ExpectUpright(const CameraConfig& c) {
 }
 
 TEST(ImageOrientationTest, TheDefaultRobotsPortraitMirroredCamerasComeOutUpright) {
-  const engine::RobotConfig config = engine::LoadRobotConfig("");
+  const engine::RobotConfig config = robot::LoadRobotConfig("");
   for (const CameraConfig& c : config.cameras) {
     ASSERT_EQ(c.intrinsics.rotation_deg, 90);
     const ImageOrientation o = UprightOrientation(c);

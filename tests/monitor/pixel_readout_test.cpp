@@ -13,7 +13,7 @@ TEST(PixelReadoutTest, ReportsTheMeasurementsAndThePointOnTheRobot) {
   g.origin_m = Eigen::Vector3d(0.2, 0.1, 0.4);
   g.ray = cv::Mat_<cv::Vec3f>(1, 2, cv::Vec3f(0.6f, 0.0f, -0.8f));
   g.floor_range_m = cv::Mat_<float>(1, 2, 0.5f);
-  engine::CycleSnapshot s;
+  robot::CycleSnapshot s;
   s.valid = true;
   TofFrame& f = s.frames[1];
   f.distance_m = (cv::Mat_<float>(1, 2) << 0.52f, kNaN);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "core/yaml_reader.h"
+#include "robot/config_file.h"
 
 namespace tofguard::monitor {
 namespace {
@@ -17,7 +18,7 @@ using ::testing::HasSubstr;
 using ::testing::IsEmpty;
 
 const engine::RobotConfig& Robot() {
-  static const engine::RobotConfig robot = engine::LoadRobotConfig("");
+  static const engine::RobotConfig robot = robot::LoadRobotConfig("");
   return robot;
 }
 

@@ -54,7 +54,7 @@ TEST(RollingSeriesTest, AnEmptySeriesHasNoCount) {
 TEST(MonitorHistoryTest, HoldsAMinuteOfCyclesAtTheRobotsRate) {
   EXPECT_GE(MonitorHistory::CapacityFor(10.0), 600u);
   MonitorHistory h;
-  engine::CycleSnapshot s;
+  robot::CycleSnapshot s;
   EXPECT_EQ(h.series(), nullptr);
   h.Record(s, 10.0);  // not valid yet: nothing
   EXPECT_EQ(h.series(), nullptr);

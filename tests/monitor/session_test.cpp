@@ -13,6 +13,7 @@
 
 #include "engine/config.h"
 #include "monitor/preset_options.h"
+#include "robot/config_file.h"
 
 namespace tofguard::monitor {
 namespace {
@@ -31,8 +32,8 @@ bool Eventually(Done done) {
   return true;
 }
 
-engine::RunOptions Fast() {
-  engine::RunOptions run;
+robot::RunOptions Fast() {
+  robot::RunOptions run;
   run.scene_path = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/flat_floor.yaml";
   run.realtime = false;
   return run;
@@ -123,7 +124,7 @@ TEST(CarryOutTest, ASceneSwitchRestartsTheSensorsAndKeepsTheOptions) {
   EXPECT_TRUE(runner.paused());
   runner.Step();
   ASSERT_TRUE(Eventually([&] { return runner.cycles_run() == 1; }));
-  const engine::CycleSnapshot& s = session.sink().Latest();
+  const robot::CycleSnapshot& s = session.sink().Latest();
   EXPECT_TRUE(s.valid);
   EXPECT_EQ(s.cycle, 0u) << "a new run";
   EXPECT_GT(s.seq, seen) << "numbered after the old sink's, so the viewer sees it as new";
@@ -148,7 +149,7 @@ TEST(CarryOutTest, SavedOptionsLoadBackInTheEngineConfigFormat) {
   CarryOut(save, &session, &runner, &controls);
   ASSERT_FALSE(controls.message_is_error) << controls.message;
   // The file is a whole robot config: `tofguard run --config` reads it.
-  const engine::RobotConfig saved = engine::LoadRobotConfig(controls.options_path);
+  const engine::RobotConfig saved = robot::LoadRobotConfig(controls.options_path);
   EXPECT_DOUBLE_EQ(saved.processing.floor.threshold, 0.09);
 
   controls.edit = session.config().processing;

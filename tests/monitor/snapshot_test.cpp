@@ -11,6 +11,7 @@
 #include "monitor/colormap.h"
 #include "monitor/offscreen_dashboard.h"
 #include "monitor/session.h"
+#include "robot/config_file.h"
 
 namespace tofguard::monitor {
 namespace {
@@ -68,11 +69,11 @@ Rgba Blend(Rgba over, Rgba under, double alpha) {
 }
 
 TEST(SnapshotTest, ABoxBeforeTheLeftCameraIsDrawnInTheObstacleColourWhereItIs) {
-  engine::RunOptions run;
+  robot::RunOptions run;
   run.scene_path = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/box_left.yaml";
   Session session(run);
   session.engine().Run(3);
-  const engine::CycleSnapshot& snapshot = session.sink().Latest();
+  const robot::CycleSnapshot& snapshot = session.sink().Latest();
   ASSERT_TRUE(snapshot.valid);
 
   const CameraConfig& left = session.config().cameras[0];
@@ -112,8 +113,8 @@ TEST(SnapshotTest, ABoxBeforeTheLeftCameraIsDrawnInTheObstacleColourWhereItIs) {
 }
 
 // A snapshot of the default robot whose left camera's depth ramps over the colour range.
-engine::CycleSnapshot RampSnapshot(const engine::RobotConfig& config, uint64_t seq) {
-  engine::CycleSnapshot s;
+robot::CycleSnapshot RampSnapshot(const engine::RobotConfig& config, uint64_t seq) {
+  robot::CycleSnapshot s;
   s.valid = true;
   s.seq = seq;
   s.options = config.processing;
@@ -140,11 +141,11 @@ engine::CycleSnapshot RampSnapshot(const engine::RobotConfig& config, uint64_t s
 }
 
 TEST(SnapshotTest, TheSameDepthHasTheSameColourInEveryFrame) {
-  const engine::RobotConfig config = engine::LoadRobotConfig("");
+  const engine::RobotConfig config = robot::LoadRobotConfig("");
   const RobotView robot = MakeRobotView(config);
-  const engine::CycleSnapshot first = RampSnapshot(config, 1);
+  const robot::CycleSnapshot first = RampSnapshot(config, 1);
   // Another cycle: the lower half of the left image and all else different.
-  engine::CycleSnapshot second = RampSnapshot(config, 2);
+  robot::CycleSnapshot second = RampSnapshot(config, 2);
   const int h = config.cameras[0].intrinsics.height;
   const int w = config.cameras[0].intrinsics.width;
   for (int v = h / 2; v < h; ++v) {
@@ -154,7 +155,7 @@ TEST(SnapshotTest, TheSameDepthHasTheSameColourInEveryFrame) {
   second.results[0].classes.setTo(static_cast<uint8_t>(PixelClass::kObstacle));
   second.scan.range_m.assign(config.laser.beams, 0.6f);
 
-  auto input = [&](const engine::CycleSnapshot& s) {
+  auto input = [&](const robot::CycleSnapshot& s) {
     DashboardInput in;
     in.snapshot = &s;
     in.config = &config;

@@ -7,8 +7,9 @@
 
 #include "engine/config.h"
 #include "engine/engine.h"
-#include "engine/latest_snapshot_sink.h"
-#include "engine/run.h"
+#include "robot/config_file.h"
+#include "robot/latest_snapshot_sink.h"
+#include "robot/simulated_robot.h"
 
 namespace tofguard::monitor {
 namespace {
@@ -37,9 +38,9 @@ class SourceHealthTest : public ::testing::Test {
  protected:
   SourceHealthTest()
       : config_(Config()),
-        robot_(engine::MakeSimulatedRobot(config_,
-                                          engine::LoadScene(std::string(TOFGUARD_SOURCE_DIR) +
-                                                            "/config/scenes/flat_floor.yaml"))),
+        robot_(robot::MakeSimulatedRobot(
+            config_,
+            robot::LoadScene(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/flat_floor.yaml"))),
         stopping_(robot_.cameras[kRight].get(), kStopAt) {
     engine::Sensors sensors = robot_.sensors();
     sensors.cameras[kRight] = &stopping_;
@@ -47,22 +48,22 @@ class SourceHealthTest : public ::testing::Test {
     engine_->AddSink(&sink_);
   }
   static engine::RobotConfig Config() {
-    engine::RobotConfig c = engine::LoadRobotConfig("");
+    engine::RobotConfig c = robot::LoadRobotConfig("");
     c.processing.floor_method.fill(nodes::FloorMethod::kSimple);  // no floor model needed
     return c;
   }
   // Runs the next cycle and returns the health the panel shows for it.
   HealthModel Cycle() {
     engine_->Run(1);
-    const engine::CycleSnapshot& s = sink_.Latest();
+    const robot::CycleSnapshot& s = sink_.Latest();
     EXPECT_EQ(s.cycle, cycle_++);
     return ComputeHealth(s, config_.rate_hz, 0.0);
   }
 
   engine::RobotConfig config_;
-  engine::SimulatedRobot robot_;
+  robot::SimulatedRobot robot_;
   StoppingCamera stopping_;
-  engine::LatestSnapshotSink sink_;
+  robot::LatestSnapshotSink sink_;
   std::unique_ptr<engine::Engine> engine_;
   uint64_t cycle_ = 0;
 };
@@ -102,7 +103,7 @@ TEST_F(SourceHealthTest, AStoppedCameraIsStaleWithinTwoPeriods) {
     EXPECT_EQ(right.drops, k + 1);
     // The others go on, and the scan says it is degraded.
     EXPECT_EQ(h.sources[0].state, SourceState::kOk);
-    EXPECT_EQ(h.sources[engine::kLaserSource].state, SourceState::kOk);
+    EXPECT_EQ(h.sources[robot::kLaserSource].state, SourceState::kOk);
     EXPECT_TRUE(h.degraded);
     EXPECT_EQ(h.sources_out, 1);
     EXPECT_GT(h.degraded_beams, 10);

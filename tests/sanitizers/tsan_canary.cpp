@@ -10,8 +10,10 @@
 #include "engine/config.h"
 #include "engine/engine.h"
 #include "hw/memory_sensors.h"
+#include "robot/config_file.h"
 
 namespace tofguard::engine {
+using namespace tofguard::robot;
 namespace {
 
 // A camera that counts its acquisitions in an int it shares with the other camera.

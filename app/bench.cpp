@@ -1,0 +1,364 @@
+#include "app/bench.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <thread>
+
+#include "core/alloc_count.h"
+#include "core/yaml_reader.h"
+#include "engine/config.h"
+#include "engine/engine.h"
+#include "hw/memory_sensors.h"
+#include "robot/latest_snapshot_sink.h"
+#include "robot/simulated_robot.h"
+
+namespace tofguard::app {
+
+namespace {
+
+// The robot with both cameras resized to width x height, same field of view.
+engine::RobotConfig Resized(engine::RobotConfig config, int width, int height) {
+  for (CameraConfig& c : config.cameras) {
+    c.intrinsics.width = width;
+    c.intrinsics.height = height;
+  }
+  return config;
+}
+
+struct Recorded {
+  std::array<std::unique_ptr<hw::TofCamera>, engine::kCameraCount> cameras;
+  std::unique_ptr<hw::LaserScanner> laser;
+  std::unique_ptr<hw::TruthSource> truth;
+};
+
+// Renders `frames` cycles with the simulator and wraps them in memory replays.
+Recorded Record(const engine::RobotConfig& config, std::shared_ptr<const hw::Scene> scene,
+                int frames) {
+  robot::SimulatedRobot sim = robot::MakeSimulatedRobot(config, scene);
+  hw::TriggerChain chain(config.trigger, config.rate_hz,
+                         {config.cameras[0].integration_s, config.cameras[1].integration_s});
+  Recorded out;
+  for (int i = 0; i < engine::kCameraCount; ++i) {
+    out.cameras[i] = std::make_unique<hw::MemoryTofCamera>(
+        config.cameras[i], hw::RecordTofFrames(*sim.cameras[i], chain, i, 0, frames));
+  }
+  std::vector<LaserScan> scans = hw::RecordLaserScans(*sim.laser, chain, 0, frames);
+  std::vector<GroundTruth> truths(frames);
+  for (int k = 0; k < frames; ++k) sim.truth->Fill(k, &truths[k]);
+  out.laser = std::make_unique<hw::MemoryLaser>(config.laser, std::move(scans));
+  out.truth = std::make_unique<hw::MemoryTruth>(std::move(truths));
+  return out;
+}
+
+struct Measured {
+  uint64_t cycles = 0;
+  double rate = 0.0;
+  double p50_ms = 0.0;
+  double p99_ms = 0.0;
+  double allocations_per_cycle = -1.0;
+  uint64_t viewer_frames = 0;
+  uint64_t sink_copies = 0;
+};
+
+// A viewer thread as the monitor's GUI loop: every 1/hz s it takes the newest snapshot and, when
+// it is new, hands it to `viewer`. Runs from construction to destruction.
+class ViewerThread {
+ public:
+  ViewerThread(robot::LatestSnapshotSink* sink, robot::SnapshotViewer* viewer, double hz)
+      : thread_([this, sink, viewer, hz] {
+          const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+              std::chrono::duration<double>(1.0 / hz));
+          auto next = std::chrono::steady_clock::now();
+          uint64_t seen = 0;
+          while (!stop_.load()) {
+            const robot::CycleSnapshot& s = sink->Latest();
+            if (s.valid && s.seq != seen) {
+              seen = s.seq;
+              if (viewer != nullptr) viewer->View(s);
+              frames_.fetch_add(1);
+            }
+            next += period;
+            std::this_thread::sleep_until(next);
+          }
+        }) {}
+  ~ViewerThread() {
+    stop_.store(true);
+    thread_.join();
+  }
+  ViewerThread(const ViewerThread&) = delete;
+  ViewerThread& operator=(const ViewerThread&) = delete;
+  uint64_t frames() const { return frames_.load(); }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::atomic<uint64_t> frames_{0};
+  std::thread thread_;  // last: starts when the rest is ready
+};
+
+// One engine of a bench point, headless or with the monitor's sink and viewer attached.
+struct BenchEngine {
+  BenchEngine(const engine::RobotConfig& config, const engine::Sensors& sensors, int threads,
+              const engine::FloorModels* floor_models, const BenchOptions& options, bool monitor)
+      : engine(config, sensors, engine::RunSettings{threads, /*realtime=*/false}, floor_models) {
+    if (monitor) {
+      sink = std::make_unique<robot::LatestSnapshotSink>();
+      engine.AddSink(sink.get());
+      if (options.viewer) viewer = options.viewer(config);
+    }
+  }
+  // One timed run of `cycles`.
+  Measured Run(uint64_t cycles, double viewer_hz) {
+    std::optional<ViewerThread> thread;
+    if (sink) thread.emplace(sink.get(), viewer.get(), viewer_hz);
+    engine.ResetStats();
+    const uint64_t copies_before = sink ? sink->copies() : 0;
+    const uint64_t allocations_before = AllocationCount();
+    engine.Run(cycles);
+    const uint64_t allocations = AllocationCount() - allocations_before;
+    const engine::RunStats stats = engine.Stats();
+    Measured m;
+    m.cycles = stats.cycles;
+    m.rate = stats.rate_hz;
+    m.p50_ms = stats.engine_latency.p50_s * 1e3;
+    m.p99_ms = stats.engine_latency.p99_s * 1e3;
+    if (AllocationCountingAvailable()) {
+      m.allocations_per_cycle = static_cast<double>(allocations) / stats.cycles;
+    }
+    if (thread) m.viewer_frames = thread->frames();
+    if (sink) m.sink_copies = sink->copies() - copies_before;
+    return m;
+  }
+  engine::Engine engine;
+  std::unique_ptr<robot::LatestSnapshotSink> sink;
+  std::unique_ptr<robot::SnapshotViewer> viewer;
+};
+
+double Ratio(double attached, double headless) { return headless > 0 ? attached / headless : 0.0; }
+
+std::vector<PairedRun> Pairs(const std::vector<Measured>& headless,
+                             const std::vector<Measured>& attached,
+                             const std::vector<bool>& attached_first) {
+  std::vector<PairedRun> out;
+  for (size_t r = 0; r < headless.size(); ++r) {
+    PairedRun p;
+    p.attached_first = attached_first[r];
+    p.headless_cycles_per_s = headless[r].rate;
+    p.attached_cycles_per_s = attached[r].rate;
+    p.headless_latency_p99_ms = headless[r].p99_ms;
+    p.attached_latency_p99_ms = attached[r].p99_ms;
+    p.rate_ratio = Ratio(attached[r].rate, headless[r].rate);
+    p.latency_p99_ratio = Ratio(attached[r].p99_ms, headless[r].p99_ms);
+    out.push_back(p);
+  }
+  return out;
+}
+
+RatioSummary Summarize(const std::vector<PairedRun>& paired, double PairedRun::*ratio) {
+  std::vector<double> v;
+  for (const PairedRun& p : paired) v.push_back(p.*ratio);
+  RatioSummary s;
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  s.median = n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  s.min = v.front();
+  s.max = v.back();
+  return s;
+}
+
+}  // namespace
+
+std::vector<BenchResult> RunBench(const BenchOptions& options) {
+  std::shared_ptr<const hw::Scene> scene = robot::LoadScene(options.scene_path);
+  std::vector<BenchResult> results;
+  for (const std::string& preset : options.presets) {
+    const engine::RobotConfig base = robot::LoadCommandConfig(options.config_path, preset, {});
+    for (const auto& [width, height] : options.sizes) {
+      const engine::RobotConfig config = Resized(base, width, height);
+      std::string floor_note;
+      const std::optional<engine::FloorModels> floor_models =
+          robot::PrepareFloorModels(config, *scene, &floor_note);
+      Recorded recorded = Record(config, scene, options.frames);
+      engine::Sensors sensors;
+      for (int i = 0; i < engine::kCameraCount; ++i) sensors.cameras[i] = recorded.cameras[i].get();
+      sensors.laser = recorded.laser.get();
+      sensors.truth = recorded.truth.get();
+
+      for (int threads : options.threads) {
+        std::vector<std::unique_ptr<BenchEngine>> engines;
+        engines.push_back(std::make_unique<BenchEngine>(
+            config, sensors, threads, floor_models ? &*floor_models : nullptr, options, false));
+        if (options.monitor) {
+          engines.push_back(std::make_unique<BenchEngine>(
+              config, sensors, threads, floor_models ? &*floor_models : nullptr, options, true));
+        }
+        // Warm-up, the same for every engine: sizes every buffer and the task pools, and
+        // estimates the rate (the headless one sets the length of every timed run).
+        for (auto& e : engines) {
+          e->engine.Run(50);
+          e->engine.ResetStats();
+          e->engine.Run(200);
+        }
+        const double warm_rate = std::max(1.0, engines[0]->engine.Stats().rate_hz);
+        const uint64_t cycles =
+            std::max<uint64_t>(100, static_cast<uint64_t>(warm_rate * options.seconds));
+
+        // With the monitor each repeat is a pair, headless and attached back to back, headless
+        // first in even repeats and attached first in odd ones, so that a load swing within a
+        // pair does not always land on the same side.
+        std::vector<std::vector<Measured>> runs(engines.size());
+        std::vector<bool> attached_first;
+        for (int r = 0; r < options.repeats; ++r) {
+          const bool reversed = engines.size() > 1 && r % 2 == 1;
+          attached_first.push_back(reversed);
+          for (size_t k = 0; k < engines.size(); ++k) {
+            const size_t e = reversed ? engines.size() - 1 - k : k;
+            if (options.on_timed_run) options.on_timed_run(r, e == 1);
+            runs[e].push_back(engines[e]->Run(cycles, options.viewer_hz));
+          }
+        }
+        std::vector<PairedRun> paired;
+        if (engines.size() > 1) paired = Pairs(runs[0], runs[1], attached_first);
+        for (size_t e = 0; e < engines.size(); ++e) {
+          std::sort(runs[e].begin(), runs[e].end(),
+                    [](const Measured& a, const Measured& b) { return a.rate < b.rate; });
+          const Measured& median = runs[e][runs[e].size() / 2];
+          BenchResult result;
+          result.preset = base.preset;
+          result.width = width;
+          result.height = height;
+          result.threads = engines[e]->engine.threads();
+          result.cycles = median.cycles;
+          result.cycles_per_s = median.rate;
+          result.latency_p50_ms = median.p50_ms;
+          result.latency_p99_ms = median.p99_ms;
+          result.allocations_per_cycle = median.allocations_per_cycle;
+          result.monitor = e == 1;
+          result.viewer_frames = median.viewer_frames;
+          result.sink_copies = median.sink_copies;
+          if (e == 1) {
+            result.paired = paired;
+            result.rate_ratio = Summarize(paired, &PairedRun::rate_ratio);
+            result.latency_p99_ratio = Summarize(paired, &PairedRun::latency_p99_ratio);
+          }
+          results.push_back(result);
+        }
+      }
+    }
+  }
+  return results;
+}
+
+namespace {
+
+double SpeedupOf(const std::vector<BenchResult>& results, const BenchResult& r) {
+  for (const BenchResult& one : results) {
+    if (one.preset == r.preset && one.width == r.width && one.height == r.height &&
+        one.threads == 1 && one.monitor == r.monitor) {
+      return one.cycles_per_s > 0 ? r.cycles_per_s / one.cycles_per_s : 0.0;
+    }
+  }
+  return 0.0;
+}
+
+nlohmann::json RatioJson(const RatioSummary& s) {
+  return {{"median", s.median}, {"min", s.min}, {"max", s.max}};
+}
+
+}  // namespace
+
+nlohmann::json BenchJson(const std::vector<BenchResult>& results) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const BenchResult& r : results) {
+    nlohmann::json row({{"preset", r.preset},
+                        {"width", r.width},
+                        {"height", r.height},
+                        {"threads", r.threads},
+                        {"cycles", r.cycles},
+                        {"cycles_per_s", r.cycles_per_s},
+                        {"latency_ms", {{"p50", r.latency_p50_ms}, {"p99", r.latency_p99_ms}}},
+                        {"allocations_per_cycle", r.allocations_per_cycle},
+                        {"monitor", r.monitor},
+                        {"viewer_frames", r.viewer_frames},
+                        {"sink_copies", r.sink_copies},
+                        {"speedup_vs_1_thread", SpeedupOf(results, r)}});
+    if (r.monitor) {
+      nlohmann::json pairs = nlohmann::json::array();
+      for (const PairedRun& p : r.paired) {
+        pairs.push_back({{"attached_first", p.attached_first},
+                         {"headless_cycles_per_s", p.headless_cycles_per_s},
+                         {"attached_cycles_per_s", p.attached_cycles_per_s},
+                         {"headless_latency_p99_ms", p.headless_latency_p99_ms},
+                         {"attached_latency_p99_ms", p.attached_latency_p99_ms},
+                         {"rate_ratio", p.rate_ratio},
+                         {"latency_p99_ratio", p.latency_p99_ratio}});
+      }
+      // The verdict: medians of the per-repeat attached / headless ratios.
+      row["paired"] = {{"repeats", pairs},
+                       {"rate_ratio", RatioJson(r.rate_ratio)},
+                       {"latency_p99_ratio", RatioJson(r.latency_p99_ratio)}};
+    }
+    rows.push_back(row);
+  }
+  return {{"results", rows}};
+}
+
+int BenchCommand(const BenchOptions& options) {
+  const std::vector<BenchResult> results = RunBench(options);
+  std::printf("tofguard bench: engine throughput, frames replayed from memory (median of %d)\n",
+              options.repeats);
+  std::printf("%-7s %-9s %-8s %7s %12s %12s %12s %13s %9s\n", "preset", "sensor", "monitor",
+              "threads", "cycles/s", "lat p50 ms", "lat p99 ms", "allocs/cycle", "speedup");
+  for (const BenchResult& r : results) {
+    char size[32];
+    std::snprintf(size, sizeof(size), "%dx%d", r.width, r.height);
+    char allocs[32];
+    if (r.allocations_per_cycle < 0) {
+      std::snprintf(allocs, sizeof(allocs), "n/a");
+    } else {
+      std::snprintf(allocs, sizeof(allocs), "%.2f", r.allocations_per_cycle);
+    }
+    std::printf("%-7s %-9s %-8s %7d %12.0f %12.3f %12.3f %13s %9.2f\n",
+                r.preset.empty() ? "-" : r.preset.c_str(), size, r.monitor ? "attached" : "-",
+                r.threads, r.cycles_per_s, r.latency_p50_ms, r.latency_p99_ms, allocs,
+                SpeedupOf(results, r));
+  }
+  // The verdict per point: the median (min..max) of the per-repeat attached / headless ratios,
+  // each repeat a headless and an attached run back to back in alternating order.
+  for (const BenchResult& a : results) {
+    if (!a.monitor || a.paired.empty()) continue;
+    std::printf(
+        "monitor attached, %dx%d, %d thread(s), median of %zu paired ratios: rate %.1f %% of "
+        "headless (%.1f..%.1f), latency p99 %+.1f %% (%+.1f..%+.1f), viewer took %llu "
+        "snapshots, sink copied %llu of %llu cycles\n",
+        a.width, a.height, a.threads, a.paired.size(), 100.0 * a.rate_ratio.median,
+        100.0 * a.rate_ratio.min, 100.0 * a.rate_ratio.max,
+        100.0 * (a.latency_p99_ratio.median - 1.0), 100.0 * (a.latency_p99_ratio.min - 1.0),
+        100.0 * (a.latency_p99_ratio.max - 1.0), static_cast<unsigned long long>(a.viewer_frames),
+        static_cast<unsigned long long>(a.sink_copies), static_cast<unsigned long long>(a.cycles));
+    for (size_t r = 0; r < a.paired.size(); ++r) {
+      const PairedRun& p = a.paired[r];
+      std::printf(
+          "  repeat %zu (%s first): cycles/s %.0f / %.0f = %.1f %%, lat p99 ms %.3f / %.3f = "
+          "%+.1f %%\n",
+          r, p.attached_first ? "attached" : "headless", p.attached_cycles_per_s,
+          p.headless_cycles_per_s, 100.0 * p.rate_ratio, p.attached_latency_p99_ms,
+          p.headless_latency_p99_ms, 100.0 * (p.latency_p99_ratio - 1.0));
+    }
+  }
+  if (!options.json_path.empty()) {
+    std::ofstream out(options.json_path);
+    if (!out) throw ConfigError(options.json_path + ": cannot open for writing");
+    out << BenchJson(results).dump(2) << "\n";
+    if (!out) throw ConfigError(options.json_path + ": write failed");
+  }
+  return 0;
+}
+
+}  // namespace tofguard::app

@@ -1,0 +1,82 @@
+// `tofguard bench`: throughput of the engine, not of the simulator. Frames are rendered by the
+// simulator before timing starts and replayed from memory through the same graph; each size x
+// thread count runs warm-up cycles, then `repeats` timed runs, and reports the median run.
+// With --monitor each repeat is a pair of back-to-back runs, headless and attached, in
+// alternating order; the verdict is the median of the per-pair attached / headless ratios.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "robot/latest_snapshot_sink.h"
+
+namespace tofguard::app {
+
+struct BenchOptions {
+  std::string config_path;  // "" = embedded default robot
+  std::string scene_path;   // "" = embedded default scene
+  // Presets to measure, each on top of the config; {""} = the config as it is.
+  std::vector<std::string> presets = {""};
+  std::vector<std::pair<int, int>> sizes = {{64, 48}, {224, 172}, {640, 480}};
+  std::vector<int> threads = {1, 2};
+  double seconds = 1.0;  // target length of one timed run
+  int repeats = 3;
+  int frames = 8;  // distinct pre-rendered frames per camera
+  std::string json_path;
+  // Also measure every point with the monitor attached: a LatestSnapshotSink on the engine and a
+  // viewer thread taking the newest snapshot viewer_hz times a second and handing it, when new,
+  // to a viewer made by `viewer` (none: the take alone). Each repeat runs one headless and one
+  // attached run back to back, headless first in even repeats and attached first in odd ones,
+  // after the same warm-up for both.
+  bool monitor = false;
+  double viewer_hz = 60.0;
+  robot::SnapshotViewerFactory viewer;
+  // Called just before every timed run with its repeat and whether it is the attached one (tests).
+  std::function<void(int repeat, bool monitor)> on_timed_run;
+};
+
+// One repeat of a monitor point: its headless and attached runs, back to back.
+struct PairedRun {
+  bool attached_first = false;
+  double headless_cycles_per_s = 0.0;
+  double attached_cycles_per_s = 0.0;
+  double headless_latency_p99_ms = 0.0;
+  double attached_latency_p99_ms = 0.0;
+  double rate_ratio = 0.0;         // attached / headless cycles/s (0: headless measured 0)
+  double latency_p99_ratio = 0.0;  // attached / headless latency p99 (0: headless measured 0)
+};
+
+struct RatioSummary {
+  double median = 0.0;  // of an even count: the mean of the middle two
+  double min = 0.0;
+  double max = 0.0;
+};
+
+struct BenchResult {
+  std::string preset;  // "" = the config as it is
+  int width = 0;
+  int height = 0;
+  int threads = 0;
+  uint64_t cycles = 0;
+  double cycles_per_s = 0.0;  // median over repeats
+  double latency_p50_ms = 0.0;
+  double latency_p99_ms = 0.0;
+  double allocations_per_cycle = -1.0;  // -1 = not counted in this build
+  bool monitor = false;                 // measured with the monitor attached
+  uint64_t viewer_frames = 0;           // monitor: new snapshots the viewer took (median run)
+  uint64_t sink_copies = 0;             // monitor: cycles the sink copied (median run)
+  // Monitor rows: the pairs, one per repeat, and the verdict over them.
+  std::vector<PairedRun> paired;
+  RatioSummary rate_ratio;
+  RatioSummary latency_p99_ratio;
+};
+
+std::vector<BenchResult> RunBench(const BenchOptions& options);
+nlohmann::json BenchJson(const std::vector<BenchResult>& results);
+int BenchCommand(const BenchOptions& options);
+
+}  // namespace tofguard::app

@@ -1,0 +1,170 @@
+#include "app/monitor_commands.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "app/robot_options.h"
+#include "core/yaml_reader.h"
+#include "monitor/offscreen_dashboard.h"
+#include "monitor/session.h"
+#include "monitor/window.h"
+
+namespace tofguard::app {
+
+using namespace tofguard::monitor;
+
+cv::Size ParseSize(const std::string& text, const std::string& option) {
+  int w = 0;
+  int h = 0;
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &extra) != 2 || w < 64 || h < 64 || w > 8192 ||
+      h > 8192) {
+    throw ConfigError(option + ": '" + text + "' is not WIDTHxHEIGHT (64..8192)");
+  }
+  return {w, h};
+}
+
+namespace {
+
+// "CAMERA,U,V" with CAMERA a camera's name or index, (u, v) inside its image.
+PixelRef ParsePin(const std::string& text, const engine::RobotConfig& config) {
+  const size_t comma = text.find(',');
+  int u = -1;
+  int v = -1;
+  char extra = 0;
+  if (comma == std::string::npos ||
+      std::sscanf(text.c_str() + comma + 1, "%d,%d%c", &u, &v, &extra) != 2) {
+    throw ConfigError("--pin: '" + text + "' is not CAMERA,U,V (e.g. left,32,20)");
+  }
+  const std::string name = text.substr(0, comma);
+  for (int c = 0; c < engine::kCameraCount; ++c) {
+    if (name != config.cameras[c].name && name != std::to_string(c)) continue;
+    const CameraIntrinsics& in = config.cameras[c].intrinsics;
+    if (u < 0 || v < 0 || u >= in.width || v >= in.height) {
+      throw ConfigError("--pin: pixel " + std::to_string(u) + "," + std::to_string(v) +
+                        " is outside the " + std::to_string(in.width) + "x" +
+                        std::to_string(in.height) + " image of camera " + name);
+    }
+    return PixelRef{c, cv::Point(u, v)};
+  }
+  throw ConfigError("--pin: no camera '" + name + "'");
+}
+
+}  // namespace
+
+int SnapshotCommand(const SnapshotOptions& options) {
+  if (std::filesystem::path(options.out_path).extension() != ".png") {
+    throw ConfigError("--out: '" + options.out_path + "' must name a .png file");
+  }
+  const MonitorOptions display = LoadMonitorOptions(options.monitor_config_path);
+  robot::RunOptions run = options.run;
+  run.realtime = false;
+  Session session(run);
+  std::optional<PixelRef> pin;
+  if (!options.pin.empty()) pin = ParsePin(options.pin, session.config());
+  OffscreenDashboard renderer(options.size, display);
+  // One cycle at a time, so that the rolling plots have every cycle.
+  for (uint64_t k = 0; k < options.cycles; ++k) {
+    session.engine().Run(1);
+    renderer.state().history.Record(session.sink().Latest(), session.config().rate_hz);
+  }
+  const robot::CycleSnapshot& snapshot = session.sink().Latest();
+  renderer.state().view.pinned = pin;
+  const cv::Mat image = renderer.Render(session.Input(snapshot));
+  bool written = false;
+  try {
+    written = cv::imwrite(options.out_path, image, {cv::IMWRITE_PNG_COMPRESSION, 9});
+  } catch (const cv::Exception& e) {
+    throw ConfigError(options.out_path + ": cannot write the PNG: " + e.what());
+  }
+  if (!written) throw ConfigError(options.out_path + ": cannot write the PNG");
+  std::cout << "tofguard snapshot: " << options.out_path << " (" << image.cols << "x" << image.rows
+            << "), cycle " << snapshot.cycle << " of "
+            << (options.run.scene_path.empty() ? "the default scene" : options.run.scene_path)
+            << "\n";
+  return 0;
+}
+
+int MonitorCommand(const MonitorCommandOptions& options) {
+  const MonitorOptions display = LoadMonitorOptions(options.monitor_config_path);
+  robot::RunOptions run = options.run;
+  run.realtime = true;
+  Session session(run);
+  // A quarter of a second per Run(): pausing and closing wait at most that long.
+  const auto chunk = static_cast<uint64_t>(std::ceil(session.config().rate_hz * 0.25));
+  EngineRunner runner(&session.engine(), options.cycles, chunk);
+  WindowOptions window;
+  window.size = options.size;
+  window.frames = options.frames;
+  window.screenshot_path = options.screenshot_path;
+  return RunWindow(&session, &runner, display, window);
+}
+
+namespace {
+
+// What both commands take: the robot, the worker threads, the image size, the display options.
+void AddCommonOptions(CLI::App* command, robot::RunOptions* run, std::string* size,
+                      std::string* monitor_config_path, const char* size_help) {
+  app::AddRobotOptions(command, run);
+  command->add_option("--threads", run->threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 256));
+  command->add_option("--size", *size, size_help)->capture_default_str();
+  command
+      ->add_option("--monitor-config", *monitor_config_path,
+                   "Display options YAML (colour ranges; default: as config/monitor/default.yaml)")
+      ->check(CLI::ExistingFile);
+}
+
+}  // namespace
+
+Commands::Commands(CLI::App* app) {
+  snapshot_cmd_ = app->add_subcommand(
+      "snapshot", "Run the simulated robot, then draw the monitor's panels off-screen into a PNG");
+  AddCommonOptions(snapshot_cmd_, &snapshot_.run, &snapshot_size_, &snapshot_.monitor_config_path,
+                   "Image size WIDTHxHEIGHT");
+  snapshot_cmd_->add_option("--out", snapshot_.out_path, "The PNG to write")->required();
+  snapshot_cmd_->add_option("--cycles", snapshot_.cycles, "Cycles to run before drawing the last")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{1000000}))
+      ->capture_default_str();
+  snapshot_cmd_->add_option(
+      "--pin", snapshot_.pin,
+      "Read out one pixel, CAMERA,U,V (camera name or index), e.g. left,32,20");
+
+  monitor_cmd_ = app->add_subcommand(
+      "monitor", "Open the operator monitor on the simulated robot, running in real time");
+  AddCommonOptions(monitor_cmd_, &monitor_.run, &monitor_size_, &monitor_.monitor_config_path,
+                   "Window size WIDTHxHEIGHT");
+  monitor_cmd_->add_option("--cycles", monitor_.cycles, "Stop the engine after N cycles")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}));
+  monitor_cmd_->add_option("--frames", monitor_.frames, "Close the window after N frames")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}));
+  monitor_cmd_->add_option("--screenshot", monitor_.screenshot_path,
+                           "Write the last frame to this PNG when the window closes");
+}
+
+bool Commands::parsed() const { return snapshot_cmd_->parsed() || monitor_cmd_->parsed(); }
+
+int Commands::Run() {
+  try {
+    if (snapshot_cmd_->parsed()) {
+      snapshot_.size = ParseSize(snapshot_size_, "--size");
+      return SnapshotCommand(snapshot_);
+    }
+    monitor_.size = ParseSize(monitor_size_, "--size");
+    return MonitorCommand(monitor_);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    // No display or no OpenGL: the machine's, not the program's, so no "internal error".
+    std::fprintf(stderr, "tofguard: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace tofguard::app

@@ -1,0 +1,65 @@
+// The monitor's subcommands, added to the tofguard command line by one call:
+//   tofguard snapshot --out FILE.png [robot options] [--cycles N] [--size WxH]
+//   tofguard monitor [robot options] [--cycles N] [--frames N] [--size WxH] [--screenshot FILE]
+// Both run the same engine on the simulated robot in this process and draw the same dashboard,
+// the first off-screen into a PNG, the second in a window.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "robot/simulated_robot.h"
+
+namespace CLI {
+class App;
+}
+
+namespace tofguard::app {
+
+struct SnapshotOptions {
+  robot::RunOptions run;  // config, overrides, scene, threads; always fast (not real-time)
+  uint64_t cycles = 10;   // run this many cycles, then draw the last
+  std::string out_path;
+  cv::Size size{1280, 720};
+  std::string monitor_config_path;  // "" = the defaults of MonitorOptions
+  std::string pin;                  // "CAMERA,U,V": a pixel to read out, CAMERA a name or index
+};
+
+struct MonitorCommandOptions {
+  robot::RunOptions run;  // config, overrides, scene, threads; always real-time
+  uint64_t cycles = 0;    // 0 = until the window closes
+  uint64_t frames = 0;    // 0 = until the window closes
+  cv::Size size{1280, 720};
+  std::string screenshot_path;
+  std::string monitor_config_path;
+};
+
+// Renders the snapshot PNG; returns the exit status. Throws ConfigError for bad input and
+// std::runtime_error when no off-screen OpenGL context can be made.
+int SnapshotCommand(const SnapshotOptions& options);
+// Opens the window; returns the exit status. Throws like SnapshotCommand.
+int MonitorCommand(const MonitorCommandOptions& options);
+
+// Registers `snapshot` and `monitor` on `app`; after parsing, parsed() says whether one was
+// chosen and Run() runs it (exceptions as SnapshotCommand).
+class Commands {
+ public:
+  explicit Commands(CLI::App* app);
+  bool parsed() const;
+  int Run();
+
+ private:
+  CLI::App* snapshot_cmd_ = nullptr;
+  CLI::App* monitor_cmd_ = nullptr;
+  SnapshotOptions snapshot_;
+  MonitorCommandOptions monitor_;
+  std::string snapshot_size_ = "1280x720";
+  std::string monitor_size_ = "1280x720";
+};
+
+// "WIDTHxHEIGHT" with both in [64, 8192]. Throws ConfigError naming `option`.
+cv::Size ParseSize(const std::string& text, const std::string& option);
+
+}  // namespace tofguard::app

@@ -1,0 +1,316 @@
+#include "app/run_command.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "app/recording_run.h"
+#include "app/stop_signal.h"
+#include "core/periodic.h"
+#include "core/yaml_reader.h"
+#include "hw/ground_truth.h"
+#include "hw/sim_camera.h"
+#include "hw/sim_laser.h"
+#include "robot/config_file.h"
+#include "robot/floor_calibration_job.h"
+#include "robot/floor_model_file.h"
+#include "robot/scan_csv_sink.h"
+#include "robot/simulated_robot.h"
+
+namespace tofguard::app {
+
+namespace {
+
+double Ms(double s) { return s * 1e3; }
+double Us(double s) { return s * 1e6; }
+
+nlohmann::json TimingJson(const TimingSummary& t, double scale) {
+  return {{"count", t.count},
+          {"mean", t.mean_s * scale},
+          {"p50", t.p50_s * scale},
+          {"p99", t.p99_s * scale},
+          {"max", t.max_s * scale}};
+}
+
+// One live line on a terminal, refreshed twice a second until stopped.
+class StatusLine {
+ public:
+  StatusLine(const engine::Engine& engine, bool enabled) : engine_(engine) {
+    if (enabled) ticker_.emplace(std::chrono::milliseconds(500), false, [this] { Print(); });
+  }
+  ~StatusLine() { Stop(); }
+  StatusLine(const StatusLine&) = delete;
+  StatusLine& operator=(const StatusLine&) = delete;
+
+  void Stop() {
+    if (!ticker_) return;
+    ticker_.reset();
+    std::fputs("\r\033[K", stderr);
+  }
+
+ private:
+  void Print() {
+    const engine::LiveStatus& live = engine_.live();
+    const uint64_t cycles = live.cycles.load();
+    const auto now = std::chrono::steady_clock::now();
+    const double dt = std::chrono::duration<double>(now - last_).count();
+    const double rate = dt > 0 ? (cycles - last_cycles_) / dt : 0.0;
+    last_cycles_ = cycles;
+    last_ = now;
+    const float nearest = live.nearest_m.load();
+    char nearest_text[32] = "none";
+    if (std::isfinite(nearest))
+      std::snprintf(nearest_text, sizeof(nearest_text), "%.2f m", nearest);
+    std::fprintf(stderr,
+                 "\r\033[Kcycle %llu  %.1f Hz  latency %.1f ms  nearest %s  max speed %.2f m/s  "
+                 "dropped %llu",
+                 static_cast<unsigned long long>(cycles), rate, live.last_latency_ns.load() * 1e-6,
+                 nearest_text, live.max_speed_mps.load(),
+                 static_cast<unsigned long long>(live.dropped.load()));
+    std::fflush(stderr);
+  }
+
+  const engine::Engine& engine_;
+  uint64_t last_cycles_ = 0;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  std::optional<Periodic> ticker_;  // last: ticks only once the members above exist
+};
+
+}  // namespace
+
+nlohmann::json SummaryJson(const RunSummary& s) {
+  nlohmann::json input_faults = nlohmann::json::object();
+  for (int k = 1; k < nodes::kInputFaultCount; ++k) {
+    input_faults[nodes::InputFaultName(static_cast<nodes::InputFault>(k))] =
+        s.stats.input_faults[k];
+  }
+  nlohmann::json nodes = nlohmann::json::array();
+  for (const engine::NodeTiming& n : s.stats.nodes) {
+    nlohmann::json j = TimingJson(n.timing, 1e6);
+    j["name"] = n.name;
+    nodes.push_back(j);
+  }
+  const robot::DetectionScore& d = s.detection;
+  return {
+      {"config", s.config_source},
+      {"preset", s.preset},
+      {"floor_methods", s.floor_methods},
+      {"floor_model", s.floor_model},
+      {"scene", s.scene_name},
+      {"threads", s.threads},
+      {"realtime", s.realtime},
+      {"cycles", s.stats.cycles},
+      {"dropped", s.stats.dropped},
+      {"acquire_failures", s.stats.acquire_failures},
+      {"acquire_timeouts", s.stats.acquire_timeouts},
+      {"step_failures", s.stats.step_failures},
+      {"overlapped_frames", s.stats.overlapped_frames},
+      {"input_faults", input_faults},
+      {"degraded_scans", s.stats.degraded_scans},
+      {"stop_scans", s.stats.stop_scans},
+      {"reaction_time_s", s.stats.reaction_time_s},
+      {"floor_fallbacks", s.stats.floor_fallbacks},
+      {"max_in_flight_seen", s.stats.max_in_flight_seen},
+      {"wall_s", s.stats.wall_s},
+      {"rate_hz", s.stats.rate_hz},
+      {"latency_ms", TimingJson(s.stats.latency, 1e3)},
+      {"max_speed_mps", s.stats.max_speed_mps},
+      {"reaction_speed_mps", s.stats.reaction_speed_mps},
+      {"stop_scan_share",
+       s.stats.cycles > 0 ? static_cast<double>(s.stats.stop_scans) / s.stats.cycles : 0.0},
+      {"engine_latency_ms", TimingJson(s.stats.engine_latency, 1e3)},
+      {"nodes_us", nodes},
+      {"detection",
+       {{"scans", d.scans},
+        {"hazard_beams", d.hazard_beams},
+        {"hit", d.hit},
+        {"missed", d.missed},
+        {"false_obstacle", d.false_obstacle},
+        {"free_beams", d.free_beams},
+        {"mean_error_m", d.mean_error_m()}}},
+  };
+}
+
+void PrintSummary(const RunSummary& s, std::ostream& out) {
+  const engine::RunStats& st = s.stats;
+  out << std::fixed;
+  out << "tofguard run: " << s.scene_name << " (" << s.config_source
+      << (s.preset.empty() ? "" : ", preset " + s.preset) << "), " << s.threads << " thread(s), "
+      << (s.realtime ? "real-time" : "fast") << "\n";
+  out << "  floor test";
+  for (const std::string& m : s.floor_methods) out << " " << m;
+  if (!s.floor_model.empty()) out << "  (floor model: " << s.floor_model << ")";
+  if (s.stats.floor_fallbacks[0] + s.stats.floor_fallbacks[1] > 0) {
+    out << "  RANSAC plane refused, simple distance used: " << s.stats.floor_fallbacks[0] << " / "
+        << s.stats.floor_fallbacks[1] << " frames";
+  }
+  out << "\n";
+  out << std::setprecision(1) << "  cycles " << st.cycles << "  dropped " << st.dropped
+      << "  acquire failures " << st.acquire_failures;
+  if (st.acquire_timeouts > 0) out << " (" << st.acquire_timeouts << " past the deadline)";
+  out << "  step failures " << st.step_failures << "  overlapped frames " << st.overlapped_frames
+      << "  rate " << st.rate_hz << " Hz  (" << std::setprecision(2) << st.wall_s << " s)\n";
+  out << "  inputs refused";
+  bool any_fault = false;
+  for (int k = 1; k < nodes::kInputFaultCount; ++k) {
+    if (st.input_faults[k] == 0) continue;
+    out << " " << nodes::InputFaultName(static_cast<nodes::InputFault>(k)) << " "
+        << st.input_faults[k];
+    any_fault = true;
+  }
+  if (!any_fault) out << " none";
+  out << "  degraded scans " << st.degraded_scans << "  stop scans " << st.stop_scans << "\n";
+  out << std::setprecision(2) << "  latency exposure->scan  p50 " << Ms(st.latency.p50_s)
+      << " ms  p99 " << Ms(st.latency.p99_s) << " ms  max " << Ms(st.latency.max_s) << " ms\n";
+  const double stop_percent = st.cycles > 0 ? 100.0 * st.stop_scans / st.cycles : 0.0;
+  out << "  max safe speed " << std::setprecision(3) << st.max_speed_mps
+      << " m/s (the lowest commanded; " << st.stop_scans << " of " << st.cycles
+      << " scans stopped, " << std::setprecision(1) << stop_percent << " %)\n";
+  out << "  reaction time " << Ms(st.reaction_time_s)
+      << " ms = cycle period + worst recent latency p99: eq. 4.1 " << std::setprecision(3)
+      << st.reaction_speed_mps << " m/s with every source in\n"
+      << std::setprecision(2);
+  out << "  engine latency          p50 " << Ms(st.engine_latency.p50_s) << " ms  p99 "
+      << Ms(st.engine_latency.p99_s) << " ms\n";
+  out << "  node times (us)            count      mean       p50       p99       max\n";
+  for (const engine::NodeTiming& n : st.nodes) {
+    out << "    " << std::left << std::setw(22) << n.name << std::right << std::setw(9)
+        << n.timing.count << std::setprecision(1) << std::setw(10) << Us(n.timing.mean_s)
+        << std::setw(10) << Us(n.timing.p50_s) << std::setw(10) << Us(n.timing.p99_s)
+        << std::setw(10) << Us(n.timing.max_s) << "\n";
+  }
+  const robot::DetectionScore& d = s.detection;
+  out << "  detection vs ground truth over " << d.scans << " scans: hazard beams " << d.hazard_beams
+      << "  hit " << d.hit << "  missed " << d.missed << "  false obstacle " << d.false_obstacle
+      << "  free beams " << d.free_beams << "  mean error " << std::setprecision(3)
+      << d.mean_error_m() << " m\n";
+}
+
+int RunCommand(const robot::RunOptions& options) {
+  // From the start: a signal during the start-up (the floor calibration takes a second) ends the
+  // run before its first cycle, with the summary.
+  StopOnSignal stop;
+  const std::unique_ptr<robot::Replay> replay = OpenRunReplay(options);
+  const engine::RobotConfig config =
+      replay ? replay->config
+             : robot::LoadCommandConfig(options.config_path, options.preset, options.overrides);
+  if (options.print_config) {
+    std::cout << "# effective configuration (" << config.source << ")\n"
+              << robot::RobotConfigYaml(config);
+    return 0;
+  }
+  if (!options.record_dir.empty()) robot::CheckMemoryLimit(config, options.record_backlog);
+  const std::vector<std::string> unsafe = config.engine.DisabledFailSafes();
+  for (const std::string& line : unsafe)
+    std::cerr << "tofguard: warning: fail-safe off: " << line << "\n";
+  std::shared_ptr<const hw::Scene> scene = replay ? nullptr : robot::LoadScene(options.scene_path);
+  robot::SimulatedRobot robot =
+      replay ? robot::SimulatedRobot() : robot::MakeSimulatedRobot(config, scene);
+  const engine::Sensors sensors = replay ? replay->sensors() : robot.sensors();
+  std::unique_ptr<robot::ScanCsvSink> csv;
+  if (!options.scan_csv_path.empty()) {
+    csv = std::make_unique<robot::ScanCsvSink>(options.scan_csv_path, config.laser);
+  }
+  std::ofstream json_out;
+  if (!options.json_path.empty()) {
+    json_out.open(options.json_path);
+    if (!json_out) throw ConfigError(options.json_path + ": cannot open for writing");
+  }
+
+  std::string floor_note = config.floor_calibration.file;
+  const std::optional<engine::FloorModels> floor_models =
+      replay ? replay->floor_models : robot::PrepareFloorModels(config, *scene, &floor_note);
+  engine::Engine engine(config, sensors, engine::RunSettings{options.threads, options.realtime},
+                        floor_models ? &*floor_models : nullptr);
+  robot::ScoreSink score;
+  engine.AddSink(&score);
+  if (csv) engine.AddSink(csv.get());
+  const std::unique_ptr<robot::RecordingWriter> recorder = StartRunRecording(
+      options, config, floor_models ? &*floor_models : nullptr, sensors.truth != nullptr);
+  if (recorder) engine.AddSink(recorder.get());
+  RecordReplayReport record_replay;
+  record_replay.replay = replay.get();
+  record_replay.recorder = recorder.get();
+  {
+    // Declared after the engine, so it lets go of it first.
+    struct Detach {
+      StopOnSignal& stop;
+      ~Detach() { stop.Attach(nullptr); }
+    } detach{stop};
+    stop.Attach(&engine);
+    StatusLine status(engine, options.status_line && isatty(STDERR_FILENO));
+    engine.Run(RunCycles(options, replay.get()));
+    record_replay.stop_signal = stop.signal();
+  }
+  // A scan CSV that failed to write (a full disk) is reported after the summary, which the run
+  // still owes: its cycles ran.
+  std::string csv_error;
+  if (csv) {
+    try {
+      csv->Close();
+    } catch (const ConfigError& e) {
+      csv_error = e.what();
+    }
+  }
+  if (recorder) record_replay.recording = recorder->Close();
+
+  RunSummary summary;
+  summary.config_source = config.source;
+  summary.preset = config.preset;
+  for (int i = 0; i < engine::kCameraCount; ++i) {
+    summary.floor_methods[i] =
+        config.cameras[i].name + ":" + nodes::FloorMethodName(config.processing.floor_method[i]);
+  }
+  summary.floor_model = floor_note;
+  summary.scene_name = replay ? "replay of " + replay->dir : scene->name();
+  summary.threads = engine.threads();
+  summary.realtime = options.realtime;
+  summary.stats = engine.Stats();
+  summary.detection = score.score();
+  PrintSummary(summary, std::cout);
+  PrintRecordReplay(record_replay, std::cout);
+  if (json_out.is_open()) {
+    nlohmann::json json = SummaryJson(summary);
+    json["fail_safes_off"] = unsafe;
+    if (csv) json["scan_csv_error"] = csv_error;
+    AddRecordReplayJson(record_replay, &json);
+    json_out << json.dump(2) << "\n";
+    if (!json_out) throw ConfigError(options.json_path + ": write failed");
+  }
+  if (!csv_error.empty()) std::cout << "  SCAN CSV INCOMPLETE: " << csv_error << "\n";
+  // The run itself completed; a scan CSV or a recording that failed to write is incomplete.
+  if (!csv_error.empty()) return 1;
+  return record_replay.recording && !record_replay.recording->error.empty() ? 1 : 0;
+}
+
+int CalibrateFloorCommand(const CalibrateFloorOptions& options) {
+  if (options.out_path.empty()) throw ConfigError("calibrate-floor: --out FILE is required");
+  const engine::RobotConfig config =
+      robot::LoadCommandConfig(options.config_path, options.preset, options.overrides);
+  std::shared_ptr<const hw::Scene> scene;
+  if (options.scene_path.empty()) {
+    scene = std::make_shared<const hw::Scene>(robot::FreeFloorOf(*robot::LoadScene("")));
+  } else {
+    scene = robot::LoadScene(options.scene_path);
+  }
+  robot::FloorCalibrationReport report;
+  const engine::FloorModels models =
+      robot::CalibrateOnFloor(config, scene, options.frames, &report);
+  robot::SaveFloorModels(models, options.out_path,
+                         "made by tofguard calibrate-floor from " + config.source + " on scene " +
+                             scene->name() + ", " + std::to_string(models[0].frames) + " frames");
+  std::cout << "tofguard calibrate-floor: " << scene->name() << " (" << config.source << ") -> "
+            << options.out_path << "\n"
+            << robot::FormatFloorCalibrationReport(report);
+  return 0;
+}
+
+}  // namespace tofguard::app

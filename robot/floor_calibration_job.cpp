@@ -1,0 +1,132 @@
+#include "robot/floor_calibration_job.h"
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include "core/yaml_reader.h"
+#include "hw/trigger_chain.h"
+#include "nodes/smoothing.h"
+#include "nodes/uncertainty.h"
+
+namespace tofguard::robot {
+
+namespace {
+
+// n frames of one camera through the run's dL and smoothing steps into a model.
+nodes::FloorModel CalibrateCamera(const engine::RobotConfig& config, int i, hw::TofCamera* camera,
+                                  int n, uint64_t first_cycle, const hw::TriggerChain& chain) {
+  const CameraConfig& cam = config.cameras[i];
+  const engine::ProcessingOptions& p = config.processing;
+  if (camera == nullptr) throw ConfigError("calibrate-floor: camera " + cam.name + " missing");
+  try {
+    camera->SetIntegrationTime(cam.integration_s);
+    camera->SetFrameRate(config.rate_hz);
+    camera->SetTriggerMode(config.trigger.mode);
+  } catch (const std::exception& e) {
+    throw ConfigError(config.source + ": cameras[" + std::to_string(i) + "] (" + cam.name +
+                      "): " + e.what());
+  }
+  nodes::FloorCalibrator calibrator(nodes::FloorModelKey::Of(cam));
+  TofFrame frame;
+  cv::Mat_<float> dl;
+  cv::Mat_<float> smoothed;
+  nodes::SmoothingScratch scratch;
+  const double unambiguous_m = UnambiguousRange(cam.modulation_hz);
+  for (int k = 0; k < n; ++k) {
+    const uint64_t cycle = first_cycle + k;
+    if (!camera->Acquire(cycle, chain.Timing(cycle).camera[i], &frame) ||
+        frame.distance_m.rows != cam.intrinsics.height ||
+        frame.distance_m.cols != cam.intrinsics.width) {
+      throw ConfigError("calibrate-floor: camera " + cam.name + " delivered no frame");
+    }
+    nodes::ComputeUncertainty(frame.amplitude, frame.intensity, unambiguous_m, &dl);
+    nodes::SmoothDistance(frame.distance_m, dl, p.uncertainty.threshold_m, p.smoothing, &scratch,
+                          &smoothed);
+    calibrator.Add(smoothed, dl, p.uncertainty.threshold_m);
+    calibrator.AddAmplitude(frame.amplitude);
+  }
+  return calibrator.Finish();
+}
+
+}  // namespace
+
+engine::FloorModels CalibrateFloor(
+    const engine::RobotConfig& config,
+    const std::array<hw::TofCamera*, engine::kCameraCount>& cameras, int frames,
+    FloorCalibrationReport* report, uint64_t first_cycle,
+    const std::array<hw::TofCamera*, engine::kCameraCount>* card_cameras) {
+  const int n = frames > 0 ? frames : config.floor_calibration.frames;
+  const hw::TriggerChain chain(config.trigger, config.rate_hz,
+                               {config.cameras[0].integration_s, config.cameras[1].integration_s});
+  engine::FloorModels models;
+  for (int i = 0; i < engine::kCameraCount; ++i) {
+    const CameraConfig& cam = config.cameras[i];
+    models[i] = CalibrateCamera(config, i, cameras[i], n, first_cycle, chain);
+    nodes::AmplitudeSlopeEstimate amplitude;
+    if (card_cameras != nullptr) {
+      const nodes::FloorModel card =
+          CalibrateCamera(config, i, (*card_cameras)[i], n, first_cycle + n, chain);
+      amplitude = nodes::EstimateAmplitudeSlope(models[i], card);
+      models[i].amplitude_slope_m = amplitude.slope_m;
+    }
+    if (report != nullptr) {
+      FloorCalibrationReport::Camera& r = report->cameras[i];
+      r.name = cam.name;
+      r.frames = n;
+      r.pixels = cam.intrinsics.width * cam.intrinsics.height;
+      r.invalid_pixels = models[i].InvalidPixels();
+      r.card = card_cameras != nullptr;
+      r.amplitude = amplitude;
+      const PixelGeometry geometry = ComputePixelGeometry(cam.intrinsics, cam.mount);
+      r.model_vs_geometry =
+          nodes::MeasureRelativeFloorError(models[i].range_m, geometry.floor_range_m);
+      double sum = 0.0;
+      int count = 0;
+      for (int v = 0; v < models[i].sd_m.rows; ++v) {
+        for (int u = 0; u < models[i].sd_m.cols; ++u) {
+          if (std::isfinite(models[i].sd_m(v, u))) {
+            sum += models[i].sd_m(v, u);
+            ++count;
+          }
+        }
+      }
+      r.mean_sd_m = count > 0 ? sum / count : 0.0;
+    }
+  }
+  return models;
+}
+
+std::string FormatFloorCalibrationReport(const FloorCalibrationReport& report) {
+  std::string out;
+  char line[320];
+  for (const FloorCalibrationReport::Camera& c : report.cameras) {
+    std::snprintf(line, sizeof(line),
+                  "  camera %s: %d frames, %d of %d pixels never valid (%.1f %%), floor reads "
+                  "%+.1f %% vs the mount geometry (mean |dev| %.1f %%, max %.1f %%), mean "
+                  "per-pixel sd %.1f mm\n",
+                  c.name.c_str(), c.frames, c.invalid_pixels, c.pixels,
+                  c.pixels > 0 ? 100.0 * c.invalid_pixels / c.pixels : 0.0,
+                  100.0 * c.model_vs_geometry.mean_signed, 100.0 * c.model_vs_geometry.mean_abs,
+                  100.0 * c.model_vs_geometry.max_abs, 1e3 * c.mean_sd_m);
+    out += line;
+    if (c.card) {
+      if (c.amplitude.slope_m != 0.0f) {
+        std::snprintf(line, sizeof(line),
+                      "  camera %s: under the card (amplitude %.2f of the floor's, %d pixels) "
+                      "the floor reads %+.1f mm per e-fold of amplitude\n",
+                      c.name.c_str(), std::exp(-c.amplitude.log_ratio), c.amplitude.pixels,
+                      1e3 * c.amplitude.slope_m);
+      } else {
+        std::snprintf(line, sizeof(line),
+                      "  camera %s: the card gave too few reliable pixels (%d) for the amplitude "
+                      "slope: no amplitude correction\n",
+                      c.name.c_str(), c.amplitude.pixels);
+      }
+      out += line;
+    }
+  }
+  return out;
+}
+
+}  // namespace tofguard::robot

@@ -1,0 +1,199 @@
+#include "robot/floor_calibration_wizard.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <Eigen/Dense>
+
+#include "core/yaml_reader.h"
+#include "nodes/floor_classifier.h"
+#include "robot/floor_model_file.h"
+
+namespace tofguard::robot {
+
+namespace {
+
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+
+std::array<nodes::FloorCalibrator, engine::kCameraCount> Calibrators(
+    const engine::RobotConfig& config) {
+  return {nodes::FloorCalibrator(nodes::FloorModelKey::Of(config.cameras[0])),
+          nodes::FloorCalibrator(nodes::FloorModelKey::Of(config.cameras[1]))};
+}
+
+// The plane fit and the valid share of `model` for a camera with `geometry` and heading yaw.
+void MeasurePlane(const nodes::FloorModel& model, const PixelGeometry& geometry, double yaw_rad,
+                  CameraCalibrationResult* r) {
+  const double c = std::cos(yaw_rad);
+  const double s = std::sin(yaw_rad);
+  // Least squares z = h + a x' + b y' over the pixels with a model reading.
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atz = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(model.range_m.total());
+  for (int v = 0; v < model.range_m.rows; ++v) {
+    for (int u = 0; u < model.range_m.cols; ++u) {
+      const float range = model.range_m(v, u);
+      if (!std::isfinite(range)) continue;
+      const cv::Vec3f& ray = geometry.ray(v, u);
+      const Eigen::Vector3d p = geometry.origin_m + range * Eigen::Vector3d(ray[0], ray[1], ray[2]);
+      const Eigen::Vector3d q(c * p.x() + s * p.y(), -s * p.x() + c * p.y(), p.z());
+      points.push_back(q);
+      const Eigen::Vector3d row(1.0, q.x(), q.y());
+      ata += row * row.transpose();
+      atz += row * q.z();
+    }
+  }
+  const int pixels = static_cast<int>(model.range_m.total());
+  r->valid_share = pixels > 0 ? static_cast<double>(points.size()) / pixels : 0.0;
+  if (points.size() < 3) {
+    r->residual_rms_m = kInf;
+    return;
+  }
+  const Eigen::Vector3d plane = ata.ldlt().solve(atz);
+  double sum_sq = 0.0;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector3d& q : points) {
+    const double e = q.z() - (plane[0] + plane[1] * q.x() + plane[2] * q.y());
+    sum_sq += e * e;
+    centre += q.head<2>();
+  }
+  centre /= static_cast<double>(points.size());
+  r->residual_rms_m = std::sqrt(sum_sq / points.size());
+  r->pitch_deg = std::atan(plane[1]) * kDeg;
+  r->roll_deg = std::atan(plane[2]) * kDeg;
+  r->height_m = plane[0] + plane[1] * centre.x() + plane[2] * centre.y();
+}
+
+std::string Verdict(const CameraCalibrationResult& r, const FloorVerdictLimits& l) {
+  char text[160];
+  if (r.valid_share < l.min_valid_share) {
+    std::snprintf(text, sizeof(text), "valid pixels %.1f %% < %.1f %%", 100.0 * r.valid_share,
+                  100.0 * l.min_valid_share);
+  } else if (!(r.residual_rms_m <= l.max_residual_rms_m)) {
+    std::snprintf(text, sizeof(text), "residual RMS %.1f mm > %.1f mm", 1e3 * r.residual_rms_m,
+                  1e3 * l.max_residual_rms_m);
+  } else if (std::abs(r.pitch_deg) > l.max_tilt_deg) {
+    std::snprintf(text, sizeof(text), "floor pitch %+.1f deg beyond +/-%.1f deg", r.pitch_deg,
+                  l.max_tilt_deg);
+  } else if (std::abs(r.roll_deg) > l.max_tilt_deg) {
+    std::snprintf(text, sizeof(text), "floor roll %+.1f deg beyond +/-%.1f deg", r.roll_deg,
+                  l.max_tilt_deg);
+  } else if (std::abs(r.height_m) > l.max_height_m) {
+    std::snprintf(text, sizeof(text), "floor height %+.1f cm beyond +/-%.1f cm", 1e2 * r.height_m,
+                  1e2 * l.max_height_m);
+  } else {
+    return "pass";
+  }
+  return text;
+}
+
+}  // namespace
+
+FloorCalibrationWizard::FloorCalibrationWizard(const engine::RobotConfig& config,
+                                               FloorVerdictLimits limits)
+    : config_(config), limits_(limits), calibrators_(Calibrators(config)) {
+  for (int i = 0; i < engine::kCameraCount; ++i) {
+    geometry_[i] = ComputePixelGeometry(config.cameras[i].intrinsics, config.cameras[i].mount);
+  }
+}
+
+void FloorCalibrationWizard::Start(int frames) {
+  frames_ = std::max(1, frames);
+  calibrators_ = Calibrators(config_);
+  results_ = {};
+  last_seq_ = 0;
+  state_ = State::kCollecting;
+}
+
+bool FloorCalibrationWizard::Feed(const CycleSnapshot& s) {
+  if (state_ != State::kCollecting || !s.valid || s.seq == last_seq_) return false;
+  last_seq_ = s.seq;
+  bool used = false;
+  for (int i = 0; i < engine::kCameraCount; ++i) {
+    const CameraResult& r = s.results[i];
+    if (!s.frame_ok[i] || calibrators_[i].frames() >= frames_ ||
+        r.distance_m.size() != geometry_[i].ray.size()) {
+      continue;
+    }
+    calibrators_[i].Add(r.distance_m, r.dl_m, s.options.uncertainty.threshold_m);
+    if (s.frames[i].amplitude.size() == r.distance_m.size()) {
+      calibrators_[i].AddAmplitude(s.frames[i].amplitude);
+    }
+    r.distance_m.copyTo(last_distance_m_[i]);
+    r.dl_m.copyTo(last_dl_m_[i]);
+    last_counts_[i] = r.class_count;
+    used = true;
+  }
+  if (used) last_options_ = s.options;
+  if (std::all_of(calibrators_.begin(), calibrators_.end(),
+                  [&](const nodes::FloorCalibrator& c) { return c.frames() >= frames_; })) {
+    Finish();
+  }
+  return used;
+}
+
+double FloorCalibrationWizard::progress() const {
+  if (state_ == State::kReview) return 1.0;
+  if (state_ == State::kIdle || frames_ == 0) return 0.0;
+  int done = 0;
+  for (const nodes::FloorCalibrator& c : calibrators_) done += std::min(c.frames(), frames_);
+  return static_cast<double>(done) / (frames_ * engine::kCameraCount);
+}
+
+void FloorCalibrationWizard::Finish() {
+  const engine::ProcessingOptions& o = last_options_;
+  for (int i = 0; i < engine::kCameraCount; ++i) {
+    models_[i] = calibrators_[i].Finish();
+    CameraCalibrationResult& r = results_[i];
+    r.frames = models_[i].frames;
+    MeasurePlane(models_[i], geometry_[i], config_.cameras[i].mount.yaw_rad, &r);
+    r.before = last_counts_[i];
+    const engine::CalibratedFloor floor =
+        engine::CalibratedFloor::Of(models_[i], geometry_[i].floor_range_m);
+    const nodes::FloorReference reference = floor.Reference(o.floor, &geometry_[i]);
+    nodes::RansacScratch scratch;
+    cv::Mat_<uint8_t> classes;
+    r.after = nodes::ClassifyFloor(nodes::FloorMethod::kCalibrated, last_distance_m_[i],
+                                   last_dl_m_[i], reference, o.floor, o.ransac, o.slope,
+                                   o.uncertainty, 0, &scratch, &classes)
+                  .class_count;
+    r.verdict = Verdict(r, limits_);
+    r.pass = r.verdict == "pass";
+  }
+  state_ = State::kReview;
+}
+
+bool FloorCalibrationWizard::pass() const {
+  return state_ == State::kReview &&
+         std::all_of(results_.begin(), results_.end(),
+                     [](const CameraCalibrationResult& r) { return r.pass; });
+}
+
+std::string FloorCalibrationWizard::Commit(engine::Engine* engine, const std::string& path) {
+  if (state_ != State::kReview) return "no calibration to commit";
+  for (int i = 0; i < engine::kCameraCount; ++i) {
+    // The amplitude slope is the camera's, not the floor's: the wizard has no card step, so the
+    // new model keeps the one the camera's model in use measured (0 without one).
+    if (!models_[i].log_amplitude.empty()) {
+      models_[i].amplitude_slope_m = engine->floor_amplitude_slope(i);
+    }
+    const std::string problem = engine->SetFloorModel(i, models_[i]);
+    if (!problem.empty()) return "camera " + config_.cameras[i].name + ": " + problem;
+  }
+  if (!path.empty()) {
+    try {
+      SaveFloorModels(models_, path,
+                      "calibrated in the monitor, " + std::to_string(frames_) + " frames");
+    } catch (const ConfigError& e) {
+      return std::string("in use, but not saved: ") + e.what();
+    }
+  }
+  state_ = State::kIdle;
+  return "";
+}
+
+void FloorCalibrationWizard::Discard() { state_ = State::kIdle; }
+
+}  // namespace tofguard::robot

@@ -1,0 +1,153 @@
+#include "robot/latest_snapshot_sink.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace tofguard::robot {
+
+namespace {
+
+void CopyFrame(const TofFrame& from, TofFrame* to) {
+  to->sensor_id = from.sensor_id;
+  to->cycle = from.cycle;
+  to->trigger_ns = from.trigger_ns;
+  to->exposure_start_ns = from.exposure_start_ns;
+  to->exposure_end_ns = from.exposure_end_ns;
+  to->ready_ns = from.ready_ns;
+  to->integration_s = from.integration_s;
+  to->flags = from.flags;
+  from.distance_m.copyTo(to->distance_m);
+  from.amplitude.copyTo(to->amplitude);
+  from.intensity.copyTo(to->intensity);
+}
+
+void CopyResult(const CameraResult& from, CameraResult* to) {
+  to->sensor_id = from.sensor_id;
+  to->cycle = from.cycle;
+  from.distance_m.copyTo(to->distance_m);
+  from.dl_m.copyTo(to->dl_m);
+  from.classes.copyTo(to->classes);
+  to->beam_range_m.assign(from.beam_range_m.begin(), from.beam_range_m.end());
+  to->class_count = from.class_count;
+}
+
+}  // namespace
+
+void CopyCycle(const engine::CycleSlot& slot, CycleSnapshot* out) {
+  out->valid = true;
+  out->cycle = slot.cycle;
+  out->timing = slot.timing;
+  out->options = slot.options;
+  for (int i = 0; i < engine::kCameraCount; ++i) {
+    CopyFrame(slot.frames[i], &out->frames[i]);
+    CopyResult(slot.results[i], &out->results[i]);
+  }
+  out->frame_ok = slot.frame_ok;
+  out->laser.cycle = slot.laser.cycle;
+  out->laser.stamp_ns = slot.laser.stamp_ns;
+  out->laser.angle_min_rad = slot.laser.angle_min_rad;
+  out->laser.angle_increment_rad = slot.laser.angle_increment_rad;
+  out->laser.range_max_m = slot.laser.range_max_m;
+  out->laser.ranges_m.assign(slot.laser.ranges_m.begin(), slot.laser.ranges_m.end());
+  out->laser_ok = slot.laser_ok;
+  out->truth.valid = slot.truth.valid;
+  out->truth.hazard_range_m.assign(slot.truth.hazard_range_m.begin(),
+                                   slot.truth.hazard_range_m.end());
+  const VirtualScan& s = slot.scan;
+  VirtualScan& d = out->scan;
+  d.cycle = s.cycle;
+  d.stamp_ns = s.stamp_ns;
+  d.angle_min_rad = s.angle_min_rad;
+  d.angle_increment_rad = s.angle_increment_rad;
+  d.range_max_m = s.range_max_m;
+  d.laser_range_m.assign(s.laser_range_m.begin(), s.laser_range_m.end());
+  d.tof_range_m.assign(s.tof_range_m.begin(), s.tof_range_m.end());
+  d.tof_sensor.assign(s.tof_sensor.begin(), s.tof_sensor.end());
+  d.range_m.assign(s.range_m.begin(), s.range_m.end());
+  d.source.assign(s.source.begin(), s.source.end());
+  d.degraded.assign(s.degraded.begin(), s.degraded.end());
+  d.degraded_any = s.degraded_any;
+  d.sources_out = s.sources_out;
+  d.reaction_time_s = s.reaction_time_s;
+  d.max_speed_mps = s.max_speed_mps;
+  out->out_wall_ns = slot.out_wall_ns;
+  out->latency_s = slot.latency_s;
+  out->step_ns = slot.step_ns;
+}
+
+void LatestSnapshotSink::RateWindow::Add(int64_t ns) {
+  stamps_ns[count % kWindow] = ns;
+  ++count;
+}
+
+double LatestSnapshotSink::RateWindow::RateHz() const {
+  if (count < 2) return 0.0;
+  const uint64_t n = std::min<uint64_t>(count, kWindow);
+  const int64_t newest = stamps_ns[(count - 1) % kWindow];
+  const int64_t oldest = stamps_ns[(count - n) % kWindow];
+  return newest > oldest ? (n - 1) * 1e9 / static_cast<double>(newest - oldest) : 0.0;
+}
+
+LatestSnapshotSink::LatestSnapshotSink(uint64_t first_seq,
+                                       std::chrono::nanoseconds min_copy_interval)
+    : writing_(&buffers_[0]),
+      reading_(&buffers_[1]),
+      ready_(&buffers_[2]),
+      min_copy_interval_ns_(min_copy_interval.count()),
+      delivered_(first_seq) {}
+
+void LatestSnapshotSink::Consume(const engine::CycleSlot& slot) {
+  const int64_t now = slot.out_wall_ns;
+  for (int i = 0; i <= engine::kCameraCount; ++i) {
+    const bool camera = i < engine::kCameraCount;
+    const bool ok = camera ? slot.frame_ok[i] : slot.laser_ok;
+    SourceHealth& h = health_[i];
+    h.expected_stamp_ns =
+        camera ? slot.timing.camera[i].exposure_start_ns : slot.timing.laser_stamp_ns;
+    h.used = ok;
+    if (ok) {
+      ++h.delivered;
+      h.last_ok_wall_ns = now;
+      h.last_ok_stamp_ns = camera ? slot.frames[i].exposure_start_ns : slot.laser.stamp_ns;
+      h.fault = nodes::InputFault::kOk;
+      source_rates_[i].Add(h.last_ok_stamp_ns);
+    } else {
+      ++h.failed;
+      h.fault = camera ? slot.frame_fault[i] : slot.laser_fault;
+    }
+    h.rate_hz = source_rates_[i].RateHz();
+  }
+  cycle_rate_.Add(now);
+  latency_.Record(static_cast<int64_t>(std::llround(slot.latency_s * 1e9)));
+  ++delivered_;
+
+  const uint64_t copies = copies_.load(std::memory_order_relaxed);
+  // Copied: the first cycle, the last of a Run(), and one per interval; a cycle in between would
+  // most likely be replaced by a newer one before a viewer looked.
+  const bool copy =
+      copies == 0 || slot.last_of_run || now - last_copy_wall_ns_ >= min_copy_interval_ns_;
+  if (!copy) return;
+  copies_.store(copies + 1, std::memory_order_relaxed);
+  last_copy_wall_ns_ = now;
+  CopyCycle(slot, writing_);
+  writing_->seq = delivered_;
+  writing_->sources = health_;
+  writing_->cycle_rate_hz = cycle_rate_.RateHz();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::swap(writing_, ready_);
+    fresh_ = true;
+  }
+}
+
+const CycleSnapshot& LatestSnapshotSink::Latest() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (fresh_) {
+    std::swap(reading_, ready_);
+    fresh_ = false;
+  }
+  return *reading_;
+}
+
+}  // namespace tofguard::robot

@@ -1,0 +1,143 @@
+// The newest finished cycle, handed to a viewer on another thread (the monitor). A triple
+// buffer: the engine's delivery node copies the cycle into a buffer no one reads, then swaps it
+// with the "ready" buffer under a mutex held for two pointer moves; the viewer swaps "ready" with
+// the buffer it reads under the same mutex and then reads at leisure. The engine never waits for
+// the viewer, older cycles are simply overwritten, and once the buffers have their sizes (after
+// the first three copies) nothing is allocated.
+//
+// A viewer draws at most some 60 frames a second, so the deep copy (~125 KB at 64x48) is made
+// only for a cycle that can be seen: the first, one at least min_copy_interval (steady clock,
+// the slot's out_wall_ns) after the last copy, and the last of every Engine::Run() call
+// (CycleSlot::last_of_run), so that a paused engine shows the last cycle it delivered. In
+// real-time runs (10 Hz, cycles 100 ms apart) every cycle is copied; in fast mode (thousands a
+// second) about one per interval. The health counters, rates and latency histogram are updated
+// on every cycle all the same. Edge: a Run() ended by Engine::RequestStop() may mark no cycle as
+// its last, so after a stop the snapshot can be up to min_copy_interval older than the last
+// cycle delivered. (Cycles dropped for overload, real-time only, never reach a sink, and the
+// last of a run is never one of them.)
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+
+#include "core/stats.h"
+#include "engine/engine.h"
+
+namespace tofguard::robot {
+
+// How one sensor has been delivering, as seen by the sink.
+struct SourceHealth {
+  uint64_t delivered = 0;       // cycles in which it delivered usable data
+  uint64_t failed = 0;          // cycles in which it delivered nothing usable
+  int64_t last_ok_wall_ns = 0;  // steady clock (SteadyNowNs) of the last usable delivery, 0 = never
+  // Sensor clock: the sensor's own stamp of its last usable delivery (a camera's exposure start,
+  // the laser's scan stamp; meaningful when delivered > 0) and the stamp this cycle's input was
+  // expected with (the trigger chain's timing), so that expected - last_ok is the data's age.
+  int64_t last_ok_stamp_ns = 0;
+  int64_t expected_stamp_ns = 0;
+  // Usable deliveries per second over the last few, from the sensor's own stamps.
+  double rate_hz = 0.0;
+  bool used = false;  // this cycle's input was used
+  // Why not: the boundary checks' reason, or kOk when the input passed but a step failed.
+  nodes::InputFault fault = nodes::InputFault::kOk;
+};
+
+// Index of the laser in CycleSnapshot::sources; cameras come first, by sensor id.
+inline constexpr int kLaserSource = engine::kCameraCount;
+
+// A deep copy of one finished cycle: what the monitor draws.
+struct CycleSnapshot {
+  bool valid = false;  // false until the first cycle arrived
+  // The sink's delivery counter at this cycle, 1 for the first cycle delivered: grows with every
+  // copy, with gaps for the cycles delivered but not copied (so never assume seq + 1 is next).
+  uint64_t seq = 0;
+  uint64_t cycle = 0;
+  hw::CycleTiming timing;
+  engine::ProcessingOptions options;  // in force for this cycle
+  std::array<TofFrame, engine::kCameraCount> frames;
+  std::array<bool, engine::kCameraCount> frame_ok{};
+  std::array<CameraResult, engine::kCameraCount> results;
+  LaserScan laser;
+  bool laser_ok = false;
+  GroundTruth truth;
+  VirtualScan scan;         // with its degraded flags and sources_out
+  int64_t out_wall_ns = 0;  // steady clock when the scan left the graph
+  double latency_s = 0.0;   // end-to-end, first exposure start to scan out
+  std::array<int64_t, engine::kStepTimeCount>
+      step_ns{};  // per step (Engine::StepNames()), wall time
+  std::array<SourceHealth, engine::kCameraCount + 1>
+      sources;                 // cameras by sensor id, then the laser
+  double cycle_rate_hz = 0.0;  // over the last few cycles, wall clock
+};
+
+// Copies the slot's data into *out (seq, health and rates are the sink's and left alone),
+// reusing out's buffers.
+void CopyCycle(const engine::CycleSlot& slot, CycleSnapshot* out);
+
+inline constexpr std::chrono::nanoseconds kDefaultMinCopyInterval = std::chrono::milliseconds(5);
+
+class LatestSnapshotSink : public engine::ScanSink {
+ public:
+  // seq of the first cycle delivered is first_seq + 1. A cycle is copied for the viewer at most
+  // once per min_copy_interval, besides the first and the last of every Run() (see above).
+  explicit LatestSnapshotSink(uint64_t first_seq = 0,
+                              std::chrono::nanoseconds min_copy_interval = kDefaultMinCopyInterval);
+  LatestSnapshotSink(const LatestSnapshotSink&) = delete;
+  LatestSnapshotSink& operator=(const LatestSnapshotSink&) = delete;
+
+  // Engine side, from its serial delivery node.
+  void Consume(const engine::CycleSlot& slot) override;
+
+  // Viewer side, from one thread: the newest cycle delivered so far (valid = false before the
+  // first). The reference stays valid and unchanged until the next call.
+  const CycleSnapshot& Latest();
+  // End-to-end latency of every cycle seen; thread-safe.
+  TimingSummary latency() const { return latency_.Summary(); }
+  // Cycles copied for the viewer so far (at most the cycles delivered); thread-safe.
+  uint64_t copies() const { return copies_.load(std::memory_order_relaxed); }
+
+ private:
+  // Wall stamps of the last kWindow events, for a rate.
+  struct RateWindow {
+    static constexpr int kWindow = 16;
+    std::array<int64_t, kWindow> stamps_ns{};
+    uint64_t count = 0;
+    void Add(int64_t ns);
+    double RateHz() const;
+  };
+
+  std::array<CycleSnapshot, 3> buffers_;
+  CycleSnapshot* writing_;  // engine side only
+  CycleSnapshot* reading_;  // viewer side only
+  std::mutex mutex_;        // guards ready_ and fresh_
+  CycleSnapshot* ready_;
+  bool fresh_ = false;
+
+  const int64_t min_copy_interval_ns_;
+  std::atomic<uint64_t> copies_{0};  // written on the engine side only
+
+  // Engine side only.
+  uint64_t delivered_ = 0;
+  int64_t last_copy_wall_ns_ = 0;  // out_wall_ns of the last cycle copied (when copies_ > 0)
+  std::array<SourceHealth, engine::kCameraCount + 1> health_;
+  std::array<RateWindow, engine::kCameraCount + 1> source_rates_;
+  RateWindow cycle_rate_;
+  DurationHistogram latency_;
+};
+
+// What a viewer does with each new snapshot it takes: the monitor's per-frame work, for the
+// monitor-attached bench. Called from the viewer's thread only.
+class SnapshotViewer {
+ public:
+  virtual ~SnapshotViewer() = default;
+  virtual void View(const CycleSnapshot& snapshot) = 0;
+};
+using SnapshotViewerFactory =
+    std::function<std::unique_ptr<SnapshotViewer>(const engine::RobotConfig&)>;
+
+}  // namespace tofguard::robot

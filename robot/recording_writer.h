@@ -1,0 +1,117 @@
+// Records a run into a directory (docs/recording-format.md), as a ScanSink.
+//
+// Consume(), on the engine's delivery thread, only copies the cycle's frames, laser scan and
+// ground truth into a ring of `backlog` entries preallocated at construction (no allocation per
+// cycle once the images are sized); a writer thread of its own encodes and writes them. When the
+// ring is full the options choose: block (Consume waits for the writer: the graph slows, nothing
+// is lost) or drop (the cycle is not recorded, and counted). Every frame file is written under a
+// temporary name and renamed, every CSV row is flushed with its cycle, and a cycle ends with its
+// laser.csv row, so a recording cut off by a crash reads up to its last whole cycle. A write
+// error (disk full, ...) stops the recording with one message on stderr and in stats().error;
+// the run and its other sinks go on unaffected.
+#pragma once
+
+#include <array>
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "engine/config.h"
+#include "engine/engine.h"
+#include "hw/recording_format.h"
+
+namespace tofguard::robot {
+
+enum class WhenBacklogFull { kBlock, kDrop };
+
+struct RecordingOptions {
+  int backlog = 16;  // cycles queued between the delivery thread and the writer, 1..4096
+  WhenBacklogFull when_full = WhenBacklogFull::kBlock;
+  hw::recording::Scales scales;
+  bool truth = false;  // write truth.csv: each cycle's ground truth, where it is valid
+
+  // The first problem, or "".
+  std::string Validate() const;
+};
+
+struct RecordingStats {
+  uint64_t cycles_written = 0;    // whole cycles on disk
+  uint64_t dropped = 0;           // not recorded: the backlog was full (when_full = drop)
+  uint64_t lost_after_error = 0;  // not recorded: the recording had stopped on a write error
+  uint64_t clipped_pixels = 0;    // PNG values clamped at 65535 (see the scales)
+  int max_backlog_seen = 0;
+  std::string error;  // the write error that stopped the recording, "" if none
+};
+
+class RecordingWriter : public engine::ScanSink {
+ public:
+  // Creates `dir` (and its parents; one that already holds a recording is refused), writes
+  // recording.yaml, robot.yaml (`config` in the robot file format), floor_models.yaml when
+  // `floor_models` is given and the CSV headers, and starts the writer thread. Throws
+  // ConfigError naming the path.
+  RecordingWriter(const std::string& dir, const engine::RobotConfig& config,
+                  const engine::FloorModels* floor_models, const RecordingOptions& options);
+  ~RecordingWriter() override;
+  RecordingWriter(const RecordingWriter&) = delete;
+  RecordingWriter& operator=(const RecordingWriter&) = delete;
+
+  void Consume(const engine::CycleSlot& slot) override;
+  // Writes what is queued, stops the writer thread and closes the files. Call after the last
+  // Consume; later calls return the same statistics.
+  RecordingStats Close();
+  // The statistics so far; any thread.
+  RecordingStats stats() const;
+  const std::string& dir() const { return dir_; }
+
+  struct FileCloser {
+    void operator()(std::FILE* file) const { std::fclose(file); }
+  };
+  using CsvFile = std::unique_ptr<std::FILE, FileCloser>;
+
+ private:
+  struct Entry {
+    uint64_t cycle = 0;
+    std::array<TofFrame, engine::kCameraCount> frames;
+    std::array<bool, engine::kCameraCount> frame_ok{};
+    LaserScan laser;
+    bool laser_ok = false;
+    GroundTruth truth;
+  };
+  void WriterLoop();
+  std::string WriteCycle(const Entry& entry);
+  std::string WriteRow(std::FILE* file, const std::string& path);
+  std::string WriteFrameFile(const std::string& path);
+
+  std::string dir_;
+  engine::RobotConfig config_;
+  RecordingOptions options_;
+  std::array<std::string, engine::kCameraCount> frames_csv_path_;
+  std::array<CsvFile, engine::kCameraCount> frames_csv_;
+  std::string laser_csv_path_;
+  CsvFile laser_csv_;
+  std::string truth_csv_path_;
+  CsvFile truth_csv_;
+
+  std::vector<Entry> ring_;   // sized once
+  mutable std::mutex mutex_;  // guards head_, size_, closing_, failed_, stats_
+  std::condition_variable not_empty_;
+  std::condition_variable not_full_;
+  size_t head_ = 0;
+  size_t size_ = 0;
+  bool closing_ = false;
+  bool closed_ = false;
+  bool failed_ = false;
+  RecordingStats stats_;
+  std::thread writer_;
+
+  // Writer thread only.
+  std::string line_;
+  std::vector<uint8_t> png_;
+};
+
+}  // namespace tofguard::robot

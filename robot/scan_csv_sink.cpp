@@ -1,0 +1,50 @@
+#include "robot/scan_csv_sink.h"
+
+#include <cerrno>
+#include <cinttypes>
+#include <cmath>
+#include <cstring>
+
+#include "core/yaml_reader.h"
+
+namespace tofguard::robot {
+
+ScanCsvSink::ScanCsvSink(const std::string& path, const LaserConfig& laser) : path_(path) {
+  file_ = std::fopen(path.c_str(), "w");
+  if (file_ == nullptr) {
+    throw ConfigError(path + ": cannot open for writing: " + std::strerror(errno));
+  }
+  std::fputs("cycle,stamp_ns", file_);
+  for (int i = 0; i < laser.beams; ++i) {
+    std::fprintf(file_, ",r_%.1fdeg", laser.BeamAngle(i) * 180.0 / M_PI);
+  }
+  std::fputc('\n', file_);
+}
+
+ScanCsvSink::~ScanCsvSink() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+void ScanCsvSink::Consume(const engine::CycleSlot& slot) {
+  if (file_ == nullptr) return;
+  int ok = std::fprintf(file_, "%" PRIu64 ",%" PRId64, slot.cycle, slot.scan.stamp_ns);
+  for (float r : slot.scan.range_m) {
+    if (std::isnan(r)) {
+      ok = std::fputs(",nan", file_);
+    } else if (std::isinf(r)) {
+      ok = std::fputs(",inf", file_);
+    } else {
+      ok = std::fprintf(file_, ",%.4f", r);
+    }
+  }
+  if (std::fputc('\n', file_) == EOF || ok < 0) failed_ = true;
+}
+
+void ScanCsvSink::Close() {
+  if (file_ == nullptr) return;
+  const bool close_failed = std::fclose(file_) != 0;
+  file_ = nullptr;
+  if (failed_ || close_failed) throw ConfigError(path_ + ": write failed");
+}
+
+}  // namespace tofguard::robot

@@ -1,0 +1,31 @@
+// Writes one CSV row per cycle: cycle, stamp_ns, then the merged range of every beam in metres
+// (REP-117: "inf" = nothing within range, "nan" = no reading). The header names the beams by
+// angle in degrees. Called from the engine's serial delivery node.
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+#include "engine/engine.h"
+
+namespace tofguard::robot {
+
+class ScanCsvSink : public engine::ScanSink {
+ public:
+  // Opens `path` for writing; throws ConfigError naming the file if it cannot.
+  ScanCsvSink(const std::string& path, const LaserConfig& laser);
+  ~ScanCsvSink() override;
+  ScanCsvSink(const ScanCsvSink&) = delete;
+  ScanCsvSink& operator=(const ScanCsvSink&) = delete;
+
+  void Consume(const engine::CycleSlot& slot) override;
+  // Flushes and closes; throws ConfigError if anything failed to write.
+  void Close();
+
+ private:
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  bool failed_ = false;
+};
+
+}  // namespace tofguard::robot

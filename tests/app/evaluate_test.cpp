@@ -1,0 +1,359 @@
+// `tofguard evaluate`: the verdict rules, the thesis's table, a tiny run end to end.
+#include "app/evaluate.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace tofguard::app {
+using namespace tofguard::engine;
+using namespace tofguard::robot;
+namespace {
+
+// A run of `scans` scans with the given beam counts.
+DetectionScore Score(uint64_t scans, uint64_t hazard, uint64_t hit, uint64_t false_obstacle) {
+  DetectionScore s;
+  s.scans = scans;
+  s.hazard_beams = hazard;
+  s.hit = hit;
+  s.missed = hazard - hit;
+  s.false_obstacle = false_obstacle;
+  s.free_beams = scans * 361 - hazard;
+  return s;
+}
+
+TEST(VerdictRulesTest, MostHazardBeamsHitAndFewFalseObstaclesIsDetected) {
+  EXPECT_EQ(JudgeScore(Score(100, 5000, 4600, 100)), Verdict::kDetected);  // 0.92, 1 per scan
+}
+
+TEST(VerdictRulesTest, HalfTheHazardOrMoreIsEnough) {
+  EXPECT_EQ(JudgeScore(Score(100, 5000, 2500, 0)), Verdict::kEnough);
+  // Hit well, but more false obstacles than the 2 % budget of "detected".
+  EXPECT_EQ(JudgeScore(Score(100, 5000, 4800, 1000)), Verdict::kEnough);
+}
+
+TEST(VerdictRulesTest, LessThanHalfTheHazardIsMissed) {
+  EXPECT_EQ(JudgeScore(Score(100, 5000, 2499, 0)), Verdict::kMissed);
+  EXPECT_EQ(JudgeScore(Score(10, 50, 0, 0)), Verdict::kMissed);
+}
+
+TEST(VerdictRulesTest, FalseObstaclesThatOutnumberTheHitsFail) {
+  // 40 false beams per scan (over 10 % of the scan) against 30 hits per scan.
+  EXPECT_EQ(JudgeScore(Score(100, 5000, 3000, 4000)), Verdict::kFails);
+  // As many false beams, but fewer than the hits: the object dominates what the planner sees.
+  EXPECT_EQ(JudgeScore(Score(100, 10000, 9500, 4000)), Verdict::kEnough);
+}
+
+TEST(VerdictRulesTest, AFreeFloorOrRampIsJudgedByItsFalseObstaclesOnly) {
+  EXPECT_EQ(JudgeScore(Score(100, 0, 0, 100)), Verdict::kDrivable);
+  EXPECT_EQ(JudgeScore(Score(100, 0, 0, 2000)), Verdict::kEnough);
+  EXPECT_EQ(JudgeScore(Score(100, 0, 0, 13000)), Verdict::kFails);  // a ramp read as obstacle
+}
+
+// "Every camera that sees it": a camera that sees hazards in most scans must find them itself.
+TEST(VerdictRulesTest, EveryCameraThatSeesAHazardMustFindIt) {
+  const auto camera = [](uint64_t seeing, uint64_t detecting) {
+    DetectionScore d = Score(100, 5 * seeing, 4 * seeing, 0);
+    d.scans_seeing = seeing;
+    d.scans_detecting = detecting;
+    return d;
+  };
+  ComboResult c;
+  c.camera_score = {camera(100, 95), camera(100, 90)};
+  EXPECT_EQ(EveryCameraDetects(c), true);
+  c.camera_score[1] = camera(100, 89);  // the other camera may cover it: this one fails
+  EXPECT_EQ(EveryCameraDetects(c), false);
+  c.camera_score[1] = camera(49, 0);  // sees something in under half of the scans
+  EXPECT_EQ(EveryCameraDetects(c), true);
+  c.camera_score[0] = camera(0, 0);
+  EXPECT_EQ(EveryCameraDetects(c), std::nullopt) << "no camera sees a hazard";
+}
+
+TEST(VerdictRulesTest, NoScansHaveNoVerdict) {
+  EXPECT_EQ(JudgeScore(DetectionScore{}), Verdict::kNone);
+  EXPECT_STREQ(VerdictName(Verdict::kNone), "-");
+}
+
+TEST(ThesisTableTest, HasEverySceneOfSpecSection6) {
+  const std::set<std::string> spec = {"cube",   "tape",          "pencil_case",   "cup",
+                                      "ramp",   "stairs",        "corner",        "tin",
+                                      "bottle", "range_cube_50", "range_cube_80", "range_tape_50"};
+  std::set<std::string> table;
+  for (const ThesisVerdicts& t : ThesisTable()) table.insert(t.scene);
+  EXPECT_EQ(table, spec);
+  for (const std::string& scene : spec) {
+    EXPECT_TRUE(std::filesystem::exists(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/" +
+                                        scene + ".yaml"))
+        << scene;
+  }
+}
+
+TEST(ThesisTableTest, GivesTheThesisWordsPerPresetAndNoneElsewhere) {
+  EXPECT_EQ(ThesisVerdict("cup", "A"), Verdict::kMissed);
+  EXPECT_EQ(ThesisVerdict("cup", "B"), Verdict::kDetected);
+  EXPECT_EQ(ThesisVerdict("ramp", "A"), Verdict::kFails);
+  EXPECT_EQ(ThesisVerdict("range_cube_80", "B"), Verdict::kMissed);
+  EXPECT_EQ(ThesisVerdict("range_cube_80", "A"), Verdict::kNone);
+  EXPECT_EQ(ThesisVerdict("cube", "drive"), Verdict::kNone);
+  EXPECT_EQ(ThesisVerdict("flat_floor", "A"), Verdict::kNone);
+}
+
+TEST(ApproachDriveTest, ReportsTheFirstOfThreeConsecutiveDetections) {
+  const std::vector<double> d = {1.0, 0.96, 0.92, 0.88, 0.84, 0.80, 0.76};
+  EXPECT_EQ(FirstConsecutiveDetection(d, {false, true, true, false, true, true, true}), 0.84);
+  EXPECT_EQ(FirstConsecutiveDetection(d, {true, true, false, true, true, false, true}),
+            std::nullopt);
+}
+
+TEST(ApproachDriveTest, ShiftsEveryObjectAndFindsTheNearestFront) {
+  hw::SceneSpec spec;
+  hw::Box box;
+  box.name = "cube";
+  box.x_m = 0.575;
+  box.size_x_m = box.size_y_m = box.height_m = 0.15;
+  spec.boxes.push_back(box);
+  hw::Tube tube;
+  tube.name = "tape";
+  tube.x_m = 0.70;
+  tube.outer_radius_m = 0.05;
+  spec.tubes.push_back(tube);
+  spec.drops.push_back({1.0, 1.5, -1.0, 1.0, 0.2});
+  const hw::SceneSpec moved = ShiftedScene(spec, 0.25);
+  EXPECT_DOUBLE_EQ(moved.boxes[0].x_m, 0.825);
+  EXPECT_DOUBLE_EQ(moved.tubes[0].x_m, 0.95);
+  EXPECT_DOUBLE_EQ(moved.drops[0].x_min_m, 1.25);
+  const std::optional<NearestObject> nearest = FindNearestObject(moved);
+  ASSERT_TRUE(nearest);
+  EXPECT_EQ(nearest->name, "cube");
+  EXPECT_NEAR(nearest->front_x_m, 0.75, 1e-12);
+}
+
+TEST(ApproachDriveTest, DrivesOntoARampWhenItIsTheNearestThing) {
+  hw::SceneSpec spec;
+  hw::Wedge ramp;
+  ramp.name = "ramp";
+  ramp.x_m = 0.50;
+  ramp.y_m = 0.1;
+  ramp.length_m = 1.0;
+  ramp.width_m = 1.2;
+  ramp.height_m = 0.176;
+  spec.wedges.push_back(ramp);
+  std::optional<NearestObject> nearest = FindNearestObject(spec);
+  ASSERT_TRUE(nearest);
+  EXPECT_EQ(nearest->name, "ramp");
+  EXPECT_NEAR(nearest->front_x_m, 0.50, 1e-12);
+  EXPECT_NEAR(nearest->y_m, 0.1, 1e-12);
+  EXPECT_TRUE(nearest->drivable);
+
+  // Rising towards the robot, its high end is its front; a box ahead of it is nearer.
+  spec.wedges[0].yaw_rad = std::numbers::pi;
+  spec.wedges[0].drivable = false;
+  nearest = FindNearestObject(spec);
+  ASSERT_TRUE(nearest);
+  EXPECT_NEAR(nearest->front_x_m, -0.50, 1e-9);
+  EXPECT_FALSE(nearest->drivable);
+  hw::Box box;
+  box.name = "box";
+  box.x_m = -0.6;
+  box.size_x_m = box.size_y_m = box.height_m = 0.1;
+  spec.boxes.push_back(box);
+  nearest = FindNearestObject(spec);
+  ASSERT_TRUE(nearest);
+  EXPECT_EQ(nearest->name, "box");
+  EXPECT_FALSE(nearest->drivable);
+}
+
+TEST(ApproachDriveTest, SummarizesWhereOnTheDriveTheScanHadFalseBeams) {
+  ApproachResult a;
+  a.drivable = true;
+  ApproachPass p;
+  p.distance_m = {0.60, 0.56, 0.52, 0.48};
+  p.false_beams = {0, 3, 0, 7};
+  a.passes.push_back(p);
+  p.distance_m = {0.58, 0.54, 0.50, 0.46};
+  p.false_beams = {0, 0, 2, 0};
+  a.passes.push_back(p);
+  const FalseBeamSummary f = SummarizeFalseBeams(a);
+  EXPECT_EQ(f.scans, 8u);
+  EXPECT_EQ(f.false_beams, 12u);
+  EXPECT_DOUBLE_EQ(f.per_scan(), 1.5);
+  EXPECT_EQ(f.scans_with_false, 3u);
+  EXPECT_EQ(f.most_in_one_scan, 7);
+  EXPECT_DOUBLE_EQ(f.nearest_m, 0.48);
+  EXPECT_DOUBLE_EQ(f.farthest_m, 0.56);
+
+  const FalseBeamSummary none = SummarizeFalseBeams(ApproachResult{});
+  EXPECT_EQ(none.scans, 0u);
+  EXPECT_DOUBLE_EQ(none.per_scan(), 0.0);
+  EXPECT_TRUE(std::isnan(none.nearest_m));
+}
+
+// The thesis's ramp fails under set A (5.1.1); `slope` takes it for floor from its foot 45 cm
+// ahead onwards (docs/evaluation.md: the drive onto it).
+TEST(EvaluateTest, ADriveOntoTheRampCountsTheFalseBeamsSetAPutsOnIt) {
+  EvaluateOptions options;
+  options.approach_start_m = 0.45;
+  options.approach_end_m = 0.25;
+  options.approach_passes = 1;
+  const std::string ramp = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/ramp.yaml";
+  const ApproachResult a = ApproachTest(ramp, "A", options);
+  EXPECT_TRUE(a.drivable);
+  EXPECT_EQ(a.object, "ramp");
+  ASSERT_EQ(a.passes.size(), 1u);
+  ASSERT_EQ(a.passes[0].false_beams.size(), 6u);  // 0.45, 0.41, ... 0.25
+  EXPECT_FALSE(a.passes[0].first_detected_m);
+  const FalseBeamSummary under_a = SummarizeFalseBeams(a);
+  EXPECT_EQ(under_a.scans_with_false, 6u);
+  EXPECT_GT(under_a.per_scan(), 50.0);
+
+  const FalseBeamSummary under_slope = SummarizeFalseBeams(ApproachTest(ramp, "slope", options));
+  EXPECT_EQ(under_slope.scans, 6u);
+  EXPECT_EQ(under_slope.false_beams, 0u);
+
+  EvaluateReport report;
+  report.approaches.push_back(a);
+  std::ostringstream text;
+  PrintEvaluation(report, options, text);
+  EXPECT_NE(text.str().find("| ramp | ramp | A | "), std::string::npos) << text.str();
+  EXPECT_EQ(text.str().find("first detected"), std::string::npos) << text.str();
+  const nlohmann::json json = EvaluationJson(report, options);
+  EXPECT_EQ(json["approach"]["results"][0]["drivable"], true);
+  EXPECT_EQ(json["approach"]["results"][0]["scans_with_false"], 6);
+}
+
+// The corner's bright walls read 5-12 cm short of themselves (the camera's uncalibrated range);
+// projected at their calibrated range less 4 cm they are where they are. The cup returns less
+// than twice its floor's light and keeps its reading, and with it its hits.
+TEST(EvaluateTest, BrightObstaclePixelsAtTheirCalibratedRangeTakeTheCornersFalseBeams) {
+  EvaluateOptions options;
+  options.cycles = 30;
+  const std::string scenes = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/";
+  const auto run = [&](const std::string& scene, const char* above) {
+    options.overrides = {std::string("projection.range_correction_above=") + above};
+    return EvaluateCombo(scenes + scene + ".yaml", "slope", options);
+  };
+  const ComboResult as_read = run("corner", "0");
+  const ComboResult calibrated = run("corner", "2");
+  EXPECT_GT(as_read.per_scan(as_read.score.false_obstacle), 0.8);
+  EXPECT_LT(calibrated.per_scan(calibrated.score.false_obstacle),
+            as_read.per_scan(as_read.score.false_obstacle) / 4);
+  EXPECT_GE(calibrated.hit_rate(), as_read.hit_rate());
+  EXPECT_EQ(calibrated.score.missed, 0u);
+  const ComboResult cup_as_read = run("cup", "0");
+  const ComboResult cup = run("cup", "2");
+  EXPECT_EQ(cup.score.hit, cup_as_read.score.hit);
+  EXPECT_EQ(cup.score.missed, cup_as_read.score.missed);
+}
+
+TEST(EvaluateTest, ATinyRunPrintsOneTableRowAndWellFormedJson) {
+  EvaluateOptions options;
+  options.scene_dir = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes";
+  options.scenes = {"cube"};
+  options.presets = {"A"};
+  options.cycles = 5;
+  const EvaluateReport report = Evaluate(options);
+  ASSERT_EQ(report.combos.size(), 1u);
+  const ComboResult& c = report.combos[0];
+  EXPECT_EQ(c.scene, "cube");
+  EXPECT_EQ(c.score.scans, 5u);
+  EXPECT_GT(c.score.hazard_beams, 0u);
+  EXPECT_EQ(c.thesis, Verdict::kDetected);
+  EXPECT_NE(c.verdict, Verdict::kNone);
+
+  std::ostringstream text;
+  PrintEvaluation(report, options, text);
+  EXPECT_NE(text.str().find("| scene | preset |"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("| cube | A | "), std::string::npos) << text.str();
+
+  const nlohmann::json json = nlohmann::json::parse(EvaluationJson(report, options).dump());
+  ASSERT_EQ(json["results"].size(), 1u);
+  const nlohmann::json& r = json["results"][0];
+  EXPECT_EQ(r["scene"], "cube");
+  EXPECT_EQ(r["preset"], "A");
+  EXPECT_EQ(r["scans"], 5);
+  EXPECT_EQ(r["thesis"], "detected");
+  EXPECT_EQ(r["verdict"], VerdictName(c.verdict));
+  EXPECT_NEAR(r["hit_rate"].get<double>(), c.hit_rate(), 1e-12);
+  EXPECT_TRUE(json["rules"].contains("detected_hit_rate"));
+
+  // Both cameras see the cube: each is scored on its own beams.
+  for (size_t k = 0; k < c.camera_score.size(); ++k) {
+    EXPECT_EQ(c.camera_score[k].scans, 5u);
+    EXPECT_GT(c.camera_score[k].hazard_beams, 0u) << k;
+    EXPECT_LE(c.camera_score[k].hazard_beams, c.score.hazard_beams);
+    EXPECT_EQ(r["cameras"][k]["hit"], c.camera_score[k].hit);
+  }
+  EXPECT_EQ(r["cameras"][0]["name"], c.camera_name[0]);
+  EXPECT_TRUE(r["every_camera_detects"].is_boolean());
+  EXPECT_NE(text.str().find("every camera |"), std::string::npos) << text.str();
+}
+
+TEST(EvaluateTest, AShortDriveAtTheCubeFindsItInsideTheFloorView) {
+  EvaluateOptions options;
+  options.approach_start_m = 0.60;
+  options.approach_end_m = 0.30;
+  options.approach_passes = 1;
+  const ApproachResult a =
+      ApproachTest(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/cube.yaml", "A", options);
+  EXPECT_EQ(a.object, "styrofoam_cube");
+  EXPECT_NEAR(a.step_m, 0.04, 1e-12);
+  ASSERT_EQ(a.passes.size(), 1u);
+  EXPECT_EQ(a.passes[0].distance_m.size(), 8u);  // 0.60, 0.56, ... 0.32
+  ASSERT_TRUE(a.passes[0].first_detected_m);
+  EXPECT_GE(*a.passes[0].first_detected_m, 0.52);  // thesis: the 15 cm cube at about 50 cm
+  EXPECT_GE(a.passes[0].cycles_after, 3);
+  EXPECT_LE(a.passes[0].lost_after, a.passes[0].cycles_after - 3);
+  EXPECT_LT(a.view_near_m, 0.2);
+  EXPECT_GT(a.view_far_m, 0.7);
+}
+
+// The command line: stdout and stderr, and the exit status.
+std::pair<int, std::string> Tofguard(const std::string& args) {
+  const std::string command = std::string(TOFGUARD_BINARY) + " " + args + " 2>&1";
+  std::string output;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return {-1, output};
+  std::array<char, 4096> buffer;
+  size_t n = 0;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+TEST(EvaluateCliTest, WritesTheTableAndTheJson) {
+  const std::string json_path = (std::filesystem::temp_directory_path() /
+                                 ("tofguard_evaluate_test_" + std::to_string(getpid()) + ".json"))
+                                    .string();
+  const auto [status, output] =
+      Tofguard("evaluate --scene-dir " + std::string(TOFGUARD_SOURCE_DIR) +
+               "/config/scenes --scenes tape --presets B --cycles 3 --json " + json_path);
+  EXPECT_EQ(status, 0) << output;
+  EXPECT_NE(output.find("| tape | B | "), std::string::npos) << output;
+  std::ifstream in(json_path);
+  const nlohmann::json json = nlohmann::json::parse(in);
+  ASSERT_EQ(json["results"].size(), 1u);
+  EXPECT_EQ(json["results"][0]["thesis"], "detected");  // thesis: "good"
+  std::filesystem::remove(json_path);
+}
+
+TEST(EvaluateCliTest, RefusesAnUnknownSceneWithStatus2) {
+  const auto [status, output] = Tofguard("evaluate --scenes no_such_scene --cycles 1");
+  EXPECT_EQ(status, 2);
+  EXPECT_NE(output.find("no_such_scene"), std::string::npos) << output;
+}
+
+}  // namespace
+}  // namespace tofguard::app
