@@ -22,6 +22,9 @@ if(TOFGUARD_SANITIZE)
   add_link_options(-fsanitize=${TOFGUARD_SANITIZE})
 endif()
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
 find_package(TBB REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -55,7 +58,8 @@ file(CONFIGURE OUTPUT "${CMAKE_BINARY_DIR}/generated/robot/embedded_config.h"
 # core/: data types, robot model, stats and strict YAML reading, the vocabulary every layer shares.
 file(GLOB core_sources CONFIGURE_DEPENDS core/*.cpp)
 add_library(tofguard_core STATIC ${core_sources})
-target_include_directories(tofguard_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(tofguard_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tofguard>)
 target_link_libraries(tofguard_core PUBLIC Eigen3::Eigen opencv_core yaml-cpp)
 
 # nodes/: the perception steps. hw/: the sensor interfaces, the simulator and the recording format.
@@ -110,6 +114,26 @@ else()
   target_compile_definitions(tofguard PRIVATE TOFGUARD_MONITOR=0)
 endif()
 
+# The libraries as a package: headers under include/tofguard/<folder>/ (included as
+# "engine/engine.h"), the targets as tofguard::core ... tofguard::robot, found with
+# find_package(tofguard) (examples/embed/).
+set(tofguard_libraries core nodes hw engine robot)
+foreach(layer ${tofguard_libraries})
+  set_target_properties(tofguard_${layer} PROPERTIES EXPORT_NAME ${layer})
+  file(GLOB layer_headers CONFIGURE_DEPENDS ${layer}/*.h)
+  install(FILES ${layer_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tofguard/${layer})
+  install(TARGETS tofguard_${layer} EXPORT tofguardTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endforeach()
+set(tofguard_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/tofguard)
+install(EXPORT tofguardTargets NAMESPACE tofguard:: DESTINATION ${tofguard_cmake_dir})
+configure_package_config_file(cmake/tofguardConfig.cmake.in
+                              ${CMAKE_BINARY_DIR}/tofguardConfig.cmake
+                              INSTALL_DESTINATION ${tofguard_cmake_dir})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/tofguardConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/tofguardConfig.cmake ${CMAKE_BINARY_DIR}/tofguardConfigVersion.cmake
+        DESTINATION ${tofguard_cmake_dir})
+install(TARGETS tofguard RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(TOFGUARD_BUILD_TESTS)
   enable_testing()
