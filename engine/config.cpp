@@ -24,6 +24,12 @@ std::vector<std::string> EngineOptions::DisabledFailSafes() const {
 
 std::string EngineOptions::Validate() const {
   if (std::string problem = input.Validate(); !problem.empty()) return problem;
+  if (max_in_flight < 1 || max_in_flight > 64) {
+    return "engine.max_in_flight must be in [1, 64], got " + std::to_string(max_in_flight);
+  }
+  if (pending_depth < 1 || pending_depth > 64) {
+    return "engine.pending_depth must be in [1, 64], got " + std::to_string(pending_depth);
+  }
   if (!(degraded_speed_factor >= 0.0 && degraded_speed_factor <= 1.0)) {
     return "engine.degraded_speed_factor must be in [0, 1], got " +
            std::to_string(degraded_speed_factor);

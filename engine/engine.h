@@ -27,30 +27,13 @@
 #include "core/stats.h"
 #include "core/types.h"
 #include "engine/config.h"
+#include "engine/cycle_clock.h"
+#include "engine/steps.h"
 #include "hw/deadline_sensors.h"
 #include "hw/sensors.h"
 #include "hw/trigger_chain.h"
 
 namespace tofguard::engine {
-
-// A camera's floor model ready for the classification: the model and its expected floor range
-// per pixel (nodes::CalibratedFloorRange against the mount geometry).
-struct CalibratedFloor {
-  static CalibratedFloor Of(const nodes::FloorModel& model,
-                            const cv::Mat_<float>& geometric_floor_range_m);
-
-  nodes::FloorModel model;
-  cv::Mat_<float> expected_range_m;
-  cv::Mat_<float> extrapolated_range_m;  // nodes::ExtrapolatedFloorRange
-  cv::Mat_<float> noise_sd_m;            // nodes::PooledFloorNoise(model), for floor.noise_sigmas
-  float noise_per_dl = 0.0f;             // nodes::FloorNoisePerDl(model), where noise_sd_m is NaN
-  cv::Mat_<float> floor_amplitude;       // nodes::FloorAmplitude(model), empty without one
-
-  // The reference and noise the classification of a camera with `geometry` uses under
-  // `options` (floor.extrapolate_reference). Points into *this.
-  nodes::FloorReference Reference(const nodes::FloorOptions& options,
-                                  const PixelGeometry* geometry) const;
-};
 
 // The processing steps timed per cycle (CycleSlot::step_ns), in Engine::StepNames() order: per
 // camera acquire, uncertainty, smooth, classify, project, confirm; then the laser's acquire and
@@ -76,10 +59,7 @@ struct CycleSlot {
   // Why a frame was not used (kOk when frame_ok); a step failure leaves kOk with frame_ok false.
   std::array<nodes::InputFault, kCameraCount> frame_fault{};
   std::array<CameraResult, kCameraCount> results;
-  std::array<nodes::SmoothingScratch, kCameraCount> smoothing_scratch;
-  // floor.amplitude_correction_below / _above: each camera's raw reading corrected to its floor's
-  // amplitude, before smoothing into CameraResult::corrected_m.
-  std::array<cv::Mat_<float>, kCameraCount> corrected_raw_m;
+  std::array<PreprocessScratch, kCameraCount> preprocess;
   std::array<nodes::RansacScratch, kCameraCount> ransac_scratch;
   std::array<nodes::RansacFloorFit, kCameraCount> floor_fit;  // kRansac: the plane fit
   LaserScan laser;
@@ -210,15 +190,22 @@ class Engine {
 
  private:
   struct Graph;
-  struct PendingCycle {
-    uint64_t cycle = 0;
-    int64_t due_wall_ns = 0;
-  };
   void ClockThread();
-  void ClockLoop(uint64_t count, std::unique_lock<std::mutex>& lock);
+  void ClockLoop(std::unique_lock<std::mutex>& lock);
   CycleSlot* AcquireSlotLocked();
   void ReleaseSlot(CycleSlot* slot);
   void Post(uint64_t cycle, int64_t due_wall_ns, bool last_of_run, CycleSlot* slot);
+  void BuildGraph();
+  // The node bodies (engine/steps.h does the work), in the order of the diagram.
+  void AcquireCamera(CycleSlot& s, int camera);
+  void UncertaintyNode(CycleSlot& s, int camera);
+  void SmoothNode(CycleSlot& s, int camera);
+  void ClassifyNode(CycleSlot& s, int camera);
+  void ProjectNode(CycleSlot& s, int camera);
+  void ConfirmNode(CycleSlot& s, int camera);
+  void AcquireLaser(CycleSlot& s);
+  void MergeNode(CycleSlot& s);
+  void DeliverNode(CycleSlot& s);
   template <typename Step>
   void Guard(CycleSlot& slot, int camera, Step&& step);
   std::string CheckOptionsLocked(const ProcessingOptions& options) const;
@@ -235,18 +222,16 @@ class Engine {
   mutable std::mutex mutex_;            // guards tokens, counters_ and current_options_
   std::condition_variable slot_freed_;
   std::condition_variable clock_wake_;
-  std::thread clock_;
+  std::thread clock_thread_;
   bool stop_ = false;
   std::atomic<bool> stop_requested_{false};
   uint64_t requested_cycles_ = 0;
-  std::vector<PendingCycle> pending_;  // ring of pending_depth, sized once
   int in_flight_ = 0;
   ProcessingOptions current_options_;
   std::array<std::shared_ptr<const CalibratedFloor>, kCameraCount> current_floor_;
 
-  uint64_t next_cycle_ = 0;
+  CycleClock clock_;  // guarded by mutex_
   uint64_t next_seq_ = 0;
-  int64_t run_start_wall_ns_ = 0;
 
   RunStats counters_;
   DurationHistogram latency_;

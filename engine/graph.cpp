@@ -1,0 +1,299 @@
+#include "engine/graph.h"
+
+#include <exception>
+#include <stdexcept>
+
+#include "engine/steps.h"
+
+namespace tofguard::engine {
+
+namespace {
+
+// What every node body does around its step: TSan's view of the hand-off along the cycle's
+// chain (and on a serial node, from its previous body), and the step's time.
+template <typename Chain, typename Step>
+auto Body(NodeClock* clock, Chain chain, const void* serial_node, Step step) {
+  return [clock, chain, serial_node, step](Tick t) {
+    TsanAcquire(&graph_built);
+    CycleSlot& s = *t.slot;
+    HandOff hand_off(chain(s), serial_node);  // released after the step time is written
+    Timed timed(clock, t.slot);
+    step(s);
+    return t;
+  };
+}
+
+}  // namespace
+
+void Engine::BuildGraph() {
+  Graph& gr = *graph_;
+  gr.g = std::make_unique<flow::graph>();
+  flow::graph& g = *gr.g;
+  gr.trigger = std::make_unique<flow::broadcast_node<Tick>>(g);
+  auto by_seq = [](const Tick& t) { return static_cast<size_t>(t.seq); };
+
+  // The clocks are made in CycleSlot::step_ns order: per camera its six steps, then the laser
+  // and the merge.
+  for (int i = 0; i < kCameraCount; ++i) {
+    const std::string& cam = config_.cameras[i].name;
+    auto chain = [i](const CycleSlot& s) { return CameraChain(s, i); };
+    // The camera is a device: one acquisition at a time.
+    gr.acquire[i] =
+        std::make_unique<StepNode>(g, flow::serial,
+                                   Body(gr.Clock("acquire " + cam), chain, &gr.acquire[i],
+                                        [this, i](CycleSlot& s) { AcquireCamera(s, i); }));
+    // Stateless steps: any number of cycles at once.
+    gr.uncertainty[i] =
+        std::make_unique<StepNode>(g, flow::unlimited,
+                                   Body(gr.Clock("uncertainty " + cam), chain, nullptr,
+                                        [this, i](CycleSlot& s) { UncertaintyNode(s, i); }));
+    gr.smooth[i] = std::make_unique<StepNode>(g, flow::unlimited,
+                                              Body(gr.Clock("smooth " + cam), chain, nullptr,
+                                                   [this, i](CycleSlot& s) { SmoothNode(s, i); }));
+    gr.classify[i] =
+        std::make_unique<StepNode>(g, flow::unlimited,
+                                   Body(gr.Clock("classify " + cam), chain, nullptr,
+                                        [this, i](CycleSlot& s) { ClassifyNode(s, i); }));
+    gr.project[i] =
+        std::make_unique<StepNode>(g, flow::unlimited,
+                                   Body(gr.Clock("project " + cam), chain, nullptr,
+                                        [this, i](CycleSlot& s) { ProjectNode(s, i); }));
+    gr.camera_order[i] = std::make_unique<flow::sequencer_node<Tick>>(g, by_seq);
+    gr.confirmers[i] = nodes::BeamConfirmer(config_.laser.beams);
+    // Stateful: one cycle at a time, in cycle order (the sequencer), so that the temporal
+    // filter's output does not depend on threads or scheduling.
+    gr.confirm[i] =
+        std::make_unique<StepNode>(g, flow::serial,
+                                   Body(gr.Clock("confirm " + cam), chain, &gr.confirm[i],
+                                        [this, i](CycleSlot& s) { ConfirmNode(s, i); }));
+  }
+  gr.acquire_laser = std::make_unique<StepNode>(
+      g, flow::serial,
+      Body(gr.Clock("acquire " + config_.laser.name), LaserChain, &gr.acquire_laser,
+           [this](CycleSlot& s) { AcquireLaser(s); }));
+
+  auto key = [](const Tick& t) { return t.seq; };
+  gr.join = std::make_unique<JoinNode>(g, key, key, key);
+  NodeClock* t_merge = gr.Clock("merge");
+  gr.merge = std::make_unique<flow::function_node<JoinNode::output_type, Tick>>(
+      g, flow::unlimited, [this, t_merge](const JoinNode::output_type& in) {
+        TsanAcquire(&graph_built);
+        Tick t = std::get<0>(in);
+        CycleSlot& s = *t.slot;
+        // The join hands on every chain of the cycle.
+        for (int c = 0; c < kCameraCount; ++c) TsanAcquire(CameraChain(s, c));
+        TsanAcquire(LaserChain(s));
+        HandOff hand_off(MergedChain(s));
+        Timed timed(t_merge, t.slot);  // destroyed first: the step time is written before
+        MergeNode(s);
+        return t;
+      });
+  gr.order = std::make_unique<flow::sequencer_node<Tick>>(g, by_seq);
+
+  NodeClock* t_deliver = gr.Clock("deliver");
+  // Every clock before this one times a per-cycle step (CycleSlot::step_ns).
+  if (t_deliver->index != kStepTimeCount) {
+    throw std::logic_error("engine: " + std::to_string(t_deliver->index) +
+                           " timed steps, kStepTimeCount says " + std::to_string(kStepTimeCount));
+  }
+  gr.deliver = std::make_unique<flow::function_node<Tick, flow::continue_msg>>(
+      g, flow::serial, [this, t_deliver](Tick t) {
+        TsanAcquire(&graph_built);
+        {
+          Timed timed(t_deliver);
+          HandOff hand_off(MergedChain(*t.slot), &graph_->deliver);  // after the sequencer
+          DeliverNode(*t.slot);
+        }
+        ReleaseSlot(t.slot);
+        TsanRelease(graph_.get());  // before wait_for_all() returns
+        return flow::continue_msg();
+      });
+
+  // The diagram.
+  for (int i = 0; i < kCameraCount; ++i) {
+    flow::make_edge(*gr.trigger, *gr.acquire[i]);
+    flow::make_edge(*gr.acquire[i], *gr.uncertainty[i]);
+    flow::make_edge(*gr.uncertainty[i], *gr.smooth[i]);
+    flow::make_edge(*gr.smooth[i], *gr.classify[i]);
+    flow::make_edge(*gr.classify[i], *gr.project[i]);
+    flow::make_edge(*gr.project[i], *gr.camera_order[i]);
+    flow::make_edge(*gr.camera_order[i], *gr.confirm[i]);
+  }
+  flow::make_edge(*gr.trigger, *gr.acquire_laser);
+  flow::make_edge(*gr.confirm[0], flow::input_port<0>(*gr.join));
+  flow::make_edge(*gr.confirm[1], flow::input_port<1>(*gr.join));
+  flow::make_edge(*gr.acquire_laser, flow::input_port<2>(*gr.join));
+  flow::make_edge(*gr.join, *gr.merge);
+  flow::make_edge(*gr.merge, *gr.order);
+  flow::make_edge(*gr.order, *gr.deliver);
+}
+
+void Engine::AcquireCamera(CycleSlot& s, int i) {
+  Graph& gr = *graph_;
+  TofFrame& frame = s.frames[i];
+  bool delivered = false;
+  try {
+    delivered = sensors_.cameras[i]->Acquire(s.cycle, s.timing.camera[i], &frame);
+  } catch (const std::exception& e) {
+    LogOnce(&gr.logged_camera_failure,
+            "camera " + config_.cameras[i].name + " failed: " + e.what());
+  }
+  // Boundary checks (docs/safety.md): a refused frame is a missing one.
+  const CameraIntrinsics& in = config_.cameras[i].intrinsics;
+  const hw::ExposureTiming& timing = s.timing.camera[i];
+  const nodes::ExpectedInput expected{
+      s.cycle,          in.width, in.height, timing.exposure_start_ns, timing.exposure_end_ns,
+      chain_.period_s()};
+  const nodes::InputFault fault =
+      CheckCameraInput(delivered, frame, expected, config_.engine.input, &gr.camera_history[i]);
+  if (fault == nodes::InputFault::kMissing || fault == nodes::InputFault::kWrongSize) {
+    gr.acquire_failures.fetch_add(1, std::memory_order_relaxed);
+  }
+  if (delivered && (frame.flags & kFrameExposureOverlap)) {
+    gr.overlapped_frames.fetch_add(1, std::memory_order_relaxed);
+  }
+  gr.CountFault(fault, "camera ", config_.cameras[i].name);
+  s.frame_fault[i] = fault;
+  s.frame_ok[i] = fault == nodes::InputFault::kOk;
+}
+
+void Engine::UncertaintyNode(CycleSlot& s, int i) {
+  if (!s.frame_ok[i]) return;
+  Guard(s, i, [&] {
+    Reliability(s.frames[i], graph_->cameras[i].unambiguous_m, s.options, &s.results[i]);
+  });
+}
+
+void Engine::SmoothNode(CycleSlot& s, int i) {
+  if (!s.frame_ok[i]) return;
+  Guard(s, i,
+        [&] { Smooth(s.frames[i], s.options, s.floor[i].get(), &s.preprocess[i], &s.results[i]); });
+}
+
+void Engine::ClassifyNode(CycleSlot& s, int i) {
+  CameraResult& r = s.results[i];
+  r.cycle = s.cycle;
+  if (s.frame_ok[i]) {
+    Guard(s, i, [&] {
+      // The sampler's stream: the same cycle and camera draw the same samples on any thread,
+      // so runs stay deterministic.
+      const uint64_t stream = s.cycle * 16 + static_cast<uint64_t>(i);
+      const nodes::FloorOutcome outcome =
+          Classify(s.options, s.options.floor_method[i], s.floor[i].get(),
+                   graph_->cameras[i].geometry, stream, &s.ransac_scratch[i], &r);
+      s.floor_fit[i] = outcome.fit;
+      if (outcome.fell_back) graph_->floor_fallbacks[i].fetch_add(1, std::memory_order_relaxed);
+    });
+  }
+  if (!s.frame_ok[i]) ClearClasses(&r);
+}
+
+void Engine::ProjectNode(CycleSlot& s, int i) {
+  CameraResult& r = s.results[i];
+  r.range_corrected = false;
+  if (s.frame_ok[i]) {
+    Guard(s, i, [&] {
+      Project(s.frames[i], s.options, s.floor[i].get(), graph_->cameras[i].geometry, graph_->beams,
+              &r);
+    });
+  }
+  r.source_failed = !s.frame_ok[i];
+  if (!s.frame_ok[i]) BlockSector(graph_->cameras[i].blocked_m, &r);
+}
+
+void Engine::ConfirmNode(CycleSlot& s, int i) {
+  CameraResult& r = s.results[i];
+  try {
+    graph_->confirmers[i].Process(
+        s.options.temporal, r.source_failed, &r.beam_range_m,
+        s.options.temporal.UsesPixelSupport() ? &r.supported_beam_range_m : nullptr);
+  } catch (const std::exception& e) {
+    // Unfiltered beams are the thesis's memoryless output: safe to pass on.
+    graph_->step_failures.fetch_add(1, std::memory_order_relaxed);
+    LogOnce(&graph_->logged_step_failure, std::string("confirm failed: ") + e.what());
+  }
+}
+
+void Engine::AcquireLaser(CycleSlot& s) {
+  Graph& gr = *graph_;
+  bool delivered = false;
+  try {
+    delivered = sensors_.laser->Acquire(s.cycle, s.timing.laser_stamp_ns, &s.laser);
+    if (sensors_.truth != nullptr) sensors_.truth->Fill(s.cycle, &s.truth);
+  } catch (const std::exception& e) {
+    LogOnce(&gr.logged_laser_failure, std::string("laser failed: ") + e.what());
+  }
+  const nodes::ExpectedInput expected{
+      s.cycle,          config_.laser.beams, 1, s.timing.laser_stamp_ns, s.timing.laser_stamp_ns,
+      chain_.period_s()};
+  const nodes::InputFault fault =
+      CheckLaserInput(delivered, s.laser, expected, config_.engine.input, &gr.laser_history);
+  if (fault == nodes::InputFault::kMissing || fault == nodes::InputFault::kWrongSize) {
+    gr.acquire_failures.fetch_add(1, std::memory_order_relaxed);
+  }
+  gr.CountFault(fault, "", config_.laser.name);
+  s.laser_fault = fault;
+  s.laser_ok = fault == nodes::InputFault::kOk;
+  // NaN beams are reported blocked by the merge, never free.
+  if (!s.laser_ok) BlankLaserScan(config_.laser, s.cycle, s.timing.laser_stamp_ns, &s.laser);
+}
+
+void Engine::MergeNode(CycleSlot& s) {
+  std::array<const CameraResult*, kCameraCount> cameras;
+  for (int c = 0; c < kCameraCount; ++c) cameras[c] = &s.results[c];
+  if (const std::string failure = MergeCycle(s.laser, cameras, s.options.merge, &s.scan);
+      !failure.empty()) {
+    graph_->step_failures.fetch_add(1, std::memory_order_relaxed);
+    LogOnce(&graph_->logged_step_failure, "merge failed: " + failure);
+  }
+}
+
+void Engine::DeliverNode(CycleSlot& s) {
+  Graph& gr = *graph_;
+  s.out_wall_ns = SteadyNowNs();
+  int64_t first_exposure = s.timing.camera[0].exposure_start_ns;
+  for (const hw::ExposureTiming& camera : s.timing.camera) {
+    first_exposure = std::min(first_exposure, camera.exposure_start_ns);
+  }
+  const int64_t sensor_ns = s.timing.complete_ns() - first_exposure;
+  const int64_t latency_ns = (s.out_wall_ns - s.due_wall_ns) + sensor_ns;
+  s.latency_s = latency_ns * 1e-9;
+  // The speed governor: how fast the robot may go given the worst recent reaction time, and
+  // whether every source is in.
+  const int64_t p99_ns = gr.recent_latency->Record(latency_ns);
+  if (p99_ns > gr.worst_reaction_p99_ns.load(std::memory_order_relaxed)) {
+    gr.worst_reaction_p99_ns.store(p99_ns, std::memory_order_relaxed);
+  }
+  Govern(s.frame_ok, s.laser_ok, chain_.period_s(), p99_ns, s.options.speed,
+         config_.engine.degraded_speed_factor, &s.scan);
+  if (s.scan.degraded_any) gr.degraded_scans.fetch_add(1, std::memory_order_relaxed);
+  if (s.scan.max_speed_mps == 0.0) gr.stop_scans.fetch_add(1, std::memory_order_relaxed);
+  if (s.scan.max_speed_mps < gr.lowest_speed_mps.load(std::memory_order_relaxed)) {
+    gr.lowest_speed_mps.store(s.scan.max_speed_mps, std::memory_order_relaxed);
+  }
+  latency_.Record(latency_ns);
+  engine_latency_.Record(s.out_wall_ns - s.post_wall_ns);
+  for (ScanSink* sink : sinks_) sink->Consume(s);
+  float nearest = kInf;
+  for (float r : s.scan.range_m) nearest = std::min(nearest, r);
+  live_.nearest_m.store(nearest, std::memory_order_relaxed);
+  live_.last_latency_ns.store(latency_ns, std::memory_order_relaxed);
+  live_.max_speed_mps.store(static_cast<float>(s.scan.max_speed_mps), std::memory_order_relaxed);
+  live_.cycles.fetch_add(1, std::memory_order_relaxed);
+}
+
+template <typename Step>
+void Engine::Guard(CycleSlot& slot, int camera, Step&& step) {
+  // No exception escapes a node body: a failed step makes the frame unusable, and an unusable
+  // frame blocks the camera's sector downstream.
+  try {
+    step();
+  } catch (const std::exception& e) {
+    slot.frame_ok[camera] = false;
+    graph_->step_failures.fetch_add(1, std::memory_order_relaxed);
+    LogOnce(&graph_->logged_step_failure,
+            "processing " + config_.cameras[camera].name + " failed: " + e.what());
+  }
+}
+
+}  // namespace tofguard::engine

@@ -1,0 +1,173 @@
+// Inside the engine: the graph's nodes and shared state (Engine::Graph), and what every node body
+// does around its step (timing, ThreadSanitizer's view of the hand-offs). Included by
+// engine/engine.cpp (construction, the clock) and engine/graph.cpp (the nodes and the edges);
+// not part of the engine's interface.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <oneapi/tbb/flow_graph.h>
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/info.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include "engine/engine.h"
+#include "engine/tsan_annotations.h"
+#include "nodes/input_check.h"
+#include "nodes/temporal_confirm.h"
+
+namespace tofguard::engine {
+
+namespace flow = tbb::flow;
+
+// The message every edge carries: the cycle's place in the run and its preallocated slot.
+struct Tick {
+  uint64_t seq = 0;
+  CycleSlot* slot = nullptr;
+};
+
+using JoinNode = flow::join_node<std::tuple<Tick, Tick, Tick>, flow::key_matching<uint64_t>>;
+using StepNode = flow::function_node<Tick, Tick>;
+
+struct NodeClock {
+  std::string name;
+  int index = 0;  // in Graph::clocks, and in CycleSlot::step_ns for the first kStepTimeCount
+  DurationHistogram histogram;
+};
+
+// Times one node body, into the node's histogram and, given a slot, into the cycle's step_ns.
+class Timed {
+ public:
+  explicit Timed(NodeClock* clock, CycleSlot* slot = nullptr)
+      : clock_(clock), slot_(slot), start_ns_(SteadyNowNs()) {}
+  ~Timed() {
+    const int64_t ns = SteadyNowNs() - start_ns_;
+    clock_->histogram.Record(ns);
+    if (slot_ != nullptr) slot_->step_ns[clock_->index] = ns;
+  }
+  Timed(const Timed&) = delete;
+  Timed& operator=(const Timed&) = delete;
+
+ private:
+  NodeClock* clock_;
+  CycleSlot* slot_;
+  int64_t start_ns_;
+};
+
+// Logs a failure kind once per run, however often it repeats; the counters keep the number.
+inline void LogOnce(std::atomic<bool>* logged, const std::string& message) {
+  if (!logged->exchange(true)) std::fprintf(stderr, "tofguard: %s\n", message.c_str());
+}
+
+// ThreadSanitizer's view of the hand-offs oneTBB orders inside libtbb (engine/tsan_annotations.h).
+// Up to the join a cycle runs as three parallel chains, camera 0's, camera 1's and the laser's;
+// from the merge on as one. Each chain's sync address is the part of the slot it fills.
+inline const void* CameraChain(const CycleSlot& s, int camera) { return &s.results[camera]; }
+inline const void* LaserChain(const CycleSlot& s) { return &s.laser; }
+inline const void* MergedChain(const CycleSlot& s) { return &s.scan; }
+// Released at the end of every engine's construction and acquired first thing in every node
+// body, before it reads its captures: a body runs only after its graph was built, but a worker
+// thread that an earlier engine started learns of the new graph inside libtbb. Only its address
+// is used, fixed at link time, so that taking it reads nothing the constructor wrote.
+inline char graph_built;
+
+// One node body's place in its chain: it happens after what the chain's previous node did and
+// before what its next node does, as oneTBB orders a message's put before the successor's body.
+// A serial node's bodies also follow each other (on `serial_node`), as oneTBB runs them; an
+// unlimited node's bodies for different cycles stay unordered, as they really are.
+class HandOff {
+ public:
+  explicit HandOff(const void* chain, const void* serial_node = nullptr)
+      : chain_(chain), serial_node_(serial_node) {
+    TsanAcquire(chain_);
+    if (serial_node_ != nullptr) TsanAcquire(serial_node_);
+  }
+  ~HandOff() {
+    if (serial_node_ != nullptr) TsanRelease(serial_node_);
+    TsanRelease(chain_);
+  }
+  HandOff(const HandOff&) = delete;
+  HandOff& operator=(const HandOff&) = delete;
+
+ private:
+  const void* chain_;
+  const void* serial_node_;
+};
+
+inline int ResolveThreads(int threads) {
+  return threads > 0 ? threads : std::max(1, tbb::info::default_concurrency());
+}
+
+struct Engine::Graph {
+  explicit Graph(int slots)
+      : control(tbb::global_control::max_allowed_parallelism, slots), arena(slots) {}
+
+  tbb::global_control control;
+  tbb::task_arena arena;
+  std::unique_ptr<flow::graph> g;
+
+  std::unique_ptr<flow::broadcast_node<Tick>> trigger;
+  std::array<std::unique_ptr<StepNode>, kCameraCount> acquire, uncertainty, smooth, classify,
+      project;
+  // Per camera, the projected beams in cycle order into the temporal filter, which keeps state.
+  std::array<std::unique_ptr<flow::sequencer_node<Tick>>, kCameraCount> camera_order;
+  std::array<std::unique_ptr<StepNode>, kCameraCount> confirm;
+  std::array<nodes::BeamConfirmer, kCameraCount> confirmers;  // each touched by its serial node
+  std::unique_ptr<StepNode> acquire_laser;
+  std::unique_ptr<JoinNode> join;
+  std::unique_ptr<flow::function_node<JoinNode::output_type, Tick>> merge;
+  std::unique_ptr<flow::sequencer_node<Tick>> order;
+  std::unique_ptr<flow::function_node<Tick, flow::continue_msg>> deliver;
+
+  std::vector<std::unique_ptr<NodeClock>> clocks;
+  NodeClock* Clock(const std::string& name) {
+    clocks.push_back(std::make_unique<NodeClock>());
+    clocks.back()->name = name;
+    clocks.back()->index = static_cast<int>(clocks.size()) - 1;
+    return clocks.back().get();
+  }
+
+  std::array<CameraSetup, kCameraCount> cameras;
+  nodes::BeamGeometry beams;
+
+  std::atomic<uint64_t> acquire_failures{0};
+  std::atomic<uint64_t> step_failures{0};
+  std::atomic<bool> logged_step_failure{false};
+  std::atomic<uint64_t> overlapped_frames{0};
+  std::array<std::atomic<uint64_t>, kCameraCount> floor_fallbacks{};
+  std::atomic<bool> logged_camera_failure{false};
+  std::atomic<bool> logged_laser_failure{false};
+
+  // Fail-safe. Histories: each touched only by its source's serial acquire node.
+  std::array<nodes::InputHistory, kCameraCount> camera_history;
+  nodes::InputHistory laser_history;
+  std::array<std::atomic<uint64_t>, nodes::kInputFaultCount> input_faults{};
+  std::array<std::atomic<bool>, nodes::kInputFaultCount> logged_fault{};
+  std::atomic<uint64_t> degraded_scans{0};
+  std::atomic<uint64_t> stop_scans{0};
+  std::unique_ptr<RecentP99> recent_latency;  // the deliver node's window
+  std::atomic<int64_t> worst_reaction_p99_ns{0};
+  std::atomic<double> lowest_speed_mps{std::numeric_limits<double>::infinity()};
+
+  // Counts an input that is not used and logs its kind once per run (the message is built only
+  // then: steady state allocates nothing).
+  void CountFault(nodes::InputFault fault, const char* kind, const std::string& name) {
+    if (fault == nodes::InputFault::kOk) return;
+    const int k = static_cast<int>(fault);
+    input_faults[k].fetch_add(1, std::memory_order_relaxed);
+    if (fault == nodes::InputFault::kRecovering || logged_fault[k].load()) return;
+    LogOnce(&logged_fault[k], std::string(kind) + name + ": input refused (" +
+                                  nodes::InputFaultName(fault) +
+                                  "), its view reported blocked; counted in the run summary");
+  }
+};
+
+}  // namespace tofguard::engine
