@@ -10,6 +10,7 @@
 #include "app/evaluate.h"
 #include "app/robot_options.h"
 #include "app/run_command.h"
+#include "app/size_option.h"
 #include "app/soak.h"
 #include "core/yaml_reader.h"
 #include "robot/simulated_robot.h"
@@ -25,16 +26,7 @@ constexpr int kUsageError = 2;
 
 std::vector<std::pair<int, int>> ParseSizes(const std::vector<std::string>& sizes) {
   std::vector<std::pair<int, int>> out;
-  for (const std::string& s : sizes) {
-    int w = 0;
-    int h = 0;
-    char extra = 0;
-    if (std::sscanf(s.c_str(), "%dx%d%c", &w, &h, &extra) != 2 || w < 2 || h < 2 || w > 4096 ||
-        h > 4096) {
-      throw tofguard::ConfigError("--sizes: '" + s + "' is not WIDTHxHEIGHT (2..4096)");
-    }
-    out.emplace_back(w, h);
-  }
+  for (const std::string& s : sizes) out.push_back(ParseSize(s, "--sizes", 2, 4096));
   return out;
 }
 

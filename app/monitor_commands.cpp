@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "app/robot_options.h"
+#include "app/size_option.h"
 #include "core/yaml_reader.h"
 #include "monitor/offscreen_dashboard.h"
 #include "monitor/session.h"
@@ -19,14 +20,8 @@ namespace tofguard::app {
 
 using namespace tofguard::monitor;
 
-cv::Size ParseSize(const std::string& text, const std::string& option) {
-  int w = 0;
-  int h = 0;
-  char extra = 0;
-  if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &extra) != 2 || w < 64 || h < 64 || w > 8192 ||
-      h > 8192) {
-    throw ConfigError(option + ": '" + text + "' is not WIDTHxHEIGHT (64..8192)");
-  }
+cv::Size ParseWindowSize(const std::string& text, const std::string& option) {
+  const auto [w, h] = ParseSize(text, option, 64, 8192);
   return {w, h};
 }
 
@@ -153,10 +148,10 @@ bool Commands::parsed() const { return snapshot_cmd_->parsed() || monitor_cmd_->
 int Commands::Run() {
   try {
     if (snapshot_cmd_->parsed()) {
-      snapshot_.size = ParseSize(snapshot_size_, "--size");
+      snapshot_.size = ParseWindowSize(snapshot_size_, "--size");
       return SnapshotCommand(snapshot_);
     }
-    monitor_.size = ParseSize(monitor_size_, "--size");
+    monitor_.size = ParseWindowSize(monitor_size_, "--size");
     return MonitorCommand(monitor_);
   } catch (const ConfigError&) {
     throw;

@@ -59,7 +59,8 @@ class Commands {
   std::string monitor_size_ = "1280x720";
 };
 
-// "WIDTHxHEIGHT" with both in [64, 8192]. Throws ConfigError naming `option`.
-cv::Size ParseSize(const std::string& text, const std::string& option);
+// A window or snapshot size, "WIDTHxHEIGHT" with both in [64, 8192] (app/size_option.h).
+// Throws ConfigError naming `option`.
+cv::Size ParseWindowSize(const std::string& text, const std::string& option);
 
 }  // namespace tofguard::app
