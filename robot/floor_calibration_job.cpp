@@ -5,15 +5,14 @@
 #include <optional>
 
 #include "core/yaml_reader.h"
+#include "engine/steps.h"
 #include "hw/trigger_chain.h"
-#include "nodes/smoothing.h"
-#include "nodes/uncertainty.h"
 
 namespace tofguard::robot {
 
 namespace {
 
-// n frames of one camera through the run's dL and smoothing steps into a model.
+// n frames of one camera through the engine's preprocessing into a model.
 nodes::FloorModel CalibrateCamera(const engine::RobotConfig& config, int i, hw::TofCamera* camera,
                                   int n, uint64_t first_cycle, const hw::TriggerChain& chain) {
   const CameraConfig& cam = config.cameras[i];
@@ -29,9 +28,8 @@ nodes::FloorModel CalibrateCamera(const engine::RobotConfig& config, int i, hw::
   }
   nodes::FloorCalibrator calibrator(nodes::FloorModelKey::Of(cam));
   TofFrame frame;
-  cv::Mat_<float> dl;
-  cv::Mat_<float> smoothed;
-  nodes::SmoothingScratch scratch;
+  CameraResult result;
+  engine::PreprocessScratch scratch;
   const double unambiguous_m = UnambiguousRange(cam.modulation_hz);
   for (int k = 0; k < n; ++k) {
     const uint64_t cycle = first_cycle + k;
@@ -40,10 +38,9 @@ nodes::FloorModel CalibrateCamera(const engine::RobotConfig& config, int i, hw::
         frame.distance_m.cols != cam.intrinsics.width) {
       throw ConfigError("calibrate-floor: camera " + cam.name + " delivered no frame");
     }
-    nodes::ComputeUncertainty(frame.amplitude, frame.intensity, unambiguous_m, &dl);
-    nodes::SmoothDistance(frame.distance_m, dl, p.uncertainty.threshold_m, p.smoothing, &scratch,
-                          &smoothed);
-    calibrator.Add(smoothed, dl, p.uncertainty.threshold_m);
+    // The engine's own preprocessing (no floor model yet: no amplitude correction).
+    engine::Preprocess(frame, unambiguous_m, p, nullptr, &scratch, &result);
+    calibrator.Add(result.distance_m, result.dl_m, p.uncertainty.threshold_m);
     calibrator.AddAmplitude(frame.amplitude);
   }
   return calibrator.Finish();

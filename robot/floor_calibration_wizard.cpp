@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include <Eigen/Dense>
 
 #include "core/yaml_reader.h"
 #include "nodes/floor_classifier.h"
+#include "nodes/plane_fit.h"
 #include "robot/floor_model_file.h"
 
 namespace tofguard::robot {
@@ -22,48 +24,52 @@ std::array<nodes::FloorCalibrator, engine::kCameraCount> Calibrators(
           nodes::FloorCalibrator(nodes::FloorModelKey::Of(config.cameras[1]))};
 }
 
-// The plane fit and the valid share of `model` for a camera with `geometry` and heading yaw.
+// The plane fit (nodes/plane_fit.h, every valid pixel) and the valid share of `model` for a
+// camera with `geometry` and heading yaw: pitch and roll in the camera's heading, the height at
+// the points' centre and the RMS distance of the points from the plane.
 void MeasurePlane(const nodes::FloorModel& model, const PixelGeometry& geometry, double yaw_rad,
                   CameraCalibrationResult* r) {
   const double c = std::cos(yaw_rad);
   const double s = std::sin(yaw_rad);
-  // Least squares z = h + a x' + b y' over the pixels with a model reading.
-  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d atz = Eigen::Vector3d::Zero();
-  std::vector<Eigen::Vector3d> points;
-  points.reserve(model.range_m.total());
+  std::vector<float> x, y, z;
   for (int v = 0; v < model.range_m.rows; ++v) {
     for (int u = 0; u < model.range_m.cols; ++u) {
       const float range = model.range_m(v, u);
       if (!std::isfinite(range)) continue;
       const cv::Vec3f& ray = geometry.ray(v, u);
       const Eigen::Vector3d p = geometry.origin_m + range * Eigen::Vector3d(ray[0], ray[1], ray[2]);
-      const Eigen::Vector3d q(c * p.x() + s * p.y(), -s * p.x() + c * p.y(), p.z());
-      points.push_back(q);
-      const Eigen::Vector3d row(1.0, q.x(), q.y());
-      ata += row * row.transpose();
-      atz += row * q.z();
+      x.push_back(static_cast<float>(c * p.x() + s * p.y()));
+      y.push_back(static_cast<float>(-s * p.x() + c * p.y()));
+      z.push_back(static_cast<float>(p.z()));
     }
   }
+  const int n = static_cast<int>(x.size());
   const int pixels = static_cast<int>(model.range_m.total());
-  r->valid_share = pixels > 0 ? static_cast<double>(points.size()) / pixels : 0.0;
-  if (points.size() < 3) {
+  r->valid_share = pixels > 0 ? static_cast<double>(n) / pixels : 0.0;
+  nodes::plane_fit::Plane plane{0.0f, 0.0f, 1.0f, 0.0f};
+  std::vector<float> weight(n);
+  if (n < 3 || !nodes::plane_fit::RefitPlane(x.data(), y.data(), z.data(), n,
+                                             std::numeric_limits<float>::infinity(), weight.data(),
+                                             &plane)) {
     r->residual_rms_m = kInf;
     return;
   }
-  const Eigen::Vector3d plane = ata.ldlt().solve(atz);
   double sum_sq = 0.0;
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-  for (const Eigen::Vector3d& q : points) {
-    const double e = q.z() - (plane[0] + plane[1] * q.x() + plane[2] * q.y());
+  double cx = 0.0;
+  double cy = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double e = plane.a * x[k] + plane.b * y[k] + plane.c * z[k] + plane.d;
     sum_sq += e * e;
-    centre += q.head<2>();
+    cx += x[k];
+    cy += y[k];
   }
-  centre /= static_cast<double>(points.size());
-  r->residual_rms_m = std::sqrt(sum_sq / points.size());
-  r->pitch_deg = std::atan(plane[1]) * kDeg;
-  r->roll_deg = std::atan(plane[2]) * kDeg;
-  r->height_m = plane[0] + plane[1] * centre.x() + plane[2] * centre.y();
+  cx /= n;
+  cy /= n;
+  r->residual_rms_m = std::sqrt(sum_sq / n);
+  // z = -(a x + b y + d) / c: the floor's slope along and across the heading.
+  r->pitch_deg = std::atan(-plane.a / plane.c) * kDeg;
+  r->roll_deg = std::atan(-plane.b / plane.c) * kDeg;
+  r->height_m = -(plane.a * cx + plane.b * cy + plane.d) / plane.c;
 }
 
 std::string Verdict(const CameraCalibrationResult& r, const FloorVerdictLimits& l) {
