@@ -105,7 +105,7 @@ target_link_libraries(tofguard_app PUBLIC tofguard_robot nlohmann_json::nlohmann
                       CLI11::CLI11)
 
 add_executable(tofguard app/main.cpp app/alloc_hook.cpp)
-target_link_libraries(tofguard PRIVATE tofguard_app)
+target_link_libraries(tofguard PRIVATE tofguard_app TBB::tbb)
 if(TOFGUARD_MONITOR)
   target_sources(tofguard PRIVATE app/monitor_commands.cpp)
   target_link_libraries(tofguard PRIVATE tofguard_monitor)

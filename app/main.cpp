@@ -1,10 +1,13 @@
 // tofguard command line. Bad arguments or configuration exit with status 2 and one message
 // naming the file, the key and the problem.
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/info.h>
 
 #include "app/bench.h"
 #include "app/evaluate.h"
@@ -37,6 +40,10 @@ using namespace tofguard;
 using namespace tofguard::app;
 
 int main(int argc, char** argv) {
+  // oneTBB's worker pool is limited to the cores by default; an engine asked for more threads
+  // (--threads) gets them. Process-wide, so it is set here, never inside the libraries.
+  const tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism,
+                                        std::max<size_t>(257, tbb::info::default_concurrency()));
   CLI::App cli{
       "tofguard: 3D collision avoidance from two tilted time-of-flight cameras and a 2D laser.\n"
       "Merges obstacles, drops and the laser scan into one virtual laser scan per cycle."};

@@ -56,11 +56,9 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
     sensors_.laser = deadline_laser_.get();
   }
   settings_.threads = ResolveThreads(settings.threads);
-  // In real time an acquire node only waits for its sensor's deadline thread (the driver runs
-  // there), holding a worker for up to the deadline: the three waits get slots of their own, so
-  // that `threads` workers stay free for the laser and the processing of complete cycles.
-  const int wait_slots = settings_.realtime ? kCameraCount + 1 : 0;
-  graph_ = std::make_unique<Graph>(settings_.threads + wait_slots);
+  // In real time the acquisitions wait for their devices on sensor threads of their own
+  // (engine/graph.h), so that the `threads` workers are all for processing.
+  graph_ = std::make_unique<Graph>(settings_.threads);
   Graph& gr = *graph_;
   gr.beams = nodes::BeamGeometry::FromLaser(config.laser);
   for (int i = 0; i < kCameraCount; ++i) {

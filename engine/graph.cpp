@@ -25,12 +25,64 @@ auto Body(NodeClock* clock, Chain chain, const void* serial_node, Step step) {
 
 }  // namespace
 
+SensorThread::SensorThread(int capacity, std::function<Tick(Tick)> body)
+    : body_(std::move(body)), queue_(capacity), thread_([this] { Loop(); }) {}
+
+SensorThread::~SensorThread() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_one();
+  thread_.join();
+}
+
+void SensorThread::Submit(Tick tick, Gateway& gateway) {
+  gateway.reserve_wait();  // the graph is not idle until the cycle is put back
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (size_ == static_cast<int>(queue_.size())) {
+      throw std::logic_error("engine: more cycles queued for a sensor than there are tokens");
+    }
+    queue_[(head_ + size_) % queue_.size()] = tick;
+    ++size_;
+    gateway_ = &gateway;
+  }
+  wake_.notify_one();
+}
+
+void SensorThread::Loop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true) {
+    wake_.wait(lock, [this] { return stop_ || size_ > 0; });
+    if (size_ == 0) return;  // stopping, nothing left
+    const Tick tick = queue_[head_];
+    head_ = (head_ + 1) % static_cast<int>(queue_.size());
+    --size_;
+    Gateway* gateway = gateway_;
+    lock.unlock();
+    gateway->try_put(body_(tick));
+    gateway->release_wait();
+    lock.lock();
+  }
+}
+
 void Engine::BuildGraph() {
   Graph& gr = *graph_;
   gr.g = std::make_unique<flow::graph>();
   flow::graph& g = *gr.g;
   gr.trigger = std::make_unique<flow::broadcast_node<Tick>>(g);
   auto by_seq = [](const Tick& t) { return static_cast<size_t>(t.seq); };
+  // Real time: an acquire node whose body runs on a sensor thread of its own.
+  auto async_acquire = [&](std::function<Tick(Tick)> body) {
+    gr.sensor_threads.push_back(
+        std::make_unique<SensorThread>(config_.engine.max_in_flight, std::move(body)));
+    SensorThread* thread = gr.sensor_threads.back().get();
+    return std::make_unique<AcquireNode>(
+        g, flow::serial, [thread](const Tick& t, AcquireNode::gateway_type& gateway) {
+          thread->Submit(t, gateway);
+        });
+  };
 
   // The clocks are made in CycleSlot::step_ns order: per camera its six steps, then the laser
   // and the merge.
@@ -38,10 +90,13 @@ void Engine::BuildGraph() {
     const std::string& cam = config_.cameras[i].name;
     auto chain = [i](const CycleSlot& s) { return CameraChain(s, i); };
     // The camera is a device: one acquisition at a time.
-    gr.acquire[i] =
-        std::make_unique<StepNode>(g, flow::serial,
-                                   Body(gr.Clock("acquire " + cam), chain, &gr.acquire[i],
-                                        [this, i](CycleSlot& s) { AcquireCamera(s, i); }));
+    auto acquire = Body(gr.Clock("acquire " + cam), chain, &gr.acquire[i],
+                        [this, i](CycleSlot& s) { AcquireCamera(s, i); });
+    if (settings_.realtime) {
+      gr.acquire_async[i] = async_acquire(acquire);
+    } else {
+      gr.acquire[i] = std::make_unique<StepNode>(g, flow::serial, acquire);
+    }
     // Stateless steps: any number of cycles at once.
     gr.uncertainty[i] =
         std::make_unique<StepNode>(g, flow::unlimited,
@@ -67,10 +122,13 @@ void Engine::BuildGraph() {
                                    Body(gr.Clock("confirm " + cam), chain, &gr.confirm[i],
                                         [this, i](CycleSlot& s) { ConfirmNode(s, i); }));
   }
-  gr.acquire_laser = std::make_unique<StepNode>(
-      g, flow::serial,
-      Body(gr.Clock("acquire " + config_.laser.name), LaserChain, &gr.acquire_laser,
-           [this](CycleSlot& s) { AcquireLaser(s); }));
+  auto acquire_laser = Body(gr.Clock("acquire " + config_.laser.name), LaserChain,
+                            &gr.acquire_laser, [this](CycleSlot& s) { AcquireLaser(s); });
+  if (settings_.realtime) {
+    gr.acquire_laser_async = async_acquire(acquire_laser);
+  } else {
+    gr.acquire_laser = std::make_unique<StepNode>(g, flow::serial, acquire_laser);
+  }
 
   auto key = [](const Tick& t) { return t.seq; };
   gr.join = std::make_unique<JoinNode>(g, key, key, key);
@@ -111,18 +169,29 @@ void Engine::BuildGraph() {
 
   // The diagram.
   for (int i = 0; i < kCameraCount; ++i) {
-    flow::make_edge(*gr.trigger, *gr.acquire[i]);
-    flow::make_edge(*gr.acquire[i], *gr.uncertainty[i]);
+    if (settings_.realtime) {
+      flow::make_edge(*gr.trigger, *gr.acquire_async[i]);
+      flow::make_edge(*gr.acquire_async[i], *gr.uncertainty[i]);
+    } else {
+      flow::make_edge(*gr.trigger, *gr.acquire[i]);
+      flow::make_edge(*gr.acquire[i], *gr.uncertainty[i]);
+    }
     flow::make_edge(*gr.uncertainty[i], *gr.smooth[i]);
     flow::make_edge(*gr.smooth[i], *gr.classify[i]);
     flow::make_edge(*gr.classify[i], *gr.project[i]);
     flow::make_edge(*gr.project[i], *gr.camera_order[i]);
     flow::make_edge(*gr.camera_order[i], *gr.confirm[i]);
   }
-  flow::make_edge(*gr.trigger, *gr.acquire_laser);
+
   flow::make_edge(*gr.confirm[0], flow::input_port<0>(*gr.join));
   flow::make_edge(*gr.confirm[1], flow::input_port<1>(*gr.join));
-  flow::make_edge(*gr.acquire_laser, flow::input_port<2>(*gr.join));
+  if (settings_.realtime) {
+    flow::make_edge(*gr.trigger, *gr.acquire_laser_async);
+    flow::make_edge(*gr.acquire_laser_async, flow::input_port<2>(*gr.join));
+  } else {
+    flow::make_edge(*gr.trigger, *gr.acquire_laser);
+    flow::make_edge(*gr.acquire_laser, flow::input_port<2>(*gr.join));
+  }
   flow::make_edge(*gr.join, *gr.merge);
   flow::make_edge(*gr.merge, *gr.order);
   flow::make_edge(*gr.order, *gr.deliver);

@@ -7,15 +7,18 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <condition_variable>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <tuple>
 #include <vector>
 
 #include <oneapi/tbb/flow_graph.h>
-#include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/task_arena.h>
 
@@ -106,22 +109,57 @@ inline int ResolveThreads(int threads) {
   return threads > 0 ? threads : std::max(1, tbb::info::default_concurrency());
 }
 
-struct Engine::Graph {
-  explicit Graph(int slots)
-      : control(tbb::global_control::max_allowed_parallelism, slots), arena(slots) {}
+// Real time: an acquisition runs on its sensor's own thread, not on a oneTBB worker, since it
+// waits for the device (up to the deadline) and a waiting worker would stall the processing of
+// complete cycles. The acquire node (an async_node) only queues the cycle here; the thread runs
+// the node's body and puts the cycle back into the graph, in the order queued.
+class SensorThread {
+ public:
+  using Gateway = flow::async_node<Tick, Tick>::gateway_type;
+  // `capacity`: the most cycles that can wait at once (the engine's tokens).
+  SensorThread(int capacity, std::function<Tick(Tick)> body);
+  ~SensorThread();  // after the graph is idle: nothing is queued
+  SensorThread(const SensorThread&) = delete;
+  SensorThread& operator=(const SensorThread&) = delete;
 
-  tbb::global_control control;
+  // Called from the acquire node's body; returns at once.
+  void Submit(Tick tick, Gateway& gateway);
+
+ private:
+  void Loop();
+
+  std::function<Tick(Tick)> body_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::vector<Tick> queue_;  // ring of `capacity`, sized once
+  int head_ = 0;
+  int size_ = 0;
+  Gateway* gateway_ = nullptr;  // the same for every cycle
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+using AcquireNode = flow::async_node<Tick, Tick>;
+
+struct Engine::Graph {
+  explicit Graph(int threads) : arena(threads) {}
+
   tbb::task_arena arena;
   std::unique_ptr<flow::graph> g;
 
   std::unique_ptr<flow::broadcast_node<Tick>> trigger;
-  std::array<std::unique_ptr<StepNode>, kCameraCount> acquire, uncertainty, smooth, classify,
-      project;
+  // The acquire nodes: function nodes in fast mode; in real time async nodes whose bodies run on
+  // a SensorThread each (the order: the cameras, then the laser).
+  std::array<std::unique_ptr<StepNode>, kCameraCount> acquire;
+  std::array<std::unique_ptr<AcquireNode>, kCameraCount> acquire_async;
+  std::unique_ptr<StepNode> acquire_laser;
+  std::unique_ptr<AcquireNode> acquire_laser_async;
+  std::vector<std::unique_ptr<SensorThread>> sensor_threads;
+  std::array<std::unique_ptr<StepNode>, kCameraCount> uncertainty, smooth, classify, project;
   // Per camera, the projected beams in cycle order into the temporal filter, which keeps state.
   std::array<std::unique_ptr<flow::sequencer_node<Tick>>, kCameraCount> camera_order;
   std::array<std::unique_ptr<StepNode>, kCameraCount> confirm;
   std::array<nodes::BeamConfirmer, kCameraCount> confirmers;  // each touched by its serial node
-  std::unique_ptr<StepNode> acquire_laser;
   std::unique_ptr<JoinNode> join;
   std::unique_ptr<flow::function_node<JoinNode::output_type, Tick>> merge;
   std::unique_ptr<flow::sequencer_node<Tick>> order;
