@@ -1,27 +1,12 @@
 // Physics constants of the simulated time-of-flight cameras, read from the robot config's
 // optional `simulation:` mapping (every key optional; keys as the field names, angles in
-// degrees with _deg keys). What each effect does and why its default is what it is:
-// hw/sim_camera.h and docs/simulator.md; thesis values vs simulated ones: docs/simulator.md.
+// degrees with _deg keys). Each field below switches or sizes one effect of hw/sim_camera.h
+// (the effects and defaults: docs/simulator.md, 'Effects, options and defaults').
 //
-// Radiometric model (per sub-ray i of a pixel, n sub-rays, integration time T per phase image):
-//   a_i = signal_gain_per_s * T * reflectivity * cos(incidence) * P(theta_i) / d_i^2 / n
-//   intensity = sum_i a_i + ambient_per_s * T                           (signal plus ambient)
-// P(theta) = cos(theta)^illumination_cos_power is the LED's beam profile, theta the ray's
-// angle off the optical axis. The LED sits at the lens, so the irradiance falls as cos / d^2;
-// a Lambertian surface filling the pixel sends back a fixed share of it whatever the distance.
-//
-// The raw units are not free: dL = L / sqrt(8) * sqrt(I) / (2 A) (eq. 4.2) scales as
-// 1 / sqrt(units), so the gains are chosen to put dL where the thesis's thresholds (0.25 to
-// 0.5) sit. At T = 450 us, default robot (camera 0.40 m high, 45 deg down):
-//   floor, reflectivity 0.5, at 0.62 m (cos = 0.65, 5 deg off the axis): A = 154, I = 311,
-//     dL = 0.15, so the pixel's own range sd is noise_scale * dL = 1.2 cm; with the frame's
-//     common jitter (0.8 cm) 1.45 cm (thesis Table 4.1: 1.46 cm at 62 cm)
-//   floor at 0.73 m: A = 83, dL = 0.25, sd 2.0 cm; at 0.85 m: A = 45, dL = 0.42 (the far
-//     floor turns unreliable, as in the thesis's set A)
-//   black object, reflectivity 0.05, at 0.6 m facing the camera: A = 29, I = 186, dL = 0.63
-//     (> 0.4: rejected, as the thesis's black objects were hard to see)
-// Ambient light has to be a sizeable share of the intensity for the black object to come out
-// unreliable: were the intensity all signal, dL would only grow as 1 / sqrt(A).
+// Calibration of the raw units: eq. 4.2's dL scales as 1 / sqrt(units), so the gains put dL
+// where the thesis's thresholds (0.25 to 0.5) sit, and ambient light is a sizeable share of the
+// intensity so that a black object comes out unreliable. The radiometric model and the
+// numbers: docs/simulator.md, 'Radiometry and the raw units'.
 #pragma once
 
 #include <cmath>

@@ -85,39 +85,16 @@ struct InclineFit {
 
 // Reconsiders the kObstacle pixels of *classes (the calibrated window test's result, with
 // floor.threshold its relative window and `noise` its noise; other classes are left as they
-// are, drops included):
-//   1. Candidates: the valid ones (finite distance, dL <= dl_threshold_m) whose base-frame
-//      point p lies no higher than tan(max_incline) * (its horizontal distance from the
-//      camera's foot point - that of the nearest floor point in view) + height_tolerance_m.
-//      Points are taken on the calibration-corrected range (d - frame_offset_m) *
-//      d_T,geometry / d_T,calibrated (a calibrated floor pixel lands on z = 0 in any frame:
-//      frame_offset_m is the frame's common offset the window test took out, the camera's
-//      frame-to-frame jitter); a pixel without both references uses d - frame_offset_m.
-//   2. RANSAC over the candidates (those of a sampling grid above max_points): `iterations`
-//      planes through 3 of them, of those tilted at most max_incline_deg the one with the best
-//      MSAC score (truncated quadratic cost, band inlier_distance_m), refitted by least squares
-//      on its inliers (kept if still tilted at most max_incline_deg and scoring no worse).
-//   3. The plane is accepted when it is tilted at most max_incline_deg, has at least
-//      min_support of the image's pixels (scaled to the sampling grid) within
-//      inlier_distance_m, spanning at least min_width_m across the incline (a level plane:
-//      across y, the base frame's left), bare (max_above_share) unless it has support_to_carry
-//      of them, lies at most height_tolerance_m above z = 0 at the near edge of the view
-//      (toward its inliers' centroid), and rises from there to the centroid: an incline that
-//      starts on the floor ahead and climbs away from the robot. And the camera must not see
-//      through it: of the pixels in its inliers' image bounding box that the window calls
-//      floor, those lying more than inlier_distance_m below the plane where the plane stands
-//      more than that above z = 0 may number at most a tenth of its inliers (a few low objects
-//      whose tops and feet fit a plane, with the floor visible between them, are refused).
-//   4. With an accepted plane, every valid kObstacle pixel whose corrected range d lies within
-//      the window of the range d_P along its ray to the plane, |d - d_P| <= t * d_P with t =
-//      plane_threshold (floor.threshold where that is 0), becomes kFloor; one the plane's window
-//      calls nearer (an object on the ramp) stays an obstacle, and so does one that reads beyond
-//      it. With a noise (not empty) and floor.noise_sigmas > 0 the window is max(t * d_P,
-//      noise_sigmas * the pixel's floor noise), as the floor's (ClassifyFloorSimple): the floor
-//      noise of a pixel bounds its noise on a ramp, which is nearer and brighter.
-// The sampler is counter-based on `stream` (cycle * 16 + camera in the engine): the same inputs
-// and stream give the same result on any thread. Updates *count (pixels per class) for the
-// pixels it moves. All images must have one size (CV_Assert).
+// are, drops included): 1. candidates, the valid pixels (on the calibration-corrected range
+// less frame_offset_m) low enough to lie on an incline of max_incline_deg from the near edge of
+// the view; 2. RANSAC (MSAC, refit) for the best plane among them; 3. acceptance: support,
+// width, bare unless it has support_to_carry, on the floor at the near edge and rising away,
+// not seen through; 4. every valid kObstacle pixel within the plane's window (plane_threshold)
+// becomes kFloor, an object on the ramp stays an obstacle. Each rule and why:
+// docs/method.md, 'Incline floor test'. The sampler is counter-based on `stream` (cycle * 16 +
+// camera in the engine): the same inputs and stream give the same result on any thread.
+// Updates *count (pixels per class) for the pixels it moves. All images must have one size
+// (CV_Assert).
 InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
                                   const PixelGeometry& geometry,
                                   const cv::Mat_<float>& calibrated_range_m,

@@ -50,29 +50,15 @@ struct ProjectionOptions {
 };
 
 // Fills *beam_range_m (resized to beams.beams, every entry reset to +inf first) with, per beam,
-// the smallest laser-frame range of the projected points:
-//   - kObstacle pixels at their measured point, origin + ray * distance_m;
-//   - kNegative pixels at their expected floor point, origin + ray * floor_range_m (the edge of
-//     the drop, not the far measured point; thesis Fig. 4.18).
-// Other classes are not projected. Points outside the scan's angular range, beyond
-// range_max_m or above max_height_m are dropped, and so are points that come out NaN (e.g. a
-// kNegative pixel whose ray never meets the floor, or a point straight above the laser origin).
-//
-// A pixel is not a point: it covers geometry.pixel_pitch_rad, so at range d along its ray it is
-// about pitch * d wide, and seen from the laser origin at laser-frame range r and bearing phi it
-// spans phi +- half_width, half_width = 0.5 * pitch * d / r (d = distance_m for kObstacle,
-// floor_range_m for kNegative). The point's r goes to every beam whose centre lies within that
-// span, and always to the beam nearest phi (the only one when the pitch is 0). Without this, at
-// range the 0.5 deg beams are denser than the pixels, and a thin hazard (the row of pixels along
-// a drop edge, a far object) would leave free beams between the ones it covers. half_width is
-// capped at half the scan; a full-circle scan wraps a footprint across its seam, any other scan
-// cuts it at its ends. Points whose bearing is outside the scan are dropped even if their
-// footprint would reach into it.
-//
-// Bins are found with a float atan2 good to 1e-7 rad, so a point that close to a beam edge may
-// land on the neighbour of BeamIndex()'s beam, and a footprint edge that close to a beam centre
-// may or may not cover it. distance_m, classes and the geometry's images must have one size
-// (CV_Assert, throws cv::Exception otherwise).
+// the smallest laser-frame range of the projected points: kObstacle pixels at their measured
+// point, kNegative pixels at their expected floor point (the edge of the drop, thesis
+// Fig. 4.18). Other classes are not projected. Points outside the scan's angular range, beyond
+// range_max_m, above max_height_m or NaN are dropped. A point goes to every beam its pixel's
+// footprint (pitch * d wide) spans, and always to the nearest one: at range the beams are
+// denser than the pixels, and a thin hazard would otherwise leave free beams between the ones
+// it covers. The footprint, its limits and the binning: docs/method.md, 'Projection to laser
+// beams'. distance_m, classes and the geometry's images must have one size (CV_Assert, throws
+// cv::Exception otherwise).
 void ProjectToBeams(const cv::Mat_<float>& distance_m, const cv::Mat_<uint8_t>& classes,
                     const PixelGeometry& geometry, const BeamGeometry& beams,
                     const ProjectionOptions& options, std::vector<float>* beam_range_m);

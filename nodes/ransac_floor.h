@@ -94,27 +94,13 @@ struct RansacScratch {
 // Fits a plane to the candidate points (pixels with a finite distance and dl_m <= dl_threshold_m;
 // a NaN dL is not a candidate) of the sampling grid and accepts it as the floor when its normal
 // is within max_tilt_deg of vertical, its height below the optical centre within
-// height_tolerance_m of 0, and it has the support of min_inliers and min_inlier_ratio:
-//   - iterations n = min(max_iterations, eq. 3.5(p, e, s = 3)); with early_stop, n drops to
-//     eq. 3.5 at e = 1 - (inliers of the best floor candidate so far) / points whenever that is
-//     fewer;
-//   - hypothesis 1 is the nominal floor z = 0 with mount_prior, the others the planes through
-//     3 distinct random candidates (a collinear sample is drawn and counted, not scored);
-//   - a hypothesis beats another by a lower MSAC cost sum(min(r^2, t^2)) with msac, else by
-//     more inliers |r| <= t (r distance to the plane, t = inlier_distance_m); ties keep the
-//     earlier;
-//   - the floor candidate is the best hypothesis that passes the tilt and height tests with
-//     mount_prior, the best of all (the dominant plane) without; with mount_prior, once a
-//     candidate has the support to be accepted, hypotheses that fail those tests are drawn and
-//     counted but not scored (they could only change the plane a refusal reports);
-//   - with refit, the candidate is refitted once by least squares on its inliers (normal = the
-//     eigenvector of the smallest eigenvalue of their covariance), kept if it scores no worse
-//     (and, with mount_prior, still passes the tilt and height tests).
-// A refused fit reports the dominant plane and the first test it fails, in the order tilt,
-// height, support (kTooFewPoints also when fewer than min_inliers points are candidates or every
-// sample was degenerate).
-// The sampler is counter-based on (seed, stream), e.g. stream = cycle * 16 + camera: the same
-// inputs and stream give the same fit on any thread. geometry must match the images, and
+// height_tolerance_m of 0, and it has the support of min_inliers and min_inlier_ratio. At most
+// eq. 3.5's iterations (fewer with early_stop); with mount_prior the nominal floor is the first
+// hypothesis and only planes passing the tilt and height tests compete; scored by MSAC or by
+// inlier count; refitted by least squares with refit. A refused fit reports the dominant plane
+// and the first test it fails (tilt, height, support). Each rule: docs/method.md, 'RANSAC floor
+// plane'. The sampler is counter-based on (seed, stream), e.g. stream = cycle * 16 + camera: the
+// same inputs and stream give the same fit on any thread. geometry must match the images, and
 // distance_m and dl_m must have one size (CV_Assert, throws cv::Exception otherwise); options
 // are used as given (call Validate first).
 RansacFloorFit FitFloorPlane(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,

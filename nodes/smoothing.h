@@ -58,30 +58,13 @@ struct SmoothingScratch {
 };
 
 // Smooths distance_m into *out (created only if its size differs; may be distance_m itself):
-//   - a VALID pixel (finite distance and dl_m <= dl_threshold_m; a NaN dL is not valid) becomes
-//     the filter of its VALID neighbours only: for mean and Gaussian the normalised convolution
-//     (K * (d * m)) / (K * m), m = 1 where valid and 0 elsewhere, K the box or OpenCV's
-//     Gaussian kernel (cv::getGaussianKernel, sigma_y = sigma_x), i.e. sum(w * d) / sum(w) over
-//     the valid neighbours, computed as two 1-D passes. Where the window is cut (within
-//     kernel / 2 of the image border, or next to an invalid pixel), the pixel becomes instead
-//     the value at the pixel of the weighted least-squares plane d = a + b dx + c dy through
-//     its valid neighbours, clamped to their smallest and largest distance (the mean where
-//     they cannot fix a plane, or when the window lost at most 10 % of its weight, where the
-//     mean's pull is small). A one-sided mean would pull the pixel toward one side of the
-//     range gradient (a floor's range grows by 2 cm per row at the far edge of the view), and
-//     that bias reads as an obstacle or a dip; the plane follows any linear gradient. For
-//     the median the median of their
-//     distances (for an even count the lower of the two middle ones, the nearer reading, so
-//     that the result is always one of the measured distances). Neighbours outside the image do
-//     not count, as with OpenCV's BORDER_CONSTANT 0 applied to both d * m and m. The pixel
-//     itself always counts, so the result lies between the smallest and the largest of the
-//     distances it was computed from (up to float rounding for mean and Gaussian). There is no
-//     edge-preserving window: a valid outlier is averaged with its neighbours like any pixel,
-//     so a single short reading on the floor does not survive as an obstacle;
-//   - any other pixel keeps its input value: a hole stays NaN, and an unreliable pixel keeps
-//     its raw reading, which the floor step still needs for the drop rule (an unreliable pixel
-//     reading beyond the floor is a negative obstacle);
-//   - kOff copies the input.
+// a VALID pixel (finite distance and dl_m <= dl_threshold_m; a NaN dL is not valid) becomes
+// the mean, Gaussian or median of its VALID neighbours and itself, so the result stays within
+// their distances; where a mean or Gaussian window is cut (image border, invalid neighbour) it
+// takes a clamped least-squares plane through them instead, since a one-sided mean would read
+// the range gradient as an obstacle or a dip. Any other pixel keeps its input (an unreliable
+// pixel's raw reading feeds the drop rule); kOff copies the input. Each rule and why:
+// docs/method.md, 'Smoothing'.
 // distance_m and dl_m must have one size and options.kernel must be 3, 5 or 7 (CV_Assert, throws
 // cv::Exception otherwise); the other options are used as given (call Validate first).
 void SmoothDistance(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
