@@ -76,7 +76,9 @@ TEST_F(CameraChainTest, APatchNearerThanTheFloorIsAnObstacleOnTheBeamsItCovers) 
   ASSERT_GT(FiniteBeams(), 0);
   // The obstacle is ahead of the robot, no farther than the floor the patch hides.
   for (float r : result.beam_range_m) {
-    if (std::isfinite(r)) EXPECT_LT(r, 1.0f);
+    if (std::isfinite(r)) {
+      EXPECT_LT(r, 1.0f);
+    }
   }
 }
 
