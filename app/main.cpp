@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -40,10 +41,6 @@ using namespace tofguard;
 using namespace tofguard::app;
 
 int main(int argc, char** argv) {
-  // oneTBB's worker pool is limited to the cores by default; an engine asked for more threads
-  // (--threads) gets them. Process-wide, so it is set here, never inside the libraries.
-  const tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism,
-                                        std::max<size_t>(257, tbb::info::default_concurrency()));
   CLI::App cli{
       "tofguard: 3D collision avoidance from two tilted time-of-flight cameras and a 2D laser.\n"
       "Merges obstacles, drops and the laser scan into one virtual laser scan per cycle."};
@@ -209,6 +206,15 @@ int main(int argc, char** argv) {
     return kUsageError;
   }
 
+  // oneTBB's worker pool is limited to the cores by default; an engine asked for more threads
+  // (--threads) gets them. Process-wide, so it is set here, never inside the libraries, and only
+  // when needed: a larger pool costs the engine a few per cent even when idle.
+  int most_threads = std::max({run.threads, soak.threads, evaluate.threads});
+  for (int n : bench.threads) most_threads = std::max(most_threads, n);
+  std::optional<tbb::global_control> parallelism;
+  if (most_threads > tbb::info::default_concurrency()) {
+    parallelism.emplace(tbb::global_control::max_allowed_parallelism, most_threads);
+  }
   try {
     if (run_cmd->parsed()) {
       run.status_line = !no_status;
