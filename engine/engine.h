@@ -6,12 +6,10 @@
 //                                           ─► merge ─► sequencer ─► sinks ─► token back
 //
 // Bounded by construction: every cycle in flight owns one of max_in_flight preallocated slots
-// (the tokens), so no queue grows and steady-state cycles allocate nothing. The clock follows
-// the trigger chain's timing: in real-time mode a cycle becomes available when its last sensor
-// is ready on the wall clock, and if no token is free it waits in a pending queue of
-// pending_depth whose oldest entry is dropped and counted when a newer one arrives; in fast mode
-// cycles follow each other as fast as tokens come back, on the simulated clock, never dropped.
-// Scans leave in cycle order.
+// (the tokens), so no queue grows and steady-state cycles allocate nothing. When a cycle enters
+// the graph, and which are dropped under overload, is the cycle clock's (engine/cycle_clock.h).
+// In real time each sensor is called on a thread of its own (engine/graph.h). Scans leave in
+// cycle order.
 #pragma once
 
 #include <array>

@@ -32,6 +32,9 @@ void MeasurePlane(const nodes::FloorModel& model, const PixelGeometry& geometry,
   const double c = std::cos(yaw_rad);
   const double s = std::sin(yaw_rad);
   std::vector<float> x, y, z;
+  x.reserve(model.range_m.total());
+  y.reserve(model.range_m.total());
+  z.reserve(model.range_m.total());
   for (int v = 0; v < model.range_m.rows; ++v) {
     for (int u = 0; u < model.range_m.cols; ++u) {
       const float range = model.range_m(v, u);
