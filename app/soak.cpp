@@ -19,6 +19,7 @@
 #include "app/stop_signal.h"
 #include "core/periodic.h"
 #include "core/stats.h"
+#include "core/yaml_reader.h"
 #include "nodes/speed_governor.h"
 #include "robot/recording_reader.h"
 #include "robot/recording_writer.h"

@@ -87,4 +87,63 @@ PixelGeometry ComputePixelGeometry(const CameraIntrinsics& in, const Mount& moun
   return g;
 }
 
+void Mount::Describe(OptionVisitor& v, bool planar) {
+  v.Required("x_m");
+  v.Number("x_m", x_m, -5.0, 5.0, unit::kMetres, "forward of the base frame's origin");
+  v.Required("y_m");
+  v.Number("y_m", y_m, -5.0, 5.0, unit::kMetres, "left of the origin");
+  v.Required("z_m");
+  v.Number("z_m", z_m, 0.0, 5.0, unit::kMetres, "above the floor");
+  v.Number("yaw_deg", yaw_rad, -180.0, 180.0, unit::kRadAsDeg, "turned left about z");
+  if (planar) return;
+  v.Number("pitch_deg", pitch_rad, -90.0, 90.0, unit::kRadAsDeg, "tilted down (positive)");
+  v.Number("roll_deg", roll_rad, -180.0, 180.0, unit::kRadAsDeg, "about the optical axis");
+}
+
+void CameraIntrinsics::Describe(OptionVisitor& v) {
+  v.Int("width", width, 2, 4096, "px", "columns as delivered");
+  v.Int("height", height, 2, 4096, "px", "rows as delivered");
+  v.Number("fov_h_deg", fov_h_rad, 1.0, 170.0, unit::kRadAsDeg, "field of view across columns");
+  v.Number("fov_v_deg", fov_v_rad, 1.0, 170.0, unit::kRadAsDeg, "field of view across rows");
+  v.Int("rotation_deg", rotation_deg, 0, 270, "deg", "sensor turned about its axis: 0/90/180/270");
+  v.Rule(rotation_deg % 90 == 0, "rotation_deg", "must be 0, 90, 180 or 270");
+  v.Flag("mirror", mirror, "the driver delivers the image mirrored left-right");
+}
+
+void CameraConfig::Describe(OptionVisitor& v) {
+  v.Text("name", name, "shown in messages and the monitor; default A, B, C, D");
+  intrinsics.Describe(v);
+  v.Required("mount");
+  v.BeginSection("mount", true);
+  mount.Describe(v, false);
+  v.EndSection();
+  v.Number("integration_us", integration_s, 1.0, 5000.0, unit::kSecAsUs,
+           "integration time per phase image");
+  v.Number("modulation_mhz", modulation_hz, 1.0, 100.0, unit::kHzAsMHz, "modulation frequency");
+  v.Int("seed", seed, 0, 1 << 30, "", "fixed-pattern and noise stream of the simulated camera");
+}
+
+void LaserConfig::Describe(OptionVisitor& v) {
+  v.Text("name", name, "shown in messages");
+  v.Required("mount");
+  v.BeginSection("mount", true);
+  mount.Describe(v, true);
+  v.EndSection();
+  v.Number("first_angle_deg", first_angle_rad, -180.0, 180.0, unit::kRadAsDeg,
+           "bearing of the first beam");
+  v.Number("angle_step_deg", angle_step_rad, 0.01, 10.0, unit::kRadAsDeg, "between beams");
+  v.Int("beams", beams, 1, 100000, "", "beams per scan (also the virtual scan's)");
+  v.Rule((beams - 1) * angle_step_rad <= 2.0 * 3.14159265358979323846 + 1e-8, "beams",
+         "beams * angle_step_deg exceeds 360 deg");
+  v.Number("max_range_m", max_range_m, 0.1, 100.0, unit::kMetres, "the laser's range limit");
+  v.Number("noise_sd_m", noise_sd_m, 0.0, 1.0, unit::kMetres, "simulated range noise sd");
+  v.Int("seed", seed, 0, 1 << 30, "", "noise stream of the simulated laser");
+}
+
+void Footprint::Describe(OptionVisitor& v) {
+  v.Number("front_m", front_m, 0.0, 5.0, unit::kMetres, "outline ahead of the origin");
+  v.Number("rear_m", rear_m, 0.0, 5.0, unit::kMetres, "outline behind the origin");
+  v.Number("half_width_m", half_width_m, 0.0, 5.0, unit::kMetres, "outline to each side");
+}
+
 }  // namespace tofguard

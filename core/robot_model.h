@@ -15,6 +15,8 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "core/options.h"
+
 namespace tofguard {
 
 struct Mount {
@@ -29,6 +31,8 @@ struct Mount {
   Eigen::Vector3d Translation() const { return {x_m, y_m, z_m}; }
   // Maps a point from the mounted frame into the base frame.
   Eigen::Isometry3d BaseFromSensor() const;
+  // x, y, z are required; `planar` (a laser) has no pitch or roll.
+  void Describe(OptionVisitor& v, bool planar);
 };
 
 struct CameraIntrinsics {
@@ -42,6 +46,7 @@ struct CameraIntrinsics {
   // Pinhole focal lengths in pixels.
   double fx() const;
   double fy() const;
+  void Describe(OptionVisitor& v);
 };
 
 struct CameraConfig {
@@ -52,6 +57,8 @@ struct CameraConfig {
   double integration_s = 450e-6;  // per phase image
   double modulation_hz = 20e6;
   uint64_t seed = 1;  // fixed-pattern and noise stream of this simulated camera
+
+  void Describe(OptionVisitor& v);
 };
 
 struct LaserConfig {
@@ -65,6 +72,7 @@ struct LaserConfig {
   uint64_t seed = 7;
 
   double BeamAngle(int i) const { return first_angle_rad + i * angle_step_rad; }
+  void Describe(OptionVisitor& v);
 };
 
 // The robot's outline in the base frame, for the blind-spot and blocked-sector logic and the
@@ -73,6 +81,8 @@ struct Footprint {
   double front_m = 0.25;
   double rear_m = 0.25;
   double half_width_m = 0.19;
+
+  void Describe(OptionVisitor& v);
 };
 
 // Unit ray of pixel (u, v) in the camera body frame; u, v may be fractional (sub-pixel

@@ -1,5 +1,7 @@
 #include "engine/config.h"
 
+#include <vector>
+
 namespace tofguard::engine {
 
 std::vector<std::string> EngineOptions::DisabledFailSafes() const {
@@ -22,30 +24,63 @@ std::vector<std::string> EngineOptions::DisabledFailSafes() const {
   return off;
 }
 
-std::string EngineOptions::Validate() const {
-  if (std::string problem = input.Validate(); !problem.empty()) return problem;
-  if (max_in_flight < 1 || max_in_flight > 64) {
-    return "engine.max_in_flight must be in [1, 64], got " + std::to_string(max_in_flight);
-  }
-  if (pending_depth < 1 || pending_depth > 64) {
-    return "engine.pending_depth must be in [1, 64], got " + std::to_string(pending_depth);
-  }
-  if (!(degraded_speed_factor >= 0.0 && degraded_speed_factor <= 1.0)) {
-    return "engine.degraded_speed_factor must be in [0, 1], got " +
-           std::to_string(degraded_speed_factor);
-  }
-  if (reaction_window_cycles < 1) return "engine.reaction_window_cycles must be at least 1";
-  return "";
+void EngineOptions::Describe(OptionVisitor& v) {
+  v.Int("max_in_flight", max_in_flight, 1, 64, "cycles",
+        "cycles between acquisition and scan output (tokens)");
+  v.Int("pending_depth", pending_depth, 1, 64, "cycles",
+        "acquired cycles that may wait for a token; beyond, the oldest drops");
+  v.Int("memory_limit_mb", memory_limit_mb, 16, 1 << 20, "MB",
+        "a configuration estimated to need more is refused before it allocates");
+  input.Describe(v);
+  v.Number("degraded_speed_factor", degraded_speed_factor, 0.0, 1.0, unit::kNone,
+           "max speed with one camera out, as a share of eq. 4.1's");
+  v.Int("reaction_window_cycles", reaction_window_cycles, 1, 10000, "cycles",
+        "cycles whose latency p99 is the governor's reaction time");
 }
 
-std::string ProcessingOptions::Validate() const {
-  for (const std::string& problem :
-       {smoothing.Validate(), uncertainty.Validate(), flying_pixels.Validate(), floor.Validate(),
-        ransac.Validate(), slope.Validate(), projection.Validate(), temporal.Validate(),
-        merge.Validate(), speed.Validate()}) {
-    if (!problem.empty()) return problem;
-  }
-  return "";
+std::string EngineOptions::Validate() const { return ValidateOptions(*this, "engine"); }
+
+void ProcessingOptions::Describe(OptionVisitor& v) {
+  v.Section("smoothing", smoothing);
+  v.Section("uncertainty", uncertainty);
+  v.Section("flying_pixels", flying_pixels);
+  v.BeginSection("floor", false);
+  v.EnumEach("method", floor_method, nodes::kFloorMethodNames,
+             "floor test: one for all cameras, or a list of one per camera");
+  floor.Describe(v);
+  v.Section("ransac", ransac);
+  v.Section("slope", slope);
+  v.EndSection();
+  v.Section("projection", projection);
+  v.Section("temporal", temporal);
+  v.Section("merge", merge);
+  v.Section("speed", speed);
 }
+
+std::string ProcessingOptions::Validate() const { return ValidateOptions(*this, ""); }
+
+void FloorCalibrationConfig::Describe(OptionVisitor& v) {
+  v.Text("file", file, "floor models from calibrate-floor --out; empty: calibrate in simulation");
+  v.Int("frames", frames, 1, 1000, "frames", "frames averaged per pixel (thesis: 15)");
+  v.Number("card_reflectivity", card_reflectivity, 0.0, 1.0, unit::kNone,
+           "simulation: a darker card for the amplitude slope; 0 = none");
+}
+
+void RobotConfig::Describe(OptionVisitor& v) {
+  // Read before the rest (its options go under the file's); written when there is one.
+  if (!preset.empty()) v.Text("preset", preset, "config/presets/<name>.yaml, or a file");
+  v.Number("rate_hz", rate_hz, 0.1, 100.0, unit::kHertz, "cycle rate");
+  v.Section("footprint", footprint, true);
+  v.Section("trigger", trigger);
+  v.List("cameras", cameras, kCameraCount, kCameraCount, "the ToF cameras, in trigger order");
+  v.Required("laser");
+  v.Section("laser", laser);
+  v.Section("floor_calibration", floor_calibration);
+  v.Section("simulation", simulation);
+  v.Section("processing", processing);
+  v.Section("engine", engine);
+}
+
+std::string RobotConfig::Validate() const { return ValidateOptions(*this, ""); }
 
 }  // namespace tofguard::engine

@@ -44,6 +44,7 @@ struct ProcessingOptions {
   nodes::MergeOptions merge;
   nodes::SpeedGovernorOptions speed;
 
+  void Describe(OptionVisitor& v);
   // The first problem, naming the option, or "".
   std::string Validate() const;
 };
@@ -62,6 +63,7 @@ struct EngineOptions {
   // is allocated.
   int memory_limit_mb = 2048;
 
+  void Describe(OptionVisitor& v);
   std::string Validate() const;
   // The fail-safes these options turn off, one line each naming the key (empty when none): a
   // value at the end of its range that disables a check is allowed, but said at start.
@@ -84,6 +86,8 @@ struct FloorCalibrationConfig {
   // range change per e-fold of amplitude is measured (nodes/amplitude_correction.h) for
   // floor.amplitude_correction_below / _above. 0 = no card: the models carry no amplitude slope.
   double card_reflectivity = 0.15;
+
+  void Describe(OptionVisitor& v);
 };
 
 struct RobotConfig {
@@ -95,11 +99,16 @@ struct RobotConfig {
   double rate_hz = 10.0;
   Footprint footprint;
   hw::TriggerOptions trigger;
-  std::array<CameraConfig, kCameraCount> cameras;
+  std::vector<CameraConfig> cameras = std::vector<CameraConfig>(kCameraCount);
   LaserConfig laser;
   hw::SimOptions simulation;
   ProcessingOptions processing;
   EngineOptions engine;
+
+  // Every key of the robot config file, with `cameras` a list of kCameraCount.
+  void Describe(OptionVisitor& v);
+  // The first problem with any option, naming its key, or "".
+  std::string Validate() const;
 };
 
 }  // namespace tofguard::engine

@@ -1,6 +1,6 @@
-// Physics constants of the simulated time-of-flight cameras, read from the robot config's
-// optional `simulation:` mapping (every key optional; keys as the field names, angles in
-// degrees with _deg keys). Each field below switches or sizes one effect of hw/sim_camera.h
+// Physics constants of the simulated time-of-flight cameras: the robot config's optional
+// `simulation:` mapping (every key optional; Describe() names them). Each field below
+// switches or sizes one effect of hw/sim_camera.h
 // (the effects and defaults: docs/simulator.md, 'Effects, options and defaults').
 //
 // Calibration of the raw units: eq. 4.2's dL scales as 1 / sqrt(units), so the gains put dL
@@ -12,7 +12,7 @@
 #include <cmath>
 #include <string>
 
-#include "core/yaml_reader.h"
+#include "core/options.h"
 
 namespace tofguard::hw {
 
@@ -89,6 +89,8 @@ struct SimOptions {
   double interference_ratio = 0.5;
 
   // The first problem with these options, or "" if they are valid.
+  // Every field once: key, range, unit, help (core/options.h).
+  void Describe(OptionVisitor& v);
   std::string Validate() const;
 };
 
@@ -96,8 +98,5 @@ struct SimOptions {
 // the beam profile and phase wrap. What unit tests of the other effects start from.
 SimOptions IdealSimOptions();
 
-// Reads the `simulation:` mapping (an empty or absent mapping gives the defaults). Unknown
-// keys and out-of-range values are ConfigErrors naming file:line: key.
-SimOptions ReadSimOptions(YamlMap map);
 
 }  // namespace tofguard::hw

@@ -21,13 +21,19 @@ int64_t PhaseStart(const ExposureTiming& t, int k, int64_t integration_ns, int64
 
 }  // namespace
 
-std::string TriggerOptions::Validate() const {
-  if (!(trigger_delay_s >= 0.0 && trigger_delay_s < 0.1)) return "trigger_delay_s out of [0, 0.1)";
-  if (!(phase_readout_s >= 0.0 && phase_readout_s < 0.1)) return "phase_readout_s out of [0, 0.1)";
-  if (!(readout_s >= 0.0 && readout_s < 1.0)) return "readout_s out of [0, 1)";
-  if (!(laser_offset_s >= 0.0 && laser_offset_s < 1.0)) return "laser_offset_s out of [0, 1)";
-  return "";
+void TriggerOptions::Describe(OptionVisitor& v) {
+  static const char* const kModes[] = {"chained", "free_running"};
+  v.Enum("mode", mode, kModes, "each camera triggers the next, or all at the cycle start");
+  v.Number("trigger_delay_us", trigger_delay_s, 0.0, 1e5, unit::kSecAsUs,
+           "trigger edge to the first phase image");
+  v.Number("phase_readout_ms", phase_readout_s, 0.0, 100.0, unit::kSecAsMs,
+           "gap between phase images");
+  v.Number("readout_ms", readout_s, 0.0, 1000.0, unit::kSecAsMs, "last phase image to ready");
+  v.Number("laser_offset_ms", laser_offset_s, 0.0, 1000.0, unit::kSecAsMs,
+           "laser scan stamp after the cycle start");
 }
+
+std::string TriggerOptions::Validate() const { return ValidateOptions(*this, "trigger"); }
 
 int64_t CycleTiming::complete_ns() const {
   return std::max({camera[0].ready_ns, camera[1].ready_ns, laser_stamp_ns});

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/options.h"
 #include "hw/sensors.h"
 
 namespace tofguard::hw {
@@ -23,6 +24,8 @@ struct TriggerOptions {
   double readout_s = 23.3e-3;       // last phase image to ready
   double laser_offset_s = 0.0;      // laser scan stamp relative to the cycle start
 
+  // Every field once: key, range, unit, help (core/options.h).
+  void Describe(OptionVisitor& v);
   std::string Validate() const;
 };
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/options.h"
 #include "core/yaml_reader.h"
 #include "monitor/panels.h"
 #include "monitor/preset_options.h"
@@ -27,79 +28,85 @@ bool SliderDouble(const char* label, double* value, double lo, double hi, const 
 
 const ImVec4 kChanged(0.55f, 0.35f, 0.05f, 1.0f);  // frame of an option the preset sets otherwise
 
-// Draws `widget`; if option `key` differs from the preset's, with a marked frame and a reset.
-template <typename Widget>
-void Marked(const std::string& key, const engine::ProcessingOptions* preset,
-            engine::ProcessingOptions* o, Widget&& widget) {
-  const bool differs = preset != nullptr && Differs(key, *o, *preset);
-  if (differs) ImGui::PushStyleColor(ImGuiCol_FrameBg, kChanged);
-  widget();
-  if (!differs) return;
-  ImGui::PopStyleColor();
-  ImGui::SameLine();
-  if (ImGui::SmallButton(("reset##" + key).c_str())) ResetOption(key, *preset, o);
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("back to the preset's value (%s)", key.c_str());
+// A slider over the option's whole range, logarithmic where it spans decades.
+bool NumberWidget(const char* label, const OptionField& f) {
+  double value = f.Get();
+  const bool decades = f.min >= 0.0 && f.max >= 1000.0 * std::max(f.min, 1e-3);
+  const ImGuiSliderFlags flags =
+      ImGuiSliderFlags_AlwaysClamp | (decades ? ImGuiSliderFlags_Logarithmic : 0);
+  bool changed = false;
+  if (f.kind == OptionField::Kind::kInteger) {
+    int64_t v = static_cast<int64_t>(value);
+    const int64_t lo = static_cast<int64_t>(f.min);
+    const int64_t hi = static_cast<int64_t>(f.max);
+    changed = ImGui::SliderScalar(label, ImGuiDataType_S64, &v, &lo, &hi, "%lld", flags);
+    value = static_cast<double>(v);
+  } else {
+    changed =
+        ImGui::SliderScalar(label, ImGuiDataType_Double, &value, &f.min, &f.max, "%.4g", flags);
+  }
+  if (changed) f.Set(value);
+  return changed;
 }
 
-// The live options; `preset` (may be null) marks those that differ from it.
-void ProcessingWidgets(const engine::ProcessingOptions* preset, engine::ProcessingOptions* o) {
-  using Kind = nodes::SmoothingOptions::Kind;
-  Marked("smoothing.kind", preset, o, [&] {
-    int kind = static_cast<int>(o->smoothing.kind);
-    const char* kinds[] = {"off", "mean", "gaussian", "median"};
-    if (ImGui::Combo("smoothing", &kind, kinds, 4)) o->smoothing.kind = static_cast<Kind>(kind);
-  });
-  Marked("smoothing.kernel", preset, o, [&] {
-    int kernel_index = std::clamp((o->smoothing.kernel - 3) / 2, 0, 2);
-    const char* kernels[] = {"3x3", "5x5", "7x7"};
-    if (ImGui::Combo("kernel", &kernel_index, kernels, 3)) {
-      o->smoothing.kernel = 3 + 2 * kernel_index;
-    }
-  });
-  // The floor test per camera, switched between cycles (the engine refuses "calibrated" for a
-  // camera without a floor model, and says so).
-  const char* methods[] = {"simple", "calibrated", "ransac", "slope"};
-  for (int i = 0; i < engine::kCameraCount; ++i) {
-    Marked("floor.method[" + std::to_string(i) + "]", preset, o, [&] {
-      int method = static_cast<int>(o->floor_method[i]);
-      const std::string label = std::string("floor test ") + (i == 0 ? "A" : "B");
-      if (ImGui::Combo(label.c_str(), &method, methods, 4)) {
-        o->floor_method[i] = static_cast<nodes::FloorMethod>(method);
+// One option's widget, chosen by its kind, with its tooltip.
+void OptionWidget(const OptionControl& c) {
+  const OptionField& f = c.field;
+  const std::string label = c.label + "##" + f.key;
+  switch (f.kind) {
+    case OptionField::Kind::kNumber:
+    case OptionField::Kind::kInteger:
+      NumberWidget(label.c_str(), f);
+      break;
+    case OptionField::Kind::kFlag:
+      ImGui::Checkbox(label.c_str(), f.flag);
+      break;
+    case OptionField::Kind::kChoice: {
+      int index = static_cast<int>(f.Get());
+      if (ImGui::Combo(label.c_str(), &index, f.names.data(), static_cast<int>(f.names.size()))) {
+        f.Set(index);
       }
-    });
+      break;
+    }
+    case OptionField::Kind::kText:
+      ImGui::InputText(label.c_str(), f.text);
+      break;
   }
-  auto slider = [&](const char* key, const char* label, double* value, double lo, double hi,
-                    const char* format) {
-    Marked(key, preset, o, [&] { SliderDouble(label, value, lo, hi, format); });
-  };
-  slider("uncertainty.threshold_m", "dL threshold", &o->uncertainty.threshold_m, 0.05, 1.0,
-         "%.2f m");
-  slider("floor.threshold", "floor threshold", &o->floor.threshold,
-         nodes::FloorOptions::kMinThreshold, 0.3, "%.3f");
-  slider("floor.unreliable_negative_threshold", "drop thr. unreliable",
-         &o->floor.unreliable_negative_threshold, 0.05, 0.5, "%.2f");
-  slider("floor.noise_sigmas", "noise window (sd)", &o->floor.noise_sigmas, 0.0, 10.0, "%.1f");
-  slider("floor.frame_offset_max_m", "frame offset max", &o->floor.frame_offset_max_m, 0.0,
-         nodes::FloorOptions::kMaxFrameOffset, "%.3f m");
-  Marked("floor.extrapolate_reference", preset, o,
-         [&] { ImGui::Checkbox("extrapolated reference", &o->floor.extrapolate_reference); });
-  slider("floor.amplitude_correction_below", "amplitude corr. below",
-         &o->floor.amplitude_correction_below, 0.0, 1.0, "%.2f");
-  slider("floor.amplitude_correction_above", "amplitude corr. above",
-         &o->floor.amplitude_correction_above, 0.0, 10.0, "%.1f");
-  slider("floor.ransac.inlier_distance_m", "RANSAC band", &o->ransac.inlier_distance_m, 0.002, 0.05,
-         "%.3f m");
-  Marked("floor.ransac.max_iterations", preset, o,
-         [&] { ImGui::SliderInt("RANSAC iterations", &o->ransac.max_iterations, 1, 500); });
-  slider("projection.max_height_m", "max height", &o->projection.max_height_m, 0.05, 2.0, "%.2f m");
-  slider("projection.range_correction_above", "range corr. above",
-         &o->projection.range_correction_above, 0.0, 10.0, "%.1f");
-  slider("projection.range_correction_margin_m", "range corr. margin",
-         &o->projection.range_correction_margin_m, 0.0, 0.2, "%.3f m");
-  slider("speed.detection_distance_m", "detection dist.", &o->speed.detection_distance_m, 0.05, 1.0,
-         "%.2f m");
-  slider("speed.deceleration_mps2", "deceleration", &o->speed.deceleration_mps2, 0.1, 3.0,
-         "%.2f m/s2");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", c.tooltip.c_str());
+}
+
+// Every processing option, one tree node per step; `preset` (may be null) marks those that
+// differ from it, each with a reset.
+void ProcessingWidgets(const engine::RobotConfig& robot, const engine::ProcessingOptions* preset,
+                       engine::ProcessingOptions* o) {
+  const std::vector<OptionControl> controls = ProcessingControls(robot, o);
+  std::vector<OptionField> preset_fields;
+  if (preset != nullptr) {
+    preset_fields = ListOptions(const_cast<engine::ProcessingOptions&>(*preset));
+  }
+  std::string section;
+  bool open = false;
+  for (size_t i = 0; i < controls.size(); ++i) {
+    const OptionControl& c = controls[i];
+    if (c.section != section) {
+      if (open) ImGui::TreePop();
+      section = c.section;
+      open = ImGui::TreeNodeEx(section.c_str(),
+                               section == "floor" ? ImGuiTreeNodeFlags_DefaultOpen : 0);
+    }
+    if (!open) continue;
+    const bool differs = preset != nullptr && !c.field.Equals(preset_fields[i]);
+    if (differs) ImGui::PushStyleColor(ImGuiCol_FrameBg, kChanged);
+    OptionWidget(c);
+    if (!differs) continue;
+    ImGui::PopStyleColor();
+    ImGui::SameLine();
+    if (ImGui::SmallButton(("reset##" + c.field.key).c_str())) c.field.CopyFrom(preset_fields[i]);
+    if (ImGui::IsItemHovered()) {
+      ImGui::SetTooltip("back to the preset's value (%s)", c.field.key.c_str());
+    }
+  }
+  if (open) ImGui::TreePop();
 }
 
 // The preset to compare with: a combo of the built-in presets ("none" first); loads the
@@ -266,7 +273,7 @@ DashboardActions DrawControlsPanel(const DashboardInput& in, ControlsState* c,
           actions.apply = c->edit;
         }
       }
-      ProcessingWidgets(preset, &c->edit);
+      ProcessingWidgets(*in.config, preset, &c->edit);
       if (ImGui::Button("Apply")) actions.apply = c->edit;
       ImGui::SameLine();
       if (ImGui::Button("Revert")) c->edit = in.engine_options;

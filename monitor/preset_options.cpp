@@ -1,5 +1,6 @@
 #include "monitor/preset_options.h"
 
+#include <sstream>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
@@ -10,60 +11,17 @@ namespace tofguard::monitor {
 
 namespace {
 
-using engine::ProcessingOptions;
-
-struct LiveOption {
-  std::string key;
-  bool (*differs)(const ProcessingOptions& a, const ProcessingOptions& b);
-  void (*reset)(const ProcessingOptions& preset, ProcessingOptions* edit);
-};
-
-// One live option: its key and the member it is, compared and copied exactly.
-#define TOFGUARD_LIVE_OPTION(key, member)                              \
-  LiveOption {                                                         \
-    key,                                                               \
-        [](const ProcessingOptions& a, const ProcessingOptions& b) {   \
-          return !(a.member == b.member);                              \
-        },                                                             \
-        [](const ProcessingOptions& preset, ProcessingOptions* edit) { \
-          edit->member = preset.member;                                \
-        }                                                              \
-  }
-
-const std::vector<LiveOption>& Options() {
-  static const std::vector<LiveOption> options = {
-      TOFGUARD_LIVE_OPTION("smoothing.kind", smoothing.kind),
-      TOFGUARD_LIVE_OPTION("smoothing.kernel", smoothing.kernel),
-      TOFGUARD_LIVE_OPTION("floor.method[0]", floor_method[0]),
-      TOFGUARD_LIVE_OPTION("floor.method[1]", floor_method[1]),
-      TOFGUARD_LIVE_OPTION("uncertainty.threshold_m", uncertainty.threshold_m),
-      TOFGUARD_LIVE_OPTION("floor.threshold", floor.threshold),
-      TOFGUARD_LIVE_OPTION("floor.unreliable_negative_threshold",
-                           floor.unreliable_negative_threshold),
-      TOFGUARD_LIVE_OPTION("floor.noise_sigmas", floor.noise_sigmas),
-      TOFGUARD_LIVE_OPTION("floor.frame_offset_max_m", floor.frame_offset_max_m),
-      TOFGUARD_LIVE_OPTION("floor.extrapolate_reference", floor.extrapolate_reference),
-      TOFGUARD_LIVE_OPTION("floor.amplitude_correction_below", floor.amplitude_correction_below),
-      TOFGUARD_LIVE_OPTION("floor.amplitude_correction_above", floor.amplitude_correction_above),
-      TOFGUARD_LIVE_OPTION("floor.ransac.inlier_distance_m", ransac.inlier_distance_m),
-      TOFGUARD_LIVE_OPTION("floor.ransac.max_iterations", ransac.max_iterations),
-      TOFGUARD_LIVE_OPTION("projection.max_height_m", projection.max_height_m),
-      TOFGUARD_LIVE_OPTION("projection.range_correction_above", projection.range_correction_above),
-      TOFGUARD_LIVE_OPTION("projection.range_correction_margin_m",
-                           projection.range_correction_margin_m),
-      TOFGUARD_LIVE_OPTION("speed.detection_distance_m", speed.detection_distance_m),
-      TOFGUARD_LIVE_OPTION("speed.deceleration_mps2", speed.deceleration_mps2),
-  };
-  return options;
+// The fields of `options`, by key under processing, in their declaration order.
+std::vector<OptionField> Fields(const engine::ProcessingOptions& options) {
+  // Only read, or written through the fields of an `edit` that is not const.
+  return ListOptions(const_cast<engine::ProcessingOptions&>(options));
 }
 
-#undef TOFGUARD_LIVE_OPTION
-
-const LiveOption& Find(const std::string& key) {
-  for (const LiveOption& o : Options()) {
-    if (o.key == key) return o;
+size_t IndexOf(const std::vector<OptionField>& fields, const std::string& key) {
+  for (size_t i = 0; i < fields.size(); ++i) {
+    if (fields[i].key == key) return i;
   }
-  throw std::invalid_argument("not a live option: " + key);
+  throw std::invalid_argument("not a processing option: " + key);
 }
 
 }  // namespace
@@ -81,7 +39,7 @@ engine::RobotConfig PresetRobot(const engine::RobotConfig& robot, const std::str
 const std::vector<std::string>& LiveOptionKeys() {
   static const std::vector<std::string> keys = [] {
     std::vector<std::string> k;
-    for (const LiveOption& o : Options()) k.push_back(o.key);
+    for (const OptionField& f : Fields(engine::ProcessingOptions{})) k.push_back(f.key);
     return k;
   }();
   return keys;
@@ -89,21 +47,57 @@ const std::vector<std::string>& LiveOptionKeys() {
 
 std::vector<std::string> DifferingOptions(const engine::ProcessingOptions& edit,
                                           const engine::ProcessingOptions& preset) {
+  const std::vector<OptionField> a = Fields(edit);
+  const std::vector<OptionField> b = Fields(preset);
   std::vector<std::string> keys;
-  for (const LiveOption& o : Options()) {
-    if (o.differs(edit, preset)) keys.push_back(o.key);
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (!a[i].Equals(b[i])) keys.push_back(a[i].key);
   }
   return keys;
 }
 
 bool Differs(const std::string& key, const engine::ProcessingOptions& edit,
              const engine::ProcessingOptions& preset) {
-  return Find(key).differs(edit, preset);
+  const std::vector<OptionField> a = Fields(edit);
+  const size_t i = IndexOf(a, key);
+  return !a[i].Equals(Fields(preset)[i]);
 }
 
 void ResetOption(const std::string& key, const engine::ProcessingOptions& preset,
                  engine::ProcessingOptions* edit) {
-  Find(key).reset(preset, edit);
+  const std::vector<OptionField> a = Fields(*edit);
+  const size_t i = IndexOf(a, key);
+  a[i].CopyFrom(Fields(preset)[i]);
+}
+
+std::vector<OptionControl> ProcessingControls(const engine::RobotConfig& robot,
+                                              engine::ProcessingOptions* options) {
+  std::vector<OptionControl> controls;
+  for (OptionField& f : ListOptions(*options)) {
+    OptionControl c;
+    const size_t dot = f.key.find('.');
+    c.section = f.key.substr(0, dot);
+    c.label = f.key.substr(dot + 1);
+    if (const size_t bracket = c.label.find('['); bracket != std::string::npos) {
+      const size_t camera = std::stoul(c.label.substr(bracket + 1));
+      if (camera < robot.cameras.size()) {
+        c.label = c.label.substr(0, bracket) + " " + robot.cameras[camera].name;
+      }
+    }
+    c.tooltip = std::string(f.help) + "\n" + f.key;
+    if (f.kind == OptionField::Kind::kNumber || f.kind == OptionField::Kind::kInteger) {
+      std::ostringstream range;
+      range << ": [" << f.min << ", " << f.max << "]";
+      if (f.unit.name[0] != '\0') range << " " << f.unit.name;
+      c.tooltip += range.str();
+    } else if (f.kind == OptionField::Kind::kChoice) {
+      c.tooltip += ":";
+      for (const char* name : f.names) c.tooltip += std::string(" ") + name;
+    }
+    c.field = std::move(f);
+    controls.push_back(std::move(c));
+  }
+  return controls;
 }
 
 void ResetAll(const engine::ProcessingOptions& preset, engine::ProcessingOptions* edit) {

@@ -21,6 +21,7 @@
 namespace tofguard::nodes {
 
 enum class FloorMethod : uint8_t { kSimple, kCalibrated, kRansac, kSlope };
+inline constexpr const char* kFloorMethodNames[] = {"simple", "calibrated", "ransac", "slope"};
 
 // "simple", "calibrated", "ransac", "slope" (the config file's names).
 const char* FloorMethodName(FloorMethod method);

@@ -32,45 +32,27 @@ inline uint8_t PixelTests(float d_m, float dl_m, float d_t, float floor_min, flo
 
 }  // namespace
 
-std::string FloorOptions::Validate() const {
-  if (!(threshold >= kMinThreshold && threshold <= kMaxThreshold)) {
-    std::ostringstream s;
-    s << "floor.threshold must be in [" << kMinThreshold << ", " << kMaxThreshold << "], got "
-      << threshold;
-    return s.str();
-  }
-  if (!(unreliable_negative_threshold >= kMinThreshold &&
-        unreliable_negative_threshold <= kMaxThreshold)) {
-    std::ostringstream s;
-    s << "floor.unreliable_negative_threshold must be in [" << kMinThreshold << ", "
-      << kMaxThreshold << "], got " << unreliable_negative_threshold;
-    return s.str();
-  }
-  if (!(frame_offset_max_m >= 0.0 && frame_offset_max_m <= kMaxFrameOffset)) {
-    std::ostringstream s;
-    s << "floor.frame_offset_max_m must be in [0, " << kMaxFrameOffset << "], got "
-      << frame_offset_max_m;
-    return s.str();
-  }
-  if (!(noise_sigmas >= 0.0 && noise_sigmas <= kMaxNoiseSigmas)) {
-    std::ostringstream s;
-    s << "floor.noise_sigmas must be in [0, " << kMaxNoiseSigmas << "], got " << noise_sigmas;
-    return s.str();
-  }
-  if (!(amplitude_correction_below >= 0.0 && amplitude_correction_below <= 1.0)) {
-    std::ostringstream s;
-    s << "floor.amplitude_correction_below must be in [0, 1], got " << amplitude_correction_below;
-    return s.str();
-  }
-  if (!(amplitude_correction_above == 0.0 ||
-        (amplitude_correction_above >= 1.0 && amplitude_correction_above <= kMaxAmplitudeAbove))) {
-    std::ostringstream s;
-    s << "floor.amplitude_correction_above must be 0 or in [1, " << kMaxAmplitudeAbove << "], got "
-      << amplitude_correction_above;
-    return s.str();
-  }
-  return "";
+void FloorOptions::Describe(OptionVisitor& v) {
+  v.Number("threshold", threshold, kMinThreshold, kMaxThreshold, unit::kNone,
+           "relative deviation from the floor range above which a pixel is not floor");
+  v.Number("unreliable_negative_threshold", unreliable_negative_threshold, kMinThreshold,
+           kMaxThreshold, unit::kNone,
+           "how far beyond the floor an unreliable pixel must read to be a drop");
+  v.Number("noise_sigmas", noise_sigmas, 0.0, kMaxNoiseSigmas, unit::kNone,
+           "window of at least this many calibrated noise sd; 0 = off");
+  v.Number("frame_offset_max_m", frame_offset_max_m, 0.0, kMaxFrameOffset, unit::kMetres,
+           "largest per-frame floor offset estimated and removed; 0 = off");
+  v.Flag("extrapolate_reference", extrapolate_reference,
+         "rarely reliable pixels compare with the floor their neighbours imply");
+  v.Number("amplitude_correction_below", amplitude_correction_below, 0.0, 1.0, unit::kNone,
+           "correct pixels darker than this share of their floor's amplitude; 0 = off");
+  v.Number("amplitude_correction_above", amplitude_correction_above, 0.0, kMaxAmplitudeAbove,
+           unit::kNone, "correct pixels brighter than this factor; 0 = off, else >= 1");
+  v.Rule(amplitude_correction_above == 0.0 || amplitude_correction_above >= 1.0,
+         "amplitude_correction_above", "must be 0 (off) or at least 1");
 }
+
+std::string FloorOptions::Validate() const { return ValidateOptions(*this, "floor"); }
 
 float FrameFloorOffset(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
                        const cv::Mat_<float>& floor_range_m, const FloorOptions& floor,

@@ -9,6 +9,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/options.h"
 #include "core/types.h"
 #include "nodes/uncertainty.h"
 
@@ -65,6 +66,8 @@ struct FloorOptions {
 
   static constexpr double kMinThreshold = 0.005;
   static constexpr double kMaxThreshold = 0.5;
+  // Every field once: key, range, unit, help (core/options.h).
+  void Describe(OptionVisitor& v);
   std::string Validate() const;
 };
 

@@ -80,34 +80,29 @@ float NearestFloorDistance(const PixelGeometry& g) {
 
 }  // namespace
 
-std::string SlopeFloorOptions::Validate() const {
-  std::ostringstream s;
-  if (!(max_incline_deg >= 0.0 && max_incline_deg <= kMaxInclineDeg)) {
-    s << "floor.slope.max_incline_deg must be in [0, " << kMaxInclineDeg << "], got "
-      << max_incline_deg;
-  } else if (!(height_tolerance_m >= 0.0 && height_tolerance_m <= 0.5)) {
-    s << "floor.slope.height_tolerance_m must be in [0, 0.5], got " << height_tolerance_m;
-  } else if (!(inlier_distance_m > 0.0 && inlier_distance_m <= 0.2)) {
-    s << "floor.slope.inlier_distance_m must be in (0, 0.2], got " << inlier_distance_m;
-  } else if (!(min_support > 0.0 && min_support <= 1.0)) {
-    s << "floor.slope.min_support must be in (0, 1], got " << min_support;
-  } else if (!(min_width_m >= 0.0 && min_width_m <= kMaxWidth)) {
-    s << "floor.slope.min_width_m must be in [0, " << kMaxWidth << "], got " << min_width_m;
-  } else if (!(support_to_carry > 0.0 && support_to_carry <= 1.0)) {
-    s << "floor.slope.support_to_carry must be in (0, 1], got " << support_to_carry;
-  } else if (!(max_above_share >= 0.0 && max_above_share <= kMaxAboveShare)) {
-    s << "floor.slope.max_above_share must be in [0, " << kMaxAboveShare << "], got "
-      << max_above_share;
-  } else if (!(plane_threshold >= 0.0 && plane_threshold <= 0.5)) {
-    s << "floor.slope.plane_threshold must be in [0, 0.5], got " << plane_threshold;
-  } else if (!(iterations >= 1 && iterations <= kMaxIterations)) {
-    s << "floor.slope.iterations must be in [1, " << kMaxIterations << "], got " << iterations;
-  } else if (!(max_points >= 3 && max_points <= RansacFloorOptions::kMaxPoints)) {
-    s << "floor.slope.max_points must be in [3, " << RansacFloorOptions::kMaxPoints << "], got "
-      << max_points;
-  }
-  return s.str();
+void SlopeFloorOptions::Describe(OptionVisitor& v) {
+  v.Number("max_incline_deg", max_incline_deg, 0.0, kMaxInclineDeg, unit::kDegrees,
+           "steepest incline the robot drives");
+  v.Number("height_tolerance_m", height_tolerance_m, 0.0, 0.5, unit::kMetres,
+           "how far a candidate may lie above the steepest incline");
+  v.Number("inlier_distance_m", inlier_distance_m, 0.001, 0.2, unit::kMetres,
+           "band around a plane hypothesis whose points support it");
+  v.Number("min_support", min_support, 0.001, 1.0, unit::kNone,
+           "share of the image an accepted plane needs as inliers");
+  v.Number("support_to_carry", support_to_carry, 0.001, 1.0, unit::kNone,
+           "below this support a plane must be bare (max_above_share)");
+  v.Number("max_above_share", max_above_share, 0.0, kMaxAboveShare, unit::kNone,
+           "obstacle pixels above a small plane, per inlier, it may carry");
+  v.Number("min_width_m", min_width_m, 0.0, kMaxWidth, unit::kMetres,
+           "width an accepted plane spans across its incline; 0 = any");
+  v.Number("plane_threshold", plane_threshold, 0.0, 0.5, unit::kNone,
+           "relative window around an accepted plane; 0 = floor.threshold");
+  v.Int("iterations", iterations, 1, kMaxIterations, "", "plane hypotheses per frame");
+  v.Int("max_points", max_points, 3, RansacFloorOptions::kMaxPoints, "",
+        "candidates scored; beyond, sampled on a grid");
 }
+
+std::string SlopeFloorOptions::Validate() const { return ValidateOptions(*this, "floor.slope"); }
 
 InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
                                   const PixelGeometry& geometry,

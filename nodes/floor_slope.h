@@ -16,6 +16,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/options.h"
 #include "core/robot_model.h"
 #include "core/types.h"
 #include "nodes/floor_simple.h"
@@ -67,6 +68,8 @@ struct SlopeFloorOptions {
   static constexpr double kMaxAboveShare = 100.0;
   static constexpr int kMaxIterations = 10000;
   // The first problem, naming the option (floor.slope.*), or "".
+  // Every field once: key, range, unit, help (core/options.h).
+  void Describe(OptionVisitor& v);
   std::string Validate() const;
 };
 

@@ -15,15 +15,13 @@ inline bool Between(float a, float d, float b, float jump) {
 
 }  // namespace
 
-std::string FlyingPixelOptions::Validate() const {
-  if (!(jump_fraction >= kMinJump && jump_fraction <= kMaxJump)) {
-    std::ostringstream s;
-    s << "flying_pixels.jump_fraction must be in [" << kMinJump << ", " << kMaxJump << "], got "
-      << jump_fraction;
-    return s.str();
-  }
-  return "";
+void FlyingPixelOptions::Describe(OptionVisitor& v) {
+  v.Flag("enabled", enabled, "pixels between two neighbours on a depth edge become unreliable");
+  v.Number("jump_fraction", jump_fraction, kMinJump, kMaxJump, unit::kNone,
+           "difference to each neighbour, as a share of the range, that makes a pixel flying");
 }
+
+std::string FlyingPixelOptions::Validate() const { return ValidateOptions(*this, "flying_pixels"); }
 
 int RejectFlyingPixels(const cv::Mat_<float>& distance_m, const FlyingPixelOptions& options,
                        cv::Mat_<float>* dl_m) {

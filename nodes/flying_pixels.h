@@ -9,6 +9,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/options.h"
+
 namespace tofguard::nodes {
 
 struct FlyingPixelOptions {
@@ -22,6 +24,8 @@ struct FlyingPixelOptions {
   static constexpr double kMinJump = 0.005;
   static constexpr double kMaxJump = 1.0;
   // The first problem, naming the option (flying_pixels.*), or "".
+  // Every field once: key, range, unit, help (core/options.h).
+  void Describe(OptionVisitor& v);
   std::string Validate() const;
 };
 

@@ -61,23 +61,23 @@ const char* InputFaultName(InputFault fault) {
   return "?";
 }
 
-std::string InputCheckOptions::Validate() const {
-  std::ostringstream s;
-  if (!(max_invalid_share >= 0.0 && max_invalid_share <= 1.0)) {
-    s << "engine.max_invalid_share must be in [0, 1], got " << max_invalid_share;
-  } else if (!(max_saturated_share >= 0.0 && max_saturated_share <= 1.0)) {
-    s << "engine.max_saturated_share must be in [0, 1], got " << max_saturated_share;
-  } else if (!(stamp_tolerance_s > 0.0 && stamp_tolerance_s <= 10.0)) {
-    s << "engine.stamp_tolerance_s must be in (0, 10], got " << stamp_tolerance_s;
-  } else if (!(deadline_periods > 0.0 && deadline_periods <= 100.0)) {
-    s << "engine.deadline_periods must be in (0, 100], got " << deadline_periods;
-  } else if (!(recovery_frames >= 1 && recovery_frames <= 1000)) {
-    s << "engine.recovery_frames must be in [1, 1000], got " << recovery_frames;
-  } else if (!(laser_frozen_min_beams >= 0 && laser_frozen_min_beams <= 100000)) {
-    s << "engine.laser_frozen_min_beams must be in [0, 100000], got " << laser_frozen_min_beams;
-  }
-  return s.str();
+void InputCheckOptions::Describe(OptionVisitor& v) {
+  v.Number("max_invalid_share", max_invalid_share, 0.0, 1.0, unit::kNone,
+           "a frame with more invalid pixels is refused");
+  v.Number("max_saturated_share", max_saturated_share, 0.0, 1.0, unit::kNone,
+           "a saturated frame with more invalid pixels is refused");
+  v.Flag("reject_overlap", reject_overlap, "refuse frames lit by another camera");
+  v.Number("stamp_tolerance_s", stamp_tolerance_s, 1e-6, 10.0, unit::kSeconds,
+           "allowed offset of a stamp from the expected one");
+  v.Number("deadline_periods", deadline_periods, 0.01, 100.0, unit::kNone,
+           "an input later than its exposure end plus this many periods is missing");
+  v.Int("recovery_frames", recovery_frames, 1, 1000, "frames",
+        "good inputs in a row before a refused source is used again");
+  v.Int("laser_frozen_min_beams", laser_frozen_min_beams, 0, 100000, "beams",
+        "a scan repeating the last one with this many finite beams is frozen; 0 = off");
 }
+
+std::string InputCheckOptions::Validate() const { return ValidateOptions(*this, "engine"); }
 
 uint64_t ImageHash(const cv::Mat_<float>& image) {
   // FNV-1a over 32-bit words in four interleaved lanes (no long multiply chain), then mixed.

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/options.h"
 #include "core/types.h"
 
 namespace tofguard::nodes {
@@ -48,6 +49,8 @@ struct InputCheckOptions {
   // beams (open space reads +inf every time) are not compared; 0 compares none.
   int laser_frozen_min_beams = 20;
 
+  // Every field once: key, range, unit, help (core/options.h).
+  void Describe(OptionVisitor& v);
   std::string Validate() const;
 };
 

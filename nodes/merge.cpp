@@ -17,15 +17,12 @@ BeamSource SourceOf(int sensor_id) {
 
 }  // namespace
 
-std::string MergeOptions::Validate() const {
-  if (!(laser_blocked_range_m >= kMinBlockedRange && laser_blocked_range_m <= kMaxBlockedRange)) {
-    std::ostringstream s;
-    s << "merge.laser_blocked_range_m must be in [" << kMinBlockedRange << ", " << kMaxBlockedRange
-      << "], got " << laser_blocked_range_m;
-    return s.str();
-  }
-  return "";
+void MergeOptions::Describe(OptionVisitor& v) {
+  v.Number("laser_blocked_range_m", laser_blocked_range_m, kMinBlockedRange, kMaxBlockedRange,
+           unit::kMetres, "range reported where the laser measured nothing (never free)");
 }
+
+std::string MergeOptions::Validate() const { return ValidateOptions(*this, "merge"); }
 
 void MergeScan(const LaserScan& laser, std::span<const CameraResult* const> cameras,
                const MergeOptions& options, VirtualScan* out) {

@@ -5,6 +5,7 @@
 #include <span>
 #include <string>
 
+#include "core/options.h"
 #include "core/types.h"
 
 namespace tofguard::nodes {
@@ -18,6 +19,8 @@ struct MergeOptions {
   // this is meant to be the near edge of the laser's view.
   static constexpr double kMinBlockedRange = 0.01;
   static constexpr double kMaxBlockedRange = 1.0;
+  // Every field once: key, range, unit, help (core/options.h).
+  void Describe(OptionVisitor& v);
   std::string Validate() const;
 };
 

@@ -215,29 +215,19 @@ int BeamGeometry::BeamIndex(double angle_rad) const {
   return std::min(static_cast<int>(offset / angle_increment_rad), beams - 1);
 }
 
-std::string ProjectionOptions::Validate() const {
-  if (!(max_height_m >= kMinMaxHeight && max_height_m <= kMaxMaxHeight)) {
-    std::ostringstream s;
-    s << "projection.max_height_m must be in [" << kMinMaxHeight << ", " << kMaxMaxHeight
-      << "], got " << max_height_m;
-    return s.str();
-  }
-  if (!(range_correction_above == 0.0 ||
-        (range_correction_above >= 1.0 && range_correction_above <= kMaxRangeCorrectionAbove))) {
-    std::ostringstream s;
-    s << "projection.range_correction_above must be 0 or in [1, " << kMaxRangeCorrectionAbove
-      << "], got " << range_correction_above;
-    return s.str();
-  }
-  if (!(range_correction_margin_m >= 0.0 &&
-        range_correction_margin_m <= kMaxRangeCorrectionMargin)) {
-    std::ostringstream s;
-    s << "projection.range_correction_margin_m must be in [0, " << kMaxRangeCorrectionMargin
-      << "], got " << range_correction_margin_m;
-    return s.str();
-  }
-  return "";
+void ProjectionOptions::Describe(OptionVisitor& v) {
+  v.Number("max_height_m", max_height_m, kMinMaxHeight, kMaxMaxHeight, unit::kMetres,
+           "points above this height cannot hit the robot and are not projected");
+  v.Number("range_correction_above", range_correction_above, 0.0, kMaxRangeCorrectionAbove,
+           unit::kNone,
+           "obstacles this many times their floor's amplitude take its range; 0 = off, else >= 1");
+  v.Rule(range_correction_above == 0.0 || range_correction_above >= 1.0, "range_correction_above",
+         "must be 0 (off) or at least 1");
+  v.Number("range_correction_margin_m", range_correction_margin_m, 0.0, kMaxRangeCorrectionMargin,
+           unit::kMetres, "a corrected range is moved this much toward the robot");
 }
+
+std::string ProjectionOptions::Validate() const { return ValidateOptions(*this, "projection"); }
 
 void ProjectToBeams(const cv::Mat_<float>& distance_m, const cv::Mat_<uint8_t>& classes,
                     const PixelGeometry& geometry, const BeamGeometry& beams,

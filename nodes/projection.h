@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/options.h"
 #include "core/robot_model.h"
 #include "core/types.h"
 
@@ -46,6 +47,8 @@ struct ProjectionOptions {
 
   static constexpr double kMinMaxHeight = 0.05;
   static constexpr double kMaxMaxHeight = 5.0;
+  // Every field once: key, range, unit, help (core/options.h).
+  void Describe(OptionVisitor& v);
   std::string Validate() const;
 };
 

@@ -134,32 +134,32 @@ void RansacScratch::Reserve(size_t points) {
   weight.resize(points);
 }
 
-std::string RansacFloorOptions::Validate() const {
-  std::ostringstream s;
-  if (!(inlier_distance_m > 0.0 && inlier_distance_m <= kMaxInlierDistance)) {
-    s << "ransac.inlier_distance_m must be in (0, " << kMaxInlierDistance << "], got "
-      << inlier_distance_m;
-  } else if (!(max_iterations >= 1 && max_iterations <= kMaxIterations)) {
-    s << "ransac.max_iterations must be in [1, " << kMaxIterations << "], got " << max_iterations;
-  } else if (!(success_probability > 0.0 && success_probability < 1.0)) {
-    s << "ransac.success_probability must be in (0, 1), got " << success_probability;
-  } else if (!(outlier_ratio >= 0.0 && outlier_ratio < 1.0)) {
-    s << "ransac.outlier_ratio must be in [0, 1), got " << outlier_ratio;
-  } else if (!(max_tilt_deg > 0.0 && max_tilt_deg < 90.0)) {
-    s << "ransac.max_tilt_deg must be in (0, 90), got " << max_tilt_deg;
-  } else if (!(height_tolerance_m > 0.0 && height_tolerance_m <= 1.0)) {
-    s << "ransac.height_tolerance_m must be in (0, 1], got " << height_tolerance_m;
-  } else if (!(max_points >= kSampleSize && max_points <= kMaxPoints)) {
-    s << "ransac.max_points must be in [" << kSampleSize << ", " << kMaxPoints << "], got "
-      << max_points;
-  } else if (!(min_inliers >= kSampleSize && min_inliers <= max_points)) {
-    s << "ransac.min_inliers must be in [" << kSampleSize << ", max_points = " << max_points
-      << "], got " << min_inliers;
-  } else if (!(min_inlier_ratio >= 0.0 && min_inlier_ratio <= 1.0)) {
-    s << "ransac.min_inlier_ratio must be in [0, 1], got " << min_inlier_ratio;
-  }
-  return s.str();
+void RansacFloorOptions::Describe(OptionVisitor& v) {
+  v.Number("inlier_distance_m", inlier_distance_m, 1e-4, kMaxInlierDistance, unit::kMetres,
+           "distance to the plane of a floor point (thesis set C: 0.01)");
+  v.Int("max_iterations", max_iterations, 1, kMaxIterations, "",
+        "cap on eq. 3.5's iterations (thesis set C: 50)");
+  v.Number("success_probability", success_probability, 0.01, 0.999999, unit::kNone, "p of eq. 3.5");
+  v.Number("outlier_ratio", outlier_ratio, 0.0, 0.99, unit::kNone,
+           "e of eq. 3.5, the a-priori outlier share");
+  v.Number("max_tilt_deg", max_tilt_deg, 0.1, 89.0, unit::kDegrees,
+           "an accepted plane's normal is this close to vertical");
+  v.Number("height_tolerance_m", height_tolerance_m, 0.001, 1.0, unit::kMetres,
+           "an accepted plane passes this close to the floor");
+  v.Int("max_points", max_points, kSampleSize, kMaxPoints, "",
+        "points scored; beyond, the image is sampled on a grid");
+  v.Int("min_inliers", min_inliers, kSampleSize, kMaxPoints, "", "inliers an accepted plane needs");
+  v.Rule(min_inliers <= max_points, "min_inliers", "must not exceed max_points");
+  v.Number("min_inlier_ratio", min_inlier_ratio, 0.0, 1.0, unit::kNone,
+           "share of the points an accepted plane needs as inliers");
+  v.Flag("msac", msac, "score by MSAC's truncated quadratic cost instead of the inlier count");
+  v.Flag("mount_prior", mount_prior, "the nominal floor is the first hypothesis");
+  v.Flag("refit", refit, "least-squares refit of the best plane on its inliers");
+  v.Flag("early_stop", early_stop, "stop once eq. 3.5 holds at the best plane's inlier ratio");
+  v.Int("seed", seed, 0, 1 << 30, "", "seed of the hypothesis sampler");
 }
+
+std::string RansacFloorOptions::Validate() const { return ValidateOptions(*this, "floor.ransac"); }
 
 const char* ReasonName(RansacFloorFit::Reason reason) {
   switch (reason) {

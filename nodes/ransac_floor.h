@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "core/options.h"
 #include "core/robot_model.h"
 #include "core/types.h"
 #include "nodes/floor_simple.h"
@@ -54,6 +55,8 @@ struct RansacFloorOptions {
   static constexpr int kMaxIterations = 10000;
   static constexpr int kMaxPoints = 1 << 20;
   // The first problem with these options, naming the option, or "" if they are valid.
+  // Every field once: key, range, unit, help (core/options.h).
+  void Describe(OptionVisitor& v);
   std::string Validate() const;
 };
 

@@ -369,16 +369,16 @@ void MaskedMedian(const cv::Mat_<float>& distance_m, const SmoothingScratch& scr
 
 }  // namespace
 
-std::string SmoothingOptions::Validate() const {
-  std::ostringstream s;
-  if (!KernelSupported(kernel)) {
-    s << "smoothing.kernel must be 3, 5 or 7, got " << kernel;
-  } else if (!(gaussian_sigma_px >= 0.0 && gaussian_sigma_px <= kMaxSigma)) {
-    s << "smoothing.gaussian_sigma_px must be in [0, " << kMaxSigma
-      << "] (0 = OpenCV's default), got " << gaussian_sigma_px;
-  }
-  return s.str();
+void SmoothingOptions::Describe(OptionVisitor& v) {
+  static const char* const kKinds[] = {"off", "mean", "gaussian", "median"};
+  v.Enum("kind", kind, kKinds, "filter of the distance image over valid pixels (thesis 3.3)");
+  v.Int("kernel", kernel, 3, 7, "px", "side of the square window: 3, 5 or 7");
+  v.Rule(kernel % 2 == 1, "kernel", "must be 3, 5 or 7");
+  v.Number("gaussian_sigma_px", gaussian_sigma_px, 0.0, kMaxSigma, unit::kPixels,
+           "sd of the Gaussian; 0 = OpenCV's default for the kernel");
 }
+
+std::string SmoothingOptions::Validate() const { return ValidateOptions(*this, "smoothing"); }
 
 const char* KindName(SmoothingOptions::Kind kind) {
   switch (kind) {

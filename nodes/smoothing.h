@@ -9,6 +9,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/options.h"
+
 namespace tofguard::nodes {
 
 struct SmoothingOptions {
@@ -24,6 +26,8 @@ struct SmoothingOptions {
   static constexpr double kMaxSigma = 10.0;
   // The first problem with these options, or "" if they are valid. The kernel is checked even
   // when the filter is off, so that a config that turns smoothing on later is already valid.
+  // Every field once: key, range, unit, help (core/options.h).
+  void Describe(OptionVisitor& v);
   std::string Validate() const;
 };
 

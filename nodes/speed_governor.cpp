@@ -6,15 +6,14 @@
 
 namespace tofguard::nodes {
 
-std::string SpeedGovernorOptions::Validate() const {
-  std::ostringstream s;
-  if (!(detection_distance_m > 0.0 && detection_distance_m <= 10.0)) {
-    s << "speed.detection_distance_m must be in (0, 10], got " << detection_distance_m;
-  } else if (!(deceleration_mps2 > 0.0 && deceleration_mps2 <= 20.0)) {
-    s << "speed.deceleration_mps2 must be in (0, 20], got " << deceleration_mps2;
-  }
-  return s.str();
+void SpeedGovernorOptions::Describe(OptionVisitor& v) {
+  v.Number("detection_distance_m", detection_distance_m, 0.01, 10.0, unit::kMetres,
+           "distance at which an obstacle is reliably detected (thesis 5.3)");
+  v.Number("deceleration_mps2", deceleration_mps2, 0.01, 20.0, unit::kMps2,
+           "braking deceleration (thesis 4.1)");
 }
+
+std::string SpeedGovernorOptions::Validate() const { return ValidateOptions(*this, "speed"); }
 
 double MaxSafeSpeed(double reaction_time_s, double detection_distance_m, double deceleration_mps2) {
   if (!(detection_distance_m > 0.0) || !(deceleration_mps2 > 0.0)) return 0.0;

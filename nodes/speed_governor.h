@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include "core/options.h"
+
 namespace tofguard::nodes {
 
 struct SpeedGovernorOptions {
@@ -14,6 +16,8 @@ struct SpeedGovernorOptions {
   double detection_distance_m = 0.25;
   double deceleration_mps2 = 0.5;  // braking deceleration (thesis 4.1)
 
+  // Every field once: key, range, unit, help (core/options.h).
+  void Describe(OptionVisitor& v);
   std::string Validate() const;
 };
 

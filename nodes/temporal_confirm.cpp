@@ -35,24 +35,20 @@ int Neighbours(const std::vector<float>& beams, int b, float r, int reach, float
 
 }  // namespace
 
-std::string TemporalOptions::Validate() const {
-  std::ostringstream s;
-  if (!(confirm_cycles >= 1 && confirm_cycles <= kMaxConfirmCycles)) {
-    s << "temporal.confirm_cycles must be in [1, " << kMaxConfirmCycles << "], got "
-      << confirm_cycles;
-  } else if (!(range_tolerance_m >= 0.0 && range_tolerance_m <= 1.0)) {
-    s << "temporal.range_tolerance_m must be in [0, 1], got " << range_tolerance_m;
-  } else if (!(beam_tolerance >= 0 && beam_tolerance <= kMaxBeamTolerance)) {
-    s << "temporal.beam_tolerance must be in [0, " << kMaxBeamTolerance << "], got "
-      << beam_tolerance;
-  } else if (!(spatial_support >= 0 && spatial_support <= 2 * kMaxBeamTolerance)) {
-    s << "temporal.spatial_support must be in [0, " << 2 * kMaxBeamTolerance << "], got "
-      << spatial_support;
-  } else if (!(pixel_support >= 0 && pixel_support <= kMaxPixelSupport)) {
-    s << "temporal.pixel_support must be in [0, " << kMaxPixelSupport << "], got " << pixel_support;
-  }
-  return s.str();
+void TemporalOptions::Describe(OptionVisitor& v) {
+  v.Int("confirm_cycles", confirm_cycles, 1, kMaxConfirmCycles, "cycles",
+        "cycles in a row that must see an obstacle on a beam; 1 = off");
+  v.Number("range_tolerance_m", range_tolerance_m, 0.0, 1.0, unit::kMetres,
+           "how far an earlier cycle's obstacle may lie and still confirm");
+  v.Int("beam_tolerance", beam_tolerance, 0, kMaxBeamTolerance, "beams",
+        "how many beams away an earlier cycle's obstacle may lie");
+  v.Int("spatial_support", spatial_support, 0, 2 * kMaxBeamTolerance, "beams",
+        "an obstacle on this many neighbouring beams needs no earlier cycle; 0 = off");
+  v.Int("pixel_support", pixel_support, 0, kMaxPixelSupport, "pixels",
+        "an obstacle pixel with this many obstacle neighbours needs no earlier cycle; 0 = off");
 }
+
+std::string TemporalOptions::Validate() const { return ValidateOptions(*this, "temporal"); }
 
 BeamConfirmer::BeamConfirmer(int beams) {
   for (std::vector<float>& h : history_) h.assign(beams, kInfinity);

@@ -13,6 +13,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/options.h"
+
 namespace tofguard::nodes {
 
 struct TemporalOptions {
@@ -44,6 +46,8 @@ struct TemporalOptions {
   static constexpr int kMaxPixelSupport = 8;
   static constexpr int kMaxBeamTolerance = 10;
   // The first problem, naming the option (temporal.*), or "".
+  // Every field once: key, range, unit, help (core/options.h).
+  void Describe(OptionVisitor& v);
   std::string Validate() const;
 };
 

@@ -34,15 +34,12 @@ inline float ScaledUncertainty(float k, float amplitude, float intensity, float 
 
 }  // namespace
 
-std::string UncertaintyOptions::Validate() const {
-  if (!(threshold_m >= kMinThreshold && threshold_m <= kMaxThreshold)) {
-    std::ostringstream s;
-    s << "uncertainty.threshold_m must be in [" << kMinThreshold << ", " << kMaxThreshold
-      << "], got " << threshold_m;
-    return s.str();
-  }
-  return "";
+void UncertaintyOptions::Describe(OptionVisitor& v) {
+  v.Number("threshold_m", threshold_m, kMinThreshold, kMaxThreshold, unit::kMetres,
+           "dL (eq. 4.2) above this is unreliable (thesis 0.25-0.5)");
 }
+
+std::string UncertaintyOptions::Validate() const { return ValidateOptions(*this, "uncertainty"); }
 
 float RangeUncertainty(float amplitude, float intensity, double unambiguous_range_m) {
   // The square root only for a valid intensity: std::sqrt of a negative number is a domain error.

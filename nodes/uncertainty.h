@@ -7,6 +7,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/options.h"
+
 namespace tofguard::nodes {
 
 struct UncertaintyOptions {
@@ -15,6 +17,8 @@ struct UncertaintyOptions {
   static constexpr double kMinThreshold = 0.01;
   static constexpr double kMaxThreshold = 5.0;
   // The first problem with these options, or "" if they are valid.
+  // Every field once: key, range, unit, help (core/options.h).
+  void Describe(OptionVisitor& v);
   std::string Validate() const;
 };
 

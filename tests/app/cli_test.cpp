@@ -19,6 +19,7 @@
 
 namespace {
 
+using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
 using tofguard::test::Result;
 using tofguard::test::Tofguard;
@@ -159,7 +160,8 @@ TEST(CliTest, ImpossibleValueExitsWith2) {
 TEST(CliTest, PrintConfigShowsTheEffectiveOptionsWithSet) {
   const Result r = Tofguard("run --print-config --set floor.threshold=0.05");
   EXPECT_EQ(r.status, 0) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("  floor:\n    method: calibrated\n    threshold: 0.05\n"));
+  EXPECT_THAT(r.output,
+              ContainsRegex("  floor:\n    method: calibrated  #[^\n]*\n    threshold: 0.05  #"));
   EXPECT_THAT(r.output, HasSubstr("integration_us: 450"));
   EXPECT_EQ(Tofguard("run --print-config --set floor.treshold=0.05").status, 2);
 }
@@ -188,7 +190,8 @@ TEST(CliTest, PresetSelectsTheThesisSet) {
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("preset: B"));
   EXPECT_THAT(r.output, HasSubstr("integration_us: 1500"));
-  EXPECT_THAT(r.output, HasSubstr("  floor:\n    method: calibrated\n    threshold: 0.03\n"));
+  EXPECT_THAT(r.output,
+              ContainsRegex("  floor:\n    method: calibrated  #[^\n]*\n    threshold: 0.03  #"));
   const Result unknown = Tofguard("run --preset Q");
   EXPECT_EQ(unknown.status, 2);
   EXPECT_THAT(unknown.output, HasSubstr("preset 'Q' is not known"));

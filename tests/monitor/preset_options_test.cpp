@@ -86,6 +86,32 @@ TEST(PresetOptionsTest, EveryLiveOptionCanBeReset) {
   EXPECT_THROW(ResetOption("floor.nonsense", preset, &edit), std::invalid_argument);
 }
 
+TEST(PresetOptionsTest, TheControlsShowEveryProcessingOptionWithItsHelpAndRange) {
+  engine::RobotConfig robot = Robot();
+  const std::vector<OptionField> fields = ListOptions(robot.processing);
+  const std::vector<OptionControl> controls = ProcessingControls(robot, &robot.processing);
+  ASSERT_EQ(controls.size(), fields.size());
+  EXPECT_EQ(LiveOptionKeys().size(), fields.size());
+  for (size_t i = 0; i < fields.size(); ++i) {
+    EXPECT_EQ(controls[i].field.key, fields[i].key);
+    EXPECT_EQ(controls[i].field.key, LiveOptionKeys()[i]);
+    EXPECT_THAT(controls[i].tooltip, HasSubstr(fields[i].help));
+  }
+  const auto find = [&](const std::string& key) {
+    for (const OptionControl& c : controls) {
+      if (c.field.key == key) return c;
+    }
+    ADD_FAILURE() << key;
+    return OptionControl{};
+  };
+  EXPECT_EQ(find("floor.method[1]").label, "method " + robot.cameras[1].name);
+  EXPECT_EQ(find("floor.ransac.max_tilt_deg").section, "floor");
+  EXPECT_THAT(find("merge.laser_blocked_range_m").tooltip, HasSubstr("[0.01, 1] m"));
+  // A control changes the options it was made from.
+  find("uncertainty.threshold_m").field.Set(0.3);
+  EXPECT_DOUBLE_EQ(robot.processing.uncertainty.threshold_m, 0.3);
+}
+
 TEST(PresetOptionsTest, AnUnknownPresetIsAnErrorNamingTheKnownOnes) {
   try {
     PresetRobot(Robot(), "Z");

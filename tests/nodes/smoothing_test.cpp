@@ -466,16 +466,15 @@ TEST(SmoothingOptionsTest, DefaultsAreAValid5x5Mean) {
 
 TEST(SmoothingOptionsTest, KernelsOtherThan3_5Or7AreRejected) {
   for (const int k : {3, 5, 7}) EXPECT_EQ(Options(Kind::kMean, k).Validate(), "") << k;
-  EXPECT_EQ(Options(Kind::kMean, 4).Validate(), "smoothing.kernel must be 3, 5 or 7, got 4");
-  EXPECT_EQ(Options(Kind::kMedian, 9).Validate(), "smoothing.kernel must be 3, 5 or 7, got 9");
+  EXPECT_EQ(Options(Kind::kMean, 4).Validate(), "smoothing.kernel must be 3, 5 or 7");
+  EXPECT_EQ(Options(Kind::kMedian, 9).Validate(), "smoothing.kernel must be in [3, 7], got 9");
   EXPECT_NE(Options(Kind::kOff, 1).Validate(), "");
 }
 
 TEST(SmoothingOptionsTest, SigmaOutOfRangeIsNamedInTheError) {
   SmoothingOptions o;
   o.gaussian_sigma_px = -1.0;
-  EXPECT_EQ(o.Validate(),
-            "smoothing.gaussian_sigma_px must be in [0, 10] (0 = OpenCV's default), got -1");
+  EXPECT_EQ(o.Validate(), "smoothing.gaussian_sigma_px must be in [0, 10], got -1");
   o.gaussian_sigma_px = kNaN;
   EXPECT_NE(o.Validate(), "");
 }

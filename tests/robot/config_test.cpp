@@ -77,7 +77,7 @@ TEST(ConfigTest, ReportsTheLineOfTheOffendingKey) {
 }
 
 TEST(ConfigTest, RequiresExactlyTwoCameras) {
-  EXPECT_THAT(ErrorOf("cameras: []\n"), HasSubstr("exactly 2 cameras"));
+  EXPECT_THAT(ErrorOf("cameras: []\n"), HasSubstr("cameras: expected a list of 2 entries, got 0"));
 }
 
 TEST(ConfigTest, MissingFileIsAnError) {

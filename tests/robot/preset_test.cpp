@@ -109,9 +109,9 @@ TEST(PresetTest, TheSlopePresetIsSetAWithTheSlopeTestAndTwoCycleConfirmation) {
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.amplitude_correction_below=1.5"}); }),
               HasSubstr("processing.floor.amplitude_correction_below: value 1.5 is out of range"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.amplitude_correction_above=0.5"}); }),
-              HasSubstr("processing.floor.amplitude_correction_above: expected 0 (off)"));
+              HasSubstr("processing.floor.amplitude_correction_above: must be 0 (off)"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"projection.range_correction_above=0.5"}); }),
-              HasSubstr("processing.projection.range_correction_above: expected 0 (off)"));
+              HasSubstr("processing.projection.range_correction_above: must be 0 (off)"));
   EXPECT_THAT(
       ErrorOf([] { LoadRobotConfig("", {"projection.range_correction_margin_m=-0.01"}); }),
       HasSubstr("processing.projection.range_correction_margin_m: value -0.01 is out of range"));
@@ -159,9 +159,9 @@ TEST(PresetTest, AFloorMethodPerCamera) {
   const RobotConfig back = ParseRobotConfig(RobotConfigYaml(c), "printed.yaml");
   EXPECT_EQ(back.processing.floor_method, c.processing.floor_method);
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.method=[simple]"}); }),
-              HasSubstr("processing.floor.method: expected one method or a list of 2"));
+              HasSubstr("processing.floor.method: expected one name or a list of 2"));
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"floor.method=magic"}); }),
-              HasSubstr("got 'magic'"));
+              HasSubstr("'magic' is not one of: simple, calibrated, ransac, slope"));
 }
 
 TEST(PresetTest, AnUnknownPresetListsTheKnownOnes) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "core/yaml_reader.h"
+#include "robot/option_yaml.h"
 
 namespace tofguard::hw {
 namespace {
@@ -16,7 +17,8 @@ using ::testing::HasSubstr;
 
 SimOptions Read(const std::string& yaml) {
   YamlMap root(ParseYaml(yaml, "robot.yaml"), "robot.yaml", "");
-  SimOptions o = ReadSimOptions(root.Map("simulation"));
+  SimOptions o;
+  robot::ReadOptions(root.Map("simulation"), &o);
   root.Finish();
   return o;
 }
@@ -105,7 +107,9 @@ TEST(SimOptionsTest, ValidateRejectsANegativeNoiseScale) {
 TEST(SimOptionsTest, DefaultRobotConfigSimulationSectionIsValid) {
   const std::string path = std::string(TOFGUARD_SOURCE_DIR) + "/config/robots/default.yaml";
   YamlMap root(LoadYamlFile(path), path, "");
-  EXPECT_EQ(ReadSimOptions(root.Map("simulation")).Validate(), "");
+  SimOptions o;
+  robot::ReadOptions(root.Map("simulation"), &o);
+  EXPECT_EQ(o.Validate(), "");
 }
 
 }  // namespace
