@@ -32,7 +32,7 @@ engine::RobotConfig Resized(engine::RobotConfig config, int width, int height) {
 }
 
 struct Recorded {
-  std::array<std::unique_ptr<hw::TofCamera>, engine::kCameraCount> cameras;
+  std::vector<std::unique_ptr<hw::TofCamera>> cameras;
   std::unique_ptr<hw::LaserScanner> laser;
   std::unique_ptr<hw::TruthSource> truth;
 };
@@ -41,12 +41,12 @@ struct Recorded {
 Recorded Record(const engine::RobotConfig& config, std::shared_ptr<const hw::Scene> scene,
                 int frames) {
   robot::SimulatedRobot sim = robot::MakeSimulatedRobot(config, scene);
-  hw::TriggerChain chain(config.trigger, config.rate_hz,
-                         {config.cameras[0].integration_s, config.cameras[1].integration_s});
+  hw::TriggerChain chain(config.trigger, config.rate_hz, engine::IntegrationTimes(config));
   Recorded out;
-  for (int i = 0; i < engine::kCameraCount; ++i) {
-    out.cameras[i] = std::make_unique<hw::MemoryTofCamera>(
-        config.cameras[i], hw::RecordTofFrames(*sim.cameras[i], chain, i, 0, frames));
+  for (size_t i = 0; i < config.cameras.size(); ++i) {
+    out.cameras.push_back(std::make_unique<hw::MemoryTofCamera>(
+        config.cameras[i],
+        hw::RecordTofFrames(*sim.cameras[i], chain, static_cast<int>(i), 0, frames)));
   }
   std::vector<LaserScan> scans = hw::RecordLaserScans(*sim.laser, chain, 0, frames);
   std::vector<GroundTruth> truths(frames);
@@ -186,7 +186,7 @@ std::vector<BenchResult> RunBench(const BenchOptions& options) {
           robot::PrepareFloorModels(config, *scene, &floor_note);
       Recorded recorded = Record(config, scene, options.frames);
       engine::Sensors sensors;
-      for (int i = 0; i < engine::kCameraCount; ++i) sensors.cameras[i] = recorded.cameras[i].get();
+      for (const auto& camera : recorded.cameras) sensors.cameras.push_back(camera.get());
       sensors.laser = recorded.laser.get();
       sensors.truth = recorded.truth.get();
 

@@ -274,7 +274,7 @@ ComboResult EvaluateCombo(const std::string& scene_path, const std::string& pres
   r.preset = preset;
   r.score = score.score();
   r.camera_score = score.camera_scores();
-  for (size_t c = 0; c < r.camera_name.size(); ++c) r.camera_name[c] = config.cameras[c].name;
+  for (const CameraConfig& camera : config.cameras) r.camera_name.push_back(camera.name);
   r.verdict = JudgeScore(r.score, options.rules);
   r.thesis = ThesisVerdict(r.scene, preset);
   r.wall_s = SecondsSince(start);

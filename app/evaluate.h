@@ -91,8 +91,8 @@ struct ComboResult {
   std::string preset;
   robot::DetectionScore score;
   // Each camera's own beams against the hazards it can see (ScoreSink), by name.
-  std::array<robot::DetectionScore, engine::kCameraCount> camera_score{};
-  std::array<std::string, engine::kCameraCount> camera_name;
+  std::vector<robot::DetectionScore> camera_score;
+  std::vector<std::string> camera_name;
   Verdict verdict = Verdict::kNone;
   Verdict thesis = Verdict::kNone;
   double wall_s = 0.0;

@@ -38,7 +38,7 @@ PixelRef ParsePin(const std::string& text, const engine::RobotConfig& config) {
     throw ConfigError("--pin: '" + text + "' is not CAMERA,U,V (e.g. left,32,20)");
   }
   const std::string name = text.substr(0, comma);
-  for (int c = 0; c < engine::kCameraCount; ++c) {
+  for (int c = 0; c < static_cast<int>(config.cameras.size()); ++c) {
     if (name != config.cameras[c].name && name != std::to_string(c)) continue;
     const CameraIntrinsics& in = config.cameras[c].intrinsics;
     if (u < 0 || v < 0 || u >= in.width || v >= in.height) {

@@ -19,6 +19,7 @@
 #include "hw/ground_truth.h"
 #include "hw/sim_camera.h"
 #include "hw/sim_laser.h"
+#include "hw/trigger_chain.h"
 #include "robot/config_file.h"
 #include "robot/floor_calibration_job.h"
 #include "robot/floor_model_file.h"
@@ -148,9 +149,11 @@ void PrintSummary(const RunSummary& s, std::ostream& out) {
   out << "  floor test";
   for (const std::string& m : s.floor_methods) out << " " << m;
   if (!s.floor_model.empty()) out << "  (floor model: " << s.floor_model << ")";
-  if (s.stats.floor_fallbacks[0] + s.stats.floor_fallbacks[1] > 0) {
-    out << "  RANSAC plane refused, simple distance used: " << s.stats.floor_fallbacks[0] << " / "
-        << s.stats.floor_fallbacks[1] << " frames";
+  const std::vector<uint64_t>& fallbacks = s.stats.floor_fallbacks;
+  if (std::any_of(fallbacks.begin(), fallbacks.end(), [](uint64_t n) { return n > 0; })) {
+    out << "  RANSAC plane refused, simple distance used:";
+    for (size_t i = 0; i < fallbacks.size(); ++i) out << (i == 0 ? " " : " / ") << fallbacks[i];
+    out << " frames";
   }
   out << "\n";
   out << std::setprecision(1) << "  cycles " << st.cycles << "  dropped " << st.dropped
@@ -211,6 +214,17 @@ int RunCommand(const robot::RunOptions& options) {
   const std::vector<std::string> unsafe = config.engine.DisabledFailSafes();
   for (const std::string& line : unsafe)
     std::cerr << "tofguard: warning: fail-safe off: " << line << "\n";
+  if (const hw::TriggerChain chain(config.trigger, config.rate_hz,
+                                   engine::IntegrationTimes(config));
+      config.trigger.mode == hw::TriggerMode::kChained &&
+      config.rate_hz > chain.MaxInterferenceFreeRate()) {
+    char line[200];
+    std::snprintf(line, sizeof(line),
+                  "tofguard: warning: %zu chained cameras overlap at rate_hz %g (interference-free "
+                  "up to %.1f Hz); with engine.reject_overlap their frames are refused\n",
+                  config.cameras.size(), config.rate_hz, chain.MaxInterferenceFreeRate());
+    std::cerr << line;
+  }
   std::shared_ptr<const hw::Scene> scene = replay ? nullptr : robot::LoadScene(options.scene_path);
   robot::SimulatedRobot robot =
       replay ? robot::SimulatedRobot() : robot::MakeSimulatedRobot(config, scene);
@@ -265,9 +279,9 @@ int RunCommand(const robot::RunOptions& options) {
   RunSummary summary;
   summary.config_source = config.source;
   summary.preset = config.preset;
-  for (int i = 0; i < engine::kCameraCount; ++i) {
-    summary.floor_methods[i] =
-        config.cameras[i].name + ":" + nodes::FloorMethodName(config.processing.floor_method[i]);
+  for (size_t i = 0; i < config.cameras.size(); ++i) {
+    summary.floor_methods.push_back(config.cameras[i].name + ":" +
+                                    nodes::FloorMethodName(config.processing.floor_method[i]));
   }
   summary.floor_model = floor_note;
   summary.scene_name = replay ? "replay of " + replay->dir : scene->name();

@@ -18,8 +18,8 @@ namespace tofguard::app {
 struct RunSummary {
   std::string config_source;
   std::string preset;
-  std::array<std::string, engine::kCameraCount> floor_methods;
-  std::string floor_model;  // where the floor models came from, "" = none
+  std::vector<std::string> floor_methods;  // "name:method" per camera
+  std::string floor_model;                 // where the floor models came from, "" = none
   std::string scene_name;
   int threads = 0;
   bool realtime = false;

@@ -29,7 +29,7 @@ namespace tofguard::app {
 
 namespace {
 
-constexpr int kLaserSource = engine::kCameraCount;
+constexpr int kLaserSource = kMaxCameras;
 constexpr int64_t kSecondNs = 1'000'000'000;
 constexpr double kTimeToSafeBoundMs = 200.0;
 constexpr double kSpeedTolerance = 1e-6;  // relative
@@ -106,7 +106,7 @@ const char* FaultKindName(FaultKind kind) {
 }
 
 bool ScheduledFault::Affects(int source) const {
-  if (kind == FaultKind::kOverload) return source < engine::kCameraCount;
+  if (kind == FaultKind::kOverload) return source < kLaserSource;
   if (IsLaserKind(kind)) return source == kLaserSource;
   return source == camera;
 }
@@ -124,7 +124,7 @@ std::vector<ScheduledFault> MakeFaultSchedule(uint64_t seed, const ScheduleOptio
     f.kind = kinds[i % kinds.size()];
     // Drawn for every fault, in this order, so that the schedule is the same list for a seed
     // whichever kinds it holds.
-    const int camera = static_cast<int>(rng() % engine::kCameraCount);
+    const int camera = static_cast<int>(rng() % static_cast<uint64_t>(options.cameras));
     f.camera = IsCameraKind(f.kind) ? camera : -1;
     f.duration_cycles = static_cast<int>(Draw(rng, options.min_duration, options.max_duration));
     const uint64_t gap = Draw(rng, options.min_gap, options.max_gap);
@@ -268,16 +268,16 @@ class FaultInjector::Laser final : public hw::LaserScanner {
 };
 
 FaultInjector::FaultInjector(std::vector<ScheduledFault> schedule, double period_s,
-                             const std::array<hw::TofCamera*, engine::kCameraCount>& cameras,
-                             hw::LaserScanner* laser)
+                             const std::vector<hw::TofCamera*>& cameras, hw::LaserScanner* laser)
     : schedule_(std::move(schedule)), period_s_(period_s), records_(schedule_.size()) {
   for (size_t i = 1; i < schedule_.size(); ++i) {
     if (schedule_[i].start_cycle < schedule_[i - 1].end_cycle()) {
       throw std::invalid_argument("fault schedule: faults overlap or are out of order");
     }
   }
-  for (int i = 0; i < engine::kCameraCount; ++i)
-    cameras_[i] = std::make_unique<Camera>(this, i, cameras[i]);
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    cameras_.push_back(std::make_unique<Camera>(this, static_cast<int>(i), cameras[i]));
+  }
   laser_ = std::make_unique<Laser>(this, laser);
 }
 
@@ -300,7 +300,7 @@ void FaultInjector::LoadEveryCore(int64_t until_ns) {
 
 engine::Sensors FaultInjector::sensors() const {
   engine::Sensors s;
-  for (int i = 0; i < engine::kCameraCount; ++i) s.cameras[i] = cameras_[i].get();
+  for (const auto& camera : cameras_) s.cameras.push_back(camera.get());
   s.laser = laser_.get();
   return s;
 }
@@ -342,6 +342,7 @@ class SoakSink : public engine::ScanSink {
     if (cycles_.size() == cycles_.capacity()) return;
     SoakCycle c;
     c.cycle = s.cycle;
+    c.cameras = s.camera_count();
     c.frame_ok = s.frame_ok;
     c.frame_fault = s.frame_fault;
     c.laser_ok = s.laser_ok;
@@ -410,18 +411,24 @@ class MemorySampler {
 };
 
 bool AtFullSpeed(const SoakCycle& c) {
-  return c.frame_ok[0] && c.frame_ok[1] && c.laser_ok && !c.degraded_any &&
+  return std::all_of(c.frame_ok.begin(), c.frame_ok.begin() + c.cameras,
+                     [](bool ok) { return ok; }) &&
+         c.laser_ok && !c.degraded_any &&
          std::abs(c.max_speed_mps - c.full_speed_mps) <= kSpeedTolerance * c.full_speed_mps;
 }
 
 std::string Describe(const SoakCycle& c) {
   std::ostringstream out;
-  out << "cameras " << nodes::InputFaultName(c.frame_fault[0]) << "/"
-      << nodes::InputFaultName(c.frame_fault[1]) << (c.frame_ok[0] ? "" : " (0 out)")
-      << (c.frame_ok[1] ? "" : " (1 out)") << ", laser " << nodes::InputFaultName(c.laser_fault)
-      << (c.laser_ok ? "" : " (out)") << ", degraded " << (c.degraded_any ? "yes" : "no")
-      << ", speed " << std::setprecision(4) << c.max_speed_mps << " of " << c.full_speed_mps
-      << " m/s";
+  out << "cameras";
+  for (int i = 0; i < c.cameras; ++i) {
+    out << (i == 0 ? " " : "/") << nodes::InputFaultName(c.frame_fault[i]);
+  }
+  for (int i = 0; i < c.cameras; ++i) {
+    if (!c.frame_ok[i]) out << " (" << i << " out)";
+  }
+  out << ", laser " << nodes::InputFaultName(c.laser_fault) << (c.laser_ok ? "" : " (out)")
+      << ", degraded " << (c.degraded_any ? "yes" : "no") << ", speed " << std::setprecision(4)
+      << c.max_speed_mps << " of " << c.full_speed_mps << " m/s";
   return out.str();
 }
 
@@ -443,6 +450,7 @@ SoakReport EvaluateSoak(const std::vector<ScheduledFault>& schedule,
   report.recovery_frames = recovery_frames;
   report.stats = stats;
   report.delivered = cycles.size();
+  const int cameras = cycles.empty() ? 0 : cycles.front().cameras;
   auto fail = [&report](int fault, uint64_t cycle, const std::string& what) {
     report.failures.push_back({fault, cycle, what});
   };
@@ -509,7 +517,7 @@ SoakReport EvaluateSoak(const std::vector<ScheduledFault>& schedule,
     }
     std::vector<int> sources;
     for (int s = 0; s <= kLaserSource; ++s) {
-      if (f.Affects(s)) sources.push_back(s);
+      if ((s == kLaserSource || s < cameras) && f.Affects(s)) sources.push_back(s);
     }
 
     // 1. Time to safe, from the first delivered faulty cycle.
@@ -537,10 +545,15 @@ SoakReport EvaluateSoak(const std::vector<ScheduledFault>& schedule,
     if (overload) {
       // Every source still delivers, only late: safe is the speed for the latency it causes
       // (checked for every scan above); report any input the deadline turned away.
-      for (int s = 0; s < engine::kCameraCount; ++s) {
+      for (int s = 0; s < s0.cameras; ++s) {
         if (!s0.frame_ok[s]) r.reason = nodes::InputFaultName(s0.frame_fault[s]);
       }
     } else {
+      if (sources.empty()) {
+        fail(index, f.start_cycle, "the fault's source is not on this robot");
+        report.faults.push_back(r);
+        continue;
+      }
       const int source = sources.front();
       r.reason = nodes::InputFaultName(SourceFault(s0, source));
       const double factor = source == kLaserSource ? 0.0 : degraded_speed_factor;
@@ -637,10 +650,11 @@ SoakReport RunSoak(const SoakOptions& options) {
   so.min_gap = recovery + 5;
   so.max_gap = so.min_gap + 10;
   so.kinds = options.kinds;
+  so.cameras = static_cast<int>(config.cameras.size());
   const std::vector<ScheduledFault> schedule = MakeFaultSchedule(options.seed, so);
 
-  FaultInjector injector(schedule, 1.0 / config.rate_hz,
-                         {robot.cameras[0].get(), robot.cameras[1].get()}, robot.laser.get());
+  FaultInjector injector(schedule, 1.0 / config.rate_hz, robot.camera_pointers(),
+                         robot.laser.get());
   SoakSink sink(config, so.cycles, so.warmup_cycles);
   std::vector<FaultRecord> records;
   engine::RunStats stats;

@@ -48,7 +48,7 @@ struct ScheduledFault {
   uint64_t start_cycle = 0;
   int duration_cycles = 0;
   uint64_t end_cycle() const { return start_cycle + duration_cycles; }  // first clean cycle
-  bool Affects(int source) const;  // source: camera index, or kCameraCount for the laser
+  bool Affects(int source) const;  // source: camera index, or kMaxCameras for the laser
   bool operator==(const ScheduledFault&) const = default;
 };
 
@@ -59,6 +59,7 @@ struct ScheduleOptions {
   int max_duration = 20;
   int min_gap = 8;  // quiet cycles after a fault: recovery_frames + 5
   int max_gap = 18;
+  int cameras = 2;               // the robot's, drawn from for camera faults
   std::vector<FaultKind> kinds;  // round-robin in this order; empty = every kind
 };
 
@@ -79,8 +80,7 @@ struct FaultRecord {
 class FaultInjector {
  public:
   FaultInjector(std::vector<ScheduledFault> schedule, double period_s,
-                const std::array<hw::TofCamera*, engine::kCameraCount>& cameras,
-                hw::LaserScanner* laser);
+                const std::vector<hw::TofCamera*>& cameras, hw::LaserScanner* laser);
   ~FaultInjector();
   FaultInjector(const FaultInjector&) = delete;
   FaultInjector& operator=(const FaultInjector&) = delete;
@@ -101,7 +101,7 @@ class FaultInjector {
 
   std::vector<ScheduledFault> schedule_;
   double period_s_;
-  std::array<std::unique_ptr<Camera>, engine::kCameraCount> cameras_;
+  std::vector<std::unique_ptr<Camera>> cameras_;
   std::unique_ptr<Laser> laser_;
   mutable std::mutex mutex_;  // guards records_ and hogs_
   std::vector<FaultRecord> records_;
@@ -111,8 +111,9 @@ class FaultInjector {
 // One delivered cycle as the soak's sink saw it.
 struct SoakCycle {
   uint64_t cycle = 0;
-  std::array<bool, engine::kCameraCount> frame_ok{};
-  std::array<nodes::InputFault, engine::kCameraCount> frame_fault{};
+  int cameras = engine::kDefaultCameraCount;
+  std::array<bool, kMaxCameras> frame_ok{};
+  std::array<nodes::InputFault, kMaxCameras> frame_fault{};
   bool laser_ok = false;
   nodes::InputFault laser_fault = nodes::InputFault::kOk;
   bool degraded_any = false;

@@ -122,8 +122,20 @@ struct GroundTruth {
   std::vector<std::vector<float>> camera_hazard_range_m;
 };
 
-// Which sensor determined a beam of the merged scan.
-enum class BeamSource : uint8_t { kNone = 0, kLaser = 1, kCamera0 = 2, kCamera1 = 3 };
+// The most ToF cameras a robot may have (the config's `cameras` list: 1 to this).
+inline constexpr int kMaxCameras = 4;
+
+// Which sensor determined a beam of the merged scan: the laser or camera i (kCamera0 + i).
+enum class BeamSource : uint8_t { kNone = 0, kLaser = 1, kCamera0 = 2 };
+inline BeamSource CameraSource(int camera) {
+  return static_cast<BeamSource>(static_cast<int>(BeamSource::kCamera0) + camera);
+}
+// The camera index of a camera source, -1 for the laser or none.
+inline int CameraOf(BeamSource source) {
+  return static_cast<int>(source) >= static_cast<int>(BeamSource::kCamera0)
+             ? static_cast<int>(source) - static_cast<int>(BeamSource::kCamera0)
+             : -1;
+}
 
 // The virtual laser scan handed to the planner: per beam the laser's reading and the nearest
 // ToF obstacle, plus the merged min-range view a plain-scan consumer reads.

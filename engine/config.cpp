@@ -72,7 +72,7 @@ void RobotConfig::Describe(OptionVisitor& v) {
   v.Number("rate_hz", rate_hz, 0.1, 100.0, unit::kHertz, "cycle rate");
   v.Section("footprint", footprint, true);
   v.Section("trigger", trigger);
-  v.List("cameras", cameras, kCameraCount, kCameraCount, "the ToF cameras, in trigger order");
+  v.List("cameras", cameras, 1, kMaxCameras, "the ToF cameras, in trigger order");
   v.Required("laser");
   v.Section("laser", laser);
   v.Section("floor_calibration", floor_calibration);
@@ -82,5 +82,11 @@ void RobotConfig::Describe(OptionVisitor& v) {
 }
 
 std::string RobotConfig::Validate() const { return ValidateOptions(*this, ""); }
+
+std::vector<double> IntegrationTimes(const RobotConfig& config) {
+  std::vector<double> t;
+  for (const CameraConfig& camera : config.cameras) t.push_back(camera.integration_s);
+  return t;
+}
 
 }  // namespace tofguard::engine

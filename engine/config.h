@@ -24,7 +24,8 @@
 
 namespace tofguard::engine {
 
-inline constexpr int kCameraCount = 2;
+// The thesis's robot: two cameras. A config has 1 to kMaxCameras (core/types.h).
+inline constexpr int kDefaultCameraCount = 2;
 
 // Options of every processing step; swapped as a whole between cycles.
 struct ProcessingOptions {
@@ -33,9 +34,10 @@ struct ProcessingOptions {
   // Applied after the dL step, on the raw distances: flying pixels become unreliable.
   nodes::FlyingPixelOptions flying_pixels;
   nodes::FloorOptions floor;
-  // The floor test per camera (config: processing.floor.method, one name for both cameras or a
-  // list of one per camera).
-  std::array<nodes::FloorMethod, kCameraCount> floor_method{};
+  // The floor test per camera, one entry per camera (config: processing.floor.method, one name
+  // for all cameras or a list of one per camera).
+  std::vector<nodes::FloorMethod> floor_method =
+      std::vector<nodes::FloorMethod>(kDefaultCameraCount, nodes::FloorMethod::kSimple);
   nodes::RansacFloorOptions ransac;  // config: processing.floor.ransac
   nodes::SlopeFloorOptions slope;    // config: processing.floor.slope
   nodes::ProjectionOptions projection;
@@ -71,7 +73,7 @@ struct EngineOptions {
 };
 
 // One floor model per camera, in camera order.
-using FloorModels = std::array<nodes::FloorModel, kCameraCount>;
+using FloorModels = std::vector<nodes::FloorModel>;
 
 // Floor calibration (thesis 4.5.5.2): where the floor model comes from.
 struct FloorCalibrationConfig {
@@ -99,16 +101,19 @@ struct RobotConfig {
   double rate_hz = 10.0;
   Footprint footprint;
   hw::TriggerOptions trigger;
-  std::vector<CameraConfig> cameras = std::vector<CameraConfig>(kCameraCount);
+  std::vector<CameraConfig> cameras = std::vector<CameraConfig>(kDefaultCameraCount);
   LaserConfig laser;
   hw::SimOptions simulation;
   ProcessingOptions processing;
   EngineOptions engine;
 
-  // Every key of the robot config file, with `cameras` a list of kCameraCount.
+  // Every key of the robot config file; `cameras` is a list of 1 to kMaxCameras.
   void Describe(OptionVisitor& v);
   // The first problem with any option, naming its key, or "".
   std::string Validate() const;
 };
+
+// Every camera's integration time, in config order: the trigger chain's.
+std::vector<double> IntegrationTimes(const RobotConfig& config);
 
 }  // namespace tofguard::engine

@@ -18,9 +18,9 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
     : config_(config),
       sensors_(sensors),
       settings_(settings),
-      chain_(config.trigger, config.rate_hz,
-             {config.cameras[0].integration_s, config.cameras[1].integration_s}),
+      chain_(config.trigger, config.rate_hz, IntegrationTimes(config)),
       clock_(&chain_, settings.realtime, config.engine.pending_depth) {
+  const int cameras = static_cast<int>(config.cameras.size());
   if (const std::string problem = config.processing.Validate(); !problem.empty()) {
     throw ConfigError(config.source + ": processing: " + problem);
   }
@@ -30,12 +30,21 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
   if (const std::string problem = config.engine.Validate(); !problem.empty()) {
     throw ConfigError(config.source + ": " + problem);
   }
+  if (sensors.cameras.size() != config.cameras.size()) {
+    throw ConfigError("engine: " + std::to_string(sensors.cameras.size()) + " cameras for the " +
+                      std::to_string(cameras) + " of " + config.source);
+  }
   for (const hw::TofCamera* camera : sensors.cameras) {
     if (camera == nullptr) throw ConfigError("engine: a camera is missing");
   }
+  if (config.processing.floor_method.size() != config.cameras.size()) {
+    throw ConfigError(config.source + ": processing.floor.method has " +
+                      std::to_string(config.processing.floor_method.size()) + " entries for " +
+                      std::to_string(cameras) + " cameras");
+  }
   if (sensors.laser == nullptr) throw ConfigError("engine: the laser is missing");
   // Configure the devices as a driver would before the first trigger.
-  for (int i = 0; i < kCameraCount; ++i) {
+  for (int i = 0; i < cameras; ++i) {
     try {
       sensors.cameras[i]->SetIntegrationTime(config.cameras[i].integration_s);
       sensors.cameras[i]->SetFrameRate(config.rate_hz);
@@ -48,8 +57,9 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
 
   if (settings_.realtime) {
     const double timeout_s = config.engine.input.deadline_periods * chain_.period_s();
-    for (int i = 0; i < kCameraCount; ++i) {
-      deadline_cameras_[i] = std::make_unique<hw::DeadlineCamera>(sensors.cameras[i], timeout_s);
+    for (int i = 0; i < cameras; ++i) {
+      deadline_cameras_.push_back(
+          std::make_unique<hw::DeadlineCamera>(sensors.cameras[i], timeout_s));
       sensors_.cameras[i] = deadline_cameras_[i].get();
     }
     deadline_laser_ = std::make_unique<hw::DeadlineLaser>(sensors.laser, timeout_s);
@@ -58,15 +68,20 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
   settings_.threads = ResolveThreads(settings.threads);
   // In real time the acquisitions wait for their devices on sensor threads of their own
   // (engine/graph.h), so that the `threads` workers are all for processing.
-  graph_ = std::make_unique<Graph>(settings_.threads);
+  graph_ = std::make_unique<Graph>(settings_.threads, cameras);
   Graph& gr = *graph_;
   gr.beams = nodes::BeamGeometry::FromLaser(config.laser);
-  for (int i = 0; i < kCameraCount; ++i) {
+  for (int i = 0; i < cameras; ++i) {
     gr.cameras[i] = MakeCameraSetup(config.cameras[i], gr.beams);
   }
+  current_floor_.resize(cameras);
   gr.recent_latency = std::make_unique<RecentP99>(config.engine.reaction_window_cycles);
   if (floor_models != nullptr) {
-    for (int i = 0; i < kCameraCount; ++i) {
+    if (floor_models->size() != config.cameras.size()) {
+      throw ConfigError("engine: " + std::to_string(floor_models->size()) + " floor models for " +
+                        std::to_string(cameras) + " cameras");
+    }
+    for (int i = 0; i < cameras; ++i) {
       if (const std::string problem =
               MakeCalibratedFloor(i, (*floor_models)[i], &current_floor_[i]);
           !problem.empty()) {
@@ -82,8 +97,8 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
   const int tokens = config.engine.max_in_flight;
   free_slots_.reserve(tokens);
   for (int i = 0; i < tokens; ++i) {
-    auto slot = std::make_unique<CycleSlot>();
-    for (int c = 0; c < kCameraCount; ++c) {
+    auto slot = std::make_unique<CycleSlot>(cameras);
+    for (int c = 0; c < cameras; ++c) {
       const CameraIntrinsics& in = config.cameras[c].intrinsics;
       slot->frames[c].distance_m.create(in.height, in.width);
       slot->frames[c].amplitude.create(in.height, in.width);
@@ -136,7 +151,11 @@ void Engine::AddSink(ScanSink* sink) { sinks_.push_back(sink); }
 
 std::string Engine::CheckOptionsLocked(const ProcessingOptions& options) const {
   if (std::string problem = options.Validate(); !problem.empty()) return "processing: " + problem;
-  for (int i = 0; i < kCameraCount; ++i) {
+  if (options.floor_method.size() != config_.cameras.size()) {
+    return "processing.floor.method has " + std::to_string(options.floor_method.size()) +
+           " entries for " + std::to_string(config_.cameras.size()) + " cameras";
+  }
+  for (size_t i = 0; i < config_.cameras.size(); ++i) {
     if (nodes::NeedsFloorModel(options.floor_method[i]) && !current_floor_[i]) {
       return "camera " + config_.cameras[i].name + ": floor method '" +
              nodes::FloorMethodName(options.floor_method[i]) +
@@ -172,7 +191,9 @@ std::string Engine::SetProcessingOptions(const ProcessingOptions& options) {
 }
 
 std::string Engine::SetFloorModel(int camera, const nodes::FloorModel& model) {
-  if (camera < 0 || camera >= kCameraCount) return "no camera " + std::to_string(camera);
+  if (camera < 0 || camera >= static_cast<int>(current_floor_.size())) {
+    return "no camera " + std::to_string(camera);
+  }
   std::shared_ptr<const CalibratedFloor> floor;
   if (std::string problem = MakeCalibratedFloor(camera, model, &floor); !problem.empty()) {
     return problem;
@@ -184,12 +205,16 @@ std::string Engine::SetFloorModel(int camera, const nodes::FloorModel& model) {
 
 bool Engine::has_floor_model(int camera) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return camera >= 0 && camera < kCameraCount && current_floor_[camera] != nullptr;
+  return camera >= 0 && camera < static_cast<int>(current_floor_.size()) &&
+         current_floor_[camera] != nullptr;
 }
 
 float Engine::floor_amplitude_slope(int camera) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (camera < 0 || camera >= kCameraCount || current_floor_[camera] == nullptr) return 0.0f;
+  if (camera < 0 || camera >= static_cast<int>(current_floor_.size()) ||
+      current_floor_[camera] == nullptr) {
+    return 0.0f;
+  }
   return current_floor_[camera]->model.amplitude_slope_m;
 }
 
@@ -228,8 +253,9 @@ void Engine::Post(uint64_t cycle, int64_t due_wall_ns, bool last_of_run, CycleSl
   slot->timing = chain_.Timing(sensors_.cycle_map ? sensors_.cycle_map->SensorCycle(cycle) : cycle);
   slot->due_wall_ns = due_wall_ns;
   slot->post_wall_ns = SteadyNowNs();
-  // The broadcast hands the slot to the three chains.
-  for (int c = 0; c < kCameraCount; ++c) TsanRelease(CameraChain(*slot, c));
+  // The broadcast hands the slot to the chains, the gate counts them back.
+  slot->chains_pending.n.store(slot->camera_count() + 1, std::memory_order_relaxed);
+  for (int c = 0; c < slot->camera_count(); ++c) TsanRelease(CameraChain(*slot, c));
   TsanRelease(LaserChain(*slot));
   graph_->trigger->try_put(Tick{slot->seq, slot});
 }
@@ -318,7 +344,8 @@ void Engine::ResetStats() {
 
 std::vector<std::string> Engine::StepNames() const {
   std::vector<std::string> names;
-  for (int k = 0; k < kStepTimeCount; ++k) names.push_back(graph_->clocks[k]->name);
+  const int steps = StepTimeCount(static_cast<int>(config_.cameras.size()));
+  for (int k = 0; k < steps; ++k) names.push_back(graph_->clocks[k]->name);
   return names;
 }
 
@@ -338,7 +365,8 @@ RunStats Engine::Stats() const {
     s.acquire_timeouts += deadline_laser_->timeouts() + deadline_laser_->refused_busy();
   s.step_failures = graph_->step_failures.load();
   s.overlapped_frames = graph_->overlapped_frames.load();
-  for (int i = 0; i < kCameraCount; ++i) s.floor_fallbacks[i] = graph_->floor_fallbacks[i].load();
+  s.floor_fallbacks.clear();
+  for (const auto& f : graph_->floor_fallbacks) s.floor_fallbacks.push_back(f.load());
   s.rate_hz = s.wall_s > 0.0 ? s.cycles / s.wall_s : 0.0;
   s.latency = latency_.Summary();
   for (int k = 0; k < nodes::kInputFaultCount; ++k) s.input_faults[k] = graph_->input_faults[k];

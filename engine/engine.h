@@ -1,9 +1,11 @@
 // The dataflow engine: one oneTBB flow graph per Engine, fed by a sensor clock.
 //
 //   clock ──tick──► acquire A ─► uncertainty A ─► smooth A ─► classify A ─► project A ──┐
-//   thread     ├──► acquire B ─► uncertainty B ─► smooth B ─► classify B ─► project B ──┤ join
-//              └──► acquire laser (+ ground truth) ──────────────────────────────────────┘ on seq
+//   thread     ├──► ... one chain per camera (1 to 4) ...                                ├ gate
+//              └──► acquire laser (+ ground truth) ──────────────────────────────────────┘
 //                                           ─► merge ─► sequencer ─► sinks ─► token back
+// (Each camera's chain ends in its temporal confirmation; the gate passes a cycle on when the
+// last of its chains arrives.)
 //
 // Bounded by construction: every cycle in flight owns one of max_in_flight preallocated slots
 // (the tokens), so no queue grows and steady-state cycles allocate nothing. When a cycle enters
@@ -37,10 +39,19 @@ namespace tofguard::engine {
 // camera acquire, uncertainty, smooth, classify, project, confirm; then the laser's acquire and
 // the merge. (The deliver node's time includes the sinks, so a sink cannot see it for its own
 // cycle.) The engine's constructor checks that its timed steps are these.
-inline constexpr int kStepTimeCount = 6 * kCameraCount + 2;
+inline int StepTimeCount(int cameras) { return 6 * cameras + 2; }
 
 // Everything one cycle carries through the graph, preallocated once per token.
 struct CycleSlot {
+  explicit CycleSlot(int cameras = kDefaultCameraCount)
+      : floor(cameras),
+        frames(cameras),
+        results(cameras),
+        preprocess(cameras),
+        ransac_scratch(cameras),
+        floor_fit(cameras),
+        step_ns(StepTimeCount(cameras), 0) {}
+
   uint64_t seq = 0;    // order of entry into the graph, contiguous from 0 within a run
   uint64_t cycle = 0;  // sensor cycle number (gaps where cycles were dropped)
   // The last cycle of its Run(count) call: the one numbered (first of the run) + count - 1, and
@@ -50,26 +61,39 @@ struct CycleSlot {
   bool last_of_run = false;
   hw::CycleTiming timing;
   ProcessingOptions options;  // the options in force when the cycle entered the graph
+  // Per camera, in config order; the vectors have one entry per camera (sized once), the flag
+  // arrays use their first entries.
   // The floor models in force then (null: none loaded for that camera).
-  std::array<std::shared_ptr<const CalibratedFloor>, kCameraCount> floor;
-  std::array<TofFrame, kCameraCount> frames;
-  std::array<bool, kCameraCount> frame_ok{};  // frame delivered, passed the checks, source healthy
+  std::vector<std::shared_ptr<const CalibratedFloor>> floor;
+  std::vector<TofFrame> frames;
+  std::array<bool, kMaxCameras> frame_ok{};  // frame delivered, passed the checks, source healthy
   // Why a frame was not used (kOk when frame_ok); a step failure leaves kOk with frame_ok false.
-  std::array<nodes::InputFault, kCameraCount> frame_fault{};
-  std::array<CameraResult, kCameraCount> results;
-  std::array<PreprocessScratch, kCameraCount> preprocess;
-  std::array<nodes::RansacScratch, kCameraCount> ransac_scratch;
-  std::array<nodes::RansacFloorFit, kCameraCount> floor_fit;  // kRansac: the plane fit
+  std::array<nodes::InputFault, kMaxCameras> frame_fault{};
+  std::vector<CameraResult> results;
+  std::vector<PreprocessScratch> preprocess;
+  std::vector<nodes::RansacScratch> ransac_scratch;
+  std::vector<nodes::RansacFloorFit> floor_fit;  // kRansac: the plane fit
   LaserScan laser;
   bool laser_ok = false;
   nodes::InputFault laser_fault = nodes::InputFault::kOk;
   GroundTruth truth;
   VirtualScan scan;
-  int64_t due_wall_ns = 0;   // wall time at which the cycle's data was complete
-  int64_t post_wall_ns = 0;  // wall time at which it entered the graph
-  int64_t out_wall_ns = 0;   // wall time at which the scan left the graph
-  double latency_s = 0.0;    // end-to-end: first exposure start to scan out
-  std::array<int64_t, kStepTimeCount> step_ns{};  // wall time of each step for this cycle
+  int64_t due_wall_ns = 0;       // wall time at which the cycle's data was complete
+  int64_t post_wall_ns = 0;      // wall time at which it entered the graph
+  int64_t out_wall_ns = 0;       // wall time at which the scan left the graph
+  double latency_s = 0.0;        // end-to-end: first exposure start to scan out
+  std::vector<int64_t> step_ns;  // wall time of each step (StepTimeCount) for this cycle
+  // Chains of this cycle (cameras and laser) not yet at the merge; the last one passes it on.
+  // The graph's own state: a copy of the slot starts at 0.
+  struct Countdown {
+    std::atomic<int> n{0};
+    Countdown() = default;
+    Countdown(const Countdown&) {}
+    Countdown& operator=(const Countdown&) { return *this; }
+  };
+  Countdown chains_pending;
+
+  int camera_count() const { return static_cast<int>(frames.size()); }
 };
 
 // A consumer of finished cycles. Called from one thread, in cycle order; must not keep
@@ -81,7 +105,7 @@ class ScanSink {
 };
 
 struct Sensors {
-  std::array<hw::TofCamera*, kCameraCount> cameras{};
+  std::vector<hw::TofCamera*> cameras;  // one per configured camera, in config order
   hw::LaserScanner* laser = nullptr;
   hw::TruthSource* truth = nullptr;  // optional
   // Optional: the trigger-chain cycle each cycle's inputs were taken in (a replay's recorded
@@ -119,7 +143,7 @@ struct RunStats {
   uint64_t stop_scans = 0;      // scans whose max_speed_mps the fail-safe set to 0
   // Frames per camera whose RANSAC floor plane was refused (tilted, at the wrong height, too
   // little support), so that the simple distance test classified them instead.
-  std::array<uint64_t, kCameraCount> floor_fallbacks{};
+  std::vector<uint64_t> floor_fallbacks;  // per camera
   int max_in_flight_seen = 0;
   double wall_s = 0.0;
   double rate_hz = 0.0;
@@ -226,7 +250,7 @@ class Engine {
   uint64_t requested_cycles_ = 0;
   int in_flight_ = 0;
   ProcessingOptions current_options_;
-  std::array<std::shared_ptr<const CalibratedFloor>, kCameraCount> current_floor_;
+  std::vector<std::shared_ptr<const CalibratedFloor>> current_floor_;
 
   CycleClock clock_;  // guarded by mutex_
   uint64_t next_seq_ = 0;
@@ -237,7 +261,7 @@ class Engine {
   LiveStatus live_;
   std::vector<ScanSink*> sinks_;
   // Real-time runs: the sensors behind their deadlines (sensors_ points to these).
-  std::array<std::unique_ptr<hw::DeadlineCamera>, kCameraCount> deadline_cameras_;
+  std::vector<std::unique_ptr<hw::DeadlineCamera>> deadline_cameras_;
   std::unique_ptr<hw::DeadlineLaser> deadline_laser_;
   std::unique_ptr<Graph> graph_;
 };

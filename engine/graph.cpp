@@ -1,6 +1,7 @@
 #include "engine/graph.h"
 
 #include <exception>
+#include <span>
 #include <stdexcept>
 
 #include "engine/steps.h"
@@ -86,7 +87,8 @@ void Engine::BuildGraph() {
 
   // The clocks are made in CycleSlot::step_ns order: per camera its six steps, then the laser
   // and the merge.
-  for (int i = 0; i < kCameraCount; ++i) {
+  const int cameras = static_cast<int>(config_.cameras.size());
+  for (int i = 0; i < cameras; ++i) {
     const std::string& cam = config_.cameras[i].name;
     auto chain = [i](const CycleSlot& s) { return CameraChain(s, i); };
     // The camera is a device: one acquisition at a time.
@@ -130,29 +132,33 @@ void Engine::BuildGraph() {
     gr.acquire_laser = std::make_unique<StepNode>(g, flow::serial, acquire_laser);
   }
 
-  auto key = [](const Tick& t) { return t.seq; };
-  gr.join = std::make_unique<JoinNode>(g, key, key, key);
-  NodeClock* t_merge = gr.Clock("merge");
-  gr.merge = std::make_unique<flow::function_node<JoinNode::output_type, Tick>>(
-      g, flow::unlimited, [this, t_merge](const JoinNode::output_type& in) {
-        TsanAcquire(&graph_built);
-        Tick t = std::get<0>(in);
-        CycleSlot& s = *t.slot;
-        // The join hands on every chain of the cycle.
-        for (int c = 0; c < kCameraCount; ++c) TsanAcquire(CameraChain(s, c));
-        TsanAcquire(LaserChain(s));
-        HandOff hand_off(MergedChain(s));
-        Timed timed(t_merge, t.slot);  // destroyed first: the step time is written before
-        MergeNode(s);
-        return t;
+  // The last chain of a cycle to arrive sees what the others wrote (acq_rel) and passes it on.
+  gr.gate = std::make_unique<GateNode>(
+      g, flow::unlimited, [](const Tick& t, GateNode::output_ports_type& out) {
+        if (t.slot->chains_pending.n.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+          std::get<0>(out).try_put(t);
+        }
       });
+  NodeClock* t_merge = gr.Clock("merge");
+  gr.merge = std::make_unique<StepNode>(g, flow::unlimited, [this, t_merge, cameras](Tick t) {
+    TsanAcquire(&graph_built);
+    CycleSlot& s = *t.slot;
+    // The gate hands on every chain of the cycle.
+    for (int c = 0; c < cameras; ++c) TsanAcquire(CameraChain(s, c));
+    TsanAcquire(LaserChain(s));
+    HandOff hand_off(MergedChain(s));
+    Timed timed(t_merge, t.slot);  // destroyed first: the step time is written before
+    MergeNode(s);
+    return t;
+  });
   gr.order = std::make_unique<flow::sequencer_node<Tick>>(g, by_seq);
 
   NodeClock* t_deliver = gr.Clock("deliver");
   // Every clock before this one times a per-cycle step (CycleSlot::step_ns).
-  if (t_deliver->index != kStepTimeCount) {
+  if (t_deliver->index != StepTimeCount(cameras)) {
     throw std::logic_error("engine: " + std::to_string(t_deliver->index) +
-                           " timed steps, kStepTimeCount says " + std::to_string(kStepTimeCount));
+                           " timed steps, StepTimeCount says " +
+                           std::to_string(StepTimeCount(cameras)));
   }
   gr.deliver = std::make_unique<flow::function_node<Tick, flow::continue_msg>>(
       g, flow::serial, [this, t_deliver](Tick t) {
@@ -168,7 +174,7 @@ void Engine::BuildGraph() {
       });
 
   // The diagram.
-  for (int i = 0; i < kCameraCount; ++i) {
+  for (int i = 0; i < cameras; ++i) {
     if (settings_.realtime) {
       flow::make_edge(*gr.trigger, *gr.acquire_async[i]);
       flow::make_edge(*gr.acquire_async[i], *gr.uncertainty[i]);
@@ -181,18 +187,16 @@ void Engine::BuildGraph() {
     flow::make_edge(*gr.classify[i], *gr.project[i]);
     flow::make_edge(*gr.project[i], *gr.camera_order[i]);
     flow::make_edge(*gr.camera_order[i], *gr.confirm[i]);
+    flow::make_edge(*gr.confirm[i], *gr.gate);
   }
-
-  flow::make_edge(*gr.confirm[0], flow::input_port<0>(*gr.join));
-  flow::make_edge(*gr.confirm[1], flow::input_port<1>(*gr.join));
   if (settings_.realtime) {
     flow::make_edge(*gr.trigger, *gr.acquire_laser_async);
-    flow::make_edge(*gr.acquire_laser_async, flow::input_port<2>(*gr.join));
+    flow::make_edge(*gr.acquire_laser_async, *gr.gate);
   } else {
     flow::make_edge(*gr.trigger, *gr.acquire_laser);
-    flow::make_edge(*gr.acquire_laser, flow::input_port<2>(*gr.join));
+    flow::make_edge(*gr.acquire_laser, *gr.gate);
   }
-  flow::make_edge(*gr.join, *gr.merge);
+  flow::make_edge(flow::output_port<0>(*gr.gate), *gr.merge);
   flow::make_edge(*gr.merge, *gr.order);
   flow::make_edge(*gr.order, *gr.deliver);
 }
@@ -308,9 +312,11 @@ void Engine::AcquireLaser(CycleSlot& s) {
 }
 
 void Engine::MergeNode(CycleSlot& s) {
-  std::array<const CameraResult*, kCameraCount> cameras;
-  for (int c = 0; c < kCameraCount; ++c) cameras[c] = &s.results[c];
-  if (const std::string failure = MergeCycle(s.laser, cameras, s.options.merge, &s.scan);
+  std::array<const CameraResult*, kMaxCameras> cameras{};
+  const int n = s.camera_count();
+  for (int c = 0; c < n; ++c) cameras[c] = &s.results[c];
+  if (const std::string failure =
+          MergeCycle(s.laser, std::span(cameras.data(), n), s.options.merge, &s.scan);
       !failure.empty()) {
     graph_->step_failures.fetch_add(1, std::memory_order_relaxed);
     LogOnce(&graph_->logged_step_failure, "merge failed: " + failure);
@@ -321,8 +327,8 @@ void Engine::DeliverNode(CycleSlot& s) {
   Graph& gr = *graph_;
   s.out_wall_ns = SteadyNowNs();
   int64_t first_exposure = s.timing.camera[0].exposure_start_ns;
-  for (const hw::ExposureTiming& camera : s.timing.camera) {
-    first_exposure = std::min(first_exposure, camera.exposure_start_ns);
+  for (int c = 1; c < s.timing.cameras; ++c) {
+    first_exposure = std::min(first_exposure, s.timing.camera[c].exposure_start_ns);
   }
   const int64_t sensor_ns = s.timing.complete_ns() - first_exposure;
   const int64_t latency_ns = (s.out_wall_ns - s.due_wall_ns) + sensor_ns;
@@ -333,8 +339,8 @@ void Engine::DeliverNode(CycleSlot& s) {
   if (p99_ns > gr.worst_reaction_p99_ns.load(std::memory_order_relaxed)) {
     gr.worst_reaction_p99_ns.store(p99_ns, std::memory_order_relaxed);
   }
-  Govern(s.frame_ok, s.laser_ok, chain_.period_s(), p99_ns, s.options.speed,
-         config_.engine.degraded_speed_factor, &s.scan);
+  Govern(std::span(s.frame_ok.data(), s.camera_count()), s.laser_ok, chain_.period_s(), p99_ns,
+         s.options.speed, config_.engine.degraded_speed_factor, &s.scan);
   if (s.scan.degraded_any) gr.degraded_scans.fetch_add(1, std::memory_order_relaxed);
   if (s.scan.max_speed_mps == 0.0) gr.stop_scans.fetch_add(1, std::memory_order_relaxed);
   if (s.scan.max_speed_mps < gr.lowest_speed_mps.load(std::memory_order_relaxed)) {

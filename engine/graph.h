@@ -37,12 +37,13 @@ struct Tick {
   CycleSlot* slot = nullptr;
 };
 
-using JoinNode = flow::join_node<std::tuple<Tick, Tick, Tick>, flow::key_matching<uint64_t>>;
+// Passes a cycle on when the last of its chains arrives (CycleSlot::chains_pending).
+using GateNode = flow::multifunction_node<Tick, std::tuple<Tick>>;
 using StepNode = flow::function_node<Tick, Tick>;
 
 struct NodeClock {
   std::string name;
-  int index = 0;  // in Graph::clocks, and in CycleSlot::step_ns for the first kStepTimeCount
+  int index = 0;  // in Graph::clocks, and in CycleSlot::step_ns for the first StepTimeCount
   DurationHistogram histogram;
 };
 
@@ -71,8 +72,8 @@ inline void LogOnce(std::atomic<bool>* logged, const std::string& message) {
 }
 
 // ThreadSanitizer's view of the hand-offs oneTBB orders inside libtbb (engine/tsan_annotations.h).
-// Up to the join a cycle runs as three parallel chains, camera 0's, camera 1's and the laser's;
-// from the merge on as one. Each chain's sync address is the part of the slot it fills.
+// Up to the gate a cycle runs as parallel chains, one per camera and the laser's; from the
+// merge on as one. Each chain's sync address is the part of the slot it fills.
 inline const void* CameraChain(const CycleSlot& s, int camera) { return &s.results[camera]; }
 inline const void* LaserChain(const CycleSlot& s) { return &s.laser; }
 inline const void* MergedChain(const CycleSlot& s) { return &s.scan; }
@@ -142,7 +143,20 @@ class SensorThread {
 using AcquireNode = flow::async_node<Tick, Tick>;
 
 struct Engine::Graph {
-  explicit Graph(int threads) : arena(threads) {}
+  Graph(int threads, int camera_count)
+      : arena(threads),
+        acquire(camera_count),
+        acquire_async(camera_count),
+        uncertainty(camera_count),
+        smooth(camera_count),
+        classify(camera_count),
+        project(camera_count),
+        camera_order(camera_count),
+        confirm(camera_count),
+        confirmers(camera_count),
+        cameras(camera_count),
+        floor_fallbacks(camera_count),
+        camera_history(camera_count) {}
 
   tbb::task_arena arena;
   std::unique_ptr<flow::graph> g;
@@ -150,18 +164,18 @@ struct Engine::Graph {
   std::unique_ptr<flow::broadcast_node<Tick>> trigger;
   // The acquire nodes: function nodes in fast mode; in real time async nodes whose bodies run on
   // a SensorThread each (the order: the cameras, then the laser).
-  std::array<std::unique_ptr<StepNode>, kCameraCount> acquire;
-  std::array<std::unique_ptr<AcquireNode>, kCameraCount> acquire_async;
+  std::vector<std::unique_ptr<StepNode>> acquire;
+  std::vector<std::unique_ptr<AcquireNode>> acquire_async;
   std::unique_ptr<StepNode> acquire_laser;
   std::unique_ptr<AcquireNode> acquire_laser_async;
   std::vector<std::unique_ptr<SensorThread>> sensor_threads;
-  std::array<std::unique_ptr<StepNode>, kCameraCount> uncertainty, smooth, classify, project;
+  std::vector<std::unique_ptr<StepNode>> uncertainty, smooth, classify, project;
   // Per camera, the projected beams in cycle order into the temporal filter, which keeps state.
-  std::array<std::unique_ptr<flow::sequencer_node<Tick>>, kCameraCount> camera_order;
-  std::array<std::unique_ptr<StepNode>, kCameraCount> confirm;
-  std::array<nodes::BeamConfirmer, kCameraCount> confirmers;  // each touched by its serial node
-  std::unique_ptr<JoinNode> join;
-  std::unique_ptr<flow::function_node<JoinNode::output_type, Tick>> merge;
+  std::vector<std::unique_ptr<flow::sequencer_node<Tick>>> camera_order;
+  std::vector<std::unique_ptr<StepNode>> confirm;
+  std::vector<nodes::BeamConfirmer> confirmers;  // each touched by its serial node
+  std::unique_ptr<GateNode> gate;
+  std::unique_ptr<StepNode> merge;
   std::unique_ptr<flow::sequencer_node<Tick>> order;
   std::unique_ptr<flow::function_node<Tick, flow::continue_msg>> deliver;
 
@@ -173,19 +187,19 @@ struct Engine::Graph {
     return clocks.back().get();
   }
 
-  std::array<CameraSetup, kCameraCount> cameras;
+  std::vector<CameraSetup> cameras;
   nodes::BeamGeometry beams;
 
   std::atomic<uint64_t> acquire_failures{0};
   std::atomic<uint64_t> step_failures{0};
   std::atomic<bool> logged_step_failure{false};
   std::atomic<uint64_t> overlapped_frames{0};
-  std::array<std::atomic<uint64_t>, kCameraCount> floor_fallbacks{};
+  std::vector<std::atomic<uint64_t>> floor_fallbacks;
   std::atomic<bool> logged_camera_failure{false};
   std::atomic<bool> logged_laser_failure{false};
 
   // Fail-safe. Histories: each touched only by its source's serial acquire node.
-  std::array<nodes::InputHistory, kCameraCount> camera_history;
+  std::vector<nodes::InputHistory> camera_history;
   nodes::InputHistory laser_history;
   std::array<std::atomic<uint64_t>, nodes::kInputFaultCount> input_faults{};
   std::array<std::atomic<bool>, nodes::kInputFaultCount> logged_fault{};

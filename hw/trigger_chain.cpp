@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace tofguard::hw {
 
@@ -36,12 +38,19 @@ void TriggerOptions::Describe(OptionVisitor& v) {
 std::string TriggerOptions::Validate() const { return ValidateOptions(*this, "trigger"); }
 
 int64_t CycleTiming::complete_ns() const {
-  return std::max({camera[0].ready_ns, camera[1].ready_ns, laser_stamp_ns});
+  int64_t complete = laser_stamp_ns;
+  for (int i = 0; i < cameras; ++i) complete = std::max(complete, camera[i].ready_ns);
+  return complete;
 }
 
 TriggerChain::TriggerChain(const TriggerOptions& options, double rate_hz,
-                           const std::array<double, 2>& integration_s)
-    : options_(options), period_s_(1.0 / rate_hz), integration_s_(integration_s) {}
+                           const std::vector<double>& integration_s)
+    : options_(options), period_s_(1.0 / rate_hz), integration_s_(integration_s) {
+  if (integration_s_.empty() || integration_s_.size() > static_cast<size_t>(kMaxCameras)) {
+    throw std::invalid_argument("trigger chain: 1 to " + std::to_string(kMaxCameras) +
+                                " cameras, got " + std::to_string(integration_s_.size()));
+  }
+}
 
 ExposureTiming TriggerChain::Expose(int64_t trigger_ns, double integration_s) const {
   ExposureTiming t;
@@ -56,44 +65,50 @@ ExposureTiming TriggerChain::Expose(int64_t trigger_ns, double integration_s) co
 CycleTiming TriggerChain::RawTiming(uint64_t cycle) const {
   CycleTiming c;
   c.start_ns = ToNs(static_cast<double>(cycle) * period_s_);
-  c.camera[0] = Expose(c.start_ns, integration_s_[0]);
-  const int64_t trigger_b =
-      options_.mode == TriggerMode::kChained ? c.camera[0].ready_ns : c.start_ns;
-  c.camera[1] = Expose(trigger_b, integration_s_[1]);
+  c.cameras = static_cast<int>(integration_s_.size());
+  for (int i = 0; i < c.cameras; ++i) {
+    const int64_t trigger_ns =
+        options_.mode == TriggerMode::kChained && i > 0 ? c.camera[i - 1].ready_ns : c.start_ns;
+    c.camera[i] = Expose(trigger_ns, integration_s_[i]);
+  }
   c.laser_stamp_ns = c.start_ns + ToNs(options_.laser_offset_s);
   return c;
 }
 
 CycleTiming TriggerChain::Timing(uint64_t cycle) const {
   CycleTiming c = RawTiming(cycle);
-  // Camera i is disturbed by the other camera's exposures of this and the neighbouring cycles.
+  // Camera i is disturbed by the other cameras' exposures of this and the neighbouring cycles.
   const CycleTiming next = RawTiming(cycle + 1);
   const CycleTiming prev = cycle > 0 ? RawTiming(cycle - 1) : c;
   const int64_t readout_ns = ToNs(options_.phase_readout_s);
-  for (int i = 0; i < 2; ++i) {
-    const int other = 1 - i;
-    bool overlap =
-        Overlaps(c.camera[i], c.camera[other]) || Overlaps(c.camera[i], next.camera[other]);
-    if (cycle > 0) overlap = overlap || Overlaps(c.camera[i], prev.camera[other]);
-    c.camera[i].overlap = overlap;
-    // Per phase image, the time the other camera's phase images (its LED on) overlap it.
+  const CycleTiming* const neighbours[] = {&prev, &c, &next};
+  for (int i = 0; i < c.cameras; ++i) {
+    bool overlap = false;
     const int64_t own_ns = ToNs(integration_s_[i]);
-    const int64_t other_ns = ToNs(integration_s_[other]);
-    for (int k = 0; k < 4; ++k) {
-      const int64_t start = PhaseStart(c.camera[i], k, own_ns, readout_ns);
-      const int64_t end = start + own_ns;
-      int64_t lit_ns = 0;
-      const CycleTiming* const neighbours[] = {&prev, &c, &next};
-      for (const CycleTiming* n : neighbours) {
-        if (n == &prev && cycle == 0) continue;
-        for (int m = 0; m < 4; ++m) {
-          const int64_t other_start = PhaseStart(n->camera[other], m, other_ns, readout_ns);
-          lit_ns += std::max<int64_t>(
-              0, std::min(end, other_start + other_ns) - std::max(start, other_start));
+    std::array<int64_t, 4> lit_ns{};  // per phase image, the time another camera's LED is on
+    for (int other = 0; other < c.cameras; ++other) {
+      if (other == i) continue;
+      overlap = overlap || Overlaps(c.camera[i], c.camera[other]) ||
+                Overlaps(c.camera[i], next.camera[other]) ||
+                (cycle > 0 && Overlaps(c.camera[i], prev.camera[other]));
+      const int64_t other_ns = ToNs(integration_s_[other]);
+      for (int k = 0; k < 4; ++k) {
+        const int64_t start = PhaseStart(c.camera[i], k, own_ns, readout_ns);
+        const int64_t end = start + own_ns;
+        for (const CycleTiming* n : neighbours) {
+          if (n == &prev && cycle == 0) continue;
+          for (int m = 0; m < 4; ++m) {
+            const int64_t other_start = PhaseStart(n->camera[other], m, other_ns, readout_ns);
+            lit_ns[k] += std::max<int64_t>(
+                0, std::min(end, other_start + other_ns) - std::max(start, other_start));
+          }
         }
       }
+    }
+    c.camera[i].overlap = overlap;
+    for (int k = 0; k < 4; ++k) {
       c.camera[i].overlap_fraction[k] =
-          own_ns > 0 ? std::min(1.0, static_cast<double>(lit_ns) / own_ns) : 0.0;
+          own_ns > 0 ? std::min(1.0, static_cast<double>(lit_ns[k]) / own_ns) : 0.0;
     }
   }
   return c;
@@ -101,10 +116,12 @@ CycleTiming TriggerChain::Timing(uint64_t cycle) const {
 
 double TriggerChain::MaxInterferenceFreeRate() const {
   if (options_.mode == TriggerMode::kFreeRunning) return 0.0;
-  // The next cycle's A exposure must start after this cycle's B exposure ended.
-  const ExposureTiming a = Expose(0, integration_s_[0]);
-  const ExposureTiming b = Expose(a.ready_ns, integration_s_[1]);
-  const double min_period_s = b.exposure_end_ns * 1e-9 - options_.trigger_delay_s;
+  // The next cycle's first exposure must start after this cycle's last exposure ended.
+  ExposureTiming last = Expose(0, integration_s_[0]);
+  for (size_t i = 1; i < integration_s_.size(); ++i) {
+    last = Expose(last.ready_ns, integration_s_[i]);
+  }
+  const double min_period_s = last.exposure_end_ns * 1e-9 - options_.trigger_delay_s;
   return 1.0 / min_period_s;
 }
 

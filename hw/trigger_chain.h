@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/options.h"
 #include "hw/sensors.h"
@@ -31,7 +32,8 @@ struct TriggerOptions {
 
 struct CycleTiming {
   int64_t start_ns = 0;
-  std::array<ExposureTiming, 2> camera{};
+  int cameras = 0;  // entries of `camera` in use, in trigger order
+  std::array<ExposureTiming, kMaxCameras> camera{};
   int64_t laser_stamp_ns = 0;
   // When every sensor of the cycle has delivered: the latest ready or laser stamp.
   int64_t complete_ns() const;
@@ -39,12 +41,14 @@ struct CycleTiming {
 
 class TriggerChain {
  public:
+  // One camera per entry of `integration_s` (1 to kMaxCameras), in trigger order: chained, each
+  // camera is triggered by the previous one's ready signal.
   TriggerChain(const TriggerOptions& options, double rate_hz,
-               const std::array<double, 2>& integration_s);
+               const std::vector<double>& integration_s);
 
   CycleTiming Timing(uint64_t cycle) const;
   double period_s() const { return period_s_; }
-  // Highest cycle rate at which the pair never overlaps, for the current settings.
+  // Highest cycle rate at which no two cameras' exposures overlap, for the current settings.
   double MaxInterferenceFreeRate() const;
 
  private:
@@ -53,7 +57,7 @@ class TriggerChain {
 
   TriggerOptions options_;
   double period_s_;
-  std::array<double, 2> integration_s_;
+  std::vector<double> integration_s_;
 };
 
 }  // namespace tofguard::hw

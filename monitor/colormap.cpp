@@ -99,20 +99,16 @@ void ColorizeClasses(const cv::Mat_<uint8_t>& classes, RgbaImage* out) {
 }
 
 Rgba CameraColor(int sensor_id) {
-  return sensor_id == 0 ? Rgba{0, 190, 255, 255} : Rgba{255, 200, 0, 255};
+  // Sky blue, amber, light green, violet: apart from each other, the laser's white and the
+  // hazards' magenta.
+  static const Rgba kColors[kMaxCameras] = {
+      {0, 190, 255, 255}, {255, 200, 0, 255}, {120, 220, 80, 255}, {190, 130, 255, 255}};
+  return kColors[std::clamp(sensor_id, 0, kMaxCameras - 1)];
 }
 
 Rgba SourceColor(BeamSource source) {
-  switch (source) {
-    case BeamSource::kLaser:
-      return kLaserColor;
-    case BeamSource::kCamera0:
-      return CameraColor(0);
-    case BeamSource::kCamera1:
-      return CameraColor(1);
-    case BeamSource::kNone:
-      break;
-  }
+  if (source == BeamSource::kLaser) return kLaserColor;
+  if (CameraOf(source) >= 0) return CameraColor(CameraOf(source));
   return {90, 90, 90, 255};
 }
 

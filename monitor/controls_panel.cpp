@@ -144,7 +144,7 @@ void FloorWizard(const DashboardInput& in, ControlsState* c, DashboardActions* a
   robot::FloorCalibrationWizard& w = *c->wizard;
   using State = robot::FloorCalibrationWizard::State;
   ImGui::TextWrapped(
-      "Point both cameras at free, flat floor; the wizard averages the next "
+      "Point the cameras at free, flat floor; the wizard averages the next "
       "frames into floor models and judges them before use.");
   if (w.state() == State::kIdle) {
     ImGui::SliderInt("frames", &c->wizard_frames, 1, 100);
@@ -158,9 +158,10 @@ void FloorWizard(const DashboardInput& in, ControlsState* c, DashboardActions* a
     if (ImGui::Button("Cancel")) w.Discard();
     return;
   }
-  if (ImGui::BeginTable("calibration", 3, ImGuiTableFlags_BordersInnerH)) {
+  const int cameras = static_cast<int>(in.config->cameras.size());
+  if (ImGui::BeginTable("calibration", cameras + 1, ImGuiTableFlags_BordersInnerH)) {
     ImGui::TableSetupColumn("");
-    for (int i = 0; i < engine::kCameraCount; ++i) {
+    for (int i = 0; i < cameras; ++i) {
       ImGui::TableSetupColumn(in.config->cameras[i].name.c_str());
     }
     ImGui::TableHeadersRow();
@@ -168,7 +169,7 @@ void FloorWizard(const DashboardInput& in, ControlsState* c, DashboardActions* a
       ImGui::TableNextRow();
       ImGui::TableSetColumnIndex(0);
       ImGui::TextUnformatted(name);
-      for (int i = 0; i < engine::kCameraCount; ++i) {
+      for (int i = 0; i < cameras; ++i) {
         ImGui::TableSetColumnIndex(i + 1);
         cell(w.results()[i], in.config->cameras[i]);
       }

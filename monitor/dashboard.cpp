@@ -27,9 +27,9 @@ cv::Point2f SensorToScreen(const ImagePlacement& p, cv::Point uv) {
           p.screen.y + (xy.y + 0.5f) * p.screen.height / display.height};
 }
 
-DashboardLayout ComputeLayout(cv::Size2f size) {
-  // Left half: the two cameras side by side (left camera on the left) over the legends; right
-  // half: the top-down view over the rolling plots over health and controls.
+DashboardLayout ComputeLayout(cv::Size2f size, int cameras) {
+  // Left half: the cameras side by side (in config order) over the legends; right half: the
+  // top-down view over the rolling plots over health and controls.
   const float w = size.width;
   const float h = size.height;
   const float left_w = std::round(w * 0.5f);
@@ -38,8 +38,12 @@ DashboardLayout ComputeLayout(cv::Size2f size) {
   const float plots_h = std::round(h * 0.22f);
   const float health_w = std::round((w - left_w) * 0.5f);
   DashboardLayout l;
-  l.cameras[0] = {0, 0, std::round(left_w * 0.5f), camera_h};
-  l.cameras[1] = {l.cameras[0].width, 0, left_w - l.cameras[0].width, camera_h};
+  float x = 0.0f;
+  for (int c = 0; c < cameras; ++c) {
+    const float next = c + 1 == cameras ? left_w : std::round(left_w * (c + 1) / cameras);
+    l.cameras.push_back({x, 0, next - x, camera_h});
+    x = next;
+  }
   l.legend = {0, camera_h, left_w, h - camera_h};
   l.top_down = {left_w, 0, w - left_w, top_down_h};
   l.plots = {left_w, top_down_h, w - left_w, plots_h};
@@ -62,7 +66,7 @@ void UploadTextures(const DashboardInput& in, const MonitorOptions& display,
     return;
   }
   MakeCameraImages(s, *in.robot, display, &textures->images);
-  for (int c = 0; c < engine::kCameraCount; ++c) {
+  for (int c = 0; c < s.camera_count(); ++c) {
     for (int k = 0; k < kCameraImageCount; ++k) {
       textures->depth_dl_classes[c][k].Upload(RgbaImage(textures->images.shown[c][k]));
     }
@@ -97,7 +101,7 @@ void MakeCameraImages(const robot::CycleSnapshot& s, const RobotView& robot,
                       const MonitorOptions& display, CameraImages* images) {
   const double threshold = s.options.uncertainty.threshold_m;
   RgbaImage& sensor = images->sensor;
-  for (int c = 0; c < engine::kCameraCount; ++c) {
+  for (int c = 0; c < std::min(s.camera_count(), kMaxCameras); ++c) {
     const ImageOrientation o = robot.cameras[c].orientation;
     auto& shown = images->shown[c];
     ColorizeDepth(s.frames[c].distance_m, display.depth_min_m, display.depth_max_m, &sensor);
@@ -141,7 +145,8 @@ std::string Metres(float m, int decimals) {
 
 DashboardActions DrawDashboard(const DashboardInput& in, DashboardState* state) {
   const ImVec2 display = ImGui::GetIO().DisplaySize;
-  const DashboardLayout layout = ComputeLayout(cv::Size2f(display.x, display.y));
+  const DashboardLayout layout =
+      ComputeLayout(cv::Size2f(display.x, display.y), static_cast<int>(in.config->cameras.size()));
   ViewState& view = state->view;
   view.placements.clear();
   view.hovered.reset();
@@ -155,7 +160,7 @@ DashboardActions DrawDashboard(const DashboardInput& in, DashboardState* state) 
       running ? std::max<int64_t>(0, in.now_wall_ns - in.snapshot->out_wall_ns) * 1e-9 : 0.0;
   const HealthModel health = ComputeHealth(*in.snapshot, in.config->rate_hz, extra_age_s);
 
-  for (int c = 0; c < engine::kCameraCount; ++c) {
+  for (int c = 0; c < static_cast<int>(layout.cameras.size()); ++c) {
     BeginPanel(("Camera " + in.config->cameras[c].name + "###camera" + std::to_string(c)).c_str(),
                layout.cameras[c]);
     DrawCameraPanel(c, in, state->textures, &view);

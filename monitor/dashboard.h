@@ -97,7 +97,7 @@ struct ControlsState {
 
 // The camera images as shown (upright, RGBA), made on the CPU from a snapshot.
 struct CameraImages {
-  std::array<std::array<cv::Mat, kCameraImageCount>, engine::kCameraCount> shown;
+  std::array<std::array<cv::Mat, kCameraImageCount>, kMaxCameras> shown;  // the first N used
   RgbaImage sensor;  // scratch, in the sensor's orientation
 };
 // Colours and turns upright every camera's depth, dL and classification images of `snapshot`:
@@ -107,7 +107,7 @@ void MakeCameraImages(const robot::CycleSnapshot& snapshot, const RobotView& rob
 
 // The camera images on the GPU, for the snapshot they were made from.
 struct CameraTextures {
-  std::array<std::array<GlTexture, kCameraImageCount>, engine::kCameraCount> depth_dl_classes;
+  std::array<std::array<GlTexture, kCameraImageCount>, kMaxCameras> depth_dl_classes;
   CameraImages images;  // what was uploaded
   uint64_t seq = 0;
   bool valid = false;
@@ -133,16 +133,17 @@ struct DashboardActions {
   bool commit_floor = false;  // the wizard's models into the engine and controls.floor_model_path
 };
 
-// Panels laid out on a display of `size` pixels.
+inline constexpr int kDefaultCameraPanels = 2;
+// Panels laid out on a display of `size` pixels, with `cameras` camera panels side by side.
 struct DashboardLayout {
-  std::array<cv::Rect2f, engine::kCameraCount> cameras;
+  std::vector<cv::Rect2f> cameras;  // one per camera, left to right in config order
   cv::Rect2f legend;
   cv::Rect2f top_down;
   cv::Rect2f plots;
   cv::Rect2f health;
   cv::Rect2f controls;
 };
-DashboardLayout ComputeLayout(cv::Size2f size);
+DashboardLayout ComputeLayout(cv::Size2f size, int cameras = kDefaultCameraPanels);
 
 DashboardActions DrawDashboard(const DashboardInput& input, DashboardState* state);
 

@@ -37,16 +37,18 @@ void DrawHealthPanel(const DashboardInput& in, const HealthModel& health) {
       ImGui::TableSetupColumn(h);
     }
     ImGui::TableHeadersRow();
-    for (int i = 0; i <= engine::kCameraCount; ++i) {
+    const int cameras = static_cast<int>(in.config->cameras.size());
+    for (int i = 0; i <= robot::kLaserSource; ++i) {
+      const bool camera = i < robot::kLaserSource;
+      if (camera && i >= cameras) continue;
       const SourceStatus& h = health.sources[i];
       const ImVec4 colour = StateColour(h.state);
       ImGui::TableNextRow();
       ImGui::TableSetColumnIndex(0);
       const Rgba swatch = h.state == SourceState::kStale ? kStaleColor
-                          : i < engine::kCameraCount     ? CameraColor(i)
+                          : camera                       ? CameraColor(i)
                                                          : kLaserColor;
-      Swatch(swatch, i < engine::kCameraCount ? in.config->cameras[i].name.c_str()
-                                              : in.config->laser.name.c_str());
+      Swatch(swatch, camera ? in.config->cameras[i].name.c_str() : in.config->laser.name.c_str());
       ImGui::TableSetColumnIndex(1);
       if (h.ever_delivered) {
         ImGui::TextColored(colour, "%.0f", h.age_s * 1e3);

@@ -5,20 +5,13 @@
 
 namespace tofguard::monitor {
 
-namespace {
+namespace {}  // namespace
 
-template <size_t... I>
-std::array<RollingSeries, sizeof...(I)> MakeSeries(size_t capacity, std::index_sequence<I...>) {
-  return {((void)I, RollingSeries(capacity))...};
-}
-
-}  // namespace
-
-HistorySeries::HistorySeries(size_t capacity)
+HistorySeries::HistorySeries(size_t capacity, size_t steps)
     : cycle_rate_hz(capacity),
       latency_ms(capacity),
       max_speed_mps(capacity),
-      step_us(MakeSeries(capacity, std::make_index_sequence<engine::kStepTimeCount>())) {}
+      step_us(steps, RollingSeries(capacity)) {}
 
 size_t MonitorHistory::CapacityFor(double rate_hz) {
   return static_cast<size_t>(std::ceil(kHistorySeconds * rate_hz)) + 1;
@@ -27,13 +20,13 @@ size_t MonitorHistory::CapacityFor(double rate_hz) {
 void MonitorHistory::Record(const robot::CycleSnapshot& s, double rate_hz) {
   if (!s.valid || s.seq == last_seq_) return;
   last_seq_ = s.seq;
-  if (!series_) series_.emplace(CapacityFor(rate_hz));
+  if (!series_) series_.emplace(CapacityFor(rate_hz), s.step_ns.size());
   // The sensor clock: evenly spaced at the robot's rate, whatever the GUI's frame rate.
   const double t_s = s.timing.start_ns * 1e-9;
   series_->cycle_rate_hz.Add(t_s, static_cast<float>(s.cycle_rate_hz));
   series_->latency_ms.Add(t_s, static_cast<float>(s.latency_s * 1e3));
   series_->max_speed_mps.Add(t_s, static_cast<float>(s.scan.max_speed_mps));
-  for (int k = 0; k < engine::kStepTimeCount; ++k) {
+  for (size_t k = 0; k < std::min(s.step_ns.size(), series_->step_us.size()); ++k) {
     series_->step_us[k].Add(t_s, static_cast<float>(s.step_ns[k] * 1e-3));
   }
 }

@@ -18,11 +18,11 @@ namespace tofguard::monitor {
 inline constexpr double kHistorySeconds = 60.0;
 
 struct HistorySeries {
-  explicit HistorySeries(size_t capacity);
+  HistorySeries(size_t capacity, size_t steps);
   RollingSeries cycle_rate_hz;
   RollingSeries latency_ms;
   RollingSeries max_speed_mps;
-  std::array<RollingSeries, engine::kStepTimeCount> step_us;
+  std::vector<RollingSeries> step_us;  // per step of CycleSnapshot::step_ns
 };
 
 class MonitorHistory {

@@ -12,7 +12,7 @@ bool Inside(const cv::Mat& m, int u, int v) { return u >= 0 && v >= 0 && u < m.c
 
 std::optional<PixelReadout> ReadPixel(const robot::CycleSnapshot& snapshot,
                                       const PixelGeometry& geometry, int camera, int u, int v) {
-  if (!snapshot.valid || camera < 0 || camera >= engine::kCameraCount) return std::nullopt;
+  if (!snapshot.valid || camera < 0 || camera >= snapshot.camera_count()) return std::nullopt;
   const TofFrame& f = snapshot.frames[camera];
   const CameraResult& r = snapshot.results[camera];
   if (!Inside(f.distance_m, u, v) || !Inside(r.distance_m, u, v) || !Inside(geometry.ray, u, v)) {

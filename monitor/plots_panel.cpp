@@ -45,7 +45,7 @@ void DrawPlotsPanel(const DashboardInput& in, const MonitorHistory& history) {
     Plot("##latency", "latency", "ms", h->latency_ms, height);
     ImGui::TableNextColumn();
     Plot("##speed", "max speed", "m/s", h->max_speed_mps, height);
-    for (int k = 0; k < engine::kStepTimeCount; ++k) {
+    for (int k = 0; k < static_cast<int>(h->step_us.size()); ++k) {
       ImGui::TableNextColumn();
       const std::string id = "##step" + std::to_string(k);
       const char* name =

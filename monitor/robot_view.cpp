@@ -27,9 +27,8 @@ std::vector<Eigen::Vector2d> FloorOutline(const PixelGeometry& g) {
 
 RobotView MakeRobotView(const engine::RobotConfig& config) {
   RobotView view;
-  for (int i = 0; i < engine::kCameraCount; ++i) {
-    const CameraConfig& c = config.cameras[i];
-    CameraView& cam = view.cameras[i];
+  for (const CameraConfig& c : config.cameras) {
+    CameraView& cam = view.cameras.emplace_back();
     cam.geometry = ComputePixelGeometry(c.intrinsics, c.mount);
     cam.orientation = UprightOrientation(c);
     cam.floor_outline_m = FloorOutline(cam.geometry);

@@ -22,7 +22,7 @@ struct CameraView {
 };
 
 struct RobotView {
-  std::array<CameraView, engine::kCameraCount> cameras;
+  std::vector<CameraView> cameras;  // in config order
 };
 
 RobotView MakeRobotView(const engine::RobotConfig& config);

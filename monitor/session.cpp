@@ -46,10 +46,11 @@ void Session::Build(const std::string& scene_path, const engine::ProcessingOptio
   // Everything new first, so that a scene that fails to load leaves the session as it was.
   robot::SimulatedRobot robot = robot::MakeSimulatedRobot(config_, robot::LoadScene(scene_path));
   // Floor models as `run` prepares them (loaded from the configured file, else calibrated on the
-  // scene's free floor), for both cameras whatever their floor test, so that the operator can
+  // scene's free floor), for every camera whatever their floor test, so that the operator can
   // switch a camera to "calibrated" (or apply a preset that uses it) while running.
   engine::RobotConfig calibrated = config_;
-  calibrated.processing.floor_method.fill(nodes::FloorMethod::kCalibrated);
+  calibrated.processing.floor_method.assign(config_.cameras.size(),
+                                            nodes::FloorMethod::kCalibrated);
   std::string floor_note;
   const std::optional<engine::FloorModels> floor_models =
       robot::PrepareFloorModels(calibrated, *robot.scene, &floor_note);

@@ -48,12 +48,20 @@ SourceStatus Status(const robot::SourceHealth& h, double rate_hz, double extra_a
 
 }  // namespace
 
+std::vector<SourceStatus> HealthModel::InUse() const {
+  std::vector<SourceStatus> in_use(sources.begin(), sources.begin() + cameras);
+  in_use.push_back(sources[robot::kLaserSource]);
+  return in_use;
+}
+
 HealthModel ComputeHealth(const robot::CycleSnapshot& snapshot, double rate_hz,
                           double extra_age_s) {
   HealthModel m;
   m.valid = snapshot.valid;
   if (!snapshot.valid) return m;
-  for (int i = 0; i <= engine::kCameraCount; ++i) {
+  m.cameras = snapshot.camera_count();
+  for (int i = 0; i <= robot::kLaserSource; ++i) {
+    if (i < robot::kLaserSource && i >= snapshot.camera_count()) continue;
     m.sources[i] = Status(snapshot.sources[i], rate_hz, extra_age_s);
   }
   const VirtualScan& scan = snapshot.scan;

@@ -33,8 +33,12 @@ struct SourceStatus {
 };
 
 struct HealthModel {
-  bool valid = false;                                          // a cycle has arrived
-  std::array<SourceStatus, engine::kCameraCount + 1> sources;  // cameras, then the laser
+  bool valid = false;  // a cycle has arrived
+  // As CycleSnapshot::sources: cameras by sensor id, the laser at robot::kLaserSource.
+  std::array<SourceStatus, kMaxCameras + 1> sources;
+  int cameras = 0;  // the robot's: sources[0 .. cameras - 1] are in use
+  // The sources in use, cameras first, the laser last.
+  std::vector<SourceStatus> InUse() const;
   bool degraded = false;  // VirtualScan::degraded_any of the newest scan
   int degraded_beams = 0;
   int sources_out = 0;

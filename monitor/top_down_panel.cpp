@@ -71,21 +71,21 @@ void DrawRobot(const Canvas& c, ImDrawList* dl, const DashboardInput& in, const 
                     IM_COL32(255, 255, 255, 25));
   dl->AddRect(c.ToScreen(f.front_m, f.half_width_m), c.ToScreen(-f.rear_m, -f.half_width_m),
               IM_COL32(255, 255, 255, 200), 0.0f, 0, 2.0f);
-  for (int i = 0; i < engine::kCameraCount; ++i) {
+  for (size_t i = 0; i < cfg.cameras.size(); ++i) {
     const std::vector<Eigen::Vector2d>& outline = in.robot->cameras[i].floor_outline_m;
     std::vector<ImVec2> points;
     points.reserve(outline.size());
     for (const Eigen::Vector2d& p : outline) points.push_back(c.ToScreen(p.x(), p.y()));
     if (points.size() > 2) {
-      dl->AddPolyline(points.data(), static_cast<int>(points.size()), ToU32(CameraColor(i), 0.45f),
-                      ImDrawFlags_Closed, 1.0f);
+      dl->AddPolyline(points.data(), static_cast<int>(points.size()),
+                      ToU32(CameraColor(static_cast<int>(i)), 0.45f), ImDrawFlags_Closed, 1.0f);
     }
     const Mount& m = cfg.cameras[i].mount;
     const ImVec2 at = c.ToScreen(m.x_m, m.y_m);
     const ImVec2 tip =
         c.ToScreen(m.x_m + 0.08 * std::cos(m.yaw_rad), m.y_m + 0.08 * std::sin(m.yaw_rad));
-    dl->AddLine(at, tip, ToU32(CameraColor(i)), 2.0f);
-    dl->AddCircleFilled(at, 3.0f, ToU32(CameraColor(i)));
+    dl->AddLine(at, tip, ToU32(CameraColor(static_cast<int>(i))), 2.0f);
+    dl->AddCircleFilled(at, 3.0f, ToU32(CameraColor(static_cast<int>(i))));
   }
   dl->AddCircleFilled(c.ToScreen(laser.x_m, laser.y_m), 3.5f, ToU32(kLaserColor));
 }
@@ -150,7 +150,7 @@ void DrawScans(const Canvas& c, ImDrawList* dl, const DashboardInput& in, const 
     const cv::Point2d p = BeamPoint(laser, scan, i, scan.laser_range_m[i]);
     dl->AddCircleFilled(c.ToScreen(p.x, p.y), 1.5f, laser_colour);
   }
-  for (int cam = 0; cam < engine::kCameraCount; ++cam) {
+  for (int cam = 0; cam < s.camera_count(); ++cam) {
     const std::vector<float>& ranges = s.results[cam].beam_range_m;
     const ImU32 colour = ToU32(in_use(cam) ? CameraColor(cam) : kStaleColor);
     for (int i = 0; i < beams && i < static_cast<int>(ranges.size()); ++i) {
@@ -178,9 +178,9 @@ void DrawKey(const DashboardInput& in) {
   const engine::RobotConfig& cfg = *in.config;
   ImGui::BeginGroup();
   Swatch(kLaserColor, "laser / merged: laser won");
-  for (int i = 0; i < engine::kCameraCount; ++i) {
+  for (size_t i = 0; i < cfg.cameras.size(); ++i) {
     const std::string label = cfg.cameras[i].name + " camera beams / merged: it won";
-    Swatch(CameraColor(i), label.c_str());
+    Swatch(CameraColor(static_cast<int>(i)), label.c_str());
   }
   Swatch(kTruthColor, "simulator's hazards (x)");
   Swatch(kStaleColor, "source not in use / blocked placeholder");

@@ -12,7 +12,7 @@ namespace {
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 BeamSource SourceOf(int sensor_id) {
-  return sensor_id == 0 ? BeamSource::kCamera0 : BeamSource::kCamera1;
+  return CameraSource(sensor_id);
 }
 
 }  // namespace
@@ -29,7 +29,7 @@ void MergeScan(const LaserScan& laser, std::span<const CameraResult* const> came
   const size_t n = laser.ranges_m.size();
   for (const CameraResult* camera : cameras) {
     CV_Assert(camera != nullptr && camera->beam_range_m.size() == n &&
-              (camera->sensor_id == 0 || camera->sensor_id == 1));
+              camera->sensor_id >= 0 && camera->sensor_id < kMaxCameras);
   }
   out->cycle = laser.cycle;
   out->stamp_ns = laser.stamp_ns;

@@ -30,13 +30,14 @@ struct MergeOptions {
 // two with source the winner:
 //   - a laser beam that is no measurement (IsInvalidLaserRange: NaN, negative, beyond
 //     range_max_m) counts as laser_blocked_range_m, source kLaser;
-//   - the camera wins only if strictly nearer (ties go to the laser), source kCamera0 or kCamera1
+//   - the camera wins only if strictly nearer (ties go to the laser), source
+//   CameraSource(sensor_id)
 //     by its CameraResult::sensor_id;
 //   - laser +inf and no camera entry: range_m +inf, source kNone;
 //   - degraded 1 for such a laser beam and for every beam a camera with source_failed reports
 //     (finite beam_range_m: its blocked placeholder), else 0; degraded_any if any is 1.
 // Copies cycle, stamp and beam layout from the laser scan. Every CameraResult must be non-null,
-// have sensor_id 0 or 1 (the two cameras BeamSource can name) and a beam_range_m of the laser's
+// have a sensor_id below kMaxCameras (what BeamSource can name) and a beam_range_m of the laser's
 // beam count (CV_Assert, throws cv::Exception otherwise).
 void MergeScan(const LaserScan& laser, std::span<const CameraResult* const> cameras,
                const MergeOptions& options, VirtualScan* out);

@@ -14,6 +14,17 @@ namespace tofguard::robot {
 
 namespace {
 
+// The cameras a document lists, within 1 .. kMaxCameras (the reader refuses other counts): the
+// per-camera options are sized to it before they are read.
+size_t CameraCountOf(const YAML::Node& document) {
+  size_t n = engine::kDefaultCameraCount;
+  if (document.IsMap()) {
+    const YAML::Node cameras = document["cameras"];  // const: a missing key stays missing
+    if (cameras.IsDefined() && cameras.IsSequence()) n = cameras.size();
+  }
+  return std::clamp<size_t>(n, 1, kMaxCameras);
+}
+
 // Sets, under `dst`, every key of `base` that `dst` does not set; mappings merge key by key.
 void MergeUnder(YAML::Node dst, const YAML::Node& base) {
   for (const auto& kv : base) {
@@ -42,6 +53,7 @@ void ApplyPreset(const std::string& name, YAML::Node document) {
       if (f.key == "integration_us") p.Double(f.key, 0.0, f.min, f.max);
     }
     engine::ProcessingOptions processing;
+    processing.floor_method.resize(CameraCountOf(document));
     ReadOptions(p.Map("processing"), &processing);
     YamlMap fc = p.Map("floor_calibration");
     fc.RejectUnknown({"frames"});
@@ -161,6 +173,7 @@ engine::RobotConfig ParseRobotConfig(const std::string& yaml_text, const std::st
   }
   if (document.IsMap()) document.remove("preset");
   YamlMap root(document, overrides.empty() ? source : source + " with --set", "");
+  c.processing.floor_method.assign(CameraCountOf(document), nodes::FloorMethod::kSimple);
   ReadOptions(root, &c);
   for (size_t i = 0; i < c.cameras.size(); ++i) {
     c.cameras[i].sensor_id = static_cast<int>(i);

@@ -48,16 +48,16 @@ nodes::FloorModel CalibrateCamera(const engine::RobotConfig& config, int i, hw::
 
 }  // namespace
 
-engine::FloorModels CalibrateFloor(
-    const engine::RobotConfig& config,
-    const std::array<hw::TofCamera*, engine::kCameraCount>& cameras, int frames,
-    FloorCalibrationReport* report, uint64_t first_cycle,
-    const std::array<hw::TofCamera*, engine::kCameraCount>* card_cameras) {
+engine::FloorModels CalibrateFloor(const engine::RobotConfig& config,
+                                   const std::vector<hw::TofCamera*>& cameras, int frames,
+                                   FloorCalibrationReport* report, uint64_t first_cycle,
+                                   const std::vector<hw::TofCamera*>* card_cameras) {
   const int n = frames > 0 ? frames : config.floor_calibration.frames;
-  const hw::TriggerChain chain(config.trigger, config.rate_hz,
-                               {config.cameras[0].integration_s, config.cameras[1].integration_s});
-  engine::FloorModels models;
-  for (int i = 0; i < engine::kCameraCount; ++i) {
+  const hw::TriggerChain chain(config.trigger, config.rate_hz, engine::IntegrationTimes(config));
+  const int count = static_cast<int>(config.cameras.size());
+  engine::FloorModels models(count);
+  if (report != nullptr) report->cameras.assign(count, {});
+  for (int i = 0; i < count; ++i) {
     const CameraConfig& cam = config.cameras[i];
     models[i] = CalibrateCamera(config, i, cameras[i], n, first_cycle, chain);
     nodes::AmplitudeSlopeEstimate amplitude;

@@ -28,7 +28,7 @@ struct FloorCalibrationReport {
     nodes::AmplitudeSlopeEstimate amplitude;
     bool card = false;
   };
-  std::array<Camera, engine::kCameraCount> cameras;
+  std::vector<Camera> cameras;  // in config order
 };
 
 // Calibrates every camera over config.floor_calibration.frames frames (or `frames` if > 0),
@@ -37,11 +37,11 @@ struct FloorCalibrationReport {
 // under a darker card), as many frames of those follow, and each model gets the camera's
 // amplitude slope from the two (nodes::EstimateAmplitudeSlope; 0 where it could not be
 // estimated, which the report shows). Throws ConfigError if a camera delivers no frame.
-engine::FloorModels CalibrateFloor(
-    const engine::RobotConfig& config,
-    const std::array<hw::TofCamera*, engine::kCameraCount>& cameras, int frames,
-    FloorCalibrationReport* report, uint64_t first_cycle = 1ull << 40,
-    const std::array<hw::TofCamera*, engine::kCameraCount>* card_cameras = nullptr);
+engine::FloorModels CalibrateFloor(const engine::RobotConfig& config,
+                                   const std::vector<hw::TofCamera*>& cameras, int frames,
+                                   FloorCalibrationReport* report,
+                                   uint64_t first_cycle = 1ull << 40,
+                                   const std::vector<hw::TofCamera*>* card_cameras = nullptr);
 
 // One line per camera: frames, invalid pixels, mean / max deviation from the mount geometry.
 std::string FormatFloorCalibrationReport(const FloorCalibrationReport& report);

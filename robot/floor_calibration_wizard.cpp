@@ -18,10 +18,12 @@ namespace {
 
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
-std::array<nodes::FloorCalibrator, engine::kCameraCount> Calibrators(
-    const engine::RobotConfig& config) {
-  return {nodes::FloorCalibrator(nodes::FloorModelKey::Of(config.cameras[0])),
-          nodes::FloorCalibrator(nodes::FloorModelKey::Of(config.cameras[1]))};
+std::vector<nodes::FloorCalibrator> Calibrators(const engine::RobotConfig& config) {
+  std::vector<nodes::FloorCalibrator> calibrators;
+  for (const CameraConfig& camera : config.cameras) {
+    calibrators.emplace_back(nodes::FloorModelKey::Of(camera));
+  }
+  return calibrators;
 }
 
 // The plane fit (nodes/plane_fit.h, every valid pixel) and the valid share of `model` for a
@@ -102,16 +104,23 @@ std::string Verdict(const CameraCalibrationResult& r, const FloorVerdictLimits& 
 
 FloorCalibrationWizard::FloorCalibrationWizard(const engine::RobotConfig& config,
                                                FloorVerdictLimits limits)
-    : config_(config), limits_(limits), calibrators_(Calibrators(config)) {
-  for (int i = 0; i < engine::kCameraCount; ++i) {
-    geometry_[i] = ComputePixelGeometry(config.cameras[i].intrinsics, config.cameras[i].mount);
+    : config_(config),
+      limits_(limits),
+      calibrators_(Calibrators(config)),
+      last_distance_m_(config.cameras.size()),
+      last_dl_m_(config.cameras.size()),
+      last_counts_(config.cameras.size()),
+      models_(config.cameras.size()),
+      results_(config.cameras.size()) {
+  for (const CameraConfig& camera : config.cameras) {
+    geometry_.push_back(ComputePixelGeometry(camera.intrinsics, camera.mount));
   }
 }
 
 void FloorCalibrationWizard::Start(int frames) {
   frames_ = std::max(1, frames);
   calibrators_ = Calibrators(config_);
-  results_ = {};
+  results_.assign(config_.cameras.size(), {});
   last_seq_ = 0;
   state_ = State::kCollecting;
 }
@@ -120,7 +129,7 @@ bool FloorCalibrationWizard::Feed(const CycleSnapshot& s) {
   if (state_ != State::kCollecting || !s.valid || s.seq == last_seq_) return false;
   last_seq_ = s.seq;
   bool used = false;
-  for (int i = 0; i < engine::kCameraCount; ++i) {
+  for (size_t i = 0; i < config_.cameras.size(); ++i) {
     const CameraResult& r = s.results[i];
     if (!s.frame_ok[i] || calibrators_[i].frames() >= frames_ ||
         r.distance_m.size() != geometry_[i].ray.size()) {
@@ -148,12 +157,12 @@ double FloorCalibrationWizard::progress() const {
   if (state_ == State::kIdle || frames_ == 0) return 0.0;
   int done = 0;
   for (const nodes::FloorCalibrator& c : calibrators_) done += std::min(c.frames(), frames_);
-  return static_cast<double>(done) / (frames_ * engine::kCameraCount);
+  return static_cast<double>(done) / (frames_ * static_cast<double>(calibrators_.size()));
 }
 
 void FloorCalibrationWizard::Finish() {
   const engine::ProcessingOptions& o = last_options_;
-  for (int i = 0; i < engine::kCameraCount; ++i) {
+  for (size_t i = 0; i < config_.cameras.size(); ++i) {
     models_[i] = calibrators_[i].Finish();
     CameraCalibrationResult& r = results_[i];
     r.frames = models_[i].frames;
@@ -182,13 +191,13 @@ bool FloorCalibrationWizard::pass() const {
 
 std::string FloorCalibrationWizard::Commit(engine::Engine* engine, const std::string& path) {
   if (state_ != State::kReview) return "no calibration to commit";
-  for (int i = 0; i < engine::kCameraCount; ++i) {
+  for (size_t i = 0; i < config_.cameras.size(); ++i) {
     // The amplitude slope is the camera's, not the floor's: the wizard has no card step, so the
     // new model keeps the one the camera's model in use measured (0 without one).
     if (!models_[i].log_amplitude.empty()) {
       models_[i].amplitude_slope_m = engine->floor_amplitude_slope(i);
     }
-    const std::string problem = engine->SetFloorModel(i, models_[i]);
+    const std::string problem = engine->SetFloorModel(static_cast<int>(i), models_[i]);
     if (!problem.empty()) return "camera " + config_.cameras[i].name + ": " + problem;
   }
   if (!path.empty()) {

@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engine/config.h"
 #include "engine/engine.h"
@@ -65,14 +66,12 @@ class FloorCalibrationWizard {
   // whether the cycle was used.
   bool Feed(const CycleSnapshot& snapshot);
   State state() const { return state_; }
-  // Frames collected so far / needed, over both cameras, in [0, 1].
+  // Frames collected so far / needed, over every camera, in [0, 1].
   double progress() const;
   int frames() const { return frames_; }
 
   // kReview only.
-  const std::array<CameraCalibrationResult, engine::kCameraCount>& results() const {
-    return results_;
-  }
+  const std::vector<CameraCalibrationResult>& results() const { return results_; }
   bool pass() const;
   const engine::FloorModels& models() const { return models_; }
 
@@ -93,14 +92,15 @@ class FloorCalibrationWizard {
   State state_ = State::kIdle;
   int frames_ = 0;
   uint64_t last_seq_ = 0;
-  std::array<PixelGeometry, engine::kCameraCount> geometry_;
-  std::array<nodes::FloorCalibrator, engine::kCameraCount> calibrators_;
+  // Per camera, in config order.
+  std::vector<PixelGeometry> geometry_;
+  std::vector<nodes::FloorCalibrator> calibrators_;
   // The last frame fed per camera, for the before/after classification.
-  std::array<cv::Mat_<float>, engine::kCameraCount> last_distance_m_, last_dl_m_;
-  std::array<std::array<int, kPixelClassCount>, engine::kCameraCount> last_counts_{};
+  std::vector<cv::Mat_<float>> last_distance_m_, last_dl_m_;
+  std::vector<std::array<int, kPixelClassCount>> last_counts_;
   engine::ProcessingOptions last_options_;
   engine::FloorModels models_;
-  std::array<CameraCalibrationResult, engine::kCameraCount> results_;
+  std::vector<CameraCalibrationResult> results_;
 };
 
 }  // namespace tofguard::robot

@@ -117,8 +117,8 @@ engine::FloorModels LoadFloorModels(const std::string& path, const engine::Robot
   }
   std::vector<YamlMap> entries = root.MapList("cameras");
   root.Finish();
-  engine::FloorModels models;
-  for (int i = 0; i < engine::kCameraCount; ++i) {
+  engine::FloorModels models(config.cameras.size());
+  for (size_t i = 0; i < config.cameras.size(); ++i) {
     const CameraConfig& cam = config.cameras[i];
     YamlMap* found = nullptr;
     for (YamlMap& e : entries) {

@@ -39,7 +39,9 @@ void CopyCycle(const engine::CycleSlot& slot, CycleSnapshot* out) {
   out->cycle = slot.cycle;
   out->timing = slot.timing;
   out->options = slot.options;
-  for (int i = 0; i < engine::kCameraCount; ++i) {
+  out->frames.resize(slot.frames.size());
+  out->results.resize(slot.results.size());
+  for (int i = 0; i < slot.camera_count(); ++i) {
     CopyFrame(slot.frames[i], &out->frames[i]);
     CopyResult(slot.results[i], &out->results[i]);
   }
@@ -73,7 +75,7 @@ void CopyCycle(const engine::CycleSlot& slot, CycleSnapshot* out) {
   d.max_speed_mps = s.max_speed_mps;
   out->out_wall_ns = slot.out_wall_ns;
   out->latency_s = slot.latency_s;
-  out->step_ns = slot.step_ns;
+  out->step_ns.assign(slot.step_ns.begin(), slot.step_ns.end());
 }
 
 void LatestSnapshotSink::RateWindow::Add(int64_t ns) {
@@ -99,8 +101,9 @@ LatestSnapshotSink::LatestSnapshotSink(uint64_t first_seq,
 
 void LatestSnapshotSink::Consume(const engine::CycleSlot& slot) {
   const int64_t now = slot.out_wall_ns;
-  for (int i = 0; i <= engine::kCameraCount; ++i) {
-    const bool camera = i < engine::kCameraCount;
+  for (int i = 0; i <= kLaserSource; ++i) {
+    const bool camera = i < kLaserSource;
+    if (camera && i >= slot.camera_count()) continue;
     const bool ok = camera ? slot.frame_ok[i] : slot.laser_ok;
     SourceHealth& h = health_[i];
     h.expected_stamp_ns =

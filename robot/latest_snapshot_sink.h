@@ -47,8 +47,9 @@ struct SourceHealth {
   nodes::InputFault fault = nodes::InputFault::kOk;
 };
 
-// Index of the laser in CycleSnapshot::sources; cameras come first, by sensor id.
-inline constexpr int kLaserSource = engine::kCameraCount;
+// Index of the laser in CycleSnapshot::sources; cameras come first, by sensor id (entries
+// between the last camera and the laser are unused).
+inline constexpr int kLaserSource = kMaxCameras;
 
 // A deep copy of one finished cycle: what the monitor draws.
 struct CycleSnapshot {
@@ -59,20 +60,23 @@ struct CycleSnapshot {
   uint64_t cycle = 0;
   hw::CycleTiming timing;
   engine::ProcessingOptions options;  // in force for this cycle
-  std::array<TofFrame, engine::kCameraCount> frames;
-  std::array<bool, engine::kCameraCount> frame_ok{};
-  std::array<CameraResult, engine::kCameraCount> results;
+  // Per camera, as the slot's (sized as CycleSlot's until the first copy).
+  std::vector<TofFrame> frames = std::vector<TofFrame>(engine::kDefaultCameraCount);
+  std::array<bool, kMaxCameras> frame_ok{};
+  std::vector<CameraResult> results = std::vector<CameraResult>(engine::kDefaultCameraCount);
   LaserScan laser;
   bool laser_ok = false;
   GroundTruth truth;
   VirtualScan scan;         // with its degraded flags and sources_out
   int64_t out_wall_ns = 0;  // steady clock when the scan left the graph
   double latency_s = 0.0;   // end-to-end, first exposure start to scan out
-  std::array<int64_t, engine::kStepTimeCount>
-      step_ns{};  // per step (Engine::StepNames()), wall time
-  std::array<SourceHealth, engine::kCameraCount + 1>
-      sources;                 // cameras by sensor id, then the laser
-  double cycle_rate_hz = 0.0;  // over the last few cycles, wall clock
+  // Per step (Engine::StepNames()), wall time.
+  std::vector<int64_t> step_ns =
+      std::vector<int64_t>(engine::StepTimeCount(engine::kDefaultCameraCount), 0);
+  std::array<SourceHealth, kMaxCameras + 1> sources;  // cameras by sensor id; kLaserSource
+  double cycle_rate_hz = 0.0;                         // over the last few cycles, wall clock
+
+  int camera_count() const { return static_cast<int>(frames.size()); }
 };
 
 // Copies the slot's data into *out (seq, health and rates are the sink's and left alone),
@@ -124,8 +128,8 @@ class LatestSnapshotSink : public engine::ScanSink {
   // Engine side only.
   uint64_t delivered_ = 0;
   int64_t last_copy_wall_ns_ = 0;  // out_wall_ns of the last cycle copied (when copies_ > 0)
-  std::array<SourceHealth, engine::kCameraCount + 1> health_;
-  std::array<RateWindow, engine::kCameraCount + 1> source_rates_;
+  std::array<SourceHealth, kMaxCameras + 1> health_;
+  std::array<RateWindow, kMaxCameras + 1> source_rates_;
   RateWindow cycle_rate_;
   DurationHistogram latency_;
 };

@@ -72,7 +72,7 @@ engine::RobotConfig ParseRecordedRobot(const std::string& text, const std::strin
 
 engine::Sensors Replay::sensors() const {
   engine::Sensors s;
-  for (int i = 0; i < engine::kCameraCount; ++i) s.cameras[i] = cameras[i].get();
+  for (const auto& camera : cameras) s.cameras.push_back(camera.get());
   s.laser = laser.get();
   s.truth = truth.get();
   s.cycle_map = index.get();
@@ -101,7 +101,7 @@ std::unique_ptr<Replay> OpenReplay(const std::string& dir,
     replay->floor_models = LoadFloorModels(models_path, config);
     config.floor_calibration.file = models_path;
   } else {
-    for (int i = 0; i < engine::kCameraCount; ++i) {
+    for (size_t i = 0; i < config.cameras.size(); ++i) {
       if (nodes::NeedsFloorModel(config.processing.floor_method[i])) {
         throw ConfigError(
             models_path + ": missing, and camera " + config.cameras[i].name +
@@ -118,8 +118,9 @@ std::unique_ptr<Replay> OpenReplay(const std::string& dir,
   layout.laser = config.laser;
   layout.scales = m.scales;
   replay->index = hw::RecordingIndex::Open(layout);
-  for (int i = 0; i < engine::kCameraCount; ++i) {
-    replay->cameras[i] = std::make_unique<hw::ReplayTofCamera>(replay->index, i);
+  for (size_t i = 0; i < config.cameras.size(); ++i) {
+    replay->cameras.push_back(
+        std::make_unique<hw::ReplayTofCamera>(replay->index, static_cast<int>(i)));
   }
   replay->laser = std::make_unique<hw::ReplayLaser>(replay->index);
   if (replay->index->has_truth()) {

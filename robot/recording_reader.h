@@ -46,7 +46,7 @@ struct Replay {
   engine::RobotConfig config;                       // the recorded robot (plus any overrides)
   std::optional<engine::FloorModels> floor_models;  // floor_models.yaml, when recorded
   std::shared_ptr<hw::RecordingIndex> index;
-  std::array<std::unique_ptr<hw::ReplayTofCamera>, engine::kCameraCount> cameras;
+  std::vector<std::unique_ptr<hw::ReplayTofCamera>> cameras;  // in config order
   std::unique_ptr<hw::ReplayLaser> laser;
   std::unique_ptr<hw::ReplayTruth> truth;  // null without truth.csv
 

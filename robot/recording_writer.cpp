@@ -97,15 +97,18 @@ RecordingWriter::RecordingWriter(const std::string& dir, const engine::RobotConf
   if (const std::string problem = options.Validate(); !problem.empty()) {
     throw ConfigError("--record " + dir + ": " + problem);
   }
-  for (int i = 0; i < engine::kCameraCount; ++i) {
+  for (size_t i = 0; i < config.cameras.size(); ++i) {
     const std::string& name = config.cameras[i].name;
     if (!rec::IsValidCameraName(name)) {
       throw ConfigError(config.source + ": cameras[" + std::to_string(i) + "].name: '" + name +
                         "' cannot name a recording folder (1 to 64 of A-Z a-z 0-9 _ -)");
     }
-    if (i > 0 && name == config.cameras[0].name) {
-      throw ConfigError(config.source + ": both cameras are named '" + name +
-                        "'; a recording needs one folder per camera");
+    for (size_t j = 0; j < i; ++j) {
+      if (name == config.cameras[j].name) {
+        throw ConfigError(config.source + ": cameras[" + std::to_string(j) + "] and [" +
+                          std::to_string(i) + "] are both named '" + name +
+                          "'; a recording needs one folder per camera");
+      }
     }
   }
   for (const char* marker : {"recording.yaml", "laser.csv"}) {
@@ -140,9 +143,9 @@ RecordingWriter::RecordingWriter(const std::string& dir, const engine::RobotConf
     SaveFloorModels(*floor_models, dir + "/floor_models.yaml",
                     "recorded with the run by tofguard run --record");
   }
-  for (int i = 0; i < engine::kCameraCount; ++i) {
-    frames_csv_path_[i] = dir + "/cameras/" + config.cameras[i].name + "/frames.csv";
-    frames_csv_[i] = OpenCsv(frames_csv_path_[i], rec::kFrameCsvHeader);
+  for (const CameraConfig& camera : config.cameras) {
+    frames_csv_path_.push_back(dir + "/cameras/" + camera.name + "/frames.csv");
+    frames_csv_.push_back(OpenCsv(frames_csv_path_.back(), rec::kFrameCsvHeader));
   }
   if (options.truth) {
     truth_csv_path_ = dir + "/truth.csv";
@@ -161,7 +164,8 @@ RecordingWriter::RecordingWriter(const std::string& dir, const engine::RobotConf
   // takes the page faults of first use.
   ring_.resize(options.backlog);
   for (Entry& e : ring_) {
-    for (int c = 0; c < engine::kCameraCount; ++c) {
+    e.frames.resize(config.cameras.size());
+    for (size_t c = 0; c < config.cameras.size(); ++c) {
       const CameraIntrinsics& in = config.cameras[c].intrinsics;
       for (cv::Mat_<float>* image :
            {&e.frames[c].distance_m, &e.frames[c].amplitude, &e.frames[c].intensity}) {
@@ -197,7 +201,7 @@ void RecordingWriter::Consume(const engine::CycleSlot& slot) {
   Entry& e = ring_[(head_ + size_) % ring_.size()];
   lock.unlock();
   e.cycle = slot.cycle;
-  for (int c = 0; c < engine::kCameraCount; ++c) {
+  for (int c = 0; c < static_cast<int>(config_.cameras.size()); ++c) {
     e.frame_ok[c] = slot.frame_ok[c];
     if (!slot.frame_ok[c]) continue;
     const TofFrame& src = slot.frames[c];
@@ -276,7 +280,7 @@ std::string RecordingWriter::WriteRow(std::FILE* file, const std::string& path) 
 
 std::string RecordingWriter::WriteCycle(const Entry& e) {
   uint64_t clipped = 0;
-  for (int c = 0; c < engine::kCameraCount; ++c) {
+  for (int c = 0; c < static_cast<int>(config_.cameras.size()); ++c) {
     rec::FrameRow row;
     row.seq = e.cycle;
     if (e.frame_ok[c]) {
@@ -353,7 +357,7 @@ RecordingStats RecordingWriter::Close() {
       problem = path + ": write failed on close: " + Errno();
     }
   };
-  for (int c = 0; c < engine::kCameraCount; ++c) close(&frames_csv_[c], frames_csv_path_[c]);
+  for (size_t c = 0; c < frames_csv_.size(); ++c) close(&frames_csv_[c], frames_csv_path_[c]);
   close(&truth_csv_, truth_csv_path_);
   close(&laser_csv_, laser_csv_path_);
   std::lock_guard<std::mutex> lock(mutex_);

@@ -76,8 +76,8 @@ class RecordingWriter : public engine::ScanSink {
  private:
   struct Entry {
     uint64_t cycle = 0;
-    std::array<TofFrame, engine::kCameraCount> frames;
-    std::array<bool, engine::kCameraCount> frame_ok{};
+    std::vector<TofFrame> frames;  // per camera
+    std::array<bool, kMaxCameras> frame_ok{};
     LaserScan laser;
     bool laser_ok = false;
     GroundTruth truth;
@@ -90,8 +90,8 @@ class RecordingWriter : public engine::ScanSink {
   std::string dir_;
   engine::RobotConfig config_;
   RecordingOptions options_;
-  std::array<std::string, engine::kCameraCount> frames_csv_path_;
-  std::array<CsvFile, engine::kCameraCount> frames_csv_;
+  std::vector<std::string> frames_csv_path_;  // per camera
+  std::vector<CsvFile> frames_csv_;
   std::string laser_csv_path_;
   CsvFile laser_csv_;
   std::string truth_csv_path_;

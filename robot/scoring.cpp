@@ -62,6 +62,7 @@ void ScoreScan(const VirtualScan& scan, const GroundTruth& truth, DetectionScore
 void ScoreSink::Consume(const engine::CycleSlot& slot) {
   if (!slot.truth.valid) return;
   ScoreScan(slot.scan, slot.truth, &score_);
+  if (camera_.size() != slot.results.size()) camera_.resize(slot.results.size());
   const size_t cameras = std::min(slot.truth.camera_hazard_range_m.size(), camera_.size());
   for (size_t c = 0; c < cameras; ++c) {
     ScoreRanges(slot.results[c].beam_range_m, slot.truth.camera_hazard_range_m[c], &camera_[c]);

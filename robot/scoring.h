@@ -54,11 +54,12 @@ class ScoreSink : public engine::ScanSink {
  public:
   void Consume(const engine::CycleSlot& slot) override;
   const DetectionScore& score() const { return score_; }
-  const std::array<DetectionScore, engine::kCameraCount>& camera_scores() const { return camera_; }
+  // Per camera, in config order (sized by the first cycle).
+  const std::vector<DetectionScore>& camera_scores() const { return camera_; }
 
  private:
   DetectionScore score_;
-  std::array<DetectionScore, engine::kCameraCount> camera_;
+  std::vector<DetectionScore> camera_;
 };
 
 }  // namespace tofguard::robot

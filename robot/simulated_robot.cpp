@@ -26,10 +26,16 @@ namespace tofguard::robot {
 
 engine::Sensors SimulatedRobot::sensors() const {
   engine::Sensors s;
-  for (int i = 0; i < engine::kCameraCount; ++i) s.cameras[i] = cameras[i].get();
+  s.cameras = camera_pointers();
   s.laser = laser.get();
   s.truth = truth.get();
   return s;
+}
+
+std::vector<hw::TofCamera*> SimulatedRobot::camera_pointers() const {
+  std::vector<hw::TofCamera*> p;
+  for (const auto& camera : cameras) p.push_back(camera.get());
+  return p;
 }
 
 std::shared_ptr<const hw::Scene> LoadScene(const std::string& scene_path) {
@@ -47,9 +53,8 @@ SimulatedRobot MakeSimulatedRobot(const engine::RobotConfig& config,
   }
   SimulatedRobot robot;
   robot.scene = scene;
-  for (int i = 0; i < engine::kCameraCount; ++i) {
-    robot.cameras[i] =
-        std::make_unique<hw::SimTofCamera>(config.cameras[i], scene, config.simulation);
+  for (const CameraConfig& camera : config.cameras) {
+    robot.cameras.push_back(std::make_unique<hw::SimTofCamera>(camera, scene, config.simulation));
   }
   robot.laser = std::make_unique<hw::SimLaser>(config.laser, scene);
   robot.truth = std::make_unique<hw::SceneTruth>(
@@ -99,15 +104,13 @@ engine::FloorModels CalibrateOnFloor(const engine::RobotConfig& config,
                                      FloorCalibrationReport* report) {
   SimulatedRobot robot = MakeSimulatedRobot(config, free_floor);
   if (config.floor_calibration.card_reflectivity <= 0.0) {
-    return CalibrateFloor(config, {robot.cameras[0].get(), robot.cameras[1].get()}, frames, report);
+    return CalibrateFloor(config, robot.camera_pointers(), frames, report);
   }
   SimulatedRobot card =
       MakeSimulatedRobot(config, std::make_shared<const hw::Scene>(CardOf(
                                      *free_floor, config.floor_calibration.card_reflectivity)));
-  const std::array<hw::TofCamera*, engine::kCameraCount> card_cameras = {card.cameras[0].get(),
-                                                                         card.cameras[1].get()};
-  return CalibrateFloor(config, {robot.cameras[0].get(), robot.cameras[1].get()}, frames, report,
-                        1ull << 40, &card_cameras);
+  const std::vector<hw::TofCamera*> card_cameras = card.camera_pointers();
+  return CalibrateFloor(config, robot.camera_pointers(), frames, report, 1ull << 40, &card_cameras);
 }
 
 std::optional<engine::FloorModels> PrepareFloorModels(const engine::RobotConfig& config,

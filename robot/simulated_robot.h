@@ -40,11 +40,12 @@ struct RunOptions {
 // The simulated robot: scene, cameras, laser and ground truth built from a config.
 struct SimulatedRobot {
   std::shared_ptr<const hw::Scene> scene;
-  std::array<std::unique_ptr<hw::TofCamera>, engine::kCameraCount> cameras;
+  std::vector<std::unique_ptr<hw::TofCamera>> cameras;  // in config order
   std::unique_ptr<hw::LaserScanner> laser;
   std::unique_ptr<hw::TruthSource> truth;
 
   engine::Sensors sensors() const;
+  std::vector<hw::TofCamera*> camera_pointers() const;
 };
 
 // Loads the scene at `scene_path` ("" = embedded default). Throws ConfigError.

@@ -61,7 +61,7 @@ class CheckingSink : public ScanSink {
   void Consume(const CycleSlot& slot) override {
     cycles.push_back(slot.cycle);
     if (slot.last_of_run) last_of_run.push_back(slot.cycle);
-    for (int i = 0; i < kCameraCount; ++i) {
+    for (int i = 0; i < kDefaultCameraCount; ++i) {
       if (slot.frames[i].cycle != slot.cycle) ++mixed;
       if (slot.frames[i].amplitude(0, 0) != static_cast<float>(slot.cycle)) ++mixed;
     }
@@ -91,7 +91,7 @@ struct Rig {
 RobotConfig SmallConfig() {
   RobotConfig c = LoadRobotConfig("");
   // The stamp cameras show no floor to calibrate on; these tests are about the graph.
-  c.processing.floor_method.fill(nodes::FloorMethod::kSimple);
+  c.processing.floor_method.assign(c.processing.floor_method.size(), nodes::FloorMethod::kSimple);
   for (CameraConfig& cam : c.cameras) {
     cam.intrinsics.width = 8;
     cam.intrinsics.height = 6;

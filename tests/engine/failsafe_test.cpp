@@ -88,8 +88,8 @@ class FaultyLaser : public hw::LaserScanner {
 // What the planner got in one cycle.
 struct Output {
   uint64_t cycle = 0;
-  std::array<bool, kCameraCount> frame_ok{};
-  std::array<InputFault, kCameraCount> fault{};
+  std::array<bool, kMaxCameras> frame_ok{};
+  std::array<InputFault, kMaxCameras> fault{};
   bool laser_ok = false;
   InputFault laser_fault = InputFault::kOk;
   std::vector<float> range_m;
@@ -124,7 +124,7 @@ class Recorder : public ScanSink {
 
 RobotConfig SmallConfig() {
   RobotConfig c = LoadRobotConfig("");
-  c.processing.floor_method.fill(nodes::FloorMethod::kSimple);
+  c.processing.floor_method.assign(c.processing.floor_method.size(), nodes::FloorMethod::kSimple);
   for (CameraConfig& cam : c.cameras) {
     cam.intrinsics.width = 8;
     cam.intrinsics.height = 6;
@@ -136,7 +136,7 @@ struct Rig {
   explicit Rig(RobotConfig c = SmallConfig())
       : config(std::move(c)), a(config.cameras[0]), b(config.cameras[1]), laser(config.laser) {
     const nodes::BeamGeometry beams = nodes::BeamGeometry::FromLaser(config.laser);
-    for (int i = 0; i < kCameraCount; ++i) {
+    for (int i = 0; i < kDefaultCameraCount; ++i) {
       nodes::ComputeBlockedSector(
           ComputePixelGeometry(config.cameras[i].intrinsics, config.cameras[i].mount), beams,
           &blocked[i]);
@@ -159,7 +159,7 @@ struct Rig {
   FaultyCamera a;
   FaultyCamera b;
   FaultyLaser laser;
-  std::array<std::vector<float>, kCameraCount> blocked;
+  std::array<std::vector<float>, kDefaultCameraCount> blocked;
 };
 
 double HealthySpeed(const Output& o) { return nodes::MaxSafeSpeed(o.reaction_time_s, 0.25, 0.5); }
@@ -658,7 +658,7 @@ TEST(FailsafeTest, RealTimeRunsPutEverySensorBehindTheDeadline) {
 TEST(FailsafeTest, RealTimeScansLeaveAsSoonAsTheirSlowCamerasDeliver) {
   Rig rig;
   constexpr uint64_t kRealTimeCycles = kFaultStart + 8;
-  std::array<std::array<int64_t, kRealTimeCycles>, kCameraCount> returned_ns{};
+  std::array<std::array<int64_t, kRealTimeCycles>, kDefaultCameraCount> returned_ns{};
   auto slow = [&returned_ns](int camera) {
     return [&returned_ns, camera](uint64_t cycle, TofFrame*, const TofFrame&) {
       std::this_thread::sleep_for(std::chrono::milliseconds(120));  // the sensor's 1.2 periods

@@ -146,7 +146,7 @@ inline int FuzzRecording(const uint8_t* data, size_t size) {
   ByteReader in(data, size);
   const int cycles = 1 + in.Next() % 4;
   std::string laser = std::string(rec::kLaserCsvHeader) + "\n";
-  std::array<std::string, engine::kCameraCount> frames;
+  std::array<std::string, engine::kDefaultCameraCount> frames;
   for (std::string& f : frames) f = std::string(rec::kFrameCsvHeader) + "\n";
   uint64_t seq = 0;
   for (int c = 0; c < cycles; ++c) {
@@ -154,7 +154,7 @@ inline int FuzzRecording(const uint8_t* data, size_t size) {
     // The trigger chain's own stamps for the seq, or shifted by 30-90 ms.
     const hw::CycleTiming timing = chain.Timing(seq);
     const int64_t shift = (in.Next() % 4) * 30'000'000;
-    for (int k = 0; k < engine::kCameraCount; ++k) {
+    for (int k = 0; k < engine::kDefaultCameraCount; ++k) {
       const uint8_t choice = in.Next();
       const hw::ExposureTiming& t = timing.camera[k];
       rec::FrameRow row{seq,
@@ -196,7 +196,7 @@ inline int FuzzRecording(const uint8_t* data, size_t size) {
   const std::string rest = in.Rest();
   (where == 0 ? laser : frames[where - 1]) += rest;
   WriteBytes((dir / "laser.csv").string(), laser.data(), laser.size());
-  for (int k = 0; k < engine::kCameraCount; ++k) {
+  for (int k = 0; k < engine::kDefaultCameraCount; ++k) {
     WriteBytes((dir / "cameras" / robot.cameras[k].name / "frames.csv").string(), frames[k].data(),
                frames[k].size());
   }

@@ -68,7 +68,7 @@ TEST(ColormapTest, EveryClassHasItsOwnColour) {
 TEST(ColormapTest, EachSourceHasItsOwnColour) {
   EXPECT_EQ(SourceColor(BeamSource::kLaser), kLaserColor);
   EXPECT_EQ(SourceColor(BeamSource::kCamera0), CameraColor(0));
-  EXPECT_EQ(SourceColor(BeamSource::kCamera1), CameraColor(1));
+  EXPECT_EQ(SourceColor(CameraSource(1)), CameraColor(1));
   EXPECT_NE(CameraColor(0), CameraColor(1));
   EXPECT_NE(CameraColor(0), kLaserColor);
 }

@@ -118,7 +118,7 @@ robot::CycleSnapshot RampSnapshot(const engine::RobotConfig& config, uint64_t se
   s.valid = true;
   s.seq = seq;
   s.options = config.processing;
-  for (int c = 0; c < engine::kCameraCount; ++c) {
+  for (int c = 0; c < engine::kDefaultCameraCount; ++c) {
     const int w = config.cameras[c].intrinsics.width;
     const int h = config.cameras[c].intrinsics.height;
     s.frames[c].distance_m.create(h, w);

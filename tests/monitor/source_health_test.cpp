@@ -49,7 +49,8 @@ class SourceHealthTest : public ::testing::Test {
   }
   static engine::RobotConfig Config() {
     engine::RobotConfig c = robot::LoadRobotConfig("");
-    c.processing.floor_method.fill(nodes::FloorMethod::kSimple);  // no floor model needed
+    c.processing.floor_method.assign(c.processing.floor_method.size(),
+                                     nodes::FloorMethod::kSimple);  // no floor model needed
     return c;
   }
   // Runs the next cycle and returns the health the panel shows for it.
@@ -76,7 +77,7 @@ TEST_F(SourceHealthTest, RunningSourcesAreFreshAtTheExpectedRate) {
   HealthModel h;
   for (uint64_t k = 0; k < kStopAt; ++k) h = Cycle();
   ASSERT_TRUE(h.valid);
-  for (const SourceStatus& s : h.sources) {
+  for (const SourceStatus& s : h.InUse()) {
     EXPECT_EQ(s.state, SourceState::kOk);
     EXPECT_EQ(s.reason, "");
     EXPECT_EQ(s.drops, 0u);
@@ -113,7 +114,7 @@ TEST_F(SourceHealthTest, AStoppedCameraIsStaleWithinTwoPeriods) {
 TEST_F(SourceHealthTest, AStalledEngineMakesEverySourceStale) {
   for (uint64_t k = 0; k < 3; ++k) Cycle();
   const HealthModel h = ComputeHealth(sink_.Latest(), config_.rate_hz, 0.25);
-  for (const SourceStatus& s : h.sources) {
+  for (const SourceStatus& s : h.InUse()) {
     EXPECT_EQ(s.state, SourceState::kStale);
     EXPECT_EQ(s.reason, "no new cycle");
   }

@@ -100,7 +100,7 @@ TEST(MergeTest, CameraNearerThanTheBlockedRangeWins) {
   const CameraResult cam = Camera(1, {0.03f});
   const VirtualScan v = Merge(Laser({kNaN}), {&cam});
   EXPECT_EQ(v.range_m[0], 0.03f);
-  EXPECT_EQ(v.source[0], S::kCamera1);
+  EXPECT_EQ(v.source[0], CameraSource(1));
 }
 
 TEST(MergeTest, CameraBehindTheBlockedRangeLosesToIt) {
@@ -117,7 +117,7 @@ TEST(MergeTest, NearestCameraPerBeamIsNamedBySensorId) {
   const VirtualScan v = Merge(Laser({2.0f, 2.0f, 2.0f}), {&right, &left});
   EXPECT_EQ(v.tof_range_m, (std::vector<float>{0.4f, 0.3f, kInf}));
   EXPECT_EQ(v.tof_sensor, (std::vector<int8_t>{1, 0, -1}));
-  EXPECT_EQ(v.source, (std::vector<S>{S::kCamera1, S::kCamera0, S::kLaser}));
+  EXPECT_EQ(v.source, (std::vector<S>{CameraSource(1), S::kCamera0, S::kLaser}));
 }
 
 TEST(MergeTest, TieBetweenCamerasGoesToTheEarlierOne) {

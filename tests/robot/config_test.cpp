@@ -76,8 +76,8 @@ TEST(ConfigTest, ReportsTheLineOfTheOffendingKey) {
   EXPECT_THAT(error, HasSubstr("robot.yaml:3: footprint.front_m"));
 }
 
-TEST(ConfigTest, RequiresExactlyTwoCameras) {
-  EXPECT_THAT(ErrorOf("cameras: []\n"), HasSubstr("cameras: expected a list of 2 entries, got 0"));
+TEST(ConfigTest, RequiresOneToFourCameras) {
+  EXPECT_THAT(ErrorOf("cameras: []\n"), HasSubstr("cameras: expected a list of 1 to 4 entries, got 0"));
 }
 
 TEST(ConfigTest, MissingFileIsAnError) {

@@ -33,7 +33,7 @@ class FloorCalibrationWizardTest : public ::testing::Test {
   }
   static RobotConfig Config() {
     RobotConfig c = LoadRobotConfig("");
-    c.processing.floor_method.fill(nodes::FloorMethod::kSimple);  // starts without a model
+    c.processing.floor_method.assign(c.processing.floor_method.size(), nodes::FloorMethod::kSimple);  // starts without a model
     return c;
   }
   // Runs a cycle and feeds its snapshot; returns whether the wizard used it.
@@ -97,7 +97,7 @@ TEST_F(FloorCalibrationWizardTest, CommitSetsTheEnginesModelsAndWritesTheFile) {
   EXPECT_TRUE(engine_.has_floor_model(1));
   // The engine now accepts the calibrated floor test, and the file loads back for this robot.
   ProcessingOptions calibrated = engine_.processing_options();
-  calibrated.floor_method.fill(nodes::FloorMethod::kCalibrated);
+  calibrated.floor_method.assign(calibrated.floor_method.size(), nodes::FloorMethod::kCalibrated);
   EXPECT_EQ(engine_.SetProcessingOptions(calibrated), "");
   const FloorModels loaded = LoadFloorModels(path, config_);
   EXPECT_EQ(loaded[1].frames, 3);

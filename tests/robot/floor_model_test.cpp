@@ -44,7 +44,7 @@ TEST(FloorModelFileTest, SavedModelsLoadBackForTheSameCameras) {
   const std::string path = TempPath("model.yaml");
   SaveFloorModels(models, path, "test");
   const FloorModels back = LoadFloorModels(path, config);
-  for (int i = 0; i < kCameraCount; ++i) {
+  for (int i = 0; i < kDefaultCameraCount; ++i) {
     EXPECT_EQ(back[i].key.Mismatch(models[i].key), "");
     EXPECT_EQ(back[i].frames, 15);
     ASSERT_EQ(back[i].range_m.size(), models[i].range_m.size());
@@ -80,7 +80,7 @@ TEST(FloorModelFileTest, TheAmplitudeCalibrationLoadsBack) {
   const std::string path = TempPath("amplitude.yaml");
   SaveFloorModels(models, path, "test");
   const FloorModels back = LoadFloorModels(path, config);
-  for (int i = 0; i < kCameraCount; ++i) {
+  for (int i = 0; i < kDefaultCameraCount; ++i) {
     EXPECT_NE(models[i].amplitude_slope_m, 0.0f);
     EXPECT_NEAR(back[i].amplitude_slope_m, models[i].amplitude_slope_m, 1e-8);
     ASSERT_EQ(back[i].log_amplitude.size(), models[i].log_amplitude.size());
@@ -116,7 +116,7 @@ TEST(FloorModelFileTest, AModelWithoutTheReliableNoiseLoadsWithoutIt) {
   }
   std::ofstream(path) << kept.str();
   const FloorModels back = LoadFloorModels(path, config);
-  for (int i = 0; i < kCameraCount; ++i) {
+  for (int i = 0; i < kDefaultCameraCount; ++i) {
     EXPECT_TRUE(back[i].reliable_sd_m.empty());
     EXPECT_TRUE(back[i].reliable_dl_m.empty());
     EXPECT_FALSE(back[i].sd_m.empty());
@@ -176,7 +176,7 @@ TEST(FloorCalibrationJobTest, CalibratedFloorErrorIsBelowTheUncalibrated) {
   SimulatedRobot robot = MakeSimulatedRobot(config, FlatFloor());
   const hw::TriggerChain chain(config.trigger, config.rate_hz,
                                {config.cameras[0].integration_s, config.cameras[1].integration_s});
-  for (int i = 0; i < kCameraCount; ++i) {
+  for (int i = 0; i < kDefaultCameraCount; ++i) {
     const CameraConfig& cam = config.cameras[i];
     EXPECT_EQ(report.cameras[i].invalid_pixels, 0);
     TofFrame frame;
@@ -200,7 +200,7 @@ TEST(FloorCalibrationJobTest, TheCardMeasuresTheCamerasRangeChangePerEFoldOfAmpl
   const FloorModels models = CalibrateOnFloor(config, FlatFloor(), 0, &report);
   const double truth = config.simulation.amplitude_bias_m;
   ASSERT_LT(truth, 0.0);
-  for (int i = 0; i < kCameraCount; ++i) {
+  for (int i = 0; i < kDefaultCameraCount; ++i) {
     EXPECT_TRUE(report.cameras[i].card);
     EXPECT_GT(report.cameras[i].amplitude.pixels, 1000);
     EXPECT_NEAR(models[i].amplitude_slope_m, truth, 0.25 * -truth) << config.cameras[i].name;
@@ -208,12 +208,12 @@ TEST(FloorCalibrationJobTest, TheCardMeasuresTheCamerasRangeChangePerEFoldOfAmpl
   EXPECT_THAT(FormatFloorCalibrationReport(report), HasSubstr("per e-fold of amplitude"));
   const FloorModels none = CalibrateOnFloor(LoadRobotConfig("", {"simulation.amplitude_bias_m=0"}),
                                             FlatFloor(), 0, nullptr);
-  for (int i = 0; i < kCameraCount; ++i) {
+  for (int i = 0; i < kDefaultCameraCount; ++i) {
     EXPECT_LT(std::abs(none[i].amplitude_slope_m), 0.25 * -truth) << config.cameras[i].name;
   }
   const FloorModels no_card = CalibrateOnFloor(
       LoadRobotConfig("", {"floor_calibration.card_reflectivity=0"}), FlatFloor(), 0, &report);
-  for (int i = 0; i < kCameraCount; ++i) {
+  for (int i = 0; i < kDefaultCameraCount; ++i) {
     EXPECT_EQ(no_card[i].amplitude_slope_m, 0.0f);
     EXPECT_FALSE(no_card[i].log_amplitude.empty());
     EXPECT_FALSE(report.cameras[i].card);
@@ -314,7 +314,7 @@ TEST(FloorCalibrationEngineTest, TheMethodSwitchesBetweenCyclesAndNeedsAModel) {
   // floor.
   RobotConfig config =
       LoadRobotConfig("", {"simulation.fixed_pattern_sd_m=0.05", "smoothing.kind=off"});
-  config.processing.floor_method.fill(nodes::FloorMethod::kSimple);
+  config.processing.floor_method.assign(config.processing.floor_method.size(), nodes::FloorMethod::kSimple);
   SimulatedRobot robot = MakeSimulatedRobot(config, FlatFloor());
   Engine engine(config, robot.sensors(), RunSettings{2, false});
   ObstaclePixels pixels;
@@ -324,7 +324,7 @@ TEST(FloorCalibrationEngineTest, TheMethodSwitchesBetweenCyclesAndNeedsAModel) {
   EXPECT_GT(simple, 5 * 100);
 
   ProcessingOptions calibrated = engine.processing_options();
-  calibrated.floor_method.fill(nodes::FloorMethod::kCalibrated);
+  calibrated.floor_method.assign(calibrated.floor_method.size(), nodes::FloorMethod::kCalibrated);
   EXPECT_THAT(engine.SetProcessingOptions(calibrated),
               HasSubstr("camera left: floor method 'calibrated' needs a floor model"));
 
@@ -333,7 +333,7 @@ TEST(FloorCalibrationEngineTest, TheMethodSwitchesBetweenCyclesAndNeedsAModel) {
   wrong[0].key.mount.pitch_rad += 0.1;
   EXPECT_THAT(engine.SetFloorModel(0, wrong[0]), HasSubstr("mount pitch"));
   EXPECT_FALSE(engine.has_floor_model(0));
-  for (int i = 0; i < kCameraCount; ++i) EXPECT_EQ(engine.SetFloorModel(i, models[i]), "");
+  for (int i = 0; i < kDefaultCameraCount; ++i) EXPECT_EQ(engine.SetFloorModel(i, models[i]), "");
   EXPECT_EQ(engine.SetProcessingOptions(calibrated), "");
   pixels.count = 0;
   engine.Run(5);

@@ -21,7 +21,7 @@ CycleSlot Slot(uint64_t cycle, float distance_m, bool left_ok = true) {
   const int64_t stamp_ns = static_cast<int64_t>(cycle) * 100'000'000;  // 10 Hz, sensor clock
   s.timing.laser_stamp_ns = stamp_ns;
   s.laser.stamp_ns = stamp_ns;
-  for (int i = 0; i < kCameraCount; ++i) {
+  for (int i = 0; i < kDefaultCameraCount; ++i) {
     s.timing.camera[i].exposure_start_ns = stamp_ns;
     s.frames[i].exposure_start_ns = stamp_ns;
     s.frames[i].distance_m = cv::Mat_<float>(2, 3, distance_m);
@@ -152,7 +152,7 @@ TEST(LatestSnapshotSinkTest, CopiesOncePerIntervalAndTheLastOfTheRun) {
 
 TEST(LatestSnapshotSinkTest, InFastModeCopiesFewCyclesYetShowsTheLastDelivered) {
   RobotConfig config = LoadRobotConfig("");
-  config.processing.floor_method.fill(nodes::FloorMethod::kSimple);  // no floor model needed
+  config.processing.floor_method.assign(config.processing.floor_method.size(), nodes::FloorMethod::kSimple);  // no floor model needed
   SimulatedRobot robot = MakeSimulatedRobot(
       config, LoadScene(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/flat_floor.yaml"));
   Engine engine(config, robot.sensors(), RunSettings{2, /*realtime=*/false});

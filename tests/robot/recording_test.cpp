@@ -66,14 +66,14 @@ struct Capture : ScanSink {
     scans.push_back(slot.scan);
     truths.push_back(slot.truth);
     frame_ok.push_back(slot.frame_ok);
-    std::array<cv::Mat_<uint8_t>, kCameraCount> c;
-    for (int i = 0; i < kCameraCount; ++i) c[i] = slot.results[i].classes.clone();
+    std::array<cv::Mat_<uint8_t>, kDefaultCameraCount> c;
+    for (int i = 0; i < kDefaultCameraCount; ++i) c[i] = slot.results[i].classes.clone();
     classes.push_back(c);
   }
   std::vector<VirtualScan> scans;
   std::vector<GroundTruth> truths;
-  std::vector<std::array<bool, kCameraCount>> frame_ok;
-  std::vector<std::array<cv::Mat_<uint8_t>, kCameraCount>> classes;
+  std::vector<std::array<bool, kMaxCameras>> frame_ok;
+  std::vector<std::array<cv::Mat_<uint8_t>, kDefaultCameraCount>> classes;
 };
 
 struct Recorded {
@@ -178,7 +178,7 @@ TEST(RecordingTest, ReplayReproducesTheLiveScansWithinTheMillimetreQuantisation)
       within_2mm += same;
     }
     EXPECT_EQ(live.live.truths[c].hazard_range_m, replayed.capture.truths[c].hazard_range_m);
-    for (int cam = 0; cam < kCameraCount; ++cam) {
+    for (int cam = 0; cam < kDefaultCameraCount; ++cam) {
       const cv::Mat_<uint8_t>& x = live.live.classes[c][cam];
       const cv::Mat_<uint8_t>& y = replayed.capture.classes[c][cam];
       pixels += static_cast<int>(x.total());
@@ -200,7 +200,7 @@ TEST(RecordingTest, ReplayRunsTheRecordedRobot) {
   resolved.preset = live.preset;
   resolved.floor_calibration.file = live.floor_calibration.file;
   EXPECT_EQ(RobotConfigYaml(resolved), RobotConfigYaml(live)) << "every option is the live run's";
-  for (int i = 0; i < kCameraCount; ++i) {
+  for (int i = 0; i < kDefaultCameraCount; ++i) {
     EXPECT_EQ(c.cameras[i].name, live.cameras[i].name);
     EXPECT_EQ(c.cameras[i].intrinsics.rotation_deg, 90);
     EXPECT_TRUE(c.cameras[i].intrinsics.mirror);
@@ -455,12 +455,12 @@ TEST(RecordingTest, MalformedCsvRowsAreRefusedNamingTheFileAndLine) {
 struct SmallRig {
   SmallRig() {
     config = LoadRobotConfig("");
-    config.processing.floor_method.fill(nodes::FloorMethod::kSimple);
+    config.processing.floor_method.assign(config.processing.floor_method.size(), nodes::FloorMethod::kSimple);
     for (CameraConfig& cam : config.cameras) {
       cam.intrinsics.width = 8;
       cam.intrinsics.height = 6;
     }
-    for (int c = 0; c < kCameraCount; ++c) {
+    for (int c = 0; c < kDefaultCameraCount; ++c) {
       slot.frames[c].distance_m = cv::Mat_<float>(6, 8, 1.5f);
       slot.frames[c].amplitude = cv::Mat_<float>(6, 8, 100.0f);
       slot.frames[c].intensity = cv::Mat_<float>(6, 8, 200.0f);

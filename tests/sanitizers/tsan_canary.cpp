@@ -37,7 +37,7 @@ class RacyCamera : public hw::TofCamera {
 
 int RunCanary() {
   RobotConfig config = LoadRobotConfig("");
-  config.processing.floor_method.fill(nodes::FloorMethod::kSimple);
+  config.processing.floor_method.assign(config.processing.floor_method.size(), nodes::FloorMethod::kSimple);
   // Cameras that deliver nothing (their views are reported blocked) and an empty laser scan:
   // the canary is about the graph, not the data.
   hw::MemoryTofCamera left_source(config.cameras[0], {});
