@@ -27,6 +27,20 @@ TEST(DashboardTest, PanelsTileTheDisplayWithoutOverlapping) {
   }
 }
 
+TEST(DashboardTest, OnePanelPerCameraSplitsTheCameraRow) {
+  for (const int cameras : {1, 2, 3, 4}) {
+    const DashboardLayout l = ComputeLayout(cv::Size2f(1280, 720), cameras);
+    ASSERT_EQ(l.cameras.size(), static_cast<size_t>(cameras));
+    float width = 0;
+    for (size_t c = 0; c < l.cameras.size(); ++c) {
+      width += l.cameras[c].width;
+      if (c > 0) EXPECT_FLOAT_EQ(l.cameras[c].x, l.cameras[c - 1].br().x) << cameras;
+      EXPECT_NEAR(l.cameras[c].width, 640.0f / cameras, 1.0f) << cameras;
+    }
+    EXPECT_FLOAT_EQ(width, l.legend.width) << "the row spans the left half";
+  }
+}
+
 TEST(DashboardTest, ScreenPointsMapToTheSensorPixelUnderThem) {
   ImagePlacement p;
   p.sensor = cv::Size(64, 48);
