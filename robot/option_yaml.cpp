@@ -135,12 +135,17 @@ class WriteVisitor final : public OptionVisitor {
   void Number(const char* key, double& value, double min, double max, Unit unit,
               const char* help) override {
     out_ << YAML::Key << key << YAML::Value << Number12(unit.to_file(value));
-    Comment(unit.name, "[" + Number12(min) + ", " + Number12(max) + "]", help);
+    char range[64];
+    std::snprintf(range, sizeof(range), "[%.12g, %.12g]", min, max);
+    Comment(unit.name, range, help);
   }
   void Integer(const char* key, IntRef value, int64_t min, int64_t max, const char* unit,
                const char* help) override {
     out_ << YAML::Key << key << YAML::Value << value.get(value.member);
-    Comment(unit, "[" + std::to_string(min) + ", " + std::to_string(max) + "]", help);
+    char range[64];
+    std::snprintf(range, sizeof(range), "[%lld, %lld]", static_cast<long long>(min),
+                  static_cast<long long>(max));
+    Comment(unit, range, help);
   }
   void Flag(const char* key, bool& value, const char* help) override {
     out_ << YAML::Key << key << YAML::Value << value;

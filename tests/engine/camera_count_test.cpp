@@ -172,7 +172,9 @@ TEST(CameraCountTest, ARearCameraPutsTheBoxBehindOnTheRearBeams) {
   EXPECT_GT(CameraBeamsBehind(s, config.laser), 0);
   for (size_t i = 0; i < s.truth.size(); ++i) {
     const double bearing = config.laser.BeamAngle(static_cast<int>(i)) * 180.0 / M_PI;
-    if (std::abs(bearing) < 150.0) EXPECT_EQ(s.won[2][i], 0) << "rear camera on beam " << bearing;
+    if (std::abs(bearing) < 150.0) {
+      EXPECT_EQ(s.won[2][i], 0) << "rear camera on beam " << bearing;
+    }
   }
 }
 

@@ -46,7 +46,9 @@ TEST(OptionsTest, EveryOptionHasAKeyHelpAndASensibleRange) {
   for (const OptionField& f : fields) {
     EXPECT_FALSE(f.key.empty());
     EXPECT_GT(std::string(f.help).size(), 5u) << f.key;
-    if (Ranged(f)) EXPECT_LT(f.min, f.max) << f.key;
+    if (Ranged(f)) {
+      EXPECT_LT(f.min, f.max) << f.key;
+    }
   }
   EXPECT_EQ(c.Validate(), "");
 }
