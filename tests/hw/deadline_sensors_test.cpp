@@ -13,7 +13,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "engine/config.h"
+#include "core/robot_model.h"
 
 namespace tofguard::hw {
 namespace {
