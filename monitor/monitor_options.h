@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "core/options.h"
+
 namespace tofguard::monitor {
 
 struct MonitorOptions {
@@ -13,6 +15,7 @@ struct MonitorOptions {
   double class_opacity = 0.75;    // classification over depth; 1 = the classes alone
   double top_down_range_m = 2.0;  // metres ahead of the robot's origin in the top-down view
 
+  void Describe(OptionVisitor& v);  // every key once (core/options.h)
   // The first problem, naming the key, or "".
   std::string Validate() const;
 };
