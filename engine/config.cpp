@@ -73,6 +73,15 @@ void RobotConfig::Describe(OptionVisitor& v) {
   v.Section("footprint", footprint, true);
   v.Section("trigger", trigger);
   v.List("cameras", cameras, 1, kMaxCameras, "the ToF cameras, in trigger order");
+  // A name finds a camera's floor model, recording folder and --pin (a file's cameras without
+  // one are named A, B, ... after reading).
+  bool unique = true;
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      unique = unique && (cameras[i].name.empty() || cameras[i].name != cameras[j].name);
+    }
+  }
+  v.Rule(unique, "cameras", "must have a different name for each camera");
   v.Required("laser");
   v.Section("laser", laser);
   v.Section("floor_calibration", floor_calibration);

@@ -179,6 +179,9 @@ engine::RobotConfig ParseRobotConfig(const std::string& yaml_text, const std::st
     c.cameras[i].sensor_id = static_cast<int>(i);
     if (c.cameras[i].name.empty()) c.cameras[i].name = std::string(1, static_cast<char>('A' + i));
   }
+  if (const std::string problem = c.Validate(); !problem.empty()) {
+    throw ConfigError(c.source + ": " + problem);  // a default name taken by another camera
+  }
   CheckMemoryLimit(c);
   return c;
 }

@@ -76,8 +76,19 @@ TEST(ConfigTest, ReportsTheLineOfTheOffendingKey) {
   EXPECT_THAT(error, HasSubstr("robot.yaml:3: footprint.front_m"));
 }
 
+TEST(ConfigTest, EveryCameraNeedsANameOfItsOwn) {
+  EXPECT_THAT(ErrorOf(DefaultWith("name: right", "name: left")),
+              AllOf(HasSubstr("robot.yaml:"), HasSubstr("cameras: must have a different name for each camera")));
+  // An unnamed camera is named by its place (A, B, ...), which may not be taken either.
+  std::string text = DefaultWith("name: right", "name: A");
+  const std::string named = "  - name: left\n    width";
+  text.replace(text.find(named), named.size(), "  - width");
+  EXPECT_THAT(ErrorOf(text), HasSubstr("cameras must have a different name for each camera"));
+}
+
 TEST(ConfigTest, RequiresOneToFourCameras) {
-  EXPECT_THAT(ErrorOf("cameras: []\n"), HasSubstr("cameras: expected a list of 1 to 4 entries, got 0"));
+  EXPECT_THAT(ErrorOf("cameras: []\n"),
+              HasSubstr("cameras: expected a list of 1 to 4 entries, got 0"));
 }
 
 TEST(ConfigTest, MissingFileIsAnError) {
