@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer on),
-# in build-asan/. Slow to build (about 10 min on 2 cores); not part of CI yet.
+# in build-asan/. Slow to build (about 10 min on 2 cores); the last step of .ci/run.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${TOFGUARD_ASAN_DIR:-"$root/build-asan"}
