@@ -37,11 +37,6 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
   for (const hw::TofCamera* camera : sensors.cameras) {
     if (camera == nullptr) throw ConfigError("engine: a camera is missing");
   }
-  if (config.processing.floor_method.size() != config.cameras.size()) {
-    throw ConfigError(config.source + ": processing.floor.method has " +
-                      std::to_string(config.processing.floor_method.size()) + " entries for " +
-                      std::to_string(cameras) + " cameras");
-  }
   if (sensors.laser == nullptr) throw ConfigError("engine: the laser is missing");
   // Configure the devices as a driver would before the first trigger.
   for (int i = 0; i < cameras; ++i) {

@@ -97,18 +97,15 @@ RecordingWriter::RecordingWriter(const std::string& dir, const engine::RobotConf
   if (const std::string problem = options.Validate(); !problem.empty()) {
     throw ConfigError("--record " + dir + ": " + problem);
   }
+  // One folder per camera: the config's rule that names differ, and names a folder can take.
+  if (const std::string problem = config.Validate(); !problem.empty()) {
+    throw ConfigError(config.source + ": " + problem);
+  }
   for (size_t i = 0; i < config.cameras.size(); ++i) {
     const std::string& name = config.cameras[i].name;
     if (!rec::IsValidCameraName(name)) {
       throw ConfigError(config.source + ": cameras[" + std::to_string(i) + "].name: '" + name +
                         "' cannot name a recording folder (1 to 64 of A-Z a-z 0-9 _ -)");
-    }
-    for (size_t j = 0; j < i; ++j) {
-      if (name == config.cameras[j].name) {
-        throw ConfigError(config.source + ": cameras[" + std::to_string(j) + "] and [" +
-                          std::to_string(i) + "] are both named '" + name +
-                          "'; a recording needs one folder per camera");
-      }
     }
   }
   for (const char* marker : {"recording.yaml", "laser.csv"}) {

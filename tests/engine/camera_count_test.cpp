@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/yaml_reader.h"
 #include "engine/engine.h"
 #include "hw/scene.h"
 #include "robot/config_file.h"
@@ -240,6 +241,25 @@ TEST(CameraCountTest, FloorCalibrationAndRecordingFollowTheCameraList) {
   const Box rear = BoxAt(s, replay->config.laser, 180.0);
   EXPECT_GE(rear.detected, rear.beams * 8 / 10);
   EXPECT_EQ(rear.camera, 2);
+  std::filesystem::remove_all(dir);
+}
+
+// A config built in code is checked like a file before a recording's folders are made.
+TEST(CameraCountTest, ARecordingRefusesTwoCamerasOfOneName) {
+  RobotConfig config = WithCameras(3);
+  config.cameras[2].name = config.cameras[0].name;
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("tofguard_same_name_" + std::to_string(getpid())))
+          .string();
+  try {
+    RecordingWriter writer(dir, config, nullptr, RecordingOptions{});
+    ADD_FAILURE() << "recorded two cameras of one name";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("must have a different name for each camera"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/cameras"));
   std::filesystem::remove_all(dir);
 }
 

@@ -106,7 +106,7 @@ TEST(OptionsTest, EveryOptionAtItsLowerBoundIsWrittenAndReadBack) {
   }
 }
 
-TEST(OptionsTest, TheWriterExplainsEveryOption) {
+TEST(OptionsTest, TheWriterCommentsAValueWithItsRangeUnitAndHelp) {
   const std::string yaml = RobotConfigYaml(Default());
   EXPECT_THAT(yaml, HasSubstr("threshold_m: 0.4  # [0.01, 5] m: dL (eq. 4.2)"));
   EXPECT_THAT(yaml, HasSubstr("kind: mean  # off | mean | gaussian | median"));
