@@ -14,6 +14,8 @@ option(TOFGUARD_BUILD_BENCH "Build the Google Benchmark kernels" ON)
 option(TOFGUARD_BUILD_FUZZ "Build the libFuzzer targets (clang; tests/fuzz/run.sh)" OFF)
 # Off: the headless robot binary, configured and built without Dear ImGui, GLFW, EGL or X11.
 option(TOFGUARD_MONITOR "Build the operator monitor (Dear ImGui, GLFW, EGL) into tofguard" ON)
+# On: the ROS 2 sensors and outputs over DDS (hw/ros2/, Cyclone DDS) and the Fast DDS interop test.
+option(TOFGUARD_ROS2 "Build the ROS 2 I/O over Cyclone DDS (hw/ros2)" ON)
 set(TOFGUARD_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
 
 add_compile_options(-Wall -Wextra)
@@ -27,7 +29,7 @@ include(CMakePackageConfigHelpers)
 
 find_package(TBB REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -60,7 +62,7 @@ file(GLOB core_sources CONFIGURE_DEPENDS core/*.cpp)
 add_library(tofguard_core STATIC ${core_sources})
 target_include_directories(tofguard_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tofguard>)
-target_link_libraries(tofguard_core PUBLIC Eigen3::Eigen opencv_core yaml-cpp)
+target_link_libraries(tofguard_core PUBLIC Eigen3::Eigen opencv_core opencv_calib3d yaml-cpp)
 
 # nodes/: the perception steps. hw/: the sensor interfaces, the simulator and the recording format.
 file(GLOB nodes_sources CONFIGURE_DEPENDS nodes/*.cpp)
@@ -71,6 +73,22 @@ file(GLOB hw_sources CONFIGURE_DEPENDS hw/*.cpp)
 add_library(tofguard_hw STATIC ${hw_sources})
 target_link_libraries(tofguard_hw PUBLIC tofguard_core opencv_imgcodecs)
 
+# hw/ros2/: ROS 2 sensors and publishers over DDS, spoken directly through Cyclone DDS's C API
+# with ROS 2's topic and type names (ros2_messages.idl, compiled by idlc as final/XCDR1).
+if(TOFGUARD_ROS2)
+  enable_language(C)  # idlc writes C
+  find_package(CycloneDDS REQUIRED)
+  idlc_generate(TARGET tofguard_ros2_messages FILES hw/ros2/ros2_messages.idl
+                DEFAULT_EXTENSIBILITY final)
+  # The generated types are compiled into tofguard_ros2 and stay private to its sources.
+  get_target_property(ros2_message_sources tofguard_ros2_messages INTERFACE_SOURCES)
+  get_target_property(ros2_message_dir tofguard_ros2_messages INTERFACE_INCLUDE_DIRECTORIES)
+  file(GLOB ros2_sources CONFIGURE_DEPENDS hw/ros2/*.cpp)
+  add_library(tofguard_ros2 STATIC ${ros2_sources} ${ros2_message_sources})
+  target_include_directories(tofguard_ros2 PRIVATE ${ros2_message_dir})
+  target_link_libraries(tofguard_ros2 PUBLIC tofguard_hw CycloneDDS::ddsc)
+endif()
+
 # engine/: the flow graph and its options.
 file(GLOB engine_sources CONFIGURE_DEPENDS engine/*.cpp)
 add_library(tofguard_engine STATIC ${engine_sources})
@@ -79,9 +97,16 @@ target_link_libraries(tofguard_engine PUBLIC tofguard_nodes tofguard_hw PRIVATE 
 # robot/: the composition: config files and presets, floor-model files, the simulated robot,
 # recording writer and reader, the sinks.
 file(GLOB robot_sources CONFIGURE_DEPENDS robot/*.cpp)
+if(NOT TOFGUARD_ROS2)
+  list(FILTER robot_sources EXCLUDE REGEX "/ros2_[a-z_]+\\.cpp$")
+endif()
 add_library(tofguard_robot STATIC ${robot_sources})
 target_include_directories(tofguard_robot PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(tofguard_robot PUBLIC tofguard_engine)
+if(TOFGUARD_ROS2)
+  target_link_libraries(tofguard_robot PUBLIC tofguard_ros2)
+  target_compile_definitions(tofguard_robot PUBLIC TOFGUARD_ROS2=1)
+endif()
 
 # The operator monitor: Dear ImGui (Debian ships only a pkg-config file, and its static library
 # needs stb for the font atlas), GLFW for the window, EGL for off-screen snapshots.
@@ -118,6 +143,11 @@ endif()
 # "engine/engine.h"), the targets as tofguard::core ... tofguard::robot, found with
 # find_package(tofguard) (examples/embed/).
 set(tofguard_libraries core nodes hw engine robot)
+if(TOFGUARD_ROS2)
+  list(APPEND tofguard_libraries ros2)
+  file(GLOB ros2_headers CONFIGURE_DEPENDS hw/ros2/*.h)
+  install(FILES ${ros2_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tofguard/hw/ros2)
+endif()
 foreach(layer ${tofguard_libraries})
   set_target_properties(tofguard_${layer} PROPERTIES EXPORT_NAME ${layer})
   file(GLOB layer_headers CONFIGURE_DEPENDS ${layer}/*.h)
@@ -173,6 +203,11 @@ if(TOFGUARD_BUILD_TESTS)
       add_dependencies(tests_${area} tofguard)
     endif()
   endforeach()
+endif()
+
+if(TOFGUARD_ROS2 AND TOFGUARD_BUILD_TESTS AND EXISTS ${CMAKE_SOURCE_DIR}/tests/ros2/fastdds_peer/CMakeLists.txt)
+  # The interop peer: a ROS 2-style node on eProsima Fast DDS, an independent DDS implementation.
+  add_subdirectory(tests/ros2/fastdds_peer)
 endif()
 
 if(TOFGUARD_BUILD_BENCH)

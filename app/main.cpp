@@ -13,6 +13,7 @@
 #include "app/bench.h"
 #include "app/evaluate.h"
 #include "app/robot_options.h"
+#include "app/ros2_commands.h"
 #include "app/run_command.h"
 #include "app/size_option.h"
 #include "app/soak.h"
@@ -48,7 +49,9 @@ int main(int argc, char** argv) {
 
   robot::RunOptions run;
   CLI::App* run_cmd = cli.add_subcommand(
-      "run", "Run the engine headless on the simulated robot and print a summary");
+      "run",
+      "Run the engine headless on the simulated robot (or, with ros2.enabled, on ROS 2 topics) "
+      "and print a summary");
   const std::string preset_help =
       "Processing preset: A, B, C, drive (thesis chapter 5), slope (beyond it; config/presets/) "
       "or a preset file; "
@@ -176,6 +179,26 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
 
+  app::SimOptions sim;
+  CLI::App* sim_cmd = cli.add_subcommand(
+      "sim",
+      "The simulated robot on ROS 2: --publish its camera images, CameraInfo, laser scan and "
+      "odometry on the config's ros2 topics, in real time");
+  sim_cmd->add_flag("--publish", sim.publish, "Publish the sensors on the ros2 topics");
+  sim_cmd->add_option("--config", sim.config_path, "Robot config YAML (default: embedded)")
+      ->check(CLI::ExistingFile);
+  sim_cmd->add_option("--preset", sim.preset, preset_help);
+  sim_cmd->add_option("--set", sim.overrides, "Override one config option, KEY=VALUE");
+  sim_cmd->add_option("--scene", sim.scene_path, "Scene YAML (default: embedded)")
+      ->check(CLI::ExistingFile);
+  sim_cmd->add_option("--cycles", sim.cycles, "Cycles to publish (default: until Ctrl-C)")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}));
+  sim_cmd
+      ->add_option("--wait", sim.wait_s,
+                   "Seconds to wait for a subscriber on every topic before the first cycle")
+      ->check(CLI::Range(0.0, 600.0))
+      ->capture_default_str();
+
   app::SoakOptions soak;
   CLI::App* soak_cmd = cli.add_subcommand(
       "soak",
@@ -222,6 +245,7 @@ int main(int argc, char** argv) {
       return app::RunCommand(run);
     }
     if (soak_cmd->parsed()) return app::SoakCommand(soak);
+    if (sim_cmd->parsed()) return app::SimCommand(sim);
     if (evaluate_cmd->parsed()) return app::EvaluateCommand(evaluate);
     if (calibrate_cmd->parsed()) return app::CalibrateFloorCommand(calibrate);
     if (bench_cmd->parsed()) {

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "app/recording_run.h"
+#include "app/ros2_commands.h"
 #include "app/stop_signal.h"
 #include "core/periodic.h"
 #include "core/yaml_reader.h"
@@ -202,9 +203,11 @@ int RunCommand(const robot::RunOptions& options) {
   // run before its first cycle, with the summary.
   StopOnSignal stop;
   const std::unique_ptr<robot::Replay> replay = OpenRunReplay(options);
-  const engine::RobotConfig config =
+  engine::RobotConfig config =
       replay ? replay->config
              : robot::LoadCommandConfig(options.config_path, options.preset, options.overrides);
+  const bool on_ros2 = config.ros2.enabled && !replay;
+  if (on_ros2 && !options.print_config) CheckRos2Run(options);
   if (options.print_config) {
     std::cout << "# effective configuration (" << config.source << ")\n"
               << robot::RobotConfigYaml(config);
@@ -225,10 +228,16 @@ int RunCommand(const robot::RunOptions& options) {
                   config.cameras.size(), config.rate_hz, chain.MaxInterferenceFreeRate());
     std::cerr << line;
   }
-  std::shared_ptr<const hw::Scene> scene = replay ? nullptr : robot::LoadScene(options.scene_path);
+  // The sensors: a recording, ROS 2 topics (whose CameraInfo and scan geometry complete the
+  // config), or the simulator.
+  Ros2RunPtr ros2 = on_ros2 ? StartRos2(&config) : nullptr;
+  const bool simulated = !replay && !ros2;
+  std::shared_ptr<const hw::Scene> scene =
+      simulated ? robot::LoadScene(options.scene_path) : nullptr;
   robot::SimulatedRobot robot =
-      replay ? robot::SimulatedRobot() : robot::MakeSimulatedRobot(config, scene);
-  const engine::Sensors sensors = replay ? replay->sensors() : robot.sensors();
+      simulated ? robot::MakeSimulatedRobot(config, scene) : robot::SimulatedRobot();
+  const engine::Sensors sensors =
+      replay ? replay->sensors() : (ros2 ? Ros2Sensors(*ros2) : robot.sensors());
   std::unique_ptr<robot::ScanCsvSink> csv;
   if (!options.scan_csv_path.empty()) {
     csv = std::make_unique<robot::ScanCsvSink>(options.scan_csv_path, config.laser);
@@ -241,8 +250,12 @@ int RunCommand(const robot::RunOptions& options) {
 
   std::string floor_note = config.floor_calibration.file;
   const std::optional<engine::FloorModels> floor_models =
-      replay ? replay->floor_models : robot::PrepareFloorModels(config, *scene, &floor_note);
-  engine::Engine engine(config, sensors, engine::RunSettings{options.threads, options.realtime},
+      replay ? replay->floor_models
+             : (scene ? robot::PrepareFloorModels(config, *scene, &floor_note)
+                      : FileFloorModels(config));
+  // Real sensors run in real time: their frames arrive on the wall clock.
+  const bool realtime = options.realtime || ros2 != nullptr;
+  engine::Engine engine(config, sensors, engine::RunSettings{options.threads, realtime},
                         floor_models ? &*floor_models : nullptr);
   robot::ScoreSink score;
   engine.AddSink(&score);
@@ -250,6 +263,9 @@ int RunCommand(const robot::RunOptions& options) {
   const std::unique_ptr<robot::RecordingWriter> recorder = StartRunRecording(
       options, config, floor_models ? &*floor_models : nullptr, sensors.truth != nullptr);
   if (recorder) engine.AddSink(recorder.get());
+  std::unique_ptr<engine::ScanSink> ros2_sink =
+      ros2 ? MakeRos2Sink(*ros2, config, engine) : nullptr;
+  if (ros2_sink) engine.AddSink(ros2_sink.get());
   RecordReplayReport record_replay;
   record_replay.replay = replay.get();
   record_replay.recorder = recorder.get();
@@ -284,9 +300,11 @@ int RunCommand(const robot::RunOptions& options) {
                                     nodes::FloorMethodName(config.processing.floor_method[i]));
   }
   summary.floor_model = floor_note;
-  summary.scene_name = replay ? "replay of " + replay->dir : scene->name();
+  summary.scene_name =
+      replay ? "replay of " + replay->dir
+             : (scene ? scene->name() : "ROS 2 domain " + std::to_string(config.ros2.domain_id));
   summary.threads = engine.threads();
-  summary.realtime = options.realtime;
+  summary.realtime = realtime;
   summary.stats = engine.Stats();
   summary.detection = score.score();
   PrintSummary(summary, std::cout);

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
+
+#include <opencv2/calib3d.hpp>
 
 namespace tofguard {
 
@@ -20,8 +23,18 @@ Eigen::Isometry3d Mount::BaseFromSensor() const {
   return t;
 }
 
-double CameraIntrinsics::fx() const { return 0.5 * width / std::tan(0.5 * fov_h_rad); }
-double CameraIntrinsics::fy() const { return 0.5 * height / std::tan(0.5 * fov_v_rad); }
+double CameraIntrinsics::fx() const {
+  return fx_px > 0.0 ? fx_px : 0.5 * width / std::tan(0.5 * fov_h_rad);
+}
+double CameraIntrinsics::fy() const {
+  return fy_px > 0.0 ? fy_px : 0.5 * height / std::tan(0.5 * fov_v_rad);
+}
+bool CameraIntrinsics::distorted() const {
+  for (double k : distortion) {
+    if (k != 0.0) return true;
+  }
+  return false;
+}
 
 namespace {
 
@@ -34,12 +47,21 @@ Eigen::Matrix3d SensorRotation(int rotation_deg) {
 }  // namespace
 
 Eigen::Vector3d PixelRayBody(const CameraIntrinsics& in, double u, double v) {
-  const double cx = 0.5 * (in.width - 1);
-  const double cy = 0.5 * (in.height - 1);
   const double un = in.mirror ? (in.width - 1) - u : u;
+  // Normalised image coordinates (x right, y down, per unit of depth), undistorted.
+  double xn = (un - in.cx()) / in.fx();
+  double yn = (v - in.cy()) / in.fy();
+  if (in.distorted()) {
+    const cv::Matx33d k(in.fx(), 0.0, in.cx(), 0.0, in.fy(), in.cy(), 0.0, 0.0, 1.0);
+    const cv::Vec<double, 5> d(in.distortion.data());
+    std::vector<cv::Point2d> pixel{{un, v}}, ideal;
+    cv::undistortPoints(pixel, ideal, k, d);
+    xn = ideal[0].x;
+    yn = ideal[0].y;
+  }
   // Native sensor frame: x along the optical axis, columns grow to the right (-y), rows grow
   // downwards (-z).
-  const Eigen::Vector3d native(1.0, -(un - cx) / in.fx(), -(v - cy) / in.fy());
+  const Eigen::Vector3d native(1.0, -xn, -yn);
   return SensorRotation(in.rotation_deg) * native.normalized();
 }
 
@@ -47,10 +69,19 @@ bool BodyDirectionToPixel(const CameraIntrinsics& in, const Eigen::Vector3d& dir
                           double* v) {
   const Eigen::Vector3d native = SensorRotation(in.rotation_deg).transpose() * dir;
   if (native.x() <= 1e-9) return false;
-  const double cx = 0.5 * (in.width - 1);
-  const double cy = 0.5 * (in.height - 1);
-  const double un = cx - in.fx() * native.y() / native.x();
-  *v = cy - in.fy() * native.z() / native.x();
+  double xn = -native.y() / native.x();
+  double yn = -native.z() / native.x();
+  if (in.distorted()) {
+    const auto& k = in.distortion;  // plumb_bob: radial k1 k2 k3, tangential p1 p2
+    const double r2 = xn * xn + yn * yn;
+    const double radial = 1.0 + r2 * (k[0] + r2 * (k[1] + r2 * k[4]));
+    const double xd = xn * radial + 2.0 * k[2] * xn * yn + k[3] * (r2 + 2.0 * xn * xn);
+    const double yd = yn * radial + k[2] * (r2 + 2.0 * yn * yn) + 2.0 * k[3] * xn * yn;
+    xn = xd;
+    yn = yd;
+  }
+  const double un = in.cx() + in.fx() * xn;
+  *v = in.cy() + in.fy() * yn;
   *u = in.mirror ? (in.width - 1) - un : un;
   return true;
 }
@@ -108,6 +139,15 @@ void CameraIntrinsics::Describe(OptionVisitor& v) {
   v.Int("rotation_deg", rotation_deg, 0, 270, "deg", "sensor turned about its axis: 0/90/180/270");
   v.Rule(rotation_deg % 90 == 0, "rotation_deg", "must be 0, 90, 180 or 270");
   v.Flag("mirror", mirror, "the driver delivers the image mirrored left-right");
+  v.Number("fx_px", fx_px, 0.0, 1e5, unit::kPixels, "focal length across columns; 0 = from fov_h");
+  v.Number("fy_px", fy_px, 0.0, 1e5, unit::kPixels, "focal length across rows; 0 = from fov_v");
+  v.Number("cx_px", cx_px, -1.0, 1e5, unit::kPixels, "principal point column; -1 = centre");
+  v.Number("cy_px", cy_px, -1.0, 1e5, unit::kPixels, "principal point row; -1 = centre");
+  static const char* const kDistortionKeys[] = {"k1", "k2", "p1", "p2", "k3"};
+  for (int i = 0; i < 5; ++i) {
+    v.Number(kDistortionKeys[i], distortion[i], -100.0, 100.0, unit::kNone,
+             "plumb_bob lens distortion (OpenCV, ROS CameraInfo d); 0 = none");
+  }
 }
 
 void CameraConfig::Describe(OptionVisitor& v) {

@@ -8,6 +8,7 @@
 // thesis's beta_C (SPEC §8).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -42,10 +43,21 @@ struct CameraIntrinsics {
   double fov_v_rad = 30.0 * 3.14159265358979323846 / 180.0;  // across the sensor's rows
   int rotation_deg = 0;  // 0, 90, 180 or 270: the sensor turned about its optical axis
   bool mirror = false;   // the SDK delivers the image mirrored left-right
+  // A calibrated pinhole instead of the fields of view (a driver's CameraInfo K): focal lengths
+  // in pixels (0 = from fov_*) and the principal point (-1 = the image centre, (size - 1) / 2).
+  double fx_px = 0.0;
+  double fy_px = 0.0;
+  double cx_px = -1.0;
+  double cy_px = -1.0;
+  // Lens distortion, OpenCV's / ROS's plumb_bob: k1, k2, p1, p2, k3 (all 0: none).
+  std::array<double, 5> distortion{};
 
-  // Pinhole focal lengths in pixels.
+  // Pinhole focal lengths and principal point in pixels.
   double fx() const;
   double fy() const;
+  double cx() const { return cx_px >= 0.0 ? cx_px : 0.5 * (width - 1); }
+  double cy() const { return cy_px >= 0.0 ? cy_px : 0.5 * (height - 1); }
+  bool distorted() const;
   void Describe(OptionVisitor& v);
 };
 

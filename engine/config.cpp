@@ -88,6 +88,9 @@ void RobotConfig::Describe(OptionVisitor& v) {
   v.Section("simulation", simulation);
   v.Section("processing", processing);
   v.Section("engine", engine);
+  v.Section("ros2", ros2);
+  v.Rule(ros2.cameras.empty() || ros2.cameras.size() == cameras.size(), "ros2.cameras",
+         "must list one entry per camera, or none");
 }
 
 std::string RobotConfig::Validate() const { return ValidateOptions(*this, ""); }

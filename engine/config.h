@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/robot_model.h"
+#include "hw/ros2_options.h"
 #include "hw/sim_options.h"
 #include "hw/trigger_chain.h"
 #include "nodes/floor_calibration.h"
@@ -106,6 +107,7 @@ struct RobotConfig {
   hw::SimOptions simulation;
   ProcessingOptions processing;
   EngineOptions engine;
+  hw::Ros2Options ros2;  // real sensors and outputs over ROS 2 (hw/ros2/)
 
   // Every key of the robot config file; `cameras` is a list of 1 to kMaxCameras.
   void Describe(OptionVisitor& v);

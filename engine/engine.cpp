@@ -246,6 +246,15 @@ void Engine::Post(uint64_t cycle, int64_t due_wall_ns, bool last_of_run, CycleSl
   // The timing the inputs were taken with; the wall-clock pacing stays by cycle (a replay does
   // not wait out the live run's gaps).
   slot->timing = chain_.Timing(sensors_.cycle_map ? sensors_.cycle_map->SensorCycle(cycle) : cycle);
+  if (sensors_.clock != nullptr) {
+    // Real devices: the cycle's time on their clock, against which their stamps are judged.
+    const int64_t now = sensors_.clock->NowNs();
+    slot->timing.start_ns = now;
+    slot->timing.laser_stamp_ns = now;
+    for (int c = 0; c < slot->timing.cameras; ++c) {
+      slot->timing.camera[c] = hw::ExposureTiming{now, now, now, now, false, {}};
+    }
+  }
   slot->due_wall_ns = due_wall_ns;
   slot->post_wall_ns = SteadyNowNs();
   // The broadcast hands the slot to the chains, the gate counts them back.

@@ -78,10 +78,12 @@ struct CycleSlot {
   nodes::InputFault laser_fault = nodes::InputFault::kOk;
   GroundTruth truth;
   VirtualScan scan;
-  int64_t due_wall_ns = 0;       // wall time at which the cycle's data was complete
-  int64_t post_wall_ns = 0;      // wall time at which it entered the graph
-  int64_t out_wall_ns = 0;       // wall time at which the scan left the graph
-  double latency_s = 0.0;        // end-to-end: first exposure start to scan out
+  int64_t due_wall_ns = 0;   // wall time at which the cycle's data was complete
+  int64_t post_wall_ns = 0;  // wall time at which it entered the graph
+  int64_t out_wall_ns = 0;   // wall time at which the scan left the graph
+  // End-to-end: first exposure start to scan out (real devices: the oldest input used, by its
+  // own stamp, to scan out).
+  double latency_s = 0.0;
   std::vector<int64_t> step_ns;  // wall time of each step (StepTimeCount) for this cycle
   // Chains of this cycle (cameras and laser) not yet at the merge; the last one passes it on.
   // The graph's own state: a copy of the slot starts at 0.
@@ -111,6 +113,9 @@ struct Sensors {
   // Optional: the trigger-chain cycle each cycle's inputs were taken in (a replay's recorded
   // seq); without one, cycle n is expected at cycle n's timing.
   const hw::CycleMap* cycle_map = nullptr;
+  // Real devices (hw/ros2): the clock they stamp on. Each cycle then takes the newest input of
+  // every source and its latency runs from the oldest input it used (hw::SensorClock).
+  const hw::SensorClock* clock = nullptr;
 };
 
 struct RunSettings {

@@ -214,9 +214,13 @@ void Engine::AcquireCamera(CycleSlot& s, int i) {
   // Boundary checks (docs/safety.md): a refused frame is a missing one.
   const CameraIntrinsics& in = config_.cameras[i].intrinsics;
   const hw::ExposureTiming& timing = s.timing.camera[i];
-  const nodes::ExpectedInput expected{
-      s.cycle,          in.width, in.height, timing.exposure_start_ns, timing.exposure_end_ns,
-      chain_.period_s()};
+  const nodes::ExpectedInput expected{s.cycle,
+                                      in.width,
+                                      in.height,
+                                      timing.exposure_start_ns,
+                                      timing.exposure_end_ns,
+                                      chain_.period_s(),
+                                      sensors_.clock != nullptr};
   const nodes::InputFault fault =
       CheckCameraInput(delivered, frame, expected, config_.engine.input, &gr.camera_history[i]);
   if (fault == nodes::InputFault::kMissing || fault == nodes::InputFault::kWrongSize) {
@@ -296,9 +300,13 @@ void Engine::AcquireLaser(CycleSlot& s) {
   } catch (const std::exception& e) {
     LogOnce(&gr.logged_laser_failure, std::string("laser failed: ") + e.what());
   }
-  const nodes::ExpectedInput expected{
-      s.cycle,          config_.laser.beams, 1, s.timing.laser_stamp_ns, s.timing.laser_stamp_ns,
-      chain_.period_s()};
+  const nodes::ExpectedInput expected{s.cycle,
+                                      config_.laser.beams,
+                                      1,
+                                      s.timing.laser_stamp_ns,
+                                      s.timing.laser_stamp_ns,
+                                      chain_.period_s(),
+                                      sensors_.clock != nullptr};
   const nodes::InputFault fault =
       CheckLaserInput(delivered, s.laser, expected, config_.engine.input, &gr.laser_history);
   if (fault == nodes::InputFault::kMissing || fault == nodes::InputFault::kWrongSize) {
@@ -331,7 +339,15 @@ void Engine::DeliverNode(CycleSlot& s) {
     first_exposure = std::min(first_exposure, s.timing.camera[c].exposure_start_ns);
   }
   const int64_t sensor_ns = s.timing.complete_ns() - first_exposure;
-  const int64_t latency_ns = (s.out_wall_ns - s.due_wall_ns) + sensor_ns;
+  int64_t latency_ns = (s.out_wall_ns - s.due_wall_ns) + sensor_ns;
+  if (sensors_.clock != nullptr) {
+    // Real devices: from the oldest input used, by its own stamp (none used: the cycle's time).
+    int64_t oldest = s.laser_ok ? s.laser.stamp_ns : s.timing.start_ns;
+    for (int c = 0; c < s.camera_count(); ++c) {
+      if (s.frame_ok[c]) oldest = std::min(oldest, s.frames[c].exposure_start_ns);
+    }
+    latency_ns = std::max<int64_t>(0, sensors_.clock->NowNs() - oldest);
+  }
   s.latency_s = latency_ns * 1e-9;
   // The speed governor: how fast the robot may go given the worst recent reaction time, and
   // whether every source is in.

@@ -78,6 +78,23 @@ class CycleMap {
   virtual uint64_t SensorCycle(uint64_t cycle) const = 0;
 };
 
+// The clock real devices stamp their data on (ROS time: the system clock, ns since the epoch).
+// With one, the engine paces cycles on the steady clock at rate_hz, takes the newest input of
+// each source every cycle and judges its age against this clock's now (engine.max_age_s);
+// without one, the inputs are expected at the trigger chain's timing (simulator, replay).
+// Thread-safe.
+class SensorClock {
+ public:
+  virtual ~SensorClock() = default;
+  virtual int64_t NowNs() const = 0;
+};
+
+// The system clock, as ROS 2 stamps messages.
+class SystemClock final : public SensorClock {
+ public:
+  int64_t NowNs() const override;
+};
+
 // Ground truth for scoring: the simulator knows the scene. Not thread-safe.
 class TruthSource {
  public:

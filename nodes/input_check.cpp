@@ -13,6 +13,16 @@ int64_t SecondsToNs(double s) { return static_cast<int64_t>(std::llround(s * 1e9
 // Stamps against the previous plausible input and the expected timing.
 InputFault CheckStamps(uint64_t cycle, int64_t stamp_ns, const ExpectedInput& expected,
                        const InputHistory& history, const InputCheckOptions& options) {
+  if (expected.live) {
+    if (history.has_previous && stamp_ns < history.stamp_ns) return InputFault::kClockBack;
+    if (stamp_ns > expected.exposure_start_ns + SecondsToNs(options.stamp_tolerance_s)) {
+      return InputFault::kFuture;
+    }
+    if (stamp_ns < expected.exposure_start_ns - SecondsToNs(options.max_age_s)) {
+      return InputFault::kStale;
+    }
+    return InputFault::kOk;
+  }
   if (history.has_previous && (cycle == history.cycle || stamp_ns == history.stamp_ns)) {
     return InputFault::kFrozen;
   }
@@ -75,6 +85,8 @@ void InputCheckOptions::Describe(OptionVisitor& v) {
         "good inputs in a row before a refused source is used again");
   v.Int("laser_frozen_min_beams", laser_frozen_min_beams, 0, 100000, "beams",
         "a scan repeating the last one with this many finite beams is frozen; 0 = off");
+  v.Number("max_age_s", max_age_s, 0.001, 10.0, unit::kSeconds,
+           "real sensors: an input older than this at the cycle is stale");
 }
 
 std::string InputCheckOptions::Validate() const { return ValidateOptions(*this, "engine"); }
@@ -122,13 +134,14 @@ InputFault CheckFrame(const TofFrame& frame, const ExpectedInput& expected,
   // A camera exposes its four phase images between exposure start and end and is read out
   // after: stamps that say otherwise come from a broken driver or clock.
   const int64_t exposure_ns = frame.exposure_end_ns - frame.exposure_start_ns;
-  if (exposure_ns <= 0 || frame.ready_ns < frame.exposure_end_ns ||
-      (frame.integration_s > 0.0 && exposure_ns < SecondsToNs(4.0 * frame.integration_s) - 1000)) {
+  if (!expected.live && (exposure_ns <= 0 || frame.ready_ns < frame.exposure_end_ns ||
+                         (frame.integration_s > 0.0 &&
+                          exposure_ns < SecondsToNs(4.0 * frame.integration_s) - 1000))) {
     return InputFault::kBadTiming;
   }
   const int64_t deadline_ns =
       expected.exposure_end_ns + SecondsToNs(options.deadline_periods * expected.period_s);
-  if (frame.ready_ns > deadline_ns) return InputFault::kLate;
+  if (!expected.live && frame.ready_ns > deadline_ns) return InputFault::kLate;
 
   int64_t invalid = 0;
   int64_t lit = 0;
@@ -151,7 +164,9 @@ InputFault CheckFrame(const TofFrame& frame, const ExpectedInput& expected,
   if (lit == 0 || negative_amplitude > 0) return InputFault::kNoAmplitude;
   if (options.reject_overlap && (frame.flags & kFrameExposureOverlap)) return InputFault::kOverlap;
   *hash = ImageHash(frame.distance_m);
-  if (history.has_previous && *hash == history.hash) return InputFault::kFrozen;
+  // A live repeat is the same frame again; new stamps on the same image are a stuck driver.
+  const bool repeat = expected.live && frame.exposure_start_ns == history.stamp_ns;
+  if (history.has_previous && *hash == history.hash && !repeat) return InputFault::kFrozen;
   return InputFault::kOk;
 }
 
@@ -181,7 +196,8 @@ InputFault CheckScan(const LaserScan& scan, const ExpectedInput& expected,
   if (options.laser_frozen_min_beams <= 0) return InputFault::kOk;
   if (finite < options.laser_frozen_min_beams) return InputFault::kOk;
   *hash = ScanHash(scan.ranges_m);
-  if (history.has_previous && *hash == history.hash) return InputFault::kFrozen;
+  const bool repeat = expected.live && scan.stamp_ns == history.stamp_ns;
+  if (history.has_previous && *hash == history.hash && !repeat) return InputFault::kFrozen;
   return InputFault::kOk;
 }
 
@@ -192,11 +208,12 @@ InputFault UpdateHistory(InputFault fault, uint64_t cycle, int64_t stamp_ns, uin
     history->good_in_a_row = 0;
     return fault;
   }
+  const bool repeat = history->has_previous && stamp_ns == history->stamp_ns;
   history->has_previous = true;
   history->cycle = cycle;
   history->stamp_ns = stamp_ns;
   history->hash = hash;
-  ++history->good_in_a_row;
+  if (!repeat) ++history->good_in_a_row;
   if (!history->healthy && history->good_in_a_row >= options.recovery_frames) {
     history->healthy = true;
   }

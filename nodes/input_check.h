@@ -48,6 +48,9 @@ struct InputCheckOptions {
   // one is frozen (real ranges are noisy: identical scans mean a stuck driver). Fewer finite
   // beams (open space reads +inf every time) are not compared; 0 compares none.
   int laser_frozen_min_beams = 20;
+  // Real devices (ExpectedInput::live): the newest input of a source is used while it is at
+  // most this old at the cycle; older is stale.
+  double max_age_s = 0.25;
 
   // Every field once: key, range, unit, help (core/options.h).
   void Describe(OptionVisitor& v);
@@ -62,6 +65,11 @@ struct ExpectedInput {
   int64_t exposure_start_ns = 0;  // laser: the scan stamp
   int64_t exposure_end_ns = 0;
   double period_s = 0.1;
+  // A real device (hw/ros2): the input is the newest the source has, stamped by the sensor, and
+  // exposure_start_ns is the cycle's time on the sensor clock. Future and stale are judged
+  // against that time and max_age_s; the same input again (same stamp) is a repeat, not frozen;
+  // there is no trigger timing to check (bad timing, late).
+  bool live = false;
 };
 
 // The last plausible input of one source and how many good ones came in a row.
@@ -97,6 +105,7 @@ InputFault CheckScan(const LaserScan& scan, const ExpectedInput& expected,
 uint64_t ScanHash(const std::vector<float>& ranges_m);
 
 // Folds one input's check result into its source's history and returns the final verdict:
+// (a live repeat, the same stamp as the previous input, does not count towards recovery)
 // `fault` itself, or kRecovering for a good input of a source that has not yet delivered
 // recovery_frames good inputs in a row since its last fault (the recovery_frames-th good input
 // in a row is the first used again). Only a good input (kOk) becomes the previous one that the

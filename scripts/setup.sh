@@ -10,6 +10,7 @@ packages=(
   libgl1-mesa-dri fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   xvfb xauth
+  cyclonedds-dev cyclonedds-tools libfastrtps-dev libfastcdr-dev iproute2
 )
 
 missing=()

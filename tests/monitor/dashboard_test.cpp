@@ -34,7 +34,9 @@ TEST(DashboardTest, OnePanelPerCameraSplitsTheCameraRow) {
     float width = 0;
     for (size_t c = 0; c < l.cameras.size(); ++c) {
       width += l.cameras[c].width;
-      if (c > 0) EXPECT_FLOAT_EQ(l.cameras[c].x, l.cameras[c - 1].br().x) << cameras;
+      if (c > 0) {
+        EXPECT_FLOAT_EQ(l.cameras[c].x, l.cameras[c - 1].br().x) << cameras;
+      }
       EXPECT_NEAR(l.cameras[c].width, 640.0f / cameras, 1.0f) << cameras;
     }
     EXPECT_FLOAT_EQ(width, l.legend.width) << "the row spans the left half";

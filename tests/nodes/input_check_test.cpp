@@ -181,5 +181,67 @@ TEST(InputCheckTest, NamesEveryFault) {
   }
 }
 
+
+// Real devices (ExpectedInput::live): the frame carries only its sensor stamp, the cycle's time
+// is the expected one, and the newest frame may be delivered again.
+namespace live {
+
+constexpr int64_t kCycleNs = 5'000'000'000;
+
+TofFrame LiveFrame(int64_t stamp_ns) {
+  TofFrame f = Frame();
+  f.exposure_start_ns = f.exposure_end_ns = f.ready_ns = stamp_ns;
+  return f;
+}
+
+ExpectedInput LiveExpected() {
+  ExpectedInput e{7, 3, 1, kCycleNs, kCycleNs, 0.1};
+  e.live = true;
+  return e;
+}
+
+InputFault CheckLive(const TofFrame& f, const InputHistory& h, uint64_t* hash) {
+  return CheckFrame(f, LiveExpected(), h, InputCheckOptions{}, hash);
+}
+
+TEST(InputCheckLiveTest, AcceptsAFrameWithinMaxAgeWithoutTriggerTiming) {
+  uint64_t hash = 0;
+  EXPECT_EQ(CheckLive(LiveFrame(kCycleNs - 200'000'000), InputHistory{}, &hash), InputFault::kOk);
+}
+
+TEST(InputCheckLiveTest, RefusesOlderThanMaxAgeAndFutureStamps) {
+  uint64_t hash = 0;
+  EXPECT_EQ(CheckLive(LiveFrame(kCycleNs - 260'000'000), InputHistory{}, &hash),
+            InputFault::kStale);  // max_age_s 0.25
+  EXPECT_EQ(CheckLive(LiveFrame(kCycleNs + 60'000'000), InputHistory{}, &hash),
+            InputFault::kFuture);  // stamp_tolerance_s 0.05
+}
+
+TEST(InputCheckLiveTest, ARepeatIsNotFrozenButARestampedImageIs) {
+  const InputCheckOptions options;
+  InputHistory h;
+  uint64_t hash = 0;
+  const TofFrame first = LiveFrame(kCycleNs - 100'000'000);
+  ASSERT_EQ(CheckLive(first, h, &hash), InputFault::kOk);
+  UpdateHistory(InputFault::kOk, 7, first.exposure_start_ns, hash, options, &h);
+  EXPECT_EQ(CheckLive(first, h, &hash), InputFault::kOk) << "the same frame again";
+  EXPECT_EQ(CheckLive(LiveFrame(kCycleNs - 50'000'000), h, &hash), InputFault::kFrozen)
+      << "the same image with a new stamp: a stuck driver";
+  EXPECT_EQ(CheckLive(LiveFrame(kCycleNs - 150'000'000), h, &hash), InputFault::kClockBack);
+}
+
+TEST(InputCheckLiveTest, RepeatsDoNotCountTowardsRecovery) {
+  InputCheckOptions options;
+  options.recovery_frames = 2;
+  InputHistory h;
+  UpdateHistory(InputFault::kStale, 1, 0, 0, options, &h);
+  EXPECT_EQ(UpdateHistory(InputFault::kOk, 2, 100, 11, options, &h), InputFault::kRecovering);
+  EXPECT_EQ(UpdateHistory(InputFault::kOk, 3, 100, 11, options, &h), InputFault::kRecovering)
+      << "the same input again is no second good one";
+  EXPECT_EQ(UpdateHistory(InputFault::kOk, 4, 200, 12, options, &h), InputFault::kOk);
+}
+
+}  // namespace live
+
 }  // namespace
 }  // namespace tofguard::nodes

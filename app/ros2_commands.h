@@ -1,0 +1,52 @@
+// The ROS 2 paths of the command line: `run` on a robot whose ros2.enabled is set (its sensors
+// are ROS 2 topics, its outputs published), and `sim --publish`, the simulated robot's sensors
+// on the same topics, so that the two processes are the real-robot path on one machine. In a
+// build without ROS 2 (TOFGUARD_ROS2 off) both refuse with a clear error.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/config.h"
+#include "engine/engine.h"
+#include "robot/simulated_robot.h"
+
+namespace tofguard::app {
+
+struct Ros2Run;  // the robot's ROS 2 subscriptions
+struct Ros2RunDeleter {
+  void operator()(Ros2Run* run) const;
+};
+using Ros2RunPtr = std::unique_ptr<Ros2Run, Ros2RunDeleter>;
+
+// Refuses run options that have no meaning on real sensors (--scene, --replay). Throws
+// ConfigError.
+void CheckRos2Run(const robot::RunOptions& options);
+// Connects to the configured topics (waiting for CameraInfo and a first scan) and completes
+// *config with the sensors' geometry. Throws ConfigError.
+Ros2RunPtr StartRos2(engine::RobotConfig* config);
+engine::Sensors Ros2Sensors(const Ros2Run& run);
+std::unique_ptr<engine::ScanSink> MakeRos2Sink(const Ros2Run& run,
+                                               const engine::RobotConfig& config,
+                                               const engine::Engine& engine);
+// Floor models from floor_calibration.file only (no scene to calibrate on); a calibrated floor
+// method without one is a ConfigError.
+std::optional<engine::FloorModels> FileFloorModels(const engine::RobotConfig& config);
+
+struct SimOptions {
+  std::string config_path;
+  std::string preset;
+  std::vector<std::string> overrides;
+  std::string scene_path;
+  bool publish = false;
+  uint64_t cycles = 0;   // 0: until SIGINT / SIGTERM
+  double wait_s = 10.0;  // for a subscriber to every topic before the first cycle (0: none)
+};
+// Publishes the simulated robot's camera images, CameraInfo, laser scan and odometry on the
+// config's ros2 topics at rate_hz, stamped on the system clock as the sensors were exposed.
+int SimCommand(const SimOptions& options);
+
+}  // namespace tofguard::app
