@@ -1,6 +1,7 @@
 #include "robot/scan_csv_sink.h"
 
 #include <cerrno>
+#include <charconv>
 #include <cinttypes>
 #include <cmath>
 #include <cstring>
@@ -28,14 +29,13 @@ ScanCsvSink::~ScanCsvSink() {
 void ScanCsvSink::Consume(const engine::CycleSlot& slot) {
   if (file_ == nullptr) return;
   int ok = std::fprintf(file_, "%" PRIu64 ",%" PRId64, slot.cycle, slot.scan.stamp_ns);
+  // The shortest text that reads back as the same float ("inf", "-inf", "nan" included), so
+  // the file holds the scan bit for bit.
+  char text[32] = ",";
   for (float r : slot.scan.range_m) {
-    if (std::isnan(r)) {
-      ok = std::fputs(",nan", file_);
-    } else if (std::isinf(r)) {
-      ok = std::fputs(",inf", file_);
-    } else {
-      ok = std::fprintf(file_, ",%.4f", r);
-    }
+    const auto end = std::to_chars(text + 1, text + sizeof text - 1, r).ptr;
+    *end = '\0';
+    ok = std::fputs(text, file_);
   }
   if (std::fputc('\n', file_) == EOF || ok < 0) failed_ = true;
 }

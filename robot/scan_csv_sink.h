@@ -1,5 +1,6 @@
-// Writes one CSV row per cycle: cycle, stamp_ns, then the merged range of every beam in metres
-// (REP-117: "inf" = nothing within range, "nan" = no reading). The header names the beams by
+// Writes one CSV row per cycle: cycle, stamp_ns, then the merged range of every beam in metres,
+// exactly (the shortest text that reads back as the same float; REP-117: "inf" = nothing within
+// range, "-inf" = too near to measure, "nan" = no reading). The header names the beams by
 // angle in degrees. Called from the engine's serial delivery node.
 #pragma once
 
