@@ -54,6 +54,48 @@ Ros2RunPtr StartRos2(engine::RobotConfig* config) {
 
 engine::Sensors Ros2Sensors(const Ros2Run& run) { return run.robot->sensors(); }
 
+namespace {
+
+template <typename Each>
+void ForEachSource(const Ros2Run& run, Each&& each) {
+  for (const auto& camera : run.robot->cameras()) {
+    each("camera " + camera->config().name, camera->counters());
+  }
+  each(std::string("laser"), run.robot->laser().counters());
+  if (run.robot->odometry() != nullptr) each(std::string("odometry"), run.robot->odometry()->counters());
+}
+
+}  // namespace
+
+nlohmann::json Ros2SourcesJson(const Ros2Run& run) {
+  nlohmann::json sources = nlohmann::json::object();
+  ForEachSource(run, [&](const std::string& name, const hw::ros2::SourceCounters& c) {
+    nlohmann::json refused = nlohmann::json::object();
+    for (int k = 0; k < hw::ros2::kRefusalCount; ++k) {
+      refused[hw::ros2::RefusalName(static_cast<hw::ros2::Refusal>(k))] = c.refused[k].load();
+    }
+    sources[name] = {{"received", c.received.load()},
+                     {"delivered", c.delivered.load()},
+                     {"superseded", c.superseded.load()},
+                     {"refused", refused}};
+  });
+  return sources;
+}
+
+void PrintRos2Sources(const Ros2Run& run, std::ostream& out) {
+  out << "  ROS 2 messages (received / superseded / refused by reason):\n";
+  ForEachSource(run, [&](const std::string& name, const hw::ros2::SourceCounters& c) {
+    out << "    " << name << ": " << c.received.load() << " / " << c.superseded.load() << " /";
+    if (c.refused_total() == 0) out << " none";
+    for (int k = 0; k < hw::ros2::kRefusalCount; ++k) {
+      if (c.refused[k].load() == 0) continue;
+      out << " " << hw::ros2::RefusalName(static_cast<hw::ros2::Refusal>(k)) << " "
+          << c.refused[k].load();
+    }
+    out << "\n";
+  });
+}
+
 std::unique_ptr<engine::ScanSink> MakeRos2Sink(const Ros2Run& run,
                                                const engine::RobotConfig& config,
                                                const engine::Engine& engine) {
@@ -120,6 +162,8 @@ Ros2RunPtr StartRos2(engine::RobotConfig* config) {
                     "(TOFGUARD_ROS2=OFF)");
 }
 engine::Sensors Ros2Sensors(const Ros2Run&) { return {}; }
+nlohmann::json Ros2SourcesJson(const Ros2Run&) { return nlohmann::json::object(); }
+void PrintRos2Sources(const Ros2Run&, std::ostream&) {}
 std::unique_ptr<engine::ScanSink> MakeRos2Sink(const Ros2Run&, const engine::RobotConfig&,
                                                const engine::Engine&) {
   return nullptr;

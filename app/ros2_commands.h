@@ -7,8 +7,11 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "engine/config.h"
 #include "engine/engine.h"
@@ -32,6 +35,11 @@ engine::Sensors Ros2Sensors(const Ros2Run& run);
 std::unique_ptr<engine::ScanSink> MakeRos2Sink(const Ros2Run& run,
                                                const engine::RobotConfig& config,
                                                const engine::Engine& engine);
+// Per ROS 2 source (cameras, laser, odometry): messages received, delivered, superseded and
+// refused by reason, as JSON for the run summary.
+nlohmann::json Ros2SourcesJson(const Ros2Run& run);
+// The same, one line per source.
+void PrintRos2Sources(const Ros2Run& run, std::ostream& out);
 // Floor models from floor_calibration.file only (no scene to calibrate on); a calibrated floor
 // method without one is a ConfigError.
 std::optional<engine::FloorModels> FileFloorModels(const engine::RobotConfig& config);

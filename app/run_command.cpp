@@ -309,11 +309,13 @@ int RunCommand(const robot::RunOptions& options) {
   summary.detection = score.score();
   PrintSummary(summary, std::cout);
   PrintRecordReplay(record_replay, std::cout);
+  if (ros2) PrintRos2Sources(*ros2, std::cout);
   if (json_out.is_open()) {
     nlohmann::json json = SummaryJson(summary);
     json["fail_safes_off"] = unsafe;
     if (csv) json["scan_csv_error"] = csv_error;
     AddRecordReplayJson(record_replay, &json);
+    if (ros2) json["ros2_sources"] = Ros2SourcesJson(*ros2);
     json_out << json.dump(2) << "\n";
     if (!json_out) throw ConfigError(options.json_path + ": write failed");
   }

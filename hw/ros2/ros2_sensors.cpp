@@ -388,6 +388,20 @@ bool Ros2Camera::Acquire(uint64_t cycle, const ExposureTiming&, TofFrame* frame)
 struct Ros2Laser::Impl {
   Impl(const Participant& p, const Ros2Topic& t)
       : reader(p, &sensor_msgs_msg_dds__LaserScan__desc, t.topic, t.qos, Endpoint::Kind::kReader) {}
+  // Makes `s` (of the laser's geometry) the scan the next cycle takes.
+  void Keep(const Scan& s) {
+    const float range_min = std::isfinite(s.range_min_) ? s.range_min_ : 0.0f;
+    current.resize(s.ranges_._length);
+    for (uint32_t i = 0; i < s.ranges_._length; ++i) {
+      const float r = s.ranges_._buffer[i];
+      // Below range_min is no measurement (REP 117 reports "too near" as -inf, which is kept).
+      current[i] = std::isfinite(r) && r < range_min ? kNaN : r;
+    }
+    has_current = true;
+    current_taken = false;
+    current_stamp_ns = HeaderNs(s.header_);
+  }
+
   Endpoint reader;
   bool has_current = false;
   bool current_taken = false;  // a cycle took the current scan
@@ -427,6 +441,7 @@ std::string Ros2Laser::Connect(double timeout_s) {
       config_.angle_step_rad = s.angle_increment_;
       config_.beams = static_cast<int>(s.ranges_._length);
       config_.max_range_m = s.range_max_;
+      impl_->Keep(s);  // the first cycle may use it
       got = true;
     });
     return got;
@@ -435,13 +450,12 @@ std::string Ros2Laser::Connect(double timeout_s) {
     return "laser (" + impl_->reader.topic() + "): " +
            (problem.empty() ? "no scan within " + std::to_string(timeout_s) + " s" : problem);
   }
-  impl_->current.assign(config_.beams, kNaN);
+  counters_.last_stamp_ns.store(impl_->current_stamp_ns, std::memory_order_relaxed);
   return "";
 }
 
 bool Ros2Laser::Acquire(uint64_t cycle, int64_t, LaserScan* scan) {
   Impl& m = *impl_;
-  if (m.current.empty()) return false;  // not connected
   TakeEach<Scan>(m.reader.handle(), [&](const Scan& s) {
     counters_.received.fetch_add(1, std::memory_order_relaxed);
     if (!FrameIs(s.header_, frame_id_)) {
@@ -461,15 +475,7 @@ bool Ros2Laser::Acquire(uint64_t cycle, int64_t, LaserScan* scan) {
     }
     if (m.has_current && !m.current_taken)
       counters_.superseded.fetch_add(1, std::memory_order_relaxed);
-    const float range_min = std::isfinite(s.range_min_) ? s.range_min_ : 0.0f;
-    for (int i = 0; i < config_.beams; ++i) {
-      const float r = s.ranges_._buffer[i];
-      // Below range_min is no measurement (REP 117 reports "too near" as -inf, which is kept).
-      m.current[i] = std::isfinite(r) && r < range_min ? kNaN : r;
-    }
-    m.has_current = true;
-    m.current_taken = false;
-    m.current_stamp_ns = stamp;
+    m.Keep(s);
     counters_.last_stamp_ns.store(stamp, std::memory_order_relaxed);
   });
   if (!m.has_current) return false;
