@@ -208,6 +208,16 @@ endif()
 if(TOFGUARD_ROS2 AND TOFGUARD_BUILD_TESTS AND EXISTS ${CMAKE_SOURCE_DIR}/tests/ros2/fastdds_peer/CMakeLists.txt)
   # The interop peer: a ROS 2-style node on eProsima Fast DDS, an independent DDS implementation.
   add_subdirectory(tests/ros2/fastdds_peer)
+  # The bus tests: tofguard processes and the peer on loopback.
+  file(GLOB ros2_test_sources CONFIGURE_DEPENDS tests/ros2/*_test.cpp)
+  add_executable(tests_ros2 ${ros2_test_sources})
+  target_link_libraries(tests_ros2 PRIVATE tofguard_robot GTest::gtest_main
+                        nlohmann_json::nlohmann_json)
+  target_compile_definitions(tests_ros2 PRIVATE TOFGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                             TOFGUARD_BINARY="$<TARGET_FILE:tofguard>"
+                             TOFGUARD_PEER="$<TARGET_FILE:tofguard_fastdds_peer>")
+  add_dependencies(tests_ros2 tofguard tofguard_fastdds_peer)
+  gtest_discover_tests(tests_ros2 DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ros2)
 endif()
 
 if(TOFGUARD_BUILD_BENCH)

@@ -1,0 +1,192 @@
+// tofguard on the ROS 2 bus, as an integrator runs it: `tofguard sim --publish` in one process,
+// `tofguard run --config config/robots/ros2.yaml` in another, and the Fast DDS peer
+// (tests/ros2/fastdds_peer, an independent DDS implementation) as the ROS 2 node that reads the
+// outputs or plays recorded frames in. Loopback only (config/dds/*_loopback.xml); each test on a
+// domain of its own, so that tests running side by side do not hear each other.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "../shell_result.h"
+
+namespace tofguard {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSource = TOFGUARD_SOURCE_DIR;
+const std::string kTofguard = TOFGUARD_BINARY;
+const std::string kPeer = TOFGUARD_PEER;
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("tofguard_ros2_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// The environment of every process: the loopback profiles, run from the source tree (the robot
+// file names its Cyclone XML relative to it).
+std::string Env() {
+  return "cd " + kSource + " && export FASTRTPS_DEFAULT_PROFILES_FILE=" + kSource +
+         "/config/dds/fastdds_loopback.xml && ";
+}
+
+std::vector<std::vector<std::string>> ReadCsv(const fs::path& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> row;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) row.push_back(cell);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+double Num(const std::string& s) {
+  double v = 0.0;
+  std::from_chars(s.data(), s.data() + s.size(), v);
+  return s == "inf" ? INFINITY : (s == "-inf" ? -INFINITY : v);
+}
+
+// tofguard's scan CSV: cycle, stamp_ns, ranges. By stamp, every row with it (the same laser
+// scan may serve two cycles).
+std::multimap<int64_t, std::vector<std::string>> ScansByStamp(const fs::path& csv) {
+  std::multimap<int64_t, std::vector<std::string>> scans;
+  auto rows = ReadCsv(csv);
+  for (size_t i = 1; i < rows.size(); ++i) {
+    scans.emplace(std::stoll(rows[i][1]),
+                  std::vector<std::string>(rows[i].begin() + 2, rows[i].end()));
+  }
+  return scans;
+}
+
+TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
+  const fs::path dir = TempDir("bus");
+  const std::string d = std::to_string(21);
+  const std::string robot = "--config config/robots/ros2.yaml --set ros2.domain_id=" + d;
+  // The reference: the same robot, simulated in process, no bus.
+  ASSERT_EQ(test::Shell(Env() + kTofguard + " run " + robot +
+                        " --set ros2.enabled=false --cycles 20 --no-status --scan-csv " +
+                        (dir / "ref.csv").string())
+                .status,
+            0);
+  const std::string sim = kTofguard + " sim --publish " + robot + " --wait 0";
+  const std::string script =
+      Env() + kPeer + " --domain " + d + " --out " + (dir / "peer").string() +
+      " listen --until-file " + (dir / "done").string() + " --timeout 60 > " +
+      (dir / "peer.log").string() + " 2>&1 & " + sim + " > " + (dir / "sim1.log").string() +
+      " 2>&1 & SIM=$!; " + kTofguard + " run " + robot + " --cycles 110 --no-status --scan-csv " +
+      (dir / "bus.csv").string() + " --json " + (dir / "run.json").string() + " > " +
+      (dir / "run.log").string() + " 2>&1 & RUN=$!; sleep 4; date +%s%N > " +
+      (dir / "kill_ns").string() + "; kill -9 $SIM; sleep 3; date +%s%N > " +
+      (dir / "restart_ns").string() + "; " + sim + " > " + (dir / "sim2.log").string() +
+      " 2>&1 & SIM=$!; wait $RUN; echo run $?; kill $SIM; touch " + (dir / "done").string() +
+      "; wait";
+  const test::Result r = test::Shell(script);
+  ASSERT_NE(r.output.find("run 0"), std::string::npos)
+      << r.output << test::Shell("cat " + (dir / "run.log").string()).output;
+
+  // Every scan the Fast DDS node received is one tofguard wrote, bit for bit, with its header.
+  const auto scans = ScansByStamp(dir / "bus.csv");
+  const auto received = ReadCsv(dir / "peer" / "scan.csv");
+  ASSERT_GT(received.size(), 80u);
+  size_t exact = 0;
+  for (size_t i = 1; i < received.size(); ++i) {
+    const auto& row = received[i];
+    const int64_t stamp = std::stoll(row[1]) * 1000000000 + std::stoll(row[2]);
+    EXPECT_EQ(row[3], "laser");
+    EXPECT_EQ(Num(row[9]), 0.0) << "range_min";
+    EXPECT_EQ(Num(row[10]), 8.0) << "range_max";
+    EXPECT_EQ(std::stoi(row[11]), 361);
+    const std::vector<std::string> ranges(row.begin() + 13, row.end());
+    auto [first, last] = scans.equal_range(stamp);
+    for (auto it = first; it != last; ++it) exact += it->second == ranges;
+  }
+  EXPECT_EQ(exact, received.size() - 1) << "scans not in tofguard's CSV, bit for bit";
+  EXPECT_GE(received.size() - 1, scans.size() * 9 / 10) << "scans lost on loopback";
+
+  // Before the crash the cube is where the simulator in process sees it: the median range of
+  // each beam that is steady within 3 cm there (objects' edges flicker from frame to frame).
+  const auto ref = ReadCsv(dir / "ref.csv");
+  const auto bus = ReadCsv(dir / "bus.csv");
+  ASSERT_GT(bus.size(), 36u);
+  auto median = [](const std::vector<std::vector<std::string>>& rows, size_t from, size_t to,
+                   size_t beam, double* spread) {
+    std::vector<double> v;
+    for (size_t i = from; i < to; ++i) v.push_back(Num(rows[i][beam]));
+    std::sort(v.begin(), v.end());
+    *spread = v.back() - v.front();
+    return v[v.size() / 2];
+  };
+  int near_beams = 0;
+  for (size_t beam = 2; beam < ref[1].size(); ++beam) {
+    double spread = 0.0;
+    const double expected = median(ref, 1, ref.size(), beam, &spread);
+    if (!(expected < 1.0) || spread > 0.03) continue;
+    ++near_beams;
+    EXPECT_NEAR(median(bus, 10, 36, beam, &spread), expected, 0.02) << "beam " << beam - 2;
+  }
+  EXPECT_GT(near_beams, 20);
+
+  // The crash: within max_age and a cycle the robot is stopped (the stop speed, not Nav2's
+  // "no limit" 0), after the restart it goes again.
+  const int64_t kill_ns = std::stoll(test::Shell("cat " + (dir / "kill_ns").string()).output);
+  const int64_t restart_ns = std::stoll(test::Shell("cat " + (dir / "restart_ns").string()).output);
+  const auto limits = ReadCsv(dir / "peer" / "speed_limit.csv");
+  int64_t first_stop = 0;
+  double last_limit = 0.0;
+  int stops_after_restart = 0;
+  for (size_t i = 1; i < limits.size(); ++i) {
+    const int64_t stamp = std::stoll(limits[i][1]) * 1000000000 + std::stoll(limits[i][2]);
+    const double limit = Num(limits[i][5]);
+    EXPECT_EQ(limits[i][4], "0") << "absolute, not percent";
+    EXPECT_GT(limit, 0.0) << "0 is Nav2's 'no limit'";
+    if (limit == 0.001 && stamp > kill_ns && first_stop == 0) first_stop = stamp;
+    if (limit == 0.001 && stamp > restart_ns + 2'000'000'000) ++stops_after_restart;
+    last_limit = limit;
+  }
+  ASSERT_GT(first_stop, 0) << "never stopped after the sim was killed";
+  EXPECT_LT((first_stop - kill_ns) * 1e-9, 0.25 + 0.1 + 0.25) << "max_age + a cycle + margin";
+  EXPECT_EQ(stops_after_restart, 0) << "not recovered 2 s after the restart";
+  EXPECT_GT(last_limit, 0.1);
+
+  // Diagnostics at 1 Hz: the cameras ok before, stale or missing after the crash.
+  std::ifstream diag(dir / "peer" / "diagnostics.jsonl");
+  std::string line;
+  int arrays = 0, camera_ok = 0, camera_out = 0;
+  while (std::getline(diag, line)) {
+    const auto j = nlohmann::json::parse(line);
+    ++arrays;
+    for (const auto& s : j["status"]) {
+      if (s["name"] != "tofguard: camera left") continue;
+      if (s["level"] == 0 && s["message"] == "ok") ++camera_ok;
+      if (s["level"] == 3) ++camera_out;
+    }
+  }
+  EXPECT_GE(arrays, 8);
+  EXPECT_GE(camera_ok, 4);
+  EXPECT_GE(camera_out, 1);
+  const auto run = nlohmann::json::parse(std::ifstream(dir / "run.json"));
+  EXPECT_GT(run["stop_scans"].get<int>(), 0);
+  EXPECT_GT(run["input_faults"]["stale"].get<int>(), 0);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tofguard
