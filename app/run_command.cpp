@@ -1,5 +1,6 @@
 #include "app/run_command.h"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -15,6 +16,7 @@
 #include "app/recording_run.h"
 #include "app/ros2_commands.h"
 #include "app/stop_signal.h"
+#include "core/alloc_count.h"
 #include "core/periodic.h"
 #include "core/yaml_reader.h"
 #include "hw/ground_truth.h"
@@ -85,6 +87,28 @@ class StatusLine {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
   std::optional<Periodic> ticker_;  // last: ticks only once the members above exist
 };
+
+// What the run cost the process: CPU time (all threads) and heap allocations.
+struct RunCost {
+  double cpu_s = 0.0;
+  uint64_t allocations = 0;
+};
+
+double ProcessCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
+}
+
+void PrintRunCost(const RunCost& cost, uint64_t cycles, std::ostream& out) {
+  const double n = std::max<double>(1.0, static_cast<double>(cycles));
+  out << std::setprecision(3) << "  process cost per cycle: CPU " << cost.cpu_s * 1e3 / n
+      << " ms (all threads)";
+  if (AllocationCountingAvailable()) {
+    out << std::setprecision(1) << ", allocations " << cost.allocations / n;
+  }
+  out << "\n";
+}
 
 }  // namespace
 
@@ -267,6 +291,7 @@ int RunCommand(const robot::RunOptions& options) {
       ros2 ? MakeRos2Sink(*ros2, config, engine) : nullptr;
   if (ros2_sink) engine.AddSink(ros2_sink.get());
   RecordReplayReport record_replay;
+  RunCost cost;
   record_replay.replay = replay.get();
   record_replay.recorder = recorder.get();
   {
@@ -277,7 +302,11 @@ int RunCommand(const robot::RunOptions& options) {
     } detach{stop};
     stop.Attach(&engine);
     StatusLine status(engine, options.status_line && isatty(STDERR_FILENO));
+    const uint64_t allocations_before = AllocationCount();
+    const double cpu_before = ProcessCpuSeconds();
     engine.Run(RunCycles(options, replay.get()));
+    cost.cpu_s = ProcessCpuSeconds() - cpu_before;
+    cost.allocations = AllocationCount() - allocations_before;
     record_replay.stop_signal = stop.signal();
   }
   // A scan CSV that failed to write (a full disk) is reported after the summary, which the run
@@ -309,6 +338,7 @@ int RunCommand(const robot::RunOptions& options) {
   summary.detection = score.score();
   PrintSummary(summary, std::cout);
   PrintRecordReplay(record_replay, std::cout);
+  PrintRunCost(cost, summary.stats.cycles, std::cout);
   if (ros2) PrintRos2Sources(*ros2, std::cout);
   if (json_out.is_open()) {
     nlohmann::json json = SummaryJson(summary);
@@ -316,6 +346,9 @@ int RunCommand(const robot::RunOptions& options) {
     if (csv) json["scan_csv_error"] = csv_error;
     AddRecordReplayJson(record_replay, &json);
     if (ros2) json["ros2_sources"] = Ros2SourcesJson(*ros2);
+    const double cycles = std::max<double>(1.0, static_cast<double>(summary.stats.cycles));
+    json["cpu_ms_per_cycle"] = cost.cpu_s * 1e3 / cycles;
+    if (AllocationCountingAvailable()) json["allocations_per_cycle"] = cost.allocations / cycles;
     json_out << json.dump(2) << "\n";
     if (!json_out) throw ConfigError(options.json_path + ": write failed");
   }
