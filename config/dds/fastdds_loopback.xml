@@ -9,7 +9,8 @@
       <transport_descriptor>
         <transport_id>udp_loopback</transport_id>
         <type>UDPv4</type>
-        <!-- The system default (208 KiB here) drops fragments of samples of a megabyte or more. -->
+        <!-- 4 MiB (net.core.rmem_max here): with the default 208 KiB, back-to-back samples of a
+             megabyte lose fragments (2 of 4 clouds of 1.2 MB arrived; with 4 MiB, all 4). -->
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
         <interfaceWhiteList>
