@@ -39,8 +39,9 @@ fs::path TempDir(const std::string& name) {
 // The environment of every process: the loopback profiles, run from the source tree (the robot
 // file names its Cyclone XML relative to it).
 std::string Env() {
-  return "cd " + kSource + " && export FASTRTPS_DEFAULT_PROFILES_FILE=" + kSource +
-         "/config/dds/fastdds_loopback.xml && ";
+  // Separate commands: "cd X && a &" would run the cd in a's background subshell only.
+  return "cd " + kSource + " || exit 1; export FASTRTPS_DEFAULT_PROFILES_FILE=" + kSource +
+         "/config/dds/fastdds_loopback.xml; ";
 }
 
 std::vector<std::vector<std::string>> ReadCsv(const fs::path& path) {
