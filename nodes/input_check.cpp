@@ -14,11 +14,17 @@ int64_t SecondsToNs(double s) { return static_cast<int64_t>(std::llround(s * 1e9
 InputFault CheckStamps(uint64_t cycle, int64_t stamp_ns, const ExpectedInput& expected,
                        const InputHistory& history, const InputCheckOptions& options) {
   if (expected.live) {
-    if (history.has_previous && stamp_ns < history.stamp_ns) return InputFault::kClockBack;
+    // Earlier than the last input used, while that one is still fresh: out of order. Once it is
+    // stale, an earlier stamp is a restarted driver or a stepped clock, judged on its age alone.
+    const int64_t max_age_ns = SecondsToNs(options.max_age_s);
+    if (history.has_previous && stamp_ns < history.stamp_ns &&
+        history.stamp_ns >= expected.exposure_start_ns - max_age_ns) {
+      return InputFault::kClockBack;
+    }
     if (stamp_ns > expected.exposure_start_ns + SecondsToNs(options.stamp_tolerance_s)) {
       return InputFault::kFuture;
     }
-    if (stamp_ns < expected.exposure_start_ns - SecondsToNs(options.max_age_s)) {
+    if (stamp_ns < expected.exposure_start_ns - max_age_ns) {
       return InputFault::kStale;
     }
     return InputFault::kOk;

@@ -23,17 +23,19 @@ std::string Format(const char* fmt, double v) {
 
 Ros2Robot::Ros2Robot(engine::RobotConfig* config) {
   const hw::Ros2Options& r = config->ros2;
+  const hw::ros2::StampPolicy stamps{&clock_, config->engine.input.max_age_s,
+                                     config->engine.input.stamp_tolerance_s};
   try {
     participant_ = std::make_unique<hw::ros2::Participant>(r.domain_id, r.dds_config);
     for (size_t i = 0; i < config->cameras.size(); ++i) {
       cameras_.push_back(std::make_unique<hw::ros2::Ros2Camera>(
-          *participant_, config->cameras[i], r.CameraTopics(i, config->cameras[i].name)));
+          *participant_, config->cameras[i], r.CameraTopics(i, config->cameras[i].name), stamps));
     }
     laser_ = std::make_unique<hw::ros2::Ros2Laser>(*participant_, config->laser, r.laser,
-                                                   r.laser_frame_id);
+                                                   r.laser_frame_id, stamps);
     if (!r.odometry.topic.empty()) {
-      odometry_ =
-          std::make_unique<hw::ros2::Ros2Odometry>(*participant_, r.odometry, r.odometry_frame_id);
+      odometry_ = std::make_unique<hw::ros2::Ros2Odometry>(*participant_, r.odometry,
+                                                           r.odometry_frame_id, stamps);
     }
   } catch (const std::exception& e) {
     throw ConfigError(config->source + ": ros2: " + e.what());

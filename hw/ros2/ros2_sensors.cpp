@@ -115,6 +115,8 @@ const char* RefusalName(Refusal r) {
       return "geometry";
     case Refusal::kCameraInfo:
       return "camera_info";
+    case Refusal::kFuture:
+      return "future";
   }
   return "?";
 }
@@ -123,6 +125,15 @@ uint64_t SourceCounters::refused_total() const {
   uint64_t n = 0;
   for (const auto& r : refused) n += r.load(std::memory_order_relaxed);
   return n;
+}
+
+bool StampPolicy::Future(int64_t stamp_ns) const {
+  return clock != nullptr &&
+         stamp_ns > clock->NowNs() + static_cast<int64_t>(future_tolerance_s * 1e9);
+}
+
+bool StampPolicy::Expired(int64_t kept_stamp_ns) const {
+  return clock != nullptr && kept_stamp_ns < clock->NowNs() - static_cast<int64_t>(max_age_s * 1e9);
 }
 
 int64_t StampNs(int32_t sec, uint32_t nanosec) {
@@ -184,8 +195,11 @@ struct Ros2Camera::Impl {
 };
 
 Ros2Camera::Ros2Camera(const Participant& participant, const CameraConfig& config,
-                       const Ros2CameraTopics& topics)
-    : config_(config), topics_(topics), impl_(std::make_unique<Impl>(participant, topics)) {}
+                       const Ros2CameraTopics& topics, const StampPolicy& stamps)
+    : config_(config),
+      topics_(topics),
+      stamps_(stamps),
+      impl_(std::make_unique<Impl>(participant, topics)) {}
 
 Ros2Camera::~Ros2Camera() = default;
 
@@ -305,7 +319,11 @@ bool Ros2Camera::Acquire(uint64_t cycle, const ExposureTiming&, TofFrame* frame)
         return;
       }
       const int64_t stamp = HeaderNs(image.header_);
-      if (m.has_current && stamp <= m.current_stamp_ns) {
+      if (stamps_.Future(stamp)) {
+        counters_.Refuse(Refusal::kFuture);
+        return;
+      }
+      if (m.has_current && stamp <= m.current_stamp_ns && !stamps_.Expired(m.current_stamp_ns)) {
         counters_.superseded.fetch_add(1, std::memory_order_relaxed);  // older than delivered
         return;
       }
@@ -339,6 +357,10 @@ bool Ros2Camera::Acquire(uint64_t cycle, const ExposureTiming&, TofFrame* frame)
     if (p.stamp_ns != 0 && m.Complete(p) && (newest == nullptr || p.stamp_ns > newest->stamp_ns)) {
       newest = &p;
     }
+  }
+  if (newest != nullptr && m.has_current && newest->stamp_ns <= m.current_stamp_ns &&
+      !stamps_.Expired(m.current_stamp_ns)) {
+    newest = nullptr;  // (a set completed late, older than the one delivered)
   }
   if (newest != nullptr) {
     const int64_t stamp = newest->stamp_ns;
@@ -410,8 +432,11 @@ struct Ros2Laser::Impl {
 };
 
 Ros2Laser::Ros2Laser(const Participant& participant, const LaserConfig& config,
-                     const Ros2Topic& topic, const std::string& frame_id)
-    : config_(config), frame_id_(frame_id), impl_(std::make_unique<Impl>(participant, topic)) {}
+                     const Ros2Topic& topic, const std::string& frame_id, const StampPolicy& stamps)
+    : config_(config),
+      frame_id_(frame_id),
+      stamps_(stamps),
+      impl_(std::make_unique<Impl>(participant, topic)) {}
 
 Ros2Laser::~Ros2Laser() = default;
 
@@ -469,7 +494,11 @@ bool Ros2Laser::Acquire(uint64_t cycle, int64_t, LaserScan* scan) {
       return;
     }
     const int64_t stamp = HeaderNs(s.header_);
-    if (m.has_current && stamp <= m.current_stamp_ns) {
+    if (stamps_.Future(stamp)) {
+      counters_.Refuse(Refusal::kFuture);
+      return;
+    }
+    if (m.has_current && stamp <= m.current_stamp_ns && !stamps_.Expired(m.current_stamp_ns)) {
       counters_.superseded.fetch_add(1, std::memory_order_relaxed);
       return;
     }
@@ -499,8 +528,8 @@ struct Ros2Odometry::Impl {
 };
 
 Ros2Odometry::Ros2Odometry(const Participant& participant, const Ros2Topic& topic,
-                           const std::string& frame_id)
-    : frame_id_(frame_id), impl_(std::make_unique<Impl>(participant, topic)) {}
+                           const std::string& frame_id, const StampPolicy& stamps)
+    : frame_id_(frame_id), stamps_(stamps), impl_(std::make_unique<Impl>(participant, topic)) {}
 
 Ros2Odometry::~Ros2Odometry() = default;
 
@@ -512,7 +541,11 @@ OdometrySample Ros2Odometry::Poll() {
       return;
     }
     const int64_t stamp = HeaderNs(o.header_);
-    if (newest_.valid && stamp <= newest_.stamp_ns) {
+    if (stamps_.Future(stamp)) {
+      counters_.Refuse(Refusal::kFuture);
+      return;
+    }
+    if (newest_.valid && stamp <= newest_.stamp_ns && !stamps_.Expired(newest_.stamp_ns)) {
       counters_.superseded.fetch_add(1, std::memory_order_relaxed);
       return;
     }

@@ -32,8 +32,9 @@ enum class Refusal : uint8_t {
   kFrameId,       // header.frame_id differs from the configured frame
   kGeometry,      // laser: beam count or angles differ from the first scan's
   kCameraInfo,    // camera: the CameraInfo changed since start (its frames are refused)
+  kFuture,        // stamped later than now + the tolerance: it must not displace real data
 };
-inline constexpr int kRefusalCount = 5;
+inline constexpr int kRefusalCount = 6;
 const char* RefusalName(Refusal r);  // "encoding", "size", ...
 
 // Counters of one ROS 2 source, readable from any thread.
@@ -48,6 +49,19 @@ struct SourceCounters {
   void Refuse(Refusal r) { refused[static_cast<int>(r)].fetch_add(1, std::memory_order_relaxed); }
 };
 
+// How a source judges stamps on the sensor clock before keeping a message: one stamped in the
+// future (beyond future_tolerance_s) is refused, else it would hide every real message until
+// its time; and once the kept input is older than max_age_s, a message stamped before it is
+// taken (a restarted driver, a clock stepped back) instead of being ignored for ever.
+struct StampPolicy {
+  const SensorClock* clock = nullptr;  // null: no checks (tests that feed stamps of their own)
+  double max_age_s = 0.25;
+  double future_tolerance_s = 0.05;
+
+  bool Future(int64_t stamp_ns) const;
+  bool Expired(int64_t kept_stamp_ns) const;
+};
+
 // Nanoseconds since the epoch of a ROS 2 stamp; and back.
 int64_t StampNs(int32_t sec, uint32_t nanosec);
 void SplitStamp(int64_t ns, int32_t* sec, uint32_t* nanosec);
@@ -57,7 +71,7 @@ class Ros2Camera final : public TofCamera {
   // `config` is the configured camera (name, mount, modulation); its intrinsics are replaced by
   // the CameraInfo's at Connect(). The participant must outlive the camera.
   Ros2Camera(const Participant& participant, const CameraConfig& config,
-             const Ros2CameraTopics& topics);
+             const Ros2CameraTopics& topics, const StampPolicy& stamps);
   ~Ros2Camera() override;
 
   // Waits up to `timeout_s` for a CameraInfo with the configured frame_id and takes its size, K
@@ -78,6 +92,7 @@ class Ros2Camera final : public TofCamera {
   struct Impl;
   CameraConfig config_;
   Ros2CameraTopics topics_;
+  StampPolicy stamps_;
   SourceCounters counters_;
   std::unique_ptr<Impl> impl_;
 };
@@ -85,7 +100,7 @@ class Ros2Camera final : public TofCamera {
 class Ros2Laser final : public LaserScanner {
  public:
   Ros2Laser(const Participant& participant, const LaserConfig& config, const Ros2Topic& topic,
-            const std::string& frame_id);
+            const std::string& frame_id, const StampPolicy& stamps);
   ~Ros2Laser() override;
 
   // Waits up to `timeout_s` for a scan with the configured frame_id and takes its geometry
@@ -101,6 +116,7 @@ class Ros2Laser final : public LaserScanner {
   struct Impl;
   LaserConfig config_;
   std::string frame_id_;
+  StampPolicy stamps_;
   SourceCounters counters_;
   std::unique_ptr<Impl> impl_;
 };
@@ -115,7 +131,8 @@ struct OdometrySample {
 
 class Ros2Odometry {
  public:
-  Ros2Odometry(const Participant& participant, const Ros2Topic& topic, const std::string& frame_id);
+  Ros2Odometry(const Participant& participant, const Ros2Topic& topic, const std::string& frame_id,
+               const StampPolicy& stamps);
   ~Ros2Odometry();
   // Takes what arrived and returns the newest usable sample (valid false before the first).
   OdometrySample Poll();
@@ -124,6 +141,7 @@ class Ros2Odometry {
  private:
   struct Impl;
   std::string frame_id_;
+  StampPolicy stamps_;
   SourceCounters counters_;
   OdometrySample newest_;
   std::unique_ptr<Impl> impl_;

@@ -181,7 +181,6 @@ TEST(InputCheckTest, NamesEveryFault) {
   }
 }
 
-
 // Real devices (ExpectedInput::live): the frame carries only its sensor stamp, the cycle's time
 // is the expected one, and the newest frame may be delivered again.
 namespace live {
@@ -228,6 +227,22 @@ TEST(InputCheckLiveTest, ARepeatIsNotFrozenButARestampedImageIs) {
   EXPECT_EQ(CheckLive(LiveFrame(kCycleNs - 50'000'000), h, &hash), InputFault::kFrozen)
       << "the same image with a new stamp: a stuck driver";
   EXPECT_EQ(CheckLive(LiveFrame(kCycleNs - 150'000'000), h, &hash), InputFault::kClockBack);
+}
+
+TEST(InputCheckLiveTest, AnEarlierStampIsOutOfOrderOnlyWhileTheLastIsFresh) {
+  InputHistory h;
+  h.has_previous = true;
+  h.stamp_ns = kCycleNs - 100'000'000;
+  h.hash = 1;
+  uint64_t hash = 0;
+  EXPECT_EQ(CheckLive(LiveFrame(kCycleNs - 120'000'000), h, &hash), InputFault::kClockBack);
+  // The last one used is stale and the clock stepped back: a new frame, judged by its age.
+  h.stamp_ns = kCycleNs + 30'000'000'000;  // stamped on the clock before it stepped back 30 s
+  EXPECT_EQ(CheckLive(LiveFrame(kCycleNs - 10'000'000), h, &hash), InputFault::kClockBack)
+      << "a previous stamp in the future is not stale";
+  h.stamp_ns = kCycleNs - 900'000'000;  // a driver that died 0.9 s ago and restarted
+  EXPECT_EQ(CheckLive(LiveFrame(kCycleNs - 950'000'000), h, &hash), InputFault::kStale);
+  EXPECT_EQ(CheckLive(LiveFrame(kCycleNs - 20'000'000), h, &hash), InputFault::kOk);
 }
 
 TEST(InputCheckLiveTest, RepeatsDoNotCountTowardsRecovery) {

@@ -189,5 +189,110 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
   fs::remove_all(dir);
 }
 
+// A recording of the ROS 2 robot, made in process (preset A: no random sampling, so that the
+// result depends on the frames alone), and the peer's command line for it.
+fs::path Record(const fs::path& dir) {
+  const fs::path rec = dir / "rec";
+  const test::Result r = test::Shell(
+      Env() + kTofguard +
+      " run --config config/robots/ros2.yaml --set ros2.enabled=false --preset A --cycles 12 "
+      "--no-status --record " +
+      rec.string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  return rec;
+}
+
+// `run` on the bus with the recording's floor models, in the background until SIGINT.
+std::string BusRun(const std::string& domain, const fs::path& rec, const fs::path& dir,
+                   const std::string& extra = "") {
+  return kTofguard +
+         " run --config config/robots/ros2.yaml --preset A --set ros2.domain_id=" + domain +
+         " --set floor_calibration.file=" + (rec / "floor_models.yaml").string() + " " + extra +
+         " --cycles 100000 --no-status --scan-csv " + (dir / "bus.csv").string() + " --json " +
+         (dir / "run.json").string() + " > " + (dir / "run.log").string() + " 2>&1 & RUN=$!; ";
+}
+
+TEST(Ros2BusTest, FramesPublishedByAFastDdsNodeGiveTheReplaysScans) {
+  const fs::path dir = TempDir("replay");
+  const fs::path rec = Record(dir);
+  ASSERT_EQ(test::Shell(Env() + kTofguard + " run --replay " + rec.string() +
+                        " --no-status --scan-csv " + (dir / "replay.csv").string())
+                .status,
+            0);
+  // Each set is published once; the peer waits for three scans of it (a cycle may pair the
+  // new laser scan with the cameras' previous frames), and the last one is the set's.
+  const std::string d = "22";
+  const test::Result r =
+      test::Shell(Env() + BusRun(d, rec, dir, "--set engine.max_age_s=2") + kPeer + " --domain " +
+                  d + " --out " + (dir / "peer").string() + " publish --recording " + rec.string() +
+                  " --repeat 3; echo peer $?; kill -INT $RUN; wait $RUN; echo run $?");
+  ASSERT_NE(r.output.find("peer 0"), std::string::npos) << r.output;
+  ASSERT_NE(r.output.find("run 0"), std::string::npos) << r.output;
+
+  std::map<int64_t, std::vector<std::string>> last;  // the last scan of each laser stamp
+  for (const auto& [stamp, ranges] : ScansByStamp(dir / "bus.csv")) last[stamp] = ranges;
+  const auto replay = ReadCsv(dir / "replay.csv");
+  const auto published = ReadCsv(dir / "peer" / "published.csv");
+  ASSERT_EQ(published.size(), 13u);
+  ASSERT_EQ(replay.size(), 13u);
+  for (size_t k = 1; k < published.size(); ++k) {
+    const int64_t stamp = std::stoll(published[k][1]) * 1000000000 + std::stoll(published[k][2]);
+    ASSERT_TRUE(last.count(stamp)) << "set " << k - 1;
+    EXPECT_EQ(last[stamp], std::vector<std::string>(replay[k].begin() + 2, replay[k].end()))
+        << "set " << k - 1 << ": the bus and the replay differ";
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Ros2BusTest, BadMessagesFromTheNetworkAreRefusedAndCounted) {
+  const fs::path dir = TempDir("faults");
+  const fs::path rec = Record(dir);
+  const std::string d = "23";
+  const std::string peer = kPeer + " --domain " + d + " --out " + (dir / "peer").string() +
+                           " publish --recording " + rec.string();
+  const std::string rss = "grep VmRSS /proc/$RUN/status | tr -s ' ' | cut -d' ' -f2";
+  // max_age 2 s: long enough for each new peer to discover tofguard's scan (up to ~1 s) and see
+  // its set answered.
+  std::string script = Env() + BusRun(d, rec, dir, "--set engine.max_age_s=2") + peer +
+                       " --repeat 1 > /dev/null || echo peer failed first; " +
+                       "echo rss_before $(" + rss + "); ";
+  for (const char* fault : {"wrong_encoding", "size_mismatch", "truncated", "nan_flood",
+                            "future_stamp", "frame_id", "big_endian", "burst"}) {
+    script +=
+        peer + " --repeat 0 --fault " + fault + " > /dev/null || echo peer failed " + fault + "; ";
+  }
+  script += peer + " --repeat 1 > /dev/null || echo peer failed good; echo rss_after $(" + rss +
+            "); kill -INT $RUN; wait $RUN; echo run $?";
+  const test::Result r = test::Shell(script);
+  ASSERT_NE(r.output.find("run 0"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("peer failed"), std::string::npos) << r.output;
+
+  const auto run = nlohmann::json::parse(std::ifstream(dir / "run.json"));
+  const auto& sources = run["ros2_sources"];
+  for (const char* camera : {"camera left", "camera right"}) {
+    const auto& refused = sources[camera]["refused"];
+    EXPECT_GT(refused["encoding"].get<int>(), 0) << camera;
+    EXPECT_GT(refused["size"].get<int>(), 0) << camera << ": size_mismatch and truncated";
+    EXPECT_GT(refused["frame_id"].get<int>(), 0) << camera;
+    EXPECT_GT(refused["future"].get<int>(), 0) << camera;
+    EXPECT_GT(sources[camera]["superseded"].get<int>(), 0) << camera << ": the burst";
+  }
+  EXPECT_GT(run["input_faults"]["invalid_flood"].get<int>(), 0);
+  EXPECT_GT(sources["laser"]["refused"]["future"].get<int>(), 0);
+  EXPECT_GT(run["stop_scans"].get<int>(), 0);
+  // After the faults good frames are used again: the last peer's lockstep got its scans ("peer
+  // failed good" above otherwise), which a source stuck on a future stamp never gave.
+  // Memory stays bounded through the burst and the floods.
+  const auto number_after = [&](const std::string& key) {
+    const size_t at = r.output.find(key);
+    return at == std::string::npos ? 0.0 : std::stod(r.output.substr(at + key.size()));
+  };
+  const double before = number_after("rss_before ");
+  const double after = number_after("rss_after ");
+  ASSERT_GT(before, 0.0) << r.output;
+  EXPECT_LT(after, before * 1.2 + 8192) << "kB";
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace tofguard

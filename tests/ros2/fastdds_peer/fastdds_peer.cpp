@@ -580,7 +580,9 @@ int Publish(const Common& common, const PublishOptions& options) {
       answered.notify_all();
     });
   }
-  if (!WaitMatched(writers, scans)) return kExitError;
+  // tofguard publishes its scan only once it has our CameraInfo and a scan: the lockstep waits
+  // for that, not the start.
+  if (!WaitMatched(writers, nullptr)) return kExitError;
 
   TofFrame frame;
   tofguard::LaserScan scan;
