@@ -131,6 +131,7 @@ void Ros2Sink::Consume(const engine::CycleSlot& slot) {
   const std::string& frame = config_.ros2.laser_frame_id;
   const int64_t stamp = scan.stamp_ns;
   try {
+    if (robot_ != nullptr && robot_->odometry() != nullptr) odometry_ = robot_->odometry()->Poll();
     outputs_.PublishScan(scan, stamp, frame, range_min_m_, range_max_m_,
                          static_cast<float>(1.0 / config_.rate_hz));
     if (outputs_.has_points()) {
@@ -196,6 +197,15 @@ void Ros2Sink::PublishDiagnostics(const engine::CycleSlot& slot, int64_t now_ns)
   }
   source("laser", hw::DdsTopicName(config_.ros2.laser.topic), slot.laser_fault,
          robot_ != nullptr ? &robot_->laser().counters() : nullptr);
+  if (robot_ != nullptr && robot_->odometry() != nullptr) {
+    // Not used by the scan yet: ok while fresh, stale (a warning, not a stop) otherwise.
+    const bool fresh =
+        odometry_.valid && (now_ns - odometry_.stamp_ns) * 1e-9 <= config_.engine.input.max_age_s;
+    source("odometry", hw::DdsTopicName(config_.ros2.odometry.topic),
+           fresh ? nodes::InputFault::kOk
+                 : (odometry_.valid ? nodes::InputFault::kStale : nodes::InputFault::kMissing),
+           &robot_->odometry()->counters());
+  }
 
   DiagnosticEntry engine;
   engine.name = "tofguard: engine";

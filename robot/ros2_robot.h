@@ -42,7 +42,8 @@ class Ros2Robot {
 // Publishes every cycle's scan (stamped with the laser's stamp of the cycle, the laser's frame),
 // points and speed limit, and every ros2.diagnostics_period_s a DiagnosticArray with one status
 // per source (ok / recovering / refused: reason / missing) and one for the engine (rate, drops,
-// latency p99, speed). `robot` (optional) adds its sources' counters; `live` the engine's.
+// latency p99, speed). `robot` (optional) adds its sources' counters and has its odometry taken
+// every cycle (for the obstacle memory to come); `live` adds the engine's counters.
 class Ros2Sink : public engine::ScanSink {
  public:
   Ros2Sink(const hw::ros2::Participant& participant, const engine::RobotConfig& config,
@@ -72,6 +73,7 @@ class Ros2Sink : public engine::ScanSink {
   uint64_t cycles_at_last_diagnostics_ = 0;
   int64_t last_diagnostics_ns_ = 0;
   std::vector<hw::ros2::DiagnosticEntry> entries_;
+  hw::ros2::OdometrySample odometry_;  // the newest, taken every cycle
 };
 
 }  // namespace tofguard::robot

@@ -186,6 +186,39 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
   const auto run = nlohmann::json::parse(std::ifstream(dir / "run.json"));
   EXPECT_GT(run["stop_scans"].get<int>(), 0);
   EXPECT_GT(run["input_faults"]["stale"].get<int>(), 0);
+  EXPECT_GT(run["ros2_sources"]["odometry"]["received"].get<int>(), 0);
+
+  // The classified points, in the laser frame, with the layout a costmap reads.
+  const auto clouds = ReadCsv(dir / "peer" / "points.csv");
+  ASSERT_GT(clouds.size(), 80u);
+  int with_points = 0;
+  for (size_t i = 1; i < clouds.size(); ++i) {
+    EXPECT_EQ(clouds[i][3], "laser");
+    EXPECT_EQ(clouds[i][6], "16") << "point_step";
+    std::string fields = clouds[i][10];
+    for (size_t k = 11; k + 1 < clouds[i].size(); ++k) fields.append(",").append(clouds[i][k]);
+    EXPECT_EQ(fields, "x:0:7:1;y:4:7:1;z:8:7:1;class:12:2:1;camera:13:2:1");
+    with_points += std::stoi(clouds[i][5]) > 100;  // the cube's and the tape's pixels
+  }
+  EXPECT_GT(with_points, 20);
+  EXPECT_EQ(test::Shell("tail -n 1 " + (dir / "peer" / "points.csv").string()).output,
+            "# invalid_clouds 0\n");
+  fs::remove_all(dir);
+}
+
+TEST(Ros2BusTest, AFrameIdOtherThanTheConfiguredOneIsAClearError) {
+  const fs::path dir = TempDir("frame");
+  const std::string robot = "--config config/robots/ros2.yaml --set ros2.domain_id=24";
+  const test::Result r =
+      test::Shell("(" + Env() + kTofguard + " sim --publish " + robot +
+                  " --wait 0 > /dev/null 2>&1 & SIM=$!; " + kTofguard + " run " + robot +
+                  " --set ros2.laser_frame_id=base_scan --set ros2.connect_timeout_s=3 --cycles 5 "
+                  "--no-status; echo run $?; kill $SIM; wait)");
+  EXPECT_NE(r.output.find("run 2"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ros2.yaml: ros2: laser (rt/scan): scan frame_id 'laser', configured "
+                          "'base_scan'"),
+            std::string::npos)
+      << r.output;
   fs::remove_all(dir);
 }
 
