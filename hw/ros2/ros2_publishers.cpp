@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "ros2_messages.h"
@@ -71,7 +72,11 @@ void Ros2Outputs::PublishScan(const VirtualScan& scan, int64_t stamp_ns,
   m.scan_time_ = scan_time_s;
   m.range_min_ = range_min_m;
   m.range_max_ = range_max_m;
-  BorrowSeq(&m.ranges_, scan.range_m.data(), n);
+  ranges_.assign(scan.range_m.begin(), scan.range_m.end());
+  for (float& r : ranges_) {
+    if (r == -std::numeric_limits<float>::infinity()) r = range_min_m;
+  }
+  BorrowSeq(&m.ranges_, ranges_.data(), n);
   BorrowSeq(&m.intensities_, static_cast<const float*>(nullptr), 0);
   Write(scan_, &m);
 }

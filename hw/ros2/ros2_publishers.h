@@ -43,8 +43,10 @@ class Ros2Outputs {
   Ros2Outputs(const Participant& participant, const Ros2Options& options);
   ~Ros2Outputs();
 
-  // The virtual scan's ranges as they are (range_m: never NaN, +inf only for nothing within
-  // range), in `frame_id`, stamped `stamp_ns` on the sensor clock.
+  // The virtual scan's ranges (range_m: never NaN, +inf only for nothing within range), in
+  // `frame_id`, stamped `stamp_ns` on the sensor clock. A -inf beam (the laser's "too near to
+  // measure") is sent as range_min_m: consumers drop ranges below range_min, and an obstacle
+  // too near to measure must not read as free.
   void PublishScan(const VirtualScan& scan, int64_t stamp_ns, const std::string& frame_id,
                    float range_min_m, float range_max_m, float scan_time_s);
   // x, y, z float32, class and camera uint8, 16 bytes per point. No-op without a points topic.
@@ -66,6 +68,7 @@ class Ros2Outputs {
   Endpoint speed_limit_;
   Endpoint diagnostics_;
   std::vector<uint8_t> cloud_bytes_;  // reused between clouds
+  std::vector<float> ranges_;         // reused between scans
 };
 
 // The messages of a simulated robot's drivers: per camera its CameraInfo (from the configured

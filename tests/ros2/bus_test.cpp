@@ -115,6 +115,12 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
     EXPECT_EQ(Num(row[9]), 0.0) << "range_min";
     EXPECT_EQ(Num(row[10]), 8.0) << "range_max";
     EXPECT_EQ(std::stoi(row[11]), 361);
+    EXPECT_EQ(row[4], "-1.5707964") << "angle_min, float(-pi/2)";
+    EXPECT_EQ(row[5], "1.5707964") << "angle_max";
+    EXPECT_EQ(row[6], "0.008726646") << "angle_increment, float(0.5 deg)";
+    EXPECT_EQ(row[7], "0") << "time_increment";
+    EXPECT_EQ(row[8], "0.1") << "scan_time";
+    EXPECT_EQ(row[12], "0") << "no intensities";
     const std::vector<std::string> ranges(row.begin() + 13, row.end());
     auto [first, last] = scans.equal_range(stamp);
     for (auto it = first; it != last; ++it) exact += it->second == ranges;
@@ -292,12 +298,14 @@ TEST(Ros2BusTest, BadMessagesFromTheNetworkAreRefusedAndCounted) {
                        " --repeat 1 > /dev/null || echo peer failed first; " +
                        "echo rss_before $(" + rss + "); ";
   for (const char* fault : {"wrong_encoding", "size_mismatch", "truncated", "nan_flood",
-                            "future_stamp", "frame_id", "big_endian", "burst"}) {
+                            "inf_flood", "future_stamp", "frame_id", "big_endian", "burst"}) {
     script +=
         peer + " --repeat 0 --fault " + fault + " > /dev/null || echo peer failed " + fault + "; ";
   }
-  script += peer + " --repeat 1 > /dev/null || echo peer failed good; echo rss_after $(" + rss +
-            "); kill -INT $RUN; wait $RUN; echo run $?";
+  // Good sets at the rate again (the sources, stale after the faults, need recovery_frames new
+  // ones in a row), then a second to use them.
+  script += peer + " --repeat 0 > /dev/null || echo peer failed good; sleep 1; echo rss_after $(" +
+            rss + "); kill -INT $RUN; wait $RUN; echo run $?";
   const test::Result r = test::Shell(script);
   ASSERT_NE(r.output.find("run 0"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("peer failed"), std::string::npos) << r.output;
@@ -315,8 +323,13 @@ TEST(Ros2BusTest, BadMessagesFromTheNetworkAreRefusedAndCounted) {
   EXPECT_GT(run["input_faults"]["invalid_flood"].get<int>(), 0);
   EXPECT_GT(sources["laser"]["refused"]["future"].get<int>(), 0);
   EXPECT_GT(run["stop_scans"].get<int>(), 0);
-  // After the faults good frames are used again: the last peer's lockstep got its scans ("peer
-  // failed good" above otherwise), which a source stuck on a future stamp never gave.
+  // After the faults good frames are used again: scans stamped with the last good sets' laser
+  // stamps, not blocked (a source stuck on a future stamp never gave them).
+  const auto scans = ScansByStamp(dir / "bus.csv");
+  const auto published = ReadCsv(dir / "peer" / "published.csv");
+  ASSERT_EQ(published.size(), 13u);
+  const int64_t last_set = std::stoll(published[12][1]) * 1000000000 + std::stoll(published[12][2]);
+  EXPECT_GT(scans.count(last_set), 0u) << "the last good set's scan is not used";
   // Memory stays bounded through the burst and the floods.
   const auto number_after = [&](const std::string& key) {
     const size_t at = r.output.find(key);

@@ -404,6 +404,7 @@ enum class Fault {
   kSizeMismatch,   // depth image one column narrower than its CameraInfo
   kTruncated,      // depth data one row short of step * height
   kNanFlood,       // every depth pixel NaN
+  kInfFlood,       // every depth pixel +inf ("too far", REP 118)
   kFutureStamp,    // stamps 10 s ahead
   kFrameId,        // camera frame_id "wrong_frame"
   kBurst,          // sets at 10x the rate (and 1/10 of the laser delay)
@@ -416,6 +417,7 @@ const std::map<std::string, Fault> kFaults = {
     {"size_mismatch", Fault::kSizeMismatch},
     {"truncated", Fault::kTruncated},
     {"nan_flood", Fault::kNanFlood},
+    {"inf_flood", Fault::kInfFlood},
     {"future_stamp", Fault::kFutureStamp},
     {"frame_id", Fault::kFrameId},
     {"burst", Fault::kBurst},
@@ -510,6 +512,8 @@ Image DepthImage(const Header& header, const cv::Mat_<float>& distance, const st
     }
     case Fault::kNanFlood:
       return ToImage(header, cv::Mat_<float>(distance.size(), kNaN), encoding);
+    case Fault::kInfFlood:
+      return ToImage(header, cv::Mat_<float>(distance.size(), kInf), encoding);
     default:
       return ToImage(header, distance, encoding);
   }
@@ -572,9 +576,8 @@ int Publish(const Common& common, const PublishOptions& options) {
   if (!options.odom_topic.empty())
     writers.push_back(odom = node.Writer<Odometry>(options.odom_topic));
 
-  dds::DataReader* scans = nullptr;
   if (lockstep) {
-    scans = node.Reader<LaserScan>(options.scan_topic, false, 5, [&](const LaserScan& m, int64_t) {
+    node.Reader<LaserScan>(options.scan_topic, false, 5, [&](const LaserScan& m, int64_t) {
       std::lock_guard lock(mutex);
       if (m.header.stamp == awaited) ++answers;
       answered.notify_all();
