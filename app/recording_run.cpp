@@ -73,7 +73,6 @@ void PrintRecordReplay(const RecordReplayReport& r, std::ostream& out) {
     out << "  recording " << r.recorder->dir() << ": cycles written " << s.cycles_written
         << "  dropped (backlog full) " << s.dropped << "  lost after error " << s.lost_after_error
         << "  max backlog " << s.max_backlog_seen;
-    if (s.clipped_pixels > 0) out << "  clipped pixels " << s.clipped_pixels;
     out << "\n";
     if (!s.error.empty()) out << "  RECORDING STOPPED: " << s.error << "\n";
   }
@@ -100,7 +99,6 @@ void AddRecordReplayJson(const RecordReplayReport& r, nlohmann::json* summary) {
                                {"cycles_written", s.cycles_written},
                                {"dropped", s.dropped},
                                {"lost_after_error", s.lost_after_error},
-                               {"clipped_pixels", s.clipped_pixels},
                                {"max_backlog_seen", s.max_backlog_seen},
                                {"error", s.error}};
   }

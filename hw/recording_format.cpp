@@ -239,6 +239,17 @@ std::string FramePngName(uint64_t seq, Stream stream) {
   return name;
 }
 
+std::string FrameTiffName(uint64_t seq, Stream stream) {
+  char name[64];
+  std::snprintf(name, sizeof(name), "%06llu_%s.tiff", static_cast<unsigned long long>(seq),
+                StreamName(stream));
+  return name;
+}
+
+std::string FrameFileName(uint64_t seq, Stream stream, int version) {
+  return version == 1 ? FramePngName(seq, stream) : FrameTiffName(seq, stream);
+}
+
 bool IsValidCameraName(const std::string& name) {
   if (name.empty() || name.size() > 64) return false;
   for (char c : name) {
@@ -454,6 +465,39 @@ std::string DecodePng16(const uint8_t* data, size_t size, int width, int height,
                                            : static_cast<float>(in[u] * inverse);
     }
   }
+  return "";
+}
+
+std::string EncodeTiff32(const cv::Mat_<float>& image, std::vector<uint8_t>* tiff) {
+  try {
+    if (!cv::imencode(".tiff", image, *tiff)) return "TIFF encoding failed";
+  } catch (const std::exception& e) {
+    return std::string("TIFF encoding failed: ") + e.what();
+  }
+  return "";
+}
+
+std::string DecodeTiff32(const uint8_t* data, size_t size, int width, int height, cv::Mat* scratch,
+                         cv::Mat_<float>* image) {
+  static constexpr uint8_t kLittle[4] = {'I', 'I', 42, 0};
+  static constexpr uint8_t kBig[4] = {'M', 'M', 0, 42};
+  if (size < 8 || (std::memcmp(data, kLittle, 4) != 0 && std::memcmp(data, kBig, 4) != 0)) {
+    return "not a TIFF file";
+  }
+  try {
+    const cv::Mat buffer(1, static_cast<int>(size), CV_8U, const_cast<uint8_t*>(data));
+    scratch->release();  // (as in DecodePng16: never the previous frame's pixels)
+    cv::imdecode(buffer, cv::IMREAD_UNCHANGED, scratch);
+  } catch (const std::exception& e) {
+    return std::string("cannot decode: ") + e.what();
+  }
+  if (scratch->empty()) return "cannot decode (damaged or truncated)";
+  if (scratch->type() != CV_32FC1) return "not a single-channel 32-bit float TIFF";
+  if (scratch->rows != height || scratch->cols != width) {
+    return "image is " + std::to_string(scratch->cols) + "x" + std::to_string(scratch->rows) +
+           ", the camera's is " + std::to_string(width) + "x" + std::to_string(height);
+  }
+  scratch->copyTo(*image);
   return "";
 }
 

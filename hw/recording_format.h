@@ -1,6 +1,7 @@
 // The pieces of the recording format (docs/recording-format.md) that the writer
 // (robot/recording_writer.h) and the reader (hw/replay_sensors.h) share: file names, the CSV
-// rows and their strict parsers, bounded line reading and the 16-bit PNG frames. Pure
+// rows and their strict parsers, bounded line reading and the frame files (version 2: 32-bit
+// float TIFF, exactly the floats the engine processed; version 1: 16-bit PNG, scaled). Pure
 // functions over plain data, thread-safe; parsers return the problem instead of throwing, so
 // that callers can name the file and line, and never read past what they were given.
 #pragma once
@@ -15,7 +16,8 @@
 
 namespace tofguard::hw::recording {
 
-inline constexpr int kFormatVersion = 1;
+inline constexpr int kFormatVersion = 2;        // written
+inline constexpr int kOldestFormatVersion = 1;  // still read
 
 // frames.csv `flags`: the TofFrame flags, plus this bit when the camera delivered no frame that
 // cycle (the row is there so that a cut-off file can be told from a failed camera; no PNGs).
@@ -38,10 +40,14 @@ inline constexpr Stream kStreams[] = {Stream::kDistance, Stream::kAmplitude, Str
 const char* StreamName(Stream stream);
 // "000042_distance.png": the sequence number zero-padded to 6 digits (more when it needs them).
 std::string FramePngName(uint64_t seq, Stream stream);
+// "000042_distance.tiff": version 2's frame file.
+std::string FrameTiffName(uint64_t seq, Stream stream);
+// The frame file of `version` (1: FramePngName, 2: FrameTiffName).
+std::string FrameFileName(uint64_t seq, Stream stream, int version);
 // A camera name that can be a directory name: 1..64 of [A-Za-z0-9_-]. Refuses "..", "/", "".
 bool IsValidCameraName(const std::string& name);
 
-// PNG value per unit of each stream (recording.yaml `scales`).
+// Version 1: PNG value per unit of each stream (recording.yaml `scales`).
 struct Scales {
   double distance_per_m = 1000.0;  // millimetres
   double amplitude = 4.0;          // quarter raw units: 0 .. 16383.75
@@ -103,9 +109,16 @@ std::string EncodePng16(const cv::Mat_<float>& image, double scale, bool zero_is
 // `scratch` is reused between calls. Returns "" or the problem.
 std::string DecodePng16(const uint8_t* data, size_t size, int width, int height, double scale,
                         bool zero_is_nan, cv::Mat* scratch, cv::Mat_<float>* image);
+// Version 2: a single-channel 32-bit float TIFF of `image`, every float as it is (NaN, inf and
+// negative included). Returns "" or the problem.
+std::string EncodeTiff32(const cv::Mat_<float>& image, std::vector<uint8_t>* tiff);
+// The inverse: checks the TIFF signature, then that it decodes to width x height 32-bit floats.
+// Returns "" or the problem.
+std::string DecodeTiff32(const uint8_t* data, size_t size, int width, int height, cv::Mat* scratch,
+                         cv::Mat_<float>* image);
 // Reads a file of at most max_bytes into *bytes (reused). Returns "" or the problem.
 std::string ReadFileBytes(const std::string& path, size_t max_bytes, std::vector<uint8_t>* bytes);
-// Largest PNG accepted for a width x height frame.
+// Largest frame file (PNG or TIFF) accepted for a width x height frame.
 size_t MaxPngBytes(int width, int height);
 
 }  // namespace tofguard::hw::recording

@@ -171,7 +171,7 @@ const RangesRow* RecordingIndex::truth(size_t cycle) const {
 
 std::string RecordingIndex::FramePath(int camera, uint64_t seq, Stream stream) const {
   return layout_.dir + "/cameras/" + layout_.cameras[camera].name + "/" +
-         recording::FramePngName(seq, stream);
+         recording::FrameFileName(seq, stream, layout_.format_version);
 }
 
 void RecordingIndex::CountSkip(Skip kind, const std::string& problem) {
@@ -203,12 +203,15 @@ bool ReplayTofCamera::Load(uint64_t seq, Stream stream, cv::Mat_<float>* image) 
   const recording::Scales& scales = index_->layout().scales;
   std::string problem =
       recording::ReadFileBytes(path, recording::MaxPngBytes(in.width, in.height), &bytes_);
-  if (problem.empty()) {
+  if (problem.empty() && index_->layout().format_version == 1) {
     const double scale = stream == Stream::kDistance    ? scales.distance_per_m
                          : stream == Stream::kAmplitude ? scales.amplitude
                                                         : scales.intensity;
     problem = recording::DecodePng16(bytes_.data(), bytes_.size(), in.width, in.height, scale,
                                      stream == Stream::kDistance, &scratch_, image);
+  } else if (problem.empty()) {
+    problem = recording::DecodeTiff32(bytes_.data(), bytes_.size(), in.width, in.height, &scratch_,
+                                      image);
   }
   if (problem.empty()) return true;
   index_->CountSkip(RecordingIndex::Skip::kBadFile, path + ": " + problem);

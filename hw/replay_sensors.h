@@ -28,7 +28,8 @@ struct RecordingLayout {
   std::string dir;
   std::vector<CameraConfig> cameras;  // camera order; each name is its folder under cameras/
   LaserConfig laser;
-  recording::Scales scales;
+  int format_version = recording::kFormatVersion;  // 1: 16-bit PNG frames, 2: float TIFF
+  recording::Scales scales;                        // version 1's
 };
 
 // The CSV files of a recording, read once by Open() and read-only afterwards, plus thread-safe

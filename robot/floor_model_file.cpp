@@ -24,7 +24,8 @@ void WriteImage(std::ostream& out, const char* key, const cv::Mat_<float>& image
     for (int u = 0; u < image.cols; ++u) {
       const float x = image(v, u);
       if (std::isfinite(x)) {
-        std::snprintf(value, sizeof(value), "%.6g", x);  // 1 um at 1 m
+        // 9 digits: reads back as the same float, so a replay classifies as the live run did.
+        std::snprintf(value, sizeof(value), "%.9g", x);
       } else {
         std::snprintf(value, sizeof(value), ".nan");
       }

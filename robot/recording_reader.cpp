@@ -36,9 +36,10 @@ RecordingManifest ParseRecordingManifest(const std::string& text, const std::str
   RecordingManifest m;
   if (!root.Has("format_version")) root.Fail("format_version", "missing required key");
   m.format_version = root.Int("format_version", 0, 0, 1000000);
-  if (m.format_version != rec::kFormatVersion) {
+  if (m.format_version < rec::kOldestFormatVersion || m.format_version > rec::kFormatVersion) {
     root.Fail("format_version", "version " + std::to_string(m.format_version) +
-                                    " is not supported; this tofguard reads version " +
+                                    " is not supported; this tofguard reads versions " +
+                                    std::to_string(rec::kOldestFormatVersion) + " to " +
                                     std::to_string(rec::kFormatVersion));
   }
   if (!root.Has("robot")) root.Fail("robot", "missing required key");
@@ -49,12 +50,17 @@ RecordingManifest ParseRecordingManifest(const std::string& text, const std::str
   }
   m.preset = root.String("preset", "");
   m.config_source = root.String("config_source", "");
-  if (!root.Has("scales")) root.Fail("scales", "missing required key");
-  YamlMap scales = root.Map("scales");
-  m.scales.distance_per_m = scales.RequiredDouble("distance_per_m", 1e-6, 1e6);
-  m.scales.amplitude = scales.RequiredDouble("amplitude", 1e-6, 1e6);
-  m.scales.intensity = scales.RequiredDouble("intensity", 1e-6, 1e6);
-  scales.Finish();
+  // Version 1 stores scaled 16-bit PNGs and says how they are scaled; version 2 the floats.
+  if (m.format_version == 1) {
+    if (!root.Has("scales")) root.Fail("scales", "missing required key");
+    YamlMap scales = root.Map("scales");
+    m.scales.distance_per_m = scales.RequiredDouble("distance_per_m", 1e-6, 1e6);
+    m.scales.amplitude = scales.RequiredDouble("amplitude", 1e-6, 1e6);
+    m.scales.intensity = scales.RequiredDouble("intensity", 1e-6, 1e6);
+    scales.Finish();
+  } else if (root.Has("scales")) {
+    root.Fail("scales", "version 2 stores the frames as floats: it has no scales");
+  }
   root.Finish();
   return m;
 }
@@ -117,6 +123,7 @@ std::unique_ptr<Replay> OpenReplay(const std::string& dir,
   layout.cameras.assign(config.cameras.begin(), config.cameras.end());
   layout.laser = config.laser;
   layout.scales = m.scales;
+  layout.format_version = m.format_version;
   replay->index = hw::RecordingIndex::Open(layout);
   for (size_t i = 0; i < config.cameras.size(); ++i) {
     replay->cameras.push_back(

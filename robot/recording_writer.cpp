@@ -54,18 +54,14 @@ RecordingWriter::CsvFile OpenCsv(const std::string& path, const char* header) {
   return file;
 }
 
-std::string ManifestYaml(const engine::RobotConfig& config, const rec::Scales& scales) {
+std::string ManifestYaml(const engine::RobotConfig& config) {
   YAML::Emitter out;
   out << YAML::BeginMap;
   out << YAML::Key << "format_version" << YAML::Value << rec::kFormatVersion;
   out << YAML::Key << "robot" << YAML::Value << "robot.yaml";
   out << YAML::Key << "preset" << YAML::Value << YAML::DoubleQuoted << config.preset;
   out << YAML::Key << "config_source" << YAML::Value << YAML::DoubleQuoted << config.source;
-  out << YAML::Key << "scales" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  out << YAML::Key << "distance_per_m" << YAML::Value << scales.distance_per_m;
-  out << YAML::Key << "amplitude" << YAML::Value << scales.amplitude;
-  out << YAML::Key << "intensity" << YAML::Value << scales.intensity;
-  out << YAML::EndMap << YAML::EndMap;
+  out << YAML::EndMap;
   return "# tofguard recording: the format is docs/recording-format.md\n" +
          std::string(out.c_str()) + "\n";
 }
@@ -87,7 +83,7 @@ std::string RecordingOptions::Validate() const {
   if (backlog < 1 || backlog > 4096) {
     return "backlog " + std::to_string(backlog) + " is outside [1, 4096] cycles";
   }
-  return scales.Validate();
+  return "";
 }
 
 RecordingWriter::RecordingWriter(const std::string& dir, const engine::RobotConfig& config,
@@ -150,7 +146,7 @@ RecordingWriter::RecordingWriter(const std::string& dir, const engine::RobotConf
   }
   laser_csv_path_ = dir + "/laser.csv";
   laser_csv_ = OpenCsv(laser_csv_path_, rec::kLaserCsvHeader);
-  const std::string manifest = ManifestYaml(config, options.scales);
+  const std::string manifest = ManifestYaml(config);
   if (std::string problem =
           WriteAtomically(dir + "/recording.yaml", manifest.data(), manifest.size());
       !problem.empty()) {
@@ -276,7 +272,6 @@ std::string RecordingWriter::WriteRow(std::FILE* file, const std::string& path) 
 }
 
 std::string RecordingWriter::WriteCycle(const Entry& e) {
-  uint64_t clipped = 0;
   for (int c = 0; c < static_cast<int>(config_.cameras.size()); ++c) {
     rec::FrameRow row;
     row.seq = e.cycle;
@@ -287,13 +282,8 @@ std::string RecordingWriter::WriteCycle(const Entry& e) {
         const cv::Mat_<float>& image = s == rec::Stream::kDistance    ? f.distance_m
                                        : s == rec::Stream::kAmplitude ? f.amplitude
                                                                       : f.intensity;
-        const double scale = s == rec::Stream::kDistance    ? options_.scales.distance_per_m
-                             : s == rec::Stream::kAmplitude ? options_.scales.amplitude
-                                                            : options_.scales.intensity;
-        const std::string path = folder + rec::FramePngName(e.cycle, s);
-        if (std::string problem =
-                rec::EncodePng16(image, scale, s == rec::Stream::kDistance, &png_, &clipped);
-            !problem.empty()) {
+        const std::string path = folder + rec::FrameTiffName(e.cycle, s);
+        if (std::string problem = rec::EncodeTiff32(image, &png_); !problem.empty()) {
           return path + ": " + problem;
         }
         if (std::string problem = WriteFrameFile(path); !problem.empty()) return problem;
@@ -331,10 +321,6 @@ std::string RecordingWriter::WriteCycle(const Entry& e) {
   rec::AppendLaserRow(e.cycle, e.laser.stamp_ns, scan_ok ? &e.laser.ranges_m : nullptr, &line_);
   if (std::string problem = WriteRow(laser_csv_.get(), laser_csv_path_); !problem.empty()) {
     return problem;
-  }
-  if (clipped > 0) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stats_.clipped_pixels += clipped;
   }
   return "";
 }

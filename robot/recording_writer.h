@@ -32,7 +32,6 @@ enum class WhenBacklogFull { kBlock, kDrop };
 struct RecordingOptions {
   int backlog = 16;  // cycles queued between the delivery thread and the writer, 1..4096
   WhenBacklogFull when_full = WhenBacklogFull::kBlock;
-  hw::recording::Scales scales;
   bool truth = false;  // write truth.csv: each cycle's ground truth, where it is valid
 
   // The first problem, or "".
@@ -43,7 +42,6 @@ struct RecordingStats {
   uint64_t cycles_written = 0;    // whole cycles on disk
   uint64_t dropped = 0;           // not recorded: the backlog was full (when_full = drop)
   uint64_t lost_after_error = 0;  // not recorded: the recording had stopped on a write error
-  uint64_t clipped_pixels = 0;    // PNG values clamped at 65535 (see the scales)
   int max_backlog_seen = 0;
   std::string error;  // the write error that stopped the recording, "" if none
 };

@@ -56,6 +56,28 @@ std::string ReadFile(const std::string& path) {
 
 nlohmann::json Json(const std::string& path) { return nlohmann::json::parse(ReadFile(path)); }
 
+// Format 2 stores the floats the live run processed: a replay is the run again, bit for bit
+// (the scan CSV prints every range exactly), on any thread count.
+TEST(RecordingCliTest, AReplayGivesTheRecordedRunsScansBitForBit) {
+  for (const char* preset : {"A", "C", "slope"}) {
+    const std::string dir = TempPath(std::string("exact_") + preset);
+    const std::string live = TempPath(std::string("exact_live_") + preset + ".csv");
+    const Result r = Tofguard(std::string("run --preset ") + preset +
+                              " --cycles 100 --no-status --record " + dir + " --scan-csv " + live);
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char* threads : {"1", "2"}) {
+      const std::string replayed = TempPath(std::string("exact_replay_") + preset + threads);
+      const Result p = Tofguard("run --replay " + dir + " --threads " + threads +
+                                " --no-status --scan-csv " + replayed);
+      ASSERT_EQ(p.status, 0) << p.output;
+      const std::string a = ReadFile(live);
+      const std::string b = ReadFile(replayed);
+      EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 101) << preset;
+      EXPECT_TRUE(a == b) << preset << " with " << threads << " threads: the replay differs";
+    }
+  }
+}
+
 TEST(RecordingCliTest, ARecordedRunReplaysItsCyclesAndScoresDetectionAgainstItsTruth) {
   const std::string dir = TempPath("rec");
   const std::string live_json = TempPath("live.json");
@@ -104,7 +126,7 @@ TEST(RecordingCliTest, ReplayRefusesOptionsThatDoNotApplyAndBrokenRecordings) {
   EXPECT_THAT(again.output, HasSubstr("already holds a recording"));
 
   std::string manifest = ReadFile(dir + "/recording.yaml");
-  manifest.replace(manifest.find("format_version: 1"), 17, "format_version: 3");
+  manifest.replace(manifest.find("format_version: 2"), 17, "format_version: 3");
   std::ofstream(dir + "/recording.yaml") << manifest;
   const Result broken = Tofguard("run --replay " + dir);
   EXPECT_EQ(broken.status, 2);
@@ -175,12 +197,12 @@ TEST(RecordingCliTest, ARecordingCutOffByACrashReplaysUpToItsLastWholeCycle) {
 TEST(RecordingCliTest, AFullDiskStopsTheRecordingWhileTheRunCompletes) {
   const std::string dir = TempPath("full");
   fs::create_directories(dir + "/cameras/right");
-  fs::create_symlink("/dev/full", dir + "/cameras/right/000002_amplitude.png.tmp");
+  fs::create_symlink("/dev/full", dir + "/cameras/right/000002_amplitude.tiff.tmp");
   const std::string json = TempPath("full.json");
   const Result r = Tofguard("run --cycles 5 --no-status --record " + dir + " --json " + json);
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_THAT(r.output, HasSubstr("tofguard: recording stopped: " + dir +
-                                  "/cameras/right/000002_amplitude.png: write failed: No space "
+                                  "/cameras/right/000002_amplitude.tiff: write failed: No space "
                                   "left on device"));
   EXPECT_THAT(r.output, HasSubstr("RECORDING STOPPED"));
   const nlohmann::json j = Json(json);

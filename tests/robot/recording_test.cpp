@@ -146,7 +146,7 @@ std::string CopyOfRecording(const std::string& name) {
 std::string FramePath(const std::string& dir, const std::string& camera, int seq,
                       const char* stream) {
   char name[64];
-  std::snprintf(name, sizeof(name), "/cameras/%s/%06d_%s.png", camera.c_str(), seq, stream);
+  std::snprintf(name, sizeof(name), "/cameras/%s/%06d_%s.tiff", camera.c_str(), seq, stream);
   return dir + name;
 }
 
@@ -221,8 +221,8 @@ TEST(RecordingTest, ReplayWithGroundTruthScoresDetection) {
   EXPECT_GT(r.score.hit, r.score.hazard_beams * 9 / 10);
 }
 
-TEST(RecordingTest, ARecordingWithoutItsLastFramePngReadsUpToTheLastWholeCycle) {
-  const std::string dir = CopyOfRecording("no_last_png");
+TEST(RecordingTest, ARecordingWithoutItsLastFrameFileReadsUpToTheLastWholeCycle) {
+  const std::string dir = CopyOfRecording("no_last_frame");
   fs::remove(FramePath(dir, "right", kCycles - 1, "intensity"));
   const Replayed r = ReplayAll(dir);
   EXPECT_EQ(r.replay->cycles(), static_cast<uint64_t>(kCycles - 1));
@@ -253,7 +253,7 @@ TEST(RecordingTest, ARecordingWithoutTheLastFramesCsvRowReadsUpToTheLastWholeCyc
 }
 
 TEST(RecordingTest, AMissingFrameMidRecordingIsACountedSkipThatBlocksItsSector) {
-  const std::string dir = CopyOfRecording("missing_png");
+  const std::string dir = CopyOfRecording("missing_frame");
   const std::string missing = FramePath(dir, "left", 2, "amplitude");
   fs::remove(missing);
   const Replayed r = ReplayAll(dir);
@@ -271,12 +271,12 @@ TEST(RecordingTest, AMissingFrameMidRecordingIsACountedSkipThatBlocksItsSector) 
   EXPECT_GT(blocked, 10) << "the camera's sector is blocked, never free";
 }
 
-TEST(RecordingTest, ATruncatedOrForeignPngIsACountedSkip) {
-  const std::string dir = CopyOfRecording("bad_png");
+TEST(RecordingTest, ATruncatedOrForeignFrameFileIsACountedSkip) {
+  const std::string dir = CopyOfRecording("bad_frame");
   const std::string cut = FramePath(dir, "right", 1, "distance");
-  const std::string png = ReadFile(cut);
-  WriteFile(cut, png.substr(0, png.size() / 2));
-  WriteFile(FramePath(dir, "right", 3, "intensity"), "not a png");
+  const std::string tiff = ReadFile(cut);
+  WriteFile(cut, tiff.substr(0, tiff.size() / 2));
+  WriteFile(FramePath(dir, "right", 3, "intensity"), "not a tiff");
   const Replayed r = ReplayAll(dir);
   EXPECT_EQ(r.replay->cycles(), static_cast<uint64_t>(kCycles));
   EXPECT_EQ(r.replay->index->skipped_frames(), 2u);
@@ -284,15 +284,15 @@ TEST(RecordingTest, ATruncatedOrForeignPngIsACountedSkip) {
   EXPECT_EQ(r.stats.acquire_failures, 2u);
 }
 
-// A bit flipped in the IHDR chunk's CRC: libpng refuses the header, and the frame must be a
-// counted skip, not the previous PNG's pixels read as this one's distances.
-TEST(RecordingTest, APngWithADamagedHeaderIsACountedSkipNotThePreviousImage) {
-  const std::string dir = CopyOfRecording("bad_ihdr_crc");
+// The TIFF header's directory offset pointing past the file: libtiff refuses it, and the frame
+// must be a counted skip, not the previous frame's pixels read as this one's distances.
+TEST(RecordingTest, AFrameWithADamagedHeaderIsACountedSkipNotThePreviousImage) {
+  const std::string dir = CopyOfRecording("bad_tiff_header");
   const std::string damaged = FramePath(dir, "left", 3, "distance");
-  std::string png = ReadFile(damaged);
-  ASSERT_GT(png.size(), 33u);
-  png[29] = static_cast<char>(png[29] ^ 0x01);
-  WriteFile(damaged, png);
+  std::string tiff = ReadFile(damaged);
+  ASSERT_GT(tiff.size(), 8u);
+  tiff[6] = static_cast<char>(0x7f);  // little-endian offset bytes 4..7: now ~2 GB
+  WriteFile(damaged, tiff);
   const Replayed r = ReplayAll(dir);
   EXPECT_EQ(r.replay->index->skipped_frames(), 1u);
   EXPECT_THAT(r.replay->index->first_skip(), HasSubstr(damaged + ": cannot decode"));
@@ -345,11 +345,21 @@ TEST(RecordingTest, MalformedManifestIsRefusedNamingTheFileLineAndKey) {
   EXPECT_NO_THROW(ParseRecordingManifest(ok, "recording.yaml"));
   EXPECT_EQ(ErrorOf([] { ParseRecordingManifest("robot: robot.yaml\n", "recording.yaml"); }),
             "recording.yaml:1: format_version: missing required key");
+  EXPECT_NO_THROW(ParseRecordingManifest("format_version: 2\nrobot: robot.yaml\n", "r.yaml"));
   EXPECT_EQ(ErrorOf([] {
-              ParseRecordingManifest("format_version: 2\nrobot: robot.yaml\n", "recording.yaml");
+              ParseRecordingManifest("format_version: 3\nrobot: robot.yaml\n", "recording.yaml");
             }),
-            "recording.yaml:1: format_version: version 2 is not supported; this tofguard reads "
-            "version 1");
+            "recording.yaml:1: format_version: version 3 is not supported; this tofguard reads "
+            "versions 1 to 2");
+  EXPECT_EQ(ErrorOf([] {
+              ParseRecordingManifest("format_version: 2\nrobot: robot.yaml\nscales: {}\n",
+                                     "recording.yaml");
+            }),
+            "recording.yaml:3: scales: version 2 stores the frames as floats: it has no scales");
+  EXPECT_EQ(ErrorOf([] {
+              ParseRecordingManifest("format_version: 1\nrobot: robot.yaml\n", "recording.yaml");
+            }),
+            "recording.yaml:1: scales: missing required key");
   EXPECT_EQ(ErrorOf([] { ParseRecordingManifest("format_version: 1\n", "recording.yaml"); }),
             "recording.yaml:1: robot: missing required key");
   EXPECT_EQ(ErrorOf([&] { ParseRecordingManifest(ok + "colour: red\n", "recording.yaml"); }),
@@ -455,7 +465,8 @@ TEST(RecordingTest, MalformedCsvRowsAreRefusedNamingTheFileAndLine) {
 struct SmallRig {
   SmallRig() {
     config = LoadRobotConfig("");
-    config.processing.floor_method.assign(config.processing.floor_method.size(), nodes::FloorMethod::kSimple);
+    config.processing.floor_method.assign(config.processing.floor_method.size(),
+                                          nodes::FloorMethod::kSimple);
     for (CameraConfig& cam : config.cameras) {
       cam.intrinsics.width = 8;
       cam.intrinsics.height = 6;
