@@ -9,15 +9,12 @@ namespace tofguard::app {
 
 std::unique_ptr<robot::Replay> OpenRunReplay(const robot::RunOptions& options) {
   if (options.replay_dir.empty()) return nullptr;
-  for (const auto& [given, name] : {std::pair{!options.config_path.empty(), "--config"},
-                                    std::pair{!options.scene_path.empty(), "--scene"},
-                                    std::pair{!options.preset.empty(), "--preset"}}) {
-    if (given) {
-      throw ConfigError(std::string("--replay runs the recording's robot on its frames; ") + name +
-                        " does not apply (change options with --set)");
-    }
+  if (!options.scene_path.empty()) {
+    throw ConfigError("--replay runs the recording's robot on its frames; --scene does not apply");
   }
-  std::unique_ptr<robot::Replay> replay = robot::OpenReplay(options.replay_dir, options.overrides);
+  // --config and --preset give the processing; the recorded sensors stay.
+  std::unique_ptr<robot::Replay> replay = robot::OpenReplay(options.replay_dir, options.overrides,
+                                                            {options.config_path, options.preset});
   if (options.cycles_given && options.cycles > replay->cycles()) {
     throw ConfigError("--cycles " + std::to_string(options.cycles) + ": " + options.replay_dir +
                       " holds " + std::to_string(replay->cycles()) + " whole cycles");

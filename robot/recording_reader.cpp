@@ -2,9 +2,12 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
+
 #include "core/yaml_reader.h"
 #include "robot/config_file.h"
 #include "robot/floor_model_file.h"
+#include "robot/simulated_robot.h"
 
 namespace tofguard::robot {
 
@@ -69,9 +72,13 @@ engine::RobotConfig ParseRecordedRobot(const std::string& text, const std::strin
                                        const std::vector<std::string>& overrides) {
   YamlMap root(ParseYaml(text, source), source, "");
   if (root.Has("preset")) {
-    root.Fail("preset",
-              "a recording's robot has every option written out; the preset's name "
-              "belongs in recording.yaml");
+    const std::string preset = root.String("preset", "");
+    const std::vector<std::string> names = PresetNames();
+    if (!preset.empty() && std::find(names.begin(), names.end(), preset) == names.end()) {
+      root.Fail("preset", "'" + preset +
+                              "' is not a built-in preset: a preset file would be read from "
+                              "outside the recording (write its options out instead)");
+    }
   }
   return ParseRobotConfig(text, source, overrides);
 }
@@ -86,7 +93,8 @@ engine::Sensors Replay::sensors() const {
 }
 
 std::unique_ptr<Replay> OpenReplay(const std::string& dir,
-                                   const std::vector<std::string>& overrides) {
+                                   const std::vector<std::string>& overrides,
+                                   const ReplayOptions& options) {
   struct stat st {};
   if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
     throw ConfigError(dir + ": not a recording directory (no such directory)");
@@ -101,8 +109,35 @@ std::unique_ptr<Replay> OpenReplay(const std::string& dir,
   replay->config = ParseRecordedRobot(ReadSmallFile(robot_path), robot_path, overrides);
   engine::RobotConfig& config = replay->config;
   config.preset = m.preset;
+  if (!options.config_path.empty() || !options.preset.empty()) {
+    // The processing of another config or preset on the recorded sensors.
+    const engine::RobotConfig other =
+        LoadCommandConfig(options.config_path, options.preset, overrides);
+    if (other.cameras.size() != config.cameras.size()) {
+      throw ConfigError((other.source) + ": " + std::to_string(other.cameras.size()) +
+                        " cameras, the recording has " + std::to_string(config.cameras.size()));
+    }
+    config.processing = other.processing;
+    config.engine = other.engine;
+    config.preset = other.preset;
+    config.source = robot_path + " with the options of " + other.source;
+  }
 
-  const std::string models_path = dir + "/floor_models.yaml";
+  // --set floor_calibration.file=FILE: that file's models instead of the recorded ones.
+  std::string models_path = dir + "/floor_models.yaml";
+  for (const std::string& setting : overrides) {
+    static const std::string kKey = "floor_calibration.file=";
+    if (setting.rfind(kKey, 0) != 0) continue;
+    models_path = setting.substr(kKey.size());
+    if (models_path.empty()) {
+      throw ConfigError(
+          "--set floor_calibration.file=: a replay takes its floor models from the "
+          "recording, or from the file named here");
+    }
+    if (::stat(models_path.c_str(), &st) != 0) {
+      throw ConfigError("--set floor_calibration.file=" + models_path + ": no such file");
+    }
+  }
   if (::stat(models_path.c_str(), &st) == 0) {
     replay->floor_models = LoadFloorModels(models_path, config);
     config.floor_calibration.file = models_path;

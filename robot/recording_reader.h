@@ -33,9 +33,10 @@ struct RecordingManifest {
 // key and a format version other than 1 are refused. Throws ConfigError.
 RecordingManifest ParseRecordingManifest(const std::string& text, const std::string& source);
 
-// Reads a recording's robot.yaml (RobotConfigYaml's format) with the robot config loader, plus
-// `overrides`. A `preset:` key is refused: a recording's robot has every option written out, and
-// a preset path would make replaying it read a file outside the recording. Throws ConfigError.
+// Reads a recording's robot.yaml (RobotConfigYaml's format, or --print-config's) with the robot
+// config loader, plus `overrides`. A `preset:` naming a built-in preset applies under the file's
+// options as in any robot file; a preset file's path is refused, as replaying the recording
+// would read a file outside it. Throws ConfigError.
 engine::RobotConfig ParseRecordedRobot(const std::string& text, const std::string& source,
                                        const std::vector<std::string>& overrides = {});
 
@@ -55,10 +56,20 @@ struct Replay {
   engine::Sensors sensors() const;
 };
 
-// Opens `dir`. `overrides` are --set KEY=VALUE settings applied to the recorded robot config
-// (processing options, say, to replay the same frames with another threshold). Throws
+// Where a replay's processing and engine options come from: the recorded robot's (both empty),
+// or a robot config file and/or a preset, read as a live run reads them. The recorded robot's
+// sensors (cameras, laser, trigger, rate, footprint) stay, since they made the frames.
+struct ReplayOptions {
+  std::string config_path;
+  std::string preset;
+};
+
+// Opens `dir`. `overrides` are --set KEY=VALUE settings applied last (processing options, say,
+// to replay the same frames with another threshold). `floor_calibration.file=FILE` among them
+// replaces the recording's floor models with FILE's (checked against the cameras). Throws
 // ConfigError.
 std::unique_ptr<Replay> OpenReplay(const std::string& dir,
-                                   const std::vector<std::string>& overrides = {});
+                                   const std::vector<std::string>& overrides = {},
+                                   const ReplayOptions& options = {});
 
 }  // namespace tofguard::robot

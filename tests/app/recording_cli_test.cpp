@@ -120,7 +120,12 @@ TEST(RecordingCliTest, ReplayRefusesOptionsThatDoNotApplyAndBrokenRecordings) {
   const Result with_scene = Tofguard("run --replay " + dir + " --scene " + scene);
   EXPECT_EQ(with_scene.status, 2);
   EXPECT_THAT(with_scene.output, HasSubstr("--scene does not apply"));
-  EXPECT_EQ(Tofguard("run --replay " + dir + " --preset B").status, 2);
+  const Result missing = Tofguard("run --replay " + dir + " --set floor_calibration.file=/nope");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_THAT(missing.output, HasSubstr("--set floor_calibration.file=/nope: no such file"));
+  const Result empty = Tofguard("run --replay " + dir + " --set floor_calibration.file=");
+  EXPECT_EQ(empty.status, 2);
+  EXPECT_THAT(empty.output, HasSubstr("from the recording, or from the file named here"));
   const Result again = Tofguard("run --cycles 2 --no-status --record " + dir);
   EXPECT_EQ(again.status, 2);
   EXPECT_THAT(again.output, HasSubstr("already holds a recording"));
@@ -132,6 +137,49 @@ TEST(RecordingCliTest, ReplayRefusesOptionsThatDoNotApplyAndBrokenRecordings) {
   EXPECT_EQ(broken.status, 2);
   EXPECT_THAT(broken.output, HasSubstr(dir + "/recording.yaml:2: format_version: version 3 is "
                                              "not supported"));
+}
+
+// A replay takes its processing from --preset or --config as a live run does (the recorded
+// sensors stay), and its floor models from --set floor_calibration.file when given.
+TEST(RecordingCliTest, AReplayTakesAPresetAConfigAndAFloorModelFile) {
+  const std::string dir = TempPath("options");
+  ASSERT_EQ(Tofguard("run --cycles 4 --no-status --record " + dir).status, 0);
+  const std::string json = TempPath("options.json");
+  const Result slope =
+      Tofguard("run --replay " + dir + " --preset slope --no-status --json " + json);
+  ASSERT_EQ(slope.status, 0) << slope.output;
+  EXPECT_THAT(slope.output, HasSubstr("floor test left:slope right:slope"));
+  EXPECT_EQ(Json(json)["preset"], "slope");
+  const std::string robot = std::string(TOFGUARD_SOURCE_DIR) + "/config/robots/ros2.yaml";
+  const Result config = Tofguard("run --replay " + dir + " --config " + robot + " --no-status");
+  ASSERT_EQ(config.status, 0) << config.output;
+  EXPECT_THAT(config.output, HasSubstr("with the options of " + robot + ", preset C"));
+  EXPECT_THAT(config.output, HasSubstr("floor test left:ransac right:ransac"));
+  const std::string models = TempPath("models.yaml");
+  ASSERT_EQ(Tofguard("calibrate-floor --out " + models).status, 0);
+  const Result file =
+      Tofguard("run --replay " + dir + " --set floor_calibration.file=" + models + " --no-status");
+  ASSERT_EQ(file.status, 0) << file.output;
+  EXPECT_THAT(file.output, HasSubstr("(floor model: " + models + ")"));
+}
+
+// A robot.yaml as --print-config writes it (with its `preset:`) is a recording's robot; a preset
+// file's path in it is refused, as it lies outside the recording.
+TEST(RecordingCliTest, ARecordedRobotMayNameABuiltInPresetButNoPresetFile) {
+  const std::string dir = TempPath("printed");
+  ASSERT_EQ(Tofguard("run --cycles 3 --no-status --record " + dir).status, 0);
+  const Result printed = Tofguard("run --print-config");
+  ASSERT_EQ(printed.status, 0);
+  ASSERT_THAT(printed.output, HasSubstr("preset: A"));
+  std::ofstream(dir + "/robot.yaml") << printed.output;
+  const Result replay = Tofguard("run --replay " + dir + " --no-status");
+  EXPECT_EQ(replay.status, 0) << replay.output;
+  std::string text = printed.output;
+  text.replace(text.find("preset: A"), 9, "preset: /tmp/p.yaml");
+  std::ofstream(dir + "/robot.yaml") << text;
+  const Result file = Tofguard("run --replay " + dir + " --no-status");
+  EXPECT_EQ(file.status, 2);
+  EXPECT_THAT(file.output, HasSubstr("preset: '/tmp/p.yaml' is not a built-in preset"));
 }
 
 // Starts `tofguard run` recording a long run into `dir`, output into `out`, and returns its

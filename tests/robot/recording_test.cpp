@@ -392,11 +392,14 @@ TEST(RecordingTest, AMissingOrBrokenConfigFileIsRefusedNamingIt) {
   EXPECT_THAT(OpenError(dir), HasSubstr("wheels: unknown key"));
 }
 
-TEST(RecordingTest, ARecordedRobotNamingAPresetIsRefusedBeforeAnyFileIsRead) {
+TEST(RecordingTest, ARecordedRobotNamingAPresetFileIsRefusedBeforeAnyFileIsRead) {
   const std::string robot = RobotConfigYaml(LoadRobotConfig(""));
-  EXPECT_EQ(ErrorOf([&] { ParseRecordedRobot(robot, "robot.yaml"); }),
-            "robot.yaml:1: preset: a recording's robot has every option written out; the "
-            "preset's name belongs in recording.yaml");
+  ASSERT_EQ(robot.rfind("preset: A", 0), 0u);
+  EXPECT_NO_THROW(ParseRecordedRobot(robot, "robot.yaml")) << "a built-in preset";
+  const std::string with_file = "preset: /dev/zero\n" + robot.substr(robot.find("rate_hz"));
+  EXPECT_EQ(ErrorOf([&] { ParseRecordedRobot(with_file, "robot.yaml"); }),
+            "robot.yaml:1: preset: '/dev/zero' is not a built-in preset: a preset file would be "
+            "read from outside the recording (write its options out instead)");
   EXPECT_NO_THROW(ParseRecordedRobot(robot.substr(robot.find("rate_hz")), "robot.yaml"));
 }
 
