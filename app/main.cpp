@@ -129,9 +129,13 @@ int main(int argc, char** argv) {
   calibrate_cmd->add_option("--set", calibrate.overrides, "Override one config option, KEY=VALUE");
   calibrate_cmd
       ->add_option("--scene", calibrate.scene_path,
-                   "Scene the cameras look at; it must show free floor (default: the "
-                   "free floor of the embedded default scene)")
+                   "Scene whose free floor (without its objects and drops) the cameras look at "
+                   "(default: the embedded default scene)")
       ->check(CLI::ExistingFile);
+  calibrate_cmd->add_flag("--with-objects", calibrate.with_objects,
+                          "Calibrate on the scene as it is, objects included");
+  calibrate_cmd->add_flag("--accept-anyway", calibrate.accept_anyway,
+                          "Write the models even when the floor in view is not free and flat");
   calibrate_cmd
       ->add_option("--frames", calibrate.frames,
                    "Frames to average (default: floor_calibration.frames, 15)")

@@ -362,21 +362,42 @@ int CalibrateFloorCommand(const CalibrateFloorOptions& options) {
   if (options.out_path.empty()) throw ConfigError("calibrate-floor: --out FILE is required");
   const engine::RobotConfig config =
       robot::LoadCommandConfig(options.config_path, options.preset, options.overrides);
-  std::shared_ptr<const hw::Scene> scene;
-  if (options.scene_path.empty()) {
-    scene = std::make_shared<const hw::Scene>(robot::FreeFloorOf(*robot::LoadScene("")));
-  } else {
-    scene = robot::LoadScene(options.scene_path);
-  }
+  // The scene's free floor (its floor without objects or drops), as a run calibrates before it
+  // starts, unless asked for the scene as it is.
+  std::shared_ptr<const hw::Scene> scene = robot::LoadScene(options.scene_path);
+  if (!options.with_objects) scene = std::make_shared<const hw::Scene>(robot::FreeFloorOf(*scene));
   robot::FloorCalibrationReport report;
   const engine::FloorModels models =
       robot::CalibrateOnFloor(config, scene, options.frames, &report);
+  // Free and flat floor in view? The same rule as the monitor's wizard.
+  bool pass = true;
+  std::ostringstream judged;
+  for (size_t i = 0; i < models.size(); ++i) {
+    robot::CameraCalibrationResult r;
+    robot::JudgeFloorModel(models[i], config.cameras[i], robot::FloorVerdictLimits{}, &r);
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "  %s: floor plane residual RMS %.1f mm, valid pixels %.1f %%, pitch %+.1f deg, "
+                  "roll %+.1f deg, height %+.1f cm: %s\n",
+                  config.cameras[i].name.c_str(), 1e3 * r.residual_rms_m, 100.0 * r.valid_share,
+                  r.pitch_deg, r.roll_deg, 1e2 * r.height_m, r.verdict.c_str());
+    judged << line;
+    pass = pass && r.pass;
+  }
+  if (!pass && !options.accept_anyway) {
+    std::cout << "tofguard calibrate-floor: " << scene->name() << " (" << config.source
+              << "): REFUSED, the floor in view is not free and flat; nothing written to "
+              << options.out_path << " (--accept-anyway writes it)\n"
+              << robot::FormatFloorCalibrationReport(report) << judged.str();
+    return 1;
+  }
   robot::SaveFloorModels(models, options.out_path,
                          "made by tofguard calibrate-floor from " + config.source + " on scene " +
                              scene->name() + ", " + std::to_string(models[0].frames) + " frames");
   std::cout << "tofguard calibrate-floor: " << scene->name() << " (" << config.source << ") -> "
-            << options.out_path << "\n"
-            << robot::FormatFloorCalibrationReport(report);
+            << options.out_path << (pass ? "" : " (failed the floor check, accepted anyway)")
+            << "\n"
+            << robot::FormatFloorCalibrationReport(report) << judged.str();
   return 0;
 }
 

@@ -37,13 +37,17 @@ struct CalibrateFloorOptions {
   std::string config_path;
   std::string preset;
   std::vector<std::string> overrides;
-  std::string scene_path;  // "" = the free floor of the embedded default scene
+  std::string scene_path;      // "" = the embedded default scene
+  bool with_objects = false;   // calibrate on the scene as it is, not on its free floor
+  bool accept_anyway = false;  // write models that fail the free-flat-floor check
   std::string out_path;
   int frames = 0;  // 0 = floor_calibration.frames of the config
 };
 
-// `tofguard calibrate-floor`: calibrates the configured cameras on the scene and writes the
-// floor models to out_path, with a report on stdout. Throws ConfigError on bad input.
+// `tofguard calibrate-floor`: calibrates the configured cameras on the scene's free floor and
+// writes the floor models to out_path, with a report on stdout; models whose floor is not free
+// and flat (robot::JudgeFloorModel, the monitor wizard's rule) are refused with the numbers,
+// nothing written, exit status 1, unless accept_anyway. Throws ConfigError on bad input.
 int CalibrateFloorCommand(const CalibrateFloorOptions& options);
 
 }  // namespace tofguard::app

@@ -2,13 +2,104 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 
 #include "core/yaml_reader.h"
 #include "engine/steps.h"
 #include "hw/trigger_chain.h"
+#include "nodes/plane_fit.h"
 
 namespace tofguard::robot {
+
+namespace {
+
+constexpr double kJudgeDeg = 180.0 / 3.14159265358979323846;
+
+// The plane fit (nodes/plane_fit.h, every valid pixel) and the valid share of `model` for a
+// camera with `geometry` and heading yaw: pitch and roll in the camera's heading, the height at
+// the points' centre and the RMS distance of the points from the plane.
+void MeasurePlane(const nodes::FloorModel& model, const PixelGeometry& geometry, double yaw_rad,
+                  CameraCalibrationResult* r) {
+  const double c = std::cos(yaw_rad);
+  const double s = std::sin(yaw_rad);
+  std::vector<float> x, y, z;
+  x.reserve(model.range_m.total());
+  y.reserve(model.range_m.total());
+  z.reserve(model.range_m.total());
+  for (int v = 0; v < model.range_m.rows; ++v) {
+    for (int u = 0; u < model.range_m.cols; ++u) {
+      const float range = model.range_m(v, u);
+      if (!std::isfinite(range)) continue;
+      const cv::Vec3f& ray = geometry.ray(v, u);
+      const Eigen::Vector3d p = geometry.origin_m + range * Eigen::Vector3d(ray[0], ray[1], ray[2]);
+      x.push_back(static_cast<float>(c * p.x() + s * p.y()));
+      y.push_back(static_cast<float>(-s * p.x() + c * p.y()));
+      z.push_back(static_cast<float>(p.z()));
+    }
+  }
+  const int n = static_cast<int>(x.size());
+  const int pixels = static_cast<int>(model.range_m.total());
+  r->valid_share = pixels > 0 ? static_cast<double>(n) / pixels : 0.0;
+  nodes::plane_fit::Plane plane{0.0f, 0.0f, 1.0f, 0.0f};
+  std::vector<float> weight(n);
+  if (n < 3 || !nodes::plane_fit::RefitPlane(x.data(), y.data(), z.data(), n,
+                                             std::numeric_limits<float>::infinity(), weight.data(),
+                                             &plane)) {
+    r->residual_rms_m = kInf;
+    return;
+  }
+  double sum_sq = 0.0;
+  double cx = 0.0;
+  double cy = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double e = plane.a * x[k] + plane.b * y[k] + plane.c * z[k] + plane.d;
+    sum_sq += e * e;
+    cx += x[k];
+    cy += y[k];
+  }
+  cx /= n;
+  cy /= n;
+  r->residual_rms_m = std::sqrt(sum_sq / n);
+  // z = -(a x + b y + d) / c: the floor's slope along and across the heading.
+  r->pitch_deg = std::atan(-plane.a / plane.c) * kJudgeDeg;
+  r->roll_deg = std::atan(-plane.b / plane.c) * kJudgeDeg;
+  r->height_m = -(plane.a * cx + plane.b * cy + plane.d) / plane.c;
+}
+
+std::string Verdict(const CameraCalibrationResult& r, const FloorVerdictLimits& l) {
+  char text[160];
+  if (r.valid_share < l.min_valid_share) {
+    std::snprintf(text, sizeof(text), "valid pixels %.1f %% < %.1f %%", 100.0 * r.valid_share,
+                  100.0 * l.min_valid_share);
+  } else if (!(r.residual_rms_m <= l.max_residual_rms_m)) {
+    std::snprintf(text, sizeof(text), "residual RMS %.1f mm > %.1f mm", 1e3 * r.residual_rms_m,
+                  1e3 * l.max_residual_rms_m);
+  } else if (std::abs(r.pitch_deg) > l.max_tilt_deg) {
+    std::snprintf(text, sizeof(text), "floor pitch %+.1f deg beyond +/-%.1f deg", r.pitch_deg,
+                  l.max_tilt_deg);
+  } else if (std::abs(r.roll_deg) > l.max_tilt_deg) {
+    std::snprintf(text, sizeof(text), "floor roll %+.1f deg beyond +/-%.1f deg", r.roll_deg,
+                  l.max_tilt_deg);
+  } else if (std::abs(r.height_m) > l.max_height_m) {
+    std::snprintf(text, sizeof(text), "floor height %+.1f cm beyond +/-%.1f cm", 1e2 * r.height_m,
+                  1e2 * l.max_height_m);
+  } else {
+    return "pass";
+  }
+  return text;
+}
+
+}  // namespace
+
+void JudgeFloorModel(const nodes::FloorModel& model, const CameraConfig& camera,
+                     const FloorVerdictLimits& limits, CameraCalibrationResult* r) {
+  r->frames = model.frames;
+  MeasurePlane(model, ComputePixelGeometry(camera.intrinsics, camera.mount), camera.mount.yaw_rad,
+               r);
+  r->verdict = Verdict(*r, limits);
+  r->pass = r->verdict == "pass";
+}
 
 namespace {
 

@@ -185,6 +185,31 @@ TEST(CliTest, CalibrateFloorWritesAModelThatRunLoadsAndAMismatchIsRefused) {
   std::filesystem::remove(model);
 }
 
+// The cube and the tape in view are no floor: refused with the numbers, nothing written, unless
+// asked; a named scene is calibrated on its free floor, as the default is.
+TEST(CliTest, CalibrateFloorRefusesAFloorWithObjectsOnIt) {
+  const std::string model = TempPath("objects.yaml");
+  const std::string scene = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/default.yaml";
+  const Result refused =
+      Tofguard("calibrate-floor --out " + model + " --scene " + scene + " --with-objects");
+  EXPECT_EQ(refused.status, 1) << refused.output;
+  EXPECT_THAT(refused.output, HasSubstr("REFUSED, the floor in view is not free and flat"));
+  EXPECT_THAT(refused.output,
+              ContainsRegex("left: floor plane residual RMS [0-9.]+ mm, valid "
+                            "pixels [0-9.]+ %.*: residual RMS [0-9.]+ mm > 10.0 mm"));
+  EXPECT_FALSE(std::filesystem::exists(model));
+  const Result anyway = Tofguard("calibrate-floor --out " + model + " --scene " + scene +
+                                 " --with-objects --accept-anyway");
+  EXPECT_EQ(anyway.status, 0) << anyway.output;
+  EXPECT_THAT(anyway.output, HasSubstr("failed the floor check, accepted anyway"));
+  EXPECT_TRUE(std::filesystem::exists(model));
+  const Result free = Tofguard("calibrate-floor --out " + model + " --scene " + scene);
+  EXPECT_EQ(free.status, 0) << free.output;
+  EXPECT_THAT(free.output, HasSubstr("free floor of default"));
+  EXPECT_THAT(free.output, ContainsRegex("right: floor plane residual RMS [0-9.]+ mm.*: pass"));
+  std::filesystem::remove(model);
+}
+
 TEST(CliTest, PresetSelectsTheThesisSet) {
   const Result r = Tofguard("run --print-config --preset B");
   EXPECT_EQ(r.status, 0) << r.output;
