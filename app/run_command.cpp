@@ -125,7 +125,15 @@ nlohmann::json SummaryJson(const RunSummary& s) {
     nodes.push_back(j);
   }
   const robot::DetectionScore& d = s.detection;
+  nlohmann::json features = nlohmann::json::array();
+  for (const RunSummary::FloorFeature& f : s.floor_features) {
+    features.push_back({{"camera", f.camera},
+                        {"option", f.feature.option},
+                        {"needs", f.feature.needs},
+                        {"available", f.feature.available}});
+  }
   return {
+      {"floor_features", features},
       {"config", s.config_source},
       {"preset", s.preset},
       {"floor_methods", s.floor_methods},
@@ -181,6 +189,11 @@ void PrintSummary(const RunSummary& s, std::ostream& out) {
     out << " frames";
   }
   out << "\n";
+  for (const RunSummary::FloorFeature& f : s.floor_features) {
+    out << "  " << f.camera << ": " << f.feature.option << " "
+        << (f.feature.available ? "in use" : "UNAVAILABLE, off: needs ")
+        << (f.feature.available ? "" : f.feature.needs) << "\n";
+  }
   out << std::setprecision(1) << "  cycles " << st.cycles << "  dropped " << st.dropped
       << "  acquire failures " << st.acquire_failures;
   if (st.acquire_timeouts > 0) out << " (" << st.acquire_timeouts << " past the deadline)";
@@ -277,6 +290,19 @@ int RunCommand(const robot::RunOptions& options) {
       replay ? replay->floor_models
              : (scene ? robot::PrepareFloorModels(config, *scene, &floor_note)
                       : FileFloorModels(config));
+  // The floor-model features the options ask for; one the models cannot serve is off, said now.
+  std::vector<RunSummary::FloorFeature> features;
+  for (size_t i = 0; i < config.cameras.size(); ++i) {
+    const nodes::FloorModel* model = floor_models ? &(*floor_models)[i] : nullptr;
+    for (const engine::FloorModelFeature& f :
+         engine::FloorModelFeatures(config.processing, config.processing.floor_method[i], model)) {
+      features.push_back({config.cameras[i].name, f});
+      if (!f.available) {
+        std::cerr << "tofguard: warning: camera " << config.cameras[i].name << ": " << f.option
+                  << " is off: it needs " << f.needs << "\n";
+      }
+    }
+  }
   // Real sensors run in real time: their frames arrive on the wall clock.
   const bool realtime = options.realtime || ros2 != nullptr;
   engine::Engine engine(config, sensors, engine::RunSettings{options.threads, realtime},
@@ -329,6 +355,7 @@ int RunCommand(const robot::RunOptions& options) {
                                     nodes::FloorMethodName(config.processing.floor_method[i]));
   }
   summary.floor_model = floor_note;
+  summary.floor_features = features;
   summary.scene_name =
       replay ? "replay of " + replay->dir
              : (scene ? scene->name() : "ROS 2 domain " + std::to_string(config.ros2.domain_id));

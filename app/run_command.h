@@ -20,6 +20,12 @@ struct RunSummary {
   std::string preset;
   std::vector<std::string> floor_methods;  // "name:method" per camera
   std::string floor_model;                 // where the floor models came from, "" = none
+  // The optional floor-model features the options ask for, per camera (engine/steps.h).
+  struct FloorFeature {
+    std::string camera;
+    engine::FloorModelFeature feature;
+  };
+  std::vector<FloorFeature> floor_features;
   std::string scene_name;
   int threads = 0;
   bool realtime = false;

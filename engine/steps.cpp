@@ -78,6 +78,27 @@ void Reliability(const TofFrame& frame, double unambiguous_m, const ProcessingOp
   nodes::RejectFlyingPixels(frame.distance_m, options.flying_pixels, &result->dl_m);
 }
 
+std::vector<FloorModelFeature> FloorModelFeatures(const ProcessingOptions& options,
+                                                  nodes::FloorMethod method,
+                                                  const nodes::FloorModel* model) {
+  std::vector<FloorModelFeature> features;
+  const nodes::FloorOptions& fo = options.floor;
+  const bool amplitudes = model != nullptr && !model->log_amplitude.empty();
+  if (fo.amplitude_correction_below > 0.0 || fo.amplitude_correction_above > 0.0) {
+    features.push_back({"floor.amplitude_correction_below / _above",
+                        "the model's amplitudes and amplitude slope (a calibration with the card)",
+                        model != nullptr && nodes::CorrectsAmplitude(fo, *model)});
+  }
+  if (options.projection.range_correction_above > 0.0) {
+    features.push_back({"projection.range_correction_above", "the model's amplitudes", amplitudes});
+  }
+  if (fo.noise_sigmas > 0.0 && nodes::NeedsFloorModel(method)) {
+    features.push_back({"floor.noise_sigmas", "the model's per-pixel floor noise (reliable_sd_m)",
+                        model != nullptr && !model->reliable_sd_m.empty()});
+  }
+  return features;
+}
+
 void Smooth(const TofFrame& frame, const ProcessingOptions& options, const CalibratedFloor* floor,
             PreprocessScratch* scratch, CameraResult* result) {
   CameraResult& r = *result;

@@ -40,6 +40,19 @@ struct CalibratedFloor {
                                   const PixelGeometry* geometry) const;
 };
 
+// An optional step that takes data from a camera's floor model, asked for by the options: the
+// run says which are in use and which the model cannot serve (then the step is off).
+struct FloorModelFeature {
+  const char* option;  // "floor.amplitude_correction_below / _above", ...
+  const char* needs;   // "the model's amplitudes and amplitude slope (calibrate with a card)"
+  bool available = false;
+};
+// The features `options` turns on for a camera with floor method `method` and `model` (null:
+// none loaded); empty when the options ask for none.
+std::vector<FloorModelFeature> FloorModelFeatures(const ProcessingOptions& options,
+                                                  nodes::FloorMethod method,
+                                                  const nodes::FloorModel* model);
+
 // A camera's fixed facts, computed once from its config.
 struct CameraSetup {
   PixelGeometry geometry;

@@ -21,6 +21,7 @@ namespace {
 
 using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using tofguard::test::Result;
 using tofguard::test::Tofguard;
 
@@ -208,6 +209,27 @@ TEST(CliTest, CalibrateFloorRefusesAFloorWithObjectsOnIt) {
   EXPECT_THAT(free.output, HasSubstr("free floor of default"));
   EXPECT_THAT(free.output, ContainsRegex("right: floor plane residual RMS [0-9.]+ mm.*: pass"));
   std::filesystem::remove(model);
+}
+
+// slope's amplitude correction needs the card's amplitude slope in the floor model: without it
+// the step is off, and the run says so at the start, in the summary and in the JSON.
+TEST(CliTest, ARunSaysWhichFloorModelFeaturesItCannotUse) {
+  const std::string json = TempPath("features.json");
+  const Result r = Tofguard("run --preset slope --cycles 2 --no-status --json " + json +
+                            " --set floor_calibration.card_reflectivity=0");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("warning: camera left: floor.amplitude_correction_below / "
+                                  "_above is off: it needs the model's amplitudes and amplitude "
+                                  "slope"));
+  EXPECT_THAT(r.output, HasSubstr("left: projection.range_correction_above in use"));
+  std::ifstream in(json);
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["floor_features"].size(), 6u);  // three per camera
+  EXPECT_EQ(j["floor_features"][0]["option"], "floor.amplitude_correction_below / _above");
+  EXPECT_EQ(j["floor_features"][0]["available"], false);
+  EXPECT_EQ(j["floor_features"][1]["available"], true);
+  const Result a = Tofguard("run --preset A --cycles 2 --no-status");
+  EXPECT_THAT(a.output, Not(HasSubstr("in use"))) << "set A asks for none";
 }
 
 TEST(CliTest, PresetSelectsTheThesisSet) {
