@@ -9,6 +9,11 @@
       </Interfaces>
       <AllowMulticast>false</AllowMulticast>
     </General>
+    <Internal>
+      <!-- Up to 4 MB (never required): with the default, 640x480 images sent back to back
+           lose fragments. -->
+      <SocketReceiveBufferSize min="default" max="4MB"/>
+    </Internal>
     <Discovery>
       <!-- 0.10.2 defaults to none (one random port), which unicast discovery cannot find. -->
       <ParticipantIndex>auto</ParticipantIndex>
