@@ -134,6 +134,13 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   calibrate_cmd->add_flag("--with-objects", calibrate.with_objects,
                           "Calibrate on the scene as it is, objects included");
+  calibrate_cmd
+      ->add_option("--replay", calibrate.replay_dir,
+                   "Calibrate on the frames of the recording in DIR (its robot; free floor in "
+                   "view) instead of a simulated scene")
+      ->check(CLI::ExistingDirectory);
+  CLI::Option* first_option = calibrate_cmd->add_option(
+      "--first", calibrate.first_seq, "With --replay: the seq of the first frame to average");
   calibrate_cmd->add_flag("--accept-anyway", calibrate.accept_anyway,
                           "Write the models even when the floor in view is not free and flat");
   calibrate_cmd
@@ -251,7 +258,13 @@ int main(int argc, char** argv) {
     if (soak_cmd->parsed()) return app::SoakCommand(soak);
     if (sim_cmd->parsed()) return app::SimCommand(sim);
     if (evaluate_cmd->parsed()) return app::EvaluateCommand(evaluate);
-    if (calibrate_cmd->parsed()) return app::CalibrateFloorCommand(calibrate);
+    if (calibrate_cmd->parsed()) {
+      calibrate.first_seq_given = first_option->count() > 0;
+      if (calibrate.first_seq_given && calibrate.replay_dir.empty()) {
+        throw ConfigError("calibrate-floor: --first needs --replay");
+      }
+      return app::CalibrateFloorCommand(calibrate);
+    }
     if (bench_cmd->parsed()) {
       bench.sizes = app::ParseSizes(sizes);
       return app::BenchCommand(bench);

@@ -387,15 +387,55 @@ int RunCommand(const robot::RunOptions& options) {
 
 int CalibrateFloorCommand(const CalibrateFloorOptions& options) {
   if (options.out_path.empty()) throw ConfigError("calibrate-floor: --out FILE is required");
-  const engine::RobotConfig config =
-      robot::LoadCommandConfig(options.config_path, options.preset, options.overrides);
-  // The scene's free floor (its floor without objects or drops), as a run calibrates before it
-  // starts, unless asked for the scene as it is.
-  std::shared_ptr<const hw::Scene> scene = robot::LoadScene(options.scene_path);
-  if (!options.with_objects) scene = std::make_shared<const hw::Scene>(robot::FreeFloorOf(*scene));
+  // A replay's robot is the recorded one (below), so the command's config is read only without.
+  engine::RobotConfig config =
+      options.replay_dir.empty()
+          ? robot::LoadCommandConfig(options.config_path, options.preset, options.overrides)
+          : engine::RobotConfig();
   robot::FloorCalibrationReport report;
-  const engine::FloorModels models =
-      robot::CalibrateOnFloor(config, scene, options.frames, &report);
+  engine::FloorModels models;
+  std::string source_name;
+  if (!options.replay_dir.empty()) {
+    if (!options.scene_path.empty() || options.with_objects) {
+      throw ConfigError(
+          "calibrate-floor --replay calibrates on the recording's frames; --scene "
+          "and --with-objects do not apply");
+    }
+    // The recording's frames from --first on, through its recorded robot (--config / --preset
+    // give the processing, as on any replay).
+    const std::unique_ptr<robot::Replay> replay = robot::OpenReplay(
+        options.replay_dir, options.overrides, {options.config_path, options.preset});
+    config = replay->config;
+    const int frames = options.frames > 0 ? options.frames : config.floor_calibration.frames;
+    uint64_t first = 0;
+    if (options.first_seq_given) {
+      while (first < replay->cycles() && replay->index->seq(first) != options.first_seq) ++first;
+      if (first == replay->cycles()) {
+        throw ConfigError("--first " + std::to_string(options.first_seq) + ": " +
+                          options.replay_dir + " has no whole cycle with that seq");
+      }
+    }
+    if (first + frames > replay->cycles()) {
+      throw ConfigError(options.replay_dir + ": " + std::to_string(replay->cycles() - first) +
+                        " whole cycles from seq " + std::to_string(replay->index->seq(first)) +
+                        ", fewer than the " + std::to_string(frames) + " frames to average");
+    }
+    std::vector<hw::TofCamera*> cameras;
+    for (const auto& camera : replay->cameras) cameras.push_back(camera.get());
+    models = robot::CalibrateFloor(config, cameras, frames, &report, first);
+    source_name = "recording " + options.replay_dir + ", seq " +
+                  std::to_string(replay->index->seq(first)) + ".." +
+                  std::to_string(replay->index->seq(first + frames - 1));
+  } else {
+    // The scene's free floor (its floor without objects or drops), as a run calibrates before
+    // it starts, unless asked for the scene as it is.
+    std::shared_ptr<const hw::Scene> scene = robot::LoadScene(options.scene_path);
+    if (!options.with_objects) {
+      scene = std::make_shared<const hw::Scene>(robot::FreeFloorOf(*scene));
+    }
+    models = robot::CalibrateOnFloor(config, scene, options.frames, &report);
+    source_name = scene->name();
+  }
   // Free and flat floor in view? The same rule as the monitor's wizard.
   bool pass = true;
   std::ostringstream judged;
@@ -412,16 +452,16 @@ int CalibrateFloorCommand(const CalibrateFloorOptions& options) {
     pass = pass && r.pass;
   }
   if (!pass && !options.accept_anyway) {
-    std::cout << "tofguard calibrate-floor: " << scene->name() << " (" << config.source
+    std::cout << "tofguard calibrate-floor: " << source_name << " (" << config.source
               << "): REFUSED, the floor in view is not free and flat; nothing written to "
               << options.out_path << " (--accept-anyway writes it)\n"
               << robot::FormatFloorCalibrationReport(report) << judged.str();
     return 1;
   }
   robot::SaveFloorModels(models, options.out_path,
-                         "made by tofguard calibrate-floor from " + config.source + " on scene " +
-                             scene->name() + ", " + std::to_string(models[0].frames) + " frames");
-  std::cout << "tofguard calibrate-floor: " << scene->name() << " (" << config.source << ") -> "
+                         "made by tofguard calibrate-floor from " + config.source + " on " +
+                             source_name + ", " + std::to_string(models[0].frames) + " frames");
+  std::cout << "tofguard calibrate-floor: " << source_name << " (" << config.source << ") -> "
             << options.out_path << (pass ? "" : " (failed the floor check, accepted anyway)")
             << "\n"
             << robot::FormatFloorCalibrationReport(report) << judged.str();

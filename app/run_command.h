@@ -46,6 +46,9 @@ struct CalibrateFloorOptions {
   std::string scene_path;      // "" = the embedded default scene
   bool with_objects = false;   // calibrate on the scene as it is, not on its free floor
   bool accept_anyway = false;  // write models that fail the free-flat-floor check
+  std::string replay_dir;      // calibrate on a recording's frames instead of a scene
+  bool first_seq_given = false;
+  uint64_t first_seq = 0;  // the recording's first frame to use (default: its first)
   std::string out_path;
   int frames = 0;  // 0 = floor_calibration.frames of the config
 };

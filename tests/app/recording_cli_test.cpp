@@ -163,6 +163,38 @@ TEST(RecordingCliTest, AReplayTakesAPresetAConfigAndAFloorModelFile) {
   EXPECT_THAT(file.output, HasSubstr("(floor model: " + models + ")"));
 }
 
+// A floor calibration from recorded frames: of free floor it is written and a replay uses it;
+// of the default scene's cube and tape it is refused with the numbers, as from the simulator.
+TEST(RecordingCliTest, CalibrateFloorTakesARecordingAndJudgesItsFloor) {
+  const std::string flat = TempPath("calibrate_flat");
+  const std::string scene = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/flat_floor.yaml";
+  ASSERT_EQ(
+      Tofguard("run --preset C --scene " + scene + " --cycles 20 --no-status --record " + flat)
+          .status,
+      0);
+  const std::string model = TempPath("calibrate_flat.yaml");
+  const Result made = Tofguard("calibrate-floor --replay " + flat + " --first 3 --out " + model);
+  ASSERT_EQ(made.status, 0) << made.output;
+  EXPECT_THAT(made.output, HasSubstr("recording " + flat + ", seq 3..17"));
+  EXPECT_THAT(made.output, HasSubstr("right: floor plane residual RMS"));
+  const Result used = Tofguard("run --replay " + flat + " --set floor_calibration.file=" + model +
+                               " --set floor.method=calibrated --no-status");
+  EXPECT_EQ(used.status, 0) << used.output;
+  EXPECT_THAT(used.output, HasSubstr("(floor model: " + model + ")"));
+  EXPECT_EQ(Tofguard("calibrate-floor --replay " + flat + " --first 10 --out " + model).status, 2)
+      << "10 cycles left, 15 frames asked";
+  EXPECT_EQ(Tofguard("calibrate-floor --first 3 --out " + model).status, 2) << "no --replay";
+
+  const std::string objects = TempPath("calibrate_objects");
+  ASSERT_EQ(Tofguard("run --preset C --cycles 15 --no-status --record " + objects).status, 0);
+  const std::string refused_model = TempPath("calibrate_objects.yaml");
+  const Result refused =
+      Tofguard("calibrate-floor --replay " + objects + " --out " + refused_model);
+  EXPECT_EQ(refused.status, 1) << refused.output;
+  EXPECT_THAT(refused.output, HasSubstr("REFUSED, the floor in view is not free and flat"));
+  EXPECT_FALSE(fs::exists(refused_model));
+}
+
 // A robot.yaml as --print-config writes it (with its `preset:`) is a recording's robot; a preset
 // file's path in it is refused, as it lies outside the recording.
 TEST(RecordingCliTest, ARecordedRobotMayNameABuiltInPresetButNoPresetFile) {
