@@ -64,8 +64,24 @@ int SnapshotCommand(const SnapshotOptions& options) {
   std::optional<PixelRef> pin;
   if (!options.pin.empty()) pin = ParsePin(options.pin, session.config());
   OffscreenDashboard renderer(options.size, display);
+  uint64_t cycles = options.cycles;
+  if (const robot::Replay* replay = session.replay()) {
+    // Up to the recorded cycle of --seq, else --cycles of the recording (at most all of it).
+    cycles = std::min<uint64_t>(cycles, replay->cycles());
+    if (options.seq_given) {
+      uint64_t k = 0;
+      while (k < replay->cycles() && replay->index->seq(k) != options.seq) ++k;
+      if (k == replay->cycles()) {
+        throw ConfigError("--seq " + std::to_string(options.seq) + ": " + replay->dir +
+                          " has no whole cycle with that seq");
+      }
+      cycles = k + 1;
+    }
+  } else if (options.seq_given) {
+    throw ConfigError("snapshot: --seq needs --replay");
+  }
   // One cycle at a time, so that the rolling plots have every cycle.
-  for (uint64_t k = 0; k < options.cycles; ++k) {
+  for (uint64_t k = 0; k < cycles; ++k) {
     session.engine().Run(1);
     renderer.state().history.Record(session.sink().Latest(), session.config().rate_hz);
   }
@@ -81,7 +97,11 @@ int SnapshotCommand(const SnapshotOptions& options) {
   if (!written) throw ConfigError(options.out_path + ": cannot write the PNG");
   std::cout << "tofguard snapshot: " << options.out_path << " (" << image.cols << "x" << image.rows
             << "), cycle " << snapshot.cycle << " of "
-            << (options.run.scene_path.empty() ? "the default scene" : options.run.scene_path)
+            << (session.replay() != nullptr
+                    ? "the replay of " + session.replay()->dir + " (seq " +
+                          std::to_string(session.replay()->index->seq(snapshot.cycle)) + ")"
+                    : (options.run.scene_path.empty() ? "the default scene"
+                                                      : options.run.scene_path))
             << "\n";
   return 0;
 }
@@ -124,6 +144,12 @@ Commands::Commands(CLI::App* app) {
   AddCommonOptions(snapshot_cmd_, &snapshot_.run, &snapshot_size_, &snapshot_.monitor_config_path,
                    "Image size WIDTHxHEIGHT");
   snapshot_cmd_->add_option("--out", snapshot_.out_path, "The PNG to write")->required();
+  snapshot_cmd_
+      ->add_option("--replay", snapshot_.run.replay_dir,
+                   "Draw the recording in DIR (its robot and frames) instead of a scene")
+      ->check(CLI::ExistingDirectory);
+  seq_option_ = snapshot_cmd_->add_option("--seq", snapshot_.seq,
+                                          "With --replay: draw the cycle recorded with this seq");
   snapshot_cmd_->add_option("--cycles", snapshot_.cycles, "Cycles to run before drawing the last")
       ->check(CLI::Range(uint64_t{1}, uint64_t{1000000}))
       ->capture_default_str();
@@ -148,6 +174,7 @@ bool Commands::parsed() const { return snapshot_cmd_->parsed() || monitor_cmd_->
 int Commands::Run() {
   try {
     if (snapshot_cmd_->parsed()) {
+      snapshot_.seq_given = seq_option_->count() > 0;
       snapshot_.size = ParseWindowSize(snapshot_size_, "--size");
       return SnapshotCommand(snapshot_);
     }

@@ -14,7 +14,8 @@
 
 namespace CLI {
 class App;
-}
+class Option;
+}  // namespace CLI
 
 namespace tofguard::app {
 
@@ -25,6 +26,9 @@ struct SnapshotOptions {
   cv::Size size{1280, 720};
   std::string monitor_config_path;  // "" = the defaults of MonitorOptions
   std::string pin;                  // "CAMERA,U,V": a pixel to read out, CAMERA a name or index
+  // With run.replay_dir: draw the cycle recorded with this seq (default: the last of --cycles).
+  bool seq_given = false;
+  uint64_t seq = 0;
 };
 
 struct MonitorCommandOptions {
@@ -52,6 +56,7 @@ class Commands {
 
  private:
   CLI::App* snapshot_cmd_ = nullptr;
+  CLI::Option* seq_option_ = nullptr;
   CLI::App* monitor_cmd_ = nullptr;
   SnapshotOptions snapshot_;
   MonitorCommandOptions monitor_;

@@ -34,15 +34,43 @@ std::vector<std::string> SceneChoices(const std::string& scene_path) {
 
 }  // namespace
 
+namespace {
+
+std::unique_ptr<robot::Replay> OpenSessionReplay(const robot::RunOptions& options) {
+  if (options.replay_dir.empty()) return nullptr;
+  if (!options.scene_path.empty()) {
+    throw ConfigError("--replay shows the recording's frames; --scene does not apply");
+  }
+  return robot::OpenReplay(options.replay_dir, options.overrides,
+                           {options.config_path, options.preset});
+}
+
+}  // namespace
+
 Session::Session(const robot::RunOptions& options)
     : options_(options),
-      config_(robot::LoadCommandConfig(options.config_path, options.preset, options.overrides)),
+      replay_(OpenSessionReplay(options)),
+      config_(replay_ ? replay_->config
+                      : robot::LoadCommandConfig(options.config_path, options.preset,
+                                                 options.overrides)),
       view_(MakeRobotView(config_)),
       scenes_(SceneChoices(options.scene_path)) {
   Build(options.scene_path, nullptr);
 }
 
 void Session::Build(const std::string& scene_path, const engine::ProcessingOptions* options) {
+  if (replay_) {
+    // The recorded frames and floor models, once: a replay has no scene to switch.
+    sink_ = std::make_unique<robot::LatestSnapshotSink>(0);
+    const std::optional<engine::FloorModels>& models = replay_->floor_models;
+    engine_ = std::make_unique<engine::Engine>(
+        config_, replay_->sensors(), engine::RunSettings{options_.threads, options_.realtime},
+        models ? &*models : nullptr);
+    engine_->AddSink(sink_.get());
+    step_names_ = engine_->StepNames();
+    scene_path_ = "replay of " + replay_->dir;
+    return;
+  }
   // Everything new first, so that a scene that fails to load leaves the session as it was.
   robot::SimulatedRobot robot = robot::MakeSimulatedRobot(config_, robot::LoadScene(scene_path));
   // Floor models as `run` prepares them (loaded from the configured file, else calibrated on the
@@ -70,6 +98,7 @@ void Session::Build(const std::string& scene_path, const engine::ProcessingOptio
 }
 
 void Session::SwitchScene(const std::string& scene_path) {
+  if (replay_) throw ConfigError("a replay shows its recording; it has no scene to switch");
   const engine::ProcessingOptions options = engine_->processing_options();
   Build(scene_path, &options);
 }

@@ -16,6 +16,7 @@
 #include "monitor/dashboard.h"
 #include "monitor/robot_view.h"
 #include "robot/latest_snapshot_sink.h"
+#include "robot/recording_reader.h"
 #include "robot/simulated_robot.h"
 
 namespace tofguard::monitor {
@@ -23,7 +24,9 @@ namespace tofguard::monitor {
 class Session {
  public:
   // Loads the config and scene of `options` (config_path, overrides, scene_path, threads,
-  // realtime) and builds the robot and the engine. Throws ConfigError.
+  // realtime) and builds the robot and the engine; with options.replay_dir, the recording's
+  // robot and frames instead of a scene (--config / --preset give the processing). Throws
+  // ConfigError.
   explicit Session(const robot::RunOptions& options);
 
   engine::Engine& engine() { return *engine_; }
@@ -39,13 +42,16 @@ class Session {
   // on the new scene's free floor). The engine must not be running (stop its EngineRunner
   // first); engine() and sink() change, and references from before are invalid. Throws
   // ConfigError for a bad scene, leaving the session as it was.
+  // A replay has no scene to switch: ConfigError.
   void SwitchScene(const std::string& scene_path);
+  const robot::Replay* replay() const { return replay_.get(); }
   const std::string& scene_path() const { return scene_path_; }
 
  private:
   void Build(const std::string& scene_path, const engine::ProcessingOptions* options);
 
   robot::RunOptions options_;
+  std::unique_ptr<robot::Replay> replay_;  // with --replay
   engine::RobotConfig config_;
   RobotView view_;
   std::vector<std::string> scenes_;

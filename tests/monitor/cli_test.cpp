@@ -52,6 +52,28 @@ TEST(MonitorCliTest, SnapshotWritesAPngOfTheRequestedSize) {
   ExpectDashboardPng(png, 800, 600);
 }
 
+// A snapshot of a recorded cycle: the recording's robot and frames, the cycle chosen by its seq.
+TEST(MonitorCliTest, SnapshotDrawsARecordedCycle) {
+  const std::string dir = TempPath("recording");
+  std::filesystem::remove_all(dir);
+  const std::string bin = TOFGUARD_BINARY;
+  ASSERT_EQ(Shell(bin + " run --cycles 8 --no-status --record " + dir).status, 0);
+  const std::string png = TempPath("replay.png");
+  const Result r =
+      Shell(bin + " snapshot --replay " + dir + " --seq 5 --preset slope --out " + png);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("cycle 5 of the replay of " + dir + " (seq 5)"));
+  ExpectDashboardPng(png, 1280, 720);
+  const Result missing = Shell(bin + " snapshot --replay " + dir + " --seq 50 --out " + png);
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_THAT(missing.output, HasSubstr("--seq 50: " + dir + " has no whole cycle with that seq"));
+  const Result scene =
+      Shell(bin + " snapshot --replay " + dir + " --scene " + Scene("box_left") + " --out " + png);
+  EXPECT_EQ(scene.status, 2);
+  EXPECT_THAT(scene.output, HasSubstr("--scene does not apply"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(MonitorCliTest, SnapshotRefusesBadArguments) {
   Result r = Shell(std::string(TOFGUARD_BINARY) + " snapshot --out " + TempPath("x.jpg"));
   EXPECT_EQ(r.status, 2);
