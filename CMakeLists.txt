@@ -217,13 +217,7 @@ if(TOFGUARD_ROS2 AND TOFGUARD_BUILD_TESTS AND EXISTS ${CMAKE_SOURCE_DIR}/tests/r
                              TOFGUARD_BINARY="$<TARGET_FILE:tofguard>"
                              TOFGUARD_PEER="$<TARGET_FILE:tofguard_fastdds_peer>")
   add_dependencies(tests_ros2 tofguard tofguard_fastdds_peer)
-  set(ros2_test_properties LABELS ros2)
-  if(TOFGUARD_SANITIZE MATCHES "address")
-    # The processes the test starts exit through Cyclone DDS's own teardown, which has not been
-    # checked to free everything; ASan's other checks and UBSan stay on.
-    list(APPEND ros2_test_properties ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
-  endif()
-  gtest_discover_tests(tests_ros2 DISCOVERY_TIMEOUT 60 PROPERTIES ${ros2_test_properties})
+  gtest_discover_tests(tests_ros2 DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ros2)
 endif()
 
 if(TOFGUARD_BUILD_BENCH)

@@ -26,7 +26,11 @@ namespace fs = std::filesystem;
 
 const std::string kSource = TOFGUARD_SOURCE_DIR;
 const std::string kTofguard = TOFGUARD_BINARY;
-const std::string kPeer = TOFGUARD_PEER;
+// Under AddressSanitizer, Debian's Fast DDS 2.9 deletes a reader through a mismatched type in its
+// own teardown (RTPSReader::~RTPSReader), which ASan reports and aborts on; that check is off for
+// the peer only, whose library it is. tofguard's processes keep every check.
+const std::string kPeer =
+    std::string("ASAN_OPTIONS=\"${ASAN_OPTIONS}:new_delete_type_mismatch=0\" ") + TOFGUARD_PEER;
 
 fs::path TempDir(const std::string& name) {
   const fs::path dir =
