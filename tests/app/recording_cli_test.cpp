@@ -19,13 +19,23 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
+#include "core/robot_model.h"
+#include "engine/config.h"
+#include "hw/trigger_chain.h"
+#include "robot/recording_reader.h"
 #include "tests/shell_result.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+namespace engine = tofguard::engine;
+namespace hw = tofguard::hw;
+namespace robot = tofguard::robot;
 using ::testing::HasSubstr;
+using tofguard::CameraConfig;
+using tofguard::PixelGeometry;
 using tofguard::test::Result;
 using tofguard::test::Tofguard;
 
@@ -193,6 +203,95 @@ TEST(RecordingCliTest, CalibrateFloorTakesARecordingAndJudgesItsFloor) {
   EXPECT_EQ(refused.status, 1) << refused.output;
   EXPECT_THAT(refused.output, HasSubstr("REFUSED, the floor in view is not free and flat"));
   EXPECT_FALSE(fs::exists(refused_model));
+}
+
+// A recording written by hand in the documented format (docs/recording-format.md), not by
+// --record: the robot as --print-config prints it, frames.csv rows at the trigger chain's stamps,
+// float TIFFs of a flat floor (each cycle a little different, as a real sensor's: identical
+// frames are frozen ones) and a laser seeing a wall at about 2 m.
+TEST(RecordingCliTest, AHandWrittenRecordingReplaysCalibratesAndSnapshots) {
+  const std::string dir = TempPath("by_hand");
+  const Result printed = Tofguard("run --print-config --preset C");
+  ASSERT_EQ(printed.status, 0);
+  const engine::RobotConfig config = robot::ParseRecordedRobot(printed.output, "robot.yaml");
+  fs::create_directories(dir);
+  std::ofstream(dir + "/robot.yaml") << printed.output;
+  std::ofstream(dir + "/recording.yaml") << "format_version: 2\nrobot: robot.yaml\n";
+  const hw::TriggerChain chain(config.trigger, config.rate_hz, engine::IntegrationTimes(config));
+  constexpr int kCycles = 20;
+  std::ofstream laser(dir + "/laser.csv");
+  laser << "seq,stamp_ns,ranges\n";
+  for (size_t c = 0; c < config.cameras.size(); ++c) {
+    const CameraConfig& camera = config.cameras[c];
+    const std::string folder = dir + "/cameras/" + camera.name;
+    fs::create_directories(folder);
+    std::ofstream rows(folder + "/frames.csv");
+    rows << "seq,stamp_ns,exposure_start_ns,exposure_end_ns,integration_us,flags\n";
+    const PixelGeometry geometry = tofguard::ComputePixelGeometry(camera.intrinsics, camera.mount);
+    for (int seq = 0; seq < kCycles; ++seq) {
+      const hw::CycleTiming timing = chain.Timing(seq);
+      const hw::ExposureTiming& t = timing.camera[c];
+      rows << seq << "," << t.ready_ns << "," << t.exposure_start_ns << "," << t.exposure_end_ns
+           << "," << camera.integration_s * 1e6 << ",0\n";
+      cv::Mat_<float> distance = geometry.floor_range_m.clone();
+      for (int v = 0; v < distance.rows; ++v) {
+        for (int u = 0; u < distance.cols; ++u) distance(v, u) += 1e-4f * ((seq + u + v) % 3);
+      }
+      char name[32];
+      std::snprintf(name, sizeof name, "/%06d_", seq);
+      ASSERT_TRUE(cv::imwrite(folder + name + "distance.tiff", distance));
+      ASSERT_TRUE(
+          cv::imwrite(folder + name + "amplitude.tiff", cv::Mat_<float>(distance.size(), 200.0f)));
+      ASSERT_TRUE(
+          cv::imwrite(folder + name + "intensity.tiff", cv::Mat_<float>(distance.size(), 400.0f)));
+    }
+  }
+  for (int seq = 0; seq < kCycles; ++seq) {
+    laser << seq << "," << chain.Timing(seq).laser_stamp_ns << ",";
+    for (int beam = 0; beam < config.laser.beams; ++beam) {
+      laser << (beam ? " " : "") << 2.0f + 0.001f * seq;
+    }
+    laser << "\n";
+  }
+  laser.close();
+
+  // Replayed: a flat floor, so every beam is the laser's wall.
+  const std::string csv = TempPath("by_hand.csv");
+  const Result replay = Tofguard("run --replay " + dir + " --no-status --scan-csv " + csv);
+  ASSERT_EQ(replay.status, 0) << replay.output;
+  EXPECT_THAT(replay.output, HasSubstr("inputs refused none"));
+  std::ifstream scans(csv);
+  std::string line;
+  std::getline(scans, line);
+  int rows = 0;
+  while (std::getline(scans, line)) {
+    const double wall = 2.0f + 0.001f * rows;
+    std::stringstream cells(line);
+    std::string cell;
+    std::getline(cells, cell, ',');
+    std::getline(cells, cell, ',');
+    int beams = 0;
+    while (std::getline(cells, cell, ',')) {
+      EXPECT_NEAR(std::stod(cell), wall, 1e-6) << "cycle " << rows << " beam " << beams;
+      ++beams;
+    }
+    EXPECT_EQ(beams, config.laser.beams);
+    ++rows;
+  }
+  EXPECT_EQ(rows, kCycles);
+  // Calibrated from it: the floor is free and flat.
+  const std::string model = TempPath("by_hand_model.yaml");
+  const Result calibrated = Tofguard("calibrate-floor --replay " + dir + " --out " + model);
+  EXPECT_EQ(calibrated.status, 0) << calibrated.output;
+  EXPECT_THAT(calibrated.output, HasSubstr("left: floor plane residual RMS 0."));
+  EXPECT_THAT(calibrated.output, HasSubstr(" cm: pass"));
+  // Drawn, where the build has the monitor.
+  if (Tofguard("--help").output.find(" snapshot ") != std::string::npos) {
+    const std::string png = TempPath("by_hand.png");
+    const Result snapshot = Tofguard("snapshot --replay " + dir + " --seq 4 --out " + png);
+    EXPECT_EQ(snapshot.status, 0) << snapshot.output;
+    EXPECT_TRUE(fs::exists(png));
+  }
 }
 
 // A robot.yaml as --print-config writes it (with its `preset:`) is a recording's robot; a preset
