@@ -16,6 +16,7 @@
 #include "hw/ground_truth.h"
 #include "hw/sim_camera.h"
 #include "hw/sim_laser.h"
+#include "robot/recording_reader.h"
 #include "robot/simulated_robot.h"
 
 namespace tofguard::app {
@@ -810,11 +811,103 @@ nlohmann::json EvaluationJson(const EvaluateReport& report, const EvaluateOption
             {"results", approaches}}}};
 }
 
+namespace {
+
+// Counts the beams a camera put an obstacle or drop on, per scan: what a recording without
+// ground truth can still show.
+class ObstacleBeamSink : public engine::ScanSink {
+ public:
+  void Consume(const engine::CycleSlot& slot) override {
+    ++scans;
+    for (size_t i = 0; i < slot.scan.tof_range_m.size(); ++i) {
+      beams += std::isfinite(slot.scan.tof_range_m[i]) && !slot.scan.degraded[i];
+    }
+  }
+  uint64_t scans = 0;
+  uint64_t beams = 0;
+};
+
+// evaluate --replay: each recording under its own options ("") and each preset asked for.
+int EvaluateReplays(const EvaluateOptions& options, std::ostream& out, nlohmann::json* json) {
+  std::vector<std::string> presets = {""};
+  presets.insert(presets.end(), options.presets.begin(), options.presets.end());
+  out << "tofguard evaluate: " << options.replays.size() << " recording(s) x " << presets.size()
+      << " option set(s)\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "  %-32s %-10s %6s %10s %8s %10s %10s  %s\n", "recording",
+                "options", "scans", "hazard/sc", "hit %", "missed/sc", "false/sc", "verdict");
+  out << line;
+  for (const std::string& dir : options.replays) {
+    for (const std::string& preset : presets) {
+      const std::string name = preset.empty() ? "recorded" : preset;
+      std::unique_ptr<robot::Replay> replay;
+      try {
+        replay = robot::OpenReplay(dir, options.overrides, {options.config_path, preset});
+      } catch (const ConfigError& e) {
+        // (a preset that needs a floor model the recording does not have, say): this row only.
+        out << "  " << dir << " " << name << ": cannot run: " << e.what() << "\n";
+        (*json)["replays"].push_back({{"recording", dir}, {"options", name}, {"error", e.what()}});
+        continue;
+      }
+      engine::Engine engine(replay->config, replay->sensors(),
+                            engine::RunSettings{options.threads, false},
+                            replay->floor_models ? &*replay->floor_models : nullptr);
+      robot::ScoreSink score;
+      ObstacleBeamSink obstacles;
+      engine.AddSink(&score);
+      engine.AddSink(&obstacles);
+      engine.Run(replay->cycles());
+      const robot::DetectionScore& d = score.score();
+      const double scans = std::max<double>(1.0, static_cast<double>(obstacles.scans));
+      nlohmann::json j = {{"recording", dir},
+                          {"options", name},
+                          {"scans", obstacles.scans},
+                          {"tof_obstacle_beams_per_scan", obstacles.beams / scans},
+                          {"truth", d.scans > 0}};
+      if (d.scans > 0) {
+        const Verdict verdict = JudgeScore(d);
+        std::snprintf(line, sizeof line, "  %-32s %-10s %6llu %10.1f %8.1f %10.2f %10.2f  %s\n",
+                      dir.c_str(), name.c_str(), static_cast<unsigned long long>(d.scans),
+                      d.hazard_beams / scans,
+                      d.hazard_beams > 0 ? 100.0 * d.hit / d.hazard_beams : 0.0, d.missed / scans,
+                      d.false_obstacle / scans, VerdictName(verdict));
+        j["hazard_beams"] = d.hazard_beams;
+        j["hit"] = d.hit;
+        j["missed"] = d.missed;
+        j["false_obstacle"] = d.false_obstacle;
+        j["verdict"] = VerdictName(verdict);
+      } else {
+        std::snprintf(line, sizeof line,
+                      "  %-32s %-10s %6llu  no ground truth: %.1f ToF obstacle beams per scan\n",
+                      dir.c_str(), name.c_str(), static_cast<unsigned long long>(obstacles.scans),
+                      obstacles.beams / scans);
+      }
+      out << line;
+      (*json)["replays"].push_back(j);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
 int EvaluateCommand(const EvaluateOptions& options) {
   std::ofstream json_out;
   if (!options.json_path.empty()) {
     json_out.open(options.json_path);
     if (!json_out) throw ConfigError(options.json_path + ": cannot open for writing");
+  }
+  if (!options.replays.empty()) {
+    if (!options.scenes.empty() || options.approach) {
+      throw ConfigError(
+          "evaluate --replay evaluates recordings; --scenes and --approach do "
+          "not apply");
+    }
+    nlohmann::json json = {{"replays", nlohmann::json::array()}};
+    const int status = EvaluateReplays(options, std::cout, &json);
+    if (json_out.is_open()) json_out << json.dump(2) << "\n";
+    if (json_out.is_open() && !json_out) throw ConfigError(options.json_path + ": write failed");
+    return status;
   }
   const EvaluateReport report = Evaluate(options);
   PrintEvaluation(report, options, std::cout);

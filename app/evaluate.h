@@ -78,6 +78,9 @@ struct EvaluateOptions {
   bool approach = false;  // also run the approach test
   bool matrix = true;     // run the scene x preset table
   std::vector<std::string> approach_scenes = {"cube", "tape", "ramp"};
+  // Recordings to evaluate instead of the scenes: each under its recorded options and every
+  // --presets entry, scored against its truth.csv when it has one.
+  std::vector<std::string> replays;
   double approach_speed_mps = 0.4;  // the thesis's test drive
   double approach_start_m = 1.0;    // object front ahead of the robot front at the start
   double approach_end_m = 0.25;     // ... and where the drive stops

@@ -163,7 +163,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   evaluate_cmd->add_option("--scenes", evaluate.scenes,
                            "Scene names (in --scene-dir) or files (default: all in --scene-dir)");
-  evaluate_cmd->add_option("--presets", evaluate.presets, "Presets (default: A B C drive)");
+  evaluate_cmd->add_option("--presets", evaluate.presets,
+                           "Presets (default: A B C drive; with --replay: none besides the "
+                           "recorded options)");
+  evaluate_cmd
+      ->add_option("--replay", evaluate.replays,
+                   "Evaluate these recordings (their robot; against truth.csv when present) "
+                   "instead of the scenes")
+      ->check(CLI::ExistingDirectory);
   evaluate_cmd->add_option("--cycles", evaluate.cycles, "Cycles per scene and preset")
       ->check(CLI::Range(uint64_t{1}, uint64_t{1000000}))
       ->capture_default_str();

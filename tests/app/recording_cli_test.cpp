@@ -294,6 +294,30 @@ TEST(RecordingCliTest, AHandWrittenRecordingReplaysCalibratesAndSnapshots) {
   }
 }
 
+// evaluate on recordings: under the recorded options and each preset, scored against truth.csv,
+// or, without one, the obstacle beams alone.
+TEST(RecordingCliTest, EvaluateScoresRecordingsWithOrWithoutTruth) {
+  const std::string dir = TempPath("evaluate");
+  ASSERT_EQ(Tofguard("run --cycles 10 --no-status --record " + dir).status, 0);
+  const std::string json = TempPath("evaluate.json");
+  const Result r = Tofguard("evaluate --replay " + dir + " --presets slope --json " + json);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("1 recording(s) x 2 option set(s)"));
+  const nlohmann::json j = Json(json);
+  ASSERT_EQ(j["replays"].size(), 2u);
+  EXPECT_EQ(j["replays"][0]["options"], "recorded");
+  EXPECT_EQ(j["replays"][1]["options"], "slope");
+  EXPECT_EQ(j["replays"][1]["scans"], 10);
+  EXPECT_EQ(j["replays"][1]["hazard_beams"], 3610);
+  EXPECT_GT(j["replays"][1]["hit"].get<int>(), 3000);
+  fs::remove(dir + "/truth.csv");
+  const Result no_truth = Tofguard("evaluate --replay " + dir + " --json " + json);
+  ASSERT_EQ(no_truth.status, 0) << no_truth.output;
+  EXPECT_THAT(no_truth.output, HasSubstr("no ground truth:"));
+  EXPECT_EQ(Json(json)["replays"][0]["truth"], false);
+  EXPECT_EQ(Tofguard("evaluate --replay " + dir + " --scenes cube").status, 2);
+}
+
 // A robot.yaml as --print-config writes it (with its `preset:`) is a recording's robot; a preset
 // file's path in it is refused, as it lies outside the recording.
 TEST(RecordingCliTest, ARecordedRobotMayNameABuiltInPresetButNoPresetFile) {
