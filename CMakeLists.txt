@@ -217,6 +217,9 @@ if(TOFGUARD_ROS2 AND TOFGUARD_BUILD_TESTS AND EXISTS ${CMAKE_SOURCE_DIR}/tests/r
                              TOFGUARD_BINARY="$<TARGET_FILE:tofguard>"
                              TOFGUARD_PEER="$<TARGET_FILE:tofguard_fastdds_peer>")
   add_dependencies(tests_ros2 tofguard tofguard_fastdds_peer)
+  if(TOFGUARD_SANITIZE)
+    target_compile_definitions(tests_ros2 PRIVATE TOFGUARD_SANITIZED=1)  # slower processes
+  endif()
   gtest_discover_tests(tests_ros2 DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ros2)
 endif()
 

@@ -81,10 +81,30 @@ std::multimap<int64_t, std::vector<std::string>> ScansByStamp(const fs::path& cs
   return scans;
 }
 
+// Under the sanitizers the simulator renders two cameras several times slower (three sanitized
+// processes on two cores) than 10 Hz allows: the crash test then runs at 3 Hz, with max_age,
+// the margins and the run's length to match.
+#ifdef TOFGUARD_SANITIZED
+constexpr int kRateHz = 3;
+constexpr double kMaxAgeS = 1.0;
+constexpr double kMarginS = 0.75;
+constexpr int kRunSeconds = 14;
+constexpr int64_t kRecoverNs = 4'000'000'000;
+#else
+constexpr int kRateHz = 10;
+constexpr double kMaxAgeS = 0.25;
+constexpr double kMarginS = 0.25;
+constexpr int kRunSeconds = 11;
+constexpr int64_t kRecoverNs = 2'000'000'000;
+#endif
+
 TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
   const fs::path dir = TempDir("bus");
   const std::string d = std::to_string(21);
-  const std::string robot = "--config config/robots/ros2.yaml --set ros2.domain_id=" + d;
+  char timing[96];
+  std::snprintf(timing, sizeof timing, " --set rate_hz=%d --set engine.max_age_s=%g", kRateHz,
+                kMaxAgeS);
+  const std::string robot = "--config config/robots/ros2.yaml --set ros2.domain_id=" + d + timing;
   // The reference: the same robot, simulated in process, no bus.
   ASSERT_EQ(test::Shell(Env() + kTofguard + " run " + robot +
                         " --set ros2.enabled=false --cycles 20 --no-status --scan-csv " +
@@ -96,7 +116,8 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
       Env() + kPeer + " --domain " + d + " --out " + (dir / "peer").string() +
       " listen --until-file " + (dir / "done").string() + " --timeout 60 > " +
       (dir / "peer.log").string() + " 2>&1 & " + sim + " > " + (dir / "sim1.log").string() +
-      " 2>&1 & SIM=$!; " + kTofguard + " run " + robot + " --cycles 110 --no-status --scan-csv " +
+      " 2>&1 & SIM=$!; " + kTofguard + " run " + robot + " --cycles " +
+      std::to_string(kRunSeconds * kRateHz) + " --no-status --scan-csv " +
       (dir / "bus.csv").string() + " --json " + (dir / "run.json").string() + " > " +
       (dir / "run.log").string() + " 2>&1 & RUN=$!; sleep 4; date +%s%N > " +
       (dir / "kill_ns").string() + "; kill -9 $SIM; sleep 3; date +%s%N > " +
@@ -110,7 +131,7 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
   // Every scan the Fast DDS node received is one tofguard wrote, bit for bit, with its header.
   const auto scans = ScansByStamp(dir / "bus.csv");
   const auto received = ReadCsv(dir / "peer" / "scan.csv");
-  ASSERT_GT(received.size(), 80u);
+  ASSERT_GT(received.size(), static_cast<size_t>(8 * kRateHz));
   size_t exact = 0;
   for (size_t i = 1; i < received.size(); ++i) {
     const auto& row = received[i];
@@ -136,7 +157,7 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
   // each beam that is steady within 3 cm there (objects' edges flicker from frame to frame).
   const auto ref = ReadCsv(dir / "ref.csv");
   const auto bus = ReadCsv(dir / "bus.csv");
-  ASSERT_GT(bus.size(), 36u);
+  ASSERT_GT(bus.size(), static_cast<size_t>(4 * kRateHz));
   auto median = [](const std::vector<std::vector<std::string>>& rows, size_t from, size_t to,
                    size_t beam, double* spread) {
     std::vector<double> v;
@@ -151,7 +172,9 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
     const double expected = median(ref, 1, ref.size(), beam, &spread);
     if (!(expected < 1.0) || spread > 0.03) continue;
     ++near_beams;
-    EXPECT_NEAR(median(bus, 10, 36, beam, &spread), expected, 0.02) << "beam " << beam - 2;
+    // Rows 1 s to 3.5 s into the run: before the crash at 4 s.
+    EXPECT_NEAR(median(bus, kRateHz, 7 * kRateHz / 2, beam, &spread), expected, 0.02)
+        << "beam " << beam - 2;
   }
   EXPECT_GT(near_beams, 20);
 
@@ -169,12 +192,13 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
     EXPECT_EQ(limits[i][4], "0") << "absolute, not percent";
     EXPECT_GT(limit, 0.0) << "0 is Nav2's 'no limit'";
     if (limit == 0.001 && stamp > kill_ns && first_stop == 0) first_stop = stamp;
-    if (limit == 0.001 && stamp > restart_ns + 2'000'000'000) ++stops_after_restart;
+    if (limit == 0.001 && stamp > restart_ns + kRecoverNs) ++stops_after_restart;
     last_limit = limit;
   }
   ASSERT_GT(first_stop, 0) << "never stopped after the sim was killed";
-  EXPECT_LT((first_stop - kill_ns) * 1e-9, 0.25 + 0.1 + 0.25) << "max_age + a cycle + margin";
-  EXPECT_EQ(stops_after_restart, 0) << "not recovered 2 s after the restart";
+  EXPECT_LT((first_stop - kill_ns) * 1e-9, kMaxAgeS + 1.0 / kRateHz + kMarginS)
+      << "max_age + a cycle + margin";
+  EXPECT_EQ(stops_after_restart, 0) << "not recovered after the restart";
   EXPECT_GT(last_limit, 0.1);
 
   // Diagnostics at 1 Hz: the cameras ok before, stale or missing after the crash.
