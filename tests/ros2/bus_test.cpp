@@ -63,6 +63,12 @@ std::vector<std::vector<std::string>> ReadCsv(const fs::path& path) {
   return rows;
 }
 
+// A float as the peer and tofguard's CSV write it: the shortest text that reads back the same.
+std::string FloatText(float v) {
+  char text[32];
+  return std::string(text, std::to_chars(text, text + sizeof text, v).ptr);
+}
+
 double Num(const std::string& s) {
   double v = 0.0;
   std::from_chars(s.data(), s.data() + s.size(), v);
@@ -106,11 +112,11 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
                 kMaxAgeS);
   const std::string robot = "--config config/robots/ros2.yaml --set ros2.domain_id=" + d + timing;
   // The reference: the same robot, simulated in process, no bus.
-  ASSERT_EQ(test::Shell(Env() + kTofguard + " run " + robot +
-                        " --set ros2.enabled=false --cycles 20 --no-status --scan-csv " +
-                        (dir / "ref.csv").string())
-                .status,
-            0);
+  const test::Result ref_run = test::Shell(Env() + kTofguard + " run " + robot +
+                                           " --set ros2.enabled=false --cycles 20 --no-status "
+                                           "--scan-csv " +
+                                           (dir / "ref.csv").string());
+  ASSERT_EQ(ref_run.status, 0) << ref_run.output;
   const std::string sim = kTofguard + " sim --publish " + robot + " --wait 0";
   const std::string script =
       Env() + kPeer + " --domain " + d + " --out " + (dir / "peer").string() +
@@ -144,7 +150,7 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
     EXPECT_EQ(row[5], "1.5707964") << "angle_max";
     EXPECT_EQ(row[6], "0.008726646") << "angle_increment, float(0.5 deg)";
     EXPECT_EQ(row[7], "0") << "time_increment";
-    EXPECT_EQ(row[8], "0.1") << "scan_time";
+    EXPECT_EQ(row[8], FloatText(1.0f / kRateHz)) << "scan_time, the period";
     EXPECT_EQ(row[12], "0") << "no intensities";
     const std::vector<std::string> ranges(row.begin() + 13, row.end());
     auto [first, last] = scans.equal_range(stamp);
@@ -224,7 +230,7 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
 
   // The classified points, in the laser frame, with the layout a costmap reads.
   const auto clouds = ReadCsv(dir / "peer" / "points.csv");
-  ASSERT_GT(clouds.size(), 80u);
+  ASSERT_GT(clouds.size(), static_cast<size_t>(8 * kRateHz));
   int with_points = 0;
   for (size_t i = 1; i < clouds.size(); ++i) {
     EXPECT_EQ(clouds[i][3], "laser");
@@ -234,7 +240,7 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
     EXPECT_EQ(fields, "x:0:7:1;y:4:7:1;z:8:7:1;class:12:2:1;camera:13:2:1");
     with_points += std::stoi(clouds[i][5]) > 100;  // the cube's and the tape's pixels
   }
-  EXPECT_GT(with_points, 20);
+  EXPECT_GT(with_points, 3 * kRateHz);
   EXPECT_EQ(test::Shell("tail -n 1 " + (dir / "peer" / "points.csv").string()).output,
             "# invalid_clouds 0\n");
   fs::remove_all(dir);
