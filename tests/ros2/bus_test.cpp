@@ -173,7 +173,8 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
   const int64_t kill_ns = std::stoll(test::Shell("cat " + (dir / "kill_ns").string()).output);
   std::vector<std::vector<std::string>> before = {bus[0]};
   for (size_t i = 1; i < bus.size(); ++i) {
-    if (std::stoll(bus[i][1]) < kill_ns - 300'000'000 && Num(bus[i][2]) != 0.05f) {
+    if (std::stoll(bus[i][1]) < kill_ns - 300'000'000 &&
+        static_cast<float>(Num(bus[i][2])) != 0.05f) {
       before.push_back(bus[i]);
     }
   }
