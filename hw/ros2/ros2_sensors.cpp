@@ -28,6 +28,21 @@ bool FrameIs(const std_msgs_msg_dds__Header_& h, const std::string& frame_id) {
   return h.frame_id_ != nullptr && frame_id == h.frame_id_;
 }
 
+// Whether a message stamped `stamp` may replace a source's kept input (stamped kept_ns when
+// has_kept): not from the future, and newer unless the kept one is stale. Counts why not.
+bool MayReplace(int64_t stamp, bool has_kept, int64_t kept_ns, const StampPolicy& stamps,
+                SourceCounters* counters) {
+  if (stamps.Future(stamp)) {
+    counters->Refuse(Refusal::kFuture);
+    return false;
+  }
+  if (has_kept && stamp <= kept_ns && !stamps.Expired(kept_ns)) {
+    counters->superseded.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  return true;
+}
+
 // Sleeps in small steps until `ready()` or the timeout; returns ready().
 template <typename Ready>
 bool PollUntil(double timeout_s, Ready&& ready) {
@@ -319,14 +334,7 @@ bool Ros2Camera::Acquire(uint64_t cycle, const ExposureTiming&, TofFrame* frame)
         return;
       }
       const int64_t stamp = HeaderNs(image.header_);
-      if (stamps_.Future(stamp)) {
-        counters_.Refuse(Refusal::kFuture);
-        return;
-      }
-      if (m.has_current && stamp <= m.current_stamp_ns && !stamps_.Expired(m.current_stamp_ns)) {
-        counters_.superseded.fetch_add(1, std::memory_order_relaxed);  // older than delivered
-        return;
-      }
+      if (!MayReplace(stamp, m.has_current, m.current_stamp_ns, stamps_, &counters_)) return;
       // Its stamp's entry, else a free one, else the oldest gives way.
       Impl::Pending* slot = nullptr;
       for (auto& p : m.pending) {
@@ -494,14 +502,7 @@ bool Ros2Laser::Acquire(uint64_t cycle, int64_t, LaserScan* scan) {
       return;
     }
     const int64_t stamp = HeaderNs(s.header_);
-    if (stamps_.Future(stamp)) {
-      counters_.Refuse(Refusal::kFuture);
-      return;
-    }
-    if (m.has_current && stamp <= m.current_stamp_ns && !stamps_.Expired(m.current_stamp_ns)) {
-      counters_.superseded.fetch_add(1, std::memory_order_relaxed);
-      return;
-    }
+    if (!MayReplace(stamp, m.has_current, m.current_stamp_ns, stamps_, &counters_)) return;
     if (m.has_current && !m.current_taken)
       counters_.superseded.fetch_add(1, std::memory_order_relaxed);
     m.Keep(s);
@@ -541,14 +542,7 @@ OdometrySample Ros2Odometry::Poll() {
       return;
     }
     const int64_t stamp = HeaderNs(o.header_);
-    if (stamps_.Future(stamp)) {
-      counters_.Refuse(Refusal::kFuture);
-      return;
-    }
-    if (newest_.valid && stamp <= newest_.stamp_ns && !stamps_.Expired(newest_.stamp_ns)) {
-      counters_.superseded.fetch_add(1, std::memory_order_relaxed);
-      return;
-    }
+    if (!MayReplace(stamp, newest_.valid, newest_.stamp_ns, stamps_, &counters_)) return;
     const auto& q = o.pose_.pose_.orientation_;
     newest_.valid = true;
     newest_.stamp_ns = stamp;
