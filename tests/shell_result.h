@@ -32,6 +32,15 @@ inline Result Shell(const std::string& command) {
 inline Result Tofguard(const std::string& args) {
   return Shell(std::string(TOFGUARD_BINARY) + " " + args);
 }
+
+// The same for a command that draws through OpenGL (snapshot, monitor). Mesa's driver leaves
+// blocks referenced only from its own globals, which eglTerminate unloads, so LeakSanitizer
+// would report them at exit; leak checking is off for this one process (CMakeLists.txt does the
+// same for the monitor tests). Without a sanitizer the variable is ignored.
+inline Result TofguardDrawing(const std::string& args) {
+  return Shell("ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 " + std::string(TOFGUARD_BINARY) +
+               " " + args);
+}
 #endif
 
 }  // namespace tofguard::test

@@ -38,6 +38,7 @@ using tofguard::CameraConfig;
 using tofguard::PixelGeometry;
 using tofguard::test::Result;
 using tofguard::test::Tofguard;
+using tofguard::test::TofguardDrawing;
 
 // Removes the paths the tests made when the test program ends.
 struct TempPaths {
@@ -288,7 +289,7 @@ TEST(RecordingCliTest, AHandWrittenRecordingReplaysCalibratesAndSnapshots) {
   // Drawn, where the build has the monitor.
   if (Tofguard("--help").output.find(" snapshot ") != std::string::npos) {
     const std::string png = TempPath("by_hand.png");
-    const Result snapshot = Tofguard("snapshot --replay " + dir + " --seq 4 --out " + png);
+    const Result snapshot = TofguardDrawing("snapshot --replay " + dir + " --seq 4 --out " + png);
     EXPECT_EQ(snapshot.status, 0) << snapshot.output;
     EXPECT_TRUE(fs::exists(png));
   }
