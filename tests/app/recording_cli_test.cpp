@@ -210,7 +210,7 @@ TEST(RecordingCliTest, CalibrateFloorTakesARecordingAndJudgesItsFloor) {
 // --record: the robot as --print-config prints it, frames.csv rows at the trigger chain's stamps,
 // float TIFFs of a flat floor (each cycle a little different, as a real sensor's: identical
 // frames are frozen ones) and a laser seeing a wall at about 2 m.
-TEST(RecordingCliTest, AHandWrittenRecordingReplaysCalibratesAndSnapshots) {
+TEST(RecordingCliTest, AHandWrittenRecordingReplaysCalibratesSnapshotsAndEvaluates) {
   const std::string dir = TempPath("by_hand");
   const Result printed = Tofguard("run --print-config --preset C");
   ASSERT_EQ(printed.status, 0);
@@ -260,6 +260,8 @@ TEST(RecordingCliTest, AHandWrittenRecordingReplaysCalibratesAndSnapshots) {
   const std::string csv = TempPath("by_hand.csv");
   const Result replay = Tofguard("run --replay " + dir + " --no-status --scan-csv " + csv);
   ASSERT_EQ(replay.status, 0) << replay.output;
+  EXPECT_THAT(replay.output, HasSubstr("inputs refused none  degraded scans 0"))
+      << "the stamps are the chain's";
   EXPECT_THAT(replay.output, HasSubstr("inputs refused none"));
   std::ifstream scans(csv);
   std::string line;
@@ -293,6 +295,12 @@ TEST(RecordingCliTest, AHandWrittenRecordingReplaysCalibratesAndSnapshots) {
     EXPECT_EQ(snapshot.status, 0) << snapshot.output;
     EXPECT_TRUE(fs::exists(png));
   }
+  // Evaluated: no truth.csv, so the ToF obstacle beams alone; a free floor has none.
+  const std::string json = TempPath("by_hand.json");
+  const Result evaluated = Tofguard("evaluate --replay " + dir + " --json " + json);
+  ASSERT_EQ(evaluated.status, 0) << evaluated.output;
+  EXPECT_THAT(evaluated.output, HasSubstr("no ground truth: 0.0 ToF obstacle beams per scan"));
+  EXPECT_EQ(Json(json)["replays"][0]["scans"], kCycles);
 }
 
 // evaluate on recordings: under the recorded options and each preset, scored against truth.csv,
