@@ -113,7 +113,14 @@ int MonitorCommand(const MonitorCommandOptions& options) {
   Session session(run);
   // A quarter of a second per Run(): pausing and closing wait at most that long.
   const auto chunk = static_cast<uint64_t>(std::ceil(session.config().rate_hz * 0.25));
-  EngineRunner runner(&session.engine(), options.cycles, chunk);
+  // A replay ends with its recording (or after --cycles, if fewer).
+  uint64_t cycles = options.cycles;
+  if (session.replay() != nullptr) {
+    cycles = cycles == 0 ? session.cycles_left() : std::min(cycles, session.cycles_left());
+  }
+  EngineRunner runner(&session.engine(), cycles, chunk, options.paused);
+  // Paused from the start: show the first cycle rather than an empty screen.
+  if (options.paused) runner.Step();
   WindowOptions window;
   window.size = options.size;
   window.frames = options.frames;
@@ -158,9 +165,17 @@ Commands::Commands(CLI::App* app) {
       "Read out one pixel, CAMERA,U,V (camera name or index), e.g. left,32,20");
 
   monitor_cmd_ = app->add_subcommand(
-      "monitor", "Open the operator monitor on the simulated robot, running in real time");
+      "monitor", "Open the operator monitor on the simulated robot or a recording, in real time");
   AddCommonOptions(monitor_cmd_, &monitor_.run, &monitor_size_, &monitor_.monitor_config_path,
                    "Window size WIDTHxHEIGHT");
+  monitor_cmd_
+      ->add_option("--replay", monitor_.run.replay_dir,
+                   "Show the recording in DIR (its robot and frames; play, pause, step, seek) "
+                   "instead of a scene")
+      ->check(CLI::ExistingDirectory);
+  monitor_cmd_->add_flag(
+      "--paused", monitor_.paused,
+      "Start paused on the first cycle (resume, step or seek from the controls)");
   monitor_cmd_->add_option("--cycles", monitor_.cycles, "Stop the engine after N cycles")
       ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}));
   monitor_cmd_->add_option("--frames", monitor_.frames, "Close the window after N frames")

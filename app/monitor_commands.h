@@ -35,6 +35,7 @@ struct MonitorCommandOptions {
   robot::RunOptions run;  // config, overrides, scene, threads; always real-time
   uint64_t cycles = 0;    // 0 = until the window closes
   uint64_t frames = 0;    // 0 = until the window closes
+  bool paused = false;    // start paused (step, seek and resume from the controls)
   cv::Size size{1280, 720};
   std::string screenshot_path;
   std::string monitor_config_path;

@@ -4,11 +4,13 @@
 
 namespace tofguard::engine {
 
-CycleClock::CycleClock(const hw::TriggerChain* chain, bool realtime, int pending_depth)
+CycleClock::CycleClock(const hw::TriggerChain* chain, bool realtime, int pending_depth,
+                       uint64_t first_cycle)
     : chain_(chain),
       realtime_(realtime),
       depth_(std::max(1, pending_depth)),  // the engine refuses < 1 before it runs
-      pending_(depth_) {}
+      pending_(depth_),
+      next_cycle_(first_cycle) {}
 
 void CycleClock::BeginRun(uint64_t count, int64_t now_ns) {
   run_start_wall_ns_ = now_ns - chain_->Timing(next_cycle_).start_ns;

@@ -32,7 +32,9 @@ struct ClockAction {
 
 class CycleClock {
  public:
-  CycleClock(const hw::TriggerChain* chain, bool realtime, int pending_depth);
+  // The first run starts at cycle `first_cycle`.
+  CycleClock(const hw::TriggerChain* chain, bool realtime, int pending_depth,
+             uint64_t first_cycle = 0);
 
   // Starts a run of the next `count` cycles; in real time, the chain's cycle next_cycle()
   // starts at wall time `now_ns`.

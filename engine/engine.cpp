@@ -19,7 +19,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
       sensors_(sensors),
       settings_(settings),
       chain_(config.trigger, config.rate_hz, IntegrationTimes(config)),
-      clock_(&chain_, settings.realtime, config.engine.pending_depth) {
+      clock_(&chain_, settings.realtime, config.engine.pending_depth, settings.first_cycle) {
   const int cameras = static_cast<int>(config.cameras.size());
   if (const std::string problem = config.processing.Validate(); !problem.empty()) {
     throw ConfigError(config.source + ": processing: " + problem);
@@ -202,6 +202,16 @@ bool Engine::has_floor_model(int camera) const {
   std::lock_guard<std::mutex> lock(mutex_);
   return camera >= 0 && camera < static_cast<int>(current_floor_.size()) &&
          current_floor_[camera] != nullptr;
+}
+
+std::optional<FloorModels> Engine::floor_models() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  FloorModels models;
+  for (const auto& floor : current_floor_) {
+    if (floor == nullptr) return std::nullopt;
+    models.push_back(floor->model);
+  }
+  return models;
 }
 
 float Engine::floor_amplitude_slope(int camera) const {

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -124,6 +125,9 @@ struct RunSettings {
   // (hw/deadline_sensors.h, engine.deadline_periods periods): a driver whose Acquire hangs
   // makes its input missing instead of stalling the graph.
   bool realtime = false;
+  // The sensor cycle the first Run() starts at: a replay seeked to its k-th cycle (the monitor)
+  // starts there, as a new engine would have, with no filter state from earlier cycles.
+  uint64_t first_cycle = 0;
 };
 
 struct NodeTiming {
@@ -208,6 +212,9 @@ class Engine {
   // commit). Returns why it was refused (the model does not fit the camera), or "".
   std::string SetFloorModel(int camera, const nodes::FloorModel& model);
   bool has_floor_model(int camera) const;
+  // The floor models in use, one per camera, or nullopt when a camera has none: what a new
+  // engine on the same robot needs to go on as this one (a monitor's seek after a commit).
+  std::optional<FloorModels> floor_models() const;
   // The amplitude slope of camera `camera`'s floor model in use (nodes::FloorModel::
   // amplitude_slope_m), 0 without one.
   float floor_amplitude_slope(int camera) const;

@@ -208,6 +208,34 @@ void FloorWizard(const DashboardInput& in, ControlsState* c, DashboardActions* a
 
 }  // namespace
 
+namespace {
+
+// A replay's position: a slider over its cycles (released: seek there), back to the start and
+// one cycle back. Seeking starts a new engine at that cycle, so the filters restart.
+void DrawSeek(const DashboardInput& in, ControlsState* c, DashboardActions* actions) {
+  const hw::RecordingIndex& index = *in.replay;
+  const int last = static_cast<int>(index.cycles() - 1);
+  const int current =
+      in.snapshot->valid ? static_cast<int>(std::min<uint64_t>(in.snapshot->cycle, last)) : 0;
+  if (!c->seek_dragging) c->seek_cycle = current;
+  if (ImGui::Button("|<")) actions->seek = 0;
+  ImGui::SameLine();
+  ImGui::BeginDisabled(current == 0);
+  if (ImGui::Button("<")) actions->seek = current - 1;
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  const std::string label = "seq " + std::to_string(index.seq(c->seek_cycle)) + " (cycle %d)";
+  ImGui::SliderInt("##seek", &c->seek_cycle, 0, last, label.c_str(), ImGuiSliderFlags_AlwaysClamp);
+  c->seek_dragging = ImGui::IsItemActive();
+  if (ImGui::IsItemDeactivatedAfterEdit() && c->seek_cycle != current) {
+    actions->seek = c->seek_cycle;
+  }
+  ImGui::SameLine();
+  ImGui::Text("of %d", last + 1);
+}
+
+}  // namespace
+
 DashboardActions DrawControlsPanel(const DashboardInput& in, ControlsState* c,
                                    MonitorOptions* display) {
   DashboardActions actions;
@@ -248,7 +276,9 @@ DashboardActions DrawControlsPanel(const DashboardInput& in, ControlsState* c,
                             : std::filesystem::path(path).stem().string();
       };
       ImGui::BeginDisabled(!in.interactive);
-      if (ImGui::BeginCombo("scene", scene_name(in.scene).c_str())) {
+      if (in.replay != nullptr && in.replay->cycles() > 0) {
+        DrawSeek(in, c, &actions);
+      } else if (ImGui::BeginCombo("scene", scene_name(in.scene).c_str())) {
         for (const std::string& path : in.scenes) {
           if (ImGui::Selectable(scene_name(path).c_str(), path == in.scene) && path != in.scene) {
             actions.scene = path;

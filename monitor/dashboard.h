@@ -16,6 +16,7 @@
 
 #include "core/stats.h"
 #include "engine/config.h"
+#include "hw/replay_sensors.h"
 #include "monitor/colormap.h"
 #include "monitor/gl_util.h"
 #include "monitor/history.h"
@@ -42,6 +43,8 @@ struct DashboardInput {
   std::vector<std::string> step_names;       // of CycleSnapshot::step_ns (Engine::StepNames())
   std::vector<std::string> scenes;  // scene files to choose from ("" = the embedded default)
   std::string scene;                // the one running
+  // A replay's recording (null for a scene): the seek control's range and the cycles' seqs.
+  const hw::RecordingIndex* replay = nullptr;
 };
 
 enum class CameraImage { kDepth = 0, kUncertainty = 1, kClasses = 2 };
@@ -91,7 +94,9 @@ struct ControlsState {
   std::optional<robot::FloorCalibrationWizard> wizard;
   int wizard_frames = 15;
   std::string floor_model_path = "floor_model.yaml";
-  std::string message;  // the outcome of the last action
+  int seek_cycle = 0;          // the replay's seek slider
+  bool seek_dragging = false;  // the slider is held: it shows its own value, not the cycle's
+  std::string message;         // the outcome of the last action
   bool message_is_error = false;
 };
 
@@ -130,6 +135,7 @@ struct DashboardActions {
   bool save_options = false;                       // controls.edit to controls.options_path
   bool load_options = false;                       // from controls.options_path into edit
   std::optional<std::string> scene;                // restart the simulated sensors in this scene
+  std::optional<uint64_t> seek;                    // a replay: go on from this recorded cycle
   bool commit_floor = false;  // the wizard's models into the engine and controls.floor_model_path
 };
 

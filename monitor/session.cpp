@@ -60,15 +60,8 @@ Session::Session(const robot::RunOptions& options)
 
 void Session::Build(const std::string& scene_path, const engine::ProcessingOptions* options) {
   if (replay_) {
-    // The recorded frames and floor models, once: a replay has no scene to switch.
-    sink_ = std::make_unique<robot::LatestSnapshotSink>(0);
-    const std::optional<engine::FloorModels>& models = replay_->floor_models;
-    engine_ = std::make_unique<engine::Engine>(
-        config_, replay_->sensors(), engine::RunSettings{options_.threads, options_.realtime},
-        models ? &*models : nullptr);
-    engine_->AddSink(sink_.get());
-    step_names_ = engine_->StepNames();
-    scene_path_ = "replay of " + replay_->dir;
+    // The recorded frames and floor models: a replay has no scene to switch.
+    BuildReplay(0, options, replay_->floor_models ? &*replay_->floor_models : nullptr);
     return;
   }
   // Everything new first, so that a scene that fails to load leaves the session as it was.
@@ -97,6 +90,41 @@ void Session::Build(const std::string& scene_path, const engine::ProcessingOptio
   scene_path_ = scene_path;
 }
 
+void Session::BuildReplay(uint64_t first_cycle, const engine::ProcessingOptions* options,
+                          const engine::FloorModels* floor_models) {
+  // The replay's sensors are the old engine's: it goes first.
+  const uint64_t last_seq = sink_ ? sink_->Latest().seq : 0;
+  engine_.reset();
+  sink_ = std::make_unique<robot::LatestSnapshotSink>(last_seq);
+  engine::RunSettings settings{options_.threads, options_.realtime};
+  settings.first_cycle = first_cycle;
+  engine_ = std::make_unique<engine::Engine>(config_, replay_->sensors(), settings, floor_models);
+  engine_->AddSink(sink_.get());
+  if (options != nullptr) engine_->SetProcessingOptions(*options);
+  step_names_ = engine_->StepNames();
+  scene_path_ = "replay of " + replay_->dir;
+  first_cycle_ = first_cycle;
+}
+
+void Session::CheckSeek(uint64_t cycle) const {
+  if (!replay_) throw ConfigError("only a replay can seek; this is a simulated scene");
+  if (cycle >= replay_->cycles()) {
+    throw ConfigError("seek: cycle " + std::to_string(cycle) + " is past the recording's " +
+                      std::to_string(replay_->cycles()) + " cycles");
+  }
+}
+
+void Session::Seek(uint64_t cycle) {
+  CheckSeek(cycle);
+  const engine::ProcessingOptions options = engine_->processing_options();
+  // The models in use (a wizard commit among them) stay; the recording's if a camera has none.
+  const std::optional<engine::FloorModels> models = engine_->floor_models();
+  const engine::FloorModels* recorded = replay_->floor_models ? &*replay_->floor_models : nullptr;
+  BuildReplay(cycle, &options, models ? &*models : recorded);
+}
+
+uint64_t Session::cycles_left() const { return replay_ ? replay_->cycles() - first_cycle_ : 0; }
+
 void Session::SwitchScene(const std::string& scene_path) {
   if (replay_) throw ConfigError("a replay shows its recording; it has no scene to switch");
   const engine::ProcessingOptions options = engine_->processing_options();
@@ -115,6 +143,7 @@ DashboardInput Session::Input(const robot::CycleSnapshot& snapshot) const {
   in.step_names = step_names_;
   in.scenes = scenes_;
   in.scene = scene_path_;
+  in.replay = replay_ ? replay_->index.get() : nullptr;
   return in;
 }
 
@@ -128,10 +157,13 @@ EngineRunner::EngineRunner(engine::Engine* engine, uint64_t max_cycles, uint64_t
 
 EngineRunner::~EngineRunner() { Stop(); }
 
-void EngineRunner::Restart(engine::Engine* engine) {
+void EngineRunner::Restart(engine::Engine* engine) { Restart(engine, max_cycles_); }
+
+void EngineRunner::Restart(engine::Engine* engine, uint64_t max_cycles) {
   Stop();
   std::lock_guard<std::mutex> lock(mutex_);
   engine_ = engine;
+  max_cycles_ = max_cycles;
   stop_ = false;
   steps_ = 0;
   finished_.store(false);
@@ -233,6 +265,21 @@ void CarryOut(const DashboardActions& actions, Session* session, EngineRunner* r
       tell(e.what(), true);
     }
     runner->Restart(&session->engine());
+  }
+  if (actions.seek) {
+    try {
+      session->CheckSeek(*actions.seek);  // a refused seek leaves the runner alone
+      runner->Stop();
+      session->Seek(*actions.seek);
+      runner->Restart(&session->engine(), session->cycles_left());
+      if (runner->paused()) runner->Step();  // show the cycle sought
+      tell("cycle " + std::to_string(*actions.seek) + " (seq " +
+               std::to_string(session->replay()->index->seq(*actions.seek)) +
+               "): the engine goes on from here, its filters restarted",
+           false);
+    } catch (const ConfigError& e) {
+      tell(e.what(), true);
+    }
   }
   if (actions.commit_floor && controls->wizard) {
     const std::string problem =

@@ -45,10 +45,21 @@ class Session {
   // A replay has no scene to switch: ConfigError.
   void SwitchScene(const std::string& scene_path);
   const robot::Replay* replay() const { return replay_.get(); }
+  // A replay only: a new engine and sink whose first cycle is the recording's cycle `cycle`
+  // (0-based, < replay()->cycles()), keeping the processing options and the floor models in
+  // use. Like a new run from there, filters with memory start empty. The engine must not be
+  // running; engine() and sink() change. Throws ConfigError past the end or for a scene.
+  void Seek(uint64_t cycle);
+  // Throws the ConfigError Seek(cycle) would, without changing anything.
+  void CheckSeek(uint64_t cycle) const;
+  // A replay's cycles from the engine's first to the recording's end; 0 for a scene (no end).
+  uint64_t cycles_left() const;
   const std::string& scene_path() const { return scene_path_; }
 
  private:
   void Build(const std::string& scene_path, const engine::ProcessingOptions* options);
+  void BuildReplay(uint64_t first_cycle, const engine::ProcessingOptions* options,
+                   const engine::FloorModels* floor_models);
 
   robot::RunOptions options_;
   std::unique_ptr<robot::Replay> replay_;  // with --replay
@@ -60,6 +71,7 @@ class Session {
   std::unique_ptr<robot::LatestSnapshotSink> sink_;
   std::unique_ptr<engine::Engine> engine_;  // stops before the sensors and sink go
   std::vector<std::string> step_names_;
+  uint64_t first_cycle_ = 0;  // a replay's engine's first cycle
 };
 
 // Runs an engine on its own thread in short Run() calls of `chunk` cycles (in real time each
@@ -84,6 +96,8 @@ class EngineRunner {
   // After Stop(): runs `engine` from its next cycle, as if new (cycles_run() from 0), paused
   // if it was.
   void Restart(engine::Engine* engine);
+  // The same with a new cycle limit (0 = until stopped): a replay sought to another cycle.
+  void Restart(engine::Engine* engine, uint64_t max_cycles);
   bool finished() const { return finished_.load(); }
   uint64_t cycles_run() const { return cycles_run_.load(); }
 

@@ -43,6 +43,26 @@ TEST_F(CycleClockTest, FastModePostsEveryCycleInOrderAndMarksTheLast) {
   EXPECT_EQ(clock.Next(100, true, false).cycle, 5u);
 }
 
+// A clock started at cycle 7 (a replay sought there) posts from 7 and, in real time, waits for
+// cycle 7's data as a clock started at 0 waits for cycle 0's.
+TEST_F(CycleClockTest, AClockStartedAtACycleBeginsThere) {
+  for (const bool realtime : {false, true}) {
+    CycleClock clock(&chain, realtime, 1, /*first_cycle=*/7);
+    EXPECT_EQ(clock.next_cycle(), 7u);
+    clock.BeginRun(2, 0);
+    const int64_t due = Due(7) - (chain.Timing(7).start_ns - chain.Timing(0).start_ns);
+    if (realtime) {
+      const ClockAction wait = clock.Next(0, true, false);
+      ASSERT_EQ(wait.kind, ClockAction::kWaitUntil);
+      EXPECT_EQ(wait.until_ns, due);
+    }
+    const ClockAction post = clock.Next(due, true, false);
+    ASSERT_EQ(post.kind, ClockAction::kPost) << realtime;
+    EXPECT_EQ(post.cycle, 7u);
+    EXPECT_EQ(clock.Next(due + Due(1), true, false).cycle, 8u) << realtime;
+  }
+}
+
 TEST_F(CycleClockTest, FastModeWaitsForATokenAndNeverDrops) {
   CycleClock clock(&chain, false, 2);
   clock.BeginRun(10, 0);

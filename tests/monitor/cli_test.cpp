@@ -108,4 +108,24 @@ TEST(MonitorCliTest, MonitorRunsThirtyFramesUnderXvfbAndShowsTheDashboard) {
   ExpectDashboardPng(png, 1024, 640);
 }
 
+// A recording in the window: paused on its first cycle, with the seek control.
+TEST(MonitorCliTest, MonitorShowsARecordingPausedOnItsFirstCycle) {
+  if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0) GTEST_SKIP() << "no xvfb-run";
+  const std::string dir = TempPath("recording");
+  const Result recorded =
+      Shell(std::string(TOFGUARD_BINARY) + " run --cycles 5 --no-status --record " + dir);
+  ASSERT_EQ(recorded.status, 0) << recorded.output;
+  const std::string png = TempPath("replay_window.png");
+  const Result r = Shell("xvfb-run -a -s '-screen 0 1600x1000x24' " + std::string(TOFGUARD_BINARY) +
+                         " monitor --replay " + dir + " --paused --frames 20 --size 1024x640 " +
+                         "--screenshot " + png);
+  ASSERT_EQ(r.status, 0) << r.output;
+  ExpectDashboardPng(png, 1024, 640);
+  const Result scene = Shell(std::string(TOFGUARD_BINARY) + " monitor --replay " + dir +
+                             " --scene config/scenes/default.yaml --frames 1");
+  EXPECT_EQ(scene.status, 2) << scene.output;
+  EXPECT_THAT(scene.output, HasSubstr("--scene does not apply"));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace

@@ -14,6 +14,7 @@
 #include "engine/config.h"
 #include "monitor/preset_options.h"
 #include "robot/config_file.h"
+#include "tests/shell_result.h"
 
 namespace tofguard::monitor {
 namespace {
@@ -131,6 +132,76 @@ TEST(CarryOutTest, ASceneSwitchRestartsTheSensorsAndKeepsTheOptions) {
   EXPECT_DOUBLE_EQ(session.engine().processing_options().floor.threshold, 0.11);
   // The default scene's cube stands in the left camera's view; the flat floor had nothing.
   EXPECT_GT(s.results[0].class_count[static_cast<int>(PixelClass::kObstacle)], 300);
+}
+
+// A recording of `cycles` cycles of the default scene, made once per process by `tofguard run`.
+std::string Recording(uint64_t cycles) {
+  const std::string dir =
+      (std::filesystem::temp_directory_path() /
+       ("tofguard_session_replay_" + std::to_string(getpid()) + "_" + std::to_string(cycles)))
+          .string();
+  if (!std::filesystem::exists(dir)) {
+    const test::Result r =
+        test::Tofguard("run --cycles " + std::to_string(cycles) + " --no-status --record " + dir);
+    EXPECT_EQ(r.status, 0) << r.output;
+  }
+  return dir;
+}
+
+robot::RunOptions ReplayOf(const std::string& dir) {
+  robot::RunOptions run;
+  run.replay_dir = dir;
+  run.realtime = false;
+  return run;
+}
+
+// A replay in the monitor plays to its end; a seek goes on from any recorded cycle, also back
+// from the end, and gives that cycle's scan as playing through to it does (the default preset's
+// steps keep no state from cycle to cycle).
+TEST(CarryOutTest, AReplaySeeksToAnyCycleAndPlaysOnFromThere) {
+  const std::string dir = Recording(12);
+  Session through(ReplayOf(dir));
+  through.engine().Run(8);
+  const robot::CycleSnapshot played = through.sink().Latest();
+  ASSERT_EQ(played.cycle, 7u);
+
+  Session session(ReplayOf(dir));
+  ASSERT_EQ(session.cycles_left(), 12u);
+  EngineRunner runner(&session.engine(), session.cycles_left(), 4);
+  ASSERT_TRUE(Eventually([&] { return runner.finished(); }));
+  EXPECT_EQ(session.sink().Latest().cycle, 11u) << "played to the recording's end";
+  runner.SetPaused(true);
+
+  ControlsState controls;
+  DashboardActions seek;
+  seek.seek = 7;
+  CarryOut(seek, &session, &runner, &controls);
+  EXPECT_FALSE(controls.message_is_error) << controls.message;
+  EXPECT_THAT(controls.message, HasSubstr("cycle 7 (seq 7)"));
+  ASSERT_TRUE(Eventually([&] { return runner.cycles_run() == 1; })) << "paused: shows cycle 7";
+  const robot::CycleSnapshot& shown = session.sink().Latest();
+  EXPECT_EQ(shown.cycle, 7u);
+  EXPECT_EQ(shown.scan.range_m, played.scan.range_m);
+  EXPECT_EQ(shown.results[0].class_count, played.results[0].class_count);
+  EXPECT_FALSE(runner.finished());
+
+  runner.SetPaused(false);  // plays the rest: cycles 8 to 11
+  ASSERT_TRUE(Eventually([&] { return runner.finished(); }));
+  EXPECT_EQ(runner.cycles_run(), 5u);
+  EXPECT_EQ(session.sink().Latest().cycle, 11u);
+
+  DashboardActions past;
+  past.seek = 12;
+  CarryOut(past, &session, &runner, &controls);
+  EXPECT_TRUE(controls.message_is_error);
+  EXPECT_THAT(controls.message, HasSubstr("cycle 12 is past the recording's 12 cycles"));
+
+  Session scene(Fast());
+  EngineRunner scene_runner(&scene.engine(), 0, 1, true);
+  CarryOut(seek, &scene, &scene_runner, &controls);
+  EXPECT_TRUE(controls.message_is_error);
+  EXPECT_THAT(controls.message, HasSubstr("only a replay can seek"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(CarryOutTest, SavedOptionsLoadBackInTheEngineConfigFormat) {
