@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "robot/config_file.h"
+#include "robot/floor_calibration_job.h"
 #include "robot/floor_model_file.h"
 #include "robot/simulated_robot.h"
 
@@ -20,6 +21,13 @@ namespace {
 
 using ::testing::HasSubstr;
 using State = FloorCalibrationWizard::State;
+
+// The default robot, starting without a floor model.
+RobotConfig WizardConfig() {
+  RobotConfig c = LoadRobotConfig("");
+  c.processing.floor_method.assign(c.processing.floor_method.size(), nodes::FloorMethod::kSimple);
+  return c;
+}
 
 class FloorCalibrationWizardTest : public ::testing::Test {
  protected:
@@ -31,11 +39,7 @@ class FloorCalibrationWizardTest : public ::testing::Test {
         wizard_(config_) {
     engine_.AddSink(&sink_);
   }
-  static RobotConfig Config() {
-    RobotConfig c = LoadRobotConfig("");
-    c.processing.floor_method.assign(c.processing.floor_method.size(), nodes::FloorMethod::kSimple);  // starts without a model
-    return c;
-  }
+  static RobotConfig Config() { return WizardConfig(); }
   // Runs a cycle and feeds its snapshot; returns whether the wizard used it.
   bool Cycle() {
     engine_.Run(1);
@@ -144,6 +148,47 @@ TEST_F(FloorCalibrationWizardClutteredTest, ObjectsInViewFailTheVerdict) {
   while (wizard_.state() != State::kReview) Cycle();
   EXPECT_FALSE(wizard_.pass());
   EXPECT_THAT(wizard_.results()[0].verdict, HasSubstr("residual RMS"));
+}
+
+// calibrate-floor's job (robot::CalibrateFloor, then JudgeFloorModel) and the wizard judge the
+// same frames alike: the default scene's cube and tape fail both on the residual, a free floor
+// passes both (tests/app/cli_test.cpp runs the command on both).
+void ExpectTheJobJudgesAsTheWizard(const std::string& scene, bool pass) {
+  const RobotConfig config = WizardConfig();
+  SimulatedRobot robot = MakeSimulatedRobot(
+      config, LoadScene(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/" + scene + ".yaml"));
+  LatestSnapshotSink sink;
+  Engine engine(config, robot.sensors(), RunSettings{2, false});
+  engine.AddSink(&sink);
+  FloorCalibrationWizard wizard(config);
+  wizard.Start(config.floor_calibration.frames);
+  while (wizard.state() != State::kReview) {
+    engine.Run(1);
+    wizard.Feed(sink.Latest());
+  }
+  SimulatedRobot fresh = MakeSimulatedRobot(
+      config, LoadScene(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/" + scene + ".yaml"));
+  FloorCalibrationReport report;
+  const FloorModels models =
+      CalibrateFloor(config, fresh.sensors().cameras, 0, &report, /*first_cycle=*/0);
+  for (size_t i = 0; i < config.cameras.size(); ++i) {
+    CameraCalibrationResult job;
+    JudgeFloorModel(models[i], config.cameras[i], FloorVerdictLimits{}, &job);
+    const CameraCalibrationResult& shown = wizard.results()[i];
+    EXPECT_EQ(job.pass, pass) << scene << " camera " << i << ": " << job.verdict;
+    EXPECT_EQ(shown.pass, pass) << scene << " camera " << i << ": " << shown.verdict;
+    EXPECT_NEAR(job.residual_rms_m, shown.residual_rms_m, 0.1 * job.residual_rms_m + 0.002)
+        << scene << " camera " << i;
+    if (!pass) {
+      EXPECT_THAT(job.verdict, HasSubstr("residual RMS"));
+      EXPECT_THAT(shown.verdict, HasSubstr("residual RMS"));
+    }
+  }
+}
+
+TEST(FloorCalibrationRuleTest, TheCalibrateFloorJobAndTheWizardJudgeAlike) {
+  ExpectTheJobJudgesAsTheWizard("default", false);
+  ExpectTheJobJudgesAsTheWizard("flat_floor", true);
 }
 
 }  // namespace
