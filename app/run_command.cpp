@@ -216,8 +216,8 @@ void PrintSummary(const RunSummary& s, std::ostream& out) {
       << " m/s (the lowest commanded; " << st.stop_scans << " of " << st.cycles
       << " scans stopped, " << std::setprecision(1) << stop_percent << " %)\n";
   out << "  reaction time " << Ms(st.reaction_time_s)
-      << " ms = cycle period + worst recent latency p99: eq. 4.1 " << std::setprecision(3)
-      << st.reaction_speed_mps << " m/s with every source in\n"
+      << " ms = cycle period x confirmation cycles + worst recent latency p99: eq. 4.1 "
+      << std::setprecision(3) << st.reaction_speed_mps << " m/s with every source in\n"
       << std::setprecision(2);
   out << "  engine latency          p50 " << Ms(st.engine_latency.p50_s) << " ms  p99 "
       << Ms(st.engine_latency.p99_s) << " ms\n";

@@ -163,7 +163,7 @@ struct VirtualScan {
   std::vector<uint8_t> degraded;
   bool degraded_any = false;  // any beam degraded, or any source out this cycle
   int sources_out = 0;        // sources (cameras and laser) missing or refused this cycle
-  // Cycle period plus the end-to-end latency p99 of the recent cycles
+  // Cycle period x temporal.confirm_cycles plus the end-to-end latency p99 of the recent cycles
   // (engine.reaction_window_cycles, this one included): the worst recently observed reaction.
   double reaction_time_s = 0.0;
   // Eq. 4.1 for that reaction time (speed governor), lowered while a source is out (above).

@@ -386,7 +386,8 @@ RunStats Engine::Stats() const {
   for (int k = 0; k < nodes::kInputFaultCount; ++k) s.input_faults[k] = graph_->input_faults[k];
   s.degraded_scans = graph_->degraded_scans.load();
   s.stop_scans = graph_->stop_scans.load();
-  s.reaction_time_s = chain_.period_s() + graph_->worst_reaction_p99_ns.load() * 1e-9;
+  s.reaction_time_s = ReactionTime(chain_.period_s(), o.temporal.confirm_cycles,
+                                   graph_->worst_reaction_p99_ns.load());
   s.reaction_speed_mps = nodes::MaxSafeSpeed(s.reaction_time_s, o.speed.detection_distance_m,
                                              o.speed.deceleration_mps2);
   const double lowest = graph_->lowest_speed_mps.load();

@@ -355,8 +355,9 @@ void Engine::DeliverNode(CycleSlot& s) {
   if (p99_ns > gr.worst_reaction_p99_ns.load(std::memory_order_relaxed)) {
     gr.worst_reaction_p99_ns.store(p99_ns, std::memory_order_relaxed);
   }
-  Govern(std::span(s.frame_ok.data(), s.camera_count()), s.laser_ok, chain_.period_s(), p99_ns,
-         s.options.speed, config_.engine.degraded_speed_factor, &s.scan);
+  Govern(std::span(s.frame_ok.data(), s.camera_count()), s.laser_ok, chain_.period_s(),
+         s.options.temporal.confirm_cycles, p99_ns, s.options.speed,
+         config_.engine.degraded_speed_factor, &s.scan);
   if (s.scan.degraded_any) gr.degraded_scans.fetch_add(1, std::memory_order_relaxed);
   if (s.scan.max_speed_mps == 0.0) gr.stop_scans.fetch_add(1, std::memory_order_relaxed);
   if (s.scan.max_speed_mps < gr.lowest_speed_mps.load(std::memory_order_relaxed)) {

@@ -194,10 +194,14 @@ std::string MergeCycle(const LaserScan& laser, std::span<const CameraResult* con
   }
 }
 
-void Govern(std::span<const bool> camera_ok, bool laser_ok, double period_s, int64_t p99_ns,
-            const nodes::SpeedGovernorOptions& options, double degraded_speed_factor,
-            VirtualScan* scan) {
-  scan->reaction_time_s = period_s + p99_ns * 1e-9;
+double ReactionTime(double period_s, int confirm_cycles, int64_t p99_ns) {
+  return period_s * std::max(1, confirm_cycles) + p99_ns * 1e-9;
+}
+
+void Govern(std::span<const bool> camera_ok, bool laser_ok, double period_s, int confirm_cycles,
+            int64_t p99_ns, const nodes::SpeedGovernorOptions& options,
+            double degraded_speed_factor, VirtualScan* scan) {
+  scan->reaction_time_s = ReactionTime(period_s, confirm_cycles, p99_ns);
   int cameras_out = 0;
   for (bool ok : camera_ok) cameras_out += ok ? 0 : 1;
   scan->sources_out = cameras_out + (laser_ok ? 0 : 1);

@@ -114,10 +114,16 @@ void BlockSector(const std::vector<float>& blocked_m, CameraResult* result);
 std::string MergeCycle(const LaserScan& laser, std::span<const CameraResult* const> cameras,
                        const nodes::MergeOptions& options, VirtualScan* scan);
 
-// The speed governor on a merged scan: sources out, degraded_any, reaction time (the period
-// plus the recent latency p99) and eq. 4.1's speed, lowered while a source is out.
-void Govern(std::span<const bool> camera_ok, bool laser_ok, double period_s, int64_t p99_ns,
-            const nodes::SpeedGovernorOptions& options, double degraded_speed_factor,
-            VirtualScan* scan);
+// The time from an obstacle appearing to the planner having it: the wait for the next cycle's
+// exposure (one period), the cycles temporal confirmation holds a first-seen obstacle back
+// (confirm_cycles - 1 periods; the worst case, as an unsupported detection waits) and the
+// recent end-to-end latency p99.
+double ReactionTime(double period_s, int confirm_cycles, int64_t p99_ns);
+
+// The speed governor on a merged scan: sources out, degraded_any, reaction time (ReactionTime)
+// and eq. 4.1's speed, lowered while a source is out.
+void Govern(std::span<const bool> camera_ok, bool laser_ok, double period_s, int confirm_cycles,
+            int64_t p99_ns, const nodes::SpeedGovernorOptions& options,
+            double degraded_speed_factor, VirtualScan* scan);
 
 }  // namespace tofguard::engine

@@ -7,6 +7,7 @@
 #include <exception>
 
 #include "core/yaml_reader.h"
+#include "engine/steps.h"
 #include "nodes/input_check.h"
 
 namespace tofguard::robot {
@@ -221,9 +222,11 @@ void Ros2Sink::PublishDiagnostics(const engine::CycleSlot& slot, int64_t now_ns)
   engine.values.emplace_back("cycles", std::to_string(cycles));
   engine.values.emplace_back("dropped",
                              std::to_string(live_ != nullptr ? live_->dropped.load() : 0));
-  // The governor's reaction time is the period plus the recent latency p99.
+  // The governor's reaction time less its period terms is the recent latency p99.
+  const double periods_s =
+      engine::ReactionTime(1.0 / config_.rate_hz, slot.options.temporal.confirm_cycles, 0);
   engine.values.emplace_back("latency_p99_s",
-                             Format("%.4f", slot.scan.reaction_time_s - 1.0 / config_.rate_hz));
+                             Format("%.4f", slot.scan.reaction_time_s - periods_s));
   engine.values.emplace_back("max_speed_mps", Format("%.3f", slot.scan.max_speed_mps));
   engine.values.emplace_back("sources_out", std::to_string(slot.scan.sources_out));
   entries_.push_back(std::move(engine));

@@ -121,20 +121,36 @@ TEST(GovernTest, ASourceOutLowersTheSpeedAndTheLaserOutStops) {
       nodes::MaxSafeSpeed(0.15, speed.detection_distance_m, speed.deceleration_mps2);
   VirtualScan scan;
   const bool both[] = {true, true};
-  Govern(both, true, period_s, p99_ns, speed, 0.5, &scan);
+  Govern(both, true, period_s, 1, p99_ns, speed, 0.5, &scan);
   EXPECT_DOUBLE_EQ(scan.reaction_time_s, 0.15);
   EXPECT_DOUBLE_EQ(scan.max_speed_mps, eq41);
   EXPECT_FALSE(scan.degraded_any);
 
   const bool one[] = {true, false};
-  Govern(one, true, period_s, p99_ns, speed, 0.5, &scan);
+  Govern(one, true, period_s, 1, p99_ns, speed, 0.5, &scan);
   EXPECT_EQ(scan.sources_out, 1);
   EXPECT_TRUE(scan.degraded_any);
   EXPECT_DOUBLE_EQ(scan.max_speed_mps, 0.5 * eq41);
 
   VirtualScan stopped;
-  Govern(both, false, period_s, p99_ns, speed, 0.5, &stopped);
+  Govern(both, false, period_s, 1, p99_ns, speed, 0.5, &stopped);
   EXPECT_EQ(stopped.max_speed_mps, 0.0);
+}
+
+// Temporal confirmation holds a first-seen obstacle back confirm_cycles - 1 cycles: the speed
+// must be the one for that longer reaction time, or the robot goes too fast for it.
+TEST(GovernTest, ConfirmationCyclesLengthenTheReactionTime) {
+  nodes::SpeedGovernorOptions speed;
+  const bool both[] = {true, true};
+  VirtualScan once;
+  Govern(both, true, 0.1, 1, 50'000'000, speed, 0.5, &once);
+  VirtualScan confirmed;
+  Govern(both, true, 0.1, 2, 50'000'000, speed, 0.5, &confirmed);
+  EXPECT_DOUBLE_EQ(confirmed.reaction_time_s, 0.25);
+  EXPECT_DOUBLE_EQ(confirmed.max_speed_mps,
+                   nodes::MaxSafeSpeed(0.25, speed.detection_distance_m, speed.deceleration_mps2));
+  EXPECT_LT(confirmed.max_speed_mps, once.max_speed_mps);
+  EXPECT_DOUBLE_EQ(ReactionTime(0.1, 3, 0), 0.3);
 }
 
 TEST(CheckInputTest, NothingDeliveredIsMissingAndAGoodFrameIsUsed) {
