@@ -44,8 +44,8 @@ std::string WriteAtomically(const std::string& path, const void* bytes, size_t s
   return "";
 }
 
-RecordingWriter::CsvFile OpenCsv(const std::string& path, const char* header) {
-  RecordingWriter::CsvFile file(std::fopen(path.c_str(), "wb"));
+RecordingFiles::CsvFile OpenCsv(const std::string& path, const char* header) {
+  RecordingFiles::CsvFile file(std::fopen(path.c_str(), "wb"));
   if (!file) throw ConfigError(path + ": cannot open for writing: " + Errno());
   if (std::fputs(header, file.get()) < 0 || std::fputc('\n', file.get()) == EOF ||
       std::fflush(file.get()) != 0) {
@@ -77,6 +77,15 @@ void LowerThreadPriority() {
   setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 10);
 }
 
+// `dir`, once the options are checked: the check comes before the files are made (in the
+// constructor's initializer list).
+const std::string& CheckedDir(const std::string& dir, const RecordingOptions& options) {
+  if (const std::string problem = options.Validate(); !problem.empty()) {
+    throw ConfigError("--record " + dir + ": " + problem);
+  }
+  return dir;
+}
+
 }  // namespace
 
 std::string RecordingOptions::Validate() const {
@@ -86,13 +95,9 @@ std::string RecordingOptions::Validate() const {
   return "";
 }
 
-RecordingWriter::RecordingWriter(const std::string& dir, const engine::RobotConfig& config,
-                                 const engine::FloorModels* floor_models,
-                                 const RecordingOptions& options)
-    : dir_(dir), config_(config), options_(options) {
-  if (const std::string problem = options.Validate(); !problem.empty()) {
-    throw ConfigError("--record " + dir + ": " + problem);
-  }
+RecordingFiles::RecordingFiles(const std::string& dir, const engine::RobotConfig& config,
+                               const engine::FloorModels* floor_models, bool truth)
+    : dir_(dir), config_(config) {
   // One folder per camera: the config's rule that names differ, and names a folder can take.
   if (const std::string problem = config.Validate(); !problem.empty()) {
     throw ConfigError(config.source + ": " + problem);
@@ -140,7 +145,7 @@ RecordingWriter::RecordingWriter(const std::string& dir, const engine::RobotConf
     frames_csv_path_.push_back(dir + "/cameras/" + camera.name + "/frames.csv");
     frames_csv_.push_back(OpenCsv(frames_csv_path_.back(), rec::kFrameCsvHeader));
   }
-  if (options.truth) {
+  if (truth) {
     truth_csv_path_ = dir + "/truth.csv";
     truth_csv_ = OpenCsv(truth_csv_path_, rec::kTruthCsvHeader);
   }
@@ -152,11 +157,20 @@ RecordingWriter::RecordingWriter(const std::string& dir, const engine::RobotConf
       !problem.empty()) {
     throw ConfigError(problem);
   }
+  line_.reserve(rec::MaxLineBytes(config.laser.beams));
+}
 
+RecordingWriter::RecordingWriter(const std::string& dir, const engine::RobotConfig& config,
+                                 const engine::FloorModels* floor_models,
+                                 const RecordingOptions& options)
+    : dir_(dir),
+      config_(config),
+      options_(options),
+      files_(CheckedDir(dir, options), config, floor_models, options.truth) {
   // Every entry's buffers sized and touched once here, so that Consume neither allocates nor
   // takes the page faults of first use.
   ring_.resize(options.backlog);
-  for (Entry& e : ring_) {
+  for (RecordedCycle& e : ring_) {
     e.frames.resize(config.cameras.size());
     for (size_t c = 0; c < config.cameras.size(); ++c) {
       const CameraIntrinsics& in = config.cameras[c].intrinsics;
@@ -169,7 +183,6 @@ RecordingWriter::RecordingWriter(const std::string& dir, const engine::RobotConf
     e.laser.ranges_m.assign(config.laser.beams, 0.0f);
     e.truth.hazard_range_m.assign(config.laser.beams, 0.0f);
   }
-  line_.reserve(rec::MaxLineBytes(config.laser.beams));
   writer_ = std::thread([this] { WriterLoop(); });
 }
 
@@ -191,9 +204,9 @@ void RecordingWriter::Consume(const engine::CycleSlot& slot) {
   }
   // Only this thread adds entries and the writer only reads [head_, head_ + size_), so the entry
   // past them is filled without holding the lock.
-  Entry& e = ring_[(head_ + size_) % ring_.size()];
+  RecordedCycle& e = ring_[(head_ + size_) % ring_.size()];
   lock.unlock();
-  e.cycle = slot.cycle;
+  e.seq = slot.cycle;
   for (int c = 0; c < static_cast<int>(config_.cameras.size()); ++c) {
     e.frame_ok[c] = slot.frame_ok[c];
     if (!slot.frame_ok[c]) continue;
@@ -229,13 +242,13 @@ void RecordingWriter::WriterLoop() {
   while (true) {
     not_empty_.wait(lock, [this] { return size_ > 0 || closing_; });
     if (size_ == 0) return;  // closing and drained
-    const Entry& e = ring_[head_];
+    const RecordedCycle& e = ring_[head_];
     const bool write = !failed_;
     lock.unlock();
     std::string problem;
     if (write) {
       try {
-        problem = WriteCycle(e);
+        problem = files_.Write(e);
       } catch (const std::exception& ex) {
         problem = dir_ + ": " + ex.what();
       }
@@ -260,21 +273,17 @@ void RecordingWriter::WriterLoop() {
   }
 }
 
-std::string RecordingWriter::WriteFrameFile(const std::string& path) {
-  return WriteAtomically(path, png_.data(), png_.size());
-}
-
-std::string RecordingWriter::WriteRow(std::FILE* file, const std::string& path) {
+std::string RecordingFiles::WriteRow(std::FILE* file, const std::string& path) {
   if (std::fwrite(line_.data(), 1, line_.size(), file) != line_.size() || std::fflush(file) != 0) {
     return path + ": write failed: " + Errno();
   }
   return "";
 }
 
-std::string RecordingWriter::WriteCycle(const Entry& e) {
+std::string RecordingFiles::Write(const RecordedCycle& e) {
   for (int c = 0; c < static_cast<int>(config_.cameras.size()); ++c) {
     rec::FrameRow row;
-    row.seq = e.cycle;
+    row.seq = e.seq;
     if (e.frame_ok[c]) {
       const TofFrame& f = e.frames[c];
       const std::string folder = dir_ + "/cameras/" + config_.cameras[c].name + "/";
@@ -282,11 +291,14 @@ std::string RecordingWriter::WriteCycle(const Entry& e) {
         const cv::Mat_<float>& image = s == rec::Stream::kDistance    ? f.distance_m
                                        : s == rec::Stream::kAmplitude ? f.amplitude
                                                                       : f.intensity;
-        const std::string path = folder + rec::FrameTiffName(e.cycle, s);
-        if (std::string problem = rec::EncodeTiff32(image, &png_); !problem.empty()) {
+        const std::string path = folder + rec::FrameTiffName(e.seq, s);
+        if (std::string problem = rec::EncodeTiff32(image, &tiff_); !problem.empty()) {
           return path + ": " + problem;
         }
-        if (std::string problem = WriteFrameFile(path); !problem.empty()) return problem;
+        if (std::string problem = WriteAtomically(path, tiff_.data(), tiff_.size());
+            !problem.empty()) {
+          return problem;
+        }
       }
       row.stamp_ns = f.ready_ns;
       row.exposure_start_ns = f.exposure_start_ns;
@@ -310,7 +322,7 @@ std::string RecordingWriter::WriteCycle(const Entry& e) {
   const size_t beams = static_cast<size_t>(config_.laser.beams);
   if (truth_csv_ && e.truth.valid && e.truth.hazard_range_m.size() == beams) {
     line_.clear();
-    rec::AppendTruthRow(e.cycle, e.truth.hazard_range_m, &line_);
+    rec::AppendTruthRow(e.seq, e.truth.hazard_range_m, &line_);
     if (std::string problem = WriteRow(truth_csv_.get(), truth_csv_path_); !problem.empty()) {
       return problem;
     }
@@ -318,11 +330,24 @@ std::string RecordingWriter::WriteCycle(const Entry& e) {
   // Last: the laser row makes the cycle part of the recording.
   line_.clear();
   const bool scan_ok = e.laser_ok && e.laser.ranges_m.size() == beams;
-  rec::AppendLaserRow(e.cycle, e.laser.stamp_ns, scan_ok ? &e.laser.ranges_m : nullptr, &line_);
+  rec::AppendLaserRow(e.seq, e.laser.stamp_ns, scan_ok ? &e.laser.ranges_m : nullptr, &line_);
   if (std::string problem = WriteRow(laser_csv_.get(), laser_csv_path_); !problem.empty()) {
     return problem;
   }
   return "";
+}
+
+std::string RecordingFiles::Close() {
+  std::string problem;
+  auto close = [&problem](CsvFile* file, const std::string& path) {
+    if (*file && std::fclose(file->release()) != 0 && problem.empty()) {
+      problem = path + ": write failed on close: " + Errno();
+    }
+  };
+  for (size_t c = 0; c < frames_csv_.size(); ++c) close(&frames_csv_[c], frames_csv_path_[c]);
+  close(&truth_csv_, truth_csv_path_);
+  close(&laser_csv_, laser_csv_path_);
+  return problem;
 }
 
 RecordingStats RecordingWriter::Close() {
@@ -334,15 +359,7 @@ RecordingStats RecordingWriter::Close() {
   not_empty_.notify_one();
   not_full_.notify_all();
   if (writer_.joinable()) writer_.join();
-  std::string problem;
-  auto close = [&problem](CsvFile* file, const std::string& path) {
-    if (*file && std::fclose(file->release()) != 0 && problem.empty()) {
-      problem = path + ": write failed on close: " + Errno();
-    }
-  };
-  for (size_t c = 0; c < frames_csv_.size(); ++c) close(&frames_csv_[c], frames_csv_path_[c]);
-  close(&truth_csv_, truth_csv_path_);
-  close(&laser_csv_, laser_csv_path_);
+  const std::string problem = files_.Close();
   std::lock_guard<std::mutex> lock(mutex_);
   if (!problem.empty() && stats_.error.empty()) stats_.error = problem;
   closed_ = true;

@@ -38,6 +38,58 @@ struct RecordingOptions {
   std::string Validate() const;
 };
 
+// One cycle as it goes to disk: per camera its frame, when frame_ok; the laser scan, when
+// laser_ok; the ground truth, when valid (and truth.csv is written).
+struct RecordedCycle {
+  uint64_t seq = 0;
+  std::vector<TofFrame> frames;  // per camera, in config order
+  std::array<bool, kMaxCameras> frame_ok{};
+  LaserScan laser;
+  bool laser_ok = false;
+  GroundTruth truth;
+};
+
+// The files of one recording, written synchronously: what RecordingWriter's thread and
+// `tofguard import` (robot/recording_import.h) share, so that both write the same format. Not
+// thread-safe.
+class RecordingFiles {
+ public:
+  // Creates `dir` (and its parents; one that already holds a recording is refused), writes
+  // robot.yaml (`config` in the robot file format), floor_models.yaml when `floor_models` is
+  // given, the CSV headers (truth.csv with `truth`) and recording.yaml. Throws ConfigError naming
+  // the path.
+  RecordingFiles(const std::string& dir, const engine::RobotConfig& config,
+                 const engine::FloorModels* floor_models, bool truth);
+  RecordingFiles(const RecordingFiles&) = delete;
+  RecordingFiles& operator=(const RecordingFiles&) = delete;
+
+  // Writes one cycle in the documented order (frame files, frames.csv rows, truth.csv row, and
+  // last the laser.csv row that makes the cycle part of the recording). Returns "" or the
+  // problem, naming the file.
+  std::string Write(const RecordedCycle& cycle);
+  // Closes the CSV files; "" or the problem. Later calls return "".
+  std::string Close();
+
+  struct FileCloser {
+    void operator()(std::FILE* file) const { std::fclose(file); }
+  };
+  using CsvFile = std::unique_ptr<std::FILE, FileCloser>;
+
+ private:
+  std::string WriteRow(std::FILE* file, const std::string& path);
+
+  std::string dir_;
+  engine::RobotConfig config_;
+  std::vector<std::string> frames_csv_path_;  // per camera
+  std::vector<CsvFile> frames_csv_;
+  std::string laser_csv_path_;
+  CsvFile laser_csv_;
+  std::string truth_csv_path_;
+  CsvFile truth_csv_;
+  std::string line_;
+  std::vector<uint8_t> tiff_;
+};
+
 struct RecordingStats {
   uint64_t cycles_written = 0;    // whole cycles on disk
   uint64_t dropped = 0;           // not recorded: the backlog was full (when_full = drop)
@@ -66,37 +118,16 @@ class RecordingWriter : public engine::ScanSink {
   RecordingStats stats() const;
   const std::string& dir() const { return dir_; }
 
-  struct FileCloser {
-    void operator()(std::FILE* file) const { std::fclose(file); }
-  };
-  using CsvFile = std::unique_ptr<std::FILE, FileCloser>;
-
  private:
-  struct Entry {
-    uint64_t cycle = 0;
-    std::vector<TofFrame> frames;  // per camera
-    std::array<bool, kMaxCameras> frame_ok{};
-    LaserScan laser;
-    bool laser_ok = false;
-    GroundTruth truth;
-  };
   void WriterLoop();
-  std::string WriteCycle(const Entry& entry);
-  std::string WriteRow(std::FILE* file, const std::string& path);
-  std::string WriteFrameFile(const std::string& path);
 
   std::string dir_;
   engine::RobotConfig config_;
   RecordingOptions options_;
-  std::vector<std::string> frames_csv_path_;  // per camera
-  std::vector<CsvFile> frames_csv_;
-  std::string laser_csv_path_;
-  CsvFile laser_csv_;
-  std::string truth_csv_path_;
-  CsvFile truth_csv_;
+  RecordingFiles files_;  // the writer thread's, once started
 
-  std::vector<Entry> ring_;   // sized once
-  mutable std::mutex mutex_;  // guards head_, size_, closing_, failed_, stats_
+  std::vector<RecordedCycle> ring_;  // sized once
+  mutable std::mutex mutex_;         // guards head_, size_, closing_, failed_, stats_
   std::condition_variable not_empty_;
   std::condition_variable not_full_;
   size_t head_ = 0;
@@ -106,10 +137,6 @@ class RecordingWriter : public engine::ScanSink {
   bool failed_ = false;
   RecordingStats stats_;
   std::thread writer_;
-
-  // Writer thread only.
-  std::string line_;
-  std::vector<uint8_t> png_;
 };
 
 }  // namespace tofguard::robot
