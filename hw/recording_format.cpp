@@ -137,51 +137,6 @@ void AppendRanges(const std::vector<float>& ranges, std::string* out) {
   }
 }
 
-// Whole lines of a CSV file, bounded in length. Not thread-safe.
-class LineReader {
- public:
-  LineReader(std::istream& in, const std::string& source, size_t max_bytes)
-      : in_(in), source_(source), max_bytes_(max_bytes) {}
-
-  // The next line ending in '\n' (without it and a '\r' before it); false at the end. A last
-  // line without its '\n' sets cut_tail() and is not returned.
-  bool Next(std::string* line) {
-    line->clear();
-    std::streambuf* buffer = in_.rdbuf();
-    if (buffer == nullptr) return false;
-    while (true) {
-      const int c = buffer->sbumpc();
-      if (c == std::char_traits<char>::eof()) {
-        if (!line->empty()) cut_tail_ = true;
-        return false;
-      }
-      if (c == '\n') {
-        ++line_no_;
-        if (!line->empty() && line->back() == '\r') line->pop_back();
-        return true;
-      }
-      if (line->size() >= max_bytes_) {
-        throw ConfigError(source_ + ":" + std::to_string(line_no_ + 1) + ": line longer than " +
-                          std::to_string(max_bytes_) + " bytes");
-      }
-      line->push_back(static_cast<char>(c));
-    }
-  }
-
-  int line_no() const { return line_no_; }
-  bool cut_tail() const { return cut_tail_; }
-  [[noreturn]] void Fail(const std::string& problem) const {
-    throw ConfigError(source_ + ":" + std::to_string(line_no_) + ": " + problem);
-  }
-
- private:
-  std::istream& in_;
-  const std::string& source_;
-  size_t max_bytes_;
-  int line_no_ = 0;
-  bool cut_tail_ = false;
-};
-
 template <typename Row, typename Parse>
 std::vector<Row> ReadCsv(std::istream& in, const std::string& source, const char* header,
                          size_t max_bytes, bool* cut_tail, Parse parse) {
@@ -217,6 +172,55 @@ uint32_t ReadBigEndian32(const uint8_t* p) {
 }
 
 }  // namespace
+
+LineReader::LineReader(std::istream& in, const std::string& source, size_t max_bytes,
+                       bool last_line_may_lack_newline)
+    : in_(in),
+      source_(source),
+      max_bytes_(max_bytes),
+      last_line_may_lack_newline_(last_line_may_lack_newline) {}
+
+bool LineReader::Next(std::string* line) {
+  line->clear();
+  std::streambuf* buffer = in_.rdbuf();
+  if (buffer == nullptr) return false;
+  while (true) {
+    const int c = buffer->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      if (line->empty()) return false;
+      if (!last_line_may_lack_newline_) {
+        cut_tail_ = true;
+        return false;
+      }
+      // (the next call meets the end again with an empty line)
+    }
+    if (c == '\n' || c == std::char_traits<char>::eof()) {
+      ++line_no_;
+      if (!line->empty() && line->back() == '\r') line->pop_back();
+      return true;
+    }
+    if (line->size() >= max_bytes_) {
+      throw ConfigError(source_ + ":" + std::to_string(line_no_ + 1) + ": line longer than " +
+                        std::to_string(max_bytes_) + " bytes");
+    }
+    line->push_back(static_cast<char>(c));
+  }
+}
+
+void LineReader::Fail(const std::string& problem) const {
+  throw ConfigError(source_ + ":" + std::to_string(line_no_) + ": " + problem);
+}
+
+void SplitFields(std::string_view line, char sep, std::vector<std::string_view>* fields) {
+  Split(line, sep, fields);
+}
+
+std::string QuoteField(std::string_view text) { return Quote(text); }
+
+std::string ParseRangesField(std::string_view text, int beams, bool allow_empty,
+                             std::vector<float>* ranges_m) {
+  return ParseRanges(text, beams, allow_empty, ranges_m);
+}
 
 size_t MaxLineBytes(int beams) { return 128 + static_cast<size_t>(beams > 0 ? beams : 0) * 24; }
 

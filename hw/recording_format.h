@@ -98,6 +98,40 @@ std::vector<RangesRow> ReadLaserCsv(std::istream& in, const std::string& source,
 std::vector<RangesRow> ReadTruthCsv(std::istream& in, const std::string& source, int beams,
                                     bool* cut_tail);
 
+// Whole lines of a text file, bounded in length, numbered from 1. Not thread-safe.
+class LineReader {
+ public:
+  // `source` names the file in errors and must outlive the reader. A last line without its
+  // '\n' is a row the recording's writer did not finish (left out, cut_tail() set), unless
+  // `last_line_may_lack_newline` (files written by other tools: it is a line).
+  LineReader(std::istream& in, const std::string& source, size_t max_bytes,
+             bool last_line_may_lack_newline = false);
+  // The next line (without its '\n' and a '\r' before it); false at the end. Throws
+  // ConfigError "<source>:<line>: line longer than ..." for a line beyond max_bytes.
+  bool Next(std::string* line);
+  int line_no() const { return line_no_; }
+  bool cut_tail() const { return cut_tail_; }
+  // Throws ConfigError "<source>:<line_no()>: <problem>".
+  [[noreturn]] void Fail(const std::string& problem) const;
+
+ private:
+  std::istream& in_;
+  const std::string& source_;
+  size_t max_bytes_;
+  bool last_line_may_lack_newline_;
+  int line_no_ = 0;
+  bool cut_tail_ = false;
+};
+
+// Splits at every `sep`; "a,,b" has an empty middle field, "" is one empty field.
+void SplitFields(std::string_view line, char sep, std::vector<std::string_view>* fields);
+// At most 40 characters of `text`, quoted, for a message (a binary field does not flood it).
+std::string QuoteField(std::string_view text);
+// A ranges field: `beams` ranges separated by single spaces (ParseRange each); empty is no scan
+// when `allow_empty`. "" or the problem ("ranges: expected 361 ranges, got 360").
+std::string ParseRangesField(std::string_view text, int beams, bool allow_empty,
+                             std::vector<float>* ranges_m);
+
 // 16-bit grayscale PNG of `image` scaled by `scale`, rounded and clamped to [0, 65535]. With
 // `zero_is_nan` (distance) NaN and ranges <= 0 become 0 and every other value at least 1;
 // otherwise NaN becomes 0. *clipped counts the pixels clamped at 65535. Returns "" or the
