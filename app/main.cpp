@@ -12,6 +12,7 @@
 
 #include "app/bench.h"
 #include "app/evaluate.h"
+#include "app/import_command.h"
 #include "app/robot_options.h"
 #include "app/ros2_commands.h"
 #include "app/run_command.h"
@@ -197,6 +198,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
 
+  app::ImportCommandOptions import;
+  CLI::App* import_cmd = app::AddImportCommand(&cli, &import);
+
   app::SimOptions sim;
   CLI::App* sim_cmd = cli.add_subcommand(
       "sim",
@@ -265,6 +269,7 @@ int main(int argc, char** argv) {
     if (soak_cmd->parsed()) return app::SoakCommand(soak);
     if (sim_cmd->parsed()) return app::SimCommand(sim);
     if (evaluate_cmd->parsed()) return app::EvaluateCommand(evaluate);
+    if (import_cmd->parsed()) return app::ImportCommand(import);
     if (calibrate_cmd->parsed()) {
       calibrate.first_seq_given = first_option->count() > 0;
       if (calibrate.first_seq_given && calibrate.replay_dir.empty()) {
