@@ -27,8 +27,8 @@ std::pair<std::string, std::string> NameValue(const std::string& text, const cha
 void PrintSource(const robot::ImportedSource& s, const char* kind, double tolerance_s) {
   std::printf(
       "  %s %s: %llu %s, %llu used, %llu outside the cycles, %llu superseded by a nearer "
-      "one; delivered nothing in %llu cycle(s); stamps off their cycle by %.1f ms at "
-      "most, %llu beyond the %.0f ms tolerance",
+      "one; delivered nothing in %llu cycle(s); stamps off the trigger chain's by %.1f ms "
+      "at most, %llu beyond the %.0f ms tolerance",
       kind, s.name.c_str(), static_cast<unsigned long long>(s.rows),
       kind[0] == 'l' ? "scans" : "frames", static_cast<unsigned long long>(s.used),
       static_cast<unsigned long long>(s.outside), static_cast<unsigned long long>(s.superseded),
@@ -85,7 +85,7 @@ int ImportCommand(const ImportCommandOptions& options) {
       s.dir.c_str(), static_cast<unsigned long long>(s.cycles),
       static_cast<unsigned long long>(s.first_seq), static_cast<unsigned long long>(s.last_seq),
       s.rate_hz, static_cast<long long>(s.time_base_ns),
-      options.laser_csv.empty() ? "the first frame; no laser" : "the first laser scan");
+      options.laser_csv.empty() ? "from the first frame; no laser" : "from the first laser scan");
   if (!options.laser_csv.empty()) PrintSource(s.laser, "laser", s.stamp_tolerance_s);
   for (const robot::ImportedSource& c : s.cameras) PrintSource(c, "camera", s.stamp_tolerance_s);
   for (size_t i = 0; i < config.cameras.size(); ++i) {

@@ -300,28 +300,38 @@ class ImageLoader {
   cv::Mat scratch_;
 };
 
-// Where each input of one source goes: its cycle (seq) and its offset from that cycle's time.
+// Where each input of one source goes: its cycle (seq) and its offset from the time the
+// trigger chain expects it in that cycle.
 struct Placement {
   int64_t seq = -1;  // -1: before the first cycle
   int64_t offset_ns = 0;
 };
 
-// The cycle nearest to `stamp` on the grid of `chain` whose cycle 0 is at `base`. Throws for a
-// stamp too far from the base to be the same run's clock.
-Placement Place(int64_t stamp, int64_t base, const hw::TriggerChain& chain,
+// The time the trigger chain expects source `camera`'s input (-1: the laser's scan) of cycle
+// `seq`, on the recording's sensor clock: a frame's exposure start, the scan's stamp.
+int64_t Expected(const hw::TriggerChain& chain, uint64_t seq, int camera) {
+  const hw::CycleTiming t = chain.Timing(seq);
+  return camera < 0 ? t.laser_stamp_ns : t.camera[camera].exposure_start_ns;
+}
+
+// The cycle whose expected time for the source is nearest to `stamp` (the input's clock, on
+// which `base` is the sensor clock's 0). Throws for a stamp too far from the base to be the same
+// clock's.
+Placement Place(int64_t stamp, int64_t base, const hw::TriggerChain& chain, int camera,
                 const std::string& where) {
   int64_t since = 0;
   if (__builtin_sub_overflow(stamp, base, &since) || since > kMaxSpanNs || since < -kMaxSpanNs) {
     throw ConfigError(where + ": stamp_ns " + std::to_string(stamp) + " is more than " +
                       std::to_string(kMaxSpanNs / 1000000000) + " s from the time base " +
-                      std::to_string(base) + " (the first laser stamp): not the same clock?");
+                      std::to_string(base) + ": not the same clock?");
   }
   const double period_ns = chain.period_s() * 1e9;
-  const int64_t seq = std::llround(static_cast<double>(since) / period_ns);
+  const int64_t seq =
+      std::llround(static_cast<double>(since - Expected(chain, 0, camera)) / period_ns);
   Placement p;
   if (seq < 0) return p;
   p.seq = seq;
-  p.offset_ns = since - chain.Timing(static_cast<uint64_t>(seq)).start_ns;
+  p.offset_ns = since - Expected(chain, static_cast<uint64_t>(seq), camera);
   return p;
 }
 
@@ -441,28 +451,40 @@ ImportSummary ImportRecording(const engine::RobotConfig& robot, const ImportOpti
     summary.laser.rows = scans.size();
   }
 
-  // The time base: the first laser stamp (without a laser, the earliest frame) is cycle 0.
+  // The time base: the first laser scan (without a laser, the earliest frame) is its source's
+  // input of cycle 0, at the time the trigger chain expects it there.
+  const hw::TriggerChain chain(config.trigger, config.rate_hz, engine::IntegrationTimes(config));
+  auto origin = [&chain](int64_t stamp, int camera, const std::string& where) {
+    int64_t at = 0;
+    if (__builtin_sub_overflow(stamp, Expected(chain, 0, camera), &at)) {
+      throw ConfigError(where + ": stamp_ns " + std::to_string(stamp) + " is out of range");
+    }
+    return at;
+  };
   int64_t base = std::numeric_limits<int64_t>::max();
   if (!scans.empty()) {
-    base = scans.front().stamp_ns;
+    base = origin(scans.front().stamp_ns, -1, options.laser_csv + ":2");
   } else {
-    for (const auto& f : frames) base = std::min(base, f.front().stamp_ns);
+    for (size_t i = 0; i < n; ++i) {
+      base = std::min(base,
+                      origin(frames[i].front().stamp_ns, static_cast<int>(i),
+                             folders[i] + "/stamps.csv:" + std::to_string(frames[i].front().line)));
+    }
   }
   summary.time_base_ns = base;
-  const hw::TriggerChain chain(config.trigger, config.rate_hz, engine::IntegrationTimes(config));
 
   std::vector<Placement> laser_placed;
   for (const ScanInput& s : scans) {
     laser_placed.push_back(
-        Place(s.stamp_ns, base, chain, options.laser_csv + ":" + std::to_string(s.line)));
+        Place(s.stamp_ns, base, chain, -1, options.laser_csv + ":" + std::to_string(s.line)));
   }
   const std::map<int64_t, size_t> laser_of = NearestPerCycle(scans, laser_placed, &summary.laser);
   std::vector<std::map<int64_t, size_t>> frame_of(n);
   std::vector<std::vector<Placement>> frame_placed(n);
   for (size_t i = 0; i < n; ++i) {
     for (const FrameInput& f : frames[i]) {
-      frame_placed[i].push_back(
-          Place(f.stamp_ns, base, chain, folders[i] + "/stamps.csv:" + std::to_string(f.line)));
+      frame_placed[i].push_back(Place(f.stamp_ns, base, chain, static_cast<int>(i),
+                                      folders[i] + "/stamps.csv:" + std::to_string(f.line)));
     }
     frame_of[i] = NearestPerCycle(frames[i], frame_placed[i], &summary.cameras[i]);
   }
@@ -540,7 +562,8 @@ ImportSummary ImportRecording(const engine::RobotConfig& robot, const ImportOpti
         frame.intensity.create(frame.distance_m.size());
         frame.intensity.setTo(0.0f);
       }
-      // The trigger chain's timing of this cycle, moved by the frame's offset from it.
+      // The trigger chain's timing of this cycle, moved by the frame's offset from it: the
+      // exposure start is the frame's stamp on the recording's clock.
       const hw::ExposureTiming& t = timing.camera[i];
       frame.sensor_id = camera.sensor_id;
       frame.cycle = cycle.seq;

@@ -4,9 +4,9 @@
 //
 // Per camera a folder with stamps.csv (stamp_ns,distance,amplitude) and its image files; an
 // optional laser CSV (stamp_ns,ranges). The laser's rows define the cycles (without a laser, the
-// cameras' frames do): a stamp belongs to the cycle nearest in time on the robot's rate_hz grid,
-// whose origin is the first laser stamp. Each sensor's offset from its cycle is carried onto the
-// trigger chain's timing of that cycle, so the replay judges it as a recorded run's. Everything
+// cameras' frames do). Stamps are rebased (the first scan is the laser's input of cycle 0) and
+// kept; each input belongs to the cycle in which the trigger chain expects its source's input
+// nearest to its stamp, so the replay judges its offset as a recorded run's. Everything
 // is checked before it is used; the recording is written under a temporary name and renamed
 // when whole, so an error leaves no recording behind.
 #pragma once
@@ -36,7 +36,7 @@ struct ImportedSource {
   uint64_t outside = 0;       // nearest to no cycle of the recording (before the first scan, ...)
   uint64_t superseded = 0;    // another input was nearer to the same cycle
   uint64_t empty_cycles = 0;  // cycles in which the source delivered nothing
-  int64_t max_offset_ns = 0;  // largest |stamp - its cycle's time| of the used inputs
+  int64_t max_offset_ns = 0;  // largest |stamp - the chain's expected time| of the used inputs
   uint64_t beyond_tolerance = 0;  // used inputs off by more than engine.stamp_tolerance_s
   bool amplitude = true;          // cameras: an amplitude stream was given
   std::string camera_info;        // cameras: the CameraInfo file applied, "" = none
@@ -47,7 +47,7 @@ struct ImportSummary {
   uint64_t cycles = 0;
   uint64_t first_seq = 0;
   uint64_t last_seq = 0;
-  int64_t time_base_ns = 0;  // the input stamp that became 0 on the recording's sensor clock
+  int64_t time_base_ns = 0;  // the input time that became 0 on the recording's sensor clock
   double rate_hz = 0.0;
   double stamp_tolerance_s = 0.0;
   ImportedSource laser;                 // rows = 0 without a laser

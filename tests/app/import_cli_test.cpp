@@ -20,6 +20,7 @@
 
 #include "core/robot_model.h"
 #include "engine/config.h"
+#include "hw/trigger_chain.h"
 #include "robot/recording_reader.h"
 #include "tests/shell_result.h"
 
@@ -95,6 +96,10 @@ Input WriteInput(const std::string& name, const engine::RobotConfig& config,
                  const std::function<int64_t(int, int)>& offset_ns = nullptr) {
   Input input;
   input.dir = TempPath(name);
+  // The other tool's cameras are a chained pair like the robot's: each exposes when the trigger
+  // chain says, 3 ms late.
+  const tofguard::hw::TriggerChain chain(config.trigger, config.rate_hz,
+                                         engine::IntegrationTimes(config));
   for (size_t c = 0; c < config.cameras.size(); ++c) {
     const CameraConfig& camera = config.cameras[c];
     const CameraIntrinsics in = c < intrinsics.size() ? intrinsics[c] : camera.intrinsics;
@@ -105,8 +110,8 @@ Input WriteInput(const std::string& name, const engine::RobotConfig& config,
     rows << "stamp_ns,distance,amplitude\n";
     const tofguard::PixelGeometry geometry = tofguard::ComputePixelGeometry(in, camera.mount);
     for (int k = 0; k < kCycles; ++k) {
-      const int64_t stamp =
-          kEpochNs + k * kPeriodNs + 3000000 + (offset_ns ? offset_ns(static_cast<int>(c), k) : 0);
+      const int64_t stamp = kEpochNs + chain.Timing(k).camera[c].exposure_start_ns + 3000000 +
+                            (offset_ns ? offset_ns(static_cast<int>(c), k) : 0);
       char file[32];
       if (c == 0) {
         cv::Mat_<float> distance = geometry.floor_range_m.clone();
@@ -189,14 +194,14 @@ TEST(ImportCliTest, AnotherToolsFramesReplayCalibrateAndSnapshot) {
   const Result r = Tofguard("import --preset C --out " + out + input.Args());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr(out + ": 20 cycles written (seq 0..19 at 10 Hz), time base " +
-                                  std::to_string(kEpochNs) + " ns (the first laser scan)"));
+                                  std::to_string(kEpochNs) + " ns (from the first laser scan)"));
   EXPECT_THAT(r.output, HasSubstr("camera left: 20 frames, 20 used, 0 outside the cycles, 0 "
                                   "superseded by a nearer one; delivered nothing in 0 cycle(s); "
-                                  "stamps off their cycle by 3.0 ms at most, 0 beyond"));
+                                  "stamps off the trigger chain's by 3.0 ms at most, 0 beyond"));
   EXPECT_THAT(r.output, HasSubstr("camera right: 20 frames, 20 used"));
   EXPECT_THAT(r.output, HasSubstr("no amplitude"));
   EXPECT_THAT(r.output, HasSubstr("laser laser: 20 scans, 20 used"));
-  EXPECT_THAT(r.output, HasSubstr("off their cycle by 1.0 ms at most"));
+  EXPECT_THAT(r.output, HasSubstr("off the trigger chain's by 1.0 ms at most"));
 
   // The frames rebased onto the trigger chain: camera left's first frame 3 ms after its
   // expected exposure start, as its stamp was 3 ms after the first laser scan.
@@ -236,11 +241,12 @@ TEST(ImportCliTest, AMissingFrameDeliversNothingAndAnOffFrameIsRefusedOnReplay) 
   const Input input = WriteInput("timing", config, {}, [](int camera, int k) -> int64_t {
     return camera == 0 && k == 10 ? 30000000 : 0;  // left's frame 10: 33 ms after its cycle
   });
-  // Right's frame 5 removed from its list.
+  // Right's frame 5 (line 7, after the header) removed from its list.
   std::string stamps = ReadFile(input.folders[1] + "/stamps.csv");
-  const size_t at = stamps.find(std::to_string(kEpochNs + 5 * kPeriodNs + 3000000));
+  const size_t at = stamps.find("depth_005.png");
   ASSERT_NE(at, std::string::npos);
-  stamps.erase(at, stamps.find('\n', at) + 1 - at);
+  const size_t line = stamps.rfind('\n', at) + 1;
+  stamps.erase(line, stamps.find('\n', at) + 1 - line);
   std::ofstream(input.folders[1] + "/stamps.csv") << stamps;
 
   const std::string out = TempPath("timing_out");
@@ -372,8 +378,11 @@ TEST(ImportCliTest, BrokenInputsAreRefusedWithFileAndLineAndLeaveNoRecording) {
   const Input input = WriteInput("broken", config);
   const std::string left = input.folders[0];
   const std::string stamps = ReadFile(left + "/stamps.csv");
-  const std::string first = std::to_string(kEpochNs + 3000000);
-  const std::string second = std::to_string(kEpochNs + kPeriodNs + 3000000);
+  // The stamps of the first two frames (lines 2 and 3).
+  const size_t line2 = stamps.find('\n') + 1;
+  const size_t line3 = stamps.find('\n', line2) + 1;
+  const std::string first = stamps.substr(line2, stamps.find(',', line2) - line2);
+  const std::string second = stamps.substr(line3, stamps.find(',', line3) - line3);
   auto edited = [&](const std::string& from, const std::string& to) {
     std::string text = stamps;
     const size_t at = text.find(from);
