@@ -31,6 +31,8 @@ namespace rec = hw::recording;
 namespace {
 
 constexpr const char* kStampsHeader = "stamp_ns,distance,amplitude";
+// The same with the optional intensity stream (signal plus ambient light).
+constexpr const char* kStampsHeaderWithIntensity = "stamp_ns,distance,amplitude,intensity";
 constexpr const char* kLaserHeader = "stamp_ns,ranges";
 constexpr size_t kMaxStampsLineBytes = 8192;
 // Stamps further than this from the time base are another clock's (or garbage): ~3 years.
@@ -41,6 +43,7 @@ struct FrameInput {
   int64_t stamp_ns = 0;
   std::string distance_path;
   std::string amplitude_path;  // "" = none
+  std::string intensity_path;  // "" = none
 };
 
 struct ScanInput {
@@ -93,19 +96,31 @@ bool IsRegularFile(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 
+// FOLDER/stamps.csv. *amplitude and *intensity say whether the camera has those streams: a
+// stream is the camera's in every row or in none, as a ROS camera's topics are.
 std::vector<FrameInput> ReadStamps(const std::string& folder, const std::string& camera,
-                                   bool* amplitude) {
+                                   bool* amplitude, bool* intensity) {
   const std::string path = folder + "/stamps.csv";
   std::ifstream in = OpenInput(path, "camera " + camera + "'s frame list");
   rec::LineReader lines(in, path, kMaxStampsLineBytes, true);
-  ExpectHeader(lines, path, kStampsHeader);
+  std::string line;
+  if (!lines.Next(&line)) {
+    throw ConfigError(path + ":1: expected the header '" + kStampsHeader + "', got an empty file");
+  }
+  if (line != kStampsHeader && line != kStampsHeaderWithIntensity) {
+    lines.Fail("expected the header '" + std::string(kStampsHeader) + "' (or '" +
+               kStampsHeaderWithIntensity + "'), got " + rec::QuoteField(line));
+  }
+  const std::string header = line;
+  const size_t columns = line == kStampsHeader ? 3 : 4;
   std::vector<FrameInput> frames;
   std::vector<std::string_view> f;
-  std::string line;
+  bool* has[] = {nullptr, amplitude, intensity};
+  *intensity = false;
   while (lines.Next(&line)) {
     rec::SplitFields(line, ',', &f);
-    if (f.size() != 3) {
-      lines.Fail("expected 3 columns (" + std::string(kStampsHeader) + "), got " +
+    if (f.size() != columns) {
+      lines.Fail("expected " + std::to_string(columns) + " columns (" + header + "), got " +
                  std::to_string(f.size()));
     }
     FrameInput frame;
@@ -113,30 +128,28 @@ std::vector<FrameInput> ReadStamps(const std::string& folder, const std::string&
     frame.stamp_ns = ParseStamp(lines, f[0], 1);
     CheckIncreasing(lines, frame.stamp_ns, frames.empty() ? 0 : frames.back().stamp_ns,
                     frames.empty());
-    const char* names[] = {"distance", "amplitude"};
-    for (int k = 0; k < 2; ++k) {
+    const char* names[] = {"distance", "amplitude", "intensity"};
+    std::string* paths[] = {&frame.distance_path, &frame.amplitude_path, &frame.intensity_path};
+    for (size_t k = 0; k + 1 < columns; ++k) {
       const std::string_view name = f[1 + k];
-      if (name.empty()) {
-        if (k == 0) lines.Fail("column 2 (distance): empty; every frame needs a distance image");
-        continue;
+      const std::string column = "column " + std::to_string(2 + k) + " (" + names[k] + "): ";
+      if (!name.empty()) {
+        *paths[k] = name.front() == '/' ? std::string(name) : folder + "/" + std::string(name);
+        if (!IsRegularFile(*paths[k])) {
+          lines.Fail(column + rec::QuoteField(name) + ": no such file (" + *paths[k] + ")");
+        }
+      } else if (k == 0) {
+        lines.Fail(column + "empty; every frame needs a distance image");
       }
-      const std::string file =
-          name.front() == '/' ? std::string(name) : folder + "/" + std::string(name);
-      if (!IsRegularFile(file)) {
-        lines.Fail("column " + std::to_string(2 + k) + " (" + names[k] +
-                   "): " + rec::QuoteField(name) + ": no such file (" + file + ")");
+      if (k == 0) continue;
+      if (frames.empty()) {
+        *has[k] = !name.empty();
+      } else if (name.empty() == *has[k]) {
+        lines.Fail(column +
+                   (name.empty() ? "empty, but given in the rows before"
+                                 : "given, but empty in the rows before") +
+                   " (a camera has a stream in every row or in none)");
       }
-      (k == 0 ? frame.distance_path : frame.amplitude_path) = file;
-    }
-    // An amplitude stream is the camera's or not, as a ROS camera's topics are.
-    const bool has_amplitude = !frame.amplitude_path.empty();
-    if (frames.empty()) {
-      *amplitude = has_amplitude;
-    } else if (has_amplitude != *amplitude) {
-      lines.Fail(std::string("column 3 (amplitude): ") +
-                 (has_amplitude ? "given, but empty in the rows before"
-                                : "empty, but given in the rows before") +
-                 " (a camera has an amplitude stream in every row or in none)");
     }
     frames.push_back(std::move(frame));
   }
@@ -243,6 +256,7 @@ class ImageLoader {
  public:
   void Load(const std::string& where, const std::string& path, bool distance,
             const CameraIntrinsics& in, cv::Mat_<float>* out) {
+    // (amplitude and intensity decode alike: raw units)
     auto fail = [&](const std::string& problem) {
       throw ConfigError(where + ": " + path + ": " + problem);
     };
@@ -441,7 +455,8 @@ ImportSummary ImportRecording(const engine::RobotConfig& robot, const ImportOpti
   for (size_t i = 0; i < n; ++i) {
     summary.cameras[i].name = config.cameras[i].name;
     summary.cameras[i].camera_info = infos[i];
-    frames[i] = ReadStamps(folders[i], config.cameras[i].name, &summary.cameras[i].amplitude);
+    frames[i] = ReadStamps(folders[i], config.cameras[i].name, &summary.cameras[i].amplitude,
+                           &summary.cameras[i].intensity);
     summary.cameras[i].rows = frames[i].size();
   }
   std::vector<ScanInput> scans;
@@ -553,12 +568,18 @@ ImportSummary ImportRecording(const engine::RobotConfig& robot, const ImportOpti
       const std::string where = folders[i] + "/stamps.csv:" + std::to_string(input.line);
       TofFrame& frame = cycle.frames[i];
       loader.Load(where, input.distance_path, true, camera.intrinsics, &frame.distance_m);
+      // Missing streams as a ROS 2 camera fills them (hw/ros2/ros2_sensors.cpp).
       if (source.amplitude) {
         loader.Load(where, input.amplitude_path, false, camera.intrinsics, &frame.amplitude);
-        frame.amplitude.copyTo(frame.intensity);  // no ambient light in eq. 4.2
       } else {
         frame.amplitude.create(frame.distance_m.size());
         frame.amplitude.setTo(1.0f);  // no amplitude: every finite pixel reliable
+      }
+      if (source.intensity) {
+        loader.Load(where, input.intensity_path, false, camera.intrinsics, &frame.intensity);
+      } else if (source.amplitude) {
+        frame.amplitude.copyTo(frame.intensity);  // no ambient light in eq. 4.2
+      } else {
         frame.intensity.create(frame.distance_m.size());
         frame.intensity.setTo(0.0f);
       }

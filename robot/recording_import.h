@@ -2,7 +2,7 @@
 // a recording (docs/recording-format.md, "Importing"), written by the recorder's own files
 // (RecordingFiles), so that every verb that takes --replay runs on them.
 //
-// Per camera a folder with stamps.csv (stamp_ns,distance,amplitude) and its image files; an
+// Per camera a folder with stamps.csv (stamp_ns,distance,amplitude[,intensity]) and its images; an
 // optional laser CSV (stamp_ns,ranges). The laser's rows define the cycles (without a laser, the
 // cameras' frames do). Stamps are rebased (the first scan is the laser's input of cycle 0) and
 // kept; each input belongs to the cycle in which the trigger chain expects its source's input
@@ -39,6 +39,7 @@ struct ImportedSource {
   int64_t max_offset_ns = 0;  // largest |stamp - the chain's expected time| of the used inputs
   uint64_t beyond_tolerance = 0;  // used inputs off by more than engine.stamp_tolerance_s
   bool amplitude = true;          // cameras: an amplitude stream was given
+  bool intensity = false;         // cameras: an intensity stream was given
   std::string camera_info;        // cameras: the CameraInfo file applied, "" = none
 };
 

@@ -234,6 +234,69 @@ TEST(ImportCliTest, AnotherToolsFramesReplayCalibrateAndSnapshot) {
   }
 }
 
+// A recorded run's frames and scans, exported as another tool would hand them over (epoch stamps,
+// the exposure start per frame, all three streams), import back to the same recording: the same
+// stamps and flags, and a replay gives the live run's scans bit for bit.
+TEST(ImportCliTest, ARecordedRunExportedAndImportedReplaysBitForBit) {
+  const std::string recorded = TempPath("round_trip_recorded");
+  const std::string live = TempPath("round_trip_live.csv");
+  ASSERT_EQ(Tofguard("run --preset C --cycles 30 --no-status --record " + recorded +
+                     " --scan-csv " + live)
+                .status,
+            0);
+  const std::string input = TempPath("round_trip_input");
+  std::string args;
+  for (const char* camera : {"left", "right"}) {
+    const std::string folder = input + "/" + camera;
+    fs::create_directories(folder);
+    std::ifstream rows(recorded + "/cameras/" + camera + "/frames.csv");
+    std::ofstream stamps(folder + "/stamps.csv");
+    stamps << "stamp_ns,distance,amplitude,intensity\n";
+    std::string line;
+    std::getline(rows, line);
+    while (std::getline(rows, line)) {
+      std::stringstream cells(line);
+      std::string seq, ready, start;
+      std::getline(cells, seq, ',');
+      std::getline(cells, ready, ',');
+      std::getline(cells, start, ',');
+      char name[16];
+      std::snprintf(name, sizeof name, "%06d_", std::stoi(seq));
+      const std::string files = recorded + "/cameras/" + camera + "/" + name;
+      stamps << kEpochNs + std::stoll(start) << "," << files << "distance.tiff," << files
+             << "amplitude.tiff," << files << "intensity.tiff\n";
+    }
+    args += std::string(" --camera ") + camera + "=" + folder;
+  }
+  std::ifstream scans(recorded + "/laser.csv");
+  std::ofstream laser(input + "/scan.csv");
+  laser << "stamp_ns,ranges\n";
+  std::string line;
+  std::getline(scans, line);
+  while (std::getline(scans, line)) {
+    const size_t a = line.find(',');
+    const size_t b = line.find(',', a + 1);
+    laser << kEpochNs + std::stoll(line.substr(a + 1, b - a - 1)) << line.substr(b) << "\n";
+  }
+  laser.close();
+
+  const std::string out = TempPath("round_trip_out");
+  const Result r =
+      Tofguard("import --preset C --out " + out + args + " --laser " + input + "/scan.csv");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("30 cycles written (seq 0..29 at 10 Hz)"));
+  for (const char* camera : {"left", "right"}) {
+    EXPECT_EQ(ReadFile(out + "/cameras/" + camera + "/frames.csv"),
+              ReadFile(recorded + "/cameras/" + camera + "/frames.csv"))
+        << camera;
+  }
+  EXPECT_EQ(ReadFile(out + "/laser.csv"), ReadFile(recorded + "/laser.csv"));
+  const std::string replayed = TempPath("round_trip_replayed.csv");
+  const Result replay = Tofguard("run --replay " + out + " --no-status --scan-csv " + replayed);
+  ASSERT_EQ(replay.status, 0) << replay.output;
+  EXPECT_TRUE(ReadFile(live) == ReadFile(replayed)) << "the replay differs from the live run";
+}
+
 // A frame missing from a cycle is the camera delivering nothing there; a frame far from its
 // cycle is refused on replay as a recorded run's would be (here with a 20 ms tolerance).
 TEST(ImportCliTest, AMissingFrameDeliversNothingAndAnOffFrameIsRefusedOnReplay) {
