@@ -8,6 +8,7 @@
 #include <optional>
 #include <thread>
 
+#include "hw/camera_info.h"
 #include "hw/ros2/take.h"
 #include "ros2_messages.h"
 
@@ -220,45 +221,25 @@ Ros2Camera::~Ros2Camera() = default;
 
 namespace {
 
-// The problem with a CameraInfo as this project's pinhole, or "".
+// The problem with a CameraInfo as this project's pinhole, or "": the one rule of
+// hw/camera_info.h, plus what only the message has (binning, region of interest).
 std::string IntrinsicsOf(const CameraInfo& m, CameraIntrinsics* in, std::array<double, 5>* d) {
-  if (m.width_ < 2 || m.height_ < 2 || m.width_ > 4096 || m.height_ > 4096) {
-    return "image size " + std::to_string(m.width_) + "x" + std::to_string(m.height_) +
-           " outside 2..4096";
-  }
-  if (!(m.k_[0] > 0.0 && m.k_[4] > 0.0 && std::isfinite(m.k_[2]) && std::isfinite(m.k_[5]))) {
-    return "K has no positive focal lengths";
-  }
-  const std::string model = m.distortion_model_ != nullptr ? m.distortion_model_ : "";
-  d->fill(0.0);
-  for (uint32_t i = 0; i < m.d_._length; ++i) {
-    const double k = m.d_._buffer[i];
-    if (!std::isfinite(k)) return "D has a non-finite coefficient";
-    if (i < 5) {
-      (*d)[i] = k;
-    } else if (k != 0.0) {
-      return "distortion model '" + model + "' with coefficients beyond k3 (only plumb_bob)";
-    }
-  }
-  if (m.d_._length > 0 && model != "plumb_bob" && model != "rational_polynomial") {
-    return "distortion model '" + model + "' (only plumb_bob)";
-  }
   if (m.binning_x_ > 1 || m.binning_y_ > 1) return "binning is not supported";
   const auto& roi = m.roi_;
   if ((roi.width_ != 0 && roi.width_ != m.width_) ||
       (roi.height_ != 0 && roi.height_ != m.height_)) {
     return "a region of interest is not supported";
   }
-  in->width = static_cast<int>(m.width_);
-  in->height = static_cast<int>(m.height_);
-  in->fx_px = m.k_[0];
-  in->fy_px = m.k_[4];
-  in->cx_px = m.k_[2];
-  in->cy_px = m.k_[5];
-  in->fov_h_rad = 2.0 * std::atan(0.5 * in->width / in->fx_px);
-  in->fov_v_rad = 2.0 * std::atan(0.5 * in->height / in->fy_px);
-  in->distortion = *d;
-  return "";
+  CameraInfoData info;
+  // Beyond the size ApplyCameraInfo accepts, without wrapping into it.
+  info.width = static_cast<int>(std::min<uint32_t>(m.width_, 1u << 20));
+  info.height = static_cast<int>(std::min<uint32_t>(m.height_, 1u << 20));
+  std::copy(std::begin(m.k_), std::end(m.k_), info.k.begin());
+  info.distortion_model = m.distortion_model_ != nullptr ? m.distortion_model_ : "";
+  info.d.assign(m.d_._buffer, m.d_._buffer + m.d_._length);
+  const std::string problem = ApplyCameraInfo(info, in);
+  if (problem.empty()) *d = in->distortion;
+  return problem;
 }
 
 bool SameInfo(const CameraInfo& a, const CameraInfo& b, const std::array<double, 5>& d_a) {

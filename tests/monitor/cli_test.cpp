@@ -122,7 +122,7 @@ TEST(MonitorCliTest, MonitorShowsARecordingPausedOnItsFirstCycle) {
   ASSERT_EQ(r.status, 0) << r.output;
   ExpectDashboardPng(png, 1024, 640);
   const Result scene = Shell(std::string(TOFGUARD_BINARY) + " monitor --replay " + dir +
-                             " --scene config/scenes/default.yaml --frames 1");
+                             " --scene " + Scene("default") + " --frames 1");
   EXPECT_EQ(scene.status, 2) << scene.output;
   EXPECT_THAT(scene.output, HasSubstr("--scene does not apply"));
   std::filesystem::remove_all(dir);
