@@ -139,7 +139,7 @@ RecordingFiles::RecordingFiles(const std::string& dir, const engine::RobotConfig
   }
   if (floor_models != nullptr) {
     SaveFloorModels(*floor_models, dir + "/floor_models.yaml",
-                    "recorded with the run by tofguard run --record");
+                    "the floor models of the recording (tofguard run --record, tofguard import)");
   }
   for (const CameraConfig& camera : config.cameras) {
     frames_csv_path_.push_back(dir + "/cameras/" + camera.name + "/frames.csv");
