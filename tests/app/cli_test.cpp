@@ -125,6 +125,22 @@ TEST(CliTest, RunWritesTheSummaryJsonAndTheScanCsv) {
   std::filesystem::remove(csv);
 }
 
+// A run in which every scan stopped the robot (interfering free-running cameras are refused)
+// reports 0 as its speed, in the summary and the JSON, never the speed eq. 4.1 would allow.
+TEST(CliTest, ARunWhoseEveryScanStoppedReportsSpeedZero) {
+  const std::string json = TempPath("stopped.json");
+  const Result r =
+      Tofguard("run --cycles 5 --no-status --set trigger.mode=free_running --json " + json);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("max safe speed 0.000 m/s (the lowest commanded; 5 of 5 scans "
+                                  "stopped, 100.0 %)"));
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(json));
+  EXPECT_EQ(j["max_speed_mps"].get<double>(), 0.0);
+  EXPECT_EQ(j["stop_scans"], 5);
+  EXPECT_EQ(j["stop_scan_share"].get<double>(), 1.0);
+  std::filesystem::remove(json);
+}
+
 TEST(CliTest, UnknownConfigKeyExitsWith2NamingFileLineAndKey) {
   const std::string path = WriteFile("bad_key.yaml", "rate_hz: 10\nrate_hzz: 12\n");
   const Result r = Tofguard("run --cycles 1 --config " + path);
