@@ -355,5 +355,64 @@ TEST(EvaluateCliTest, RefusesAnUnknownSceneWithStatus2) {
   EXPECT_NE(output.find("no_such_scene"), std::string::npos) << output;
 }
 
+// ---- The scenes added beyond the thesis's (docs/evaluation.md, "Scenes beyond the thesis") ----
+
+ComboResult Scored(const std::string& scene, const char* preset) {
+  EvaluateOptions options;
+  options.cycles = 10;
+  options.threads = 1;
+  return EvaluateCombo(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/" + scene + ".yaml",
+                       preset, options);
+}
+
+// 3.5 cm high across the path: a hazard only the cameras see; found on every beam under slope.
+TEST(AddedSceneTest, ADoorThresholdIsAHazardOnEveryBeamAndIsFound) {
+  const ComboResult c = Scored("door_threshold", "slope");
+  EXPECT_EQ(c.per_scan(c.score.hazard_beams), 151.0) << "every beam the cameras see it on";
+  EXPECT_GT(c.hit_rate(), 0.95);
+  EXPECT_LT(c.per_scan(c.score.missed), 1.0);
+}
+
+TEST(AddedSceneTest, ACurbDropIsFoundAtItsEdge) {
+  const ComboResult c = Scored("curb_drop", "slope");
+  EXPECT_GT(c.per_scan(c.score.hazard_beams), 100.0);
+  EXPECT_GT(c.hit_rate(), 0.95);
+  EXPECT_EQ(c.score.missed, 0u);
+}
+
+// 6 deg is drivable: no hazard in the truth; slope's incline test leaves it free, the thesis's
+// floor calibration (set A) sees the rising floor as an obstacle.
+TEST(AddedSceneTest, AShallowRampIsDrivableUnderSlopeButNotUnderA) {
+  const ComboResult slope = Scored("ramp_shallow", "slope");
+  EXPECT_EQ(slope.score.hazard_beams, 0u);
+  EXPECT_LT(slope.per_scan(slope.score.false_obstacle), 1.0);
+  const ComboResult a = Scored("ramp_shallow", "A");
+  EXPECT_GT(a.per_scan(a.score.false_obstacle), 50.0);
+}
+
+// 1.5 cm is under the 3 cm a hazard needs: the robot may drive over it, and slope lets it.
+TEST(AddedSceneTest, AFlatCableIsNoHazardAndIsNotReported) {
+  const ComboResult c = Scored("flat_cable", "slope");
+  EXPECT_EQ(c.score.hazard_beams, 0u);
+  EXPECT_LT(c.per_scan(c.score.false_obstacle), 1.0);
+}
+
+// 2.5 cm legs are found; the false beams behind them (the smoothing spreads a leg's range into
+// the floor behind it) are issue 22's open part, measured in docs/evaluation.md.
+TEST(AddedSceneTest, ChairLegsAreFound) {
+  const ComboResult c = Scored("chair_legs", "slope");
+  EXPECT_GT(c.per_scan(c.score.hazard_beams), 10.0);
+  EXPECT_GT(c.hit_rate(), 0.95);
+  EXPECT_EQ(c.score.missed, 0u);
+}
+
+// 16 cm, under the laser's 30 cm plane: the cameras alone find it.
+TEST(AddedSceneTest, AStepUpIsFound) {
+  const ComboResult c = Scored("step_up", "slope");
+  EXPECT_EQ(c.per_scan(c.score.hazard_beams), 151.0);
+  EXPECT_GT(c.hit_rate(), 0.95);
+  EXPECT_LT(c.per_scan(c.score.missed), 1.0);
+}
+
 }  // namespace
 }  // namespace tofguard::app
