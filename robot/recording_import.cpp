@@ -136,7 +136,11 @@ std::vector<FrameInput> ReadStamps(const std::string& folder, const std::string&
       if (!name.empty()) {
         *paths[k] = name.front() == '/' ? std::string(name) : folder + "/" + std::string(name);
         if (!IsRegularFile(*paths[k])) {
-          lines.Fail(column + rec::QuoteField(name) + ": no such file (" + *paths[k] + ")");
+          struct stat st {};
+          lines.Fail(column + rec::QuoteField(name) +
+                     (::stat(paths[k]->c_str(), &st) != 0 ? ": no such file ("
+                                                          : ": not a regular file (") +
+                     *paths[k] + ")");
         }
       } else if (k == 0) {
         lines.Fail(column + "empty; every frame needs a distance image");

@@ -465,6 +465,8 @@ TEST(ImportCliTest, BrokenInputsAreRefusedWithFileAndLineAndLeaveNoRecording) {
   } cases[] = {
       {"missing file", edited("a001.png", "a001_gone.png"), "",
        left + "/stamps.csv:3: column 3 (amplitude): 'a001_gone.png': no such file"},
+      {"device, not a file", edited("a001.png", "/dev/zero"), "",
+       left + "/stamps.csv:3: column 3 (amplitude): '/dev/zero': not a regular file"},
       {"bad row", edited(second, second.substr(0, 5) + "x"), "",
        left + "/stamps.csv:3: column 1 (stamp_ns): '" + second.substr(0, 5) +
            "x' is not an integer"},
