@@ -62,7 +62,8 @@ void ForEachSource(const Ros2Run& run, Each&& each) {
     each("camera " + camera->config().name, camera->counters());
   }
   each(std::string("laser"), run.robot->laser().counters());
-  if (run.robot->odometry() != nullptr) each(std::string("odometry"), run.robot->odometry()->counters());
+  if (run.robot->odometry() != nullptr)
+    each(std::string("odometry"), run.robot->odometry()->counters());
 }
 
 }  // namespace
@@ -109,7 +110,10 @@ int SimCommand(const SimOptions& options) {
   const engine::RobotConfig config =
       robot::LoadCommandConfig(options.config_path, options.preset, options.overrides);
   const std::shared_ptr<const hw::Scene> scene = robot::LoadScene(options.scene_path);
-  robot::SimulatedRobot sim = robot::MakeSimulatedRobot(config, scene);
+  // The simulator plays the sensors the config's topics carry.
+  engine::RobotConfig simulated = config;
+  simulated.ros2.enabled = false;
+  robot::SimulatedRobot sim = robot::MakeSimulatedRobot(simulated, scene);
   hw::ros2::Participant participant(config.ros2.domain_id, config.ros2.dds_config);
   hw::ros2::Ros2SensorPublisher publisher(participant, config.cameras, config.ros2);
   const hw::TriggerChain chain(config.trigger, config.rate_hz, engine::IntegrationTimes(config));

@@ -48,6 +48,13 @@ std::shared_ptr<const hw::Scene> LoadScene(const std::string& scene_path) {
 
 SimulatedRobot MakeSimulatedRobot(const engine::RobotConfig& config,
                                   std::shared_ptr<const hw::Scene> scene) {
+  if (config.ros2.enabled) {
+    throw ConfigError(config.source +
+                      ": ros2.enabled: this robot's sensors are ROS 2 topics, so this command "
+                      "cannot simulate it. `tofguard run` runs on the topics; record them with "
+                      "`run --record DIR` and give this command --replay DIR, or simulate the "
+                      "same robot with --set ros2.enabled=false");
+  }
   if (const std::string problem = config.simulation.Validate(); !problem.empty()) {
     throw ConfigError(config.source + ": simulation: " + problem);
   }

@@ -50,6 +50,10 @@ struct SimulatedRobot {
 
 // Loads the scene at `scene_path` ("" = embedded default). Throws ConfigError.
 std::shared_ptr<const hw::Scene> LoadScene(const std::string& scene_path);
+// Throws ConfigError for a config with ros2.enabled: its sensors are ROS 2 topics, and a
+// simulation of it (a floor model calibrated on a simulated floor, above all) would pass for
+// the real robot's. `tofguard sim --publish`, the simulator standing in for those topics, clears
+// the flag on its copy.
 SimulatedRobot MakeSimulatedRobot(const engine::RobotConfig& config,
                                   std::shared_ptr<const hw::Scene> scene);
 

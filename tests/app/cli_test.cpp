@@ -141,6 +141,27 @@ TEST(CliTest, ARunWhoseEveryScanStoppedReportsSpeedZero) {
   std::filesystem::remove(json);
 }
 
+// A robot whose sensors are ROS 2 topics is never silently simulated: a floor model from a
+// simulated floor, or a snapshot of a simulated scene, would pass for the real robot's.
+TEST(CliTest, VerbsThatSimulateRefuseARobotOnRos2) {
+  const std::string robot = std::string(TOFGUARD_SOURCE_DIR) + "/config/robots/ros2.yaml";
+  const std::string model = TempPath("ros2_model.yaml");
+  for (const std::string& verb :
+       {"calibrate-floor --out " + model, std::string("evaluate --scenes cube --cycles 1"),
+        std::string("soak --seconds 1"), std::string("bench --seconds 0.1 --repeats 1")}) {
+    const Result r = Tofguard(verb + " --config " + robot);
+    EXPECT_EQ(r.status, 2) << verb << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr(robot + ": ros2.enabled: this robot's sensors are ROS 2 "
+                                            "topics, so this command cannot simulate it"))
+        << verb;
+  }
+  EXPECT_FALSE(std::filesystem::exists(model));
+  const Result simulated = Tofguard("calibrate-floor --out " + model + " --config " + robot +
+                                    " --set ros2.enabled=false");
+  EXPECT_EQ(simulated.status, 0) << simulated.output;
+  std::filesystem::remove(model);
+}
+
 TEST(CliTest, UnknownConfigKeyExitsWith2NamingFileLineAndKey) {
   const std::string path = WriteFile("bad_key.yaml", "rate_hz: 10\nrate_hzz: 12\n");
   const Result r = Tofguard("run --cycles 1 --config " + path);
