@@ -147,7 +147,9 @@ TEST(CliTest, VerbsThatSimulateRefuseARobotOnRos2) {
   const std::string robot = std::string(TOFGUARD_SOURCE_DIR) + "/config/robots/ros2.yaml";
   const std::string model = TempPath("ros2_model.yaml");
   for (const std::string& verb :
-       {"calibrate-floor --out " + model, std::string("evaluate --scenes cube --cycles 1"),
+       {"calibrate-floor --out " + model,
+        "evaluate --scene-dir " + std::string(TOFGUARD_SOURCE_DIR) +
+            "/config/scenes --scenes cube --cycles 1",
         std::string("soak --seconds 1"), std::string("bench --seconds 0.1 --repeats 1")}) {
     const Result r = Tofguard(verb + " --config " + robot);
     EXPECT_EQ(r.status, 2) << verb << ": " << r.output;
