@@ -223,7 +223,7 @@ namespace {
 
 // The problem with a CameraInfo as this project's pinhole, or "": the one rule of
 // hw/camera_info.h, plus what only the message has (binning, region of interest).
-std::string IntrinsicsOf(const CameraInfo& m, CameraIntrinsics* in, std::array<double, 5>* d) {
+std::string IntrinsicsOf(const CameraInfo& m, CameraIntrinsics* in) {
   if (m.binning_x_ > 1 || m.binning_y_ > 1) return "binning is not supported";
   const auto& roi = m.roi_;
   if ((roi.width_ != 0 && roi.width_ != m.width_) ||
@@ -237,9 +237,7 @@ std::string IntrinsicsOf(const CameraInfo& m, CameraIntrinsics* in, std::array<d
   std::copy(std::begin(m.k_), std::end(m.k_), info.k.begin());
   info.distortion_model = m.distortion_model_ != nullptr ? m.distortion_model_ : "";
   info.d.assign(m.d_._buffer, m.d_._buffer + m.d_._length);
-  const std::string problem = ApplyCameraInfo(info, in);
-  if (problem.empty()) *d = in->distortion;
-  return problem;
+  return ApplyCameraInfo(info, in);
 }
 
 bool SameInfo(const CameraInfo& a, const CameraInfo& b, const std::array<double, 5>& d_a) {
@@ -272,8 +270,9 @@ std::string Ros2Camera::Connect(double timeout_s) {
         return;
       }
       CameraIntrinsics in = config_.intrinsics;
-      problem = IntrinsicsOf(info, &in, &m.connected_d);
+      problem = IntrinsicsOf(info, &in);
       if (!problem.empty()) return;
+      m.connected_d = in.distortion;
       config_.intrinsics = in;
       std::memcpy(m.connected.k_, info.k_, sizeof info.k_);
       m.connected.width_ = info.width_;

@@ -23,6 +23,7 @@
 #include "hw/trigger_chain.h"
 #include "robot/recording_reader.h"
 #include "tests/shell_result.h"
+#include "tests/temp_paths.h"
 
 namespace {
 
@@ -37,29 +38,10 @@ using tofguard::test::Result;
 using tofguard::test::Tofguard;
 using tofguard::test::TofguardDrawing;
 
-struct TempPaths {
-  ~TempPaths() {
-    std::error_code ec;
-    for (const fs::path& path : paths) fs::remove_all(path, ec);
-  }
-  std::vector<fs::path> paths;
-};
-
 std::string TempPath(const std::string& name) {
-  const fs::path path = fs::temp_directory_path() /
-                        ("tofguard_import_cli_test_" + std::to_string(getpid()) + "_" + name);
-  fs::remove_all(path);
-  static TempPaths made;
-  made.paths.push_back(path);
-  return path.string();
+  return tofguard::test::TempPath("tofguard_import_cli_test_", name);
 }
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using tofguard::test::ReadFile;
 
 // The preset C robot as --print-config prints it (two cameras, left and right, 64x48).
 engine::RobotConfig PresetC() {

@@ -26,6 +26,7 @@
 #include "hw/trigger_chain.h"
 #include "robot/recording_reader.h"
 #include "tests/shell_result.h"
+#include "tests/temp_paths.h"
 
 namespace {
 
@@ -40,30 +41,10 @@ using tofguard::test::Result;
 using tofguard::test::Tofguard;
 using tofguard::test::TofguardDrawing;
 
-// Removes the paths the tests made when the test program ends.
-struct TempPaths {
-  ~TempPaths() {
-    std::error_code ec;
-    for (const fs::path& path : paths) fs::remove_all(path, ec);
-  }
-  std::vector<fs::path> paths;
-};
-
 std::string TempPath(const std::string& name) {
-  const fs::path path = fs::temp_directory_path() /
-                        ("tofguard_recording_cli_test_" + std::to_string(getpid()) + "_" + name);
-  fs::remove_all(path);
-  static TempPaths made;
-  made.paths.push_back(path);
-  return path.string();
+  return tofguard::test::TempPath("tofguard_recording_cli_test_", name);
 }
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using tofguard::test::ReadFile;
 
 nlohmann::json Json(const std::string& path) { return nlohmann::json::parse(ReadFile(path)); }
 
