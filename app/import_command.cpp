@@ -52,7 +52,7 @@ CLI::App* AddImportCommand(CLI::App* cli, ImportCommandOptions* options) {
                   "(default: embedded)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--preset", options->preset,
-                  "Processing preset: A, B, C, drive, slope or a preset file");
+                  "Processing preset: A, B, C, drive, slope, safe or a preset file");
   cmd->add_option("--set", options->overrides, "Override one config option, KEY=VALUE");
   cmd->add_option("--camera", options->cameras,
                   "NAME=FOLDER: camera NAME's frames, FOLDER/stamps.csv and its images (one for "

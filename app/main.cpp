@@ -54,8 +54,8 @@ int main(int argc, char** argv) {
       "Run the engine headless on the simulated robot (or, with ros2.enabled, on ROS 2 topics) "
       "and print a summary");
   const std::string preset_help =
-      "Processing preset: A, B, C, drive (thesis chapter 5), slope (beyond it; config/presets/) "
-      "or a preset file; "
+      "Processing preset: A, B, C, drive (thesis chapter 5), slope, safe (beyond it; the default; "
+      "config/presets/) or a preset file; "
       "the config's own options and --set override it";
   app::AddRobotOptions(run_cmd, &run);
   run_cmd->add_flag("--print-config", run.print_config,

@@ -9,8 +9,9 @@ void AddRobotOptions(CLI::App* command, robot::RunOptions* options) {
       ->check(CLI::ExistingFile);
   command->add_option(
       "--preset", options->preset,
-      "Processing preset: A, B, C, drive (thesis chapter 5), slope (beyond it; "
-      "config/presets/) or a preset file; the config's own options and --set override it");
+      "Processing preset: A, B, C, drive (thesis chapter 5), slope, safe (beyond it; the "
+      "default; config/presets/) or a preset file; the config's own options and --set override "
+      "it");
   command->add_option("--set", options->overrides,
                       "Override one config option, KEY=VALUE (repeatable), e.g. "
                       "--set floor.threshold=0.05 --set cameras[0].integration_us=1500");

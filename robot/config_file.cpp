@@ -37,17 +37,22 @@ void MergeUnder(YAML::Node dst, const YAML::Node& base) {
   }
 }
 
+// How many presets may stand on each other through `base`: deeper is a loop.
+constexpr int kMaxPresetDepth = 8;
+
 // Puts preset `name` under the robot document: every option the preset sets applies wherever
-// the document does not set it. The preset is checked on its own first, so that its mistakes
-// are reported against its own file and line.
-void ApplyPreset(const std::string& name, YAML::Node document) {
+// the document does not set it, and then its `base` preset's wherever neither does. The preset
+// is checked on its own first, so that its mistakes are reported against its own file and line.
+void ApplyPreset(const std::string& name, YAML::Node document, int depth = 0) {
   std::string source;
   const std::string text = PresetText(name, &source);
   const YAML::Node preset = ParseYaml(text, source);
+  std::string base;
   {
     YamlMap p(preset, source, "");
-    p.RejectUnknown({"description", "integration_us", "processing", "floor_calibration"});
+    p.RejectUnknown({"description", "base", "integration_us", "processing", "floor_calibration"});
     p.String("description", "");
+    base = p.String("base", "");
     CameraConfig camera;
     for (const OptionField& f : ListOptions(camera)) {
       if (f.key == "integration_us") p.Double(f.key, 0.0, f.min, f.max);
@@ -77,6 +82,13 @@ void ApplyPreset(const std::string& name, YAML::Node document) {
         camera["integration_us"] = YAML::Clone(preset["integration_us"]);
       }
     }
+  }
+  if (!base.empty()) {
+    if (depth + 1 >= kMaxPresetDepth) {
+      throw ConfigError(source + ": base preset '" + base + "': more than " +
+                        std::to_string(kMaxPresetDepth) + " presets deep (a loop?)");
+    }
+    ApplyPreset(base, document, depth + 1);
   }
 }
 

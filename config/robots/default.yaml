@@ -2,8 +2,9 @@
 # time-of-flight cameras mounted as in the thesis (SPEC §2, thesis 4.3). Units are in the key
 # names; angles in degrees. The numbers and why they were chosen: docs/robot.md.
 
-preset: A                    # processing options: config/presets/A.yaml (thesis set A); the
-                             # options below and --set override it, --preset replaces it
+preset: safe                 # processing options: config/presets/safe.yaml (misses nothing
+                             # thesis set A finds); the options below and --set override it,
+                             # --preset replaces it
 rate_hz: 10                  # cycle rate of the trigger chain and of the planner (CDL, 10 Hz)
 
 footprint:                   # outline around base_link (floor, between the wheels)

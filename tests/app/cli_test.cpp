@@ -198,10 +198,10 @@ TEST(CliTest, ImpossibleValueExitsWith2) {
 }
 
 TEST(CliTest, PrintConfigShowsTheEffectiveOptionsWithSet) {
-  const Result r = Tofguard("run --print-config --set floor.threshold=0.05");
+  const Result r = Tofguard("run --print-config --set floor.threshold=0.06");
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_THAT(r.output,
-              ContainsRegex("  floor:\n    method: calibrated  #[^\n]*\n    threshold: 0.05  #"));
+              ContainsRegex("  floor:\n    method: slope  #[^\n]*\n    threshold: 0.06  #"));
   EXPECT_THAT(r.output, HasSubstr("integration_us: 450"));
   EXPECT_EQ(Tofguard("run --print-config --set floor.treshold=0.05").status, 2);
 }

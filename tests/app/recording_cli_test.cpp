@@ -86,7 +86,7 @@ TEST(RecordingCliTest, ARecordedRunReplaysItsCyclesAndScoresDetectionAgainstItsT
   const nlohmann::json b = Json(replay_json);
   EXPECT_EQ(b["cycles"], 6) << "--cycles defaults to the recording's length";
   EXPECT_EQ(b["acquire_failures"], 0);
-  EXPECT_EQ(b["preset"], "A");
+  EXPECT_EQ(b["preset"], "safe");
   EXPECT_EQ(b["detection"]["hazard_beams"], a["detection"]["hazard_beams"]);
   EXPECT_NEAR(b["detection"]["hit"].get<double>(), a["detection"]["hit"].get<double>(), 20.0);
   EXPECT_EQ(b["replay"]["skipped_frames"], 0);
@@ -315,12 +315,12 @@ TEST(RecordingCliTest, ARecordedRobotMayNameABuiltInPresetButNoPresetFile) {
   ASSERT_EQ(Tofguard("run --cycles 3 --no-status --record " + dir).status, 0);
   const Result printed = Tofguard("run --print-config");
   ASSERT_EQ(printed.status, 0);
-  ASSERT_THAT(printed.output, HasSubstr("preset: A"));
+  ASSERT_THAT(printed.output, HasSubstr("preset: safe"));
   std::ofstream(dir + "/robot.yaml") << printed.output;
   const Result replay = Tofguard("run --replay " + dir + " --no-status");
   EXPECT_EQ(replay.status, 0) << replay.output;
   std::string text = printed.output;
-  text.replace(text.find("preset: A"), 9, "preset: /tmp/p.yaml");
+  text.replace(text.find("preset: safe"), 12, "preset: /tmp/p.yaml");
   std::ofstream(dir + "/robot.yaml") << text;
   const Result file = Tofguard("run --replay " + dir + " --no-status");
   EXPECT_EQ(file.status, 2);

@@ -134,15 +134,16 @@ TEST(CarryOutTest, ASceneSwitchRestartsTheSensorsAndKeepsTheOptions) {
   EXPECT_GT(s.results[0].class_count[static_cast<int>(PixelClass::kObstacle)], 300);
 }
 
-// A recording of `cycles` cycles of the default scene, made once per process by `tofguard run`.
+// A recording of `cycles` cycles of the default scene under set A, made once per process by
+// `tofguard run`.
 std::string Recording(uint64_t cycles) {
   const std::string dir =
       (std::filesystem::temp_directory_path() /
        ("tofguard_session_replay_" + std::to_string(getpid()) + "_" + std::to_string(cycles)))
           .string();
   if (!std::filesystem::exists(dir)) {
-    const test::Result r =
-        test::Tofguard("run --cycles " + std::to_string(cycles) + " --no-status --record " + dir);
+    const test::Result r = test::Tofguard("run --preset A --cycles " + std::to_string(cycles) +
+                                          " --no-status --record " + dir);
     EXPECT_EQ(r.status, 0) << r.output;
   }
   return dir;
@@ -156,8 +157,8 @@ robot::RunOptions ReplayOf(const std::string& dir) {
 }
 
 // A replay in the monitor plays to its end; a seek goes on from any recorded cycle, also back
-// from the end, and gives that cycle's scan as playing through to it does (the default preset's
-// steps keep no state from cycle to cycle).
+// from the end, and gives that cycle's scan as playing through to it does (set A's steps keep no
+// state from cycle to cycle).
 TEST(CarryOutTest, AReplaySeeksToAnyCycleAndPlaysOnFromThere) {
   const std::string dir = Recording(12);
   Session through(ReplayOf(dir));

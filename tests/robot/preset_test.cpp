@@ -25,14 +25,39 @@ TEST(PresetTest, TheThesisSetsAreBuiltIn) {
   EXPECT_THAT(PresetNames(), testing::IsSupersetOf({"A", "B", "C", "drive"}));
 }
 
-TEST(PresetTest, TheDefaultRobotRunsSetA) {
+TEST(PresetTest, TheDefaultRobotRunsTheSafePresetOnSlope) {
   const RobotConfig c = LoadRobotConfig("");
-  EXPECT_EQ(c.preset, "A");
-  for (FloorMethod m : c.processing.floor_method) EXPECT_EQ(m, FloorMethod::kCalibrated);
-  EXPECT_DOUBLE_EQ(c.processing.floor.threshold, 0.07);
+  EXPECT_EQ(c.preset, "safe");
+  // Everything `slope` sets, through safe's `base`, and what safe adds on top of it.
+  const RobotConfig slope = LoadRobotConfig("", {"preset=slope"});
+  for (FloorMethod m : c.processing.floor_method) EXPECT_EQ(m, FloorMethod::kSlope);
+  EXPECT_DOUBLE_EQ(c.processing.floor.threshold, slope.processing.floor.threshold);
+  EXPECT_EQ(c.processing.temporal.confirm_cycles, 2);
   EXPECT_DOUBLE_EQ(c.processing.uncertainty.threshold_m, 0.4);
   EXPECT_EQ(c.floor_calibration.frames, 15);
   for (const CameraConfig& cam : c.cameras) EXPECT_DOUBLE_EQ(cam.integration_s, 450e-6);
+}
+
+TEST(PresetTest, APresetStandsOnItsBaseAndALoopIsRefused) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "tofguard_preset_test_base.yaml").string();
+  std::ofstream(path) << "description: B's window on A\nbase: A\nprocessing:\n"
+                         "  floor: {threshold: 0.03}\n";
+  const RobotConfig c = LoadRobotConfig("", {"preset=" + path});
+  EXPECT_DOUBLE_EQ(c.processing.floor.threshold, 0.03) << "the preset over its base";
+  for (FloorMethod m : c.processing.floor_method) EXPECT_EQ(m, FloorMethod::kCalibrated);
+  for (const CameraConfig& cam : c.cameras) EXPECT_DOUBLE_EQ(cam.integration_s, 450e-6);
+  EXPECT_DOUBLE_EQ(
+      LoadRobotConfig("", {"preset=" + path, "floor.threshold=0.04"}).processing.floor.threshold,
+      0.04)
+      << "--set over both";
+  std::ofstream(path) << "description: loop\nbase: " << path << "\n";
+  EXPECT_THAT(ErrorOf([&] { LoadRobotConfig("", {"preset=" + path}); }),
+              AllOf(HasSubstr(path + ": base preset"), HasSubstr("(a loop?)")));
+  std::ofstream(path) << "description: typo\nbase: Z\n";
+  EXPECT_THAT(ErrorOf([&] { LoadRobotConfig("", {"preset=" + path}); }),
+              HasSubstr("preset 'Z' is not known"));
+  std::filesystem::remove(path);
 }
 
 TEST(PresetTest, SetBSetsTheLongIntegrationAndTheNarrowWindow) {

@@ -195,7 +195,7 @@ TEST(RecordingTest, ReplayRunsTheRecordedRobot) {
   const RobotConfig live = LoadRobotConfig("");
   const std::unique_ptr<Replay> replay = OpenReplay(SharedRecording());
   const RobotConfig& c = replay->config;
-  EXPECT_EQ(c.preset, "A");
+  EXPECT_EQ(c.preset, "safe");
   RobotConfig resolved = c;  // the preset and the model file are resolved in a recording
   resolved.preset = live.preset;
   resolved.floor_calibration.file = live.floor_calibration.file;
@@ -394,7 +394,7 @@ TEST(RecordingTest, AMissingOrBrokenConfigFileIsRefusedNamingIt) {
 
 TEST(RecordingTest, ARecordedRobotNamingAPresetFileIsRefusedBeforeAnyFileIsRead) {
   const std::string robot = RobotConfigYaml(LoadRobotConfig(""));
-  ASSERT_EQ(robot.rfind("preset: A", 0), 0u);
+  ASSERT_EQ(robot.rfind("preset: safe", 0), 0u);
   EXPECT_NO_THROW(ParseRecordedRobot(robot, "robot.yaml")) << "a built-in preset";
   const std::string with_file = "preset: /dev/zero\n" + robot.substr(robot.find("rate_hz"));
   EXPECT_EQ(ErrorOf([&] { ParseRecordedRobot(with_file, "robot.yaml"); }),
