@@ -520,9 +520,15 @@ std::vector<std::string> ScenePaths(const std::vector<std::string>& names, const
   return paths;
 }
 
-std::vector<std::string> PresetList(const EvaluateOptions& options) {
-  return options.presets.empty() ? std::vector<std::string>{"A", "B", "C", "drive"}
-                                 : options.presets;
+std::vector<std::string> PresetList(const EvaluateOptions& options,
+                                    const std::string& default_preset) {
+  if (!options.presets.empty()) return options.presets;
+  std::vector<std::string> presets = {"A", "B", "C", "drive", "slope"};
+  if (!default_preset.empty() &&
+      std::find(presets.begin(), presets.end(), default_preset) == presets.end()) {
+    presets.push_back(default_preset);
+  }
+  return presets;
 }
 
 double Mean(const std::vector<double>& v) {
@@ -548,7 +554,9 @@ EvaluateReport Evaluate(const EvaluateOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   EvaluateReport report;
   report.cycles = options.cycles;
-  const std::vector<std::string> presets = PresetList(options);
+  report.default_preset =
+      robot::LoadCommandConfig(options.config_path, "", options.overrides).preset;
+  const std::vector<std::string> presets = PresetList(options, report.default_preset);
   if (options.matrix) {
     for (const std::string& path : ScenePaths(options.scenes, options.scene_dir)) {
       for (const std::string& preset : presets) {
@@ -567,7 +575,107 @@ EvaluateReport Evaluate(const EvaluateOptions& options) {
   return report;
 }
 
+bool Dominance::holds() const {
+  for (const DominanceRow& r : rows) {
+    if (!r.dominates) return false;
+  }
+  return !rows.empty() && false_default < false_a;
+}
+
+std::optional<Dominance> DefaultAgainstA(const EvaluateReport& report, const VerdictRules& rules) {
+  const std::string& preset = report.default_preset;
+  if (preset.empty() || preset == "A") return std::nullopt;
+  Dominance d;
+  d.preset = preset;
+  for (const ComboResult& a : report.combos) {
+    if (a.preset != "A") continue;
+    const auto other = std::find_if(report.combos.begin(), report.combos.end(), [&](const auto& c) {
+      return c.preset == preset && c.scene_path == a.scene_path;
+    });
+    if (other == report.combos.end()) continue;
+    DominanceRow r;
+    r.scene = a.scene;
+    r.missed_a = a.per_scan(a.score.missed);
+    r.missed_default = other->per_scan(other->score.missed);
+    r.false_a = a.per_scan(a.score.false_obstacle);
+    r.false_default = other->per_scan(other->score.false_obstacle);
+    r.dominates = r.missed_default <= r.missed_a + rules.dominance_missed_per_scan;
+    d.false_a += r.false_a;
+    d.false_default += r.false_default;
+    d.rows.push_back(r);
+  }
+  for (const ApproachResult& a : report.approaches) {
+    if (a.preset != "A") continue;
+    const auto other =
+        std::find_if(report.approaches.begin(), report.approaches.end(),
+                     [&](const auto& x) { return x.preset == preset && x.scene == a.scene; });
+    if (other == report.approaches.end()) continue;
+    DominanceRow r;
+    r.scene = a.scene;
+    r.approach = true;
+    const FalseBeamSummary fa = SummarizeFalseBeams(a);
+    const FalseBeamSummary fd = SummarizeFalseBeams(*other);
+    r.false_a = fa.per_scan();
+    r.false_default = fd.per_scan();
+    if (a.drivable) {
+      r.missed_a = r.missed_default = NAN;
+      r.dominates = r.false_default <= r.false_a + rules.dominance_missed_per_scan;
+    } else {
+      const std::vector<double> da = Detections(a);
+      const std::vector<double> dd = Detections(*other);
+      r.missed_a = Mean(da);
+      r.missed_default = Mean(dd);
+      const auto lost = [](const ApproachResult& x) {
+        int n = 0;
+        for (const ApproachPass& p : x.passes) n += p.lost_after;
+        return n;
+      };
+      r.dominates = dd.size() >= da.size() &&
+                    (da.empty() || r.missed_default >= r.missed_a - rules.dominance_detection_m) &&
+                    lost(*other) <= lost(a) + rules.dominance_lost_cycles;
+    }
+    d.rows.push_back(r);
+  }
+  if (d.rows.empty()) return std::nullopt;
+  return d;
+}
+
 namespace {
+
+// The default against set A, a row per scene and approach both ran.
+void PrintDominance(const Dominance& d, const VerdictRules& rules, std::ostringstream& s) {
+  s << "\nthe default (" << d.preset << ") against set A: it dominates a scene when it misses "
+    << "at most " << std::setprecision(1) << rules.dominance_missed_per_scan
+    << " hazard beams per scan more than A (the noise of a run); an approach when it finds the "
+       "object in as many drives, at most "
+    << std::setprecision(0) << rules.dominance_detection_m * 100.0 << " cm nearer and lost for at "
+    << "most " << rules.dominance_lost_cycles << " more cycles, or puts no more false beams on "
+    << "a drivable incline\n";
+  s << "| scene | A missed/scan | " << d.preset << " missed/scan | A false/scan | " << d.preset
+    << " false/scan | dominates A |\n|---|---:|---:|---:|---:|---|\n";
+  for (const DominanceRow& r : d.rows) {
+    // An approach at an object: where it was first found; onto an incline: nothing to miss.
+    const auto missed = [&](double x) {
+      std::ostringstream m;
+      m << std::fixed << std::setprecision(1);
+      if (!r.approach) {
+        m << x;
+      } else if (std::isfinite(x)) {
+        m << "found at " << x * 100.0 << " cm";
+      } else {
+        m << "-";
+      }
+      return m.str();
+    };
+    s << "| " << (r.approach ? "approach " : "") << r.scene << " | " << missed(r.missed_a) << " | "
+      << missed(r.missed_default) << " | ";
+    s << std::setprecision(1) << r.false_a << " | " << r.false_default << " | "
+      << (r.dominates ? "yes" : "NO") << " |\n";
+  }
+  s << "false beams per scan over the scenes: A " << std::setprecision(1) << d.false_a << ", "
+    << d.preset << " " << d.false_default << "; the default "
+    << (d.holds() ? "dominates set A" : "does NOT dominate set A") << "\n";
+}
 
 // Per camera, the runs in which some camera sees hazards (EveryCameraDetects has a value).
 void PrintCameraTable(const EvaluateReport& report, const VerdictRules& rules,
@@ -654,6 +762,7 @@ void PrintEvaluation(const EvaluateReport& report, const EvaluateOptions& option
     s << "verdict as the thesis's in " << agree << " of " << compared << " compared runs\n";
     PrintCameraTable(report, options.rules, s);
   }
+
   const auto drivable = [](const ApproachResult& a) { return a.drivable; };
   const size_t drives_onto_inclines =
       std::count_if(report.approaches.begin(), report.approaches.end(), drivable);
@@ -717,9 +826,37 @@ void PrintEvaluation(const EvaluateReport& report, const EvaluateOptions& option
       s << " | " << f.most_in_one_scan << " |\n";
     }
   }
+  if (const std::optional<Dominance> d = DefaultAgainstA(report, options.rules)) {
+    PrintDominance(*d, options.rules, s);
+  }
   s << "(" << std::setprecision(1) << report.wall_s << " s)\n";
   out << s.str();
 }
+
+namespace {
+
+nlohmann::json DominanceJson(const std::optional<Dominance>& d) {
+  if (!d) return nullptr;
+  nlohmann::json rows = nlohmann::json::array();
+  for (const DominanceRow& r : d->rows) {
+    rows.push_back(
+        {{"scene", r.scene},
+         {"approach", r.approach},
+         {r.approach ? "first_detected_a_m" : "missed_per_scan_a", NumberOrNull(r.missed_a)},
+         {r.approach ? "first_detected_default_m" : "missed_per_scan_default",
+          NumberOrNull(r.missed_default)},
+         {"false_per_scan_a", r.false_a},
+         {"false_per_scan_default", r.false_default},
+         {"dominates", r.dominates}});
+  }
+  return {{"preset", d->preset},
+          {"rows", rows},
+          {"false_per_scan_a", d->false_a},
+          {"false_per_scan_default", d->false_default},
+          {"holds", d->holds()}};
+}
+
+}  // namespace
 
 nlohmann::json EvaluationJson(const EvaluateReport& report, const EvaluateOptions& options) {
   const VerdictRules& r = options.rules;
@@ -804,6 +941,8 @@ nlohmann::json EvaluationJson(const EvaluateReport& report, const EvaluateOption
             {"enough_false_per_scan_free", r.enough_false_per_scan_free},
             {"camera_detected_share", r.camera_detected_share}}},
           {"results", combos},
+          {"default_preset", report.default_preset},
+          {"default_against_a", DominanceJson(DefaultAgainstA(report, r))},
           {"approach",
            {{"speed_mps", options.approach_speed_mps},
             {"from_m", options.approach_start_m},

@@ -45,6 +45,12 @@ struct VerdictRules {
   // least 2 of its beams are hazards in at least half of the scans, and detects them when it
   // finds them (DetectedInCycle) in at least this share of those scans.
   double camera_detected_share = 0.9;
+  // The default against set A (DefaultAgainstA): the noise of missed beams per scan between
+  // runs of a few hundred cycles (0.4 on the bottle between 100 and 500 cycles), and of an
+  // approach's first detection (the drive samples the distance every 1 cm) and lost cycles.
+  double dominance_missed_per_scan = 0.5;
+  double dominance_detection_m = 0.02;
+  int dominance_lost_cycles = 2;
 };
 
 // The verdict of one scene x preset score. Scans without hazard beams but with hazards
@@ -70,9 +76,10 @@ struct EvaluateOptions {
   std::string config_path;             // "" = embedded default robot
   std::vector<std::string> overrides;  // KEY=VALUE on top of config and preset
   std::string scene_dir = "config/scenes";
-  std::vector<std::string> scenes;   // names in scene_dir or paths to .yaml; empty = all
-  std::vector<std::string> presets;  // empty = A, B, C, drive
-  uint64_t cycles = 500;             // the full catalog, 5 presets: 100 runs in about a minute
+  std::vector<std::string> scenes;  // names in scene_dir or paths to .yaml; empty = all
+  // Empty = A, B, C, drive, slope and the robot config's own preset.
+  std::vector<std::string> presets;
+  uint64_t cycles = 500;  // the full catalog, 5 presets: 100 runs in about a minute
   int threads = 2;
   std::string json_path;
   bool approach = false;  // also run the approach test
@@ -180,10 +187,38 @@ ApproachResult ApproachTest(const std::string& scene_path, const std::string& pr
 
 struct EvaluateReport {
   uint64_t cycles = 0;
+  std::string default_preset;  // the robot config's own preset (config/robots/default.yaml: safe)
   std::vector<ComboResult> combos;
   std::vector<ApproachResult> approaches;
   double wall_s = 0.0;
 };
+
+// ---- The default against set A ----
+
+// One scene or approach on which the robot's default preset and set A both ran: whether the
+// default missed no more hazard beams than A, within the rules' noise. For an approach at an
+// object: found in as many drives, no nearer (dominance_detection_m) and lost for no more
+// cycles after (dominance_lost_cycles); onto a drivable incline: no more false beams per scan.
+struct DominanceRow {
+  std::string scene;
+  bool approach = false;
+  double missed_a = 0.0;  // per scan; an approach: the mean first detection, m (NaN if none)
+  double missed_default = 0.0;
+  double false_a = 0.0;  // per scan
+  double false_default = 0.0;
+  bool dominates = false;
+};
+struct Dominance {
+  std::string preset;  // the default's
+  std::vector<DominanceRow> rows;
+  double false_a = 0.0;  // per scan, summed over the scenes
+  double false_default = 0.0;
+  // Every row dominates and the default's false beams are fewer in total.
+  bool holds() const;
+};
+// Nullopt when the report lacks set A or the default, or the default is A.
+std::optional<Dominance> DefaultAgainstA(const EvaluateReport& report,
+                                         const VerdictRules& rules = {});
 
 EvaluateReport Evaluate(const EvaluateOptions& options);
 void PrintEvaluation(const EvaluateReport& report, const EvaluateOptions& options,

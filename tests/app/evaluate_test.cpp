@@ -18,6 +18,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "robot/simulated_robot.h"
+
 namespace tofguard::app {
 using namespace tofguard::engine;
 using namespace tofguard::robot;
@@ -256,6 +258,92 @@ TEST(EvaluateTest, BrightObstaclePixelsAtTheirCalibratedRangeTakeTheCornersFalse
   const ComboResult cup = run("cup", "2");
   EXPECT_EQ(cup.score.hit, cup_as_read.score.hit);
   EXPECT_EQ(cup.score.missed, cup_as_read.score.missed);
+}
+
+// A scene's row under `preset` with `missed` and `false_obstacle` beams over 10 scans.
+ComboResult Row(const std::string& scene, const std::string& preset, uint64_t missed,
+                uint64_t false_obstacle) {
+  ComboResult c;
+  c.scene = scene;
+  c.scene_path = scene + ".yaml";
+  c.preset = preset;
+  c.score = Score(10, 200, 200 - missed, false_obstacle);
+  return c;
+}
+
+TEST(DominanceTest, TheDefaultDominatesWhenItMissesNoMoreOnAnySceneAndHasFewerFalseBeams) {
+  EvaluateReport report;
+  report.default_preset = "safe";
+  report.combos = {Row("cube", "A", 10, 40), Row("cube", "safe", 14, 20),  // 0.4 more: noise
+                   Row("tin", "A", 200, 5), Row("tin", "safe", 50, 30)};
+  std::optional<Dominance> d = DefaultAgainstA(report);
+  ASSERT_TRUE(d);
+  ASSERT_EQ(d->rows.size(), 2u);
+  EXPECT_TRUE(d->rows[0].dominates);
+  EXPECT_DOUBLE_EQ(d->rows[1].missed_a, 20.0);
+  EXPECT_DOUBLE_EQ(d->false_a, 4.5);
+  EXPECT_DOUBLE_EQ(d->false_default, 5.0);
+  EXPECT_FALSE(d->holds()) << "as many false beams in all as A, or more";
+  report.combos[3] = Row("tin", "safe", 50, 20);
+  EXPECT_TRUE(DefaultAgainstA(report)->holds());
+  report.combos[1] = Row("cube", "safe", 16, 20);  // 0.6 more per scan
+  d = DefaultAgainstA(report);
+  EXPECT_FALSE(d->rows[0].dominates);
+  EXPECT_FALSE(d->holds());
+  std::ostringstream text;
+  PrintEvaluation(report, {}, text);
+  EXPECT_NE(text.str().find("| cube | 1.0 | 1.6 | 4.0 | 2.0 | NO |"), std::string::npos)
+      << text.str();
+  EXPECT_NE(text.str().find("the default does NOT dominate set A"), std::string::npos);
+  report.default_preset = "A";
+  EXPECT_FALSE(DefaultAgainstA(report)) << "nothing to compare";
+}
+
+TEST(DominanceTest, AnApproachNeedsTheObjectFoundAsOftenAndNoNearer) {
+  const auto drive = [](const std::string& preset, std::vector<double> found, int lost) {
+    ApproachResult a;
+    a.scene = "cube";
+    a.preset = preset;
+    for (double d : found) {
+      ApproachPass p;
+      p.first_detected_m = d;
+      p.lost_after = lost;
+      a.passes.push_back(p);
+    }
+    return a;
+  };
+  EvaluateReport report;
+  report.default_preset = "safe";
+  report.approaches = {drive("A", {0.70, 0.68}, 0), drive("safe", {0.69, 0.68}, 1)};
+  EXPECT_TRUE(DefaultAgainstA(report)->rows[0].dominates) << "1 cm nearer in the mean: noise";
+  report.approaches[1] = drive("safe", {0.66, 0.66}, 0);
+  EXPECT_FALSE(DefaultAgainstA(report)->rows[0].dominates) << "3 cm nearer";
+  report.approaches[1] = drive("safe", {0.70, 0.70}, 2);
+  EXPECT_FALSE(DefaultAgainstA(report)->rows[0].dominates) << "lost for 4 cycles more";
+  report.approaches[1] = drive("safe", {0.75}, 0);
+  report.approaches[1].passes.push_back(ApproachPass{});
+  EXPECT_FALSE(DefaultAgainstA(report)->rows[0].dominates) << "one drive never found it";
+}
+
+// The robot's default preset against set A over the whole catalog (issue 22): it misses no
+// more hazard beams than A on any scene, within the noise of VerdictRules, and has fewer false
+// beams in all. Too long to repeat under the sanitizers (scripts/sanitize.sh skips CatalogTest),
+// and its code is the other evaluate tests'.
+TEST(CatalogTest, TheDefaultMissesNoMoreThanSetAOnAnySceneAndHasFewerFalseBeams) {
+  EvaluateOptions options;
+  options.scene_dir = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes";
+  options.presets = {"A", LoadCommandConfig("", "", {}).preset};
+  options.cycles = 40;
+  const EvaluateReport report = Evaluate(options);
+  const std::optional<Dominance> d = DefaultAgainstA(report);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->preset, "safe");
+  EXPECT_EQ(d->rows.size(), report.combos.size() / 2);
+  for (const DominanceRow& r : d->rows) {
+    EXPECT_TRUE(r.dominates) << r.scene << ": missed per scan " << r.missed_default
+                             << " against A's " << r.missed_a;
+  }
+  EXPECT_LT(d->false_default, d->false_a);
 }
 
 TEST(EvaluateTest, ATinyRunPrintsOneTableRowAndWellFormedJson) {
