@@ -161,6 +161,13 @@ void CameraConfig::Describe(OptionVisitor& v) {
            "integration time per phase image");
   v.Number("modulation_mhz", modulation_hz, 1.0, 100.0, unit::kHzAsMHz, "modulation frequency");
   v.Int("seed", seed, 0, 1 << 30, "", "fixed-pattern and noise stream of the simulated camera");
+  v.Number("min_object_height_m", min_object_height_m, 0.0, 0.5, unit::kMetres,
+           "lower objects and shallower drops are floor; 0 = floor.threshold x camera height");
+  // The window it makes must be one floor.threshold allows.
+  v.Rule(
+      min_object_height_m == 0.0 || (mount.z_m > 0.0 && min_object_height_m >= 0.005 * mount.z_m &&
+                                     min_object_height_m <= 0.5 * mount.z_m),
+      "min_object_height_m", "must lie within 0.5 % and 50 % of the camera's mount height");
 }
 
 void LaserConfig::Describe(OptionVisitor& v) {

@@ -69,6 +69,12 @@ struct CameraConfig {
   double integration_s = 450e-6;  // per phase image
   double modulation_hz = 20e6;
   uint64_t seed = 1;  // fixed-pattern and noise stream of this simulated camera
+  // The minimum object height (docs/method.md, "Minimum object height"): an object lower than
+  // this above the floor, or a drop shallower, is floor; a higher one is an obstacle wherever
+  // the pixel's calibrated noise allows (floor.noise_sigmas can only widen it). Every floor
+  // method honours it through its own floor reference. 0 = floor.threshold's relative window
+  // (a fixed height too: threshold x the camera's height above the floor).
+  double min_object_height_m = 0.0;
 
   void Describe(OptionVisitor& v);
 };

@@ -255,9 +255,9 @@ void Engine::ClassifyNode(CycleSlot& s, int i) {
       // The sampler's stream: the same cycle and camera draw the same samples on any thread,
       // so runs stay deterministic.
       const uint64_t stream = s.cycle * 16 + static_cast<uint64_t>(i);
-      const nodes::FloorOutcome outcome =
-          Classify(s.options, s.options.floor_method[i], s.floor[i].get(),
-                   graph_->cameras[i].geometry, stream, &s.ransac_scratch[i], &r);
+      const nodes::FloorOutcome outcome = Classify(
+          s.options, s.options.floor_method[i], s.floor[i].get(), graph_->cameras[i].geometry,
+          config_.cameras[i].min_object_height_m, stream, &s.ransac_scratch[i], &r);
       s.floor_fit[i] = outcome.fit;
       if (outcome.fell_back) graph_->floor_fallbacks[i].fetch_add(1, std::memory_order_relaxed);
     });

@@ -129,11 +129,13 @@ void Preprocess(const TofFrame& frame, double unambiguous_m, const ProcessingOpt
 
 nodes::FloorOutcome Classify(const ProcessingOptions& options, nodes::FloorMethod method,
                              const CalibratedFloor* floor, const PixelGeometry& geometry,
-                             uint64_t stream, nodes::RansacScratch* scratch, CameraResult* result) {
+                             double min_object_height_m, uint64_t stream,
+                             nodes::RansacScratch* scratch, CameraResult* result) {
   CameraResult& r = *result;
   nodes::FloorReference reference;
   reference.geometry = &geometry;
   if (floor != nullptr) reference = floor->Reference(options.floor, &geometry);
+  reference.min_object_height_m = min_object_height_m;
   const nodes::FloorOutcome outcome =
       nodes::ClassifyFloor(method, r.amplitude_corrected ? r.corrected_m : r.distance_m, r.dl_m,
                            reference, options.floor, options.ransac, options.slope,

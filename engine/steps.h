@@ -96,9 +96,11 @@ void Preprocess(const TofFrame& frame, double unambiguous_m, const ProcessingOpt
 
 // The floor test of the camera's method on the preprocessed result: result->classes and the
 // class counts; returns the outcome (fallback, RANSAC fit). `stream` seeds the RANSAC sampler.
+// `min_object_height_m` is the camera's (CameraConfig::min_object_height_m).
 nodes::FloorOutcome Classify(const ProcessingOptions& options, nodes::FloorMethod method,
                              const CalibratedFloor* floor, const PixelGeometry& geometry,
-                             uint64_t stream, nodes::RansacScratch* scratch, CameraResult* result);
+                             double min_object_height_m, uint64_t stream,
+                             nodes::RansacScratch* scratch, CameraResult* result);
 // A frame not used: every pixel kNoReturn, no counts.
 void ClearClasses(CameraResult* result);
 

@@ -1,5 +1,6 @@
 #include "nodes/floor_classifier.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -34,12 +35,24 @@ bool NeedsFloorModel(FloorMethod method) {
   return method == FloorMethod::kCalibrated || method == FloorMethod::kSlope;
 }
 
+FloorOptions WindowForHeight(const FloorOptions& floor, double min_object_height_m,
+                             double camera_height_m) {
+  FloorOptions f = floor;
+  if (min_object_height_m > 0.0 && camera_height_m > 0.0) {
+    f.threshold = std::clamp(min_object_height_m / camera_height_m, FloorOptions::kMinThreshold,
+                             FloorOptions::kMaxThreshold);
+  }
+  return f;
+}
+
 FloorOutcome ClassifyFloor(FloorMethod method, const cv::Mat_<float>& distance_m,
                            const cv::Mat_<float>& dl_m, const FloorReference& reference,
-                           const FloorOptions& floor, const RansacFloorOptions& ransac,
+                           const FloorOptions& floor_options, const RansacFloorOptions& ransac,
                            const SlopeFloorOptions& slope, const UncertaintyOptions& uncertainty,
                            uint64_t stream, RansacScratch* scratch, cv::Mat_<uint8_t>* classes) {
   if (reference.geometry == nullptr) throw std::invalid_argument("ClassifyFloor: no geometry");
+  const FloorOptions floor = WindowForHeight(floor_options, reference.min_object_height_m,
+                                             reference.geometry->origin_m.z());
   FloorOutcome out;
   out.used = method;
   switch (method) {
@@ -90,8 +103,13 @@ FloorOutcome ClassifyFloor(FloorMethod method, const cv::Mat_<float>& distance_m
       out.fit = FitFloorPlane(distance_m, dl_m, *reference.geometry, ransac,
                               uncertainty.threshold_m, stream, scratch);
       if (out.fit.accepted) {
+        // The fit keeps its inlier band; the classification's is the minimum height.
+        RansacFloorOptions band = ransac;
+        if (reference.min_object_height_m > 0.0) {
+          band.inlier_distance_m = reference.min_object_height_m;
+        }
         out.class_count = ClassifyFloorPlane(distance_m, dl_m, *reference.geometry, out.fit.plane,
-                                             floor, ransac, uncertainty, classes);
+                                             floor, band, uncertainty, classes);
       } else {
         // Not the floor where the mount says it is (a table top filling the view): this frame
         // is classified by the simple distance test instead, and the caller counts it.

@@ -37,6 +37,11 @@ struct FloorReference {
   const cv::Mat_<float>* calibrated_range_m = nullptr;
   // The model's floor noise (PooledFloorNoise, FloorNoisePerDl), for floor.noise_sigmas.
   FloorNoise calibrated_noise;
+  // The camera's minimum object height (CameraConfig::min_object_height_m), 0 = none: the
+  // relative windows become min / h_C (h_C = the optical centre's height above the floor; a
+  // point z above or below the floor on a ray reads z / h_C short or long of its reference,
+  // whatever that reference's own range error), and the RANSAC plane's floor band this height.
+  double min_object_height_m = 0.0;
 };
 
 struct FloorOutcome {
@@ -55,7 +60,14 @@ struct FloorOutcome {
   bool offset_reestimated = false;
 };
 
-// Classifies distance_m (smoothed) with dl_m into *classes by `method`:
+// `floor` with its relative window made the height min_object_height_m above the floor for a
+// camera camera_height_m above it (clamped to floor.threshold's range); `floor` itself when
+// either is 0.
+FloorOptions WindowForHeight(const FloorOptions& floor, double min_object_height_m,
+                             double camera_height_m);
+
+// Classifies distance_m (smoothed) with dl_m into *classes by `method`, with the relative
+// windows of WindowForHeight(floor, reference.min_object_height_m, camera height):
 //   - kSimple: ClassifyFloorSimple against the mount geometry's d_T;
 //   - kCalibrated: ClassifyFloorSimple against the calibrated d_T (and its noise, where
 //     floor.noise_sigmas asks for it and the reference has it); without one it throws

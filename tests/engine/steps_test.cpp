@@ -36,7 +36,8 @@ class CameraChainTest : public ::testing::Test {
   // The chain as the graph runs it for one frame, with the simple floor test.
   void RunChain() {
     Preprocess(frame, setup.unambiguous_m, options, nullptr, &scratch, &result);
-    Classify(options, nodes::FloorMethod::kSimple, nullptr, setup.geometry, 0, &ransac, &result);
+    Classify(options, nodes::FloorMethod::kSimple, nullptr, setup.geometry, 0.0, 0, &ransac,
+             &result);
     Project(frame, options, nullptr, setup.geometry, beams, &result);
   }
 

@@ -189,6 +189,19 @@ TEST(PresetTest, AFloorMethodPerCamera) {
               HasSubstr("'magic' is not one of: simple, calibrated, ransac, slope"));
 }
 
+// The minimum object height is a camera's: set per camera, and refused where the window it
+// makes is not one floor.threshold allows (0.5 % to 50 % of the camera's height).
+TEST(PresetTest, TheMinimumObjectHeightIsPerCameraWithinItsHeight) {
+  const RobotConfig c = LoadRobotConfig("", {"cameras[1].min_object_height_m=0.05"});
+  EXPECT_DOUBLE_EQ(c.cameras[0].min_object_height_m, 0.0) << "none: the floor window";
+  EXPECT_DOUBLE_EQ(c.cameras[1].min_object_height_m, 0.05);
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"cameras[0].min_object_height_m=0.3"}); }),
+              HasSubstr("cameras[0].min_object_height_m: must lie within 0.5 % and 50 % of the "
+                        "camera's mount height"));
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"cameras[1].min_object_height_m=-0.01"}); }),
+              HasSubstr("cameras[1].min_object_height_m: value -0.01 is out of range"));
+}
+
 TEST(PresetTest, AnUnknownPresetListsTheKnownOnes) {
   EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"preset=Z"}); }),
               AllOf(HasSubstr("preset 'Z' is not known"), HasSubstr("A, B")));
