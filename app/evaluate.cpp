@@ -254,12 +254,20 @@ engine::RobotConfig PresetConfig(const std::string& preset, const EvaluateOption
 
 }  // namespace
 
-ComboResult EvaluateCombo(const std::string& scene_path, const std::string& preset,
-                          const EvaluateOptions& options) {
+namespace {
+
+// One scene under one preset; the ground truth counts obstacles from `min_obstacle_height_m`.
+ComboResult RunCombo(const std::shared_ptr<const hw::Scene>& scene, const std::string& scene_path,
+                     const std::string& preset, const EvaluateOptions& options,
+                     double min_obstacle_height_m = hw::TruthOptions{}.min_obstacle_height_m) {
   const auto start = std::chrono::steady_clock::now();
   const engine::RobotConfig config = PresetConfig(preset, options);
-  const std::shared_ptr<const hw::Scene> scene = robot::LoadScene(scene_path);
   robot::SimulatedRobot robot = robot::MakeSimulatedRobot(config, scene);
+  hw::TruthOptions truth;
+  truth.min_obstacle_height_m = min_obstacle_height_m;
+  robot.truth = std::make_unique<hw::SceneTruth>(
+      scene, std::vector<CameraConfig>(config.cameras.begin(), config.cameras.end()), config.laser,
+      truth);
   std::string note;
   const std::optional<engine::FloorModels> models =
       robot::PrepareFloorModels(config, *scene, &note);
@@ -280,6 +288,75 @@ ComboResult EvaluateCombo(const std::string& scene_path, const std::string& pres
   r.thesis = ThesisVerdict(r.scene, preset);
   r.wall_s = SecondsSince(start);
   return r;
+}
+
+}  // namespace
+
+ComboResult EvaluateCombo(const std::string& scene_path, const std::string& preset,
+                          const EvaluateOptions& options) {
+  return RunCombo(robot::LoadScene(scene_path), scene_path, preset, options);
+}
+
+double MinObjectHeight(const engine::RobotConfig& config, bool* from_key) {
+  double height = 0.0;
+  *from_key = false;
+  for (size_t i = 0; i < config.cameras.size(); ++i) {
+    const CameraConfig& camera = config.cameras[i];
+    double h = camera.min_object_height_m;
+    if (h > 0.0) {
+      *from_key = true;
+    } else if (i < config.processing.floor_method.size() &&
+               config.processing.floor_method[i] == nodes::FloorMethod::kRansac) {
+      h = config.processing.ransac.inlier_distance_m;
+    } else {
+      h = config.processing.floor.threshold * camera.mount.z_m;
+    }
+    height = std::max(height, h);
+  }
+  return height;
+}
+
+hw::SceneSpec HeightCheckScene(double box_height_m, double front_ahead_m, double robot_front_m) {
+  hw::SceneSpec spec;
+  spec.name = "box " + std::to_string(static_cast<int>(std::lround(box_height_m * 1000.0))) +
+              " mm high, " + std::to_string(static_cast<int>(std::lround(front_ahead_m * 100.0))) +
+              " cm ahead";
+  hw::Box box;
+  box.name = "box";
+  box.size_x_m = 0.10;
+  box.size_y_m = 0.20;
+  box.height_m = box_height_m;
+  box.x_m = robot_front_m + front_ahead_m + 0.5 * box.size_x_m;
+  box.y_m = 0.0;
+  box.surface.reflectivity = 0.5;
+  spec.boxes.push_back(box);
+  return spec;
+}
+
+HeightCheck CheckMinObjectHeight(const std::string& preset, const EvaluateOptions& options) {
+  const engine::RobotConfig config = PresetConfig(preset, options);
+  HeightCheck c;
+  c.preset = preset;
+  c.min_height_m = MinObjectHeight(config, &c.from_key);
+  const double front = config.footprint.front_m;
+  const auto run = [&](const hw::SceneSpec& spec) {
+    return RunCombo(std::make_shared<const hw::Scene>(spec), "", preset, options, c.min_height_m);
+  };
+  hw::SceneSpec floor;
+  floor.name = "free floor";
+  c.floor = run(floor);
+  for (double ahead : kHeightCheckAhead_m) {
+    HeightCheck::At at;
+    at.ahead_m = ahead;
+    at.below = run(HeightCheckScene(c.min_height_m - kHeightCheckMargin_m, ahead, front));
+    at.above = run(HeightCheckScene(c.min_height_m + kHeightCheckMargin_m, ahead, front));
+    const double floor_false = c.floor.per_scan(c.floor.score.false_obstacle);
+    at.below_unreported = at.below.per_scan(at.below.score.false_obstacle) <=
+                          floor_false + options.rules.dominance_missed_per_scan;
+    at.above_reported = at.above.hit_rate() >= options.rules.detected_hit_rate;
+    c.at.push_back(at);
+  }
+  return c;
 }
 
 namespace {
@@ -563,6 +640,11 @@ EvaluateReport Evaluate(const EvaluateOptions& options) {
         report.combos.push_back(EvaluateCombo(path, preset, options));
       }
     }
+    if (options.height_check) {
+      for (const std::string& preset : presets) {
+        report.heights.push_back(CheckMinObjectHeight(preset, options));
+      }
+    }
   }
   if (options.approach) {
     for (const std::string& path : ScenePaths(options.approach_scenes, options.scene_dir)) {
@@ -763,6 +845,30 @@ void PrintEvaluation(const EvaluateReport& report, const EvaluateOptions& option
     PrintCameraTable(report, options.rules, s);
   }
 
+  if (!report.heights.empty()) {
+    s << "\nminimum object height: per preset, a 20 x 10 cm box 1 cm below it is never reported "
+         "(false beams per scan at most the free floor's + "
+      << std::setprecision(1) << options.rules.dominance_missed_per_scan
+      << ") and one 1 cm above it is (hit rate at least " << std::setprecision(2)
+      << options.rules.detected_hit_rate
+      << "); the ground truth counts obstacles from the minimum height\n";
+    s << "| preset | min height cm | from | free floor false/scan | ahead cm | below: false/scan "
+         "| never reported | above: hit rate | missed/scan | reported |\n";
+    s << "|---|---:|---|---:|---:|---:|---|---:|---:|---|\n";
+    for (const HeightCheck& h : report.heights) {
+      for (const HeightCheck::At& at : h.at) {
+        s << "| " << h.preset << " | " << std::setprecision(1) << h.min_height_m * 100.0 << " | "
+          << (h.from_key ? "min_object_height_m" : "floor window") << " | "
+          << h.floor.per_scan(h.floor.score.false_obstacle) << " | " << std::setprecision(0)
+          << at.ahead_m * 100.0 << " | " << std::setprecision(1)
+          << at.below.per_scan(at.below.score.false_obstacle) << " | "
+          << (at.below_unreported ? "yes" : "NO") << " | " << std::setprecision(2)
+          << at.above.hit_rate() << " | " << std::setprecision(1)
+          << at.above.per_scan(at.above.score.missed) << " | " << (at.above_reported ? "yes" : "NO")
+          << " |\n";
+      }
+    }
+  }
   const auto drivable = [](const ApproachResult& a) { return a.drivable; };
   const size_t drives_onto_inclines =
       std::count_if(report.approaches.begin(), report.approaches.end(), drivable);
@@ -834,6 +940,27 @@ void PrintEvaluation(const EvaluateReport& report, const EvaluateOptions& option
 }
 
 namespace {
+
+nlohmann::json HeightJson(const std::vector<HeightCheck>& heights) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const HeightCheck& h : heights) {
+    nlohmann::json at = nlohmann::json::array();
+    for (const HeightCheck::At& a : h.at) {
+      at.push_back({{"ahead_m", a.ahead_m},
+                    {"below_false_per_scan", a.below.per_scan(a.below.score.false_obstacle)},
+                    {"below_unreported", a.below_unreported},
+                    {"above_hit_rate", NumberOrNull(a.above.hit_rate())},
+                    {"above_missed_per_scan", a.above.per_scan(a.above.score.missed)},
+                    {"above_reported", a.above_reported}});
+    }
+    out.push_back({{"preset", h.preset},
+                   {"min_height_m", h.min_height_m},
+                   {"from_key", h.from_key},
+                   {"floor_false_per_scan", h.floor.per_scan(h.floor.score.false_obstacle)},
+                   {"at", at}});
+  }
+  return out;
+}
 
 nlohmann::json DominanceJson(const std::optional<Dominance>& d) {
   if (!d) return nullptr;
@@ -942,6 +1069,7 @@ nlohmann::json EvaluationJson(const EvaluateReport& report, const EvaluateOption
             {"camera_detected_share", r.camera_detected_share}}},
           {"results", combos},
           {"default_preset", report.default_preset},
+          {"min_object_height", HeightJson(report.heights)},
           {"default_against_a", DominanceJson(DefaultAgainstA(report, r))},
           {"approach",
            {{"speed_mps", options.approach_speed_mps},

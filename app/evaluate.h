@@ -82,8 +82,9 @@ struct EvaluateOptions {
   uint64_t cycles = 500;  // the full catalog, 5 presets: 100 runs in about a minute
   int threads = 2;
   std::string json_path;
-  bool approach = false;  // also run the approach test
-  bool matrix = true;     // run the scene x preset table
+  bool approach = false;     // also run the approach test
+  bool matrix = true;        // run the scene x preset table
+  bool height_check = true;  // check each preset's minimum object height (CheckMinObjectHeight)
   std::vector<std::string> approach_scenes = {"cube", "tape", "ramp"};
   // Recordings to evaluate instead of the scenes: each under its recorded options and every
   // --presets entry, scored against its truth.csv when it has one.
@@ -185,10 +186,41 @@ ComboResult EvaluateCombo(const std::string& scene_path, const std::string& pres
 ApproachResult ApproachTest(const std::string& scene_path, const std::string& preset,
                             const EvaluateOptions& options);
 
+// ---- The minimum object height ----
+
+// The robot's minimum object height (CameraConfig::min_object_height_m): the largest of its
+// cameras', where a camera has none the height its floor window makes (floor.threshold x the
+// camera's height; the RANSAC plane's inlier band). *from_key: some camera sets the key.
+double MinObjectHeight(const engine::RobotConfig& config, bool* from_key);
+
+// Both sides of the minimum object height h under a preset: a 20 x 10 cm box h - 1 cm high is
+// never reported (no more false beams per scan than the free floor, within the rules' noise)
+// and one h + 1 cm high is (a hit rate of at least rules.detected_hit_rate), each with its front
+// 25 cm and 50 cm ahead of the robot front, the ground truth counting obstacles from h.
+inline constexpr double kHeightCheckMargin_m = 0.01;
+inline constexpr double kHeightCheckAhead_m[] = {0.25, 0.50};
+struct HeightCheck {
+  std::string preset;
+  double min_height_m = 0.0;
+  bool from_key = false;
+  ComboResult floor;  // the free floor
+  struct At {
+    double ahead_m = 0.0;
+    ComboResult below, above;
+    bool below_unreported = false;
+    bool above_reported = false;
+  };
+  std::vector<At> at;
+};
+// The box of HeightCheck: box_height_m high, its front front_ahead_m ahead of the robot front.
+hw::SceneSpec HeightCheckScene(double box_height_m, double front_ahead_m, double robot_front_m);
+HeightCheck CheckMinObjectHeight(const std::string& preset, const EvaluateOptions& options);
+
 struct EvaluateReport {
   uint64_t cycles = 0;
   std::string default_preset;  // the robot config's own preset (config/robots/default.yaml: safe)
   std::vector<ComboResult> combos;
+  std::vector<HeightCheck> heights;  // per preset, with options.matrix and height_check
   std::vector<ApproachResult> approaches;
   double wall_s = 0.0;
 };

@@ -183,6 +183,8 @@ int main(int argc, char** argv) {
       "--approach", evaluate.approach,
       "Also drive at the nearest object (or onto the ramp) of each --approach-scenes");
   evaluate_cmd->add_flag("!--no-matrix", evaluate.matrix, "Skip the scene x preset table");
+  evaluate_cmd->add_flag("!--no-height-check", evaluate.height_check,
+                         "Skip the boxes 1 cm below and above each preset's min object height");
   evaluate_cmd->add_option("--approach-scenes", evaluate.approach_scenes, "Scenes to drive at")
       ->capture_default_str();
   evaluate_cmd->add_option("--approach-speed", evaluate.approach_speed_mps, "Speed, m/s")

@@ -334,6 +334,7 @@ TEST(CatalogTest, TheDefaultMissesNoMoreThanSetAOnAnySceneAndHasFewerFalseBeams)
   options.scene_dir = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes";
   options.presets = {"A", LoadCommandConfig("", "", {}).preset};
   options.cycles = 40;
+  options.height_check = false;
   const EvaluateReport report = Evaluate(options);
   const std::optional<Dominance> d = DefaultAgainstA(report);
   ASSERT_TRUE(d);
@@ -346,12 +347,37 @@ TEST(CatalogTest, TheDefaultMissesNoMoreThanSetAOnAnySceneAndHasFewerFalseBeams)
   EXPECT_LT(d->false_default, d->false_a);
 }
 
+// A minimum object height of 4 cm set on both cameras replaces slope's 5 % window (2 cm at
+// 0.40 m): a box 3 cm high is not reported, one 5 cm high is.
+TEST(EvaluateTest, BothSidesOfTheMinimumObjectHeightAreChecked) {
+  EvaluateOptions options;
+  options.cycles = 10;
+  options.overrides = {"cameras[0].min_object_height_m=0.04",
+                       "cameras[1].min_object_height_m=0.04"};
+  const HeightCheck set = CheckMinObjectHeight("slope", options);
+  EXPECT_DOUBLE_EQ(set.min_height_m, 0.04);
+  EXPECT_TRUE(set.from_key);
+  ASSERT_EQ(set.at.size(), 2u);
+  EXPECT_EQ(set.at[0].ahead_m, 0.25);
+  EXPECT_EQ(set.at[0].below.score.false_obstacle, 0u) << "3 cm under a 4 cm minimum";
+  EXPECT_TRUE(set.at[0].below_unreported);
+  EXPECT_GT(set.at[0].above.score.hazard_beams, 0u);
+  EXPECT_GE(set.at[0].above.hit_rate(), 0.9) << "5 cm";
+  EXPECT_TRUE(set.at[0].above_reported);
+
+  bool from_key = true;
+  EXPECT_NEAR(MinObjectHeight(LoadCommandConfig("", "slope", {}), &from_key), 0.02, 1e-9)
+      << "without the key: 5 % of the cameras' 0.40 m";
+  EXPECT_FALSE(from_key);
+}
+
 TEST(EvaluateTest, ATinyRunPrintsOneTableRowAndWellFormedJson) {
   EvaluateOptions options;
   options.scene_dir = std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes";
   options.scenes = {"cube"};
   options.presets = {"A"};
   options.cycles = 5;
+  options.height_check = false;
   const EvaluateReport report = Evaluate(options);
   ASSERT_EQ(report.combos.size(), 1u);
   const ComboResult& c = report.combos[0];
@@ -425,9 +451,9 @@ TEST(EvaluateCliTest, WritesTheTableAndTheJson) {
   const std::string json_path = (std::filesystem::temp_directory_path() /
                                  ("tofguard_evaluate_test_" + std::to_string(getpid()) + ".json"))
                                     .string();
-  const auto [status, output] =
-      Tofguard("evaluate --scene-dir " + std::string(TOFGUARD_SOURCE_DIR) +
-               "/config/scenes --scenes tape --presets B --cycles 3 --json " + json_path);
+  const auto [status, output] = Tofguard(
+      "evaluate --scene-dir " + std::string(TOFGUARD_SOURCE_DIR) +
+      "/config/scenes --scenes tape --presets B --cycles 3 --no-height-check --json " + json_path);
   EXPECT_EQ(status, 0) << output;
   EXPECT_NE(output.find("| tape | B | "), std::string::npos) << output;
   std::ifstream in(json_path);
