@@ -97,16 +97,14 @@ float Azimuth(const cv::Mat_<cv::Vec3f>& ray, int v, int u) {
   return std::atan2(r[1], r[0]);
 }
 
-// Step 2: the floor pixels of another amplitude that grow from an obstacle blob, within its
-// bearings.
+// Step 2: the darker floor pixels that grow from an obstacle blob, within its bearings.
 int GrowAmplitudeFeet(const cv::Mat_<float>& amplitude, const HiddenObstacleFloor& floor,
-                      double ratio, HiddenObstacleScratch* scratch, cv::Mat_<uint8_t>* classes,
+                      double below, HiddenObstacleScratch* scratch, cv::Mat_<uint8_t>* classes,
                       cv::Mat_<float>* projected_m) {
   const cv::Mat_<float>& geo = *floor.geometric_m;
   const cv::Mat_<float>& floor_a = *floor.floor_amplitude;
   const cv::Mat_<cv::Vec3f>& ray = *floor.ray;
-  const float high = static_cast<float>(ratio);
-  const float low = 1.0f / high;
+  const float low = static_cast<float>(below);
   const float margin = HiddenObstacleOptions::kBearingMarginPixels * floor.pixel_pitch_rad;
   const int rows = classes->rows;
   const int cols = classes->cols;
@@ -119,7 +117,7 @@ int GrowAmplitudeFeet(const cv::Mat_<float>& amplitude, const HiddenObstacleFloo
       const float a = amplitude(v, u);
       const float a_floor = floor_a(v, u);
       seen(v, u) = c == kFloor && a > 0.0f && a_floor > 0.0f && std::isfinite(a) &&
-                   std::isfinite(geo(v, u)) && (a > high * a_floor || a < low * a_floor);
+                   std::isfinite(geo(v, u)) && a < low * a_floor;
     }
   }
   std::vector<int>& blob = scratch->stack;
@@ -181,11 +179,9 @@ int GrowAmplitudeFeet(const cv::Mat_<float>& amplitude, const HiddenObstacleFloo
 }  // namespace
 
 void HiddenObstacleOptions::Describe(OptionVisitor& v) {
-  v.Number("amplitude_ratio", amplitude_ratio, 0.0, kMaxAmplitudeRatio, unit::kNone,
-           "floor pixels this factor off their floor's amplitude, touching an obstacle, are its "
-           "foot; 0 = off, else > 1");
-  v.Rule(amplitude_ratio == 0.0 || amplitude_ratio > 1.0, "amplitude_ratio",
-         "must be 0 (off) or more than 1");
+  v.Number("amplitude_below", amplitude_below, 0.0, kMaxAmplitudeBelow, unit::kNone,
+           "floor pixels darker than this share of their floor's amplitude, under an obstacle, "
+           "are its foot; 0 = off");
   v.Number("unreliable_short", unreliable_short, 0.0, kMaxUnreliableShort, unit::kNone,
            "unreliable pixels on a reliably calibrated floor whose window reads this share short "
            "are obstacles; 0 = off");
@@ -212,9 +208,9 @@ int MarkHiddenObstacles(const cv::Mat_<float>& raw_m, const cv::Mat_<float>& amp
     marked += MarkUnreliableShort(raw_m, amplitude, floor, options.unreliable_short,
                                   &scratch->deviation, classes, projected_m);
   }
-  if (options.amplitude_ratio > 1.0) {
+  if (options.amplitude_below > 0.0) {
     marked +=
-        GrowAmplitudeFeet(amplitude, floor, options.amplitude_ratio, scratch, classes, projected_m);
+        GrowAmplitudeFeet(amplitude, floor, options.amplitude_below, scratch, classes, projected_m);
   }
   return marked;
 }

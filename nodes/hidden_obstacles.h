@@ -19,12 +19,14 @@
 namespace tofguard::nodes {
 
 struct HiddenObstacleOptions {
-  // Amplitude test (0 = off, else > 1): a floor pixel whose amplitude is beyond this factor of
-  // its floor's calibrated amplitude (brighter, or darker by its inverse), connected through
-  // such pixels to an obstacle pixel, is the unseen part of that obstacle, and becomes an
-  // obstacle where its ray meets the floor: the obstacle's foot, for the lowest of them. A mat
-  // of another covering has no obstacle pixel to grow from.
-  double amplitude_ratio = 0.0;
+  // Amplitude test (0 = off): a floor pixel darker than this share of its floor's calibrated
+  // amplitude, connected through such pixels to an obstacle pixel, is the see-through part of
+  // that obstacle (its walls pass tau^4 of the floor's light), and becomes an obstacle where its
+  // ray meets the floor: the obstacle's foot, for the lowest of them. Only darker: multipath
+  // and scattered light, and the mirror image of the LED in a glossy wall, only add light to
+  // the floor (a mirroring side, brighter than the floor, looks like the floor in front of a
+  // glossy wall). A mat of another covering has no obstacle pixel to grow from.
+  double amplitude_below = 0.0;
   // Unreliable test (0 = off): an unreliable pixel with a reading, where the calibration saw
   // the floor reliably, becomes an obstacle when the reliable-floor unreliable pixels of its
   // 5 x 5 window (at least kMinUnreliablePixels) read, on average and corrected to the
@@ -32,7 +34,7 @@ struct HiddenObstacleOptions {
   // the floor (the share times the camera height). One such reading is noise; their mean is not.
   double unreliable_short = 0.0;
 
-  static constexpr double kMaxAmplitudeRatio = 10.0;
+  static constexpr double kMaxAmplitudeBelow = 0.99;
   static constexpr double kMaxUnreliableShort = 0.5;
   static constexpr int kWindowRadius = 2;
   static constexpr int kMinUnreliablePixels = 9;
@@ -46,7 +48,7 @@ struct HiddenObstacleOptions {
   // beside the mixed pixels at its edge.
   static constexpr float kBearingMarginPixels = 2.0f;
 
-  bool enabled() const { return amplitude_ratio > 0.0 || unreliable_short > 0.0; }
+  bool enabled() const { return amplitude_below > 0.0 || unreliable_short > 0.0; }
   // Every field once: key, range, unit, help (core/options.h).
   void Describe(OptionVisitor& v);
   std::string Validate() const;
@@ -83,8 +85,8 @@ struct HiddenObstacleScratch {
 //      of pixels, each (d - slope * ln(A_floor / A)) / (d_T + offset) - 1, the log clamped to
 //      +-3) is below -unreliable_short, becomes kObstacle at d_T,geometric + e * (d_T + offset):
 //      the mean reading with the calibrated floor error taken out;
-//   2. amplitude test (options.amplitude_ratio > 0): each kFloor pixel with a positive
-//      amplitude beyond ratio (or 1 / ratio) times its finite calibrated amplitude, and a finite
+//   2. amplitude test (options.amplitude_below > 0): each kFloor pixel with a positive
+//      amplitude below amplitude_below times its finite calibrated amplitude, and a finite
 //      geometric range, 8-connected through such pixels to a blob of 8-connected kObstacle
 //      pixels (after step 1) of which one has at least kSeedNeighbours kObstacle neighbours,
 //      and whose ray's bearing (atan2 of its y and x) is within the blob's bearings widened by

@@ -79,9 +79,9 @@ struct Scene {
   HiddenObstacleScratch scratch;
 };
 
-HiddenObstacleOptions AmplitudeOnly(double ratio) {
+HiddenObstacleOptions AmplitudeOnly(double below) {
   HiddenObstacleOptions o;
-  o.amplitude_ratio = ratio;
+  o.amplitude_below = below;
   return o;
 }
 
@@ -106,7 +106,7 @@ TEST(HiddenObstaclesTest, AFloorReadingDimmedByASeeThroughWallBelowAnObstacleIsI
   s.Obstacles(4, 0, 2, 3);
   s.amplitude(1, 2) = s.amplitude(1, 3) = 0.7f * kFloorAmplitude;
   s.amplitude(1, 1) = 0.9f * kFloorAmplitude;  // within the ratio: floor
-  EXPECT_EQ(s.Mark(AmplitudeOnly(1.25)), 2);
+  EXPECT_EQ(s.Mark(AmplitudeOnly(0.8)), 2);
   EXPECT_EQ(s.classes(1, 1), kFloor);
   EXPECT_EQ(s.classes(1, 2), kObstacle);
   EXPECT_EQ(s.classes(1, 3), kObstacle);
@@ -115,19 +115,20 @@ TEST(HiddenObstaclesTest, AFloorReadingDimmedByASeeThroughWallBelowAnObstacleIsI
   EXPECT_FLOAT_EQ(s.projected(1, 1), kReference);  // untouched
 }
 
-TEST(HiddenObstaclesTest, AMirroringSideBrighterThanTheFloorGrowsToo) {
+TEST(HiddenObstaclesTest, TheFloorBrightenedInFrontOfAWallStaysFloor) {
+  // Multipath, scattered light and a glossy wall's mirror image of the LED only add light.
   Scene s(6, 3);
   s.Obstacles(3, 0, 3, 3);
-  s.amplitude(2, 2) = 1.8f * kFloorAmplitude;  // 8-connected to the obstacle
-  EXPECT_EQ(s.Mark(AmplitudeOnly(1.25)), 1);
-  EXPECT_EQ(s.classes(2, 2), kObstacle);
+  s.amplitude(2, 2) = 1.8f * kFloorAmplitude;
+  EXPECT_EQ(s.Mark(AmplitudeOnly(0.8)), 0);
+  EXPECT_EQ(s.classes(2, 2), kFloor);
 }
 
 TEST(HiddenObstaclesTest, AMatOfAnotherCoveringWithNoObstacleStaysFloor) {
   Scene s(9, 3);
   for (int u = 0; u < 4; ++u) s.amplitude(1, u) = 0.3f * kFloorAmplitude;
   s.Obstacles(6, 0, 3, 3);  // not touching: a floor pixel between
-  EXPECT_EQ(s.Mark(AmplitudeOnly(1.25)), 0);
+  EXPECT_EQ(s.Mark(AmplitudeOnly(0.8)), 0);
   for (int u = 0; u < 4; ++u) EXPECT_EQ(s.classes(1, u), kFloor);
 }
 
@@ -137,7 +138,7 @@ TEST(HiddenObstaclesTest, ALoneObstaclePixelAtAMatsEdgeGrowsNothing) {
   s.classes(1, 4) = kObstacle;
   s.classes(0, 4) = kObstacle;  // and one more: a thin line
   for (int u = 0; u < 4; ++u) s.amplitude(1, u) = 0.3f * kFloorAmplitude;
-  EXPECT_EQ(s.Mark(AmplitudeOnly(1.25)), 0);
+  EXPECT_EQ(s.Mark(AmplitudeOnly(0.8)), 0);
   EXPECT_EQ(s.classes(1, 3), kFloor);
 }
 
@@ -147,9 +148,9 @@ TEST(HiddenObstaclesTest, TheFeetStayWithinTheBearingsOfTheObstacleAbove) {
   Scene s(6, 9);
   s.Obstacles(4, 0, 2, 3);
   for (int v = 0; v < 9; ++v) s.amplitude(v, 3) = 0.5f * kFloorAmplitude;
-  EXPECT_GE(s.Mark(AmplitudeOnly(1.25)), 4);  // rows 0-2 and the margin
-  EXPECT_EQ(s.classes(3, 3), kObstacle);      // a pitch beyond the blob
-  EXPECT_EQ(s.classes(5, 3), kFloor);         // three pitches beyond
+  EXPECT_GE(s.Mark(AmplitudeOnly(0.8)), 4);  // rows 0-2 and the margin
+  EXPECT_EQ(s.classes(3, 3), kObstacle);     // a pitch beyond the blob
+  EXPECT_EQ(s.classes(5, 3), kFloor);        // three pitches beyond
   EXPECT_EQ(s.classes(8, 3), kFloor);
 }
 
@@ -161,7 +162,7 @@ TEST(HiddenObstaclesTest, OnlyFloorPixelsGrowAndTheGrowthStopsAtTheFloorsOwnAmpl
   s.amplitude(1, 2) = 0.5f * kFloorAmplitude;
   s.classes(0, 3) = kUnreliable;  // not floor: never grown into
   s.amplitude(0, 3) = 0.5f * kFloorAmplitude;
-  EXPECT_EQ(s.Mark(AmplitudeOnly(1.25)), 1);
+  EXPECT_EQ(s.Mark(AmplitudeOnly(0.8)), 1);
   EXPECT_EQ(s.classes(1, 4), kObstacle);
   EXPECT_EQ(s.classes(1, 2), kFloor);
   EXPECT_EQ(s.classes(0, 3), kUnreliable);
@@ -214,12 +215,12 @@ TEST(HiddenObstaclesTest, AFewUnreliablePixelsAreNoise) {
 }
 
 TEST(HiddenObstaclesTest, TheFeetOfAnUnreliableObstacleGrowFromIt) {
-  // The tin: its lid unreliable and short, its side below it at the floor's range and brighter.
+  // A dim lid unreliable and short, a see-through side below it at the floor's range.
   Scene s(9, 12);
   s.Unreliable(2, 2, 5, 0.7f * kReference, 0.2f * kFloorAmplitude);
-  for (int u = 2; u < 7; ++u) s.amplitude(7, u) = s.amplitude(8, u) = 1.6f * kFloorAmplitude;
+  for (int u = 2; u < 7; ++u) s.amplitude(7, u) = s.amplitude(8, u) = 0.6f * kFloorAmplitude;
   HiddenObstacleOptions o;
-  o.amplitude_ratio = 1.25;
+  o.amplitude_below = 0.8;
   o.unreliable_short = 0.15;
   EXPECT_EQ(s.Mark(o), 35);
   EXPECT_EQ(s.classes(8, 4), kObstacle);
@@ -227,11 +228,11 @@ TEST(HiddenObstaclesTest, TheFeetOfAnUnreliableObstacleGrowFromIt) {
   EXPECT_EQ(s.classes(9, 4), kFloor);
 }
 
-TEST(HiddenObstaclesTest, OptionsRefuseARatioOfOneOrLess) {
+TEST(HiddenObstaclesTest, OptionsRefuseAShareOfOneOrMore) {
   HiddenObstacleOptions o;
-  o.amplitude_ratio = 1.0;
-  EXPECT_THAT(o.Validate(), HasSubstr("amplitude_ratio"));
-  o.amplitude_ratio = 1.25;
+  o.amplitude_below = 1.0;
+  EXPECT_THAT(o.Validate(), HasSubstr("amplitude_below"));
+  o.amplitude_below = 0.8;
   EXPECT_EQ(o.Validate(), "");
 }
 
