@@ -93,8 +93,10 @@ struct CameraResult {
   // without one).
   float frame_offset_m = 0.0f;
   // With projection.range_correction_above and a floor model with amplitudes: distance_m with
-  // the bright obstacle pixels at their calibrated range (nodes::CorrectObstacleRanges), which
-  // the projection used instead of distance_m; range_corrected says whether it was.
+  // the bright obstacle pixels at their calibrated range (nodes::CorrectObstacleRanges), and
+  // with hidden_obstacles the hidden obstacles' pixels at the range placed for them
+  // (nodes::MarkHiddenObstacles), which the projection used instead of distance_m;
+  // range_corrected says whether it was.
   cv::Mat_<float> projected_m;
   bool range_corrected = false;
   std::vector<float> beam_range_m;  // nearest ToF obstacle per laser beam, +inf = none

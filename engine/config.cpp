@@ -51,6 +51,7 @@ void ProcessingOptions::Describe(OptionVisitor& v) {
   v.Section("ransac", ransac);
   v.Section("slope", slope);
   v.EndSection();
+  v.Section("hidden_obstacles", hidden_obstacles);
   v.Section("projection", projection);
   v.Section("temporal", temporal);
   v.Section("merge", merge);

@@ -15,6 +15,7 @@
 #include "nodes/floor_classifier.h"
 #include "nodes/floor_simple.h"
 #include "nodes/flying_pixels.h"
+#include "nodes/hidden_obstacles.h"
 #include "nodes/input_check.h"
 #include "nodes/merge.h"
 #include "nodes/projection.h"
@@ -41,6 +42,9 @@ struct ProcessingOptions {
       std::vector<nodes::FloorMethod>(kDefaultCameraCount, nodes::FloorMethod::kSimple);
   nodes::RansacFloorOptions ransac;  // config: processing.floor.ransac
   nodes::SlopeFloorOptions slope;    // config: processing.floor.slope
+  // After the floor test, on its classes: obstacles that return the floor's range or no
+  // usable one (nodes/hidden_obstacles.h).
+  nodes::HiddenObstacleOptions hidden_obstacles;
   nodes::ProjectionOptions projection;
   // Per camera, after the projection, in cycle order: one-cycle obstacle beams are dropped.
   nodes::TemporalOptions temporal;

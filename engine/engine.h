@@ -50,6 +50,7 @@ struct CycleSlot {
         results(cameras),
         preprocess(cameras),
         ransac_scratch(cameras),
+        hidden_scratch(cameras),
         floor_fit(cameras),
         step_ns(StepTimeCount(cameras), 0) {}
 
@@ -73,6 +74,7 @@ struct CycleSlot {
   std::vector<CameraResult> results;
   std::vector<PreprocessScratch> preprocess;
   std::vector<nodes::RansacScratch> ransac_scratch;
+  std::vector<nodes::HiddenObstacleScratch> hidden_scratch;
   std::vector<nodes::RansacFloorFit> floor_fit;  // kRansac: the plane fit
   LaserScan laser;
   bool laser_ok = false;

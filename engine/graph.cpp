@@ -271,7 +271,7 @@ void Engine::ProjectNode(CycleSlot& s, int i) {
   if (s.frame_ok[i]) {
     Guard(s, i, [&] {
       Project(s.frames[i], s.options, s.floor[i].get(), graph_->cameras[i].geometry, graph_->beams,
-              &r);
+              &s.hidden_scratch[i], &r);
     });
   }
   r.source_failed = !s.frame_ok[i];

@@ -92,6 +92,10 @@ std::vector<FloorModelFeature> FloorModelFeatures(const ProcessingOptions& optio
   if (options.projection.range_correction_above > 0.0) {
     features.push_back({"projection.range_correction_above", "the model's amplitudes", amplitudes});
   }
+  if (options.hidden_obstacles.enabled()) {
+    features.push_back({"hidden_obstacles", "the model's amplitudes and per-pixel floor noise",
+                        amplitudes && !model->reliable_sd_m.empty()});
+  }
   if (fo.noise_sigmas > 0.0 && nodes::NeedsFloorModel(method)) {
     features.push_back({"floor.noise_sigmas", "the model's per-pixel floor noise (reliable_sd_m)",
                         model != nullptr && !model->reliable_sd_m.empty()});
@@ -153,9 +157,14 @@ void ClearClasses(CameraResult* result) {
   result->classes.setTo(static_cast<uint8_t>(PixelClass::kNoReturn));
 }
 
+bool FindsHiddenObstacles(const ProcessingOptions& options, const CalibratedFloor& floor) {
+  return options.hidden_obstacles.enabled() && !floor.floor_amplitude.empty() &&
+         !floor.model.reliable_sd_m.empty();
+}
+
 void Project(const TofFrame& frame, const ProcessingOptions& options, const CalibratedFloor* floor,
              const PixelGeometry& geometry, const nodes::BeamGeometry& beams,
-             CameraResult* result) {
+             nodes::HiddenObstacleScratch* scratch, CameraResult* result) {
   CameraResult& r = *result;
   const nodes::ProjectionOptions& po = options.projection;
   r.range_corrected = false;
@@ -166,6 +175,24 @@ void Project(const TofFrame& frame, const ProcessingOptions& options, const Cali
                             *reference.calibrated_range_m, r.frame_offset_m, floor->floor_amplitude,
                             floor->model.amplitude_slope_m, po.range_correction_above,
                             po.range_correction_margin_m, &r.projected_m) > 0;
+  }
+  if (floor != nullptr && FindsHiddenObstacles(options, *floor)) {
+    // Marked after the range correction, so that a hidden obstacle keeps the range placed here.
+    if (!r.range_corrected) r.distance_m.copyTo(r.projected_m);
+    const nodes::FloorReference reference = floor->Reference(options.floor, &geometry);
+    nodes::HiddenObstacleFloor hidden;
+    hidden.reference_m = reference.calibrated_range_m;
+    hidden.frame_offset_m = r.frame_offset_m;
+    hidden.geometric_m = &geometry.floor_range_m;
+    hidden.floor_amplitude = &floor->floor_amplitude;
+    hidden.reliable_floor = &floor->model.reliable_sd_m;
+    hidden.slope_m = floor->model.amplitude_slope_m;
+    hidden.ray = &geometry.ray;
+    hidden.pixel_pitch_rad = geometry.pixel_pitch_rad;
+    const int marked =
+        nodes::MarkHiddenObstacles(frame.distance_m, frame.amplitude, hidden,
+                                   options.hidden_obstacles, scratch, &r.classes, &r.projected_m);
+    r.range_corrected = r.range_corrected || marked > 0;
   }
   const cv::Mat_<float>& projected = r.range_corrected ? r.projected_m : r.distance_m;
   nodes::ProjectToBeams(projected, r.classes, geometry, beams, po, &r.beam_range_m);

@@ -14,6 +14,7 @@
 #include "core/types.h"
 #include "engine/config.h"
 #include "nodes/floor_classifier.h"
+#include "nodes/hidden_obstacles.h"
 #include "nodes/input_check.h"
 #include "nodes/projection.h"
 #include "nodes/ransac_floor.h"
@@ -104,10 +105,18 @@ nodes::FloorOutcome Classify(const ProcessingOptions& options, nodes::FloorMetho
 // A frame not used: every pixel kNoReturn, no counts.
 void ClearClasses(CameraResult* result);
 
+// Whether `options` ask for hidden obstacles (hidden_obstacles) and `floor` can give them (the
+// model's amplitudes and reliable_sd_m).
+bool FindsHiddenObstacles(const ProcessingOptions& options, const CalibratedFloor& floor);
+
 // The obstacle and drop pixels into the laser's beams (nearest per beam), with the bright
-// obstacles' ranges corrected where the options and the floor model say so.
+// obstacles' ranges corrected where the options and the floor model say so, and, with
+// hidden_obstacles and a floor model that has amplitudes and reliable_sd_m, the hidden
+// obstacles marked in result->classes first (nodes::MarkHiddenObstacles, buffers in *scratch)
+// and placed in result->projected_m.
 void Project(const TofFrame& frame, const ProcessingOptions& options, const CalibratedFloor* floor,
-             const PixelGeometry& geometry, const nodes::BeamGeometry& beams, CameraResult* result);
+             const PixelGeometry& geometry, const nodes::BeamGeometry& beams,
+             nodes::HiddenObstacleScratch* scratch, CameraResult* result);
 // No frame is never free space: the camera's whole sector at its near edge (SPEC §8).
 void BlockSector(const std::vector<float>& blocked_m, CameraResult* result);
 

@@ -528,5 +528,28 @@ TEST(AddedSceneTest, AStepUpIsFound) {
   EXPECT_LT(c.per_scan(c.score.missed), 1.0);
 }
 
+// processing.hidden_obstacles on slope: the see-through cup and bottle and the mirroring tin,
+// which the floor window passes, are found; the mats of other coverings stay as they were.
+TEST(HiddenObstacleSceneTest, SeeThroughAndMirroringObjectsAreFoundAndMatsAreNot) {
+  EvaluateOptions options;
+  options.cycles = 10;
+  options.threads = 1;
+  const auto scored = [&](const char* scene) {
+    return EvaluateCombo(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/" + scene + ".yaml",
+                         "slope", options);
+  };
+  const ComboResult mats_before = scored("floor_mats");
+  options.overrides = {"processing.hidden_obstacles.amplitude_below=0.8",
+                       "processing.hidden_obstacles.unreliable_short=0.2"};
+  for (const char* scene : {"tin", "cup", "bottle"}) {
+    const ComboResult c = scored(scene);
+    EXPECT_GT(c.hit_rate(), 0.9) << scene;
+    EXPECT_LT(c.per_scan(c.score.missed), 0.1 * c.per_scan(c.score.hazard_beams)) << scene;
+  }
+  const ComboResult mats = scored("floor_mats");
+  EXPECT_LE(mats.per_scan(mats.score.false_obstacle),
+            mats_before.per_scan(mats_before.score.false_obstacle) + 1.0);
+}
+
 }  // namespace
 }  // namespace tofguard::app

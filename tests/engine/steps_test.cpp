@@ -38,7 +38,8 @@ class CameraChainTest : public ::testing::Test {
     Preprocess(frame, setup.unambiguous_m, options, nullptr, &scratch, &result);
     Classify(options, nodes::FloorMethod::kSimple, nullptr, setup.geometry, 0.0, 0, &ransac,
              &result);
-    Project(frame, options, nullptr, setup.geometry, beams, &result);
+    nodes::HiddenObstacleScratch hidden;
+    Project(frame, options, nullptr, setup.geometry, beams, &hidden, &result);
   }
 
   int FiniteBeams() const {
@@ -176,6 +177,30 @@ TEST(CheckInputTest, NothingDeliveredIsMissingAndAGoodFrameIsUsed) {
   nodes::InputHistory fresh;
   EXPECT_EQ(CheckCameraInput(true, frame, expected, config.engine.input, &fresh),
             nodes::InputFault::kOk);
+}
+
+TEST(HiddenObstacleStepTest, RunsOnlyWithTheModelsAmplitudesAndFloorNoise) {
+  ProcessingOptions options;
+  options.hidden_obstacles.amplitude_below = 0.8;
+  CalibratedFloor floor;  // a model kept without amplitudes or dL
+  EXPECT_FALSE(FindsHiddenObstacles(options, floor));
+  std::vector<FloorModelFeature> features =
+      FloorModelFeatures(options, nodes::FloorMethod::kSlope, &floor.model);
+  ASSERT_EQ(features.size(), 1u);
+  EXPECT_STREQ(features[0].option, "hidden_obstacles");
+  EXPECT_FALSE(features[0].available);
+
+  floor.floor_amplitude = cv::Mat_<float>(1, 1, 100.0f);
+  floor.model.log_amplitude = cv::Mat_<float>(1, 1, std::log(100.0f));
+  floor.model.reliable_sd_m = cv::Mat_<float>(1, 1, 0.003f);
+  EXPECT_TRUE(FindsHiddenObstacles(options, floor));
+  features = FloorModelFeatures(options, nodes::FloorMethod::kSlope, &floor.model);
+  ASSERT_EQ(features.size(), 1u);
+  EXPECT_TRUE(features[0].available);
+
+  options.hidden_obstacles = {};  // off: nothing asked for
+  EXPECT_FALSE(FindsHiddenObstacles(options, floor));
+  EXPECT_TRUE(FloorModelFeatures(options, nodes::FloorMethod::kSlope, &floor.model).empty());
 }
 
 }  // namespace

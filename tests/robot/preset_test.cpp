@@ -158,6 +158,22 @@ TEST(PresetTest, TheSlopePresetIsSetAWithTheSlopeTestAndTwoCycleConfirmation) {
               HasSubstr("incline"));
 }
 
+TEST(PresetTest, HiddenObstaclesAreOffInEveryPresetAndTheirKeysAreChecked) {
+  for (const char* preset : {"A", "B", "C", "drive", "slope"}) {
+    const RobotConfig c = LoadRobotConfig("", {std::string("preset=") + preset});
+    EXPECT_FALSE(c.processing.hidden_obstacles.enabled()) << preset;
+  }
+  const RobotConfig on =
+      LoadRobotConfig("", {"preset=slope", "hidden_obstacles.amplitude_below=0.8",
+                           "hidden_obstacles.unreliable_short=0.15"});
+  EXPECT_DOUBLE_EQ(on.processing.hidden_obstacles.amplitude_below, 0.8);
+  EXPECT_DOUBLE_EQ(on.processing.hidden_obstacles.unreliable_short, 0.15);
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"hidden_obstacles.amplitude_below=1"}); }),
+              HasSubstr("processing.hidden_obstacles.amplitude_below: value 1 is out of range"));
+  EXPECT_THAT(ErrorOf([] { LoadRobotConfig("", {"hidden_obstacles.unreliable_short=0.9"}); }),
+              HasSubstr("processing.hidden_obstacles.unreliable_short: value 0.9 is out of range"));
+}
+
 TEST(PresetTest, TheRobotConfigAndSetOverrideThePreset) {
   const std::string robot =
       std::string(kDefaultRobotYaml) + "\n# appended\n";  // default robot, preset A
