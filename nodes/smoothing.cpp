@@ -129,6 +129,38 @@ inline void VerticalRow(const float* __restrict h_dm, const float* __restrict h_
   }
 }
 
+// With an edge gate (edge_fraction > 0), a neighbour whose distance differs from the pixel's
+// reference by more than edge_fraction of it is left out like an invalid one (a bilateral filter
+// whose range kernel is a box, Lee's sigma filter), so that a depth edge is not smeared: a thin
+// leg's range would otherwise spread into the floor behind it and the floor's into the leg, and
+// both would read between them, where nothing is. The reference is the median of the valid 3 x 3
+// around the pixel, not its own reading, so that a noisy pixel (a black surface) is not cut off
+// from its like neighbours by its own noise. A structure one pixel wide is taken for noise then,
+// as the plain mean already nearly does (it reads 4/5 of its background in a 5 x 5 window). A
+// window the gate cut takes the mean of what it kept, or the plane through it as above.
+float GateReference(const float* c, int stride) {
+  std::array<float, 9> x;
+  int n = 0;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const float d = c[dy * stride + dx];
+      if (!std::isnan(d)) x[n++] = d;
+    }
+  }
+  std::nth_element(x.begin(), x.begin() + n / 2, x.begin() + n);  // n >= 1: c is valid
+  return x[n / 2];
+}
+
+// Whether the gate around `reference` leaves out a valid neighbour of the window at c.
+bool GateCuts(const float* c, int stride, int radius, float reference, float limit) {
+  for (int dy = -radius; dy <= radius; ++dy) {
+    for (int dx = -radius; dx <= radius; ++dx) {
+      if (std::abs(c[dy * stride + dx] - reference) > limit) return true;  // false for NaN
+    }
+  }
+  return false;
+}
+
 // Recomputes, for the valid pixels whose window was cut (den below the full window's weight:
 // the image border or an invalid neighbour), the filter as a local plane: the weighted
 // least-squares fit d = a + b dx + c dy over the valid neighbours, evaluated at the pixel (a),
@@ -137,14 +169,16 @@ inline void VerticalRow(const float* __restrict h_dm, const float* __restrict h_
 // the far edge of the view the 5 x 5 mean read 2 cm short, which a 1 cm RANSAC band calls an
 // obstacle. A plane follows any linear gradient, so the cut windows are as unbiased as the full
 // ones (where the full, symmetric window's mean is the same plane's value); where the
-// neighbours are too few or in a line to fix a plane, the mean stays. `padded` holds the valid
-// input distances, NaN elsewhere and in its border of kKernel / 2.
+// neighbours are too few or in a line to fix a plane, the mean stays. With edge_fraction, also
+// the pixels whose window the edge gate (above) cut, over the neighbours it kept. `padded` holds
+// the valid input distances, NaN elsewhere and in its border of kKernel / 2.
 constexpr double kMaxNoiseRatio = 3.0;
 constexpr float kMaxCutShare = 0.1f;
 
 template <int kKernel, bool kBox>
 void PlaneFitCutWindows(const cv::Mat_<float>& padded, const cv::Mat_<float>& den,
-                        const std::array<float, kKernel>& w, float full_den, cv::Mat_<float>* out) {
+                        const std::array<float, kKernel>& w, float full_den, float edge_fraction,
+                        cv::Mat_<float>* out) {
   constexpr int kRadius = kKernel / 2;
   const int stride = static_cast<int>(padded.step1());
   for (int v = 0; v < den.rows; ++v) {
@@ -152,7 +186,12 @@ void PlaneFitCutWindows(const cv::Mat_<float>& padded, const cv::Mat_<float>& de
     float* o = (*out)[v];
     for (int u = 0; u < den.cols; ++u) {
       const float* c = padded[v + kRadius] + kRadius + u;
-      if (den_row[u] >= full_den || std::isnan(*c)) continue;
+      if (std::isnan(*c)) continue;
+      const float reference = edge_fraction > 0.0f ? GateReference(c, stride) : *c;
+      float limit = edge_fraction * std::abs(reference);
+      const bool gated = edge_fraction > 0.0f && GateCuts(c, stride, kRadius, reference, limit);
+      if (den_row[u] >= full_den && !gated) continue;
+      if (!gated) limit = kInfinity;
       // Moments of the weights and of the distances (relative to the pixel's, for precision).
       double s = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0, sd = 0, sxd = 0, syd = 0;
       float lo = *c;
@@ -160,7 +199,7 @@ void PlaneFitCutWindows(const cv::Mat_<float>& padded, const cv::Mat_<float>& de
       for (int dy = -kRadius; dy <= kRadius; ++dy) {
         for (int dx = -kRadius; dx <= kRadius; ++dx) {
           const float d = c[dy * stride + dx];
-          if (std::isnan(d)) continue;
+          if (!(std::abs(d - reference) <= limit)) continue;  // NaN: invalid; beyond the gate
           const double weight = kBox ? 1.0 : double{w[dy + kRadius]} * w[dx + kRadius];
           const double r = d - *c;
           s += weight;
@@ -176,6 +215,8 @@ void PlaneFitCutWindows(const cv::Mat_<float>& padded, const cv::Mat_<float>& de
           hi = std::max(hi, d);
         }
       }
+      if (gated) o[u] = static_cast<float>(*c + sd / s);  // the kept neighbours' mean
+      if (gated && s >= full_den) continue;  // the gate left the window nearly whole: its mean
       // Solve [s sx sy; sx sxx sxy; sy sxy syy] (a b c)' = (sd sxd syd)' for a by Cramer's rule.
       const double det =
           s * (sxx * syy - sxy * sxy) - sx * (sx * syy - sxy * sy) + sy * (sx * sxy - sxx * sy);
@@ -204,7 +245,8 @@ void PlaneFitCutWindows(const cv::Mat_<float>& padded, const cv::Mat_<float>& de
 // of the input before it writes that of *out, so *out may be distance_m itself.
 template <int kKernel, bool kBox>
 void SeparableMean(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
-                   float dl_threshold_m, SmoothingScratch* scratch, cv::Mat_<float>* out) {
+                   float dl_threshold_m, float edge_fraction, SmoothingScratch* scratch,
+                   cv::Mat_<float>* out) {
   constexpr int kRadius = kKernel / 2;
   const int rows = distance_m.rows;
   const int cols = distance_m.cols;
@@ -253,7 +295,7 @@ void SeparableMean(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_
   // default view, where the floor's range grows 2 cm per row), and an isolated unreliable pixel
   // would otherwise send its 24 neighbours through the plane fit.
   const float full_den = w_sum * w_sum * (1.0f - kMaxCutShare);
-  PlaneFitCutWindows<kKernel, kBox>(scratch->padded, scratch->den, w, full_den, out);
+  PlaneFitCutWindows<kKernel, kBox>(scratch->padded, scratch->den, w, full_den, edge_fraction, out);
 }
 
 // A selection network for the median: Batcher's odd-even merge sort (1968) on kN wires, in its
@@ -376,6 +418,18 @@ void SmoothingOptions::Describe(OptionVisitor& v) {
   v.Rule(kernel % 2 == 1, "kernel", "must be 3, 5 or 7");
   v.Number("gaussian_sigma_px", gaussian_sigma_px, 0.0, kMaxSigma, unit::kPixels,
            "sd of the Gaussian; 0 = OpenCV's default for the kernel");
+  v.Number("edge_fraction", edge_fraction, 0.0, kMaxEdgeFraction, unit::kNone,
+           "neighbours beyond this share of a pixel's 3 x 3 median are left out of its mean "
+           "(depth edges kept); 0 = off; mean and gaussian only");
+  v.Rule(edge_fraction == 0.0 || kind == Kind::kMean || kind == Kind::kGaussian, "edge_fraction",
+         "applies to the mean and the gaussian only (0 with off or median)");
+  v.Number("mixed_fraction", mixed_fraction, 0.0, kMaxMixedFraction, unit::kNone,
+           "a pixel between two neighbours, this share of its distance from each, takes the "
+           "nearer one's distance; 0 = off; mean and gaussian only");
+  v.Rule(mixed_fraction == 0.0 || mixed_fraction >= kMinMixedFraction, "mixed_fraction",
+         "must be 0 (off) or at least 0.005");
+  v.Rule(mixed_fraction == 0.0 || kind == Kind::kMean || kind == Kind::kGaussian, "mixed_fraction",
+         "applies to the mean and the gaussian only (0 with off or median)");
 }
 
 std::string SmoothingOptions::Validate() const { return ValidateOptions(*this, "smoothing"); }
@@ -406,12 +460,52 @@ bool ParseKind(const std::string& name, SmoothingOptions::Kind* kind) {
   return false;
 }
 
+int SnapMixedPixels(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
+                    double dl_threshold_m, double mixed_fraction, cv::Mat_<float>* out) {
+  CV_Assert(dl_m.size() == distance_m.size() && out != &distance_m);
+  distance_m.copyTo(*out);
+  const float dl_threshold = static_cast<float>(dl_threshold_m);
+  const float share = static_cast<float>(mixed_fraction);
+  // The valid distance, NaN elsewhere: every comparison with NaN is false.
+  const auto valid = [&](int v, int u) {
+    return BitSelect(ValidMask(distance_m(v, u), dl_m(v, u), dl_threshold), distance_m(v, u),
+                     kNaNf);
+  };
+  // The nearer of a and b if d lies between them, more than `jump` from each; NaN otherwise.
+  const auto nearer_if_between = [](float a, float d, float b, float jump) {
+    const bool between = ((d - a > jump) && (b - d > jump)) || ((a - d > jump) && (d - b > jump));
+    return between ? std::min(a, b) : kNaNf;
+  };
+  int changed = 0;
+  for (int v = 1; v + 1 < distance_m.rows; ++v) {
+    for (int u = 1; u + 1 < distance_m.cols; ++u) {
+      const float d = valid(v, u);
+      const float jump = share * d;
+      const float along_row = nearer_if_between(valid(v, u - 1), d, valid(v, u + 1), jump);
+      const float along_column = nearer_if_between(valid(v - 1, u), d, valid(v + 1, u), jump);
+      const float nearer = std::fmin(along_row, along_column);  // NaN only if neither
+      if (!std::isnan(nearer)) {
+        (*out)(v, u) = nearer;
+        ++changed;
+      }
+    }
+  }
+  return changed;
+}
+
 void SmoothDistance(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl_m,
                     double dl_threshold_m, const SmoothingOptions& options,
                     SmoothingScratch* scratch, cv::Mat_<float>* out) {
   CV_Assert(dl_m.size() == distance_m.size() && KernelSupported(options.kernel));
   if (options.kind == SmoothingOptions::Kind::kOff) {
     distance_m.copyTo(*out);
+    return;
+  }
+  if (options.mixed_fraction > 0.0) {
+    SnapMixedPixels(distance_m, dl_m, dl_threshold_m, options.mixed_fraction, &scratch->snapped);
+    SmoothingOptions rest = options;
+    rest.mixed_fraction = 0.0;
+    SmoothDistance(scratch->snapped, dl_m, dl_threshold_m, rest, scratch, out);
     return;
   }
   const float dl_threshold = static_cast<float>(dl_threshold_m);
@@ -427,17 +521,18 @@ void SmoothDistance(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl
   UpdateWeights(options, scratch);
   out->create(distance_m.size());  // a no-op in place: distance_m has that size
   const bool box = options.kind == SmoothingOptions::Kind::kMean;
+  const float edge = static_cast<float>(options.edge_fraction);
   if (options.kernel == 3) {
-    box ? SeparableMean<3, true>(distance_m, dl_m, dl_threshold, scratch, out)
-        : SeparableMean<3, false>(distance_m, dl_m, dl_threshold, scratch, out);
+    box ? SeparableMean<3, true>(distance_m, dl_m, dl_threshold, edge, scratch, out)
+        : SeparableMean<3, false>(distance_m, dl_m, dl_threshold, edge, scratch, out);
   }
   if (options.kernel == 5) {
-    box ? SeparableMean<5, true>(distance_m, dl_m, dl_threshold, scratch, out)
-        : SeparableMean<5, false>(distance_m, dl_m, dl_threshold, scratch, out);
+    box ? SeparableMean<5, true>(distance_m, dl_m, dl_threshold, edge, scratch, out)
+        : SeparableMean<5, false>(distance_m, dl_m, dl_threshold, edge, scratch, out);
   }
   if (options.kernel == 7) {
-    box ? SeparableMean<7, true>(distance_m, dl_m, dl_threshold, scratch, out)
-        : SeparableMean<7, false>(distance_m, dl_m, dl_threshold, scratch, out);
+    box ? SeparableMean<7, true>(distance_m, dl_m, dl_threshold, edge, scratch, out)
+        : SeparableMean<7, false>(distance_m, dl_m, dl_threshold, edge, scratch, out);
   }
 }
 

@@ -457,6 +457,123 @@ TEST(SmoothingTest, AnUnsupportedKernelIsRejected) {
                cv::Exception);
 }
 
+// A leg 3 pixels wide at 0.45 m before the floor behind it at 0.70 m, noise-free.
+cv::Mat_<float> LegBeforeFloor() {
+  cv::Mat_<float> d(9, 11, 0.70f);
+  d.colRange(4, 7).setTo(0.45f);
+  return d;
+}
+
+TEST(SmoothingTest, EdgeGateKeepsAThinLegAndTheFloorBehindItApart) {
+  const cv::Mat_<float> d = LegBeforeFloor();
+  for (const Kind kind : {Kind::kMean, Kind::kGaussian}) {
+    for (const int k : kKernels) {
+      SmoothingOptions o = Options(kind, k);
+      o.edge_fraction = 0.2;
+      const cv::Mat_<float> out = Smooth(d, AllReliable(d), o);
+      for (int v = 0; v < d.rows; ++v) {
+        for (int u = 0; u < d.cols; ++u) {
+          EXPECT_NEAR(out(v, u), d(v, u), 1e-6f)
+              << KindName(kind) << " " << k << " at " << v << ", " << u;
+        }
+      }
+    }
+  }
+}
+
+TEST(SmoothingTest, WithoutTheEdgeGateTheMeanSmearsTheLegIntoTheFloor) {
+  // What the gate is for: the floor pixel beside the leg reads 6 cm short, the leg's edge
+  // pixel 10 cm long, both between the two surfaces.
+  const cv::Mat_<float> d = LegBeforeFloor();
+  const cv::Mat_<float> out = Smooth(d, AllReliable(d), Options(Kind::kMean, 5));
+  EXPECT_NEAR(out(4, 3), 0.70f - 2.0f / 5.0f * 0.25f, 1e-5f);
+  EXPECT_NEAR(out(4, 4), 0.45f + 2.0f / 5.0f * 0.25f, 1e-5f);
+}
+
+TEST(SmoothingTest, EdgeGateLeavesANoisyFloorRampAsTheMeanDoes) {
+  // The floor's range grows 2 cm per row, with +-1 cm of noise: the gate (15 %) cuts nothing,
+  // so the result is the plain mean's, bit for bit.
+  cv::Mat_<float> d(12, 16);
+  cv::RNG rng(7);
+  for (int v = 0; v < d.rows; ++v) {
+    for (int u = 0; u < d.cols; ++u) {
+      d(v, u) = 0.6f + 0.02f * v + static_cast<float>(rng.uniform(-0.01, 0.01));
+    }
+  }
+  SmoothingOptions gated = Options(Kind::kMean, 5);
+  gated.edge_fraction = 0.15;
+  const cv::Mat_<float> a = Smooth(d, AllReliable(d), gated);
+  const cv::Mat_<float> b = Smooth(d, AllReliable(d), Options(Kind::kMean, 5));
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+}
+
+TEST(SmoothingTest, EdgeGateJudgesANoisyPixelByItsNeighboursMedian) {
+  // A pixel reading 15 % short on a flat surface is noise, not an edge: its reference is the
+  // median of its 3 x 3 (1.00), so the gate keeps its 24 like neighbours and drops only itself.
+  cv::Mat_<float> d(5, 5, 1.00f);
+  d(2, 2) = 0.85f;
+  SmoothingOptions o = Options(Kind::kMean, 5);
+  o.edge_fraction = 0.1;
+  EXPECT_NEAR(Smooth(d, AllReliable(d), o)(2, 2), 1.00f, 1e-6f);
+}
+
+TEST(SnapMixedPixelsTest, APixelBetweenANearAndAFarNeighbourTakesTheNearOne) {
+  // Along a row: leg 0.45, a mixed pixel 0.58, floor 0.70.
+  const cv::Mat_<float> d = Image(3, 3,
+                                  {0.45f, 0.58f, 0.70f,  //
+                                   0.45f, 0.58f, 0.70f,  //
+                                   0.45f, 0.58f, 0.70f});
+  cv::Mat_<float> out;
+  EXPECT_EQ(SnapMixedPixels(d, AllReliable(d), kThreshold_m, 0.1, &out), 1);
+  EXPECT_FLOAT_EQ(out(1, 1), 0.45f);
+  for (int i = 0; i < 9; ++i) {
+    if (i != 4) {
+      EXPECT_FLOAT_EQ(out(i / 3, i % 3), d(i / 3, i % 3)) << i;  // the border is kept
+    }
+  }
+}
+
+TEST(SnapMixedPixelsTest, TheFloorsOwnGradientAndSmallStepsAreNotMixed) {
+  // 2 % per pixel (the floor at the far edge of the view), then a step of 8 % on one side only.
+  const cv::Mat_<float> d = Image(3, 4,
+                                  {0.70f, 0.714f, 0.728f, 0.79f,  //
+                                   0.70f, 0.714f, 0.728f, 0.79f,  //
+                                   0.70f, 0.714f, 0.728f, 0.79f});
+  cv::Mat_<float> out;
+  EXPECT_EQ(SnapMixedPixels(d, AllReliable(d), kThreshold_m, 0.06, &out), 0);
+  EXPECT_EQ(cv::norm(out, d, cv::NORM_INF), 0.0);
+}
+
+TEST(SnapMixedPixelsTest, AnUnreliableOrMissingNeighbourIsNoSide) {
+  const cv::Mat_<float> d = Image(3, 3,
+                                  {0.45f, 0.58f, 0.70f,  //
+                                   0.45f, 0.58f, kNaN,   //
+                                   0.45f, 0.58f, 0.70f});
+  cv::Mat_<float> dl = AllReliable(d);
+  cv::Mat_<float> out;
+  EXPECT_EQ(SnapMixedPixels(d, dl, kThreshold_m, 0.1, &out), 0);  // the row has a hole
+  const cv::Mat_<float> column = d.t();
+  dl(1, 0) = kWeak;  // now the column's near neighbour is unreliable
+  EXPECT_EQ(SnapMixedPixels(column, dl, kThreshold_m, 0.1, &out), 0);
+  EXPECT_FLOAT_EQ(out(1, 1), 0.58f);
+}
+
+TEST(SmoothingTest, MixedPixelsAreSnappedBeforeSmoothing) {
+  // The leg with a column of mixed pixels at its edge: with both options, the mixed column joins
+  // the leg and the floor keeps its range. The image's top and bottom rows are not snapped (no
+  // neighbour above or below), so the rows checked are those whose windows do not reach them.
+  cv::Mat_<float> d = LegBeforeFloor();
+  d.col(7).setTo(0.58f);
+  SmoothingOptions o = Options(Kind::kMean, 5);
+  o.edge_fraction = 0.2;
+  o.mixed_fraction = 0.1;
+  const cv::Mat_<float> out = Smooth(d, AllReliable(d), o);
+  for (int v = 3; v + 3 < d.rows; ++v) {
+    EXPECT_NEAR(out(v, 7), 0.45f, 1e-6f) << v;
+    EXPECT_NEAR(out(v, 8), 0.70f, 1e-6f) << v;
+  }
+}
+
 TEST(SmoothingOptionsTest, DefaultsAreAValid5x5Mean) {
   const SmoothingOptions o;
   EXPECT_EQ(o.kind, Kind::kMean);
@@ -477,6 +594,28 @@ TEST(SmoothingOptionsTest, SigmaOutOfRangeIsNamedInTheError) {
   EXPECT_EQ(o.Validate(), "smoothing.gaussian_sigma_px must be in [0, 10], got -1");
   o.gaussian_sigma_px = kNaN;
   EXPECT_NE(o.Validate(), "");
+}
+
+TEST(SmoothingOptionsTest, EdgeOptionsAreOffByDefaultAndNeedTheMeanOrTheGaussian) {
+  const SmoothingOptions defaults;
+  EXPECT_EQ(defaults.edge_fraction, 0.0);
+  EXPECT_EQ(defaults.mixed_fraction, 0.0);
+  for (const Kind kind : {Kind::kMean, Kind::kGaussian}) {
+    SmoothingOptions o = Options(kind, 5);
+    o.edge_fraction = 0.2;
+    o.mixed_fraction = 0.1;
+    EXPECT_EQ(o.Validate(), "") << KindName(kind);
+  }
+  SmoothingOptions median = Options(Kind::kMedian, 5);
+  median.edge_fraction = 0.2;
+  EXPECT_EQ(median.Validate(),
+            "smoothing.edge_fraction applies to the mean and the gaussian only (0 with off or "
+            "median)");
+  SmoothingOptions tiny = Options(Kind::kMean, 5);
+  tiny.mixed_fraction = 0.001;
+  EXPECT_EQ(tiny.Validate(), "smoothing.mixed_fraction must be 0 (off) or at least 0.005");
+  tiny.mixed_fraction = 1.5;
+  EXPECT_NE(tiny.Validate(), "");
 }
 
 TEST(SmoothingOptionsTest, KindNamesRoundTrip) {
