@@ -135,10 +135,11 @@ inline void VerticalRow(const float* __restrict h_dm, const float* __restrict h_
 // leg's range would otherwise spread into the floor behind it and the floor's into the leg, and
 // both would read between them, where nothing is. The reference is the median of the valid 3 x 3
 // around the pixel, not its own reading, so that a noisy pixel (a black surface) is not cut off
-// from its like neighbours by its own noise. A structure one pixel wide is taken for noise then,
-// as the plain mean already nearly does (it reads 4/5 of its background in a 5 x 5 window). A
-// window the gate cut takes the mean of what it kept, or the plane through it as above.
-float GateReference(const float* c, int stride) {
+// from its like neighbours by its own noise; but a pixel nearer than the gate below that median
+// is its own reference: the corner of an object or a structure one pixel wide, a minority of its
+// 3 x 3, is kept near (the safe side), never taken for noise in the floor behind it. A window
+// the gate cut takes the mean of what it kept, or the plane through it as above.
+float GateReference(const float* c, int stride, float gate) {
   std::array<float, 9> x;
   int n = 0;
   for (int dy = -1; dy <= 1; ++dy) {
@@ -148,7 +149,8 @@ float GateReference(const float* c, int stride) {
     }
   }
   std::nth_element(x.begin(), x.begin() + n / 2, x.begin() + n);  // n >= 1: c is valid
-  return x[n / 2];
+  const float median = x[n / 2];
+  return *c < median - gate * median ? *c : median;
 }
 
 // Whether the gate around `reference` leaves out a valid neighbour of the window at c.
@@ -187,7 +189,7 @@ void PlaneFitCutWindows(const cv::Mat_<float>& padded, const cv::Mat_<float>& de
     for (int u = 0; u < den.cols; ++u) {
       const float* c = padded[v + kRadius] + kRadius + u;
       if (std::isnan(*c)) continue;
-      const float reference = edge_fraction > 0.0f ? GateReference(c, stride) : *c;
+      const float reference = edge_fraction > 0.0f ? GateReference(c, stride, edge_fraction) : *c;
       float limit = edge_fraction * std::abs(reference);
       const bool gated = edge_fraction > 0.0f && GateCuts(c, stride, kRadius, reference, limit);
       if (den_row[u] >= full_den && !gated) continue;

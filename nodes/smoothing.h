@@ -23,7 +23,8 @@ struct SmoothingOptions {
   // to sigma = 0.3 * ((kernel - 1) / 2 - 1) + 0.8, i.e. 0.8, 1.1 and 1.4 px).
   double gaussian_sigma_px = 0.0;
   // Mean and Gaussian: a neighbour whose distance differs by more than this share from the
-  // pixel's reference (the median of its valid 3 x 3) is left out
+  // pixel's reference (the median of its valid 3 x 3, or its own distance where that is nearer
+  // than the gate below the median) is left out
   // of the pixel's window, like an invalid one, so that a depth edge (a thin leg before the floor
   // behind it) is not smeared into ranges between the two sides. 0 = off. The floor's range grows
   // by at most 2 % per pixel at the far edge of the default view and its noise is 1-3 %: a gate
@@ -96,7 +97,8 @@ int SnapMixedPixels(const cv::Mat_<float>& distance_m, const cv::Mat_<float>& dl
 // their distances; where a mean or Gaussian window is cut (image border, invalid neighbour) it
 // takes a clamped least-squares plane through them instead, since a one-sided mean would read
 // the range gradient as an obstacle or a dip. With edge_fraction, a neighbour beyond that share
-// from the pixel's reference (the median of its valid 3 x 3)
+// from the pixel's reference (the median of its valid 3 x 3, or its own distance where that is
+// nearer than the gate below the median)
 // counts as invalid for that pixel, and with mixed_fraction the mixed pixels are snapped first
 // (SnapMixedPixels). Any other pixel keeps its input (an unreliable pixel's raw reading feeds the
 // drop rule); kOff copies the input. Each rule and why: docs/method.md, 'Smoothing'. distance_m and

@@ -507,14 +507,24 @@ TEST(SmoothingTest, EdgeGateLeavesANoisyFloorRampAsTheMeanDoes) {
   EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
 }
 
-TEST(SmoothingTest, EdgeGateJudgesANoisyPixelByItsNeighboursMedian) {
-  // A pixel reading 15 % short on a flat surface is noise, not an edge: its reference is the
+TEST(SmoothingTest, EdgeGateJudgesAFarNoisyPixelByItsNeighboursMedian) {
+  // A pixel reading 15 % long on a flat surface is noise, not an edge: its reference is the
   // median of its 3 x 3 (1.00), so the gate keeps its 24 like neighbours and drops only itself.
   cv::Mat_<float> d(5, 5, 1.00f);
-  d(2, 2) = 0.85f;
+  d(2, 2) = 1.15f;
   SmoothingOptions o = Options(Kind::kMean, 5);
   o.edge_fraction = 0.1;
   EXPECT_NEAR(Smooth(d, AllReliable(d), o)(2, 2), 1.00f, 1e-6f);
+}
+
+TEST(SmoothingTest, EdgeGateNeverTakesALoneNearPixelForNoise) {
+  // A pixel 30 % nearer than all its neighbours (the corner of an object, a thin rod) is its own
+  // reference: it keeps its range instead of being pushed back into the floor behind it.
+  cv::Mat_<float> d(5, 5, 1.00f);
+  d(2, 2) = 0.70f;
+  SmoothingOptions o = Options(Kind::kMean, 5);
+  o.edge_fraction = 0.1;
+  EXPECT_NEAR(Smooth(d, AllReliable(d), o)(2, 2), 0.70f, 1e-6f);
 }
 
 TEST(SnapMixedPixelsTest, APixelBetweenANearAndAFarNeighbourTakesTheNearOne) {
