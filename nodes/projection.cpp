@@ -109,6 +109,9 @@ struct Chunk {
   int n = 0;
   float d_m[kChunk], ray_x[kChunk], ray_y[kChunk], ray_z[kChunk];
   float range_sq[kChunk], range[kChunk];
+  // The range a point's virtual obstacle may have at most: its drop's edge (DropEdgeRange) for a
+  // kNegative pixel, +inf otherwise.
+  float cap[kChunk];
   float position[kChunk];  // in beams from the lower edge of beam 0
   // All ones where the point is kept; 4 bytes like the floats, so that pass 2 vectorises 4 wide.
   uint32_t keep[kChunk];
@@ -155,7 +158,8 @@ void ProjectChunk(const Projector& projector, Chunk* chunk, float* nearest) {
         std::min(static_cast<int>(std::max(0.0f, std::min(p.beams_f, pos))), p.beam_count - 1);
     c.first[j] = std::max(p.first_allowed, std::min(nearest_beam, static_cast<int>(low) - p.shift));
     c.last[j] = std::min(p.last_allowed, std::max(nearest_beam, static_cast<int>(high) - p.shift));
-    c.range[j] = BitSelect(c.keep[j], c.range[j], kInfinity);  // +inf changes no beam
+    // Capped after the footprint, which is the pixel's own (pitch * d at its own range).
+    c.range[j] = BitSelect(c.keep[j], std::min(c.range[j], c.cap[j]), kInfinity);  // +inf: none
   }
   const int beam_count = p.beam_count;
   for (int j = 0; j < n; ++j) {
@@ -169,6 +173,50 @@ void ProjectChunk(const Projector& projector, Chunk* chunk, float* nearest) {
     }
   }
   c.n = 0;
+}
+
+// The laser-frame range at which the drop that kNegative pixel (v, u) looks into begins on the
+// pixel's own bearing, seen from its own camera: from the pixel, step along its line of sight
+// toward the near edge of the view as long as the next pixel is kNegative too; the floor point
+// of the last is the drop's near edge along that line of sight. The pixel's own floor point lies
+// beyond the edge by the run's length: where the view's side edge runs obliquely past the drop, the
+// beams beside it see only the run's far pixels, which would put the drop where the view ends, not
+// where it begins.
+float DropEdgeRange(const cv::Mat_<uint8_t>& classes, const PixelGeometry& geometry, int v, int u,
+                    const Projector& p) {
+  constexpr uint8_t kNegative = static_cast<uint8_t>(PixelClass::kNegative);
+  const cv::Mat_<float>& floor = geometry.floor_range_m;
+  // The pixel's own floor point, relative to the laser origin (the yaw changes no range).
+  const cv::Vec3f own_ray = geometry.ray(v, u);
+  const float own_x = p.ox + own_ray[0] * floor(v, u);
+  const float own_y = p.oy + own_ray[1] * floor(v, u);
+  // The line of sight runs along the image axis on which the floor range changes most at the
+  // pixel (one-sided at the border), toward the smaller range.
+  const auto at = [&](int vv, int uu) {
+    return vv < 0 || uu < 0 || vv >= floor.rows || uu >= floor.cols ? floor(v, u) : floor(vv, uu);
+  };
+  const float along_u = at(v, u + 1) - at(v, u - 1);
+  const float along_v = at(v + 1, u) - at(v - 1, u);
+  const bool on_u = std::abs(along_u) >= std::abs(along_v);
+  const int step = (on_u ? along_u : along_v) > 0.0f ? -1 : 1;
+  for (;;) {
+    const int nv = on_u ? v : v + step;
+    const int nu = on_u ? u + step : u;
+    if (nv < 0 || nu < 0 || nv >= floor.rows || nu >= floor.cols) break;
+    if (classes(nv, nu) != kNegative) break;
+    v = nv;
+    u = nu;
+  }
+  const cv::Vec3f ray = geometry.ray(v, u);
+  const float d = floor(v, u);
+  const float edge_x = p.ox + ray[0] * d;
+  const float edge_y = p.oy + ray[1] * d;
+  // The edge's depth along the pixel's own bearing (its projection onto the bearing): where a
+  // straight edge through it across the line of sight meets that beam, so an oblique beam at the
+  // side of the view is not given the edge's nearer range from the laser.
+  const float own = std::sqrt(own_x * own_x + own_y * own_y);
+  const float along = (edge_x * own_x + edge_y * own_y) / own;
+  return along > 0.0f ? along : kInfinity;  // NaN (no floor point) and behind: no cap
 }
 
 }  // namespace
@@ -300,6 +348,7 @@ void ProjectToBeams(const cv::Mat_<float>& distance_m, const cv::Mat_<uint8_t>& 
         // (Fig. 4.18). Written every time, kept by advancing n.
         const bool negative = c_row[u] == kNegative;
         chunk.d_m[n] = BitSelect(-static_cast<uint32_t>(negative), floor_row[u], d_row[u]);
+        chunk.cap[n] = negative ? DropEdgeRange(classes, geometry, v, u, p) : kInfinity;
         chunk.ray_x[n] = ray_row[3 * u];
         chunk.ray_y[n] = ray_row[3 * u + 1];
         chunk.ray_z[n] = ray_row[3 * u + 2];

@@ -55,8 +55,10 @@ struct ProjectionOptions {
 // Fills *beam_range_m (resized to beams.beams, every entry reset to +inf first) with, per beam,
 // the smallest laser-frame range of the projected points: kObstacle pixels at their measured
 // point, kNegative pixels at their expected floor point (the edge of the drop, thesis
-// Fig. 4.18). Other classes are not projected. Points outside the scan's angular range, beyond
-// range_max_m, above max_height_m or NaN are dropped. A point goes to every beam its pixel's
+// Fig. 4.18), on its bearing but no farther than where the drop begins along the pixel's line of
+// sight (the floor point of the nearest pixel of its run of kNegative pixels toward the near
+// edge of the view). Other classes are not projected. Points outside the scan's angular range,
+// beyond range_max_m, above max_height_m or NaN are dropped. A point goes to every beam its pixel's
 // footprint (pitch * d wide) spans, and always to the nearest one: at range the beams are
 // denser than the pixels, and a thin hazard would otherwise leave free beams between the ones
 // it covers. The footprint, its limits and the binning: docs/method.md, 'Projection to laser

@@ -226,6 +226,68 @@ TEST(ProjectionTest, NegativePixelLandsAtTheDropEdgeNotAtTheMeasuredPoint) {
   EXPECT_LT(hits[0].second, 0.20 * kS - 0.05);
 }
 
+// A camera 8 cm right of the laser and 40 cm up, looking along a line of floor points that
+// runs obliquely past the laser's beams (as at the side edge of its view): x = 0.50, 0.60,
+// 0.70, 0.80 m, y = -0.08 + 0.25 (x - 0.18). Pixel u looks at point u.
+Eigen::Vector3d ObliqueFloorPoint(int u) {
+  const double x = 0.50 + 0.10 * u;
+  return {x, -0.08 + 0.25 * (x - 0.18), 0.0};
+}
+
+PixelGeometry ObliqueRow() {
+  const Eigen::Vector3d origin(0.18, -0.08, 0.40);
+  std::vector<cv::Vec3f> rays;
+  std::vector<float> floor;
+  for (int u = 0; u < 4; ++u) {
+    const Eigen::Vector3d to = ObliqueFloorPoint(u) - origin;
+    const Eigen::Vector3d r = to.normalized();
+    rays.emplace_back(static_cast<float>(r.x()), static_cast<float>(r.y()),
+                      static_cast<float>(r.z()));
+    floor.push_back(static_cast<float>(to.norm()));
+  }
+  return Row(origin, {rays[0], rays[1], rays[2], rays[3]},
+             {floor[0], floor[1], floor[2], floor[3]});
+}
+
+double LaserRangeOf(const Eigen::Vector3d& p) { return std::hypot(p.x() - 0.18, p.y()); }
+// The depth of floor point `edge` along the laser's bearing to floor point `p`.
+double DepthAlong(const Eigen::Vector3d& edge, const Eigen::Vector3d& p) {
+  const Eigen::Vector2d e(edge.x() - 0.18, edge.y());
+  const Eigen::Vector2d q(p.x() - 0.18, p.y());
+  return e.dot(q.normalized());
+}
+int BeamOf(const Eigen::Vector3d& p) { return Sick().BeamIndex(std::atan2(p.y(), p.x() - 0.18)); }
+
+TEST(ProjectionTest, ADropIsPlacedWhereItBeginsOnTheBearingsOfItsFarPixelsToo) {
+  // The floor ends past point 0: pixels 1-3 look into the drop. Each virtual obstacle stays on
+  // its own beam, at the depth along it of where the drop begins on the camera's line of sight
+  // (point 1), not at its own floor point up to 20 cm farther on.
+  const PixelGeometry g = ObliqueRow();
+  std::vector<float> beams;
+  ProjectToBeams(Distances({0.7f, 1.2f, 1.3f, 1.4f}),
+                 Classes({kFloor, kNegative, kNegative, kNegative}), g, Sick(), {}, &beams);
+  const Eigen::Vector3d edge = ObliqueFloorPoint(1);
+  for (int u = 1; u < 4; ++u) {
+    const int beam = BeamOf(ObliqueFloorPoint(u));
+    EXPECT_NEAR(beams[beam], DepthAlong(edge, ObliqueFloorPoint(u)), 1e-5) << u;
+    EXPECT_NEAR(beams[beam], LaserRangeOf(edge), 0.005) << u;  // the bearings are close
+  }
+  EXPECT_EQ(Hits(beams).size(), 3u);  // three distinct beams
+  EXPECT_LT(beams[BeamOf(ObliqueFloorPoint(3))], LaserRangeOf(ObliqueFloorPoint(3)) - 0.15);
+}
+
+TEST(ProjectionTest, ADropsEdgeIsTheNearestPixelOfItsOwnRun) {
+  // Point 1 is floor between two drops: pixel 3's obstacle is at the edge of its own drop
+  // (point 2), and pixel 0 stays at its own floor point.
+  const PixelGeometry g = ObliqueRow();
+  std::vector<float> beams;
+  ProjectToBeams(Distances({1.0f, 0.8f, 1.3f, 1.4f}),
+                 Classes({kNegative, kFloor, kNegative, kNegative}), g, Sick(), {}, &beams);
+  EXPECT_NEAR(beams[BeamOf(ObliqueFloorPoint(0))], LaserRangeOf(ObliqueFloorPoint(0)), 1e-5);
+  EXPECT_NEAR(beams[BeamOf(ObliqueFloorPoint(3))],
+              DepthAlong(ObliqueFloorPoint(2), ObliqueFloorPoint(3)), 1e-5);
+}
+
 TEST(ProjectionTest, FloorUnreliableAndMissingPixelsAreNotProjected) {
   const cv::Vec3f ahead(kS, 0, -kS);
   const PixelGeometry g = Row({0.18, 0.0, 0.30}, {ahead, ahead, ahead}, {0.42f, 0.42f, 0.42f});
