@@ -5,3 +5,9 @@
 # test holds it). Any option can be overridden in the robot config or with --set.
 description: "safe (the default): slope, and what no preset found before"
 base: slope
+processing:
+  # See-through and mirroring objects (the cup, the bottle, the tin) return the floor's range or
+  # none: a floor pixel darker than 0.8 of its floor's calibrated amplitude that grows from an
+  # obstacle blob is its foot, and an unreliable pixel where the floor was reliably calibrated
+  # whose neighbours read 20 % short of it is a surface there (nodes/hidden_obstacles.h).
+  hidden_obstacles: {amplitude_below: 0.8, unreliable_short: 0.2}

@@ -33,6 +33,9 @@ TEST(PresetTest, TheDefaultRobotRunsTheSafePresetOnSlope) {
   for (FloorMethod m : c.processing.floor_method) EXPECT_EQ(m, FloorMethod::kSlope);
   EXPECT_DOUBLE_EQ(c.processing.floor.threshold, slope.processing.floor.threshold);
   EXPECT_EQ(c.processing.temporal.confirm_cycles, 2);
+  EXPECT_FALSE(slope.processing.hidden_obstacles.enabled());
+  EXPECT_DOUBLE_EQ(c.processing.hidden_obstacles.amplitude_below, 0.8);
+  EXPECT_DOUBLE_EQ(c.processing.hidden_obstacles.unreliable_short, 0.2);
   EXPECT_DOUBLE_EQ(c.processing.uncertainty.threshold_m, 0.4);
   EXPECT_EQ(c.floor_calibration.frames, 15);
   for (const CameraConfig& cam : c.cameras) EXPECT_DOUBLE_EQ(cam.integration_s, 450e-6);
