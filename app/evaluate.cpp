@@ -348,11 +348,16 @@ HeightCheck CheckMinObjectHeight(const std::string& preset, const EvaluateOption
   for (double ahead : kHeightCheckAhead_m) {
     HeightCheck::At at;
     at.ahead_m = ahead;
-    at.below = run(HeightCheckScene(c.min_height_m - kHeightCheckMargin_m, ahead, front));
+    // A minimum of 1 cm or less (set C's band) has no box below it to place.
+    at.below_checked = c.min_height_m - kHeightCheckMargin_m >= kHeightCheckLowest_m;
+    if (at.below_checked) {
+      at.below = run(HeightCheckScene(c.min_height_m - kHeightCheckMargin_m, ahead, front));
+    }
     at.above = run(HeightCheckScene(c.min_height_m + kHeightCheckMargin_m, ahead, front));
     const double floor_false = c.floor.per_scan(c.floor.score.false_obstacle);
-    at.below_unreported = at.below.per_scan(at.below.score.false_obstacle) <=
-                          floor_false + options.rules.dominance_missed_per_scan;
+    at.below_unreported =
+        !at.below_checked || at.below.per_scan(at.below.score.false_obstacle) <=
+                                 floor_false + options.rules.dominance_missed_per_scan;
     at.above_reported = at.above.hit_rate() >= options.rules.detected_hit_rate;
     c.at.push_back(at);
   }
@@ -860,10 +865,14 @@ void PrintEvaluation(const EvaluateReport& report, const EvaluateOptions& option
         s << "| " << h.preset << " | " << std::setprecision(1) << h.min_height_m * 100.0 << " | "
           << (h.from_key ? "min_object_height_m" : "floor window") << " | "
           << h.floor.per_scan(h.floor.score.false_obstacle) << " | " << std::setprecision(0)
-          << at.ahead_m * 100.0 << " | " << std::setprecision(1)
-          << at.below.per_scan(at.below.score.false_obstacle) << " | "
-          << (at.below_unreported ? "yes" : "NO") << " | " << std::setprecision(2)
-          << at.above.hit_rate() << " | " << std::setprecision(1)
+          << at.ahead_m * 100.0 << " | " << std::setprecision(1);
+        if (at.below_checked) {
+          s << at.below.per_scan(at.below.score.false_obstacle) << " | "
+            << (at.below_unreported ? "yes" : "NO");
+        } else {
+          s << "- | -";
+        }
+        s << " | " << std::setprecision(2) << at.above.hit_rate() << " | " << std::setprecision(1)
           << at.above.per_scan(at.above.score.missed) << " | " << (at.above_reported ? "yes" : "NO")
           << " |\n";
       }
@@ -947,7 +956,9 @@ nlohmann::json HeightJson(const std::vector<HeightCheck>& heights) {
     nlohmann::json at = nlohmann::json::array();
     for (const HeightCheck::At& a : h.at) {
       at.push_back({{"ahead_m", a.ahead_m},
-                    {"below_false_per_scan", a.below.per_scan(a.below.score.false_obstacle)},
+                    {"below_false_per_scan", a.below_checked ? nlohmann::json(a.below.per_scan(
+                                                                   a.below.score.false_obstacle))
+                                                             : nlohmann::json(nullptr)},
                     {"below_unreported", a.below_unreported},
                     {"above_hit_rate", NumberOrNull(a.above.hit_rate())},
                     {"above_missed_per_scan", a.above.per_scan(a.above.score.missed)},

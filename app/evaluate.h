@@ -198,6 +198,7 @@ double MinObjectHeight(const engine::RobotConfig& config, bool* from_key);
 // and one h + 1 cm high is (a hit rate of at least rules.detected_hit_rate), each with its front
 // 25 cm and 50 cm ahead of the robot front, the ground truth counting obstacles from h.
 inline constexpr double kHeightCheckMargin_m = 0.01;
+inline constexpr double kHeightCheckLowest_m = 0.002;  // no lower box is placed
 inline constexpr double kHeightCheckAhead_m[] = {0.25, 0.50};
 struct HeightCheck {
   std::string preset;
@@ -207,6 +208,7 @@ struct HeightCheck {
   struct At {
     double ahead_m = 0.0;
     ComboResult below, above;
+    bool below_checked = false;  // min - 1 cm is at least kHeightCheckLowest_m
     bool below_unreported = false;
     bool above_reported = false;
   };

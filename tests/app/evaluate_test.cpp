@@ -369,6 +369,14 @@ TEST(EvaluateTest, BothSidesOfTheMinimumObjectHeightAreChecked) {
   EXPECT_NEAR(MinObjectHeight(LoadCommandConfig("", "slope", {}), &from_key), 0.02, 1e-9)
       << "without the key: 5 % of the cameras' 0.40 m";
   EXPECT_FALSE(from_key);
+  // Set C's RANSAC band of 1 cm has no box 1 cm below it.
+  options.overrides.clear();
+  options.cycles = 2;
+  const HeightCheck c = CheckMinObjectHeight("C", options);
+  EXPECT_DOUBLE_EQ(c.min_height_m, 0.01);
+  EXPECT_FALSE(c.at[0].below_checked);
+  EXPECT_EQ(c.at[0].below.score.scans, 0u);
+  EXPECT_GT(c.at[0].above.score.scans, 0u);
 }
 
 TEST(EvaluateTest, ATinyRunPrintsOneTableRowAndWellFormedJson) {
