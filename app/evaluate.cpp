@@ -663,10 +663,12 @@ EvaluateReport Evaluate(const EvaluateOptions& options) {
 }
 
 bool Dominance::holds() const {
+  bool scenes = false;
   for (const DominanceRow& r : rows) {
     if (!r.dominates) return false;
+    scenes = scenes || !r.approach;
   }
-  return !rows.empty() && false_default < false_a;
+  return !rows.empty() && (!scenes || false_default < false_a);
 }
 
 std::optional<Dominance> DefaultAgainstA(const EvaluateReport& report, const VerdictRules& rules) {

@@ -247,7 +247,7 @@ struct Dominance {
   std::vector<DominanceRow> rows;
   double false_a = 0.0;  // per scan, summed over the scenes
   double false_default = 0.0;
-  // Every row dominates and the default's false beams are fewer in total.
+  // Every row dominates and, with scene rows, the default's false beams over them are fewer.
   bool holds() const;
 };
 // Nullopt when the report lacks set A or the default, or the default is A.

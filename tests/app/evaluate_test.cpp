@@ -316,6 +316,7 @@ TEST(DominanceTest, AnApproachNeedsTheObjectFoundAsOftenAndNoNearer) {
   report.default_preset = "safe";
   report.approaches = {drive("A", {0.70, 0.68}, 0), drive("safe", {0.69, 0.68}, 1)};
   EXPECT_TRUE(DefaultAgainstA(report)->rows[0].dominates) << "1 cm nearer in the mean: noise";
+  EXPECT_TRUE(DefaultAgainstA(report)->holds()) << "approaches alone: no scenes' false beams";
   report.approaches[1] = drive("safe", {0.66, 0.66}, 0);
   EXPECT_FALSE(DefaultAgainstA(report)->rows[0].dominates) << "3 cm nearer";
   report.approaches[1] = drive("safe", {0.70, 0.70}, 2);
