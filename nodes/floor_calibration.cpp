@@ -16,6 +16,8 @@ namespace {
 constexpr double kMountToleranceM = 0.005;
 constexpr double kMountToleranceRad = 0.2 * M_PI / 180.0;
 constexpr double kRelativeTolerance = 0.005;
+constexpr double kPrincipalPointTolerancePx = 0.5;
+constexpr double kDistortionTolerance = 0.001;
 
 bool Near(double a, double b, double tolerance) { return std::abs(a - b) <= tolerance; }
 
@@ -25,8 +27,9 @@ bool NearRelative(double a, double b) {
 
 std::string Differs(const char* what, double model, double configured, const char* unit) {
   char text[160];
-  std::snprintf(text, sizeof(text), "%s %.4g %s in the model, %.4g %s configured", what, model,
-                unit, configured, unit);
+  const char* space = *unit != '\0' ? " " : "";
+  std::snprintf(text, sizeof(text), "%s %.4g%s%s in the model, %.4g%s%s configured", what, model,
+                space, unit, configured, space, unit);
   return text;
 }
 
@@ -38,6 +41,13 @@ FloorModelKey FloorModelKey::Of(const CameraConfig& camera) {
   k.sensor_id = camera.sensor_id;
   k.width = camera.intrinsics.width;
   k.height = camera.intrinsics.height;
+  k.fx_px = camera.intrinsics.fx();
+  k.fy_px = camera.intrinsics.fy();
+  k.cx_px = camera.intrinsics.cx();
+  k.cy_px = camera.intrinsics.cy();
+  k.distortion = camera.intrinsics.distortion;
+  k.rotation_deg = camera.intrinsics.rotation_deg;
+  k.mirror = camera.intrinsics.mirror;
   k.mount = camera.mount;
   k.integration_s = camera.integration_s;
   k.modulation_hz = camera.modulation_hz;
@@ -54,6 +64,28 @@ std::string FloorModelKey::Mismatch(const FloorModelKey& c) const {
     return "resolution " + std::to_string(width) + "x" + std::to_string(height) +
            " in the model, " + std::to_string(c.width) + "x" + std::to_string(c.height) +
            " configured";
+  }
+  if (!NearRelative(fx_px, c.fx_px)) return Differs("focal length fx", fx_px, c.fx_px, "px");
+  if (!NearRelative(fy_px, c.fy_px)) return Differs("focal length fy", fy_px, c.fy_px, "px");
+  if (!Near(cx_px, c.cx_px, kPrincipalPointTolerancePx)) {
+    return Differs("principal point cx", cx_px, c.cx_px, "px");
+  }
+  if (!Near(cy_px, c.cy_px, kPrincipalPointTolerancePx)) {
+    return Differs("principal point cy", cy_px, c.cy_px, "px");
+  }
+  static constexpr const char* kCoefficient[] = {"distortion k1", "distortion k2", "distortion p1",
+                                                 "distortion p2", "distortion k3"};
+  for (size_t i = 0; i < distortion.size(); ++i) {
+    if (!Near(distortion[i], c.distortion[i], kDistortionTolerance)) {
+      return Differs(kCoefficient[i], distortion[i], c.distortion[i], "");
+    }
+  }
+  if (rotation_deg != c.rotation_deg) {
+    return Differs("image rotation", rotation_deg, c.rotation_deg, "deg");
+  }
+  if (mirror != c.mirror) {
+    return std::string("image mirrored ") + (mirror ? "in the model" : "configured") + ", not " +
+           (mirror ? "configured" : "in the model");
   }
   if (!NearRelative(integration_s, c.integration_s)) {
     return Differs("integration time", integration_s * 1e6, c.integration_s * 1e6, "us");

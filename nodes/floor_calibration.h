@@ -4,11 +4,13 @@
 // the camera's systematic errors (wiggling, amplitude bias, fixed pattern), which make an
 // uncalibrated floor read 6-13 % short, so the floor window can shrink to 3-8 %.
 //
-// A model fits one camera as it was mounted and exposed: its id, resolution, mount and
-// integration time are recorded with it (FloorModelKey), and a model that does not match the
+// A model fits one camera as it was mounted and exposed: its id, resolution, pixel geometry
+// (focal lengths, principal point, distortion), mount and integration time are recorded with
+// it (FloorModelKey), and a model that does not match the
 // camera it is given to is refused (robot/floor_model_file.h checks).
 #pragma once
 
+#include <array>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -20,12 +22,23 @@ namespace tofguard::nodes {
 // What a floor model was made with. Two keys match when the camera is the same one, exposed
 // and mounted the same way: names, ids and sizes equal, integration time and modulation within
 // 0.5 %, mount within 5 mm and 0.2 deg (a hand-measured mount, thesis Table 4.9, is not
-// repeatable more finely; beyond that the floor readings move more than the 3 % window).
+// repeatable more finely; beyond that the floor readings move more than the 3 % window), and
+// the same pixel geometry: focal lengths within 0.5 %, principal point within 0.5 px, each
+// distortion coefficient within 0.001, rotation and mirroring equal. A ROS 2 camera's
+// geometry comes from its CameraInfo, so a model made with other optics is refused there too.
 struct FloorModelKey {
   std::string camera;
   int sensor_id = -1;
   int width = 0;
   int height = 0;
+  // The pixel geometry as used (CameraIntrinsics::fx() etc., the fields of view resolved).
+  double fx_px = 0.0;
+  double fy_px = 0.0;
+  double cx_px = 0.0;
+  double cy_px = 0.0;
+  std::array<double, 5> distortion{};
+  int rotation_deg = 0;
+  bool mirror = false;
   Mount mount;
   double integration_s = 0.0;
   double modulation_hz = 0.0;

@@ -1,5 +1,6 @@
 #include "robot/floor_model_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -11,7 +12,9 @@ namespace tofguard::robot {
 
 namespace {
 
-constexpr const char* kFormat = "tofguard-floor-model-1";
+constexpr const char* kFormat = "tofguard-floor-model-2";
+// Format 1 recorded no pixel geometry, so a model of it cannot be checked against the camera.
+constexpr const char* kFormat1 = "tofguard-floor-model-1";
 constexpr double kMaxRange = 100.0;
 
 double Deg(double rad) { return rad * 180.0 / M_PI; }
@@ -64,6 +67,15 @@ void SaveFloorModels(const engine::FloorModels& models, const std::string& path,
     out << "    width: " << k.width << "\n";
     out << "    height: " << k.height << "\n";
     std::snprintf(line, sizeof(line),
+                  "    intrinsics: {fx_px: %.12g, fy_px: %.12g, cx_px: %.12g, cy_px: %.12g, "
+                  "rotation_deg: %d, mirror: %s}\n",
+                  k.fx_px, k.fy_px, k.cx_px, k.cy_px, k.rotation_deg, k.mirror ? "true" : "false");
+    out << line;
+    std::snprintf(line, sizeof(line), "    distortion: [%.12g, %.12g, %.12g, %.12g, %.12g]\n",
+                  k.distortion[0], k.distortion[1], k.distortion[2], k.distortion[3],
+                  k.distortion[4]);
+    out << line;
+    std::snprintf(line, sizeof(line),
                   "    mount: {x_m: %.12g, y_m: %.12g, z_m: %.12g, yaw_deg: %.12g, pitch_deg: "
                   "%.12g, roll_deg: %.12g}\n",
                   k.mount.x_m, k.mount.y_m, k.mount.z_m, Deg(k.mount.yaw_rad),
@@ -112,7 +124,13 @@ engine::FloorModels LoadFloorModels(const std::string& path, const engine::Robot
   const auto [max_bytes, limits] = FloorModelFileLimits(config);
   YamlMap root(LoadYamlFile(path, max_bytes, limits), path, "");
   root.RejectUnknown({"format", "cameras"});
-  if (root.String("format", "") != kFormat) {
+  const std::string format = root.String("format", "");
+  if (format == kFormat1) {
+    root.Fail("format", std::string(kFormat1) +
+                            " records no camera intrinsics, so it cannot be checked against the "
+                            "camera; recalibrate with tofguard calibrate-floor");
+  }
+  if (format != kFormat) {
     root.Fail("format", std::string("not a tofguard floor model (expected format: ") + kFormat +
                             "); make one with tofguard calibrate-floor --out FILE");
   }
@@ -136,6 +154,18 @@ engine::FloorModels LoadFloorModels(const std::string& path, const engine::Robot
     k.sensor_id = m.Int("sensor_id", -1, 0, 1 << 20);
     k.width = m.Int("width", 0, 2, 4096);
     k.height = m.Int("height", 0, 2, 4096);
+    {
+      YamlMap in = m.Map("intrinsics");
+      k.fx_px = in.RequiredDouble("fx_px", 0.1, 1e6);
+      k.fy_px = in.RequiredDouble("fy_px", 0.1, 1e6);
+      k.cx_px = in.RequiredDouble("cx_px", -1e6, 1e6);
+      k.cy_px = in.RequiredDouble("cy_px", -1e6, 1e6);
+      k.rotation_deg = in.Int("rotation_deg", 0, 0, 270);
+      k.mirror = in.Bool("mirror", false);
+      in.Finish();
+    }
+    const std::vector<double> d = m.Doubles("distortion", 5, -1e3, 1e3);
+    std::copy(d.begin(), d.end(), k.distortion.begin());
     {
       YamlMap mount = m.Map("mount");
       k.mount.x_m = mount.RequiredDouble("x_m", -5.0, 5.0);

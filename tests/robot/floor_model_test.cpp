@@ -143,6 +143,37 @@ TEST(FloorModelFileTest, AModelThatDoesNotFitTheCameraIsRefused) {
   std::filesystem::remove(path);
 }
 
+// Other optics on the same sensor (a ROS 2 driver's CameraInfo replaces the configured fields of
+// view) put every pixel's floor elsewhere: the model records the pixel geometry it was made with.
+TEST(FloorModelFileTest, AModelMadeWithOtherOpticsIsRefused) {
+  const std::string path = TempPath("optics.yaml");
+  SaveFloorModels(Calibrate(LoadRobotConfig("")), path, "");
+  auto error = [&](const std::string& setting) {
+    return ErrorOf([&] { LoadFloorModels(path, LoadRobotConfig("", {setting})); });
+  };
+  EXPECT_THAT(error("cameras[0].fov_h_deg=55"),
+              AllOf(HasSubstr("camera 'left'"), HasSubstr("focal length fx 87.92 px in the model"),
+                    HasSubstr("recalibrate")));
+  EXPECT_THAT(error("cameras[1].cy_px=20"), HasSubstr("principal point cy 23.5 px in the model"));
+  EXPECT_THAT(error("cameras[0].k1=-0.2"),
+              HasSubstr("distortion k1 0 in the model, -0.2 configured"));
+  EXPECT_THAT(error("cameras[0].rotation_deg=180"), HasSubstr("image rotation"));
+  // The same optics, written out as a pinhole, fit.
+  const CameraIntrinsics in = LoadRobotConfig("").cameras[0].intrinsics;
+  EXPECT_NO_THROW(
+      LoadFloorModels(path, LoadRobotConfig("", {"cameras[0].fx_px=" + std::to_string(in.fx()),
+                                                 "cameras[0].fy_px=" + std::to_string(in.fy())})));
+  // A model of format 1 recorded no optics: refused, not trusted.
+  std::stringstream text;
+  text << std::ifstream(path).rdbuf();
+  std::string old = text.str();
+  old.replace(old.find("tofguard-floor-model-2"), 22, "tofguard-floor-model-1");
+  std::ofstream(path) << old;
+  EXPECT_THAT(ErrorOf([&] { LoadFloorModels(path, LoadRobotConfig("")); }),
+              AllOf(HasSubstr("records no camera intrinsics"), HasSubstr("recalibrate")));
+  std::filesystem::remove(path);
+}
+
 TEST(FloorModelFileTest, AMalformedFileNamesTheFileLineAndKey) {
   const std::string good = TempPath("good.yaml");
   SaveFloorModels(Calibrate(LoadRobotConfig("")), good, "");
@@ -314,7 +345,8 @@ TEST(FloorCalibrationEngineTest, TheMethodSwitchesBetweenCyclesAndNeedsAModel) {
   // floor.
   RobotConfig config =
       LoadRobotConfig("", {"simulation.fixed_pattern_sd_m=0.05", "smoothing.kind=off"});
-  config.processing.floor_method.assign(config.processing.floor_method.size(), nodes::FloorMethod::kSimple);
+  config.processing.floor_method.assign(config.processing.floor_method.size(),
+                                        nodes::FloorMethod::kSimple);
   SimulatedRobot robot = MakeSimulatedRobot(config, FlatFloor());
   Engine engine(config, robot.sensors(), RunSettings{2, false});
   ObstaclePixels pixels;

@@ -107,7 +107,7 @@ TEST(InputFilesTest, DeepNestingIsRefusedNamingTheLine) {
 TEST(InputFilesTest, AFloorModelFileIsBoundedByItsCamerasSizes) {
   const Scratch s;
   const RobotConfig config = LoadRobotConfig("");
-  std::string text = "format: tofguard-floor-model-1\ncameras:\n  - camera: left\n    range_m: [";
+  std::string text = "format: tofguard-floor-model-2\ncameras:\n  - camera: left\n    range_m: [";
   for (int i = 0; i < 11 * 64 * 48 * 2; ++i) text += "1,";
   text += "1]\n";
   const std::string path = s.File("floor_models.yaml", text);
