@@ -220,7 +220,8 @@ void Engine::AcquireCamera(CycleSlot& s, int i) {
                                       timing.exposure_start_ns,
                                       timing.exposure_end_ns,
                                       chain_.period_s(),
-                                      sensors_.clock != nullptr};
+                                      sensors_.clock != nullptr,
+                                      sensors_.cameras[i]->timeout_s()};
   const nodes::InputFault fault =
       CheckCameraInput(delivered, frame, expected, config_.engine.input, &gr.camera_history[i]);
   if (fault == nodes::InputFault::kMissing || fault == nodes::InputFault::kWrongSize) {
@@ -306,7 +307,8 @@ void Engine::AcquireLaser(CycleSlot& s) {
                                       s.timing.laser_stamp_ns,
                                       s.timing.laser_stamp_ns,
                                       chain_.period_s(),
-                                      sensors_.clock != nullptr};
+                                      sensors_.clock != nullptr,
+                                      sensors_.laser->timeout_s()};
   const nodes::InputFault fault =
       CheckLaserInput(delivered, s.laser, expected, config_.engine.input, &gr.laser_history);
   if (fault == nodes::InputFault::kMissing || fault == nodes::InputFault::kWrongSize) {

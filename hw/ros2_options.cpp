@@ -56,6 +56,9 @@ void Ros2CameraTopics::Describe(OptionVisitor& v) {
   v.Text("frame_id", frame_id, "every message's header.frame_id must be this");
   v.Rule(!frame_id.empty(), "frame_id", "must not be empty");
   v.Section("qos", qos, true);
+  v.Section("camera_info_qos", camera_info_qos, true);
+  v.Number("timeout_s", timeout_s, 0.0, 10.0, unit::kSeconds,
+           "input older than this blocks the camera's sector; 0 = engine.max_age_s");
 }
 
 Ros2CameraTopics Ros2CameraTopics::Default(const std::string& name) {
@@ -80,9 +83,13 @@ void Ros2Options::Describe(OptionVisitor& v) {
   v.Rule(ValidName(laser.topic, false), "laser", "topic must be a ROS 2 topic name");
   v.Text("laser_frame_id", laser_frame_id, "the laser's frame: its scans' and tofguard's scan");
   v.Rule(!laser_frame_id.empty(), "laser_frame_id", "must not be empty");
+  v.Number("laser_timeout_s", laser_timeout_s, 0.0, 10.0, unit::kSeconds,
+           "a scan older than this blocks every beam; 0 = engine.max_age_s");
   v.Section("odometry", odometry, true);
   v.Rule(ValidName(odometry.topic, true), "odometry", "topic must be a ROS 2 topic name or \"\"");
   v.Text("odometry_frame_id", odometry_frame_id, "the odometry's header.frame_id");
+  v.Number("odometry_timeout_s", odometry_timeout_s, 0.0, 10.0, unit::kSeconds,
+           "odometry older than this is not used; 0 = engine.max_age_s");
   v.Section("scan", scan, true);
   v.Rule(ValidName(scan.topic, false), "scan", "topic must be a ROS 2 topic name");
   v.Section("points", points, true);

@@ -38,7 +38,11 @@ struct Ros2CameraTopics {
   std::string intensity = "";    // sensor_msgs/Image, 32FC1, 16UC1 or mono16
   std::string camera_info = "";  // sensor_msgs/CameraInfo: size, K and D
   std::string frame_id = "";
-  Ros2Qos qos;  // of all four
+  Ros2Qos qos;              // of the three images
+  Ros2Qos camera_info_qos;  // of the CameraInfo (a driver may latch it: transient_local)
+  // This camera's input older than this at a cycle is stale and its sector blocked; 0 =
+  // engine.max_age_s.
+  double timeout_s = 0.0;
 
   void Describe(OptionVisitor& v);
   // The topics a camera named `name` has when the config lists none: /NAME/depth/image_raw,
@@ -61,8 +65,10 @@ struct Ros2Options {
   std::vector<Ros2CameraTopics> cameras;  // empty: Ros2CameraTopics::Default of each name
   Ros2Topic laser{"/scan", {}};           // sensor_msgs/LaserScan
   std::string laser_frame_id = "laser";
+  double laser_timeout_s = 0.0;     // as a camera's timeout_s: then every beam is blocked
   Ros2Topic odometry{"/odom", {}};  // nav_msgs/Odometry ("": not subscribed)
   std::string odometry_frame_id = "odom";
+  double odometry_timeout_s = 0.0;  // older odometry is not used (diagnostics: stale)
 
   // Outputs.
   Ros2Topic scan{"/tofguard/scan", {}};      // sensor_msgs/LaserScan, the virtual scan

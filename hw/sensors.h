@@ -56,6 +56,9 @@ class TofCamera {
   // reused between calls (no allocation once sized). Returns false if the camera delivered
   // no frame.
   virtual bool Acquire(uint64_t cycle, const ExposureTiming& timing, TofFrame* frame) = 0;
+  // A live source's own timeout (SensorClock): its newest frame older than this at a cycle is
+  // stale and its sector blocked; 0 = engine.max_age_s.
+  virtual double timeout_s() const { return 0.0; }
 };
 
 // A horizontal 2D laser scanner. Not thread-safe.
@@ -65,6 +68,8 @@ class LaserScanner {
   virtual const LaserConfig& config() const = 0;
   // Delivers the scan of `cycle` stamped `stamp_ns` into *scan (buffers reused).
   virtual bool Acquire(uint64_t cycle, int64_t stamp_ns, LaserScan* scan) = 0;
+  // As TofCamera::timeout_s, for every beam.
+  virtual double timeout_s() const { return 0.0; }
 };
 
 // Which of the trigger chain's cycles the inputs of a cycle were taken in, for the timing the

@@ -16,7 +16,8 @@ InputFault CheckStamps(uint64_t cycle, int64_t stamp_ns, const ExpectedInput& ex
   if (expected.live) {
     // Earlier than the last input used, while that one is still fresh: out of order. Once it is
     // stale, an earlier stamp is a restarted driver or a stepped clock, judged on its age alone.
-    const int64_t max_age_ns = SecondsToNs(options.max_age_s);
+    const int64_t max_age_ns =
+        SecondsToNs(expected.max_age_s > 0.0 ? expected.max_age_s : options.max_age_s);
     if (history.has_previous && stamp_ns < history.stamp_ns &&
         history.stamp_ns >= expected.exposure_start_ns - max_age_ns) {
       return InputFault::kClockBack;

@@ -70,6 +70,8 @@ struct ExpectedInput {
   // against that time and max_age_s; the same input again (same stamp) is a repeat, not frozen;
   // there is no trigger timing to check (bad timing, late).
   bool live = false;
+  // Live: this source's own timeout (its newest input may be this old); 0 = options.max_age_s.
+  double max_age_s = 0.0;
 };
 
 // The last plausible input of one source and how many good ones came in a row.

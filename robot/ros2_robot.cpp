@@ -33,10 +33,12 @@ Ros2Robot::Ros2Robot(engine::RobotConfig* config) {
           *participant_, config->cameras[i], r.CameraTopics(i, config->cameras[i].name), stamps));
     }
     laser_ = std::make_unique<hw::ros2::Ros2Laser>(*participant_, config->laser, r.laser,
-                                                   r.laser_frame_id, stamps);
+                                                   r.laser_frame_id, stamps, r.laser_timeout_s);
     if (!r.odometry.topic.empty()) {
+      hw::ros2::StampPolicy odometry_stamps = stamps;
+      if (r.odometry_timeout_s > 0.0) odometry_stamps.max_age_s = r.odometry_timeout_s;
       odometry_ = std::make_unique<hw::ros2::Ros2Odometry>(*participant_, r.odometry,
-                                                           r.odometry_frame_id, stamps);
+                                                           r.odometry_frame_id, odometry_stamps);
     }
   } catch (const std::exception& e) {
     throw ConfigError(config->source + ": ros2: " + e.what());
@@ -143,7 +145,11 @@ void Ros2Sink::Consume(const engine::CycleSlot& slot) {
     const int64_t now = hw::SystemClock().NowNs();
     if (now >= next_diagnostics_ns_) {
       PublishDiagnostics(slot, now);
-      next_diagnostics_ns_ = now + static_cast<int64_t>(config_.ros2.diagnostics_period_s * 1e9);
+      // On the period's grid, so that the rate does not drift by a cycle's lateness each time;
+      // after a stall, from now.
+      const auto period = static_cast<int64_t>(config_.ros2.diagnostics_period_s * 1e9);
+      next_diagnostics_ns_ =
+          next_diagnostics_ns_ + period > now ? next_diagnostics_ns_ + period : now + period;
     }
     ++published_;
   } catch (const std::exception& e) {
@@ -156,12 +162,36 @@ void Ros2Sink::PublishDiagnostics(const engine::CycleSlot& slot, int64_t now_ns)
   using hw::ros2::DiagnosticEntry;
   using hw::ros2::DiagnosticLevel;
   entries_.clear();
+  const double dt = last_diagnostics_ns_ > 0 ? (now_ns - last_diagnostics_ns_) * 1e-9 : 0.0;
+  size_t source_index = 0;
   auto source = [&](const std::string& name, const std::string& topic, nodes::InputFault fault,
                     const hw::ros2::SourceCounters* counters) {
     DiagnosticEntry e;
     e.name = "tofguard: " + name;
     e.hardware_id = topic;
-    if (fault == nodes::InputFault::kOk) {
+    // The reason the network's messages were refused since the last diagnostics (the most
+    // counted), which is why the engine saw no fresh input.
+    const char* refused_since = nullptr;
+    SourceSnapshot now_counts;
+    if (counters != nullptr) {
+      if (last_counts_.size() <= source_index) last_counts_.resize(source_index + 1);
+      const SourceSnapshot& before = last_counts_[source_index];
+      now_counts.received = counters->received.load();
+      uint64_t most = 0;
+      for (int k = 0; k < hw::ros2::kRefusalCount; ++k) {
+        now_counts.refused[k] = counters->refused[k].load();
+        if (now_counts.refused[k] - before.refused[k] > most) {
+          most = now_counts.refused[k] - before.refused[k];
+          refused_since = hw::ros2::RefusalName(static_cast<hw::ros2::Refusal>(k));
+        }
+      }
+    }
+    const bool no_fresh_input =
+        fault == nodes::InputFault::kMissing || fault == nodes::InputFault::kStale;
+    if (no_fresh_input && refused_since != nullptr) {
+      e.level = DiagnosticLevel::kError;
+      e.message = std::string("refused: ") + refused_since;
+    } else if (fault == nodes::InputFault::kOk) {
       e.level = DiagnosticLevel::kOk;
       e.message = "ok";
     } else if (fault == nodes::InputFault::kRecovering) {
@@ -178,6 +208,12 @@ void Ros2Sink::PublishDiagnostics(const engine::CycleSlot& slot, int64_t now_ns)
       e.message = std::string("refused: ") + nodes::InputFaultName(fault);
     }
     if (counters != nullptr) {
+      const SourceSnapshot& before = last_counts_[source_index];
+      e.values.emplace_back(
+          "received_hz",
+          dt > 0.0 ? Format("%.2f", static_cast<double>(now_counts.received - before.received) / dt)
+                   : "none");
+      last_counts_[source_index] = now_counts;
       e.values.emplace_back("received", std::to_string(counters->received.load()));
       e.values.emplace_back("superseded", std::to_string(counters->superseded.load()));
       for (int k = 0; k < hw::ros2::kRefusalCount; ++k) {
@@ -189,6 +225,7 @@ void Ros2Sink::PublishDiagnostics(const engine::CycleSlot& slot, int64_t now_ns)
       e.values.emplace_back("age_s", last > 0 ? Format("%.3f", (now_ns - last) * 1e-9) : "none");
     }
     entries_.push_back(std::move(e));
+    ++source_index;
   };
   for (int c = 0; c < slot.camera_count(); ++c) {
     const auto* cam = robot_ != nullptr ? robot_->cameras()[c].get() : nullptr;
@@ -200,8 +237,9 @@ void Ros2Sink::PublishDiagnostics(const engine::CycleSlot& slot, int64_t now_ns)
          robot_ != nullptr ? &robot_->laser().counters() : nullptr);
   if (robot_ != nullptr && robot_->odometry() != nullptr) {
     // Not used by the scan yet: ok while fresh, stale (a warning, not a stop) otherwise.
-    const bool fresh =
-        odometry_.valid && (now_ns - odometry_.stamp_ns) * 1e-9 <= config_.engine.input.max_age_s;
+    const double timeout_s = config_.ros2.odometry_timeout_s > 0.0 ? config_.ros2.odometry_timeout_s
+                                                                   : config_.engine.input.max_age_s;
+    const bool fresh = odometry_.valid && (now_ns - odometry_.stamp_ns) * 1e-9 <= timeout_s;
     source("odometry", hw::DdsTopicName(config_.ros2.odometry.topic),
            fresh ? nodes::InputFault::kOk
                  : (odometry_.valid ? nodes::InputFault::kStale : nodes::InputFault::kMissing),
@@ -216,7 +254,6 @@ void Ros2Sink::PublishDiagnostics(const engine::CycleSlot& slot, int64_t now_ns)
                       : (slot.scan.degraded_any ? DiagnosticLevel::kWarn : DiagnosticLevel::kOk);
   engine.message = stop ? "stop: sources out" : (slot.scan.degraded_any ? "degraded" : "ok");
   const uint64_t cycles = live_ != nullptr ? live_->cycles.load() : published_;
-  const double dt = last_diagnostics_ns_ > 0 ? (now_ns - last_diagnostics_ns_) * 1e-9 : 0.0;
   engine.values.emplace_back(
       "rate_hz", dt > 0.0 ? Format("%.2f", (cycles - cycles_at_last_diagnostics_) / dt) : "none");
   engine.values.emplace_back("cycles", std::to_string(cycles));

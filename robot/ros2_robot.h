@@ -3,6 +3,7 @@
 // `run` with ros2.enabled uses these instead of the simulator; the engine cannot tell.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -73,6 +74,13 @@ class Ros2Sink : public engine::ScanSink {
   uint64_t cycles_at_last_diagnostics_ = 0;
   int64_t last_diagnostics_ns_ = 0;
   std::vector<hw::ros2::DiagnosticEntry> entries_;
+  // Per source (cameras, laser, odometry), its counters at the last diagnostics: what came
+  // since is the rate, and a refusal since then names why a source is stale.
+  struct SourceSnapshot {
+    uint64_t received = 0;
+    std::array<uint64_t, hw::ros2::kRefusalCount> refused{};
+  };
+  std::vector<SourceSnapshot> last_counts_;
   hw::ros2::OdometrySample odometry_;  // the newest, taken every cycle
 };
 

@@ -44,6 +44,12 @@ bool MayReplace(int64_t stamp, bool has_kept, int64_t kept_ns, const StampPolicy
   return true;
 }
 
+// A source's own timeout, where it has one, decides when its kept input is stale.
+StampPolicy WithTimeout(StampPolicy stamps, double timeout_s) {
+  if (timeout_s > 0.0) stamps.max_age_s = timeout_s;
+  return stamps;
+}
+
 // Sleeps in small steps until `ready()` or the timeout; returns ready().
 template <typename Ready>
 bool PollUntil(double timeout_s, Ready&& ready) {
@@ -180,7 +186,7 @@ struct Ros2Camera::Impl {
 
   Impl(const Participant& p, const Ros2CameraTopics& t)
       : depth(p, &sensor_msgs_msg_dds__Image__desc, t.depth, t.qos, Endpoint::Kind::kReader),
-        info(p, &sensor_msgs_msg_dds__CameraInfo__desc, t.camera_info, t.qos,
+        info(p, &sensor_msgs_msg_dds__CameraInfo__desc, t.camera_info, t.camera_info_qos,
              Endpoint::Kind::kReader) {
     if (!t.amplitude.empty()) {
       amplitude = std::make_unique<Endpoint>(p, &sensor_msgs_msg_dds__Image__desc, t.amplitude,
@@ -214,7 +220,7 @@ Ros2Camera::Ros2Camera(const Participant& participant, const CameraConfig& confi
                        const Ros2CameraTopics& topics, const StampPolicy& stamps)
     : config_(config),
       topics_(topics),
-      stamps_(stamps),
+      stamps_(WithTimeout(stamps, topics.timeout_s)),
       impl_(std::make_unique<Impl>(participant, topics)) {}
 
 Ros2Camera::~Ros2Camera() = default;
@@ -420,10 +426,12 @@ struct Ros2Laser::Impl {
 };
 
 Ros2Laser::Ros2Laser(const Participant& participant, const LaserConfig& config,
-                     const Ros2Topic& topic, const std::string& frame_id, const StampPolicy& stamps)
+                     const Ros2Topic& topic, const std::string& frame_id, const StampPolicy& stamps,
+                     double timeout_s)
     : config_(config),
       frame_id_(frame_id),
-      stamps_(stamps),
+      timeout_s_(timeout_s),
+      stamps_(WithTimeout(stamps, timeout_s)),
       impl_(std::make_unique<Impl>(participant, topic)) {}
 
 Ros2Laser::~Ros2Laser() = default;
@@ -454,7 +462,9 @@ std::string Ros2Laser::Connect(double timeout_s) {
       config_.angle_step_rad = s.angle_increment_;
       config_.beams = static_cast<int>(s.ranges_._length);
       config_.max_range_m = s.range_max_;
-      impl_->Keep(s);  // the first cycle may use it
+      // The first cycle may use its ranges, unless it is stamped in the future: kept, it would
+      // hide every scan until its stamp came (its geometry still counts).
+      if (MayReplace(HeaderNs(s.header_), false, 0, stamps_, &counters_)) impl_->Keep(s);
       got = true;
     });
     return got;
@@ -463,7 +473,9 @@ std::string Ros2Laser::Connect(double timeout_s) {
     return "laser (" + impl_->reader.topic() + "): " +
            (problem.empty() ? "no scan within " + std::to_string(timeout_s) + " s" : problem);
   }
-  counters_.last_stamp_ns.store(impl_->current_stamp_ns, std::memory_order_relaxed);
+  if (impl_->has_current) {
+    counters_.last_stamp_ns.store(impl_->current_stamp_ns, std::memory_order_relaxed);
+  }
   return "";
 }
 

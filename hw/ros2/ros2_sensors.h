@@ -84,6 +84,7 @@ class Ros2Camera final : public TofCamera {
   void SetFrameRate(double) override {}
   void SetTriggerMode(TriggerMode) override {}
   bool Acquire(uint64_t cycle, const ExposureTiming& timing, TofFrame* frame) override;
+  double timeout_s() const override { return topics_.timeout_s; }
 
   const SourceCounters& counters() const { return counters_; }
   const Ros2CameraTopics& topics() const { return topics_; }
@@ -99,8 +100,9 @@ class Ros2Camera final : public TofCamera {
 
 class Ros2Laser final : public LaserScanner {
  public:
+  // `timeout_s` as TofCamera::timeout_s (0: the engine's).
   Ros2Laser(const Participant& participant, const LaserConfig& config, const Ros2Topic& topic,
-            const std::string& frame_id, const StampPolicy& stamps);
+            const std::string& frame_id, const StampPolicy& stamps, double timeout_s = 0.0);
   ~Ros2Laser() override;
 
   // Waits up to `timeout_s` for a scan with the configured frame_id and takes its geometry
@@ -110,12 +112,14 @@ class Ros2Laser final : public LaserScanner {
 
   const LaserConfig& config() const override { return config_; }
   bool Acquire(uint64_t cycle, int64_t stamp_ns, LaserScan* scan) override;
+  double timeout_s() const override { return timeout_s_; }
   const SourceCounters& counters() const { return counters_; }
 
  private:
   struct Impl;
   LaserConfig config_;
   std::string frame_id_;
+  double timeout_s_ = 0.0;
   StampPolicy stamps_;
   SourceCounters counters_;
   std::unique_ptr<Impl> impl_;

@@ -216,6 +216,25 @@ TEST(InputCheckLiveTest, RefusesOlderThanMaxAgeAndFutureStamps) {
             InputFault::kFuture);  // stamp_tolerance_s 0.05
 }
 
+// A source with a timeout of its own (a ROS 2 input's timeout_s) is judged on it, not on
+// max_age_s: a slow camera may be older, a laser that must be fresh younger.
+TEST(InputCheckLiveTest, ASourcesOwnTimeoutReplacesMaxAge) {
+  uint64_t hash = 0;
+  ExpectedInput slow = LiveExpected();
+  slow.max_age_s = 0.5;
+  EXPECT_EQ(CheckFrame(LiveFrame(kCycleNs - 400'000'000), slow, InputHistory{}, InputCheckOptions{},
+                       &hash),
+            InputFault::kOk);
+  EXPECT_EQ(CheckFrame(LiveFrame(kCycleNs - 510'000'000), slow, InputHistory{}, InputCheckOptions{},
+                       &hash),
+            InputFault::kStale);
+  ExpectedInput strict = LiveExpected();
+  strict.max_age_s = 0.1;
+  EXPECT_EQ(CheckFrame(LiveFrame(kCycleNs - 150'000'000), strict, InputHistory{},
+                       InputCheckOptions{}, &hash),
+            InputFault::kStale);
+}
+
 TEST(InputCheckLiveTest, ARepeatIsNotFrozenButARestampedImageIs) {
   const InputCheckOptions options;
   InputHistory h;

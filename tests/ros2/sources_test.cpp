@@ -1,0 +1,87 @@
+// The ROS 2 sources in one process: tofguard's own driver publisher (hw/ros2/ros2_publishers.h)
+// writes, a source (hw/ros2/ros2_sensors.h) reads, on loopback (config/dds/cyclonedds_loopback.xml)
+// and a domain of its own.
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "hw/ros2/dds.h"
+#include "hw/ros2/ros2_publishers.h"
+#include "hw/ros2/ros2_sensors.h"
+#include "hw/sensors.h"
+
+namespace tofguard::hw::ros2 {
+namespace {
+
+constexpr int kDomain = 45;
+
+LaserConfig Laser() {
+  LaserConfig laser;
+  laser.beams = 31;
+  laser.first_angle_rad = -0.5;
+  laser.angle_step_rad = 1.0 / 30.0;
+  laser.max_range_m = 4.0;
+  return laser;
+}
+
+LaserScan ScanOf(float range_m) {
+  LaserScan scan;
+  scan.ranges_m.assign(31, range_m);
+  return scan;
+}
+
+// Publishes until `done()` or 5 s, a message every 20 ms (the reader may match late).
+template <typename Publish, typename Done>
+bool PublishUntil(Publish&& publish, Done&& done) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (std::chrono::steady_clock::now() < until) {
+    publish();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (done()) return true;
+  }
+  return false;
+}
+
+// A driver whose first scan is stamped 10 s ahead (a wrong clock) gives the laser its geometry,
+// but that scan must not become the kept one: it would hide every real scan until its stamp came
+// (found by audit: 103 of 103 scans stops).
+TEST(Ros2SourceTest, AFutureStampedFirstScanGivesTheGeometryButIsNotKept) {
+  const Participant participant(
+      kDomain, std::string(TOFGUARD_SOURCE_DIR) + "/config/dds/cyclonedds_loopback.xml");
+  Ros2Options options;
+  options.odometry.topic = "";
+  const SystemClock clock;
+  const StampPolicy stamps{&clock, 0.25, 0.05};
+  Ros2Laser laser(participant, Laser(), options.laser, options.laser_frame_id, stamps, 0.3);
+  EXPECT_EQ(laser.timeout_s(), 0.3);
+  Ros2SensorPublisher publisher(participant, {}, options);
+  ASSERT_TRUE(publisher.WaitForSubscribers(5.0));
+
+  const LaserScan future = ScanOf(1.0f);
+  publisher.PublishLaser(future, Laser(), clock.NowNs() + 10'000'000'000, 0.1f);
+  ASSERT_EQ(laser.Connect(5.0), "");
+  EXPECT_EQ(laser.config().beams, 31);
+  EXPECT_EQ(laser.counters().refused[static_cast<int>(Refusal::kFuture)].load(), 1u);
+  LaserScan got;
+  EXPECT_FALSE(laser.Acquire(0, 0, &got)) << "the future scan was kept";
+
+  // A real scan is taken at once.
+  const LaserScan real = ScanOf(2.0f);
+  int64_t stamp = 0;
+  EXPECT_TRUE(PublishUntil(
+      [&] {
+        stamp = clock.NowNs();
+        publisher.PublishLaser(real, Laser(), stamp, 0.1f);
+      },
+      [&] { return laser.Acquire(1, 0, &got); }));
+  ASSERT_EQ(got.ranges_m.size(), 31u);
+  EXPECT_EQ(got.ranges_m[0], 2.0f);
+  EXPECT_GT(got.stamp_ns, clock.NowNs() - 1'000'000'000);
+}
+
+}  // namespace
+}  // namespace tofguard::hw::ros2
