@@ -1,6 +1,8 @@
 #include "hw/ros2/dds.h"
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <thread>
 
@@ -29,6 +31,13 @@ dds_qos_t* MakeQos(const Ros2Qos& q) {
 }  // namespace
 
 Participant::Participant(int domain_id, const std::string& config) : domain_id_(domain_id) {
+  // A file name (not inline XML) that does not open: say where it was looked for, which
+  // Cyclone's "can't open configuration file" does not.
+  if (!config.empty() && config.front() != '<' && !std::ifstream(config)) {
+    throw std::runtime_error("DDS configuration '" + config + "': cannot open it (a relative " +
+                             "path is taken from the working directory, " +
+                             std::filesystem::current_path().string() + ")");
+  }
   if (!config.empty()) {
     const dds_entity_t domain =
         dds_create_domain(static_cast<dds_domainid_t>(domain_id), config.c_str());

@@ -3,6 +3,7 @@
 // and a domain of its own.
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -81,6 +82,19 @@ TEST(Ros2SourceTest, AFutureStampedFirstScanGivesTheGeometryButIsNotKept) {
   ASSERT_EQ(got.ranges_m.size(), 31u);
   EXPECT_EQ(got.ranges_m[0], 2.0f);
   EXPECT_GT(got.stamp_ns, clock.NowNs() - 1'000'000'000);
+}
+
+// A Cyclone XML that is not where the config says is named, with where it was looked for.
+TEST(Ros2SourceTest, AMissingDdsConfigIsNamedWithTheDirectoryItWasLookedIn) {
+  try {
+    const Participant participant(kDomain, "no/such/cyclonedds.xml");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'no/such/cyclonedds.xml': cannot open it"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("working directory"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
