@@ -307,8 +307,13 @@ bool Ros2Camera::Acquire(uint64_t cycle, const ExposureTiming&, TofFrame* frame)
   if (m.current[0].empty()) return false;  // not connected
   TakeEach<CameraInfo>(m.info.handle(), [&](const CameraInfo& info) {
     counters_.received.fetch_add(1, std::memory_order_relaxed);
-    if (FrameIs(info.header_, topics_.frame_id))
+    // Another optics than at Connect: the pixel rays no longer fit, so the frames are refused
+    // until the CameraInfo is the connected one again. Another frame is counted, not used.
+    if (FrameIs(info.header_, topics_.frame_id)) {
       m.info_changed = !SameInfo(m.connected, info, m.connected_d);
+    } else {
+      counters_.Refuse(Refusal::kFrameId);
+    }
   });
   auto take_stream = [&](const Endpoint* reader, Stream stream) {
     if (reader == nullptr) return;

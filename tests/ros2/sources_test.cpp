@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 
 #include "hw/ros2/dds.h"
 #include "hw/ros2/ros2_publishers.h"
@@ -82,6 +83,76 @@ TEST(Ros2SourceTest, AFutureStampedFirstScanGivesTheGeometryButIsNotKept) {
   ASSERT_EQ(got.ranges_m.size(), 31u);
   EXPECT_EQ(got.ranges_m[0], 2.0f);
   EXPECT_GT(got.stamp_ns, clock.NowNs() - 1'000'000'000);
+}
+
+TofFrame FlatFrame(const CameraConfig& camera) {
+  TofFrame frame;
+  const int w = camera.intrinsics.width, h = camera.intrinsics.height;
+  frame.distance_m = cv::Mat_<float>(h, w, 1.5f);
+  frame.amplitude = cv::Mat_<float>(h, w, 800.0f);
+  frame.intensity = cv::Mat_<float>(h, w, 900.0f);
+  return frame;
+}
+
+// A driver that starts sending other optics (another K) has frames whose rays tofguard's
+// geometry no longer matches: they are refused and counted until its CameraInfo is the one
+// connected again. A CameraInfo in another frame is counted, never taken.
+TEST(Ros2SourceTest, FramesAreRefusedWhileTheCameraInfoDiffersFromTheConnectedOne) {
+  const Participant participant(
+      kDomain + 1, std::string(TOFGUARD_SOURCE_DIR) + "/config/dds/cyclonedds_loopback.xml");
+  Ros2Options options;
+  options.odometry.topic = "";
+  CameraConfig camera;
+  camera.name = "left";
+  const Ros2CameraTopics topics = options.CameraTopics(0, camera.name);
+  const SystemClock clock;
+  Ros2Camera source(participant, camera, topics, StampPolicy{&clock, 0.25, 0.05});
+  Ros2SensorPublisher driver(participant, {camera}, options);
+  CameraConfig other = camera;
+  other.intrinsics.fov_h_rad *= 1.2;
+  Ros2SensorPublisher other_optics(participant, {other}, options);
+  Ros2Options wrong_frame_options = options;
+  Ros2CameraTopics wrong_frame = topics;
+  wrong_frame.frame_id = "elsewhere";
+  wrong_frame_options.cameras = {wrong_frame};
+  Ros2SensorPublisher wrong_frame_driver(participant, {camera}, wrong_frame_options);
+  // (No laser reader here, so the publishers' WaitForSubscribers would wait for ever.)
+  const TofFrame frame = FlatFrame(camera);
+  ASSERT_TRUE(PublishUntil([&] { driver.PublishCamera(0, frame, clock.NowNs()); },
+                           [&] { return source.Connect(0.02).empty(); }));
+  TofFrame got;
+  uint64_t cycle = 0;
+  auto delivered = [&](Ros2SensorPublisher& publisher) {
+    bool ok = false;
+    PublishUntil([&] { publisher.PublishCamera(0, frame, clock.NowNs()); },
+                 [&] { return (ok = source.Acquire(++cycle, {}, &got)); });
+    return ok;
+  };
+  EXPECT_TRUE(delivered(driver));
+  const auto refused = [&](Refusal r) {
+    return source.counters().refused[static_cast<int>(r)].load();
+  };
+  // The other optics' frames have the same size and would decode: only the CameraInfo tells.
+  EXPECT_TRUE(PublishUntil([&] { other_optics.PublishCamera(0, frame, clock.NowNs()); },
+                           [&] {
+                             source.Acquire(++cycle, {}, &got);
+                             return refused(Refusal::kCameraInfo) > 0;
+                           }));
+  bool refused_all = true;
+  for (int i = 0; i < 5; ++i) {
+    other_optics.PublishCamera(0, frame, clock.NowNs());
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    refused_all = refused_all && !source.Acquire(++cycle, {}, &got);
+  }
+  EXPECT_TRUE(refused_all);
+  EXPECT_TRUE(delivered(driver)) << "the connected optics again";
+  const uint64_t frame_id_before = refused(Refusal::kFrameId);
+  wrong_frame_driver.PublishCamera(0, frame, clock.NowNs());
+  EXPECT_TRUE(PublishUntil([] {},
+                           [&] {
+                             source.Acquire(++cycle, {}, &got);
+                             return refused(Refusal::kFrameId) > frame_id_before;
+                           }));
 }
 
 // A Cyclone XML that is not where the config says is named, with where it was looked for.
