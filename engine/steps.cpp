@@ -195,6 +195,8 @@ void Project(const TofFrame& frame, const ProcessingOptions& options, const Cali
     r.range_corrected = r.range_corrected || marked > 0;
   }
   const cv::Mat_<float>& projected = r.range_corrected ? r.projected_m : r.distance_m;
+  // Last, on the ranges projected: a hidden obstacle's placed range is its own.
+  nodes::RejectOutlinePixels(projected, options.flying_pixels, &r.classes, &r.class_count);
   nodes::ProjectToBeams(projected, r.classes, geometry, beams, po, &r.beam_range_m);
   if (options.temporal.UsesPixelSupport()) {
     nodes::KeepSupportedPixels(r.classes, options.temporal.pixel_support, &r.supported_classes);

@@ -19,6 +19,11 @@ void FlyingPixelOptions::Describe(OptionVisitor& v) {
   v.Flag("enabled", enabled, "pixels between two neighbours on a depth edge become unreliable");
   v.Number("jump_fraction", jump_fraction, kMinJump, kMaxJump, unit::kNone,
            "difference to each neighbour, as a share of the range, that makes a pixel flying");
+  v.Number("outline_fraction", outline_fraction, 0.0, kMaxJump, unit::kNone,
+           "an obstacle pixel this share farther than an obstacle neighbour, floor on its other "
+           "side, is a mixed pixel at an outline and becomes unreliable; 0 = off");
+  v.Rule(outline_fraction == 0.0 || outline_fraction >= kMinOutline, "outline_fraction",
+         "must be 0 (off) or at least 0.01");
 }
 
 std::string FlyingPixelOptions::Validate() const { return ValidateOptions(*this, "flying_pixels"); }
@@ -42,6 +47,57 @@ int RejectFlyingPixels(const cv::Mat_<float>& distance_m, const FlyingPixelOptio
         ++marked;
       }
     }
+  }
+  return marked;
+}
+
+int RejectOutlinePixels(const cv::Mat_<float>& distance_m, const FlyingPixelOptions& options,
+                        cv::Mat_<uint8_t>* classes,
+                        std::array<int, kPixelClassCount>* class_count) {
+  CV_Assert(classes->size() == distance_m.size());
+  if (options.outline_fraction <= 0.0) return 0;
+  constexpr auto kObstacle = static_cast<uint8_t>(PixelClass::kObstacle);
+  constexpr auto kFloor = static_cast<uint8_t>(PixelClass::kFloor);
+  // A marked pixel is judged as the obstacle it was classified (the marks are made in place,
+  // without a buffer, and turned unreliable at the end).
+  constexpr uint8_t kMarked = 0xFF;
+  const auto obstacle = [](uint8_t c) { return c == kObstacle || c == kMarked; };
+  const float nearer = static_cast<float>(1.0 - options.outline_fraction);
+  const int rows = distance_m.rows, cols = distance_m.cols;
+  static constexpr int kAxes[4][2] = {{0, 1}, {1, 0}, {1, 1}, {1, -1}};
+  int marked = 0;
+  for (int v = 0; v < rows; ++v) {
+    for (int u = 0; u < cols; ++u) {
+      if ((*classes)(v, u) != kObstacle) continue;
+      const float limit = nearer * distance_m(v, u);  // NaN: never nearer
+      bool outline = false;
+      for (const auto& axis : kAxes) {
+        for (int side = -1; side <= 1 && !outline; side += 2) {
+          const int vn = v - side * axis[0], un = u - side * axis[1];  // the nearer side
+          const int vf = v + side * axis[0], uf = u + side * axis[1];  // the floor side
+          if (vn < 0 || vn >= rows || un < 0 || un >= cols || vf < 0 || vf >= rows || uf < 0 ||
+              uf >= cols) {
+            continue;
+          }
+          outline = obstacle((*classes)(vn, un)) && distance_m(vn, un) < limit &&
+                    (*classes)(vf, uf) == kFloor;
+        }
+      }
+      if (outline) {
+        (*classes)(v, u) = kMarked;
+        ++marked;
+      }
+    }
+  }
+  for (int v = 0; v < rows && marked > 0; ++v) {
+    uint8_t* cls = (*classes)[v];
+    for (int u = 0; u < cols; ++u) {
+      if (cls[u] == kMarked) cls[u] = static_cast<uint8_t>(PixelClass::kUnreliable);
+    }
+  }
+  if (class_count != nullptr) {
+    (*class_count)[static_cast<int>(PixelClass::kObstacle)] -= marked;
+    (*class_count)[static_cast<int>(PixelClass::kUnreliable)] += marked;
   }
   return marked;
 }

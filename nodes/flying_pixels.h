@@ -5,11 +5,13 @@
 // thesis's "grown" objects, 5.1). Pure, thread-safe.
 #pragma once
 
+#include <array>
 #include <string>
 
 #include <opencv2/core.hpp>
 
 #include "core/options.h"
+#include "core/types.h"
 
 namespace tofguard::nodes {
 
@@ -20,9 +22,17 @@ struct FlyingPixelOptions {
   // range grows by at most 2 % per pixel at the far edge of the default view; a mixed pixel
   // between a 15 cm object and the floor behind it differs by 10 % or more on both sides.
   double jump_fraction = 0.06;
+  // After the classification, independent of `enabled`: an obstacle pixel with an obstacle
+  // neighbour nearer by more than this share of its range on one side and a floor pixel on
+  // the other (along a row, a column or a diagonal) is a mixed pixel at the near object's
+  // outline: its range lies in the object's shadow, where nothing is (a thin leg's streak
+  // behind it). It becomes unreliable. A continuous surface's neighbours differ by at most the
+  // floor's 2-3 % per pixel; a grazing face loses only its last pixel before the floor. 0 = off.
+  double outline_fraction = 0.0;
 
   static constexpr double kMinJump = 0.005;
   static constexpr double kMaxJump = 1.0;
+  static constexpr double kMinOutline = 0.01;
   // The first problem, naming the option (flying_pixels.*), or "".
   // Every field once: key, range, unit, help (core/options.h).
   void Describe(OptionVisitor& v);
@@ -37,5 +47,12 @@ struct FlyingPixelOptions {
 // (CV_Assert).
 int RejectFlyingPixels(const cv::Mat_<float>& distance_m, const FlyingPixelOptions& options,
                        cv::Mat_<float>* dl_m);
+
+// Marks the outline pixels of options.outline_fraction (above) in *classes as kUnreliable, by
+// the ranges the projection uses (distance_m) and *classes as classified; pixels off the image
+// are neither. Updates *class_count (obstacle to unreliable) when not null. Does nothing at 0.
+// Returns the number marked. distance_m and *classes must have one size (CV_Assert).
+int RejectOutlinePixels(const cv::Mat_<float>& distance_m, const FlyingPixelOptions& options,
+                        cv::Mat_<uint8_t>* classes, std::array<int, kPixelClassCount>* class_count);
 
 }  // namespace tofguard::nodes

@@ -11,3 +11,8 @@ processing:
   # obstacle blob is its foot, and an unreliable pixel where the floor was reliably calibrated
   # whose neighbours read 20 % short of it is a surface there (nodes/hidden_obstacles.h).
   hidden_obstacles: {amplitude_below: 0.8, unreliable_short: 0.2}
+  # A mixed pixel at an object's outline (part object, part the floor behind it) reads a range
+  # between the two, in the object's shadow where nothing is: an obstacle pixel 6 % farther
+  # than an obstacle neighbour, with floor on its other side, is made unreliable (the streak
+  # behind a thin chair leg; nodes/flying_pixels.h). 6 % is twice the floor's own gradient.
+  flying_pixels: {outline_fraction: 0.06}

@@ -521,12 +521,34 @@ TEST(AddedSceneTest, AFlatCableIsNoHazardAndIsNotReported) {
 }
 
 // 2.5 cm legs are found; the false beams behind them (the smoothing spreads a leg's range into
-// the floor behind it) are issue 22's open part, measured in docs/evaluation.md.
+// the floor behind it) are measured in docs/evaluation.md.
 TEST(AddedSceneTest, ChairLegsAreFound) {
   const ComboResult c = Scored("chair_legs", "slope");
   EXPECT_GT(c.per_scan(c.score.hazard_beams), 10.0);
   EXPECT_GT(c.hit_rate(), 0.95);
   EXPECT_EQ(c.score.missed, 0u);
+}
+
+// The default's outline test (flying_pixels.outline_fraction) takes the mixed pixels beside
+// each leg out of the streak behind it, and costs the tape and the black pencil case nothing.
+TEST(AddedSceneTest, TheOutlineTestShortensTheStreakBehindChairLegsAtNoCost) {
+  const auto run = [](const std::string& scene, bool outline) {
+    EvaluateOptions options;
+    options.cycles = 10;
+    options.threads = 1;
+    if (!outline) options.overrides = {"flying_pixels.outline_fraction=0"};
+    return EvaluateCombo(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/" + scene + ".yaml",
+                         "safe", options);
+  };
+  const ComboResult with = run("chair_legs", true), without = run("chair_legs", false);
+  EXPECT_EQ(with.score.missed, 0u);
+  EXPECT_LT(with.per_scan(with.score.false_obstacle),
+            without.per_scan(without.score.false_obstacle) - 3.0);
+  for (const char* scene : {"tape", "pencil_case"}) {
+    const ComboResult a = run(scene, true), b = run(scene, false);
+    EXPECT_GE(a.hit_rate(), b.hit_rate() - 0.01) << scene;
+    EXPECT_LE(a.score.missed, b.score.missed) << scene;
+  }
 }
 
 // 16 cm, under the laser's 30 cm plane: the cameras alone find it.
