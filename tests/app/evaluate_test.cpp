@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +19,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/engine.h"
+#include "hw/ground_truth.h"
 #include "robot/simulated_robot.h"
 
 namespace tofguard::app {
@@ -549,6 +552,49 @@ TEST(AddedSceneTest, TheOutlineTestShortensTheStreakBehindChairLegsAtNoCost) {
     EXPECT_GE(a.hit_rate(), b.hit_rate() - 0.01) << scene;
     EXPECT_LE(a.score.missed, b.score.missed) << scene;
   }
+}
+
+// Cameras turned 22 deg outward leave an unseen strip straight ahead between their floor views.
+// On the beams beside it, each camera's inner view edge runs almost along the beams, which meet
+// only the curb's far pixels: its drop must still be placed where it begins (docs/evaluation.md,
+// "Drops beside the unseen strip"), within 2 cm on the innermost beam each side.
+TEST(AddedSceneTest, ACurbIsPlacedAtItsEdgeOnTheBeamsBesideTheUnseenStrip) {
+  const engine::RobotConfig config = robot::LoadCommandConfig(
+      "", "safe", {"cameras[0].mount.yaw_deg=22", "cameras[1].mount.yaw_deg=-22"});
+  const auto scene =
+      robot::LoadScene(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/curb_drop.yaml");
+  robot::SimulatedRobot sim = robot::MakeSimulatedRobot(config, scene);
+  sim.truth = std::make_unique<hw::SceneTruth>(
+      scene, std::vector<CameraConfig>(config.cameras.begin(), config.cameras.end()), config.laser);
+  std::string note;
+  const std::optional<engine::FloorModels> models =
+      robot::PrepareFloorModels(config, *scene, &note);
+  engine::Engine engine(config, sim.sensors(), engine::RunSettings{1, false},
+                        models ? &*models : nullptr);
+  struct Sink : engine::ScanSink {
+    int scans = 0, strip_beams = 0;
+    std::vector<double> worst_error_m;  // per side: right of the strip, left of it
+    void Consume(const engine::CycleSlot& slot) override {
+      const std::vector<float>& truth = slot.truth.hazard_range_m;
+      const std::vector<float>& range = slot.scan.range_m;
+      const int centre = static_cast<int>(range.size()) / 2;
+      if (worst_error_m.empty()) worst_error_m.assign(2, 0.0);
+      int left = centre, right = centre;  // the strip: beams around 0 deg without a hazard
+      while (left < static_cast<int>(truth.size()) && std::isinf(truth[left])) ++left;
+      while (right >= 0 && std::isinf(truth[right])) --right;
+      if (left >= static_cast<int>(truth.size()) || right < 0) return;
+      ++scans;
+      strip_beams = left - right - 1;
+      worst_error_m[0] = std::max(worst_error_m[0], std::abs(double(range[right]) - truth[right]));
+      worst_error_m[1] = std::max(worst_error_m[1], std::abs(double(range[left]) - truth[left]));
+    }
+  } sink;
+  engine.AddSink(&sink);
+  engine.Run(10);
+  ASSERT_GT(sink.scans, 5);
+  EXPECT_GT(sink.strip_beams, 10) << "no unseen strip: the test's mount is wrong";
+  EXPECT_LT(sink.worst_error_m[0], 0.02);
+  EXPECT_LT(sink.worst_error_m[1], 0.02);
 }
 
 // 16 cm, under the laser's 30 cm plane: the cameras alone find it.
