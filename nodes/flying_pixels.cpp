@@ -20,8 +20,8 @@ void FlyingPixelOptions::Describe(OptionVisitor& v) {
   v.Number("jump_fraction", jump_fraction, kMinJump, kMaxJump, unit::kNone,
            "difference to each neighbour, as a share of the range, that makes a pixel flying");
   v.Number("outline_fraction", outline_fraction, 0.0, kMaxJump, unit::kNone,
-           "an obstacle pixel this share farther than an obstacle neighbour, floor on its other "
-           "side, is a mixed pixel at an outline and becomes unreliable; 0 = off");
+           "an obstacle pixel this share farther than an obstacle neighbour and nearer than the "
+           "floor on its other side is a mixed pixel at an outline: unreliable; 0 = off");
   v.Rule(outline_fraction == 0.0 || outline_fraction >= kMinOutline, "outline_fraction",
          "must be 0 (off) or at least 0.01");
 }
@@ -80,7 +80,7 @@ int RejectOutlinePixels(const cv::Mat_<float>& distance_m, const FlyingPixelOpti
             continue;
           }
           outline = obstacle((*classes)(vn, un)) && distance_m(vn, un) < limit &&
-                    (*classes)(vf, uf) == kFloor;
+                    (*classes)(vf, uf) == kFloor && distance_m(v, u) < nearer * distance_m(vf, uf);
         }
       }
       if (outline) {

@@ -22,12 +22,13 @@ struct FlyingPixelOptions {
   // range grows by at most 2 % per pixel at the far edge of the default view; a mixed pixel
   // between a 15 cm object and the floor behind it differs by 10 % or more on both sides.
   double jump_fraction = 0.06;
-  // After the classification, independent of `enabled`: an obstacle pixel with an obstacle
-  // neighbour nearer by more than this share of its range on one side and a floor pixel on
-  // the other (along a row, a column or a diagonal) is a mixed pixel at the near object's
-  // outline: its range lies in the object's shadow, where nothing is (a thin leg's streak
-  // behind it). It becomes unreliable. A continuous surface's neighbours differ by at most the
-  // floor's 2-3 % per pixel; a grazing face loses only its last pixel before the floor. 0 = off.
+  // After the classification, independent of `enabled`: an obstacle pixel between an obstacle
+  // neighbour and a floor neighbour on the opposite side (along a row, a column or a
+  // diagonal), nearer than the floor and farther than the obstacle by more than this share of
+  // its range each, is a mixed pixel at the near object's outline: its range lies in the
+  // object's shadow, where nothing is (a thin leg's streak behind it). It becomes unreliable.
+  // A continuous surface's neighbours differ by at most the floor's 2-3 % per pixel; a
+  // grazing face loses only its last pixel before the floor behind. 0 = off.
   double outline_fraction = 0.0;
 
   static constexpr double kMinJump = 0.005;

@@ -546,11 +546,19 @@ TEST(AddedSceneTest, TheOutlineTestShortensTheStreakBehindChairLegsAtNoCost) {
   const ComboResult with = run("chair_legs", true), without = run("chair_legs", false);
   EXPECT_EQ(with.score.missed, 0u);
   EXPECT_LT(with.per_scan(with.score.false_obstacle),
-            without.per_scan(without.score.false_obstacle) - 3.0);
+            without.per_scan(without.score.false_obstacle) - 2.0);
+  // Each camera alone too: a camera out leaves the other's beams.
   for (const char* scene : {"tape", "pencil_case"}) {
     const ComboResult a = run(scene, true), b = run(scene, false);
     EXPECT_GE(a.hit_rate(), b.hit_rate() - 0.01) << scene;
     EXPECT_LE(a.score.missed, b.score.missed) << scene;
+    ASSERT_EQ(a.camera_score.size(), b.camera_score.size());
+    for (size_t c = 0; c < a.camera_score.size(); ++c) {
+      EXPECT_GE(HitRate(a.camera_score[c]), HitRate(b.camera_score[c]) - 0.01) << scene << c;
+      EXPECT_LE(PerScan(a.camera_score[c], a.camera_score[c].missed),
+                PerScan(b.camera_score[c], b.camera_score[c].missed) + 0.2)
+          << scene << " camera " << c;
+    }
   }
 }
 

@@ -89,7 +89,7 @@ TEST(OutlinePixelTest, TheMixedPixelsBesideALegAreUnreliableTheLegStays) {
 
 TEST(OutlinePixelTest, ASurfaceFacingTheCameraAGrazingFaceAndDropsStay) {
   // A box face (ranges within 2 % per pixel), then a grazing face rising 10 % per pixel that
-  // ends on the floor: only its last pixel before the floor is an outline pixel; a drop
+  // ends on the floor farther behind: only its last pixel is an outline pixel; a drop
   // (kNegative) behind a nearer obstacle is never one.
   cv::Mat_<float> d = (cv::Mat_<float>(3, 6) << 0.50f, 0.51f, 0.52f, 0.53f, 0.54f, 0.80f,  //
                        0.50f, 0.55f, 0.61f, 0.67f, 0.74f, 0.90f,                           //
@@ -104,6 +104,14 @@ TEST(OutlinePixelTest, ASurfaceFacingTheCameraAGrazingFaceAndDropsStay) {
     EXPECT_EQ(RejectOutlinePixels(row, Outline(), &cls, nullptr), v == 1 ? 1 : 0) << "row " << v;
     if (v == 1) EXPECT_EQ(cls(0, 4), U);
   }
+}
+
+// The near edge of a low object: the floor beside it reads about its range (the floor in front
+// of it), so the pixel is not between two surfaces, whatever its noisy neighbour reads.
+TEST(OutlinePixelTest, AnEdgeWithTheFloorAtItsOwnRangeStays) {
+  cv::Mat_<float> d = (cv::Mat_<float>(1, 4) << 0.46f, 0.45f, 0.41f, 0.42f);
+  cv::Mat_<uint8_t> c = (cv::Mat_<uint8_t>(1, 4) << F, O, O, O);
+  EXPECT_EQ(RejectOutlinePixels(d, Outline(), &c, nullptr), 0);
 }
 
 TEST(OutlinePixelTest, OffByDefaultAndValidated) {
