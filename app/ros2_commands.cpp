@@ -1,6 +1,8 @@
 #include "app/ros2_commands.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <thread>
@@ -117,42 +119,115 @@ int SimCommand(const SimOptions& options) {
   hw::ros2::Participant participant(config.ros2.domain_id, config.ros2.dds_config);
   hw::ros2::Ros2SensorPublisher publisher(participant, config.cameras, config.ros2);
   const hw::TriggerChain chain(config.trigger, config.rate_hz, engine::IntegrationTimes(config));
-  std::vector<TofFrame> frames(config.cameras.size());
-  LaserScan scan;
   if (options.wait_s > 0.0 && !publisher.WaitForSubscribers(options.wait_s)) {
     std::cerr << "tofguard sim: no subscriber on every topic within " << options.wait_s
               << " s; publishing anyway\n";
   }
   std::cerr << "tofguard sim: publishing " << scene->name() << " on domain "
             << config.ros2.domain_id << " at " << config.rate_hz << " Hz\n";
+
+  // Each sensor publishes as soon as it has read out, as its driver would: the odometry at the
+  // cycle start, camera i when its frame is ready in the trigger chain (chained: B after A),
+  // the laser when its sweep of scan_time (one period) is over. Every message is stamped with
+  // its sensor's own time: the camera's exposure start, the laser's scan start. The sensor clock
+  // (ns since the run started) maps to the steady clock for the due times and to the system
+  // clock for the stamps; the messages of one cycle can fall in the next (107 ms of chain at
+  // 10 Hz under preset C), so one thread sends them all in the order they are due, and
+  // simulates each sensor's next reading ahead while nothing is due.
+  enum : int { kLaser = -1, kOdometry = -2 };
+  struct Due {
+    int64_t at_ns;  // sensor clock
+    uint64_t cycle;
+    int sensor;        // camera index, kLaser or kOdometry
+    int64_t stamp_ns;  // sensor clock
+    hw::ExposureTiming timing;
+    bool made = false;  // simulated into the sensor's buffer
+    bool have = false;  // and delivered
+  };
+  const float scan_time_s = static_cast<float>(1.0 / config.rate_hz);
+  const auto scan_time_ns = static_cast<int64_t>(std::llround(1e9 / config.rate_hz));
+  std::vector<Due> pending;  // by at_ns, then as pushed
+  auto push = [&](const Due& due) {
+    pending.insert(std::upper_bound(pending.begin(), pending.end(), due,
+                                    [](const Due& a, const Due& b) { return a.at_ns < b.at_ns; }),
+                   due);
+  };
+  // One buffer per sensor: only its next message (its first pending) can be made.
+  std::vector<TofFrame> frames(config.cameras.size());
+  LaserScan scan;
+  auto make = [&](Due* due) {
+    if (due->sensor >= 0) {
+      due->have = sim.cameras[static_cast<size_t>(due->sensor)]->Acquire(
+          due->cycle, due->timing, &frames[static_cast<size_t>(due->sensor)]);
+    } else if (due->sensor == kLaser) {
+      due->have = sim.laser->Acquire(due->cycle, due->stamp_ns, &scan);
+    } else {
+      due->have = true;
+    }
+    due->made = true;
+  };
   const hw::SystemClock clock;
-  const auto period = std::chrono::duration<double>(1.0 / config.rate_hz);
   const auto start = std::chrono::steady_clock::now();
-  uint64_t published = 0;
-  for (uint64_t n = 0; options.cycles == 0 || n < options.cycles; ++n) {
-    std::this_thread::sleep_until(start + n * period);
+  const int64_t start_system_ns = clock.NowNs();
+  auto sensor_now_ns = [&] {
+    return static_cast<int64_t>((std::chrono::steady_clock::now() - start).count());
+  };
+  uint64_t next_cycle = 0, published = 0, late = 0;
+  int64_t worst_late_ns = 0;
+  while (stop.signal() == 0) {
+    // A cycle's messages are all due at or after its start: add the next cycle's before one
+    // that is due later.
+    const bool more = options.cycles == 0 || next_cycle < options.cycles;
+    if (more && (pending.empty() || pending.front().at_ns >= chain.Timing(next_cycle).start_ns)) {
+      const hw::CycleTiming timing = chain.Timing(next_cycle);
+      push({timing.start_ns, next_cycle, kOdometry, timing.start_ns, {}});
+      for (int i = 0; i < timing.cameras; ++i) {
+        push({timing.camera[i].ready_ns, next_cycle, i, timing.camera[i].exposure_start_ns,
+              timing.camera[i]});
+      }
+      push({timing.laser_stamp_ns + scan_time_ns, next_cycle, kLaser, timing.laser_stamp_ns, {}});
+      ++next_cycle;
+      continue;
+    }
+    if (pending.empty()) break;
+    // Ahead: each sensor's next message, unless one is due within a millisecond.
+    std::vector<int> seen;
+    for (Due& due : pending) {
+      if (sensor_now_ns() + 1'000'000 >= pending.front().at_ns) break;
+      if (std::find(seen.begin(), seen.end(), due.sensor) != seen.end()) continue;
+      seen.push_back(due.sensor);
+      if (!due.made) make(&due);
+    }
+    Due& due = pending.front();
+    if (!due.made) make(&due);
+    const auto due_time = start + std::chrono::nanoseconds(due.at_ns);
+    std::this_thread::sleep_until(due_time);
     if (stop.signal() != 0) break;
-    const hw::CycleTiming timing = chain.Timing(n);
-    // Each message is stamped when its sensor took it: that long before the cycle completed.
-    const int64_t complete_ns = clock.NowNs();
-    for (size_t i = 0; i < frames.size(); ++i) {
-      const hw::ExposureTiming& t = timing.camera[i];
-      if (!sim.cameras[i]->Acquire(n, t, &frames[i])) continue;
-      publisher.PublishCamera(static_cast<int>(i), frames[i],
-                              complete_ns - (timing.complete_ns() - t.exposure_start_ns));
+    const int64_t late_ns = (std::chrono::steady_clock::now() - due_time).count();
+    if (late_ns > 1'000'000) ++late;
+    worst_late_ns = std::max(worst_late_ns, late_ns);
+    const int64_t stamp_ns = start_system_ns + due.stamp_ns;
+    if (due.sensor >= 0) {
+      if (due.have) {
+        publisher.PublishCamera(due.sensor, frames[static_cast<size_t>(due.sensor)], stamp_ns);
+      }
+    } else if (due.sensor == kLaser) {
+      if (due.have) publisher.PublishLaser(scan, config.laser, stamp_ns, scan_time_s);
+      ++published;  // one laser scan per cycle
+    } else {
+      hw::ros2::OdometrySample odometry;  // the simulated robot stands still
+      odometry.valid = true;
+      odometry.stamp_ns = stamp_ns;
+      publisher.PublishOdometry(odometry, "base_link");
     }
-    if (sim.laser->Acquire(n, timing.laser_stamp_ns, &scan)) {
-      publisher.PublishLaser(scan, config.laser,
-                             complete_ns - (timing.complete_ns() - timing.laser_stamp_ns),
-                             static_cast<float>(1.0 / config.rate_hz));
-    }
-    hw::ros2::OdometrySample odometry;  // the simulated robot stands still
-    odometry.valid = true;
-    odometry.stamp_ns = complete_ns;
-    publisher.PublishOdometry(odometry, "base_link");
-    ++published;
+    pending.erase(pending.begin());
   }
-  std::cout << "tofguard sim: published " << published << " cycles\n";
+  std::cout << "tofguard sim: published " << published << " cycles";
+  if (late > 0) {
+    std::cout << " (" << late << " messages more than 1 ms late, worst "
+              << worst_late_ns / 1'000'000 << " ms)";
+  }
+  std::cout << "\n";
   return 0;
 }
 
