@@ -1,7 +1,8 @@
 // tofguard_fastdds_peer: a ROS 2-style node on eProsima Fast DDS, the independent DDS
 // implementation tofguard's ROS 2 I/O (Cyclone DDS) is checked against. `listen` records what
-// tofguard publishes; `publish` plays a recording on tofguard's input topics as camera and laser
-// drivers would, in lockstep with tofguard's scans or paced, optionally corrupted.
+// tofguard publishes (and its inputs as seen on the bus); `publish` plays a recording on
+// tofguard's input topics as camera and laser drivers would, in lockstep with tofguard's scans
+// or paced, optionally corrupted or in other encodings; `latency` measures a listen recording.
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -11,6 +12,7 @@
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -283,10 +285,22 @@ struct ListenOptions {
   std::string points_topic = "rt/tofguard/points";
   std::string speed_limit_topic = "rt/speed_limit";
   std::string diagnostics_topic = "rt/diagnostics";
+  // tofguard's inputs as this node sees them on the same bus: the laser's scans (stamps and
+  // ranges) and the cameras' images (stamps and arrival times).
+  std::string laser_in_topic = "rt/scan";  // "" = not recorded
+  std::vector<std::string> input_cameras;  // camera names, none by default
+  std::string camera_topics = "rt/{name}";
   uint64_t scans = 0;
   double timeout_s = 60.0;
   std::string until_file;
 };
+
+std::string CameraTopic(const std::string& pattern, const std::string& name) {
+  std::string topic = pattern;
+  const size_t at = topic.find("{name}");
+  if (at != std::string::npos) topic.replace(at, 6, name);
+  return topic;
+}
 
 int Listen(const Common& common, const ListenOptions& options) {
   const std::filesystem::path out(common.out);
@@ -300,6 +314,17 @@ int Listen(const Common& common, const ListenOptions& options) {
   std::ofstream speed_csv = OpenOut(
       out / "speed_limit.csv", "recv_ns,stamp_sec,stamp_nanosec,frame_id,percentage,speed_limit");
   std::ofstream diagnostics_jsonl = OpenOut(out / "diagnostics.jsonl", nullptr);
+  std::ofstream laser_in_csv;
+  if (!options.laser_in_topic.empty()) {
+    laser_in_csv = OpenOut(out / "laser_in.csv",
+                           "recv_ns,stamp_sec,stamp_nanosec,frame_id,range_min,range_max,"
+                           "ranges_count,ranges...");
+  }
+  std::ofstream camera_in_csv;
+  if (!options.input_cameras.empty()) {
+    camera_in_csv =
+        OpenOut(out / "camera_in.csv", "recv_ns,stamp_sec,stamp_nanosec,frame_id,topic");
+  }
 
   // Written from Fast DDS's threads, read by this one.
   std::mutex mutex;
@@ -366,6 +391,30 @@ int Listen(const Common& common, const ListenOptions& options) {
         ++diagnostics;
       });
 
+  if (!options.laser_in_topic.empty()) {
+    node->Reader<LaserScan>(options.laser_in_topic, false, 5,
+                            [&](const LaserScan& m, int64_t recv_ns) {
+                              Row row = Stamped(recv_ns, m.header);
+                              row << m.range_min << m.range_max << m.ranges.size();
+                              for (float range : m.ranges) row << range;
+                              std::lock_guard lock(mutex);
+                              row.WriteTo(laser_in_csv);
+                            });
+  }
+  for (const std::string& camera : options.input_cameras) {
+    const std::string base = CameraTopic(options.camera_topics, camera);
+    for (const char* stream :
+         {"/depth/image_raw", "/amplitude/image_raw", "/intensity/image_raw"}) {
+      const std::string topic = base + stream;
+      node->Reader<Image>(topic, false, 5, [&, topic](const Image& m, int64_t recv_ns) {
+        Row row = Stamped(recv_ns, m.header);
+        row << topic;
+        std::lock_guard lock(mutex);
+        row.WriteTo(camera_in_csv);
+      });
+    }
+  }
+
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                            std::chrono::duration<double>(options.timeout_s));
   bool timed_out = false;
@@ -395,6 +444,166 @@ int Listen(const Common& common, const ListenOptions& options) {
     return kExitTooFewScans;
   }
   return 0;
+}
+
+// --- latency: the README's table from a `listen --input-cameras` recording and run.json ----
+
+struct LatencyOptions {
+  std::string run_json;
+  double window_ms = -1.0;  // < 0: from run.json
+};
+
+// The rows of a CSV file written by `listen`, without its header.
+std::vector<std::vector<std::string>> ReadRows(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> row;
+    size_t from = 0;
+    for (size_t at; (at = line.find(',', from)) != std::string::npos; from = at + 1) {
+      row.push_back(line.substr(from, at - from));
+    }
+    row.push_back(line.substr(from));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+int64_t ToInt(const std::string& s) {
+  int64_t v = 0;
+  std::from_chars(s.data(), s.data() + s.size(), v);
+  return v;
+}
+
+// recv_ns and the stamp of a row written by Stamped().
+int64_t RowStampNs(const std::vector<std::string>& row) {
+  return ToInt(row.at(1)) * 1'000'000'000 + ToInt(row.at(2));
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t rank = static_cast<size_t>(std::ceil(q * static_cast<double>(v.size())));
+  return v[std::clamp<size_t>(rank, 1, v.size()) - 1];
+}
+
+// For each scan the Fast DDS node received (stamp S, received at R): the inputs the cycle used
+// are the laser scan stamped S and, per camera, the newest frame (all three images) that had
+// arrived when the cycle ticked. The tick is not on the bus; it lies within `window` before R
+// (run.json's engine_latency max, tick to scan out, plus 1 ms for the sinks and DDS). A frame
+// that arrived before R - window was there at the tick; one that arrived inside the window is
+// taken as not used (the conservative reading: older inputs, a longer latency), and such scans
+// are counted. (a) is R minus the oldest stamp used, (b) R minus the newest arrival used.
+int Latency(const Common& common, const LatencyOptions& options) {
+  const std::filesystem::path out(common.out);
+  nlohmann::json run;
+  if (!options.run_json.empty()) {
+    std::ifstream in(options.run_json);
+    if (!in) throw std::runtime_error("cannot read " + options.run_json);
+    run = nlohmann::json::parse(in);
+  }
+  double window_ms = options.window_ms;
+  if (window_ms < 0) {
+    if (!run.contains("engine_latency_ms")) {
+      throw std::runtime_error("--window-ms or --run-json with engine_latency_ms needed");
+    }
+    window_ms = run["engine_latency_ms"]["max"].get<double>() + 1.0;
+  }
+  const auto window_ns = static_cast<int64_t>(window_ms * 1e6);
+
+  std::map<int64_t, int64_t> laser_arrival;  // stamp -> recv
+  for (const auto& row : ReadRows(out / "laser_in.csv")) {
+    laser_arrival.emplace(RowStampNs(row), ToInt(row[0]));
+  }
+  // Per camera (frame_id): stamp -> arrival of its last image, and how many images came.
+  std::map<std::string, std::map<int64_t, std::pair<int64_t, int>>> images;
+  for (const auto& row : ReadRows(out / "camera_in.csv")) {
+    auto& frame = images[row.at(3)][RowStampNs(row)];
+    frame.first = std::max(frame.first, ToInt(row[0]));
+    ++frame.second;
+  }
+  // Per camera, its whole frames by arrival: (arrival, stamp).
+  std::vector<std::vector<std::pair<int64_t, int64_t>>> frames;
+  for (const auto& [camera, stamps] : images) {
+    frames.emplace_back();
+    for (const auto& [stamp, arrival] : stamps) {
+      if (arrival.second == 3) frames.back().emplace_back(arrival.first, stamp);
+    }
+    std::sort(frames.back().begin(), frames.back().end());
+  }
+  if (frames.empty()) throw std::runtime_error("no camera images in camera_in.csv");
+
+  std::vector<double> oldest_ms, newest_ms, laser_stamp_ms, laser_arrival_ms;
+  uint64_t scans = 0, unmatched = 0, in_window = 0;
+  for (const auto& row : ReadRows(out / "scan.csv")) {
+    ++scans;
+    const int64_t recv = ToInt(row.at(0));
+    const int64_t stamp = RowStampNs(row);
+    const auto laser = laser_arrival.find(stamp);
+    if (laser == laser_arrival.end() || laser->second > recv) {
+      ++unmatched;  // a blocked scan (stamped at the cycle), or its laser scan was not seen
+      continue;
+    }
+    int64_t oldest = stamp, newest = laser->second;
+    bool ambiguous = false, complete = true;
+    for (const auto& camera : frames) {
+      // The newest frame that arrived before R - window.
+      auto after = std::upper_bound(camera.begin(), camera.end(),
+                                    std::make_pair(recv - window_ns, INT64_MAX));
+      if (after == camera.begin()) {
+        complete = false;
+        break;
+      }
+      const auto used = std::prev(after);
+      ambiguous = ambiguous || (after != camera.end() && after->first <= recv);
+      oldest = std::min(oldest, used->second);
+      newest = std::max(newest, used->first);
+    }
+    if (!complete) {
+      ++unmatched;
+      continue;
+    }
+    in_window += ambiguous;
+    oldest_ms.push_back((recv - oldest) * 1e-6);
+    newest_ms.push_back((recv - newest) * 1e-6);
+    laser_stamp_ms.push_back((recv - stamp) * 1e-6);
+    laser_arrival_ms.push_back((recv - laser->second) * 1e-6);
+  }
+  std::printf(
+      "latency: %llu scans received, %zu with their inputs seen on the bus (%llu not: "
+      "blocked or before the first frames); window %.2f ms, %llu scans with a frame "
+      "arriving inside it (taken as not used)\n",
+      static_cast<unsigned long long>(scans), oldest_ms.size(),
+      static_cast<unsigned long long>(unmatched), window_ms,
+      static_cast<unsigned long long>(in_window));
+  auto line = [](const char* what, const std::vector<double>& v) {
+    std::printf("  %-58s p50 %7.1f ms  p99 %7.1f ms  max %7.1f ms\n", what, Percentile(v, 0.5),
+                Percentile(v, 0.99), Percentile(v, 1.0));
+  };
+  line("(a) oldest input's stamp to scan received", oldest_ms);
+  line("(b) newest input's arrival to scan received", newest_ms);
+  line("    laser stamp to scan received", laser_stamp_ms);
+  line("    laser arrival to scan received", laser_arrival_ms);
+  if (run.contains("latency_ms")) {
+    const auto& l = run["latency_ms"];
+    const auto& e = run["engine_latency_ms"];
+    std::printf("  tofguard's own latency, oldest input to scan out: p50 %.1f ms  p99 %.1f ms\n",
+                l["p50"].get<double>(), l["p99"].get<double>());
+    std::printf("  tofguard's tick to scan out: p50 %.2f ms  p99 %.2f ms  max %.2f ms\n",
+                e["p50"].get<double>(), e["p99"].get<double>(), e["max"].get<double>());
+  }
+  if (run.contains("cpu_ms_per_cycle")) {
+    std::printf("  CPU %.2f ms per cycle", run["cpu_ms_per_cycle"].get<double>());
+    if (run.contains("allocations_per_cycle")) {
+      std::printf(", %.1f allocations per cycle", run["allocations_per_cycle"].get<double>());
+    }
+    std::printf(" (%llu cycles)\n", static_cast<unsigned long long>(run["cycles"].get<uint64_t>()));
+  }
+  return oldest_ms.empty() ? kExitError : 0;
 }
 
 // The corruptions of `publish --fault`, for tofguard's bad-input tests.
@@ -428,6 +637,11 @@ struct PublishOptions {
   std::string recording;
   uint64_t cycles = 0;  // 0 = all
   std::string encoding = "32FC1";
+  // Passes over the sets, each DEPTH/AMPLITUDE/INTENSITY encodings; "" = one pass, --encoding
+  // for depth and 32FC1 for the others.
+  std::string passes;
+  std::string distortion;   // CameraInfo D: k1,k2,p1,p2,k3; "" = none
+  std::string laser_beams;  // BEAM=RANGE,... set in every laser scan; "" = as recorded
   double laser_delay_ms = 20.0;
   int repeat = 3;
   double step_timeout_s = 5.0;
@@ -441,27 +655,52 @@ struct PublishOptions {
 
 static_assert(std::endian::native == std::endian::little, "images are written little-endian");
 
-// `image` (rows x cols) as a ROS image, 32FC1 (floats) or 16UC1 (millimetres, rounded; 0 for no
-// reading or a distance 16 bits cannot hold).
-Image ToImage(const Header& header, const cv::Mat_<float>& image, const std::string& encoding) {
+// The encodings of `--passes`: 32FC1 (floats as recorded), 32FC1q (floats holding exactly what
+// a 16-bit image of them decodes to in tofguard: the 32FC1 equivalent of 16UC1 and mono16),
+// 16UC1 and mono16 (distance in millimetres, amplitude and intensity in counts, rounded).
+const std::vector<std::string> kEncodings = {"32FC1", "32FC1q", "16UC1", "mono16"};
+
+bool Is16Bit(const std::string& encoding) { return encoding == "16UC1" || encoding == "mono16"; }
+
+// A pixel as 16 bits: distance in millimetres, amplitude and intensity in counts, rounded; 0
+// for no reading or a value 16 bits cannot hold.
+uint16_t To16(float value, bool distance) {
+  const float x = std::round(distance ? value * 1000.0f : value);
+  return x >= 0.0f && x <= 65535.0f ? static_cast<uint16_t>(x) : 0;
+}
+
+// What tofguard decodes a 16-bit pixel to (hw/ros2/ros2_sensors.cpp): millimetres * 0.001f,
+// 0 = no reading; counts as they are.
+float From16(uint16_t raw, bool distance) {
+  return distance ? (raw == 0 ? kNaN : raw * 0.001f) : static_cast<float>(raw);
+}
+
+// `image` (rows x cols) as a ROS image of `encoding` (one of kEncodings); `distance`: the
+// pixels are metres (else amplitude or intensity counts).
+Image ToImage(const Header& header, const cv::Mat_<float>& image, const std::string& encoding,
+              bool distance) {
   Image out;
   out.header = header;
   out.height = static_cast<uint32_t>(image.rows);
   out.width = static_cast<uint32_t>(image.cols);
-  out.encoding = encoding;
-  const bool millimetres = encoding == "16UC1";
-  out.step = out.width * (millimetres ? 2 : 4);
+  out.encoding = encoding == "32FC1q" ? "32FC1" : encoding;
+  const bool two_bytes = Is16Bit(encoding);
+  out.step = out.width * (two_bytes ? 2 : 4);
   out.data.resize(size_t{out.step} * out.height);
   uint8_t* dst = out.data.data();
   for (int r = 0; r < image.rows; ++r) {
     const float* row = image[r];
-    if (!millimetres) {
+    if (encoding == "32FC1") {
       std::memcpy(dst, row, out.step);
     } else {
       for (int c = 0; c < image.cols; ++c) {
-        const float mm = std::round(row[c] * 1000.0f);
-        const uint16_t value = mm >= 0.0f && mm <= 65535.0f ? static_cast<uint16_t>(mm) : 0;
-        std::memcpy(dst + 2 * c, &value, 2);
+        const uint16_t value = To16(row[c], distance);
+        if (two_bytes) {
+          std::memcpy(dst + 2 * c, &value, 2);
+        } else {
+          const float decoded = From16(value, distance);
+          std::memcpy(dst + 4 * c, &decoded, 4);
+        }
       }
     }
     dst += out.step;
@@ -470,14 +709,15 @@ Image ToImage(const Header& header, const cv::Mat_<float>& image, const std::str
 }
 
 void SwapBytes(Image* image) {
-  const size_t size = image->encoding == "16UC1" ? 2 : 4;
+  const size_t size = Is16Bit(image->encoding) ? 2 : 4;
   for (size_t i = 0; i + size <= image->data.size(); i += size) {
     std::reverse(image->data.begin() + i, image->data.begin() + i + size);
   }
   image->is_bigendian = 1;
 }
 
-CameraInfo MakeCameraInfo(const Header& header, const CameraIntrinsics& in) {
+CameraInfo MakeCameraInfo(const Header& header, const CameraIntrinsics& in,
+                          const std::vector<double>& d) {
   CameraInfo info;
   info.header = header;
   info.width = static_cast<uint32_t>(in.width);
@@ -485,7 +725,7 @@ CameraInfo MakeCameraInfo(const Header& header, const CameraIntrinsics& in) {
   const double fx = in.fx(), fy = in.fy();
   const double cx = (in.width - 1) / 2.0, cy = (in.height - 1) / 2.0;
   info.distortion_model = "plumb_bob";
-  info.d.assign(5, 0.0);
+  info.d = d;
   info.k = {fx, 0, cx, 0, fy, cy, 0, 0, 1};
   info.r = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   info.p = {fx, 0, cx, 0, 0, fy, cy, 0, 0, 0, 1, 0};
@@ -497,25 +737,25 @@ Image DepthImage(const Header& header, const cv::Mat_<float>& distance, const st
                  Fault fault) {
   switch (fault) {
     case Fault::kWrongEncoding: {
-      Image image = ToImage(header, distance, encoding);
+      Image image = ToImage(header, distance, encoding, true);
       image.encoding = "rgb8";
       image.step = 3 * image.width;
       image.data.assign(size_t{image.step} * image.height, 0);
       return image;
     }
     case Fault::kSizeMismatch:
-      return ToImage(header, distance.colRange(0, distance.cols - 1), encoding);
+      return ToImage(header, distance.colRange(0, distance.cols - 1), encoding, true);
     case Fault::kTruncated: {
-      Image image = ToImage(header, distance, encoding);
+      Image image = ToImage(header, distance, encoding, true);
       image.data.resize(image.data.size() - image.step);
       return image;
     }
     case Fault::kNanFlood:
-      return ToImage(header, cv::Mat_<float>(distance.size(), kNaN), encoding);
+      return ToImage(header, cv::Mat_<float>(distance.size(), kNaN), encoding, true);
     case Fault::kInfFlood:
-      return ToImage(header, cv::Mat_<float>(distance.size(), kInf), encoding);
+      return ToImage(header, cv::Mat_<float>(distance.size(), kInf), encoding, true);
     default:
-      return ToImage(header, distance, encoding);
+      return ToImage(header, distance, encoding, true);
   }
 }
 
@@ -525,18 +765,71 @@ void Write(dds::DataWriter* writer, void* sample) {
   }
 }
 
-std::string CameraTopic(const std::string& pattern, const std::string& name) {
-  std::string topic = pattern;
-  const size_t at = topic.find("{name}");
-  if (at != std::string::npos) topic.replace(at, 6, name);
-  return topic;
+std::vector<std::string> Split(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  if (text.empty()) return parts;
+  size_t from = 0;
+  for (size_t at; (at = text.find(separator, from)) != std::string::npos; from = at + 1) {
+    parts.push_back(text.substr(from, at - from));
+  }
+  parts.push_back(text.substr(from));
+  return parts;
+}
+
+// A number as strtod reads it ("inf", "-inf", "nan" included), the whole text.
+double ParseNumber(const std::string& text, const std::string& what) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0') throw std::runtime_error(what + ": not a number: " + text);
+  return v;
+}
+
+struct Pass {
+  std::string depth, amplitude, intensity;
+};
+
+std::vector<Pass> ParsePasses(const PublishOptions& options) {
+  if (options.passes.empty()) return {{options.encoding, "32FC1", "32FC1"}};
+  std::vector<Pass> passes;
+  for (const std::string& text : Split(options.passes, ',')) {
+    const std::vector<std::string> e = Split(text, '/');
+    for (const std::string& encoding : e) {
+      if (std::find(kEncodings.begin(), kEncodings.end(), encoding) == kEncodings.end()) {
+        throw std::runtime_error("--passes: unknown encoding '" + encoding + "'");
+      }
+    }
+    if (e.size() != 3) throw std::runtime_error("--passes: DEPTH/AMPLITUDE/INTENSITY: " + text);
+    passes.push_back({e[0], e[1], e[2]});
+  }
+  return passes;
 }
 
 int Publish(const Common& common, const PublishOptions& options) {
   const Fault fault = kFaults.at(options.fault);
   const bool lockstep = options.repeat > 0 && fault == Fault::kNone;
+  const std::vector<Pass> passes = ParsePasses(options);
+  std::vector<double> distortion;
+  for (const std::string& k : Split(options.distortion, ',')) {
+    distortion.push_back(ParseNumber(k, "--distortion"));
+  }
+  if (!distortion.empty() && distortion.size() != 5) {
+    throw std::runtime_error("--distortion: k1,k2,p1,p2,k3");
+  }
+  if (distortion.empty()) distortion.assign(5, 0.0);
+  std::vector<std::pair<size_t, float>> laser_beams;
+  for (const std::string& edit : Split(options.laser_beams, ',')) {
+    const size_t at = edit.find('=');
+    if (at == std::string::npos) throw std::runtime_error("--laser-beams: BEAM=RANGE: " + edit);
+    laser_beams.emplace_back(static_cast<size_t>(ParseNumber(edit.substr(0, at), "--laser-beams")),
+                             static_cast<float>(ParseNumber(edit.substr(at + 1), "--laser-beams")));
+  }
   auto replay = robot::OpenReplay(options.recording);
   const engine::RobotConfig& config = replay->config;
+  for (const auto& [beam, range] : laser_beams) {
+    if (beam >= static_cast<size_t>(config.laser.beams)) {
+      throw std::runtime_error("--laser-beams: no beam " + std::to_string(beam));
+    }
+  }
   const hw::TriggerChain chain(config.trigger, config.rate_hz, engine::IntegrationTimes(config));
   const uint64_t sets =
       options.cycles > 0 ? std::min<uint64_t>(options.cycles, replay->cycles()) : replay->cycles();
@@ -546,13 +839,21 @@ int Publish(const Common& common, const PublishOptions& options) {
   const auto laser_delay =
       std::chrono::duration<double, std::milli>(options.laser_delay_ms / speedup);
 
-  std::ofstream published =
-      OpenOut(std::filesystem::path(common.out) / "published.csv", "k,stamp_sec,stamp_nanosec");
-  // Lockstep: tofguard's scans stamped with the current set's stamp, counted from Fast DDS's
-  // thread (declared before the node, which stops its callbacks when destroyed).
+  const std::filesystem::path out(common.out);
+  std::ofstream published = OpenOut(out / "published.csv", "k,stamp_sec,stamp_nanosec,pass");
+  // Lockstep: tofguard's scans stamped with the current set's stamp, counted and written into
+  // scans.csv from Fast DDS's thread (declared before the node, which stops its callbacks when
+  // destroyed).
+  std::ofstream scans_csv;
+  if (lockstep) {
+    scans_csv = OpenOut(out / "scans.csv",
+                        "pass,k,recv_ns,stamp_sec,stamp_nanosec,range_min,range_max,ranges...");
+  }
   std::mutex mutex;
   std::condition_variable answered;
   Time awaited;
+  size_t awaited_pass = 0;
+  uint64_t awaited_k = 0;
   int answers = 0;
   Node node(common.domain, common.profile);
 
@@ -577,9 +878,16 @@ int Publish(const Common& common, const PublishOptions& options) {
     writers.push_back(odom = node.Writer<Odometry>(options.odom_topic));
 
   if (lockstep) {
-    node.Reader<LaserScan>(options.scan_topic, false, 5, [&](const LaserScan& m, int64_t) {
+    node.Reader<LaserScan>(options.scan_topic, false, 5, [&](const LaserScan& m, int64_t recv_ns) {
       std::lock_guard lock(mutex);
-      if (m.header.stamp == awaited) ++answers;
+      if (m.header.stamp == awaited) {
+        ++answers;
+        Row row;
+        row << awaited_pass << awaited_k << recv_ns << m.header.stamp.sec << m.header.stamp.nanosec
+            << m.range_min << m.range_max;
+        for (float range : m.ranges) row << range;
+        row.WriteTo(scans_csv);
+      }
       answered.notify_all();
     });
   }
@@ -593,86 +901,94 @@ int Publish(const Common& common, const PublishOptions& options) {
   const auto period =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
   auto next = Clock::now();
-  for (uint64_t k = 0; k < sets && !g_stop; ++k) {
-    const hw::CycleTiming timing = chain.Timing(replay->index->SensorCycle(k));
-    const int64_t stamp_ns = SystemNs() + (fault == Fault::kFutureStamp ? 10'000'000'000 : 0);
-    const Time stamp = ToTime(stamp_ns);
-    {
-      std::lock_guard lock(mutex);
-      awaited = stamp;
-      answers = 0;
-    }
-    for (size_t i = 0; i < cameras.size(); ++i) {
-      const CameraConfig& camera = config.cameras[i];
-      if (!replay->cameras[i]->Acquire(k, timing.camera[i], &frame)) {
-        ++missing_frames;
-        continue;
+  for (size_t pass = 0; pass < passes.size() && !g_stop; ++pass) {
+    const Pass& encodings = passes[pass];
+    for (uint64_t k = 0; k < sets && !g_stop; ++k) {
+      const hw::CycleTiming timing = chain.Timing(replay->index->SensorCycle(k));
+      const int64_t stamp_ns = SystemNs() + (fault == Fault::kFutureStamp ? 10'000'000'000 : 0);
+      const Time stamp = ToTime(stamp_ns);
+      {
+        std::lock_guard lock(mutex);
+        awaited = stamp;
+        awaited_pass = pass;
+        awaited_k = k;
+        answers = 0;
       }
-      const Header header{
-          stamp, fault == Fault::kFrameId ? "wrong_frame" : camera.name + "_optical_frame"};
-      CameraInfo info = MakeCameraInfo(header, camera.intrinsics);
-      Image depth = DepthImage(header, frame.distance_m, options.encoding, fault);
-      Image amplitude = ToImage(header, frame.amplitude, "32FC1");
-      Image intensity = ToImage(header, frame.intensity, "32FC1");
-      if (fault == Fault::kBigEndian) {
-        for (Image* image : {&depth, &amplitude, &intensity}) SwapBytes(image);
-      }
-      Write(cameras[i].info, &info);
-      Write(cameras[i].depth, &depth);
-      Write(cameras[i].amplitude, &amplitude);
-      Write(cameras[i].intensity, &intensity);
-    }
-
-    std::this_thread::sleep_for(laser_delay);
-    if (replay->laser->Acquire(k, timing.laser_stamp_ns, &scan)) {
-      const LaserConfig& lc = config.laser;
-      LaserScan m;
-      m.header = {stamp, lc.name};
-      m.angle_min = static_cast<float>(lc.first_angle_rad);
-      m.angle_increment = static_cast<float>(lc.angle_step_rad);
-      m.angle_max = static_cast<float>(lc.first_angle_rad + (lc.beams - 1) * lc.angle_step_rad);
-      m.scan_time = static_cast<float>(1.0 / config.rate_hz);
-      m.range_max = static_cast<float>(lc.max_range_m);
-      m.ranges = scan.ranges_m;
-      Write(laser, &m);
-    } else {
-      ++missing_scans;
-    }
-    if (odom) {
-      Odometry m;
-      m.header = {stamp, "odom"};
-      m.child_frame_id = "base_link";
-      Write(odom, &m);
-    }
-    Row row;
-    row << k << stamp.sec << stamp.nanosec;
-    row.WriteTo(published);
-    ++done;
-
-    if (lockstep) {
-      std::unique_lock lock(mutex);
-      const auto deadline =
-          Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                             std::chrono::duration<double>(options.step_timeout_s));
-      while (!g_stop && answers < options.repeat) {
-        if (Clock::now() >= deadline) {
-          std::fprintf(stderr,
-                       "error: set %llu: %d of %d scans stamped %d.%09u on %s within %g s\n",
-                       static_cast<unsigned long long>(k), answers, options.repeat, stamp.sec,
-                       stamp.nanosec, options.scan_topic.c_str(), options.step_timeout_s);
-          return kExitStepTimeout;
+      for (size_t i = 0; i < cameras.size(); ++i) {
+        const CameraConfig& camera = config.cameras[i];
+        if (!replay->cameras[i]->Acquire(k, timing.camera[i], &frame)) {
+          ++missing_frames;
+          continue;
         }
-        answered.wait_for(lock, kPoll);
+        const Header header{
+            stamp, fault == Fault::kFrameId ? "wrong_frame" : camera.name + "_optical_frame"};
+        CameraInfo info = MakeCameraInfo(header, camera.intrinsics, distortion);
+        Image depth = DepthImage(header, frame.distance_m, encodings.depth, fault);
+        Image amplitude = ToImage(header, frame.amplitude, encodings.amplitude, false);
+        Image intensity = ToImage(header, frame.intensity, encodings.intensity, false);
+        if (fault == Fault::kBigEndian) {
+          for (Image* image : {&depth, &amplitude, &intensity}) SwapBytes(image);
+        }
+        Write(cameras[i].info, &info);
+        Write(cameras[i].depth, &depth);
+        Write(cameras[i].amplitude, &amplitude);
+        Write(cameras[i].intensity, &intensity);
       }
-    } else {
-      next += period;
-      SleepUntil(next);
+
+      std::this_thread::sleep_for(laser_delay);
+      if (replay->laser->Acquire(k, timing.laser_stamp_ns, &scan)) {
+        const LaserConfig& lc = config.laser;
+        LaserScan m;
+        m.header = {stamp, lc.name};
+        m.angle_min = static_cast<float>(lc.first_angle_rad);
+        m.angle_increment = static_cast<float>(lc.angle_step_rad);
+        m.angle_max = static_cast<float>(lc.first_angle_rad + (lc.beams - 1) * lc.angle_step_rad);
+        m.scan_time = static_cast<float>(1.0 / config.rate_hz);
+        m.range_max = static_cast<float>(lc.max_range_m);
+        m.ranges = scan.ranges_m;
+        for (const auto& [beam, range] : laser_beams) m.ranges[beam] = range;
+        Write(laser, &m);
+      } else {
+        ++missing_scans;
+      }
+      if (odom) {
+        Odometry m;
+        m.header = {stamp, "odom"};
+        m.child_frame_id = "base_link";
+        Write(odom, &m);
+      }
+      Row row;
+      row << k << stamp.sec << stamp.nanosec << pass;
+      row.WriteTo(published);
+      ++done;
+
+      if (lockstep) {
+        std::unique_lock lock(mutex);
+        const auto deadline =
+            Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(options.step_timeout_s));
+        while (!g_stop && answers < options.repeat) {
+          if (Clock::now() >= deadline) {
+            std::fprintf(stderr,
+                         "error: pass %zu, set %llu: %d of %d scans stamped %d.%09u on %s "
+                         "within %g s\n",
+                         pass, static_cast<unsigned long long>(k), answers, options.repeat,
+                         stamp.sec, stamp.nanosec, options.scan_topic.c_str(),
+                         options.step_timeout_s);
+            return kExitStepTimeout;
+          }
+          answered.wait_for(lock, kPoll);
+        }
+      } else {
+        next += period;
+        SleepUntil(next);
+      }
     }
   }
   std::printf(
       "publish: %llu of %llu sets published (fault %s, %llu camera frames and %llu scans "
       "missing in the recording)\n",
-      static_cast<unsigned long long>(done), static_cast<unsigned long long>(sets),
+      static_cast<unsigned long long>(done), static_cast<unsigned long long>(sets * passes.size()),
       options.fault.c_str(), static_cast<unsigned long long>(missing_frames),
       static_cast<unsigned long long>(missing_scans));
   return 0;
@@ -708,6 +1024,19 @@ int main(int argc, char** argv) {
                    "Stop after S seconds (0 = never); an error when --scans were not all received")
       ->capture_default_str();
   listen_cmd->add_option("--until-file", listen.until_file, "Stop when this file exists");
+  listen_cmd
+      ->add_option("--laser-in-topic", listen.laser_in_topic,
+                   "tofguard's laser input, recorded into laser_in.csv (\"\" = not recorded)")
+      ->capture_default_str();
+  listen_cmd
+      ->add_option("--input-cameras", listen.input_cameras,
+                   "Cameras whose images (depth, amplitude, intensity) are recorded into "
+                   "camera_in.csv: stamp and arrival")
+      ->delimiter(',');
+  listen_cmd
+      ->add_option("--camera-topics", listen.camera_topics,
+                   "Camera topic prefix of --input-cameras, {name} = the camera's name")
+      ->capture_default_str();
 
   PublishOptions publish;
   CLI::App* publish_cmd = cli.add_subcommand(
@@ -717,6 +1046,15 @@ int main(int argc, char** argv) {
   publish_cmd->add_option("--encoding", publish.encoding, "Depth encoding")
       ->check(CLI::IsMember({"32FC1", "16UC1"}))
       ->capture_default_str();
+  publish_cmd->add_option(
+      "--passes", publish.passes,
+      "Publish the sets once per pass, each DEPTH/AMPLITUDE/INTENSITY encodings "
+      "(32FC1, 32FC1q: floats holding what 16 bits carry, 16UC1, mono16), passes "
+      "separated by commas (default: one pass, --encoding/32FC1/32FC1)");
+  publish_cmd->add_option("--distortion", publish.distortion,
+                          "CameraInfo D, k1,k2,p1,p2,k3 (default: none)");
+  publish_cmd->add_option("--laser-beams", publish.laser_beams,
+                          "BEAM=RANGE,...: ranges set in every laser scan (inf, -inf, nan too)");
   publish_cmd->add_option("--laser-delay-ms", publish.laser_delay_ms, "Cameras to laser scan")
       ->capture_default_str();
   publish_cmd
@@ -748,12 +1086,24 @@ int main(int argc, char** argv) {
   publish_cmd->add_option("--scan-topic", publish.scan_topic, "tofguard's scans, for the lockstep")
       ->capture_default_str();
 
+  LatencyOptions latency;
+  CLI::App* latency_cmd = cli.add_subcommand(
+      "latency",
+      "From a `listen --input-cameras` recording in --out and the run's --json: per scan, the "
+      "oldest input's stamp and the newest input's arrival to the scan received");
+  latency_cmd->add_option("--run-json", latency.run_json, "The run's --json summary")->required();
+  latency_cmd->add_option("--window-ms", latency.window_ms,
+                          "Before a scan's arrival, where its cycle's tick lies (default: "
+                          "run.json's engine_latency max + 1 ms)");
+
   CLI11_PARSE(cli, argc, argv);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   try {
     std::filesystem::create_directories(common.out);
-    return listen_cmd->parsed() ? Listen(common, listen) : Publish(common, publish);
+    if (listen_cmd->parsed()) return Listen(common, listen);
+    if (latency_cmd->parsed()) return Latency(common, latency);
+    return Publish(common, publish);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitError;
