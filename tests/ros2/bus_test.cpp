@@ -164,7 +164,9 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
     EXPECT_EQ(row[3], "laser");
     laser_in[StampNs(row, 1)] = std::vector<std::string>(row.begin() + 7, row.end());
   }
-  ASSERT_GT(laser_in.size(), static_cast<size_t>(6 * kRateHz));
+  // The node matches each simulator's writer a second or two after it starts (kSettle in the
+  // peer): of the 8 s of scans, it hears about 5.
+  ASSERT_GT(laser_in.size(), static_cast<size_t>(3 * kRateHz));
 
   // Every scan the Fast DDS node received is one tofguard wrote, bit for bit, with its header;
   // each whose laser was in carries a laser scan the simulator published: its stamp, and its
@@ -206,7 +208,7 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
   }
   EXPECT_EQ(exact, received.size() - 1) << "scans not in tofguard's CSV, bit for bit";
   EXPECT_GE(received.size() - 1, scans.size() * 9 / 10) << "scans lost on loopback";
-  EXPECT_GT(heard, static_cast<size_t>(4 * kRateHz)) << "scans checked against the simulator's";
+  EXPECT_GT(heard, static_cast<size_t>(3 * kRateHz)) << "scans checked against the simulator's";
 
   // Before the crash the cube is where the simulator in process sees it: the median range of
   // each beam that is steady within 3 cm there (objects' edges flicker from frame to frame).
