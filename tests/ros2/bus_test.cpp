@@ -656,14 +656,19 @@ TEST(Ros2BusTest, BadMessagesFromTheNetworkAreRefusedAndCounted) {
       EXPECT_EQ((*s)["level"], 2) << camera << ": an error";
       const int64_t stamp =
           recv - static_cast<int64_t>(std::stod((*s)["values"]["age_s"].get<std::string>()) * 1e9);
-      // The set stamped within 40 ms (sets are 100 ms apart; age_s has ms, the bus adds
-      // little).
-      auto next = step_of.lower_bound(stamp - 40'000'000);
-      if (next != step_of.end() && next->first < stamp + 40'000'000) {
-        ++flood_refusals[next->second + "/" + camera];
-      } else {
-        ++flood_refusals[std::string("other/") + camera];
+      // The step whose sets span that stamp: from its first set (age_s has ms) to 1 s after
+      // its last (the diagnostics reach this node late, never early; steps are > 1.5 s apart).
+      std::string step = "other";
+      for (const auto& [name, span] : step_stamps) {
+        if (stamp >= span.first - 5'000'000 && stamp <= span.second + 1'000'000'000) step = name;
       }
+      if (step == "other") {
+        auto nearest = step_of.lower_bound(stamp);
+        ADD_FAILURE() << camera << ": invalid_flood for a frame stamped " << stamp
+                      << ", no step's; next set "
+                      << (nearest == step_of.end() ? 0 : nearest->first - stamp) << " ns later";
+      }
+      ++flood_refusals[step + "/" + camera];
     }
   }
   for (const char* step : {"nan_flood", "inf_flood"}) {
@@ -672,11 +677,16 @@ TEST(Ros2BusTest, BadMessagesFromTheNetworkAreRefusedAndCounted) {
           << step << ", " << camera << ": no frame of it refused as invalid_flood";
     }
   }
-  EXPECT_EQ(flood_refusals["other/camera left"] + flood_refusals["other/camera right"], 0)
-      << "invalid_flood for a frame of no flood";
+  for (const char* step : {"first", "big_endian", "burst", "good"}) {
+    for (const char* camera : {"camera left", "camera right"}) {
+      EXPECT_EQ(flood_refusals[std::string(step) + "/" + camera], 0)
+          << step << ", " << camera << ": good frames refused as invalid_flood";
+    }
+  }
 
-  // The burst: the superseded counters from the last diagnostics before its first set to the
-  // first after its last (the next step sends nothing for over 1.5 s) grow by most of its sets.
+  // The burst: the superseded counters grow from the last diagnostics before its first set to
+  // the first after its last (the next step sends nothing for over 1.5 s); nothing else
+  // supersedes there (the paced steps before it left them unchanged).
   auto counter_at = [&](const nlohmann::json& array, const std::string& source) {
     const nlohmann::json* s = Status(array, "tofguard: " + source);
     return s == nullptr ? -1 : std::stoi((*s)["values"]["superseded"].get<std::string>());
@@ -692,11 +702,11 @@ TEST(Ros2BusTest, BadMessagesFromTheNetworkAreRefusedAndCounted) {
   ASSERT_NE(before, nullptr);
   ASSERT_NE(after, nullptr);
   EXPECT_LT((*after)["recv_ns"].get<int64_t>(), step_stamps["good"].first) << "not the burst alone";
-  // The cameras' sets leave tofguard's pending entries unused; the laser's scans beyond its
-  // reader's depth of 5 are dropped by DDS before tofguard takes them, uncounted.
-  for (const auto& [source, least] :
-       {std::pair<const char*, int>{"camera left", 6}, {"camera right", 6}, {"laser", 3}}) {
-    EXPECT_GE(counter_at(*after, source) - counter_at(*before, source), least)
+  // Of the 12 sets in ~140 ms, a cycle takes the newest; what arrived before it in the same
+  // period is superseded. Beyond the readers' depth of 5, DDS drops the older ones before
+  // tofguard takes them, uncounted: with the burst in one period, 4 are counted.
+  for (const char* source : {"camera left", "camera right", "laser"}) {
+    EXPECT_GE(counter_at(*after, source) - counter_at(*before, source), 4)
         << source << ": superseded by the burst of 12 sets at 10x the rate";
   }
 
