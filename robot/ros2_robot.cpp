@@ -266,10 +266,13 @@ void Ros2Sink::PublishDiagnostics(const engine::CycleSlot& slot, int64_t now_ns)
                              Format("%.4f", slot.scan.reaction_time_s - periods_s));
   engine.values.emplace_back("max_speed_mps", Format("%.3f", slot.scan.max_speed_mps));
   engine.values.emplace_back("sources_out", std::to_string(slot.scan.sources_out));
+  // The cycle these values are of (its scan's and SpeedLimit's stamp); the array's own stamp
+  // is the time of the report.
+  engine.values.emplace_back("scan_stamp_ns", std::to_string(slot.scan.stamp_ns));
   entries_.push_back(std::move(engine));
   cycles_at_last_diagnostics_ = cycles;
   last_diagnostics_ns_ = now_ns;
-  outputs_.PublishDiagnostics(entries_, slot.scan.stamp_ns);
+  outputs_.PublishDiagnostics(entries_, now_ns);
 }
 
 }  // namespace tofguard::robot

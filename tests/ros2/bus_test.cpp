@@ -365,10 +365,16 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
         }
         const double p99 = std::stod(values["latency_p99_s"].get<std::string>());
         EXPECT_TRUE(p99 > 0.0 && p99 < 1.0) << "latency_p99_s " << p99;
-        // The speed limit published with this cycle's scan (the array's stamp) is this speed.
-        const double speed = std::stod(values["max_speed_mps"].get<std::string>());
-        const int64_t stamp =
+        // The array is stamped when it was made (ROS 2's diagnostics convention), not with a
+        // sensor's time: at most a little before it was received.
+        const int64_t made =
             array["stamp_sec"].get<int64_t>() * 1000000000 + array["stamp_nanosec"].get<int64_t>();
+        EXPECT_LE(made, array["recv_ns"].get<int64_t>() + 5'000'000) << "diagnostics " << i;
+        EXPECT_GT(made, array["recv_ns"].get<int64_t>() - 200'000'000) << "diagnostics " << i;
+        // The speed limit published with that cycle's scan (scan_stamp_ns) is this speed.
+        const double speed = std::stod(values["max_speed_mps"].get<std::string>());
+        ASSERT_TRUE(values.contains("scan_stamp_ns"));
+        const int64_t stamp = std::stoll(values["scan_stamp_ns"].get<std::string>());
         auto [first, last] = limit_by_stamp.equal_range(stamp);
         if (first == last) continue;
         bool match = false;
