@@ -13,7 +13,9 @@ ninja -C "$build" -j "${TOFGUARD_JOBS:-2}" --quiet | { grep -v '^ninja: no work 
 cd "$build"
 export UBSAN_OPTIONS="suppressions=$root/tests/sanitizers/ubsan.supp:print_stacktrace=1:halt_on_error=1"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
-# CatalogTest sweeps the whole scene catalog, HiddenObstacleSceneTest three scenes and a floor,
-# AddedSceneTest.TheOutline... three scenes twice, for their numbers; their code is what the unit and other evaluate tests run, and under the
-# sanitizers they alone would take minutes.
-ctest --output-on-failure -j 2 --timeout 900 -E '^(CatalogTest|HiddenObstacleSceneTest|AddedSceneTest\.TheOutline)'
+# Skipped here: numeric sweeps that run code the unit and other evaluate tests run, and that
+# under the sanitizers alone would take minutes: CatalogTest (the whole scene catalog),
+# HiddenObstacleSceneTest (three scenes and a floor), AddedSceneTest.TheOutline... (three
+# scenes twice), EvaluateTest's ramp drive and bright-pixel tests (a scene each at length).
+ctest --output-on-failure -j 2 --timeout 900 \
+  -E '^(CatalogTest|HiddenObstacleSceneTest|AddedSceneTest\.TheOutline|EvaluateTest\.(ADriveOntoTheRamp|BrightObstaclePixels))'
