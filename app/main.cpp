@@ -165,8 +165,8 @@ int main(int argc, char** argv) {
   evaluate_cmd->add_option("--scenes", evaluate.scenes,
                            "Scene names (in --scene-dir) or files (default: all in --scene-dir)");
   evaluate_cmd->add_option("--presets", evaluate.presets,
-                           "Presets (default: A B C drive; with --replay: none besides the "
-                           "recorded options)");
+                           "Presets (default: A B C drive slope and the robot's own; with "
+                           "--replay: none besides the recorded options)");
   evaluate_cmd
       ->add_option("--replay", evaluate.replays,
                    "Evaluate these recordings (their robot; against truth.csv when present) "
