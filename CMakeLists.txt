@@ -69,6 +69,11 @@ file(GLOB nodes_sources CONFIGURE_DEPENDS nodes/*.cpp)
 add_library(tofguard_nodes STATIC ${nodes_sources})
 target_link_libraries(tofguard_nodes PUBLIC tofguard_core opencv_imgproc)
 
+# planner/: the closed-loop drive's local planner, on the virtual scan and odometry alone.
+file(GLOB planner_sources CONFIGURE_DEPENDS planner/*.cpp)
+add_library(tofguard_planner STATIC ${planner_sources})
+target_link_libraries(tofguard_planner PUBLIC tofguard_core)
+
 file(GLOB hw_sources CONFIGURE_DEPENDS hw/*.cpp)
 add_library(tofguard_hw STATIC ${hw_sources})
 target_link_libraries(tofguard_hw PUBLIC tofguard_core opencv_imgcodecs)
@@ -142,7 +147,7 @@ endif()
 # The libraries as a package: headers under include/tofguard/<folder>/ (included as
 # "engine/engine.h"), the targets as tofguard::core ... tofguard::robot, found with
 # find_package(tofguard) (examples/embed/).
-set(tofguard_libraries core nodes hw engine robot)
+set(tofguard_libraries core nodes hw planner engine robot)
 if(TOFGUARD_ROS2)
   list(APPEND tofguard_libraries ros2)
   file(GLOB ros2_headers CONFIGURE_DEPENDS hw/ros2/*.h)
@@ -170,7 +175,7 @@ if(TOFGUARD_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   # One test binary per layer, linked against that layer only.
-  foreach(area core nodes hw engine robot monitor app)
+  foreach(area core nodes hw planner engine robot monitor app)
     file(GLOB test_sources CONFIGURE_DEPENDS tests/${area}/*_test.cpp)
     if(test_sources AND TARGET tofguard_${area})
       add_executable(tests_${area} ${test_sources})

@@ -3,6 +3,7 @@
 # folders below it. Fails naming every include that points up or sideways.
 #   core/                     the shared vocabulary
 #   nodes/, hw/               perception steps; sensors (each sees core/ only)
+#   planner/                  the closed-loop drive's local planner (core/ only)
 #   engine/                   the flow graph and its options
 #   robot/                    the composition: config files, simulated robot, recording, sinks
 #   monitor/                  the operator GUI
@@ -13,10 +14,11 @@ declare -A allowed=(
   [core]="core"
   [nodes]="core nodes"
   [hw]="core hw"
+  [planner]="core planner"
   [engine]="core nodes hw engine"
-  [robot]="core nodes hw engine robot"
-  [monitor]="core nodes hw engine robot monitor"
-  [app]="core nodes hw engine robot monitor app"
+  [robot]="core nodes hw planner engine robot"
+  [monitor]="core nodes hw planner engine robot monitor"
+  [app]="core nodes hw planner engine robot monitor app"
 )
 status=0
 for folder in "${!allowed[@]}"; do
