@@ -15,6 +15,7 @@ enum class NoiseStream : uint64_t {
   kLaserNoise = 3,    // per cycle, per beam
   kFrameJitter = 4,   // per cycle: the common range jitter of a camera's frame
   kInterference = 5,  // per cycle: the other camera's modulation phase offset
+  kOdometry = 6,      // per step of the closed-loop drive: wheel odometry's heading error
 };
 
 // The splitmix64 finaliser (Steele, Lea, Flood 2014): a bijective 64-bit mix with full
