@@ -557,6 +557,12 @@ double Yaw(YamlMap& m) { return m.AngleDeg("yaw_deg", 0.0, -360.0, 360.0); }
 
 Scene ParseScene(const std::string& yaml_text, const std::string& source) {
   YamlMap root(ParseYaml(yaml_text, source), source, "");
+  SceneSpec spec = ReadSceneSpec(root);
+  root.Finish();
+  return Scene(std::move(spec));
+}
+
+SceneSpec ReadSceneSpec(YamlMap& root) {
   SceneSpec s;
   s.name = root.String("name", "");
   {
@@ -662,8 +668,7 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
     m.Finish();
     s.walls.push_back(w);
   }
-  root.Finish();
-  return Scene(std::move(s));
+  return s;
 }
 
 Scene LoadSceneFile(const std::string& path) { return ParseScene(ReadTextFile(path), path); }

@@ -16,6 +16,10 @@
 
 #include <Eigen/Core>
 
+namespace tofguard {
+class YamlMap;  // core/yaml_reader.h
+}  // namespace tofguard
+
 namespace tofguard::hw {
 
 // ---- What a scene file describes (plain data, SI units, angles in radians) ----
@@ -282,6 +286,10 @@ class Scene {
 //   reflectivity <= 0.2; tubes cannot be transmissive (their walls are not modelled as thin).
 // (? = optional: yaw 0, z 0, thickness 0.1 m, name "<kind>[<index>]").
 Scene ParseScene(const std::string& yaml_text, const std::string& source);
+// The scene keys of `root` (a course file holds them beside its own, hw/course.h); the caller
+// finishes `root`. Throws ConfigError naming file, line and key. The spec is checked when a
+// Scene is made of it.
+SceneSpec ReadSceneSpec(YamlMap& root);
 Scene LoadSceneFile(const std::string& path);
 
 }  // namespace tofguard::hw
