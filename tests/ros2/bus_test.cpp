@@ -422,11 +422,18 @@ TEST(Ros2BusTest, SimToRunToAFastDdsNodeAndThroughASimCrash) {
 TEST(Ros2BusTest, AFrameIdOtherThanTheConfiguredOneIsAClearError) {
   const fs::path dir = TempDir("frame");
   const std::string robot = "--config config/robots/ros2.yaml --set ros2.domain_id=24";
+  // The cameras must connect first; a simulator under the sanitizers on a loaded machine takes
+  // seconds to send its first frames. The wrong frame_id itself is waited out in full.
+#ifdef TOFGUARD_SANITIZED
+  const std::string connect = "20";
+#else
+  const std::string connect = "3";
+#endif
   const std::string body =
       Env() + kTofguard + " sim --publish " + robot + " --wait 0 > /dev/null 2>&1 & SIM=$!; " +
       kTofguard + " run " + robot +
-      " --set ros2.laser_frame_id=base_scan --set ros2.connect_timeout_s=3 --cycles 5 "
-      "--no-status; echo run $?; kill $SIM; wait";
+      " --set ros2.laser_frame_id=base_scan --set ros2.connect_timeout_s=" + connect +
+      " --cycles 5 --no-status; echo run $?; kill $SIM; wait";
   // In a subshell, so that the run's messages are captured too.
   const test::Result r = test::Shell(std::string("(").append(body).append(")"));
   EXPECT_NE(r.output.find("run 2"), std::string::npos) << r.output;
