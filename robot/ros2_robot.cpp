@@ -35,10 +35,8 @@ Ros2Robot::Ros2Robot(engine::RobotConfig* config) {
     laser_ = std::make_unique<hw::ros2::Ros2Laser>(*participant_, config->laser, r.laser,
                                                    r.laser_frame_id, stamps, r.laser_timeout_s);
     if (!r.odometry.topic.empty()) {
-      hw::ros2::StampPolicy odometry_stamps = stamps;
-      if (r.odometry_timeout_s > 0.0) odometry_stamps.max_age_s = r.odometry_timeout_s;
-      odometry_ = std::make_unique<hw::ros2::Ros2Odometry>(*participant_, r.odometry,
-                                                           r.odometry_frame_id, odometry_stamps);
+      odometry_ = std::make_unique<hw::ros2::Ros2Odometry>(
+          *participant_, r.odometry, r.odometry_frame_id, stamps, r.odometry_timeout_s);
     }
   } catch (const std::exception& e) {
     throw ConfigError(config->source + ": ros2: " + e.what());
@@ -214,12 +212,12 @@ void Ros2Sink::PublishDiagnostics(const engine::CycleSlot& slot, int64_t now_ns)
           dt > 0.0 ? Format("%.2f", static_cast<double>(now_counts.received - before.received) / dt)
                    : "none");
       last_counts_[source_index] = now_counts;
-      e.values.emplace_back("received", std::to_string(counters->received.load()));
+      e.values.emplace_back("received", std::to_string(now_counts.received));
       e.values.emplace_back("superseded", std::to_string(counters->superseded.load()));
       for (int k = 0; k < hw::ros2::kRefusalCount; ++k) {
         e.values.emplace_back(
             std::string("refused_") + hw::ros2::RefusalName(static_cast<hw::ros2::Refusal>(k)),
-            std::to_string(counters->refused[k].load()));
+            std::to_string(now_counts.refused[k]));
       }
       const int64_t last = counters->last_stamp_ns.load();
       e.values.emplace_back("age_s", last > 0 ? Format("%.3f", (now_ns - last) * 1e-9) : "none");
@@ -237,9 +235,8 @@ void Ros2Sink::PublishDiagnostics(const engine::CycleSlot& slot, int64_t now_ns)
          robot_ != nullptr ? &robot_->laser().counters() : nullptr);
   if (robot_ != nullptr && robot_->odometry() != nullptr) {
     // Not used by the scan yet: ok while fresh, stale (a warning, not a stop) otherwise.
-    const double timeout_s = config_.ros2.odometry_timeout_s > 0.0 ? config_.ros2.odometry_timeout_s
-                                                                   : config_.engine.input.max_age_s;
-    const bool fresh = odometry_.valid && (now_ns - odometry_.stamp_ns) * 1e-9 <= timeout_s;
+    const bool fresh =
+        odometry_.valid && (now_ns - odometry_.stamp_ns) * 1e-9 <= robot_->odometry()->max_age_s();
     source("odometry", hw::DdsTopicName(config_.ros2.odometry.topic),
            fresh ? nodes::InputFault::kOk
                  : (odometry_.valid ? nodes::InputFault::kStale : nodes::InputFault::kMissing),

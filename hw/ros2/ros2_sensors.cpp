@@ -526,8 +526,10 @@ struct Ros2Odometry::Impl {
 };
 
 Ros2Odometry::Ros2Odometry(const Participant& participant, const Ros2Topic& topic,
-                           const std::string& frame_id, const StampPolicy& stamps)
-    : frame_id_(frame_id), stamps_(stamps), impl_(std::make_unique<Impl>(participant, topic)) {}
+                           const std::string& frame_id, const StampPolicy& stamps, double timeout_s)
+    : frame_id_(frame_id),
+      stamps_(WithTimeout(stamps, timeout_s)),
+      impl_(std::make_unique<Impl>(participant, topic)) {}
 
 Ros2Odometry::~Ros2Odometry() = default;
 

@@ -135,11 +135,14 @@ struct OdometrySample {
 
 class Ros2Odometry {
  public:
+  // `timeout_s` as TofCamera::timeout_s (0: stamps.max_age_s).
   Ros2Odometry(const Participant& participant, const Ros2Topic& topic, const std::string& frame_id,
-               const StampPolicy& stamps);
+               const StampPolicy& stamps, double timeout_s = 0.0);
   ~Ros2Odometry();
   // Takes what arrived and returns the newest usable sample (valid false before the first).
   OdometrySample Poll();
+  // How old a sample may be and still be used: the timeout, or the engine's max age.
+  double max_age_s() const { return stamps_.max_age_s; }
   const SourceCounters& counters() const { return counters_; }
 
  private:
