@@ -47,6 +47,7 @@ void PlannerOptions::Describe(OptionVisitor& v) {
   v.Number("max_curvature_per_m", max_curvature_per_m, 0.1, 20.0, kPerMetre,
            "the tightest candidate arc (1 / radius)");
   v.Int("curvatures", curvatures, 1, 201, "", "candidate arcs from -max to +max");
+  v.Rule(curvatures % 2 == 1, "curvatures", "must be odd, so that straight ahead is a candidate");
   v.Int("speeds", speeds, 1, 50, "", "candidate speeds within the dynamic window");
   v.Number("max_turn_rate_radps", max_turn_rate_radps, 0.01, 10.0, kRadps,
            "turning on the spot when no arc is free");

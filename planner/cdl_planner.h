@@ -22,7 +22,7 @@ struct PlannerOptions {
   double acceleration_mps2 = 0.5;    // speed change per second, up
   double deceleration_mps2 = 0.5;    // and down (braking; as nodes/speed_governor.h)
   double max_curvature_per_m = 2.5;  // tightest arc: a 0.4 m radius
-  int curvatures = 21;               // candidate arcs, evenly from -max to +max (odd: straight)
+  int curvatures = 21;               // candidate arcs, evenly from -max to +max; odd: straight
   int speeds = 5;                    // candidate speeds within the dynamic window
   double max_turn_rate_radps = 1.0;  // turning on the spot, when no arc is free
   double lookahead_m = 2.0;          // free path lengths are counted up to this

@@ -132,6 +132,9 @@ TEST(PlannerOptionsTest, AreValidatedByName) {
   EXPECT_EQ(o.Validate(), "");
   o.step_m = 5.0;
   EXPECT_NE(o.Validate().find("planner.step_m"), std::string::npos);
+  o = PlannerOptions{};
+  o.curvatures = 20;  // straight ahead would not be a candidate
+  EXPECT_NE(o.Validate().find("planner.curvatures"), std::string::npos);
 }
 
 }  // namespace
