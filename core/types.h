@@ -149,6 +149,16 @@ inline int CameraOf(BeamSource source) {
 // degraded[beam] = 1. degraded_any is set when any beam is degraded or any source is out, and
 // max_speed_mps is then lowered (one camera out: engine.degraded_speed_factor) or 0 (both
 // cameras or the laser out: stop).
+// The robot's pose in its odometry frame (planar, REP 105's odom), as wheel odometry or a
+// nav_msgs/Odometry gives it.
+struct OdometryPose {
+  bool valid = false;
+  int64_t stamp_ns = 0;  // sensor clock
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double yaw_rad = 0.0;  // counter-clockwise (REP 103)
+};
+
 struct VirtualScan {
   uint64_t cycle = 0;
   int64_t stamp_ns = 0;  // laser stamp of this cycle, sensor clock
@@ -163,6 +173,9 @@ struct VirtualScan {
   // Per beam, 1 where range_m may be a blocked placeholder for a failed, stale, refused or
   // unmeasured source (a NaN laser beam, or a beam in the view of a camera that is out), else 0.
   std::vector<uint8_t> degraded;
+  // Per beam, 1 where range_m is an obstacle point the cameras no longer see, from the obstacle
+  // memory (nodes/obstacle_memory.h), else 0.
+  std::vector<uint8_t> remembered;
   bool degraded_any = false;  // any beam degraded, or any source out this cycle
   int sources_out = 0;        // sources (cameras and laser) missing or refused this cycle
   // Cycle period x temporal.confirm_cycles plus the end-to-end latency p99 of the recent cycles

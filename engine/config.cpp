@@ -56,6 +56,7 @@ void ProcessingOptions::Describe(OptionVisitor& v) {
   v.Section("temporal", temporal);
   v.Section("merge", merge);
   v.Section("speed", speed);
+  v.Section("memory", memory);
 }
 
 std::string ProcessingOptions::Validate() const { return ValidateOptions(*this, ""); }

@@ -18,6 +18,7 @@
 #include "nodes/hidden_obstacles.h"
 #include "nodes/input_check.h"
 #include "nodes/merge.h"
+#include "nodes/obstacle_memory.h"
 #include "nodes/projection.h"
 #include "nodes/smoothing.h"
 #include "nodes/speed_governor.h"
@@ -50,6 +51,8 @@ struct ProcessingOptions {
   nodes::TemporalOptions temporal;
   nodes::MergeOptions merge;
   nodes::SpeedGovernorOptions speed;
+  // After the merge, in cycle order, with odometry: obstacles that left the cameras' view.
+  nodes::ObstacleMemoryOptions memory;
 
   void Describe(OptionVisitor& v);
   // The first problem, naming the option, or "".

@@ -69,6 +69,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
   for (int i = 0; i < cameras; ++i) {
     gr.cameras[i] = MakeCameraSetup(config.cameras[i], gr.beams);
   }
+  gr.memory = nodes::ObstacleMemory(config.laser, config.cameras, config.footprint);
   current_floor_.resize(cameras);
   gr.recent_latency = std::make_unique<RecentP99>(config.engine.reaction_window_cycles);
   if (floor_models != nullptr) {
@@ -118,6 +119,7 @@ Engine::Engine(const RobotConfig& config, const Sensors& sensors, const RunSetti
     scan.range_m.assign(config.laser.beams, kInf);
     scan.source.assign(config.laser.beams, BeamSource::kNone);
     scan.degraded.assign(config.laser.beams, 0);
+    scan.remembered.assign(config.laser.beams, 0);
     free_slots_.push_back(slot.get());
     slots_.push_back(std::move(slot));
   }

@@ -80,7 +80,9 @@ struct CycleSlot {
   bool laser_ok = false;
   nodes::InputFault laser_fault = nodes::InputFault::kOk;
   GroundTruth truth;
+  OdometryPose odometry;  // invalid without a source, or when it is older than engine.max_age_s
   VirtualScan scan;
+  nodes::MemoryReport memory;
   int64_t due_wall_ns = 0;   // wall time at which the cycle's data was complete
   int64_t post_wall_ns = 0;  // wall time at which it entered the graph
   int64_t out_wall_ns = 0;   // wall time at which the scan left the graph
@@ -113,6 +115,9 @@ struct Sensors {
   std::vector<hw::TofCamera*> cameras;  // one per configured camera, in config order
   hw::LaserScanner* laser = nullptr;
   hw::TruthSource* truth = nullptr;  // optional
+  // Optional: the robot's odometry, read with the laser, for the obstacle memory
+  // (processing.memory); without it the memory stays empty.
+  hw::OdometrySource* odometry = nullptr;
   // Optional: the trigger-chain cycle each cycle's inputs were taken in (a replay's recorded
   // seq); without one, cycle n is expected at cycle n's timing.
   const hw::CycleMap* cycle_map = nullptr;
@@ -130,6 +135,10 @@ struct RunSettings {
   // The sensor cycle the first Run() starts at: a replay seeked to its k-th cycle (the monitor)
   // starts there, as a new engine would have, with no filter state from earlier cycles.
   uint64_t first_cycle = 0;
+  // >= 0: the processing part of every cycle's latency is taken to be this, not the wall time
+  // the cycle took (a simulated drive renders slower than real time, and its speed governor,
+  // which reads the latency, must not depend on the machine's load). < 0: measured.
+  double modeled_processing_s = -1.0;
 };
 
 struct NodeTiming {

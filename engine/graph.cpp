@@ -1,5 +1,6 @@
 #include "engine/graph.h"
 
+#include <cmath>
 #include <exception>
 #include <span>
 #include <stdexcept>
@@ -298,6 +299,17 @@ void Engine::AcquireLaser(CycleSlot& s) {
   try {
     delivered = sensors_.laser->Acquire(s.cycle, s.timing.laser_stamp_ns, &s.laser);
     if (sensors_.truth != nullptr) sensors_.truth->Fill(s.cycle, &s.truth);
+    s.odometry = OdometryPose{};
+    if (sensors_.odometry != nullptr &&
+        sensors_.odometry->Read(s.cycle, s.timing.laser_stamp_ns, &s.odometry)) {
+      // Too old to move the memory by: as missing.
+      const double age_s = (s.timing.laser_stamp_ns - s.odometry.stamp_ns) * 1e-9;
+      const double limit_s = sensors_.odometry->timeout_s() > 0.0 ? sensors_.odometry->timeout_s()
+                                                                  : config_.engine.input.max_age_s;
+      if (!(std::abs(age_s) <= limit_s)) s.odometry.valid = false;
+    } else {
+      s.odometry.valid = false;
+    }
   } catch (const std::exception& e) {
     LogOnce(&gr.logged_laser_failure, std::string("laser failed: ") + e.what());
   }
@@ -342,6 +354,9 @@ void Engine::DeliverNode(CycleSlot& s) {
   }
   const int64_t sensor_ns = s.timing.complete_ns() - first_exposure;
   int64_t latency_ns = (s.out_wall_ns - s.due_wall_ns) + sensor_ns;
+  if (settings_.modeled_processing_s >= 0.0) {
+    latency_ns = sensor_ns + static_cast<int64_t>(settings_.modeled_processing_s * 1e9);
+  }
   if (sensors_.clock != nullptr) {
     // Real devices: from the oldest input used, by its own stamp (none used: the cycle's time).
     int64_t oldest = s.laser_ok ? s.laser.stamp_ns : s.timing.start_ns;
@@ -357,6 +372,8 @@ void Engine::DeliverNode(CycleSlot& s) {
   if (p99_ns > gr.worst_reaction_p99_ns.load(std::memory_order_relaxed)) {
     gr.worst_reaction_p99_ns.store(p99_ns, std::memory_order_relaxed);
   }
+  s.memory = gr.memory.Update(s.options.memory, s.odometry,
+                              std::span(s.frame_ok.data(), s.camera_count()), &s.scan);
   Govern(std::span(s.frame_ok.data(), s.camera_count()), s.laser_ok, chain_.period_s(),
          s.options.temporal.confirm_cycles, p99_ns, s.options.speed,
          config_.engine.degraded_speed_factor, &s.scan);

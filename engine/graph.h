@@ -189,6 +189,7 @@ struct Engine::Graph {
 
   std::vector<CameraSetup> cameras;
   nodes::BeamGeometry beams;
+  nodes::ObstacleMemory memory;  // touched by the deliver node only (cycle order)
 
   std::atomic<uint64_t> acquire_failures{0};
   std::atomic<uint64_t> step_failures{0};

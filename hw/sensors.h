@@ -72,6 +72,16 @@ class LaserScanner {
   virtual double timeout_s() const { return 0.0; }
 };
 
+// The robot's odometry (wheel odometry, or nav_msgs/Odometry). Not thread-safe.
+class OdometrySource {
+ public:
+  virtual ~OdometrySource() = default;
+  // The pose at `stamp_ns`, the laser's stamp of `cycle`, or the newest there is; false if none.
+  virtual bool Read(uint64_t cycle, int64_t stamp_ns, OdometryPose* pose) = 0;
+  // A pose further than this from the cycle's laser stamp is not used; 0 = engine.max_age_s.
+  virtual double timeout_s() const { return 0.0; }
+};
+
 // Which of the trigger chain's cycles the inputs of a cycle were taken in, for the timing the
 // engine expects of them. Live sensors take cycle n in cycle n (no map); a replay serves its
 // n-th recorded cycle, taken in the cycle its seq names: a live run that dropped cycles left

@@ -11,9 +11,7 @@ namespace {
 
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
-BeamSource SourceOf(int sensor_id) {
-  return CameraSource(sensor_id);
-}
+BeamSource SourceOf(int sensor_id) { return CameraSource(sensor_id); }
 
 }  // namespace
 
@@ -28,8 +26,8 @@ void MergeScan(const LaserScan& laser, std::span<const CameraResult* const> came
                const MergeOptions& options, VirtualScan* out) {
   const size_t n = laser.ranges_m.size();
   for (const CameraResult* camera : cameras) {
-    CV_Assert(camera != nullptr && camera->beam_range_m.size() == n &&
-              camera->sensor_id >= 0 && camera->sensor_id < kMaxCameras);
+    CV_Assert(camera != nullptr && camera->beam_range_m.size() == n && camera->sensor_id >= 0 &&
+              camera->sensor_id < kMaxCameras);
   }
   out->cycle = laser.cycle;
   out->stamp_ns = laser.stamp_ns;
@@ -43,6 +41,7 @@ void MergeScan(const LaserScan& laser, std::span<const CameraResult* const> came
   out->range_m.resize(n);
   out->source.resize(n);
   out->degraded.resize(n);
+  out->remembered.assign(n, uint8_t{0});
 
   // Nearest camera entry per beam; on a tie the earlier camera in `cameras` keeps the beam.
   // A NaN entry never compares nearer, so it is ignored.

@@ -68,6 +68,7 @@ engine::Sensors Ros2Robot::sensors() const {
   engine::Sensors s;
   for (const auto& c : cameras_) s.cameras.push_back(c.get());
   s.laser = laser_.get();
+  s.odometry = odometry_.get();  // null without an odometry topic: the memory stays idle
   s.clock = &clock_;
   return s;
 }

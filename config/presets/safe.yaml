@@ -16,3 +16,7 @@ processing:
   # than an obstacle neighbour, with floor on its other side, is made unreliable (the streak
   # behind a thin chair leg; nodes/flying_pixels.h). 6 % is twice the floor's own gradient.
   flying_pixels: {outline_fraction: 0.06}
+  # Obstacles that left the cameras' view (beside the robot once it brakes, under the near edge
+  # of the view) are kept, moved by odometry, while within 0.5 m of the footprint
+  # (nodes/obstacle_memory.h; docs/drive.md). Needs an odometry source; without one it is idle.
+  memory: {enabled: true}

@@ -533,7 +533,14 @@ Ros2Odometry::Ros2Odometry(const Participant& participant, const Ros2Topic& topi
 
 Ros2Odometry::~Ros2Odometry() = default;
 
+bool Ros2Odometry::Read(uint64_t, int64_t, OdometryPose* pose) {
+  const OdometrySample s = Poll();
+  *pose = OdometryPose{s.valid, s.stamp_ns, s.x_m, s.y_m, s.yaw_rad};
+  return s.valid;
+}
+
 OdometrySample Ros2Odometry::Poll() {
+  std::lock_guard<std::mutex> lock(mutex_);
   TakeEach<Odometry>(impl_->reader.handle(), [&](const Odometry& o) {
     counters_.received.fetch_add(1, std::memory_order_relaxed);
     if (!FrameIs(o.header_, frame_id_)) {

@@ -15,6 +15,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "core/robot_model.h"
@@ -133,7 +134,9 @@ struct OdometrySample {
   double vx_mps = 0.0, wz_radps = 0.0;         // twist in the child frame
 };
 
-class Ros2Odometry {
+// nav_msgs/Odometry for the engine's obstacle memory (hw::OdometrySource) and for the
+// diagnostics. Thread-safe: the engine's laser node and the output sink both poll it.
+class Ros2Odometry : public OdometrySource {
  public:
   // `timeout_s` as TofCamera::timeout_s (0: stamps.max_age_s).
   Ros2Odometry(const Participant& participant, const Ros2Topic& topic, const std::string& frame_id,
@@ -141,6 +144,10 @@ class Ros2Odometry {
   ~Ros2Odometry();
   // Takes what arrived and returns the newest usable sample (valid false before the first).
   OdometrySample Poll();
+  // The newest usable pose, whatever `stamp_ns` (the engine checks its age against
+  // timeout_s()).
+  bool Read(uint64_t cycle, int64_t stamp_ns, OdometryPose* pose) override;
+  double timeout_s() const override { return stamps_.max_age_s; }
   // How old a sample may be and still be used: the timeout, or the engine's max age.
   double max_age_s() const { return stamps_.max_age_s; }
   const SourceCounters& counters() const { return counters_; }
@@ -150,6 +157,7 @@ class Ros2Odometry {
   std::string frame_id_;
   StampPolicy stamps_;
   SourceCounters counters_;
+  std::mutex mutex_;  // guards newest_ and the reader's take
   OdometrySample newest_;
   std::unique_ptr<Impl> impl_;
 };
