@@ -102,7 +102,9 @@ TEST(OutlinePixelTest, ASurfaceFacingTheCameraAGrazingFaceAndDropsStay) {
     cv::Mat_<float> row = d.row(v).clone();
     cv::Mat_<uint8_t> cls = c.row(v).clone();
     EXPECT_EQ(RejectOutlinePixels(row, Outline(), &cls, nullptr), v == 1 ? 1 : 0) << "row " << v;
-    if (v == 1) EXPECT_EQ(cls(0, 4), U);
+    if (v == 1) {
+      EXPECT_EQ(cls(0, 4), U);
+    }
   }
 }
 
