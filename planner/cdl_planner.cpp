@@ -29,6 +29,25 @@ bool InsideAt(const Eigen::Vector2d& p, const Footprint& f, double margin, doubl
          std::abs(w) <= f.half_width_m + margin;
 }
 
+// Whether turning on the spot by `angle` (signed) keeps every point out of the footprint grown
+// by `margin`, checked every 5 degrees of the turn.
+bool TurnIsFree(const std::vector<Eigen::Vector2d>& points, const Footprint& f, double margin,
+                double angle) {
+  const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(angle) / (M_PI / 36))));
+  for (int i = 1; i <= steps; ++i) {
+    const double theta = angle * i / steps;
+    const double c = std::cos(theta), s = std::sin(theta);
+    for (const Eigen::Vector2d& p : points) {
+      const double u = c * p.x() + s * p.y(), w = -s * p.x() + c * p.y();
+      if (u <= f.front_m + margin && u >= -f.rear_m - margin &&
+          std::abs(w) <= f.half_width_m + margin) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
 // The highest speed that stops within `distance`: v t + v^2 / 2a = d.
 double SpeedToStopWithin(double distance, double reaction_s, double deceleration) {
   if (distance <= 0.0) return 0.0;
@@ -59,6 +78,14 @@ void PlannerOptions::Describe(OptionVisitor& v) {
   v.Number("heading_weight", heading_weight, 0.0, 1.0, unit::kNone, "score: heading to goal");
   v.Number("clearance_weight", clearance_weight, 0.0, 1.0, unit::kNone, "score: free path");
   v.Number("speed_weight", speed_weight, 0.0, 1.0, unit::kNone, "score: speed");
+  v.Number("progress_weight", progress_weight, 0.0, 1.0, unit::kNone,
+           "score: how much nearer the goal the arc's free path leads");
+  v.Number("stop_short_m", stop_short_m, 0.0, 1.0, unit::kMetres,
+           "stop this much short of the free path: room to turn on the spot");
+  v.Number("turn_margin_m", turn_margin_m, 0.0, 1.0, unit::kMetres,
+           "kept around the footprint while turning on the spot");
+  v.Number("heading_horizon_m", heading_horizon_m, 0.01, 10.0, unit::kMetres,
+           "the heading to the goal is judged this far along each arc");
   v.Rule(step_m < lookahead_m, "step_m", "must be less than lookahead_m");
 }
 
@@ -99,12 +126,22 @@ double FreePathLength(const std::vector<Eigen::Vector2d>& points, const Footprin
   return free;
 }
 
+namespace {
+
+// The point s along the arc of curvature k from the origin, heading +x.
+Eigen::Vector2d AlongArc(double k, double s) {
+  if (std::abs(k) < 1e-9) return {s, 0.0};
+  return {std::sin(k * s) / k, (1.0 - std::cos(k * s)) / k};
+}
+
+}  // namespace
+
 CdlPlanner::CdlPlanner(const PlannerOptions& options, const Footprint& footprint,
                        const Mount& laser)
     : options_(options), footprint_(footprint), laser_(laser) {}
 
 Command CdlPlanner::Plan(const VirtualScan& scan, const Motion& motion, const Eigen::Vector2d& goal,
-                         double period_s) const {
+                         double period_s) {
   const PlannerOptions& o = options_;
   Command best;
   if (goal.norm() <= o.goal_tolerance_m) {
@@ -114,13 +151,12 @@ Command CdlPlanner::Plan(const VirtualScan& scan, const Motion& motion, const Ei
   }
   const std::vector<Eigen::Vector2d> points = ScanPoints(scan, laser_);
   const double goal_bearing = std::atan2(goal.y(), goal.x());
-  // Turning on the spot sweeps the grown footprint's circle: safe when no point is in it and
-  // the robot has (about) stopped.
-  const double radius = std::hypot(std::max(footprint_.front_m, footprint_.rear_m) + o.margin_m,
-                                   footprint_.half_width_m + o.margin_m);
+  // Turning on the spot toward the goal (by its bearing, at most 90 deg at a time): safe when
+  // the robot has (about) stopped and no point enters the footprint, grown by turn_margin_m,
+  // anywhere on the way.
+  const double turn = std::clamp(goal_bearing, -std::numbers::pi / 2, std::numbers::pi / 2);
   const bool can_turn = motion.v_mps <= o.deceleration_mps2 * period_s &&
-                        std::none_of(points.begin(), points.end(),
-                                     [&](const Eigen::Vector2d& p) { return p.norm() <= radius; });
+                        TurnIsFree(points, footprint_, o.turn_margin_m, turn);
   // A goal more than 90 deg off the heading is turned to on the spot where that is safe.
   if (std::abs(goal_bearing) > std::numbers::pi / 2 && can_turn) {
     best.w_radps = std::copysign(o.max_turn_rate_radps, goal_bearing);
@@ -138,23 +174,21 @@ Command CdlPlanner::Plan(const VirtualScan& scan, const Motion& motion, const Ei
                                              2.0 * o.max_curvature_per_m * i / (o.curvatures - 1);
     const double free = FreePathLength(points, footprint_, k, o);
     // Every speed commanded must brake to 0 within the free path, a period of reaction counted.
-    const double v_safe = SpeedToStopWithin(free, period_s, o.deceleration_mps2);
+    const double v_safe = SpeedToStopWithin(free - o.stop_short_m, period_s, o.deceleration_mps2);
     for (int j = 0; j < o.speeds; ++j) {
       const double v = o.speeds == 1 ? v_high : v_low + (v_high - v_low) * j / (o.speeds - 1);
       if (v <= 0.0 || v > v_safe || v_high < v_low) continue;
-      // The heading left toward the goal after a second along the arc (or the free path).
-      const double s = std::min(free, std::max(v * 1.0, o.step_m));
+      // The heading left toward the goal after heading_horizon_m along the arc (or its free
+      // path), and how much nearer the goal the free path leads (not beyond the goal).
+      const double s = std::min(free, o.heading_horizon_m);
+      const Eigen::Vector2d at_s = AlongArc(k, s);
       const double heading = k * s;
-      double gx = goal.x(), gy = goal.y();
-      if (std::abs(k) > 1e-9) {
-        const double x = std::sin(heading) / k, y = (1.0 - std::cos(heading)) / k;
-        gx -= x;
-        gy -= y;
-      } else {
-        gx -= s;
-      }
-      const double error = std::abs(WrapAngle(std::atan2(gy, gx) - heading));
+      const Eigen::Vector2d to_goal = goal - at_s;
+      const double error = std::abs(WrapAngle(std::atan2(to_goal.y(), to_goal.x()) - heading));
+      const double progress =
+          std::max(0.0, goal.norm() - (goal - AlongArc(k, std::min(free, goal.norm()))).norm());
       const double score = o.heading_weight * (1.0 - error / std::numbers::pi) +
+                           o.progress_weight * progress / o.lookahead_m +
                            o.clearance_weight * free / o.lookahead_m +
                            o.speed_weight * v / o.max_speed_mps;
       if (score > best_score) {
@@ -166,14 +200,26 @@ Command CdlPlanner::Plan(const VirtualScan& scan, const Motion& motion, const Ei
       }
     }
   }
-  if (best_score >= 0.0) return best;
-  // No arc can be driven: brake, and turn on the spot toward the goal where that is safe.
+  if (best_score >= 0.0) {
+    turning_ = 0.0;
+    return best;
+  }
+  // No arc can be driven: brake, and turn on the spot, toward the goal's side first, where a
+  // quarter turn is free.
   best.v_mps = 0.0;
-  if (can_turn && std::abs(goal_bearing) > 0.05) {
-    best.w_radps = std::copysign(o.max_turn_rate_radps, goal_bearing);
-    best.note = "turning on the spot";
-  } else {
-    best.note = "blocked";
+  best.note = "blocked";
+  if (motion.v_mps > o.deceleration_mps2 * period_s) return best;
+  // A turn once begun goes on until an arc is free (else it would swing back and forth as the
+  // goal's side changes).
+  const double first = turning_ != 0.0 ? turning_ : (goal_bearing >= 0.0 ? 1.0 : -1.0);
+  turning_ = 0.0;
+  for (const double side : {first, -first}) {
+    if (TurnIsFree(points, footprint_, o.turn_margin_m, side * std::numbers::pi / 2)) {
+      best.w_radps = side * o.max_turn_rate_radps;
+      best.note = "turning on the spot";
+      turning_ = side;
+      break;
+    }
   }
   return best;
 }

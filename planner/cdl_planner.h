@@ -3,7 +3,7 @@
 // the robot's footprint has along each arc, the heading it leaves toward the next waypoint,
 // and its speed — and commands the best one it can stop on within its free path. It reads
 // only the virtual scan and the robot's own motion (odometry), never a simulator's truth.
-// Pure, thread-safe (const).
+// Keeps one bit of state, the side of a turn on the spot in progress. Not thread-safe.
 #pragma once
 
 #include <string>
@@ -29,10 +29,16 @@ struct PlannerOptions {
   double step_m = 0.02;              // along each arc
   double margin_m = 0.05;            // kept between the footprint and any scan point
   double goal_tolerance_m = 0.10;    // a waypoint this near is reached
-  // Weights of the score's three terms, each in [0, 1].
-  double heading_weight = 0.5;
+  // Weights of the score's terms, each in [0, 1].
+  double heading_weight = 0.4;
+  double progress_weight = 0.2;
   double clearance_weight = 0.3;
-  double speed_weight = 0.2;
+  double speed_weight = 0.1;
+  double heading_horizon_m = 0.5;  // the heading is judged this far along each arc
+  double turn_margin_m = 0.02;     // kept around the footprint while turning on the spot
+  // Every arc stops this much short of its free path, so that a robot that had to stop can
+  // still turn on the spot (the footprint's corners sweep 6 cm beyond its front).
+  double stop_short_m = 0.10;
 
   // Every field once: key, range, unit, help (core/options.h).
   void Describe(OptionVisitor& v);
@@ -74,7 +80,7 @@ class CdlPlanner {
   // speed commanded can be braked to 0 within its arc's free path less the margin, counting
   // one period of reaction.
   Command Plan(const VirtualScan& scan, const Motion& motion, const Eigen::Vector2d& goal,
-               double period_s) const;
+               double period_s);
 
   const PlannerOptions& options() const { return options_; }
 
@@ -82,6 +88,7 @@ class CdlPlanner {
   PlannerOptions options_;
   Footprint footprint_;
   Mount laser_;
+  double turning_ = 0.0;  // the side (+1 left, -1 right) of a turn on the spot in progress
 };
 
 }  // namespace tofguard::planner

@@ -56,7 +56,7 @@ TEST(FreePathTest, ThePointsComeFromTheLasersMount) {
 }
 
 TEST(CdlPlannerTest, DrivesStraightAtAGoalAheadInTheOpen) {
-  const CdlPlanner planner(PlannerOptions{}, Robot(), Mount{});
+  CdlPlanner planner(PlannerOptions{}, Robot(), Mount{});
   const Command c = planner.Plan(OpenScan(), Motion{0.4, 0.0}, {3.0, 0.0}, 0.1);
   EXPECT_NEAR(c.v_mps, 0.4, 1e-9);
   EXPECT_NEAR(c.w_radps, 0.0, 1e-9);
@@ -64,14 +64,14 @@ TEST(CdlPlannerTest, DrivesStraightAtAGoalAheadInTheOpen) {
 }
 
 TEST(CdlPlannerTest, TurnsTowardAGoalToTheLeft) {
-  const CdlPlanner planner(PlannerOptions{}, Robot(), Mount{});
+  CdlPlanner planner(PlannerOptions{}, Robot(), Mount{});
   const Command c = planner.Plan(OpenScan(), Motion{0.2, 0.0}, {1.0, 1.0}, 0.1);
   EXPECT_GT(c.w_radps, 0.0);
   EXPECT_GT(c.v_mps, 0.0);
 }
 
 TEST(CdlPlannerTest, GoesAroundABoxInThePath) {
-  const CdlPlanner planner(PlannerOptions{}, Robot(), Mount{});
+  CdlPlanner planner(PlannerOptions{}, Robot(), Mount{});
   VirtualScan scan = OpenScan();
   AddWall(&scan, 0.8, -0.15, 0.15);  // a 30 cm box front 0.8 m ahead, the goal behind it
   const Command c = planner.Plan(scan, Motion{0.3, 0.0}, {3.0, 0.0}, 0.1);
@@ -82,7 +82,7 @@ TEST(CdlPlannerTest, GoesAroundABoxInThePath) {
 
 TEST(CdlPlannerTest, EverySpeedCommandedStopsWithinItsFreePath) {
   PlannerOptions o;
-  const CdlPlanner planner(o, Robot(), Mount{});
+  CdlPlanner planner(o, Robot(), Mount{});
   for (double wall = 0.35; wall < 2.0; wall += 0.05) {
     VirtualScan scan = OpenScan();
     AddWall(&scan, wall, -2.0, 2.0);  // wall across everything ahead
@@ -92,8 +92,36 @@ TEST(CdlPlannerTest, EverySpeedCommandedStopsWithinItsFreePath) {
   }
 }
 
+// Closed loop on an ideal robot (the command is driven for one period at the planner's own
+// limits): toward a wall 2 m ahead with the scan's governed speed at 0.25 m/s, the speed never
+// exceeds the governor's and the robot stops before the wall, with its margin kept.
+TEST(CdlPlannerTest, StopsBeforeAWallAtTheGovernedSpeed) {
+  const PlannerOptions o;
+  CdlPlanner planner(o, Robot(), Mount{});
+  double x = 0.0, v = 0.0, top = 0.0;
+  const double wall = 2.0, period = 0.1;
+  for (int k = 0; k < 120; ++k) {
+    VirtualScan scan = OpenScan();
+    scan.max_speed_mps = 0.25;
+    AddWall(&scan, wall - x, -2.0, 2.0);
+    const Command c = planner.Plan(scan, Motion{v, 0.0}, {5.0 - x, 0.0}, period);
+    EXPECT_LE(c.v_mps, 0.25 + 1e-9) << "cycle " << k;
+    // One period at the commanded speed, reached at the planner's limits.
+    const double v1 = c.v_mps >= v ? std::min(c.v_mps, v + o.acceleration_mps2 * period)
+                                   : std::max(c.v_mps, v - o.deceleration_mps2 * period);
+    x += 0.5 * (v + v1) * period;
+    v = v1;
+    top = std::max(top, v);
+    ASSERT_LE(x + Robot().front_m, wall) << "hit the wall at cycle " << k;
+  }
+  EXPECT_NEAR(top, 0.25, 1e-9) << "it drives at the governed speed";
+  EXPECT_EQ(v, 0.0);
+  EXPECT_GE(wall - (x + Robot().front_m), o.margin_m) << "the margin is kept";
+  EXPECT_LE(wall - (x + Robot().front_m), o.margin_m + o.stop_short_m + 0.05) << "not far short";
+}
+
 TEST(CdlPlannerTest, AStopScanOrAWallAtTheBumperStopsIt) {
-  const CdlPlanner planner(PlannerOptions{}, Robot(), Mount{});
+  CdlPlanner planner(PlannerOptions{}, Robot(), Mount{});
   VirtualScan stop = OpenScan();
   stop.max_speed_mps = 0.0;  // the fail-safe
   EXPECT_EQ(planner.Plan(stop, Motion{0.0, 0.0}, {3.0, 0.0}, 0.1).v_mps, 0.0);
@@ -109,7 +137,7 @@ TEST(CdlPlannerTest, AStopScanOrAWallAtTheBumperStopsIt) {
 // A goal behind: turned to on the spot while nothing is within the footprint's turning circle
 // (0.38 m with the margin); with something there, not.
 TEST(CdlPlannerTest, TurnsOnTheSpotTowardAGoalBehindWhereThatIsSafe) {
-  const CdlPlanner planner(PlannerOptions{}, Robot(), Mount{});
+  CdlPlanner planner(PlannerOptions{}, Robot(), Mount{});
   const Command c = planner.Plan(OpenScan(), Motion{0.0, 0.0}, {-1.0, 0.5}, 0.1);
   EXPECT_EQ(c.v_mps, 0.0);
   EXPECT_GT(c.w_radps, 0.0);
@@ -121,7 +149,7 @@ TEST(CdlPlannerTest, TurnsOnTheSpotTowardAGoalBehindWhereThatIsSafe) {
 }
 
 TEST(CdlPlannerTest, AGoalWithinToleranceIsReached) {
-  const CdlPlanner planner(PlannerOptions{}, Robot(), Mount{});
+  CdlPlanner planner(PlannerOptions{}, Robot(), Mount{});
   const Command c = planner.Plan(OpenScan(), Motion{0.1, 0.0}, {0.05, 0.0}, 0.1);
   EXPECT_TRUE(c.goal_reached);
   EXPECT_EQ(c.v_mps, 0.0);
