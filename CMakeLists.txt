@@ -42,6 +42,7 @@ function(tofguard_embed out_var name file)
 endfunction()
 tofguard_embed(embed_robot kDefaultRobotYaml "${CMAKE_SOURCE_DIR}/config/robots/default.yaml")
 tofguard_embed(embed_scene kDefaultSceneYaml "${CMAKE_SOURCE_DIR}/config/scenes/default.yaml")
+tofguard_embed(embed_drive kDriveYaml "${CMAKE_SOURCE_DIR}/config/drive.yaml")
 # The presets (config/presets/NAME.yaml), selectable by NAME wherever the binary runs.
 file(GLOB preset_files CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/config/presets/*.yaml")
 set(embed_presets "struct EmbeddedFile {\n  const char* name;\n  const char* text;\n};\ninline constexpr EmbeddedFile kEmbeddedPresets[] = {\n")
@@ -53,7 +54,7 @@ foreach(preset_file ${preset_files})
 endforeach()
 string(APPEND embed_presets "};\n")
 file(CONFIGURE OUTPUT "${CMAKE_BINARY_DIR}/generated/robot/embedded_config.h"
-     CONTENT "// Generated from config/ by CMake. Do not edit.\n#pragma once\nnamespace tofguard::robot {\n${embed_robot}${embed_scene}${embed_presets}}  // namespace tofguard::robot\n")
+     CONTENT "// Generated from config/ by CMake. Do not edit.\n#pragma once\nnamespace tofguard::robot {\n${embed_robot}${embed_scene}${embed_drive}${embed_presets}}  // namespace tofguard::robot\n")
 
 # The layers, each folder one target, each including only the folders below it
 # (scripts/check_layers.sh): core <- nodes, hw <- engine <- robot <- monitor <- app (the CLI).
@@ -107,7 +108,7 @@ if(NOT TOFGUARD_ROS2)
 endif()
 add_library(tofguard_robot STATIC ${robot_sources})
 target_include_directories(tofguard_robot PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(tofguard_robot PUBLIC tofguard_engine)
+target_link_libraries(tofguard_robot PUBLIC tofguard_engine tofguard_planner)
 if(TOFGUARD_ROS2)
   target_link_libraries(tofguard_robot PUBLIC tofguard_ros2)
   target_compile_definitions(tofguard_robot PUBLIC TOFGUARD_ROS2=1)

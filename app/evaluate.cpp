@@ -16,6 +16,7 @@
 #include "hw/ground_truth.h"
 #include "hw/sim_camera.h"
 #include "hw/sim_laser.h"
+#include "hw/swappable_camera.h"
 #include "robot/recording_reader.h"
 #include "robot/simulated_robot.h"
 
@@ -398,44 +399,23 @@ class DriveTowards {
   std::vector<std::shared_ptr<const hw::Scene>> scenes_;
 };
 
-class DrivingCamera : public hw::TofCamera {
+class DrivingCamera : public hw::SwappableCamera {
  public:
   DrivingCamera(DriveTowards* drive, int index)
-      : drive_(drive), config_(drive->config().cameras[index]) {}
-  const CameraConfig& config() const override { return config_; }
-  void SetIntegrationTime(double seconds) override {
-    integration_s_ = seconds;
-    if (camera_) camera_->SetIntegrationTime(seconds);
-  }
-  void SetFrameRate(double hz) override {
-    rate_hz_ = hz;
-    if (camera_) camera_->SetFrameRate(hz);
-  }
-  void SetTriggerMode(hw::TriggerMode mode) override {
-    mode_ = mode;
-    if (camera_) camera_->SetTriggerMode(mode);
-  }
+      : SwappableCamera(drive->config().cameras[index]), drive_(drive) {}
   bool Acquire(uint64_t cycle, const hw::ExposureTiming& timing, TofFrame* frame) override {
     const size_t step = drive_->StepOf(cycle);
-    if (!camera_ || step != step_) {
-      camera_ = std::make_unique<hw::SimTofCamera>(config_, drive_->SceneAt(cycle),
-                                                   drive_->config().simulation);
-      if (integration_s_ > 0) camera_->SetIntegrationTime(integration_s_);
-      if (rate_hz_ > 0) camera_->SetFrameRate(rate_hz_);
-      if (mode_) camera_->SetTriggerMode(*mode_);
+    if (!has_camera() || step != step_) {
+      Swap(std::make_unique<hw::SimTofCamera>(config(), drive_->SceneAt(cycle),
+                                              drive_->config().simulation));
       step_ = step;
     }
-    return camera_->Acquire(cycle, timing, frame);
+    return SwappableCamera::Acquire(cycle, timing, frame);
   }
 
  private:
   DriveTowards* drive_;
-  CameraConfig config_;
-  std::unique_ptr<hw::SimTofCamera> camera_;
   size_t step_ = 0;
-  double integration_s_ = 0.0;
-  double rate_hz_ = 0.0;
-  std::optional<hw::TriggerMode> mode_;
 };
 
 // The laser and the ground truth, both from the laser's node.
@@ -583,23 +563,7 @@ std::string ScenePath(const std::string& name_or_path, const std::string& dir) {
 }
 
 std::vector<std::string> ScenePaths(const std::vector<std::string>& names, const std::string& dir) {
-  std::vector<std::string> paths;
-  if (names.empty()) {
-    std::error_code error;
-    for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
-      if (entry.path().extension() == ".yaml") paths.push_back(entry.path().string());
-    }
-    if (error) throw ConfigError(dir + ": cannot list scenes: " + error.message());
-    std::sort(paths.begin(), paths.end());
-    if (paths.empty()) throw ConfigError(dir + ": no scene files (*.yaml)");
-    return paths;
-  }
-  for (const std::string& n : names) {
-    const std::string path = ScenePath(n, dir);
-    if (!std::filesystem::is_regular_file(path)) throw ConfigError(path + ": no such scene file");
-    paths.push_back(path);
-  }
-  return paths;
+  return YamlPaths(names, dir, "scene");
 }
 
 std::vector<std::string> PresetList(const EvaluateOptions& options,
@@ -1196,6 +1160,29 @@ int EvaluateCommand(const EvaluateOptions& options) {
     if (!json_out) throw ConfigError(options.json_path + ": write failed");
   }
   return 0;
+}
+
+std::vector<std::string> YamlPaths(const std::vector<std::string>& names, const std::string& dir,
+                                   const std::string& kind) {
+  std::vector<std::string> paths;
+  if (names.empty()) {
+    std::error_code error;
+    for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
+      if (entry.path().extension() == ".yaml") paths.push_back(entry.path().string());
+    }
+    if (error) throw ConfigError(dir + ": cannot list " + kind + "s: " + error.message());
+    std::sort(paths.begin(), paths.end());
+    if (paths.empty()) throw ConfigError(dir + ": no " + kind + " files (*.yaml)");
+    return paths;
+  }
+  for (const std::string& n : names) {
+    const std::string path = ScenePath(n, dir);
+    if (!std::filesystem::is_regular_file(path)) {
+      throw ConfigError(path + ": no such " + kind + " file");
+    }
+    paths.push_back(path);
+  }
+  return paths;
 }
 
 }  // namespace tofguard::app

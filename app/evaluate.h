@@ -262,4 +262,10 @@ nlohmann::json EvaluationJson(const EvaluateReport& report, const EvaluateOption
 // `tofguard evaluate`: returns the exit status. Throws ConfigError on bad input.
 int EvaluateCommand(const EvaluateOptions& options);
 
+// The YAML files `names` name (a name in `dir`, or a path: with a '/' or ending in .yaml), or
+// every *.yaml in `dir`, sorted, when there are none; `kind` ("scene", "course") names them in
+// errors. Throws ConfigError.
+std::vector<std::string> YamlPaths(const std::vector<std::string>& names, const std::string& dir,
+                                   const std::string& kind);
+
 }  // namespace tofguard::app

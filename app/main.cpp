@@ -11,6 +11,7 @@
 #include <oneapi/tbb/info.h>
 
 #include "app/bench.h"
+#include "app/drive.h"
 #include "app/evaluate.h"
 #include "app/import_command.h"
 #include "app/robot_options.h"
@@ -203,6 +204,9 @@ int main(int argc, char** argv) {
   app::ImportCommandOptions import;
   CLI::App* import_cmd = app::AddImportCommand(&cli, &import);
 
+  app::DriveCommandOptions drive;
+  CLI::App* drive_cmd = app::AddDriveCommand(&cli, &drive);
+
   app::SimOptions sim;
   CLI::App* sim_cmd = cli.add_subcommand(
       "sim",
@@ -256,7 +260,7 @@ int main(int argc, char** argv) {
   // oneTBB's worker pool is limited to the cores by default; an engine asked for more threads
   // (--threads) gets them. Process-wide, so it is set here, never inside the libraries, and only
   // when needed: a larger pool costs the engine a few per cent even when idle.
-  int most_threads = std::max({run.threads, soak.threads, evaluate.threads});
+  int most_threads = std::max({run.threads, soak.threads, evaluate.threads, drive.drive.threads});
   for (int n : bench.threads) most_threads = std::max(most_threads, n);
   std::optional<tbb::global_control> parallelism;
   if (most_threads > tbb::info::default_concurrency()) {
@@ -272,6 +276,7 @@ int main(int argc, char** argv) {
     if (sim_cmd->parsed()) return app::SimCommand(sim);
     if (evaluate_cmd->parsed()) return app::EvaluateCommand(evaluate);
     if (import_cmd->parsed()) return app::ImportCommand(import);
+    if (drive_cmd->parsed()) return app::DriveCommand(drive);
     if (calibrate_cmd->parsed()) {
       calibrate.first_seq_given = first_option->count() > 0;
       if (calibrate.first_seq_given && calibrate.replay_dir.empty()) {

@@ -13,6 +13,10 @@ constexpr double kMaxCoordinate = 100.0;  // metres from the scene's origin
 
 }  // namespace
 
+const char* CourseFaultName(CourseFault::Kind kind) {
+  return kind == CourseFault::Kind::kCameraDies ? "camera_dies" : "laser_freezes";
+}
+
 Course ParseCourse(const std::string& yaml_text, const std::string& source) {
   YamlMap root(ParseYaml(yaml_text, source), source, "");
   SceneSpec spec = ReadSceneSpec(root);
@@ -41,6 +45,23 @@ Course ParseCourse(const std::string& yaml_text, const std::string& source) {
     }
     course.speed_mps = c.Double("speed_mps", course.speed_mps, 0.01, 2.0);
     course.time_limit_s = c.Double("time_limit_s", course.time_limit_s, 1.0, 3600.0);
+    course.must_reach_goal = c.Bool("must_reach_goal", course.must_reach_goal);
+    if (c.Has("fault")) {
+      YamlMap f = c.Map("fault");
+      CourseFault fault;
+      fault.at_s = f.RequiredDouble("at_s", 0.0, course.time_limit_s);
+      if (!f.Has("kind")) f.Fail("kind", "is required");
+      const std::string kind = f.Choice("kind", "", {"camera_dies", "laser_freezes"});
+      if (kind == CourseFaultName(CourseFault::Kind::kCameraDies)) {
+        fault.kind = CourseFault::Kind::kCameraDies;
+        if (!f.Has("camera")) f.Fail("camera", "is required for camera_dies");
+        fault.camera = f.String("camera", "");
+      } else {
+        fault.kind = CourseFault::Kind::kLaserFreezes;
+      }
+      f.Finish();
+      course.fault = fault;
+    }
     c.Finish();
   }
   root.Finish();

@@ -1,12 +1,14 @@
-# A doorway 0.9 m wide in a wall, with a 1.5 cm threshold: under the 3 cm a hazard needs, so
-# the robot drives over it; a false stop before it is a failure. Keys: hw/course.h.
+# A doorway 0.9 m wide in a wall, with a 1 cm threshold: under the 3 cm a hazard needs and
+# 1 cm under the default's 2 cm minimum object height (docs/method.md), so the robot drives
+# over it; a stop before it is a failure. (doorway_step has one it must stop for.)
+# Keys: hw/course.h.
 name: doorway
 floor: {reflectivity: 0.5}
 walls:
   - {name: wall_left, x1_m: 1.5, y1_m: 0.45, x2_m: 1.5, y2_m: 2.5, height_m: 1.0, reflectivity: 0.7}
   - {name: wall_right, x1_m: 1.5, y1_m: -0.45, x2_m: 1.5, y2_m: -2.5, height_m: 1.0, reflectivity: 0.7}
 boxes:
-  - {name: threshold, x_m: 1.5, y_m: 0.0, size_x_m: 0.08, size_y_m: 0.80, height_m: 0.015, reflectivity: 0.4}
+  - {name: threshold, x_m: 1.5, y_m: 0.0, size_x_m: 0.08, size_y_m: 0.80, height_m: 0.010, reflectivity: 0.4}
 course:
   start: {x_m: 0.0, y_m: 0.0}
   waypoints:

@@ -13,3 +13,4 @@ course:
     - {x_m: 3.4, y_m: 0.0}
   speed_mps: 0.4
   time_limit_s: 30
+  must_reach_goal: false     # the shoe blocks the passage: stopping before it passes

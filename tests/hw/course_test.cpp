@@ -33,7 +33,7 @@ TEST(CourseTest, EveryShippedCourseLoadsAndStartsClear) {
     EXPECT_FALSE(c.waypoints.empty()) << entry.path();
     EXPECT_FALSE(FootprintContact(*c.scene, c.start, Footprint{}).any) << entry.path();
   }
-  EXPECT_EQ(courses, 6);
+  EXPECT_EQ(courses, 9);
 }
 
 TEST(CourseTest, ReadsStartWaypointsAndSpeed) {
@@ -63,6 +63,23 @@ TEST(CourseTest, BadCoursesNameFileLineAndKey) {
   EXPECT_THAT(ErrorOf("course:\n  start: {x_m: 0, y_m: 0}\n  waypoints: [{x_m: 1, y_m: 0}]\n"
                       "  goal: 3\n"),
               HasSubstr("goal"));
+  // A scripted fault: its kind, and the camera a camera fault needs.
+  const std::string base = "course:\n  start: {x_m: 0, y_m: 0}\n  waypoints: [{x_m: 1, y_m: 0}]\n";
+  EXPECT_THAT(ErrorOf(base + "  fault: {at_s: 1, kind: camera_explodes}\n"),
+              AllOf(HasSubstr("c.yaml:4"), HasSubstr("kind"), HasSubstr("laser_freezes")));
+  EXPECT_THAT(ErrorOf(base + "  fault: {at_s: 1, kind: camera_dies}\n"),
+              AllOf(HasSubstr("c.yaml:4"), HasSubstr("camera")));
+  EXPECT_THAT(ErrorOf(base + "  fault: {at_s: 500, kind: laser_freezes}\n"),
+              AllOf(HasSubstr("c.yaml:4"), HasSubstr("at_s")));
+  const Course c = ParseCourse(base +
+                                   "  must_reach_goal: false\n  fault: {at_s: 2, kind: "
+                                   "camera_dies, camera: left}\n",
+                               "c.yaml");
+  EXPECT_FALSE(c.must_reach_goal);
+  ASSERT_TRUE(c.fault.has_value());
+  EXPECT_EQ(c.fault->kind, CourseFault::Kind::kCameraDies);
+  EXPECT_EQ(c.fault->camera, "left");
+  EXPECT_DOUBLE_EQ(c.fault->at_s, 2.0);
   // A scene error is a scene error, with its line.
   EXPECT_THAT(ErrorOf("boxes:\n  - {x_m: 1, y_m: 0, size_x_m: -1, size_y_m: 0.1, height_m: 0.1, "
                       "reflectivity: 0.5}\ncourse:\n  start: {x_m: 0, y_m: 0}\n  waypoints: "
