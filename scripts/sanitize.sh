@@ -16,6 +16,9 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
 # Skipped here: numeric sweeps that run code the unit and other evaluate tests run, and that
 # under the sanitizers alone would take minutes: CatalogTest (the whole scene catalog),
 # HiddenObstacleSceneTest (three scenes and a floor), AddedSceneTest.TheOutline... (three
-# scenes twice), EvaluateTest's ramp drive and bright-pixel tests (a scene each at length).
+# scenes twice), EvaluateTest's ramp drive, bright-pixel and minimum-height tests (a scene each
+# at length), AddedSceneTest's ramp (two presets), and DriveTest's closed loop with and without
+# memory (70 cycles, two cameras rebuilt each; ObstacleMemoryTest and DriveTest's laser-only run
+# cover its code here).
 ctest --output-on-failure -j 2 --timeout 900 \
-  -E '^(CatalogTest|HiddenObstacleSceneTest|AddedSceneTest\.TheOutline|EvaluateTest\.(ADriveOntoTheRamp|BrightObstaclePixels))'
+  -E '^(CatalogTest|HiddenObstacleSceneTest|AddedSceneTest\.(TheOutline|AShallowRamp)|EvaluateTest\.(ADriveOntoTheRamp|BrightObstaclePixels|BothSidesOfTheMinimumObjectHeight)|DriveTest\.ABoxPassed)'

@@ -303,5 +303,52 @@ TEST(EndToEndTest, TheTemporalFilterIsDeterministicWhateverTheThreadsAndPipelini
   EXPECT_NE(RecordRun(2, 3, memoryless), reference);
 }
 
+// Odometry scripted per cycle, as the engine reads it with the laser.
+class ScriptedOdometry : public hw::OdometrySource {
+ public:
+  bool Read(uint64_t cycle, int64_t stamp_ns, OdometryPose* pose) override {
+    *pose = OdometryPose{cycle < 6, stamp_ns, cycle >= 5 ? 0.30 : 0.0, 0.0, 0.0};
+    return pose->valid;
+  }
+};
+
+class MemoryReports : public ScanSink {
+ public:
+  void Consume(const CycleSlot& slot) override {
+    reports.push_back(slot.memory);
+    int n = 0;
+    for (uint8_t r : slot.scan.remembered) n += r;
+    remembered.push_back(n);
+  }
+  std::vector<nodes::MemoryReport> reports;
+  std::vector<int> remembered;
+};
+
+// The obstacle memory in the engine, fed by an odometry source: the cube 25 cm ahead, seen for
+// five cycles, is kept once the odometry says the robot moved 0.30 m (under the view's near
+// edge, where the cameras cannot see it), and the map is cleared when the odometry stops.
+TEST(EndToEndTest, TheObstacleMemoryKeepsWhatOdometryMovedOutOfView) {
+  RobotConfig config = LoadRobotConfig("");
+  config.processing.memory.enabled = true;
+  SimulatedRobot robot = MakeSimulatedRobot(config, LoadScene(Scene("box_left")));
+  std::string note;
+  const std::optional<FloorModels> models = PrepareFloorModels(config, *robot.scene, &note);
+  ScriptedOdometry odometry;
+  Sensors sensors = robot.sensors();
+  sensors.odometry = &odometry;
+  Engine engine(config, sensors, RunSettings{2, false}, models ? &*models : nullptr);
+  MemoryReports sink;
+  engine.AddSink(&sink);
+  engine.Run(7);
+  ASSERT_EQ(sink.reports.size(), 7u);
+  // Standing, the cameras' own readings stand (a beam or two at the image border aside).
+  EXPECT_LE(sink.remembered[4], 2);
+  EXPECT_GT(sink.reports[4].points, 0);
+  EXPECT_GT(sink.remembered[5], sink.remembered[4] + 5) << "moved under the near edge: remembered";
+  EXPECT_EQ(sink.reports[5].merged_beams, sink.remembered[5]);
+  EXPECT_TRUE(sink.reports[6].cleared) << "no odometry: the map cannot be moved";
+  EXPECT_EQ(sink.remembered[6], 0);
+}
+
 }  // namespace
 }  // namespace tofguard::engine

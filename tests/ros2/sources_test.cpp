@@ -85,6 +85,57 @@ TEST(Ros2SourceTest, AFutureStampedFirstScanGivesTheGeometryButIsNotKept) {
   EXPECT_GT(got.stamp_ns, clock.NowNs() - 1'000'000'000);
 }
 
+// nav_msgs/Odometry as the engine's odometry source (the obstacle memory's): the pose with its
+// yaw from the quaternion, the timeout the engine checks it against, and an odometry in another
+// frame refused.
+TEST(Ros2SourceTest, OdometryIsTheEnginesOdometrySource) {
+  const Participant participant(
+      kDomain, std::string(TOFGUARD_SOURCE_DIR) + "/config/dds/cyclonedds_loopback.xml");
+  Ros2Options options;
+  const SystemClock clock;
+  const StampPolicy stamps{&clock, 0.25, 0.05};
+  Ros2Odometry odometry(participant, options.odometry, options.odometry_frame_id, stamps, 0.4);
+  OdometrySource& source = odometry;
+  EXPECT_DOUBLE_EQ(source.timeout_s(), 0.4);
+  OdometryPose pose;
+  EXPECT_FALSE(source.Read(0, 0, &pose)) << "nothing arrived yet";
+  EXPECT_FALSE(pose.valid);
+
+  Ros2SensorPublisher publisher(participant, {}, options);  // only its odometry is read here
+  OdometrySample sent;
+  sent.valid = true;
+  sent.x_m = 1.0;
+  sent.y_m = 2.0;
+  sent.yaw_rad = 0.5;
+  ASSERT_TRUE(PublishUntil(
+      [&] {
+        sent.stamp_ns = clock.NowNs();
+        publisher.PublishOdometry(sent, "base_link");
+      },
+      [&] { return source.Read(1, 0, &pose); }));
+  EXPECT_TRUE(pose.valid);
+  EXPECT_DOUBLE_EQ(pose.x_m, 1.0);
+  EXPECT_DOUBLE_EQ(pose.y_m, 2.0);
+  EXPECT_NEAR(pose.yaw_rad, 0.5, 1e-9);
+  EXPECT_GT(pose.stamp_ns, clock.NowNs() - 1'000'000'000);
+
+  // An odometry in another frame is refused and counted; the pose stays the last good one.
+  Ros2Options other = options;
+  other.odometry_frame_id = "map";
+  Ros2SensorPublisher wrong(participant, {}, other);
+  sent.x_m = 5.0;
+  EXPECT_TRUE(PublishUntil(
+      [&] {
+        sent.stamp_ns = clock.NowNs();
+        wrong.PublishOdometry(sent, "base_link");
+      },
+      [&] {
+        EXPECT_TRUE(source.Read(2, 0, &pose));  // takes what arrived
+        return odometry.counters().refused[static_cast<int>(Refusal::kFrameId)].load() > 0;
+      }));
+  EXPECT_DOUBLE_EQ(pose.x_m, 1.0);
+}
+
 TofFrame FlatFrame(const CameraConfig& camera) {
   TofFrame frame;
   const int w = camera.intrinsics.width, h = camera.intrinsics.height;
