@@ -269,6 +269,22 @@ DriveResult RunDrive(const DriveOptions& options) {
   engine::RobotConfig config =
       robot::LoadCommandConfig(options.config_path, options.preset, options.overrides);
   if (options.memory) config.processing.memory.enabled = *options.memory;
+  if (config.ros2.enabled) {
+    throw ConfigError(config.source +
+                      ": ros2.enabled: its sensors are ROS 2 topics; drive simulates the robot");
+  }
+  // The governor promises a stop within the detection distance at its deceleration: a base
+  // that brakes less hard would overrun it.
+  if (drive.motion.deceleration_mps2 < config.processing.speed.deceleration_mps2) {
+    std::ostringstream s;
+    s << "motion.deceleration_mps2 " << drive.motion.deceleration_mps2
+      << " is below the robot's processing.speed.deceleration_mps2 "
+      << config.processing.speed.deceleration_mps2
+      << ": the speed governor would promise stops the base cannot make";
+    throw ConfigError((options.drive_config_path.empty() ? std::string("config/drive.yaml")
+                                                         : options.drive_config_path) +
+                      ": " + s.str());
+  }
   if (options.speed_mps < 0.0) throw ConfigError("--speed must be > 0");
   const double speed = options.speed_mps > 0.0 ? options.speed_mps : course.speed_mps;
   drive.planner.max_speed_mps = speed;

@@ -74,6 +74,16 @@ TEST(DriveTest, BadOptionsAndDriveConfigsAreRefusedByName) {
   o.laser_only = true;
   o.record_dir = ::testing::TempDir() + "never";
   EXPECT_THROW(RunDrive(o), ConfigError);
+  // A base that brakes less hard than the speed governor assumes is refused.
+  o.record_dir.clear();
+  o.drive_config_path = ::testing::TempDir() + "weak_brakes.yaml";
+  std::ofstream(o.drive_config_path) << "motion: {deceleration_mps2: 0.3}\n";
+  try {
+    RunDrive(o);
+    ADD_FAILURE() << "weak brakes accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("weak_brakes.yaml"), HasSubstr("deceleration_mps2")));
+  }
   auto error_of = [](const std::string& text) {
     try {
       robot::ParseDriveConfig(text, "d.yaml");
