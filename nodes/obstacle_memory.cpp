@@ -31,6 +31,7 @@ std::string ObstacleMemoryOptions::Validate() const { return ValidateOptions(*th
 ObstacleMemory::ObstacleMemory(const LaserConfig& laser, std::span<const CameraConfig> cameras,
                                const Footprint& footprint)
     : laser_(laser), cameras_(cameras.begin(), cameras.end()), footprint_(footprint) {
+  for (const CameraConfig& c : cameras_) body_from_base_.push_back(c.mount.Rotation().transpose());
   points_.reserve(ObstacleMemoryOptions::kCapacity);
   scratch_.reserve(ObstacleMemoryOptions::kCapacity);
 }
@@ -44,7 +45,7 @@ bool ObstacleMemory::InView(int camera, double x_m, double y_m, double margin_px
   const CameraConfig& c = cameras_[camera];
   // A point just above the floor: the obstacle's foot, where the camera would see it again.
   const Eigen::Vector3d p(x_m, y_m, 0.02);
-  const Eigen::Vector3d dir = c.mount.Rotation().transpose() * (p - c.mount.Translation());
+  const Eigen::Vector3d dir = body_from_base_[camera] * (p - c.mount.Translation());
   double u = 0.0, v = 0.0;
   if (!BodyDirectionToPixel(c.intrinsics, dir, &u, &v)) return false;
   return u >= margin_px && v >= margin_px && u <= c.intrinsics.width - 1 - margin_px &&
@@ -67,7 +68,8 @@ MemoryReport ObstacleMemory::Update(const ObstacleMemoryOptions& options,
                                     VirtualScan* scan) {
   MemoryReport report;
   const int n = static_cast<int>(scan->range_m.size());
-  scan->remembered.assign(n, uint8_t{0});
+  // MergeScan sizes and clears `remembered`; a scan from elsewhere gets it here.
+  if (scan->remembered.size() != static_cast<size_t>(n)) scan->remembered.assign(n, uint8_t{0});
   if (!options.enabled || !odometry.valid) {
     report.cleared = !points_.empty() || last_.valid;
     Clear();

@@ -7,14 +7,16 @@
 // the robot has driven max_travel_m since it was seen, beyond reach, when a healthy camera
 // sees its place again (its own, current, reading then stands: obstacle or free floor), when
 // it was reported in fewer than min_sightings cycles, or with the whole map when odometry is
-// missing or jumps. Not thread-safe: one per engine,
-// called in cycle order. No allocation after construction.
+// missing or jumps. Not thread-safe: one per engine, called in cycle order. No allocation
+// after construction.
 #pragma once
 
 #include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "core/options.h"
 #include "core/robot_model.h"
@@ -86,6 +88,7 @@ class ObstacleMemory {
  private:
   LaserConfig laser_;
   std::vector<CameraConfig> cameras_;
+  std::vector<Eigen::Matrix3d> body_from_base_;  // per camera, its mount's rotation inverted
   Footprint footprint_;
   std::vector<RememberedPoint> points_;  // capacity kCapacity, reserved once
   std::vector<RememberedPoint> scratch_;
