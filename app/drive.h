@@ -1,9 +1,5 @@
-// The `tofguard drive` job (docs/drive.md): the closed loop on the simulated robot. Each cycle
-// the simulator renders every sensor from the robot's true pose on a static course, the engine
-// makes the virtual scan (with the obstacle memory moved by the wheel odometry), the planner
-// (planner/) picks the next command from the scan and the odometry alone, the differential
-// drive moves the robot, and its footprint is checked against every object and drop of the
-// course. Deterministic: a run is a function of the course, the configs and the seeds.
+// The `tofguard drive` job (docs/drive.md): the closed loop of robot/drive_session.h run to
+// its end, its summary, JSON and plot, and the matrix of courses and modes.
 #pragma once
 
 #include <iosfwd>
@@ -16,80 +12,16 @@
 #include "hw/course.h"
 #include "hw/drive_model.h"
 #include "robot/drive_config.h"
+#include "robot/drive_session.h"
 
 namespace tofguard::app {
 
-struct DriveOptions {
-  std::string course_path;
-  std::string config_path;             // "" = embedded default robot
-  std::vector<std::string> overrides;  // KEY=VALUE on top of config and preset
-  std::string drive_config_path;       // "" = embedded config/drive.yaml
-  std::string preset;                  // "" = the robot config's
-  bool laser_only = false;             // the planner on the laser's scan alone
-  std::optional<bool> memory;          // processing.memory.enabled; unset = the preset's
-  double speed_mps = 0.0;              // 0 = the course's
-  std::string record_dir;              // "" = none: the inputs, as `run --record` writes them
-  int threads = 1;
-};
-
-// One contact of the footprint with the course.
-struct DriveContact {
-  double t_s = 0.0;
-  std::string object;  // the scene's object name, or "drop"
-  std::string where;   // "front", "side", "rear" or "wheel drop"
-  double speed_mps = 0.0;
-  double x_m = 0.0, y_m = 0.0;  // course frame
-};
-
-// Per hazard of the course: the nearest the footprint came to it.
-struct HazardPass {
-  std::string object;
-  double min_clearance_m = 0.0;
-  bool touched = false;
-};
-
-// A sample per cycle, for the plot and the JSON.
-struct DriveSample {
-  double t_s = 0.0;
-  hw::Pose2 pose;      // true
-  hw::Pose2 odometry;  // as the wheel odometry has it
-  double v_mps = 0.0;
-  double w_radps = 0.0;
-  double governed_mps = 0.0;  // the scan's max_speed_mps
-  int remembered_beams = 0;
-  std::string note;  // the planner's
-};
-
-struct DriveResult {
-  std::string course;
-  std::string mode;   // "laser only", or the preset, with "+memory" when on
-  std::string fault;  // the course's scripted fault, "" if none
-  bool memory = false;
-  double speed_mps = 0.0;
-  bool goal_reached = false;
-  bool fell = false;  // a wheel dropped: the run ended there
-  double time_s = 0.0;
-  double path_m = 0.0;
-  int cycles = 0;
-  // Cycles the robot was commanded to stand, every sensor in, with no hazard of the course
-  // within needless_stop_clearance_m of its footprint: stops the detection caused, not the
-  // course.
-  int needless_stop_cycles = 0;
-  int stop_scans = 0;             // scans whose governed speed was 0
-  double odometry_error_m = 0.0;  // at the end, odometry against the truth
-  std::vector<DriveContact> contacts;
-  std::vector<HazardPass> hazards;
-  std::vector<DriveSample> samples;
-  // Course-frame camera obstacle points (ToF beams of the merged scan, remembered ones apart)
-  // over the run, each cycle's at the true pose: what the plot marks as detections.
-  std::vector<std::array<float, 2>> detections;
-  std::vector<std::array<float, 2>> remembered;
-  double wall_s = 0.0;
-  bool passed = false;  // the course's criterion (docs/drive.md)
-  std::string verdict;  // why it passed or failed, in a few words
-};
-
-DriveResult RunDrive(const DriveOptions& options);
+using robot::DriveContact;
+using robot::DriveOptions;
+using robot::DriveResult;
+using robot::DriveSample;
+using robot::HazardPass;
+using robot::RunDrive;
 
 nlohmann::json DriveJson(const DriveResult& result);
 void PrintDrive(std::ostream& out, const DriveResult& result);

@@ -54,56 +54,18 @@ void Outline(cv::Mat& img, const View& v, const Footprint& f, const hw::Pose2& p
 void WriteDrivePlot(const std::string& path, const hw::Course& course, const Footprint& footprint,
                     const hw::ContactOptions& contact, const DriveResult& r) {
   // The area: the start, the waypoints and the path, with room around.
-  double x0 = course.start.x_m, x1 = x0, y0 = course.start.y_m, y1 = y0;
-  auto grow = [&](double x, double y) {
-    x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
-  };
-  for (const hw::Pose2& w : course.waypoints) grow(w.x_m, w.y_m);
-  for (const DriveSample& s : r.samples) grow(s.pose.x_m, s.pose.y_m);
-  const double pad = 0.8;
-  x0 -= pad, x1 += pad, y0 -= pad, y1 += pad;
-  const double px_per_m = std::clamp(1400.0 / (x1 - x0), 80.0, 250.0);
-  const View v{x0, y1, px_per_m};
-  const int map_w = static_cast<int>((x1 - x0) * px_per_m);
-  const int map_h = static_cast<int>((y1 - y0) * px_per_m);
+  const robot::CourseArea area = robot::CourseAreaOf(course, r.samples, 0.8, 1400.0);
+  const double x0 = area.x0, y0 = area.y0, x1 = area.x1, y1 = area.y1;
+  const View v{x0, y1, area.px_per_m};
+  const int map_w = area.width(), map_h = area.height();
   const int title_h = 56, legend_w = 250;
   cv::Mat img(map_h + title_h, map_w + legend_w, CV_8UC3, cv::Scalar(255, 255, 255));
   cv::Mat map = img(cv::Rect(0, title_h, map_w, map_h));
-
-  // The course, sampled every 1 cm from above: hazards dark, what is driven over light, drops
-  // blue by depth.
-  const hw::Scene& scene = *course.scene;
-  const double step = 0.01;
-  for (double x = x0; x < x1; x += step) {
-    for (double y = y0; y < y1; y += step) {
-      const double ground = scene.GroundHeightAt(x, y);
-      const double hazard = scene.HazardHeightAt(x, y);
-      cv::Scalar c;
-      if (hazard >= contact.clearance_m) {
-        c = cv::Scalar(90, 90, 90);
-      } else if (ground <= -contact.wheel_drop_m) {
-        const double shade = std::clamp(1.0 + ground / 0.5, 0.3, 1.0);
-        c = cv::Scalar(230, 160 * shade, 90 * shade);
-      } else {
-        const hw::RayHit hit =
-            scene.Cast(Eigen::Vector3d(x, y, 5.0), Eigen::Vector3d(0, 0, -1), 10.0);
-        if (!hit.hit || hit.object_id == hw::kGroundId) continue;
-        c = cv::Scalar(170, 215, 235);  // driven over: a threshold, a drivable ramp
-      }
-      const cv::Point a = v.At(x, y + step), b = v.At(x + step, y);
-      cv::rectangle(map, a, b, c, cv::FILLED);
-    }
-  }
-  // A 0.5 m grid with labels every metre.
-  for (double x = std::ceil(x0 * 2) / 2; x < x1; x += 0.5) {
-    cv::line(map, v.At(x, y0), v.At(x, y1), cv::Scalar(225, 225, 225), 1);
-    if (std::abs(x - std::round(x)) < 1e-9) {
-      Text(map, std::to_string(static_cast<int>(std::round(x))) + " m",
-           v.At(x, y0) + cv::Point(3, -5), 0.4, cv::Scalar(130, 130, 130));
-    }
-  }
-  for (double y = std::ceil(y0 * 2) / 2; y < y1; y += 0.5) {
-    cv::line(map, v.At(x0, y), v.At(x1, y), cv::Scalar(225, 225, 225), 1);
+  robot::DrawCourse(*course.scene, contact, area).copyTo(map);
+  // Labels every metre on the course's 0.5 m grid.
+  for (double x = std::ceil(x0); x < x1; x += 1.0) {
+    Text(map, std::to_string(static_cast<int>(std::round(x))) + " m",
+         v.At(x, y0) + cv::Point(3, -5), 0.4, cv::Scalar(130, 130, 130));
   }
 
   // Detections under the path, the path over them.

@@ -9,6 +9,7 @@
 
 #include "core/yaml_reader.h"
 #include "robot/drive_config.h"
+#include "tests/low_box_course.h"
 
 namespace tofguard::app {
 namespace {
@@ -16,16 +17,7 @@ namespace {
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-// A 12 cm box 1 m ahead, under the laser's plane (0.30 m), the goal 2 m beyond it.
-std::string WriteLowBoxCourse() {
-  const std::string path = ::testing::TempDir() + "low_box_course.yaml";
-  std::ofstream(path) << "name: low_box\nfloor: {reflectivity: 0.5}\nboxes:\n"
-                         "  - {name: box, x_m: 1.0, y_m: 0.0, size_x_m: 0.15, size_y_m: 0.3, "
-                         "height_m: 0.12, reflectivity: 0.6}\n"
-                         "course:\n  start: {x_m: 0, y_m: 0}\n  waypoints: [{x_m: 2.0, y_m: 0}]\n"
-                         "  time_limit_s: 3.5\n  must_reach_goal: false\n";
-  return path;
-}
+std::string WriteLowBoxCourse() { return test::WriteLowBoxCourse("low_box_course.yaml"); }
 
 // The baseline the thesis started from: the laser alone drives into what lies below its plane.
 TEST(DriveTest, TheLaserAloneDrivesIntoALowBox) {
