@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <optional>
 
 #include <CLI/CLI.hpp>
@@ -51,6 +52,28 @@ PixelRef ParsePin(const std::string& text, const engine::RobotConfig& config) {
   throw ConfigError("--pin: no camera '" + name + "'");
 }
 
+// The session of the options: a drive with --drive, else the scene or the recording.
+std::unique_ptr<Session> MakeSession(const robot::RunOptions& run, const DriveViewOptions& drive) {
+  if (drive.course_path.empty()) {
+    if (!drive.memory.empty() || drive.speed_mps > 0.0 || !drive.drive_config_path.empty()) {
+      throw ConfigError(
+          "--memory, --speed and --drive-config apply to a drive: add --drive COURSE");
+    }
+    return std::make_unique<Session>(run);
+  }
+  if (!run.scene_path.empty()) throw ConfigError("--drive runs on its course: drop --scene");
+  if (!run.replay_dir.empty()) throw ConfigError("--drive and --replay: choose one");
+  robot::DriveOptions d;
+  d.course_path = drive.course_path;
+  d.config_path = run.config_path;
+  d.overrides = run.overrides;
+  d.preset = run.preset;
+  d.drive_config_path = drive.drive_config_path;
+  d.speed_mps = drive.speed_mps;
+  if (!drive.memory.empty()) d.memory = drive.memory == "on";
+  return std::make_unique<Session>(d, run);
+}
+
 }  // namespace
 
 int SnapshotCommand(const SnapshotOptions& options) {
@@ -60,7 +83,8 @@ int SnapshotCommand(const SnapshotOptions& options) {
   const MonitorOptions display = LoadMonitorOptions(options.monitor_config_path);
   robot::RunOptions run = options.run;
   run.realtime = false;
-  Session session(run);
+  const std::unique_ptr<Session> made = MakeSession(run, options.drive);
+  Session& session = *made;
   std::optional<PixelRef> pin;
   if (!options.pin.empty()) pin = ParsePin(options.pin, session.config());
   OffscreenDashboard renderer(options.size, display);
@@ -80,9 +104,9 @@ int SnapshotCommand(const SnapshotOptions& options) {
   } else if (options.seq_given) {
     throw ConfigError("snapshot: --seq needs --replay");
   }
-  // One cycle at a time, so that the rolling plots have every cycle.
-  for (uint64_t k = 0; k < cycles; ++k) {
-    session.engine().Run(1);
+  // One cycle at a time, so that the rolling plots have every cycle (a drive may end sooner).
+  const CycleRunner run_cycle = session.Cycles();
+  for (uint64_t k = 0; k < cycles && run_cycle(1) == 1; ++k) {
     renderer.state().history.Record(session.sink().Latest(), session.config().rate_hz);
   }
   const robot::CycleSnapshot& snapshot = session.sink().Latest();
@@ -95,14 +119,16 @@ int SnapshotCommand(const SnapshotOptions& options) {
     throw ConfigError(options.out_path + ": cannot write the PNG: " + e.what());
   }
   if (!written) throw ConfigError(options.out_path + ": cannot write the PNG");
+  std::string source =
+      options.run.scene_path.empty() ? "the default scene" : options.run.scene_path;
+  if (session.replay() != nullptr) {
+    source = "the replay of " + session.replay()->dir + " (seq " +
+             std::to_string(session.replay()->index->seq(snapshot.cycle)) + ")";
+  } else if (session.drive() != nullptr) {
+    source = "the drive on " + options.drive.course_path;
+  }
   std::cout << "tofguard snapshot: " << options.out_path << " (" << image.cols << "x" << image.rows
-            << "), cycle " << snapshot.cycle << " of "
-            << (session.replay() != nullptr
-                    ? "the replay of " + session.replay()->dir + " (seq " +
-                          std::to_string(session.replay()->index->seq(snapshot.cycle)) + ")"
-                    : (options.run.scene_path.empty() ? "the default scene"
-                                                      : options.run.scene_path))
-            << "\n";
+            << "), cycle " << snapshot.cycle << " of " << source << "\n";
   return 0;
 }
 
@@ -110,7 +136,8 @@ int MonitorCommand(const MonitorCommandOptions& options) {
   const MonitorOptions display = LoadMonitorOptions(options.monitor_config_path);
   robot::RunOptions run = options.run;
   run.realtime = true;
-  Session session(run);
+  const std::unique_ptr<Session> made = MakeSession(run, options.drive);
+  Session& session = *made;
   // A quarter of a second per Run(): pausing and closing wait at most that long.
   const auto chunk = static_cast<uint64_t>(std::ceil(session.config().rate_hz * 0.25));
   // A replay ends with its recording (or after --cycles, if fewer).
@@ -118,7 +145,7 @@ int MonitorCommand(const MonitorCommandOptions& options) {
   if (session.replay() != nullptr) {
     cycles = cycles == 0 ? session.cycles_left() : std::min(cycles, session.cycles_left());
   }
-  EngineRunner runner(&session.engine(), cycles, chunk, options.paused);
+  EngineRunner runner(session.Cycles(), cycles, chunk, options.paused);
   // Paused from the start: show the first cycle rather than an empty screen.
   if (options.paused) runner.Step();
   WindowOptions window;
@@ -131,9 +158,22 @@ int MonitorCommand(const MonitorCommandOptions& options) {
 namespace {
 
 // What both commands take: the robot, the worker threads, the image size, the display options.
-void AddCommonOptions(CLI::App* command, robot::RunOptions* run, std::string* size,
-                      std::string* monitor_config_path, const char* size_help) {
+void AddCommonOptions(CLI::App* command, robot::RunOptions* run, DriveViewOptions* drive,
+                      std::string* size, std::string* monitor_config_path, const char* size_help) {
   app::AddRobotOptions(command, run);
+  command
+      ->add_option("--drive", drive->course_path,
+                   "Show a closed-loop drive on this course (config/courses/; as tofguard drive) "
+                   "instead of a scene")
+      ->check(CLI::ExistingFile);
+  command->add_option("--memory", drive->memory, "With --drive: obstacle memory on or off")
+      ->check(CLI::IsMember({"on", "off"}));
+  command->add_option("--speed", drive->speed_mps, "With --drive: top speed, m/s")
+      ->check(CLI::Range(0.01, 2.0));
+  command
+      ->add_option("--drive-config", drive->drive_config_path,
+                   "With --drive: planner, motion, odometry and contact settings")
+      ->check(CLI::ExistingFile);
   command->add_option("--threads", run->threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 256));
   command->add_option("--size", *size, size_help)->capture_default_str();
@@ -148,8 +188,8 @@ void AddCommonOptions(CLI::App* command, robot::RunOptions* run, std::string* si
 Commands::Commands(CLI::App* app) {
   snapshot_cmd_ = app->add_subcommand(
       "snapshot", "Run the simulated robot, then draw the monitor's panels off-screen into a PNG");
-  AddCommonOptions(snapshot_cmd_, &snapshot_.run, &snapshot_size_, &snapshot_.monitor_config_path,
-                   "Image size WIDTHxHEIGHT");
+  AddCommonOptions(snapshot_cmd_, &snapshot_.run, &snapshot_.drive, &snapshot_size_,
+                   &snapshot_.monitor_config_path, "Image size WIDTHxHEIGHT");
   snapshot_cmd_->add_option("--out", snapshot_.out_path, "The PNG to write")->required();
   snapshot_cmd_
       ->add_option("--replay", snapshot_.run.replay_dir,
@@ -166,8 +206,8 @@ Commands::Commands(CLI::App* app) {
 
   monitor_cmd_ = app->add_subcommand(
       "monitor", "Open the operator monitor on the simulated robot or a recording, in real time");
-  AddCommonOptions(monitor_cmd_, &monitor_.run, &monitor_size_, &monitor_.monitor_config_path,
-                   "Window size WIDTHxHEIGHT");
+  AddCommonOptions(monitor_cmd_, &monitor_.run, &monitor_.drive, &monitor_size_,
+                   &monitor_.monitor_config_path, "Window size WIDTHxHEIGHT");
   monitor_cmd_
       ->add_option("--replay", monitor_.run.replay_dir,
                    "Show the recording in DIR (its robot and frames; play, pause, step, seek) "

@@ -1,8 +1,9 @@
 // The monitor's subcommands, added to the tofguard command line by one call:
 //   tofguard snapshot --out FILE.png [robot options] [--cycles N] [--size WxH]
 //   tofguard monitor [robot options] [--cycles N] [--frames N] [--size WxH] [--screenshot FILE]
-// Both run the same engine on the simulated robot in this process and draw the same dashboard,
-// the first off-screen into a PNG, the second in a window.
+// Both run the same engine on the simulated robot in this process (on a scene, a recording or
+// a closed-loop drive of a course, --drive) and draw the same dashboard, the first off-screen
+// into a PNG, the second in a window.
 #pragma once
 
 #include <cstdint>
@@ -19,6 +20,14 @@ class Option;
 
 namespace tofguard::app {
 
+// --drive COURSE: the closed-loop drive (robot/drive_session.h) instead of a static scene.
+struct DriveViewOptions {
+  std::string course_path;        // "" = no drive
+  std::string memory;             // "on", "off", "" = the preset's
+  double speed_mps = 0.0;         // 0 = the course's
+  std::string drive_config_path;  // "" = embedded config/drive.yaml
+};
+
 struct SnapshotOptions {
   robot::RunOptions run;  // config, overrides, scene, threads; always fast (not real-time)
   uint64_t cycles = 10;   // run this many cycles, then draw the last
@@ -29,6 +38,7 @@ struct SnapshotOptions {
   // With run.replay_dir: draw the cycle recorded with this seq (default: the last of --cycles).
   bool seq_given = false;
   uint64_t seq = 0;
+  DriveViewOptions drive;
 };
 
 struct MonitorCommandOptions {
@@ -39,6 +49,7 @@ struct MonitorCommandOptions {
   cv::Size size{1280, 720};
   std::string screenshot_path;
   std::string monitor_config_path;
+  DriveViewOptions drive;
 };
 
 // Renders the snapshot PNG; returns the exit status. Throws ConfigError for bad input and

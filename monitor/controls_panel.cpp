@@ -278,6 +278,9 @@ DashboardActions DrawControlsPanel(const DashboardInput& in, ControlsState* c,
       ImGui::BeginDisabled(!in.interactive);
       if (in.replay != nullptr && in.replay->cycles() > 0) {
         DrawSeek(in, c, &actions);
+      } else if (in.drive) {
+        ImGui::Text("course %s (a drive: no scene to switch)",
+                    std::filesystem::path(in.scene).stem().string().c_str());
       } else if (ImGui::BeginCombo("scene", scene_name(in.scene).c_str())) {
         for (const std::string& path : in.scenes) {
           if (ImGui::Selectable(scene_name(path).c_str(), path == in.scene) && path != in.scene) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <opencv2/imgproc.hpp>
+
 #include "monitor/colormap.h"
 #include "monitor/panels.h"
 #include "monitor/source_health.h"
@@ -27,13 +29,14 @@ cv::Point2f SensorToScreen(const ImagePlacement& p, cv::Point uv) {
           p.screen.y + (xy.y + 0.5f) * p.screen.height / display.height};
 }
 
-DashboardLayout ComputeLayout(cv::Size2f size, int cameras) {
-  // Left half: the cameras side by side (in config order) over the legends; right half: the
-  // top-down view over the rolling plots over health and controls.
+DashboardLayout ComputeLayout(cv::Size2f size, int cameras, bool drive) {
+  // Left half: the cameras side by side (in config order) over a drive's course map over the
+  // legends; right half: the top-down view over the rolling plots over health and controls.
   const float w = size.width;
   const float h = size.height;
   const float left_w = std::round(w * 0.5f);
-  const float camera_h = std::round(h * 0.68f);
+  const float camera_h = std::round(h * (drive ? 0.50f : 0.68f));
+  const float drive_h = drive ? std::round(h * 0.32f) : 0.0f;
   const float top_down_h = std::round(h * 0.46f);
   const float plots_h = std::round(h * 0.22f);
   const float health_w = std::round((w - left_w) * 0.5f);
@@ -44,7 +47,8 @@ DashboardLayout ComputeLayout(cv::Size2f size, int cameras) {
     l.cameras.push_back({x, 0, next - x, camera_h});
     x = next;
   }
-  l.legend = {0, camera_h, left_w, h - camera_h};
+  if (drive) l.drive = {0, camera_h, left_w, drive_h};
+  l.legend = {0, camera_h + drive_h, left_w, h - camera_h - drive_h};
   l.top_down = {left_w, 0, w - left_w, top_down_h};
   l.plots = {left_w, top_down_h, w - left_w, plots_h};
   const float bottom_y = top_down_h + plots_h;
@@ -145,8 +149,9 @@ std::string Metres(float m, int decimals) {
 
 DashboardActions DrawDashboard(const DashboardInput& in, DashboardState* state) {
   const ImVec2 display = ImGui::GetIO().DisplaySize;
-  const DashboardLayout layout =
-      ComputeLayout(cv::Size2f(display.x, display.y), static_cast<int>(in.config->cameras.size()));
+  const bool drive = in.drive && in.course_map;
+  const DashboardLayout layout = ComputeLayout(cv::Size2f(display.x, display.y),
+                                               static_cast<int>(in.config->cameras.size()), drive);
   ViewState& view = state->view;
   view.placements.clear();
   view.hovered.reset();
@@ -164,6 +169,17 @@ DashboardActions DrawDashboard(const DashboardInput& in, DashboardState* state) 
     BeginPanel(("Camera " + in.config->cameras[c].name + "###camera" + std::to_string(c)).c_str(),
                layout.cameras[c]);
     DrawCameraPanel(c, in, state->textures, &view);
+    ImGui::End();
+  }
+  if (drive) {
+    if (state->course_map_uploaded != in.course_map.get()) {
+      RgbaImage rgba;
+      cv::cvtColor(in.course_map->image, rgba, cv::COLOR_BGR2RGBA);
+      state->course_map.Upload(rgba);
+      state->course_map_uploaded = in.course_map.get();
+    }
+    BeginPanel("Drive###drive", layout.drive);
+    DrawDrivePanel(in, state->course_map);
     ImGui::End();
   }
   BeginPanel("Legend and pixel read-out###legend", layout.legend);

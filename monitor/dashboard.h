@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,10 +24,20 @@
 #include "monitor/image_orientation.h"
 #include "monitor/monitor_options.h"
 #include "monitor/robot_view.h"
+#include "robot/drive_session.h"
 #include "robot/floor_calibration_wizard.h"
 #include "robot/latest_snapshot_sink.h"
 
 namespace tofguard::monitor {
+
+// The course of a drive seen from above (robot::DrawCourse), made once for the drive panel.
+struct CourseMap {
+  robot::CourseArea area;
+  cv::Mat image;  // BGR
+  std::vector<hw::Pose2> waypoints;
+  Footprint footprint;
+  double time_limit_s = 0.0;
+};
 
 // Everything one frame reads; the dashboard modifies none of it.
 struct DashboardInput {
@@ -45,6 +56,9 @@ struct DashboardInput {
   std::string scene;                // the one running
   // A replay's recording (null for a scene): the seek control's range and the cycles' seqs.
   const hw::RecordingIndex* replay = nullptr;
+  // A closed-loop drive (robot/drive_session.h): the run so far and its course; null otherwise.
+  std::shared_ptr<const robot::DriveResult> drive;
+  std::shared_ptr<const CourseMap> course_map;
 };
 
 enum class CameraImage { kDepth = 0, kUncertainty = 1, kClasses = 2 };
@@ -125,6 +139,8 @@ struct DashboardState {
   ControlsState controls;
   CameraTextures textures;
   MonitorHistory history;  // every new snapshot drawn is recorded
+  GlTexture course_map;    // a drive's, uploaded on its first frame
+  const CourseMap* course_map_uploaded = nullptr;
 };
 
 // What the operator asked for in this frame.
@@ -148,8 +164,10 @@ struct DashboardLayout {
   cv::Rect2f plots;
   cv::Rect2f health;
   cv::Rect2f controls;
+  cv::Rect2f drive;  // a drive's course map, between the cameras and the legend; else empty
 };
-DashboardLayout ComputeLayout(cv::Size2f size, int cameras = kDefaultCameraPanels);
+DashboardLayout ComputeLayout(cv::Size2f size, int cameras = kDefaultCameraPanels,
+                              bool drive = false);
 
 DashboardActions DrawDashboard(const DashboardInput& input, DashboardState* state);
 

@@ -35,6 +35,10 @@ void DrawLegendPanel(const DashboardInput& input, const ViewState& view);
 // the merged scan's blocked placeholders.
 void DrawTopDownPanel(const DashboardInput& input, const ViewState& view,
                       const HealthModel& health);
+// A drive's course from above (x forward to the right): the course map, the path so far (the
+// truth and the odometry's), the robot now and every second, the camera detections and the
+// remembered points, the waypoints and the contacts; its time, speed and verdict above.
+void DrawDrivePanel(const DashboardInput& input, const GlTexture& course_map);
 // Per source age, rate, drops and state with the reason; whether the scan is degraded; cycle
 // rate, latency, max safe speed.
 void DrawHealthPanel(const DashboardInput& input, const HealthModel& health);

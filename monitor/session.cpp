@@ -1,14 +1,17 @@
 #include "monitor/session.h"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include "core/yaml_reader.h"
 #include "engine/config.h"
 #include "robot/config_file.h"
+#include "robot/simulated_robot.h"
 
 namespace tofguard::monitor {
 
@@ -56,6 +59,64 @@ Session::Session(const robot::RunOptions& options)
       view_(MakeRobotView(config_)),
       scenes_(SceneChoices(options.scene_path)) {
   Build(options.scene_path, nullptr);
+}
+
+Session::Session(const robot::DriveOptions& drive, const robot::RunOptions& options)
+    : options_(options) {
+  if (drive.laser_only) {
+    throw ConfigError("a laser-only drive has no cameras for the monitor to show");
+  }
+  robot::DriveOptions d = drive;
+  d.threads = options.threads;
+  sink_ = std::make_unique<robot::LatestSnapshotSink>(0);
+  drive_ = std::make_unique<robot::DriveSession>(d);
+  drive_->engine()->AddSink(sink_.get());
+  config_ = drive_->config();
+  view_ = MakeRobotView(config_);
+  step_names_ = drive_->engine()->StepNames();
+  scene_path_ = drive.course_path;
+  auto map = std::make_shared<CourseMap>();
+  const hw::Course& course = drive_->course();
+  // The planner's path is not known yet: room for where it may swerve.
+  map->area = robot::CourseAreaOf(course, {}, 1.2, 1200.0);
+  map->image = robot::DrawCourse(*course.scene, drive_->drive_config().contact, map->area);
+  map->waypoints = course.waypoints;
+  map->footprint = config_.footprint;
+  map->time_limit_s = course.time_limit_s;
+  course_map_ = std::move(map);
+}
+
+Session::~Session() {
+  drive_.reset();  // its engine, before the sink it delivers to
+  engine_.reset();
+}
+
+CycleRunner RunsOf(engine::Engine* engine) {
+  return [engine](uint64_t count) {
+    engine->Run(count);
+    return count;
+  };
+}
+
+CycleRunner Session::Cycles() {
+  if (!drive_) return RunsOf(engine_.get());
+  // In real time one cycle per period of the wall clock; after a pause the clock starts anew.
+  using Clock = std::chrono::steady_clock;
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(1.0 / config_.rate_hz));
+  return [drive = drive_.get(), realtime = options_.realtime, period,
+          next = Clock::time_point{}](uint64_t count) mutable {
+    for (uint64_t k = 0; k < count; ++k) {
+      if (realtime) {
+        const auto now = Clock::now();
+        if (next < now - period) next = now;
+        std::this_thread::sleep_until(next);
+        next += period;
+      }
+      if (!drive->Step()) return k;
+    }
+    return count;
+  };
 }
 
 void Session::Build(const std::string& scene_path, const engine::ProcessingOptions* options) {
@@ -127,6 +188,7 @@ uint64_t Session::cycles_left() const { return replay_ ? replay_->cycles() - fir
 
 void Session::SwitchScene(const std::string& scene_path) {
   if (replay_) throw ConfigError("a replay shows its recording; it has no scene to switch");
+  if (drive_) throw ConfigError("a drive runs on its course; it has no scene to switch");
   const engine::ProcessingOptions options = engine_->processing_options();
   Build(scene_path, &options);
 }
@@ -137,19 +199,23 @@ DashboardInput Session::Input(const robot::CycleSnapshot& snapshot) const {
   in.config = &config_;
   in.robot = &view_;
   in.latency = sink_->latency();
-  in.engine_dropped = engine_->live().dropped.load();
+  const engine::Engine& engine = drive_ ? *drive_->engine() : *engine_;
+  in.engine_dropped = engine.live().dropped.load();
   in.now_wall_ns = SteadyNowNs();
-  in.engine_options = engine_->processing_options();
+  in.engine_options = engine.processing_options();
   in.step_names = step_names_;
   in.scenes = scenes_;
   in.scene = scene_path_;
   in.replay = replay_ ? replay_->index.get() : nullptr;
+  if (drive_) {
+    in.drive = std::make_shared<const robot::DriveResult>(drive_->Progress());
+    in.course_map = course_map_;
+  }
   return in;
 }
 
-EngineRunner::EngineRunner(engine::Engine* engine, uint64_t max_cycles, uint64_t chunk,
-                           bool start_paused)
-    : engine_(engine),
+EngineRunner::EngineRunner(CycleRunner run, uint64_t max_cycles, uint64_t chunk, bool start_paused)
+    : run_(std::move(run)),
       max_cycles_(max_cycles),
       chunk_(std::max<uint64_t>(1, chunk)),
       paused_(start_paused),
@@ -157,12 +223,12 @@ EngineRunner::EngineRunner(engine::Engine* engine, uint64_t max_cycles, uint64_t
 
 EngineRunner::~EngineRunner() { Stop(); }
 
-void EngineRunner::Restart(engine::Engine* engine) { Restart(engine, max_cycles_); }
+void EngineRunner::Restart(CycleRunner run) { Restart(std::move(run), max_cycles_); }
 
-void EngineRunner::Restart(engine::Engine* engine, uint64_t max_cycles) {
+void EngineRunner::Restart(CycleRunner run, uint64_t max_cycles) {
   Stop();
   std::lock_guard<std::mutex> lock(mutex_);
-  engine_ = engine;
+  run_ = std::move(run);
   max_cycles_ = max_cycles;
   stop_ = false;
   steps_ = 0;
@@ -216,9 +282,9 @@ void EngineRunner::Loop() {
     }
     const uint64_t done = cycles_run_.load();
     if (max_cycles_ > 0) count = std::min(count, max_cycles_ - done);
-    engine_->Run(count);
-    cycles_run_.store(done + count);
-    if (max_cycles_ > 0 && done + count >= max_cycles_) {
+    const uint64_t ran = run_(count);
+    cycles_run_.store(done + ran);
+    if (ran < count || (max_cycles_ > 0 && done + ran >= max_cycles_)) {
       finished_.store(true);
       return;
     }
@@ -264,14 +330,14 @@ void CarryOut(const DashboardActions& actions, Session* session, EngineRunner* r
     } catch (const ConfigError& e) {
       tell(e.what(), true);
     }
-    runner->Restart(&session->engine());
+    runner->Restart(session->Cycles());
   }
   if (actions.seek) {
     try {
       session->CheckSeek(*actions.seek);  // a refused seek leaves the runner alone
       runner->Stop();
       session->Seek(*actions.seek);
-      runner->Restart(&session->engine(), session->cycles_left());
+      runner->Restart(session->Cycles(), session->cycles_left());
       if (runner->paused()) runner->Step();  // show the cycle sought
       tell("cycle " + std::to_string(*actions.seek) + " (seq " +
                std::to_string(session->replay()->index->seq(*actions.seek)) +

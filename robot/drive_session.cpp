@@ -365,7 +365,6 @@ DriveSession::DriveSession(const DriveOptions& options)
     throw ConfigError("--record: a laser-only drive has no camera data to record");
   }
   Publish();
-  progress_ = result_;  // no viewer yet
 }
 
 DriveSession::~DriveSession() {
@@ -541,14 +540,11 @@ void DriveSession::Publish() {
   if (!r.finished) {
     r.verdict = r.contacts.empty() ? "driving" : std::to_string(r.contacts.size()) + " contact(s)";
   }
-  // The copy costs O(run) per cycle: only once a viewer has asked for it.
-  if (!watched_.load() && !r.finished) return;
   std::lock_guard<std::mutex> lock(progress_mutex_);
   progress_ = r;
 }
 
 DriveResult DriveSession::Progress() const {
-  watched_.store(true);
   std::lock_guard<std::mutex> lock(progress_mutex_);
   return progress_;
 }

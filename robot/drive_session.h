@@ -8,7 +8,6 @@
 #pragma once
 
 #include <array>
-#include <atomic>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -118,8 +117,7 @@ class DriveSession {
 
   // The run so far, final once finished(). For the thread that steps.
   const DriveResult& result() const { return result_; }
-  // A copy of the run so far for a viewer on another thread; thread-safe. Kept up to date by
-  // Step() from the first call on, which may return an older state.
+  // A copy of the run as of the last Step(), for a viewer on another thread. Thread-safe.
   DriveResult Progress() const;
 
  private:
@@ -135,7 +133,6 @@ class DriveSession {
   std::optional<engine::FloorModels> models_;
   std::unique_ptr<engine::Engine> engine_;  // stops before the sensors and sinks go
   DriveResult result_;
-  mutable std::atomic<bool> watched_{false};
   mutable std::mutex progress_mutex_;
   DriveResult progress_;
 };

@@ -128,4 +128,23 @@ TEST(MonitorCliTest, MonitorShowsARecordingPausedOnItsFirstCycle) {
   std::filesystem::remove_all(dir);
 }
 
+// A drive in the window, live: the drive's course beside the cameras; and its options checked.
+TEST(MonitorCliTest, MonitorShowsADriveLive) {
+  const std::string course = std::string(TOFGUARD_SOURCE_DIR) + "/config/courses/blind_spot.yaml";
+  Result r = Shell(std::string(TOFGUARD_BINARY) + " snapshot --out " + TempPath("d.png") +
+                   " --drive " + course + " --scene " + Scene("default"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("drop --scene"));
+  r = Shell(std::string(TOFGUARD_BINARY) + " snapshot --out " + TempPath("d.png") + " --memory on");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("add --drive COURSE"));
+  if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0) GTEST_SKIP() << "no xvfb-run";
+  const std::string png = TempPath("drive_window.png");
+  r = Shell("xvfb-run -a -s '-screen 0 1600x1000x24' " + std::string(TOFGUARD_BINARY) +
+            " monitor --drive " + course + " --memory on --frames 20 --size 1024x640 " +
+            "--screenshot " + png);
+  ASSERT_EQ(r.status, 0) << r.output;
+  ExpectDashboardPng(png, 1024, 640);
+}
+
 }  // namespace

@@ -11,9 +11,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/yaml_reader.h"
 #include "engine/config.h"
 #include "monitor/preset_options.h"
 #include "robot/config_file.h"
+#include "tests/low_box_course.h"
 #include "tests/shell_result.h"
 
 namespace tofguard::monitor {
@@ -237,6 +239,38 @@ TEST(CarryOutTest, SavedOptionsLoadBackInTheEngineConfigFormat) {
   controls.options_path = "/nonexistent/dir/options.yaml";
   CarryOut(load, &session, &runner, &controls);
   EXPECT_TRUE(controls.message_is_error);
+}
+
+// A drive in the monitor: the runner steps the drive (not the bare engine), the input carries
+// the run so far and the course map, and the runner finishes when the drive ends.
+TEST(EngineRunnerTest, RunsADriveToItsEnd) {
+  robot::DriveOptions drive;
+  drive.course_path = test::WriteLowBoxCourse("monitor_low_box_course.yaml", 1.0);
+  Session session(drive, Fast());
+  EXPECT_THROW(session.SwitchScene(""), tofguard::ConfigError);
+  EngineRunner runner(session.Cycles(), 0, 4, /*start_paused=*/true);
+  for (int k = 0; k < 3; ++k) runner.Step();
+  ASSERT_TRUE(Eventually([&] { return runner.cycles_run() == 3; }));
+  {
+    const DashboardInput in = session.Input(session.sink().Latest());
+    ASSERT_NE(in.drive, nullptr);
+    ASSERT_NE(in.course_map, nullptr);
+    EXPECT_EQ(in.drive->cycles, 3);
+    EXPECT_FALSE(in.drive->finished);
+    EXPECT_EQ(session.sink().Latest().cycle, 2u);  // the drive's engine feeds the sink
+  }
+  runner.SetPaused(false);
+  ASSERT_TRUE(Eventually([&] { return runner.finished(); }));
+  const DashboardInput in = session.Input(session.sink().Latest());
+  EXPECT_TRUE(in.drive->finished);
+  EXPECT_EQ(runner.cycles_run(), static_cast<uint64_t>(in.drive->cycles));
+}
+
+TEST(EngineRunnerTest, ALaserOnlyDriveHasNothingToShow) {
+  robot::DriveOptions drive;
+  drive.course_path = test::WriteLowBoxCourse("monitor_low_box_course.yaml");
+  drive.laser_only = true;
+  EXPECT_THROW(Session(drive, Fast()), tofguard::ConfigError);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "monitor/offscreen_dashboard.h"
 #include "monitor/session.h"
 #include "robot/config_file.h"
+#include "tests/low_box_course.h"
 
 namespace tofguard::monitor {
 namespace {
@@ -181,6 +182,40 @@ TEST(SnapshotTest, TheSameDepthHasTheSameColourInEveryFrame) {
   }
   EXPECT_EQ(compared, w * h / 2);
   EXPECT_EQ(ColourAt(a, depth, {3, 3}), kNoReadingColor);
+}
+
+// A drive in the dashboard: its panel shows the course map (the floor white, the box in the
+// hazard grey) and the robot on it (its outline in the robot's green), below the cameras.
+TEST(SnapshotTest, ADriveIsDrawnOnItsCourseMap) {
+  robot::DriveOptions drive;
+  drive.course_path = test::WriteLowBoxCourse("snapshot_low_box_course.yaml");
+  robot::RunOptions run;
+  run.realtime = false;
+  Session session(drive, run);
+  const CycleRunner cycles = session.Cycles();
+  ASSERT_EQ(cycles(5), 5u);
+  const cv::Size size(1280, 720);
+  OffscreenDashboard renderer(size, MonitorOptions());
+  const cv::Mat image = renderer.Render(session.Input(session.sink().Latest()));
+  const DashboardLayout layout = ComputeLayout(size, 2, /*drive=*/true);
+  ASSERT_GT(layout.drive.area(), 0.0f);
+  EXPECT_LE(layout.cameras[0].br().y, layout.drive.y);
+  EXPECT_LE(layout.drive.br().y, layout.legend.y);
+  int floor = 0, hazard = 0, robot = 0;
+  const cv::Mat panel = image(cv::Rect(layout.drive));
+  for (int y = 0; y < panel.rows; ++y) {
+    for (int x = 0; x < panel.cols; ++x) {
+      const cv::Vec3b c = panel.at<cv::Vec3b>(y, x);  // BGR
+      floor += c == cv::Vec3b(255, 255, 255);
+      hazard += c == cv::Vec3b(90, 90, 90);
+      robot += c == cv::Vec3b(20, 110, 20);
+    }
+  }
+  EXPECT_GT(floor, 20000);
+  EXPECT_GT(hazard, 20);  // the 15 x 30 cm box
+  EXPECT_GT(robot, 20);   // the robot's outline
+  // Without a drive, no such panel.
+  EXPECT_EQ(ComputeLayout(size, 2).drive.area(), 0.0f);
 }
 
 }  // namespace
