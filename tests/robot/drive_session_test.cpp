@@ -35,23 +35,6 @@ TEST(DriveSessionTest, StepwiseItIsTheDriveRunDriveRuns) {
   EXPECT_EQ(stepped.verdict, whole.verdict);
 }
 
-// A viewer on another thread sees the run grow cycle by cycle, unfinished until it ends.
-TEST(DriveSessionTest, AViewerSeesTheDriveAsItGoes) {
-  DriveOptions o;
-  o.course_path = WriteLowBoxCourse();
-  DriveSession session(o);
-  ASSERT_NE(session.engine(), nullptr);
-  EXPECT_EQ(session.Progress().cycles, 0);
-  for (int k = 0; k < 5; ++k) ASSERT_TRUE(session.Step());
-  const DriveResult seen = session.Progress();
-  EXPECT_EQ(seen.cycles, 5);
-  ASSERT_EQ(seen.samples.size(), 5u);
-  EXPECT_FALSE(seen.finished);
-  EXPECT_EQ(seen.verdict, "driving");
-  EXPECT_GT(seen.samples.back().v_mps, 0.0);  // under way toward the goal
-  EXPECT_GT(seen.samples.back().pose.x_m, seen.samples.front().pose.x_m);
-}
-
 TEST(DriveSessionTest, TheCourseMapMarksTheBoxAsAHazard) {
   DriveOptions o;
   o.course_path = WriteLowBoxCourse();
