@@ -4,10 +4,12 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <string>
 #include <thread>
 
 #include "core/alloc_count.h"
@@ -159,9 +161,7 @@ std::vector<PairedRun> Pairs(const std::vector<Measured>& headless,
   return out;
 }
 
-RatioSummary Summarize(const std::vector<PairedRun>& paired, double PairedRun::*ratio) {
-  std::vector<double> v;
-  for (const PairedRun& p : paired) v.push_back(p.*ratio);
+RatioSummary Summarize(std::vector<double> v) {
   RatioSummary s;
   if (v.empty()) return s;
   std::sort(v.begin(), v.end());
@@ -170,6 +170,12 @@ RatioSummary Summarize(const std::vector<PairedRun>& paired, double PairedRun::*
   s.min = v.front();
   s.max = v.back();
   return s;
+}
+
+RatioSummary Summarize(const std::vector<PairedRun>& paired, double PairedRun::*ratio) {
+  std::vector<double> v;
+  for (const PairedRun& p : paired) v.push_back(p.*ratio);
+  return Summarize(std::move(v));
 }
 
 }  // namespace
@@ -190,65 +196,90 @@ std::vector<BenchResult> RunBench(const BenchOptions& options) {
       sensors.laser = recorded.laser.get();
       sensors.truth = recorded.truth.get();
 
+      // Every variant of this size: each thread count, headless and (with the monitor)
+      // attached; all warmed up alike, then timed round by round.
+      struct Variant {
+        int threads = 0;
+        bool monitor = false;
+        std::unique_ptr<BenchEngine> bench;
+        uint64_t cycles = 0;
+        std::vector<Measured> runs;  // per round
+      };
+      std::vector<Variant> variants;
       for (int threads : options.threads) {
-        std::vector<std::unique_ptr<BenchEngine>> engines;
-        engines.push_back(std::make_unique<BenchEngine>(
-            config, sensors, threads, floor_models ? &*floor_models : nullptr, options, false));
-        if (options.monitor) {
-          engines.push_back(std::make_unique<BenchEngine>(
-              config, sensors, threads, floor_models ? &*floor_models : nullptr, options, true));
+        for (bool monitor : {false, true}) {
+          if (monitor && !options.monitor) continue;
+          Variant v;
+          v.threads = threads;
+          v.monitor = monitor;
+          v.bench = std::make_unique<BenchEngine>(
+              config, sensors, threads, floor_models ? &*floor_models : nullptr, options, monitor);
+          variants.push_back(std::move(v));
         }
-        // Warm-up, the same for every engine: sizes every buffer and the task pools, and
-        // estimates the rate (the headless one sets the length of every timed run).
-        for (auto& e : engines) {
-          e->engine.Run(50);
-          e->engine.ResetStats();
-          e->engine.Run(200);
+      }
+      // Warm-up: sizes every buffer and the task pools, and estimates the rate (a thread
+      // count's headless rate sets the length of its timed runs, attached ones included).
+      for (Variant& v : variants) {
+        v.bench->engine.Run(50);
+        v.bench->engine.ResetStats();
+        v.bench->engine.Run(200);
+      }
+      for (Variant& v : variants) {
+        for (const Variant& h : variants) {
+          if (h.threads != v.threads || h.monitor) continue;
+          const double warm_rate = std::max(1.0, h.bench->engine.Stats().rate_hz);
+          v.cycles = std::max<uint64_t>(100, static_cast<uint64_t>(warm_rate * options.seconds));
         }
-        const double warm_rate = std::max(1.0, engines[0]->engine.Stats().rate_hz);
-        const uint64_t cycles =
-            std::max<uint64_t>(100, static_cast<uint64_t>(warm_rate * options.seconds));
+      }
+      for (int r = 0; r < options.repeats; ++r) {
+        for (size_t k = 0; k < variants.size(); ++k) {
+          Variant& v = variants[r % 2 == 1 ? variants.size() - 1 - k : k];
+          if (options.on_timed_run) options.on_timed_run(r, v.threads, v.monitor);
+          v.runs.push_back(v.bench->Run(v.cycles, options.viewer_hz));
+        }
+      }
+      double load[3] = {-1.0, -1.0, -1.0};
+      const bool have_load = getloadavg(load, 3) >= 1;
 
-        // With the monitor each repeat is a pair, headless and attached back to back, headless
-        // first in even repeats and attached first in odd ones, so that a load swing within a
-        // pair does not always land on the same side.
-        std::vector<std::vector<Measured>> runs(engines.size());
-        std::vector<bool> attached_first;
-        for (int r = 0; r < options.repeats; ++r) {
-          const bool reversed = engines.size() > 1 && r % 2 == 1;
-          attached_first.push_back(reversed);
-          for (size_t k = 0; k < engines.size(); ++k) {
-            const size_t e = reversed ? engines.size() - 1 - k : k;
-            if (options.on_timed_run) options.on_timed_run(r, e == 1);
-            runs[e].push_back(engines[e]->Run(cycles, options.viewer_hz));
+      for (Variant& v : variants) {
+        BenchResult result;
+        if (v.monitor) {
+          for (const Variant& h : variants) {
+            if (h.threads != v.threads || h.monitor) continue;
+            std::vector<bool> attached_first;
+            for (int r = 0; r < options.repeats; ++r) attached_first.push_back(r % 2 == 1);
+            result.paired = Pairs(h.runs, v.runs, attached_first);
+            result.rate_ratio = Summarize(result.paired, &PairedRun::rate_ratio);
+            result.latency_p99_ratio = Summarize(result.paired, &PairedRun::latency_p99_ratio);
           }
         }
-        std::vector<PairedRun> paired;
-        if (engines.size() > 1) paired = Pairs(runs[0], runs[1], attached_first);
-        for (size_t e = 0; e < engines.size(); ++e) {
-          std::sort(runs[e].begin(), runs[e].end(),
-                    [](const Measured& a, const Measured& b) { return a.rate < b.rate; });
-          const Measured& median = runs[e][runs[e].size() / 2];
-          BenchResult result;
-          result.preset = base.preset;
-          result.width = width;
-          result.height = height;
-          result.threads = engines[e]->engine.threads();
-          result.cycles = median.cycles;
-          result.cycles_per_s = median.rate;
-          result.latency_p50_ms = median.p50_ms;
-          result.latency_p99_ms = median.p99_ms;
-          result.allocations_per_cycle = median.allocations_per_cycle;
-          result.monitor = e == 1;
-          result.viewer_frames = median.viewer_frames;
-          result.sink_copies = median.sink_copies;
-          if (e == 1) {
-            result.paired = paired;
-            result.rate_ratio = Summarize(paired, &PairedRun::rate_ratio);
-            result.latency_p99_ratio = Summarize(paired, &PairedRun::latency_p99_ratio);
+        if (v.threads != 1) {
+          for (const Variant& one : variants) {
+            if (one.threads != 1 || one.monitor != v.monitor) continue;
+            for (size_t r = 0; r < v.runs.size(); ++r) {
+              result.speedups.push_back(Ratio(v.runs[r].rate, one.runs[r].rate));
+            }
+            result.speedup = Summarize(result.speedups);
           }
-          results.push_back(result);
         }
+        std::vector<Measured> sorted = v.runs;
+        std::sort(sorted.begin(), sorted.end(),
+                  [](const Measured& a, const Measured& b) { return a.rate < b.rate; });
+        const Measured& median = sorted[sorted.size() / 2];
+        result.preset = base.preset;
+        result.width = width;
+        result.height = height;
+        result.threads = v.bench->engine.threads();
+        result.cycles = median.cycles;
+        result.cycles_per_s = median.rate;
+        result.latency_p50_ms = median.p50_ms;
+        result.latency_p99_ms = median.p99_ms;
+        result.allocations_per_cycle = median.allocations_per_cycle;
+        result.monitor = v.monitor;
+        result.viewer_frames = median.viewer_frames;
+        result.sink_copies = median.sink_copies;
+        result.load_average_1min = have_load ? load[0] : -1.0;
+        results.push_back(result);
       }
     }
   }
@@ -257,14 +288,10 @@ std::vector<BenchResult> RunBench(const BenchOptions& options) {
 
 namespace {
 
-double SpeedupOf(const std::vector<BenchResult>& results, const BenchResult& r) {
-  for (const BenchResult& one : results) {
-    if (one.preset == r.preset && one.width == r.width && one.height == r.height &&
-        one.threads == 1 && one.monitor == r.monitor) {
-      return one.cycles_per_s > 0 ? r.cycles_per_s / one.cycles_per_s : 0.0;
-    }
-  }
-  return 0.0;
+// The median speedup over the rounds: 1 for a 1-thread row, 0 when no 1-thread run was made.
+double SpeedupOf(const BenchResult& r) {
+  if (r.threads == 1) return 1.0;
+  return r.speedups.empty() ? 0.0 : r.speedup.median;
 }
 
 nlohmann::json RatioJson(const RatioSummary& s) {
@@ -273,7 +300,24 @@ nlohmann::json RatioJson(const RatioSummary& s) {
 
 }  // namespace
 
-nlohmann::json BenchJson(const std::vector<BenchResult>& results) {
+BenchMachine MachineNow() {
+  BenchMachine m;
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  for (std::string line; std::getline(cpuinfo, line);) {
+    if (line.rfind("model name", 0) != 0) continue;
+    const size_t colon = line.find(':');
+    if (colon != std::string::npos)
+      m.cpu_model = line.substr(line.find_first_not_of(' ', colon + 1));
+    break;
+  }
+  m.cores = static_cast<int>(std::thread::hardware_concurrency());
+  double load[3];
+  if (getloadavg(load, 3) == 3) m.load_average = {load[0], load[1], load[2]};
+  return m;
+}
+
+nlohmann::json BenchJson(const std::vector<BenchResult>& results, const BenchMachine* before,
+                         const BenchMachine* after) {
   nlohmann::json rows = nlohmann::json::array();
   for (const BenchResult& r : results) {
     nlohmann::json row({{"preset", r.preset},
@@ -287,7 +331,13 @@ nlohmann::json BenchJson(const std::vector<BenchResult>& results) {
                         {"monitor", r.monitor},
                         {"viewer_frames", r.viewer_frames},
                         {"sink_copies", r.sink_copies},
-                        {"speedup_vs_1_thread", SpeedupOf(results, r)}});
+                        {"speedup_vs_1_thread", SpeedupOf(r)},
+                        {"load_average_1min", r.load_average_1min}});
+    if (!r.speedups.empty()) {
+      // Per round this run over the same round's 1-thread run, and their median and range.
+      row["speedup"] = RatioJson(r.speedup);
+      row["speedup"]["rounds"] = r.speedups;
+    }
     if (r.monitor) {
       nlohmann::json pairs = nlohmann::json::array();
       for (const PairedRun& p : r.paired) {
@@ -306,13 +356,25 @@ nlohmann::json BenchJson(const std::vector<BenchResult>& results) {
     }
     rows.push_back(row);
   }
-  return {{"results", rows}};
+  nlohmann::json out = {{"results", rows}};
+  if (before != nullptr && after != nullptr) {
+    out["machine"] = {{"cpu_model", before->cpu_model},
+                      {"cores", before->cores},
+                      {"load_average_before", before->load_average},
+                      {"load_average_after", after->load_average}};
+  }
+  return out;
 }
 
 int BenchCommand(const BenchOptions& options) {
+  const BenchMachine before = MachineNow();
   const std::vector<BenchResult> results = RunBench(options);
-  std::printf("tofguard bench: engine throughput, frames replayed from memory (median of %d)\n",
-              options.repeats);
+  const BenchMachine after = MachineNow();
+  std::printf(
+      "tofguard bench: engine throughput, frames replayed from memory (median of %d rounds)\n"
+      "  %s, %d cores, load average %.2f before, %.2f after\n",
+      options.repeats, before.cpu_model.empty() ? "CPU unknown" : before.cpu_model.c_str(),
+      before.cores, before.load_average[0], after.load_average[0]);
   std::printf("%-7s %-9s %-8s %7s %12s %12s %12s %13s %9s\n", "preset", "sensor", "monitor",
               "threads", "cycles/s", "lat p50 ms", "lat p99 ms", "allocs/cycle", "speedup");
   for (const BenchResult& r : results) {
@@ -327,7 +389,15 @@ int BenchCommand(const BenchOptions& options) {
     std::printf("%-7s %-9s %-8s %7d %12.0f %12.3f %12.3f %13s %9.2f\n",
                 r.preset.empty() ? "-" : r.preset.c_str(), size, r.monitor ? "attached" : "-",
                 r.threads, r.cycles_per_s, r.latency_p50_ms, r.latency_p99_ms, allocs,
-                SpeedupOf(results, r));
+                SpeedupOf(r));
+  }
+  // The 2-thread speedup per point: the median (min..max) of the per-round ratios.
+  for (const BenchResult& r : results) {
+    if (r.speedups.empty()) continue;
+    std::printf("speedup, %s %dx%d%s, %d threads over 1: median of %zu rounds %.2f (%.2f..%.2f)\n",
+                r.preset.empty() ? "-" : r.preset.c_str(), r.width, r.height,
+                r.monitor ? " attached" : "", r.threads, r.speedups.size(), r.speedup.median,
+                r.speedup.min, r.speedup.max);
   }
   // The verdict per point: the median (min..max) of the per-repeat attached / headless ratios,
   // each repeat a headless and an attached run back to back in alternating order.
@@ -355,7 +425,7 @@ int BenchCommand(const BenchOptions& options) {
   if (!options.json_path.empty()) {
     std::ofstream out(options.json_path);
     if (!out) throw ConfigError(options.json_path + ": cannot open for writing");
-    out << BenchJson(results).dump(2) << "\n";
+    out << BenchJson(results, &before, &after).dump(2) << "\n";
     if (!out) throw ConfigError(options.json_path + ": write failed");
   }
   return 0;

@@ -1,10 +1,13 @@
 // `tofguard bench`: throughput of the engine, not of the simulator. Frames are rendered by the
-// simulator before timing starts and replayed from memory through the same graph; each size x
-// thread count runs warm-up cycles, then `repeats` timed runs, and reports the median run.
-// With --monitor each repeat is a pair of back-to-back runs, headless and attached, in
-// alternating order; the verdict is the median of the per-pair attached / headless ratios.
+// simulator before timing starts and replayed from memory through the same graph; each size
+// runs warm-up cycles, then `repeats` rounds, each round one timed run of every thread count
+// (and, with --monitor, headless and attached), in reversed order every other round, so that
+// a change of the machine's load lands on both sides of a ratio. A point reports its median
+// run; a ratio (2-thread speedup, attached / headless) is the median of the per-round ratios,
+// with their range.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -35,8 +38,9 @@ struct BenchOptions {
   bool monitor = false;
   double viewer_hz = 60.0;
   robot::SnapshotViewerFactory viewer;
-  // Called just before every timed run with its repeat and whether it is the attached one (tests).
-  std::function<void(int repeat, bool monitor)> on_timed_run;
+  // Called just before every timed run with its round, its threads and whether it is the
+  // attached one (tests).
+  std::function<void(int repeat, int threads, bool monitor)> on_timed_run;
 };
 
 // One repeat of a monitor point: its headless and attached runs, back to back.
@@ -73,10 +77,25 @@ struct BenchResult {
   std::vector<PairedRun> paired;
   RatioSummary rate_ratio;
   RatioSummary latency_p99_ratio;
+  // Rows of more than one thread: per round this run's cycles/s over the 1-thread run's of the
+  // same round (headless or attached alike), and their summary; empty without a 1-thread run.
+  std::vector<double> speedups;
+  RatioSummary speedup;
+  double load_average_1min = -1.0;  // after the point's last round; -1 = unknown
 };
 
+// What the numbers were measured on: the CPU, its cores and the load around the bench.
+struct BenchMachine {
+  std::string cpu_model;  // /proc/cpuinfo's "model name", "" if unknown
+  int cores = 0;          // std::thread::hardware_concurrency()
+  std::array<double, 3> load_average{-1.0, -1.0, -1.0};  // 1, 5, 15 min; -1 = unknown
+};
+BenchMachine MachineNow();
+
 std::vector<BenchResult> RunBench(const BenchOptions& options);
-nlohmann::json BenchJson(const std::vector<BenchResult>& results);
+// With `before` and `after`, also the machine and its load at the start and the end.
+nlohmann::json BenchJson(const std::vector<BenchResult>& results,
+                         const BenchMachine* before = nullptr, const BenchMachine* after = nullptr);
 int BenchCommand(const BenchOptions& options);
 
 }  // namespace tofguard::app

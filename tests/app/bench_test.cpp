@@ -75,7 +75,9 @@ BenchOptions SmallMonitorBench(int repeats) {
 TEST(BenchTest, EachRepeatIsAPairInAlternatingOrder) {
   BenchOptions options = SmallMonitorBench(4);
   std::vector<std::pair<int, bool>> order;
-  options.on_timed_run = [&](int repeat, bool monitor) { order.emplace_back(repeat, monitor); };
+  options.on_timed_run = [&](int repeat, int, bool monitor) {
+    order.emplace_back(repeat, monitor);
+  };
   const std::vector<BenchResult> results = RunBench(options);
   const std::vector<std::pair<int, bool>> expected = {{0, false}, {0, true}, {1, true}, {1, false},
                                                       {2, false}, {2, true}, {3, true}, {3, false}};
@@ -90,7 +92,9 @@ TEST(BenchTest, HeadlessOnlyRunsNoPairs) {
   BenchOptions options = SmallMonitorBench(2);
   options.monitor = false;
   std::vector<std::pair<int, bool>> order;
-  options.on_timed_run = [&](int repeat, bool monitor) { order.emplace_back(repeat, monitor); };
+  options.on_timed_run = [&](int repeat, int, bool monitor) {
+    order.emplace_back(repeat, monitor);
+  };
   const std::vector<BenchResult> results = RunBench(options);
   const std::vector<std::pair<int, bool>> expected = {{0, false}, {1, false}};
   EXPECT_EQ(order, expected);
@@ -135,6 +139,37 @@ TEST(BenchTest, JsonHasThePerRepeatRatiosAndTheirMedian) {
   // The per-configuration rows stay: the headless row is the median of the pairs' headless runs.
   EXPECT_DOUBLE_EQ(results[0].cycles_per_s, headless_rates[1]);
   EXPECT_GT(json["results"][1]["cycles_per_s"].get<double>(), 0.0);
+}
+
+// 1 and 2 threads are timed round by round, in reversed order every other round, and the
+// speedup is the median of the per-round ratios: a load swing lands on both sides.
+TEST(BenchTest, ThreadCountsAreInterleavedAndTheSpeedupIsPerRound) {
+  BenchOptions options = SmallMonitorBench(3);
+  options.monitor = false;
+  options.threads = {1, 2};
+  std::vector<std::pair<int, int>> order;
+  options.on_timed_run = [&](int repeat, int threads, bool) {
+    order.emplace_back(repeat, threads);
+  };
+  const std::vector<BenchResult> results = RunBench(options);
+  const std::vector<std::pair<int, int>> expected = {{0, 1}, {0, 2}, {1, 2},
+                                                     {1, 1}, {2, 1}, {2, 2}};
+  EXPECT_EQ(order, expected);
+  ASSERT_EQ(results.size(), 2u);
+  EXPECT_TRUE(results[0].speedups.empty());
+  ASSERT_EQ(results[1].speedups.size(), 3u);
+  std::vector<double> sorted = results[1].speedups;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_DOUBLE_EQ(results[1].speedup.median, sorted[1]);
+  EXPECT_DOUBLE_EQ(results[1].speedup.min, sorted[0]);
+  EXPECT_GT(results[1].speedup.min, 0.0);
+  const BenchMachine machine = MachineNow();
+  const nlohmann::json json = BenchJson(results, &machine, &machine);
+  EXPECT_EQ(json["results"][1]["speedup"]["rounds"].size(), 3u);
+  EXPECT_FALSE(json["results"][0].contains("speedup"));
+  EXPECT_GE(json["machine"]["cores"].get<int>(), 1);
+  EXPECT_FALSE(json["machine"]["cpu_model"].get<std::string>().empty());
+  EXPECT_GE(json["results"][0]["load_average_1min"].get<double>(), 0.0);
 }
 
 }  // namespace
