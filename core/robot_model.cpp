@@ -104,6 +104,7 @@ PixelGeometry ComputePixelGeometry(const CameraIntrinsics& in, const Mount& moun
   g.origin_m = mount.Translation();
   g.ray.create(in.height, in.width);
   g.floor_range_m.create(in.height, in.width);
+  g.azimuth_rad.create(in.height, in.width);
   g.pixel_pitch_rad = static_cast<float>(
       2.0 * std::atan(0.5 / std::min(in.fx(), in.fy())));  // the larger angle: the smaller f
   const Eigen::Matrix3d r = mount.Rotation();
@@ -113,6 +114,7 @@ PixelGeometry ComputePixelGeometry(const CameraIntrinsics& in, const Mount& moun
       g.ray(v, u) = cv::Vec3f(static_cast<float>(ray.x()), static_cast<float>(ray.y()),
                               static_cast<float>(ray.z()));
       g.floor_range_m(v, u) = static_cast<float>(FloorRange(mount.z_m, ray));
+      g.azimuth_rad(v, u) = std::atan2(g.ray(v, u)[1], g.ray(v, u)[0]);
     }
   }
   return g;

@@ -118,6 +118,7 @@ struct PixelGeometry {
   int height = 0;
   Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();  // optical centre, base frame
   cv::Mat_<cv::Vec3f> ray;                             // unit ray per pixel, base frame
+  cv::Mat_<float> azimuth_rad;    // each ray's bearing in the base frame, atan2(y, x) of `ray`
   cv::Mat_<float> floor_range_m;  // range along the ray to the z = 0 floor, +inf if never
   // Angular size of one pixel, the larger of its two axes, for the beam footprint of a
   // projected point (0 = a point). That of the central pixel, 2 atan(1 / (2 f)), the largest in

@@ -187,7 +187,7 @@ void Project(const TofFrame& frame, const ProcessingOptions& options, const Cali
     hidden.floor_amplitude = &floor->floor_amplitude;
     hidden.reliable_floor = &floor->model.reliable_sd_m;
     hidden.slope_m = floor->model.amplitude_slope_m;
-    hidden.ray = &geometry.ray;
+    hidden.azimuth_rad = &geometry.azimuth_rad;
     hidden.pixel_pitch_rad = geometry.pixel_pitch_rad;
     const int marked =
         nodes::MarkHiddenObstacles(frame.distance_m, frame.amplitude, hidden,

@@ -91,19 +91,13 @@ bool IsSeed(const cv::Mat_<uint8_t>& classes, int v, int u) {
   return n >= HiddenObstacleOptions::kSeedNeighbours;
 }
 
-// The bearing of each pixel's ray in the base frame, radians.
-float Azimuth(const cv::Mat_<cv::Vec3f>& ray, int v, int u) {
-  const cv::Vec3f& r = ray(v, u);
-  return std::atan2(r[1], r[0]);
-}
-
 // Step 2: the darker floor pixels that grow from an obstacle blob, within its bearings.
 int GrowAmplitudeFeet(const cv::Mat_<float>& amplitude, const HiddenObstacleFloor& floor,
                       double below, HiddenObstacleScratch* scratch, cv::Mat_<uint8_t>* classes,
                       cv::Mat_<float>* projected_m) {
   const cv::Mat_<float>& geo = *floor.geometric_m;
   const cv::Mat_<float>& floor_a = *floor.floor_amplitude;
-  const cv::Mat_<cv::Vec3f>& ray = *floor.ray;
+  const cv::Mat_<float>& azimuth = *floor.azimuth_rad;
   const float low = static_cast<float>(below);
   const float margin = HiddenObstacleOptions::kBearingMarginPixels * floor.pixel_pitch_rad;
   const int rows = classes->rows;
@@ -131,13 +125,13 @@ int GrowAmplitudeFeet(const cv::Mat_<float>& amplitude, const HiddenObstacleFloo
       blob.assign(1, v0 * cols + u0);
       seen(v0, u0) = 2;
       bool object = false;
-      float az_min = Azimuth(ray, v0, u0);
+      float az_min = azimuth(v0, u0);
       float az_max = az_min;
       for (size_t k = 0; k < blob.size(); ++k) {
         const int v = blob[k] / cols;
         const int u = blob[k] % cols;
         object = object || IsSeed(*classes, v, u);
-        const float az = Azimuth(ray, v, u);
+        const float az = azimuth(v, u);
         az_min = std::min(az_min, az);
         az_max = std::max(az_max, az);
         for (int y = std::max(0, v - 1); y <= std::min(rows - 1, v + 1); ++y) {
@@ -161,7 +155,7 @@ int GrowAmplitudeFeet(const cv::Mat_<float>& amplitude, const HiddenObstacleFloo
         for (int y = std::max(0, v - 1); y <= std::min(rows - 1, v + 1); ++y) {
           for (int x = std::max(0, u - 1); x <= std::min(cols - 1, u + 1); ++x) {
             if (seen(y, x) != 1) continue;
-            const float az = Azimuth(ray, y, x);
+            const float az = azimuth(y, x);
             if (az < az_min || az > az_max) continue;
             seen(y, x) = 2;
             (*classes)(y, x) = kObstacle;
@@ -198,10 +192,10 @@ int MarkHiddenObstacles(const cv::Mat_<float>& raw_m, const cv::Mat_<float>& amp
   const cv::Size size = classes->size();
   CV_Assert(floor.reference_m != nullptr && floor.geometric_m != nullptr &&
             floor.floor_amplitude != nullptr && floor.reliable_floor != nullptr &&
-            floor.ray != nullptr);
+            floor.azimuth_rad != nullptr);
   CV_Assert(raw_m.size() == size && amplitude.size() == size && floor.reference_m->size() == size &&
             floor.geometric_m->size() == size && floor.floor_amplitude->size() == size &&
-            floor.reliable_floor->size() == size && floor.ray->size() == size &&
+            floor.reliable_floor->size() == size && floor.azimuth_rad->size() == size &&
             projected_m->size() == size);
   int marked = 0;
   if (options.unreliable_short > 0.0) {

@@ -67,8 +67,9 @@ struct HiddenObstacleFloor {
   const cv::Mat_<float>* floor_amplitude = nullptr;
   const cv::Mat_<float>* reliable_floor = nullptr;
   float slope_m = 0.0f;
-  // Each pixel's unit ray in the base frame and the angular size of a pixel (PixelGeometry).
-  const cv::Mat_<cv::Vec3f>* ray = nullptr;
+  // Each pixel's ray bearing in the base frame and the angular size of a pixel
+  // (PixelGeometry::azimuth_rad, pixel_pitch_rad).
+  const cv::Mat_<float>* azimuth_rad = nullptr;
   float pixel_pitch_rad = 0.0f;
 };
 

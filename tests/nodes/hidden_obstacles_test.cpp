@@ -33,12 +33,11 @@ struct Scene {
         geometric(h, w, kGeometric),
         floor_amplitude(h, w, kFloorAmplitude),
         reliable(h, w, 0.003f),
-        ray(h, w) {
+        azimuth(h, w) {
     // Each row one bearing, kPitch apart; along a row the rays look down, farther with u.
     for (int v = 0; v < h; ++v) {
       for (int u = 0; u < w; ++u) {
-        const float az = kPitch * static_cast<float>(v);
-        ray(v, u) = cv::Vec3f(0.7f * std::cos(az), 0.7f * std::sin(az), -0.7f);
+        azimuth(v, u) = kPitch * static_cast<float>(v);
       }
     }
   }
@@ -50,7 +49,7 @@ struct Scene {
     f.floor_amplitude = &floor_amplitude;
     f.reliable_floor = &reliable;
     f.slope_m = slope_m;
-    f.ray = &ray;
+    f.azimuth_rad = &azimuth;
     f.pixel_pitch_rad = kPitch;
     return f;
   }
@@ -75,7 +74,7 @@ struct Scene {
   cv::Mat_<uint8_t> classes;
   cv::Mat_<float> projected;
   cv::Mat_<float> reference, geometric, floor_amplitude, reliable;
-  cv::Mat_<cv::Vec3f> ray;
+  cv::Mat_<float> azimuth;
   HiddenObstacleScratch scratch;
 };
 
