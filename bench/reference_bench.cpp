@@ -126,6 +126,12 @@ void BM_DefaultChainOverReference(benchmark::State& state) {
   state.counters["reference_us"] = ref * 1e6;
   state.counters["chain_us"] = own * 1e6;
   state.counters["ratio"] = ref > 0 ? own / ref : 0.0;
+  // What the frame holds: the share of obstacle and drop pixels the chain found.
+  const double pixels = static_cast<double>(frame.distance_m.total());
+  state.counters["obstacle_pct"] =
+      100.0 * result.class_count[static_cast<int>(PixelClass::kObstacle)] / pixels;
+  state.counters["drop_pct"] =
+      100.0 * result.class_count[static_cast<int>(PixelClass::kNegative)] / pixels;
   state.SetLabel(config.preset);
 }
 BENCHMARK(BM_DefaultChainOverReference)

@@ -105,15 +105,21 @@ int GrowAmplitudeFeet(const cv::Mat_<float>& amplitude, const HiddenObstacleFloo
   // seen: 1 = a candidate not yet taken, 2 = taken (or an obstacle already visited), 0 = other.
   cv::Mat_<uint8_t>& seen = scratch->seen;
   seen.create(classes->size());
+  int candidates = 0;
   for (int v = 0; v < rows; ++v) {
+    const uint8_t* cls = (*classes)[v];
+    const float* a = amplitude[v];
+    const float* a_floor = floor_a[v];
+    const float* g = geo[v];
+    uint8_t* s = seen[v];
     for (int u = 0; u < cols; ++u) {
-      const uint8_t c = (*classes)(v, u);
-      const float a = amplitude(v, u);
-      const float a_floor = floor_a(v, u);
-      seen(v, u) = c == kFloor && a > 0.0f && a_floor > 0.0f && std::isfinite(a) &&
-                   std::isfinite(geo(v, u)) && a < low * a_floor;
+      s[u] = cls[u] == kFloor && a[u] > 0.0f && a_floor[u] > 0.0f && std::isfinite(a[u]) &&
+             std::isfinite(g[u]) && a[u] < low * a_floor[u];
+      candidates += s[u];
     }
   }
+  // No darker floor anywhere: no blob has feet to grow.
+  if (candidates == 0) return 0;
   std::vector<int>& blob = scratch->stack;
   std::vector<int>& front = scratch->front;
   int marked = 0;
@@ -123,6 +129,7 @@ int GrowAmplitudeFeet(const cv::Mat_<float>& amplitude, const HiddenObstacleFloo
       // The blob of obstacle pixels (8-connected) from here: whether it is an object (a pixel
       // with kSeedNeighbours obstacle neighbours) and the bearings it spans.
       blob.assign(1, v0 * cols + u0);
+      front.clear();
       seen(v0, u0) = 2;
       bool object = false;
       float az_min = azimuth(v0, u0);
@@ -134,19 +141,23 @@ int GrowAmplitudeFeet(const cv::Mat_<float>& amplitude, const HiddenObstacleFloo
         const float az = azimuth(v, u);
         az_min = std::min(az_min, az);
         az_max = std::max(az_max, az);
+        bool beside_candidate = false;
         for (int y = std::max(0, v - 1); y <= std::min(rows - 1, v + 1); ++y) {
           for (int x = std::max(0, u - 1); x <= std::min(cols - 1, u + 1); ++x) {
+            beside_candidate = beside_candidate || seen(y, x) == 1;
             if ((*classes)(y, x) != kObstacle || seen(y, x) == 2) continue;
             seen(y, x) = 2;
             blob.push_back(y * cols + x);
           }
         }
+        if (beside_candidate) front.push_back(blob[k]);
       }
       if (!object) continue;
-      // Its feet: the candidates connected to it whose bearing is within its own.
+      // Its feet: the candidates connected to it whose bearing is within its own, grown from
+      // the blob's pixels beside a candidate (from the others there is nothing to grow; what
+      // the grown set is does not depend on the order).
       az_min -= margin;
       az_max += margin;
-      front = blob;
       while (!front.empty()) {
         const int index = front.back();
         front.pop_back();
