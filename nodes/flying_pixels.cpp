@@ -79,8 +79,9 @@ int RejectOutlinePixels(const cv::Mat_<float>& distance_m, const FlyingPixelOpti
               uf >= cols) {
             continue;
           }
-          outline = obstacle((*classes)(vn, un)) && distance_m(vn, un) < limit &&
-                    (*classes)(vf, uf) == kFloor && distance_m(v, u) < nearer * distance_m(vf, uf);
+          // The floor side first: inside an object it fails at once.
+          outline = (*classes)(vf, uf) == kFloor && obstacle((*classes)(vn, un)) &&
+                    distance_m(vn, un) < limit && distance_m(v, u) < nearer * distance_m(vf, uf);
         }
       }
       if (outline) {

@@ -109,7 +109,8 @@ void KeepSupportedPixels(const cv::Mat_<uint8_t>& classes, int min_neighbours,
       uint8_t c = classes(v, u);
       if (projected(v, u)) {
         int neighbours = 0;
-        for (int dv = -1; dv <= 1; ++dv) {
+        // Counted until there are enough.
+        for (int dv = -1; dv <= 1 && neighbours < min_neighbours; ++dv) {
           for (int du = -1; du <= 1; ++du) {
             // A neighbour beyond the border is the border pixel next to it, but never the
             // pixel itself.
