@@ -30,6 +30,15 @@ inline uint8_t PixelTests(float d_m, float dl_m, float d_t, float floor_min, flo
          (no_return * kTestNoReturn);
 }
 
+// std::lround of a float, inline (the library call took a third of FrameFloorOffset's loop):
+// half-way cases away from zero. Exact for |x| < 2^23, where x - trunc(x) is exact, and for
+// larger |x| too, which are whole numbers; |x| must fit an int.
+inline int RoundHalfAway(float x) {
+  const int t = static_cast<int>(x);  // toward zero
+  const float frac = x - static_cast<float>(t);
+  return t + (frac >= 0.5f) - (frac <= -0.5f);
+}
+
 }  // namespace
 
 void FloorOptions::Describe(OptionVisitor& v) {
@@ -82,7 +91,7 @@ float FrameFloorOffset(const cv::Mat_<float>& distance_m, const cv::Mat_<float>&
           !(std::abs(diff) <= t * d_t[u] + max_offset)) {
         continue;
       }
-      const int bin = static_cast<int>(std::lround(diff / kBin));
+      const int bin = RoundHalfAway(diff / kBin);  // |diff| is within the window: fits
       if (bin < -kHalfBins || bin > kHalfBins) continue;
       ++histogram[bin + kHalfBins];
       ++n;
