@@ -117,6 +117,15 @@ PixelGeometry ComputePixelGeometry(const CameraIntrinsics& in, const Mount& moun
       g.azimuth_rad(v, u) = std::atan2(g.ray(v, u)[1], g.ray(v, u)[0]);
     }
   }
+  float nearest = std::numeric_limits<float>::infinity();
+  for (int v = 0; v < in.height; ++v) {
+    for (int u = 0; u < in.width; ++u) {
+      const cv::Vec3f& ray = g.ray(v, u);
+      const float s = g.floor_range_m(v, u) * std::sqrt(ray[0] * ray[0] + ray[1] * ray[1]);
+      nearest = std::min(nearest, s);  // +inf for a ray above the horizon
+    }
+  }
+  g.nearest_floor_m = std::isfinite(nearest) ? nearest : 0.0f;
   return g;
 }
 

@@ -125,6 +125,9 @@ struct PixelGeometry {
   // a pinhole image: fov / width, the average, is 4 % smaller at 40 deg and would leave gaps
   // between the footprints of neighbouring pixels near the image centre.
   float pixel_pitch_rad = 0.0f;
+  // The horizontal distance from the optical centre's foot point to the nearest floor point
+  // any pixel sees (0 if none): the robot stands on flat floor at least that far.
+  float nearest_floor_m = 0.0f;
 };
 
 PixelGeometry ComputePixelGeometry(const CameraIntrinsics& in, const Mount& mount);

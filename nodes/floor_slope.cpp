@@ -63,21 +63,6 @@ float PlaneResidual(const plane_fit::Plane& plane, const cv::Vec3f& p) {
   return plane.a * p[0] + plane.b * p[1] + plane.c * p[2] + plane.d;
 }
 
-// The horizontal distance from the camera's foot point to the nearest floor point it sees: the
-// robot stands on flat floor at least that far, so an incline can only start beyond it.
-float NearestFloorDistance(const PixelGeometry& g) {
-  float nearest = std::numeric_limits<float>::infinity();
-  for (int v = 0; v < g.height; ++v) {
-    const cv::Vec3f* ray = g.ray[v];
-    const float* d_t = g.floor_range_m[v];
-    for (int u = 0; u < g.width; ++u) {
-      const float s = d_t[u] * std::sqrt(ray[u][0] * ray[u][0] + ray[u][1] * ray[u][1]);
-      nearest = std::min(nearest, s);  // +inf for a ray above the horizon
-    }
-  }
-  return std::isfinite(nearest) ? nearest : 0.0f;
-}
-
 }  // namespace
 
 void SlopeFloorOptions::Describe(OptionVisitor& v) {
@@ -128,7 +113,8 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
   const PointReader reader(distance_m, dl_m, geometry, calibrated_range_m, dl_threshold_m,
                            frame_offset_m);
   const cv::Vec3f origin = reader.origin();
-  const float near_m = NearestFloorDistance(geometry);
+  // An incline can only start beyond the flat floor the robot stands on.
+  const float near_m = geometry.nearest_floor_m;
 
   // 1. The candidates of the sampling grid, and their count on the whole image.
   const int k = plane_fit::GridStep(width, height, options.max_points);
