@@ -6,17 +6,22 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 
+#include "bench/reference_pipeline.h"
 #include "core/alloc_count.h"
 #include "core/yaml_reader.h"
 #include "engine/config.h"
 #include "engine/engine.h"
 #include "hw/memory_sensors.h"
+#include "hw/trigger_chain.h"
 #include "robot/latest_snapshot_sink.h"
 #include "robot/simulated_robot.h"
 
@@ -24,8 +29,38 @@ namespace tofguard::app {
 
 namespace {
 
-// The robot with both cameras resized to width x height, same field of view.
-engine::RobotConfig Resized(engine::RobotConfig config, int width, int height) {
+// The robot with its cameras resized to width x height, same field of view; with `cameras` >
+// 0, that many copies of the first camera fanned out across +-30 deg of yaw.
+engine::RobotConfig Resized(engine::RobotConfig config, int width, int height, int cameras) {
+  if (cameras > 0) {
+    if (cameras > kMaxCameras) {
+      throw ConfigError("--cameras " + std::to_string(cameras) + ": at most " +
+                        std::to_string(kMaxCameras));
+    }
+    const CameraConfig first = config.cameras[0];
+    config.cameras.clear();
+    for (int i = 0; i < cameras; ++i) {
+      CameraConfig c = first;
+      const double share = cameras == 1 ? 0.5 : static_cast<double>(i) / (cameras - 1);
+      c.name = "camera" + std::to_string(i);
+      c.mount.yaw_rad = (share - 0.5) * (60.0 * std::numbers::pi / 180.0);
+      c.mount.y_m = first.mount.y_m * (1.0 - 2.0 * share);
+      c.seed = first.seed + 12 * static_cast<uint64_t>(i);
+      config.cameras.push_back(c);
+    }
+    config.processing.floor_method.assign(config.cameras.size(),
+                                          config.processing.floor_method.front());
+    const hw::TriggerChain chain(config.trigger, config.rate_hz, engine::IntegrationTimes(config));
+    if (chain.MaxInterferenceFreeRate() < config.rate_hz) {
+      std::ostringstream s;
+      s << "--cameras " << cameras << ": their trigger chain fits " << std::fixed
+        << std::setprecision(1) << chain.MaxInterferenceFreeRate() << " Hz, the robot runs at "
+        << config.rate_hz
+        << " Hz: lower rate_hz or the trigger timings (--set "
+           "trigger.readout_ms=...)";
+      throw ConfigError(s.str());
+    }
+  }
   for (CameraConfig& c : config.cameras) {
     c.intrinsics.width = width;
     c.intrinsics.height = height;
@@ -184,9 +219,10 @@ std::vector<BenchResult> RunBench(const BenchOptions& options) {
   std::shared_ptr<const hw::Scene> scene = robot::LoadScene(options.scene_path);
   std::vector<BenchResult> results;
   for (const std::string& preset : options.presets) {
-    const engine::RobotConfig base = robot::LoadCommandConfig(options.config_path, preset, {});
+    const engine::RobotConfig base =
+        robot::LoadCommandConfig(options.config_path, preset, options.overrides);
     for (const auto& [width, height] : options.sizes) {
-      const engine::RobotConfig config = Resized(base, width, height);
+      const engine::RobotConfig config = Resized(base, width, height, options.cameras);
       std::string floor_note;
       const std::optional<engine::FloorModels> floor_models =
           robot::PrepareFloorModels(config, *scene, &floor_note);
@@ -428,6 +464,123 @@ int BenchCommand(const BenchOptions& options) {
     out << BenchJson(results, &before, &after).dump(2) << "\n";
     if (!out) throw ConfigError(options.json_path + ": write failed");
   }
+  return 0;
+}
+
+namespace {
+
+// A whole number with thousands separators: 20,000.
+std::string Thousands(double x) {
+  std::string digits = std::to_string(static_cast<long long>(std::llround(x)));
+  for (int k = static_cast<int>(digits.size()) - 3; k > 0; k -= 3) digits.insert(k, ",");
+  return digits;
+}
+
+const char* Met(bool met) { return met ? "**met**" : "not met"; }
+
+const BenchResult* Find(const std::vector<BenchResult>& results, const std::string& preset,
+                        int width, int threads) {
+  for (const BenchResult& r : results) {
+    if (r.preset == preset && r.width == width && r.threads == threads && !r.monitor) return &r;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+int BenchTargetsCommand(const BenchOptions& base, std::ostream& out) {
+  constexpr double kRate64 = 20000.0, kRate640 = 400.0, kSpeedup = 1.8, kCoreShare = 0.1;
+  constexpr double kRatio = 1.5;
+  const BenchMachine before = MachineNow();
+  // Every shipped preset, 1 and 2 threads interleaved round by round.
+  BenchOptions presets = base;
+  presets.presets = {"A", "B", "C", "drive", "slope", "safe"};
+  presets.sizes = {{64, 48}, {640, 480}};
+  presets.threads = {1, 2};
+  presets.monitor = false;
+  presets.cameras = 0;
+  const std::vector<BenchResult> rows = RunBench(presets);
+  // Three modern heads: 224x172 with the trigger timings of a sensor that reads out in 4 ms (so
+  // that three fit the chain), on one thread. Frames are replayed as fast as the engine goes,
+  // so the cycles per second give the cost of a cycle, and the share of a core at 30 Hz is
+  // 30 Hz over them (the simulator itself models the O3, at most 25 Hz).
+  BenchOptions heads = base;
+  heads.presets = {""};
+  heads.sizes = {{224, 172}};
+  heads.threads = {1};
+  heads.monitor = false;
+  heads.cameras = 3;
+  heads.overrides.insert(heads.overrides.end(),
+                         {"trigger.phase_readout_ms=1", "trigger.readout_ms=4"});
+  const std::vector<BenchResult> three = RunBench(heads);
+  // The default chain against the reference kernel, at every size.
+  std::vector<bench::ChainAgainstReference> kernels;
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{64, 48}, {224, 172}, {640, 480}}) {
+    bench::DefaultChain chain(w, h);
+    const int rounds = w * h <= 64 * 48 ? 2000 : (w * h <= 224 * 172 ? 300 : 60);
+    kernels.push_back(bench::MeasureChainAgainstReference(&chain, rounds));
+  }
+  const BenchMachine after = MachineNow();
+
+  out << "| preset | 64x48, 2 threads, cycles/s | 640x480, 2 threads, cycles/s | 2-thread speedup "
+         "at "
+         "640x480 |\n|---|---|---|---|\n";
+  int met64 = 0, met640 = 0, met_speedup = 0, presets_seen = 0;
+  double max_allocs = 0.0;
+  for (const BenchResult& r : rows) max_allocs = std::max(max_allocs, r.allocations_per_cycle);
+  for (const std::string& p : presets.presets) {
+    const BenchResult* a = Find(rows, p, 64, 2);
+    const BenchResult* b = Find(rows, p, 640, 2);
+    if (a == nullptr || b == nullptr) continue;
+    ++presets_seen;
+    met64 += a->cycles_per_s >= kRate64;
+    met640 += b->cycles_per_s >= kRate640;
+    met_speedup += b->speedup.median >= kSpeedup;
+    std::ostringstream sp;
+    sp << std::fixed << std::setprecision(2) << b->speedup.median << " (" << b->speedup.min << "-"
+       << b->speedup.max << ")";
+    out << "| " << p << " | " << Thousands(a->cycles_per_s) << " "
+        << Met(a->cycles_per_s >= kRate64) << " | " << Thousands(b->cycles_per_s) << " "
+        << Met(b->cycles_per_s >= kRate640) << " | " << sp.str() << " "
+        << Met(b->speedup.median >= kSpeedup) << " |\n";
+  }
+  out << "\n| target | measured | |\n|---|---|---|\n";
+  out << "| every preset at least 20,000 cycles/s at 64x48 on 2 threads | " << met64 << " of "
+      << presets_seen << " | " << Met(met64 == presets_seen) << " |\n";
+  out << "| every preset at least 400 cycles/s at 640x480 on 2 threads | " << met640 << " of "
+      << presets_seen << " | " << Met(met640 == presets_seen) << " |\n";
+  out << "| 2-thread speedup at least 1.8 at 640x480, every preset (median of interleaved rounds) "
+         "| "
+      << met_speedup << " of " << presets_seen << " | " << Met(met_speedup == presets_seen)
+      << " |\n";
+  if (!three.empty()) {
+    const double share = three[0].cycles_per_s > 0 ? 30.0 / three[0].cycles_per_s : 0.0;
+    std::ostringstream m;
+    m << std::fixed << std::setprecision(3) << share << " core ("
+      << Thousands(three[0].cycles_per_s) << " cycles/s on 1 thread, preset " << three[0].preset
+      << ")";
+    out << "| three 224x172 cameras at 30 Hz under a tenth of one core | " << m.str() << " | "
+        << Met(share > 0 && share < kCoreShare) << " |\n";
+  }
+  for (const bench::ChainAgainstReference& k : kernels) {
+    std::ostringstream m;
+    m << std::fixed << std::setprecision(2) << k.ratio() << "x (chain " << std::setprecision(0)
+      << k.chain_s * 1e6 << " us, reference " << k.reference_s * 1e6 << " us, one image copied "
+      << std::setprecision(1) << k.copy_s * 1e6 << " us)";
+    out << "| the default chain (" << k.preset << ") within 1.5x of the reference kernel at "
+        << k.width << "x" << k.height << " | " << m.str() << " | " << Met(k.ratio() <= kRatio)
+        << " |\n";
+  }
+  std::ostringstream allocs;
+  allocs << std::fixed << std::setprecision(2) << max_allocs;
+  out << "| zero allocations per cycle (the most of any point) | "
+      << (max_allocs < 0 ? "not counted in this build" : allocs.str()) << " | "
+      << Met(max_allocs == 0.0) << " |\n";
+  out << "\n"
+      << (before.cpu_model.empty() ? "CPU unknown" : before.cpu_model) << ", " << before.cores
+      << " cores; load average " << std::fixed << std::setprecision(2) << before.load_average[0]
+      << " before, " << after.load_average[0] << " after; medians of " << base.repeats
+      << " rounds of " << base.seconds << " s. `tofguard bench --targets`.\n";
   return 0;
 }
 

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <functional>
+#include <iosfwd>
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,7 +27,11 @@ struct BenchOptions {
   std::vector<std::string> presets = {""};
   std::vector<std::pair<int, int>> sizes = {{64, 48}, {224, 172}, {640, 480}};
   std::vector<int> threads = {1, 2};
-  double seconds = 1.0;  // target length of one timed run
+  // Cameras per robot: 0 = the config's; else N copies of its first camera fanned out across
+  // +-30 deg of yaw (each its own seed and trigger slot). The trigger chain must fit the rate.
+  int cameras = 0;
+  std::vector<std::string> overrides;  // KEY=VALUE on top of config and preset
+  double seconds = 1.0;                // target length of one timed run
   int repeats = 3;
   int frames = 8;  // distinct pre-rendered frames per camera
   std::string json_path;
@@ -93,6 +98,13 @@ struct BenchMachine {
 BenchMachine MachineNow();
 
 std::vector<BenchResult> RunBench(const BenchOptions& options);
+
+// The performance targets (issue 24, docs/performance.md), measured in one run and printed as
+// the README's Markdown table with met / not met beside each: every shipped preset at 64x48
+// and 640x480 on 1 and 2 threads (interleaved), three 224x172 cameras at 30 Hz on one
+// thread, the default chain against the reference kernel at every size, allocations.
+// `base` gives seconds, repeats and the config; returns 0.
+int BenchTargetsCommand(const BenchOptions& base, std::ostream& out);
 // With `before` and `after`, also the machine and its load at the start and the end.
 nlohmann::json BenchJson(const std::vector<BenchResult>& results,
                          const BenchMachine* before = nullptr, const BenchMachine* after = nullptr);

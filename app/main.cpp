@@ -113,6 +113,16 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 101))
       ->capture_default_str();
   bench_cmd->add_option("--json", bench.json_path, "Write the results as JSON to FILE");
+  bench_cmd
+      ->add_option("--cameras", bench.cameras,
+                   "Cameras per robot: copies of the first fanned across +-30 deg of yaw "
+                   "(default: the config's)")
+      ->check(CLI::Range(1, 4));
+  bench_cmd->add_option("--set", bench.overrides, "Override one config option, KEY=VALUE");
+  bool bench_targets = false;
+  bench_cmd->add_flag("--targets", bench_targets,
+                      "Measure the performance targets (every preset, three 224x172 cameras, "
+                      "the reference kernel) and print the README's table, met or not");
 #if TOFGUARD_MONITOR
   bench_cmd->add_flag("--monitor", bench.monitor,
                       "Also measure with the monitor's snapshot sink and a 60 Hz viewer attached, "
@@ -286,6 +296,7 @@ int main(int argc, char** argv) {
     }
     if (bench_cmd->parsed()) {
       bench.sizes = app::ParseSizes(sizes);
+      if (bench_targets) return app::BenchTargetsCommand(bench, std::cout);
       return app::BenchCommand(bench);
     }
 #if TOFGUARD_MONITOR

@@ -7,7 +7,7 @@
 #   engine/                   the flow graph and its options
 #   robot/                    the composition: config files, simulated robot, recording, sinks
 #   monitor/                  the operator GUI
-#   app/                      the command line
+#   app/                      the command line (and bench/reference_pipeline.h, its reference kernel)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 declare -A allowed=(
@@ -18,7 +18,7 @@ declare -A allowed=(
   [engine]="core nodes hw engine"
   [robot]="core nodes hw planner engine robot"
   [monitor]="core nodes hw planner engine robot monitor"
-  [app]="core nodes hw planner engine robot monitor app"
+  [app]="core nodes hw planner engine robot monitor bench app"
 )
 status=0
 for folder in "${!allowed[@]}"; do

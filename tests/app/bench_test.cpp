@@ -8,8 +8,10 @@
 #include <utility>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/yaml_reader.h"
 #include "robot/latest_snapshot_sink.h"
 
 namespace tofguard::app {
@@ -170,6 +172,25 @@ TEST(BenchTest, ThreadCountsAreInterleavedAndTheSpeedupIsPerRound) {
   EXPECT_GE(json["machine"]["cores"].get<int>(), 1);
   EXPECT_FALSE(json["machine"]["cpu_model"].get<std::string>().empty());
   EXPECT_GE(json["results"][0]["load_average_1min"].get<double>(), 0.0);
+}
+
+// --cameras N: N copies of the first camera, each measured; a chain that cannot fit the rate
+// is refused with the numbers, not measured as refused frames.
+TEST(BenchTest, CamerasAreFannedOutAndMustFitTheTriggerChain) {
+  BenchOptions options = SmallMonitorBench(1);
+  options.monitor = false;
+  options.cameras = 3;
+  try {
+    RunBench(options);
+    ADD_FAILURE() << "three O3 cameras at 10 Hz do not fit the chain";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("trigger chain fits"));
+  }
+  options.overrides = {"trigger.phase_readout_ms=1", "trigger.readout_ms=4"};
+  const std::vector<BenchResult> results = RunBench(options);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_GT(results[0].cycles_per_s, 0.0);
+  EXPECT_EQ(results[0].allocations_per_cycle < 0 ? 0.0 : results[0].allocations_per_cycle, 0.0);
 }
 
 }  // namespace
