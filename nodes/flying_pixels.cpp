@@ -65,27 +65,58 @@ int RejectOutlinePixels(const cv::Mat_<float>& distance_m, const FlyingPixelOpti
   const float nearer = static_cast<float>(1.0 - options.outline_fraction);
   const int rows = distance_m.rows, cols = distance_m.cols;
   static constexpr int kAxes[4][2] = {{0, 1}, {1, 0}, {1, 1}, {1, -1}};
-  int marked = 0;
-  for (int v = 0; v < rows; ++v) {
-    for (int u = 0; u < cols; ++u) {
-      if ((*classes)(v, u) != kObstacle) continue;
-      const float limit = nearer * distance_m(v, u);  // NaN: never nearer
-      bool outline = false;
-      for (const auto& axis : kAxes) {
-        for (int side = -1; side <= 1 && !outline; side += 2) {
-          const int vn = v - side * axis[0], un = u - side * axis[1];  // the nearer side
-          const int vf = v + side * axis[0], uf = u + side * axis[1];  // the floor side
-          if (vn < 0 || vn >= rows || un < 0 || un >= cols || vf < 0 || vf >= rows || uf < 0 ||
-              uf >= cols) {
-            continue;
-          }
-          // The floor side first: inside an object it fails at once.
-          outline = (*classes)(vf, uf) == kFloor && obstacle((*classes)(vn, un)) &&
-                    distance_m(vn, un) < limit && distance_m(v, u) < nearer * distance_m(vf, uf);
+  // Whether the obstacle pixel (v, u) lies between a nearer obstacle and a farther floor
+  // neighbour on opposite sides, along a row, a column or a diagonal. The marks made so far
+  // count as the obstacles they were, so the order of the pixels does not matter.
+  const auto between = [&](uint8_t c_near, float d_near, uint8_t c_far, float d_far, float d) {
+    // The floor side first: inside an object it fails at once.
+    return c_far == kFloor && obstacle(c_near) && d_near < nearer * d && d < nearer * d_far;
+  };
+  const auto outline_at = [&](int v, int u) {
+    for (const auto& axis : kAxes) {
+      for (int side = -1; side <= 1; side += 2) {
+        const int vn = v - side * axis[0], un = u - side * axis[1];  // the nearer side
+        const int vf = v + side * axis[0], uf = u + side * axis[1];  // the floor side
+        if (vn < 0 || vn >= rows || un < 0 || un >= cols || vf < 0 || vf >= rows || uf < 0 ||
+            uf >= cols) {
+          continue;
+        }
+        if (between((*classes)(vn, un), distance_m(vn, un), (*classes)(vf, uf), distance_m(vf, uf),
+                    distance_m(v, u))) {
+          return true;
         }
       }
+    }
+    return false;
+  };
+  int marked = 0;
+  for (int v = 0; v < rows; ++v) {
+    uint8_t* c = (*classes)[v];
+    const float* d = distance_m[v];
+    const bool inner_row = v > 0 && v + 1 < rows;
+    // Inside the image every neighbour is there: no bounds to check.
+    const uint8_t* c_up = inner_row ? (*classes)[v - 1] : nullptr;
+    const uint8_t* c_down = inner_row ? (*classes)[v + 1] : nullptr;
+    const float* d_up = inner_row ? distance_m[v - 1] : nullptr;
+    const float* d_down = inner_row ? distance_m[v + 1] : nullptr;
+    for (int u = 0; u < cols; ++u) {
+      if (c[u] != kObstacle) continue;
+      bool outline = false;
+      if (inner_row && u > 0 && u + 1 < cols) {
+        const float x = d[u];
+        outline = between(c[u + 1], d[u + 1], c[u - 1], d[u - 1], x) ||
+                  between(c[u - 1], d[u - 1], c[u + 1], d[u + 1], x) ||
+                  between(c_down[u], d_down[u], c_up[u], d_up[u], x) ||
+                  between(c_up[u], d_up[u], c_down[u], d_down[u], x) ||
+                  between(c_down[u + 1], d_down[u + 1], c_up[u - 1], d_up[u - 1], x) ||
+                  between(c_up[u - 1], d_up[u - 1], c_down[u + 1], d_down[u + 1], x) ||
+                  between(c_down[u - 1], d_down[u - 1], c_up[u + 1], d_up[u + 1], x) ||
+                  between(c_up[u + 1], d_up[u + 1], c_down[u - 1], d_down[u - 1], x);
+      } else {
+        outline = outline_at(v, u);
+      }
       if (outline) {
-        (*classes)(v, u) = kMarked;
+        c[u] = kMarked;
         ++marked;
       }
     }

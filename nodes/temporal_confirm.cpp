@@ -104,24 +104,35 @@ void KeepSupportedPixels(const cv::Mat_<uint8_t>& classes, int min_neighbours,
     return c == kObstacle || c == kNegative;
   };
   supported->create(classes.rows, classes.cols);
+  const auto is = [](uint8_t c) { return c == kObstacle || c == kNegative; };
   for (int v = 0; v < classes.rows; ++v) {
+    const uint8_t* row = classes[v];
+    uint8_t* out = (*supported)[v];
+    const bool inner_row = v > 0 && v + 1 < classes.rows;
+    const uint8_t* up = inner_row ? classes[v - 1] : nullptr;
+    const uint8_t* down = inner_row ? classes[v + 1] : nullptr;
     for (int u = 0; u < classes.cols; ++u) {
-      uint8_t c = classes(v, u);
-      if (projected(v, u)) {
+      uint8_t c = row[u];
+      if (is(c)) {
         int neighbours = 0;
-        // Counted until there are enough.
-        for (int dv = -1; dv <= 1 && neighbours < min_neighbours; ++dv) {
-          for (int du = -1; du <= 1; ++du) {
-            // A neighbour beyond the border is the border pixel next to it, but never the
-            // pixel itself.
-            const int nv = std::clamp(v + dv, 0, classes.rows - 1);
-            const int nu = std::clamp(u + du, 0, classes.cols - 1);
-            neighbours += (nv != v || nu != u) && projected(nv, nu);
+        if (inner_row && u > 0 && u + 1 < classes.cols) {
+          // Inside the image: the 8 neighbours, no border to clamp to.
+          neighbours = is(up[u - 1]) + is(up[u]) + is(up[u + 1]) + is(row[u - 1]) + is(row[u + 1]) +
+                       is(down[u - 1]) + is(down[u]) + is(down[u + 1]);
+        } else {
+          for (int dv = -1; dv <= 1; ++dv) {
+            for (int du = -1; du <= 1; ++du) {
+              // A neighbour beyond the border is the border pixel next to it, but never the
+              // pixel itself.
+              const int nv = std::clamp(v + dv, 0, classes.rows - 1);
+              const int nu = std::clamp(u + du, 0, classes.cols - 1);
+              neighbours += (nv != v || nu != u) && projected(nv, nu);
+            }
           }
         }
         if (neighbours < min_neighbours) c = kFloor;
       }
-      (*supported)(v, u) = c;
+      out[u] = c;
     }
   }
 }
