@@ -471,9 +471,14 @@ namespace {
 
 // A whole number with thousands separators: 20,000.
 std::string Thousands(double x) {
-  std::string digits = std::to_string(static_cast<long long>(std::llround(x)));
-  for (int k = static_cast<int>(digits.size()) - 3; k > 0; k -= 3) digits.insert(k, ",");
-  return digits;
+  const std::string digits = std::to_string(static_cast<long long>(std::llround(x)));
+  std::string out;
+  for (size_t k = 0; k < digits.size(); ++k) {
+    const size_t left = digits.size() - k;
+    if (k > 0 && left % 3 == 0 && digits[k - 1] != '-') out += ',';
+    out += digits[k];
+  }
+  return out;
 }
 
 const char* Met(bool met) { return met ? "**met**" : "not met"; }

@@ -124,11 +124,18 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
   float* y = scratch->y.data();
   float* z = scratch->z.data();
   int n = 0;
+  cv::Mat_<cv::Vec3f>& points = scratch->points;
+  points.create(distance_m.size());
   for (int v = 0; v < height; ++v) {
     const uint8_t* c = (*classes)[v];
+    cv::Vec3f* point = points[v];
     for (int u = 0; u < width; ++u) {
-      cv::Vec3f p;
-      if (c[u] != kObstacle || !reader.Point(v, u, &p)) continue;
+      if (c[u] != kObstacle) continue;
+      cv::Vec3f& p = point[u];
+      if (!reader.Point(v, u, &p)) {
+        p[0] = std::numeric_limits<float>::quiet_NaN();
+        continue;
+      }
       const float dx = p[0] - origin[0];
       const float dy = p[1] - origin[1];
       const float s = std::sqrt(dx * dx + dy * dy);
@@ -197,11 +204,17 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
   int above = 0;
   float s0 = std::numeric_limits<float>::infinity(), s1 = -s0;
   int u0 = width, u1 = -1, v0 = height, v1 = -1;
+  // The obstacle pixels' points as the candidates' pass left them (the classes are unchanged).
+  const auto point_of = [&](const uint8_t* c, int v, int u, cv::Vec3f* p) {
+    if (c[u] != kObstacle) return false;
+    *p = points(v, u);
+    return !std::isnan((*p)[0]);
+  };
   for (int v = 0; v < height; ++v) {
     const uint8_t* c = (*classes)[v];
     for (int u = 0; u < width; ++u) {
       cv::Vec3f p;
-      if (c[u] != kObstacle || !reader.Point(v, u, &p)) continue;
+      if (!point_of(c, v, u, &p)) continue;
       const float r = residual(p);
       if (r > t) {
         ++above;
@@ -265,7 +278,7 @@ InclineFit AcceptDrivableInclines(const cv::Mat_<float>& distance_m, const cv::M
     const cv::Vec3f* ray = geometry.ray[v];
     for (int u = 0; u < width; ++u) {
       cv::Vec3f p;
-      if (c[u] != kObstacle || !reader.Point(v, u, &p)) continue;
+      if (!point_of(c, v, u, &p)) continue;
       const float descent = best.a * ray[u][0] + best.b * ray[u][1] + best.c * ray[u][2];
       if (!(descent < 0.0f)) continue;  // the ray never meets the plane
       const float d_p = -plane_at_origin / descent;

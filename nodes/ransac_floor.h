@@ -90,6 +90,9 @@ struct RansacScratch {
   std::vector<float> x, y, z;  // the candidate points, base frame, metres
   std::vector<float> weight;   // 1 for an inlier of the plane being refitted, else 0
   cv::Mat_<uint8_t> mask;      // the slope floor test's pixels on an accepted incline
+  // The slope test's obstacle pixels as points (NaN x where a pixel has none), computed once
+  // per incline search and read by its later passes.
+  cv::Mat_<cv::Vec3f> points;
   // Grows every buffer to at least `points` entries.
   void Reserve(size_t points);
 };
