@@ -30,8 +30,8 @@ inline uint8_t PixelTests(float d_m, float dl_m, float d_t, float floor_min, flo
          (no_return * kTestNoReturn);
 }
 
-// std::lround of a float, inline (the library call took a third of FrameFloorOffset's loop):
-// half-way cases away from zero. Exact for |x| < 2^23, where x - trunc(x) is exact, and for
+// std::lround of a float, inline rather than a library call per pixel: half-way cases away
+// from zero. Exact for |x| < 2^23, where x - trunc(x) is exact, and for
 // larger |x| too, which are whole numbers; |x| must fit an int.
 inline int RoundHalfAway(float x) {
   const int t = static_cast<int>(x);  // toward zero
