@@ -103,41 +103,6 @@ struct Measured {
   uint64_t sink_copies = 0;
 };
 
-// A viewer thread as the monitor's GUI loop: every 1/hz s it takes the newest snapshot and, when
-// it is new, hands it to `viewer`. Runs from construction to destruction.
-class ViewerThread {
- public:
-  ViewerThread(robot::LatestSnapshotSink* sink, robot::SnapshotViewer* viewer, double hz)
-      : thread_([this, sink, viewer, hz] {
-          const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-              std::chrono::duration<double>(1.0 / hz));
-          auto next = std::chrono::steady_clock::now();
-          uint64_t seen = 0;
-          while (!stop_.load()) {
-            const robot::CycleSnapshot& s = sink->Latest();
-            if (s.valid && s.seq != seen) {
-              seen = s.seq;
-              if (viewer != nullptr) viewer->View(s);
-              frames_.fetch_add(1);
-            }
-            next += period;
-            std::this_thread::sleep_until(next);
-          }
-        }) {}
-  ~ViewerThread() {
-    stop_.store(true);
-    thread_.join();
-  }
-  ViewerThread(const ViewerThread&) = delete;
-  ViewerThread& operator=(const ViewerThread&) = delete;
-  uint64_t frames() const { return frames_.load(); }
-
- private:
-  std::atomic<bool> stop_{false};
-  std::atomic<uint64_t> frames_{0};
-  std::thread thread_;  // last: starts when the rest is ready
-};
-
 // One engine of a bench point, headless or with the monitor's sink and viewer attached.
 struct BenchEngine {
   BenchEngine(const engine::RobotConfig& config, const engine::Sensors& sensors, int threads,
@@ -151,7 +116,7 @@ struct BenchEngine {
   }
   // One timed run of `cycles`.
   Measured Run(uint64_t cycles, double viewer_hz) {
-    std::optional<ViewerThread> thread;
+    std::optional<robot::SnapshotViewerThread> thread;
     if (sink) thread.emplace(sink.get(), viewer.get(), viewer_hz);
     engine.ResetStats();
     const uint64_t copies_before = sink ? sink->copies() : 0;

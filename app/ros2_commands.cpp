@@ -13,6 +13,7 @@
 #include "robot/config_file.h"
 #include "robot/floor_model_file.h"
 #if TOFGUARD_ROS2
+#include "robot/ros2_monitor_stream.h"
 #include "robot/ros2_robot.h"
 #endif
 
@@ -43,6 +44,22 @@ std::optional<engine::FloorModels> FileFloorModels(const engine::RobotConfig& co
 struct Ros2Run {
   std::unique_ptr<robot::Ros2Robot> robot;
 };
+
+struct MonitorStreamRun {
+  std::unique_ptr<robot::MonitorStream> stream;
+};
+void MonitorStreamDeleter::operator()(MonitorStreamRun* run) const { delete run; }
+
+MonitorStreamPtr StartMonitorStream(const engine::RobotConfig& config, engine::Engine* engine) {
+  if (config.ros2.monitor_rate_hz <= 0.0) return nullptr;
+  MonitorStreamPtr run(new MonitorStreamRun);
+  run->stream = std::make_unique<robot::MonitorStream>(config, engine);
+  return run;
+}
+
+uint64_t MonitorStreamPublished(const MonitorStreamRun* run) {
+  return run != nullptr ? run->stream->published() : 0;
+}
 
 void Ros2RunDeleter::operator()(Ros2Run* run) const { delete run; }
 
@@ -234,6 +251,14 @@ int SimCommand(const SimOptions& options) {
 #else
 
 struct Ros2Run {};
+struct MonitorStreamRun {};
+void MonitorStreamDeleter::operator()(MonitorStreamRun* run) const { delete run; }
+MonitorStreamPtr StartMonitorStream(const engine::RobotConfig& config, engine::Engine*) {
+  if (config.ros2.monitor_rate_hz <= 0.0) return nullptr;
+  throw ConfigError(config.source + ": ros2.monitor_rate_hz, but this tofguard is built without " +
+                    "ROS 2 (TOFGUARD_ROS2=OFF)");
+}
+uint64_t MonitorStreamPublished(const MonitorStreamRun*) { return 0; }
 void Ros2RunDeleter::operator()(Ros2Run* run) const { delete run; }
 
 Ros2RunPtr StartRos2(engine::RobotConfig* config) {

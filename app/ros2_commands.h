@@ -25,6 +25,17 @@ struct Ros2RunDeleter {
 };
 using Ros2RunPtr = std::unique_ptr<Ros2Run, Ros2RunDeleter>;
 
+// The remote monitor's stream on `engine` (robot/ros2_monitor_stream.h) while it lives, when
+// ros2.monitor_rate_hz > 0; else null. Throws ConfigError (no DDS, or a build without ROS 2).
+struct MonitorStreamRun;
+struct MonitorStreamDeleter {
+  void operator()(MonitorStreamRun* run) const;
+};
+using MonitorStreamPtr = std::unique_ptr<MonitorStreamRun, MonitorStreamDeleter>;
+MonitorStreamPtr StartMonitorStream(const engine::RobotConfig& config, engine::Engine* engine);
+// Snapshots the stream published so far (0 for null).
+uint64_t MonitorStreamPublished(const MonitorStreamRun* run);
+
 // Refuses run options that have no meaning on real sensors (--scene, --replay). Throws
 // ConfigError.
 void CheckRos2Run(const robot::RunOptions& options);

@@ -316,6 +316,14 @@ int RunCommand(const robot::RunOptions& options) {
   std::unique_ptr<engine::ScanSink> ros2_sink =
       ros2 ? MakeRos2Sink(*ros2, config, engine) : nullptr;
   if (ros2_sink) engine.AddSink(ros2_sink.get());
+  const MonitorStreamPtr monitor_stream = StartMonitorStream(config, &engine);
+  if (monitor_stream) {
+    std::cerr << "tofguard: monitor stream on DDS domain " << config.ros2.domain_id << " at "
+              << config.ros2.monitor_rate_hz << " Hz: tofguard monitor --connect --domain "
+              << config.ros2.domain_id
+              << (config.ros2.robot_name.empty() ? "" : " --robot " + config.ros2.robot_name)
+              << "\n";
+  }
   RecordReplayReport record_replay;
   RunCost cost;
   record_replay.replay = replay.get();

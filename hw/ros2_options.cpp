@@ -102,6 +102,15 @@ void Ros2Options::Describe(OptionVisitor& v) {
            "DiagnosticArray period");
   v.Number("stop_speed_limit_mps", stop_speed_limit_mps, 1e-6, 0.05, unit::kNone,
            "SpeedLimit sent on a stop, m/s (Nav2 reads 0 as no limit)");
+  v.Text("robot_name", robot_name, "namespace of the monitor stream's topics; \"\" = none");
+  v.Rule(robot_name.empty() || !DdsTopicName(robot_name).empty(), "robot_name",
+         "must be a ROS 2 name (letters, digits, _) or \"\"");
+  v.Number("monitor_rate_hz", monitor_rate_hz, 0.0, 60.0, unit::kHertz,
+           "publish what the monitor shows for tofguard monitor --connect; 0 = off");
+}
+
+std::string MonitorTopicPrefix(const std::string& robot_name) {
+  return robot_name.empty() ? "/tofguard/monitor" : "/" + robot_name + "/tofguard/monitor";
 }
 
 Ros2CameraTopics Ros2Options::CameraTopics(size_t camera, const std::string& name) const {

@@ -82,6 +82,13 @@ struct Ros2Options {
   // "no limit", so a stop is sent as this small positive speed.
   double stop_speed_limit_mps = 0.001;
 
+  // The remote monitor's stream (robot/ros2_monitor_stream.h): what the operator's monitor shows,
+  // published this many times a second under MonitorTopicPrefix(robot_name), best effort, by a
+  // thread of its own; 0 = not published. Independent of `enabled`: a simulated robot can be
+  // watched too.
+  std::string robot_name = "";
+  double monitor_rate_hz = 0.0;
+
   void Describe(OptionVisitor& v);
   // The camera topics for camera i of `names` (the configured ones, else the defaults).
   Ros2CameraTopics CameraTopics(size_t camera, const std::string& name) const;
@@ -91,5 +98,9 @@ struct Ros2Options {
 // ROS 2 would refuse (empty, "//", a character other than letters, digits, "_" and "/", a
 // trailing "/", a token starting with a digit).
 std::string DdsTopicName(const std::string& ros_name);
+
+// The ROS 2 namespace of the monitor stream of robot `robot_name`: /tofguard/monitor, or
+// /NAME/tofguard/monitor.
+std::string MonitorTopicPrefix(const std::string& robot_name);
 
 }  // namespace tofguard::hw

@@ -153,4 +153,30 @@ const CycleSnapshot& LatestSnapshotSink::Latest() {
   return *reading_;
 }
 
+SnapshotViewerThread::SnapshotViewerThread(LatestSnapshotSink* sink, SnapshotViewer* viewer,
+                                           double hz)
+    : thread_([this, sink, viewer, hz] {
+        const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(1.0 / hz));
+        auto next = std::chrono::steady_clock::now();
+        uint64_t seen = 0;
+        while (!stop_.load()) {
+          const CycleSnapshot& s = sink->Latest();
+          if (s.valid && s.seq != seen) {
+            seen = s.seq;
+            if (viewer != nullptr) viewer->View(s);
+            frames_.fetch_add(1);
+          }
+          next += period;
+          const auto now = std::chrono::steady_clock::now();
+          if (next < now) next = now;  // fell behind: do not catch up in a burst
+          std::this_thread::sleep_until(next);
+        }
+      }) {}
+
+SnapshotViewerThread::~SnapshotViewerThread() {
+  stop_.store(true);
+  thread_.join();
+}
+
 }  // namespace tofguard::robot

@@ -24,6 +24,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <thread>
 
 #include "core/stats.h"
 #include "engine/engine.h"
@@ -143,5 +144,23 @@ class SnapshotViewer {
 };
 using SnapshotViewerFactory =
     std::function<std::unique_ptr<SnapshotViewer>(const engine::RobotConfig&)>;
+
+// A viewer's thread, as the monitor's GUI loop: every 1/hz s it takes the sink's newest snapshot
+// and, when it is new, hands it to `viewer` (may be null: the take alone). Runs from
+// construction to destruction; sink and viewer must outlive it.
+class SnapshotViewerThread {
+ public:
+  SnapshotViewerThread(LatestSnapshotSink* sink, SnapshotViewer* viewer, double hz);
+  ~SnapshotViewerThread();
+  SnapshotViewerThread(const SnapshotViewerThread&) = delete;
+  SnapshotViewerThread& operator=(const SnapshotViewerThread&) = delete;
+  // New snapshots handed on so far.
+  uint64_t frames() const { return frames_.load(); }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::atomic<uint64_t> frames_{0};
+  std::thread thread_;  // last: starts when the rest is ready
+};
 
 }  // namespace tofguard::robot

@@ -5,33 +5,11 @@
 #include <limits>
 #include <stdexcept>
 
-#include "ros2_messages.h"
+#include "hw/ros2/message_util.h"
 
 namespace tofguard::hw::ros2 {
 
 namespace {
-
-// The C messages borrow our strings and buffers for the time of one dds_write.
-char* Borrow(const std::string& s) { return const_cast<char*>(s.c_str()); }
-
-template <typename Seq, typename T>
-void BorrowSeq(Seq* seq, const T* data, size_t n) {
-  seq->_buffer = const_cast<T*>(data);
-  seq->_length = static_cast<uint32_t>(n);
-  seq->_maximum = static_cast<uint32_t>(n);
-  seq->_release = false;
-}
-
-void SetHeader(std_msgs_msg_dds__Header_* h, int64_t stamp_ns, const std::string& frame_id) {
-  SplitStamp(stamp_ns, &h->stamp_.sec_, &h->stamp_.nanosec_);
-  h->frame_id_ = Borrow(frame_id);
-}
-
-void Write(const Endpoint& writer, const void* sample) {
-  if (const dds_return_t rc = dds_write(writer.handle(), sample); rc != DDS_RETCODE_OK) {
-    throw std::runtime_error("DDS write on " + writer.topic() + ": " + dds_strretcode(rc));
-  }
-}
 
 constexpr uint8_t kFloat32 = 7;  // sensor_msgs/PointField datatypes
 constexpr uint8_t kUint8 = 2;

@@ -1,0 +1,160 @@
+// The remote monitor's stream in one process: what a robot's MonitorPublisher writes, a
+// RemoteRobot on the same DDS domain joins into the same snapshot, and a message that does not
+// fit the robot (a stranger on the topics) is refused, never shown. Domain 46 of its own.
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "core/yaml_reader.h"
+#include "engine/engine.h"
+#include "hw/ros2/dds.h"
+#include "hw/ros2/messages.h"
+#include "robot/config_file.h"
+#include "robot/latest_snapshot_sink.h"
+#include "robot/ros2_monitor_stream.h"
+#include "robot/simulated_robot.h"
+
+namespace tofguard::robot {
+namespace {
+
+constexpr int kDomain = 46;
+const std::string kLoopback =
+    std::string(TOFGUARD_SOURCE_DIR) + "/config/dds/cyclonedds_loopback.xml";
+
+bool SameBytes(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && a.isContinuous() && b.isContinuous() &&
+         std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
+}
+
+bool SameFloats(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+// Publishes `snapshot` every 20 ms until the remote side shows a cycle, at most 5 s.
+const CycleSnapshot& Receive(MonitorPublisher* publisher, const CycleSnapshot& snapshot,
+                             RemoteRobot* remote) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (std::chrono::steady_clock::now() < until) {
+    publisher->View(snapshot);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (remote->Latest().valid) break;
+  }
+  return remote->Latest();
+}
+
+class MonitorStreamTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    config_ = LoadRobotConfig("", {"ros2.robot_name=bot"});
+    robot_ = MakeSimulatedRobot(config_, LoadScene(""));
+    std::string note;
+    const std::optional<engine::FloorModels> models =
+        PrepareFloorModels(config_, *robot_.scene, &note);
+    engine_ = std::make_unique<engine::Engine>(
+        config_, robot_.sensors(), engine::RunSettings{1, false}, models ? &*models : nullptr);
+    engine_->AddSink(&sink_);
+    engine_->Run(5);
+    participant_ = std::make_unique<hw::ros2::Participant>(kDomain, kLoopback);
+  }
+
+  engine::RobotConfig config_;
+  SimulatedRobot robot_;
+  LatestSnapshotSink sink_;
+  std::unique_ptr<engine::Engine> engine_;
+  std::unique_ptr<hw::ros2::Participant> participant_;
+};
+
+TEST_F(MonitorStreamTest, TheRemoteSideShowsTheCycleThePublisherWrote) {
+  MonitorPublisher publisher(*participant_, config_, &sink_, &engine_->live(),
+                             engine_->StepNames());
+  RemoteRobot remote(kDomain, kLoopback, "bot", 5.0);
+  EXPECT_EQ(remote.config().cameras.size(), config_.cameras.size());
+  EXPECT_EQ(remote.config().preset, config_.preset);
+  EXPECT_EQ(remote.prefix(), "/bot/tofguard/monitor");
+
+  const CycleSnapshot& sent = sink_.Latest();
+  ASSERT_TRUE(sent.valid);
+  const CycleSnapshot& got = Receive(&publisher, sent, &remote);
+  ASSERT_TRUE(got.valid);
+  EXPECT_EQ(got.cycle, sent.cycle);
+  EXPECT_EQ(got.timing.start_ns, sent.timing.start_ns);
+  EXPECT_DOUBLE_EQ(got.latency_s, sent.latency_s);
+  ASSERT_EQ(got.camera_count(), sent.camera_count());
+  for (int c = 0; c < sent.camera_count(); ++c) {
+    SCOPED_TRACE(c);
+    EXPECT_TRUE(SameBytes(got.frames[c].distance_m, sent.frames[c].distance_m));
+    EXPECT_TRUE(SameBytes(got.frames[c].amplitude, sent.frames[c].amplitude));
+    EXPECT_TRUE(SameBytes(got.frames[c].intensity, sent.frames[c].intensity));
+    EXPECT_TRUE(SameBytes(got.results[c].distance_m, sent.results[c].distance_m));
+    EXPECT_TRUE(SameBytes(got.results[c].dl_m, sent.results[c].dl_m));
+    EXPECT_TRUE(SameBytes(got.results[c].classes, sent.results[c].classes));
+    EXPECT_TRUE(SameFloats(got.results[c].beam_range_m, sent.results[c].beam_range_m));
+    EXPECT_EQ(got.results[c].class_count, sent.results[c].class_count);
+    EXPECT_EQ(got.frame_ok[c], sent.frame_ok[c]);
+    EXPECT_DOUBLE_EQ(got.frames[c].integration_s, sent.frames[c].integration_s);
+  }
+  EXPECT_TRUE(SameFloats(got.scan.range_m, sent.scan.range_m));
+  EXPECT_TRUE(SameFloats(got.scan.laser_range_m, sent.scan.laser_range_m));
+  EXPECT_TRUE(SameFloats(got.scan.tof_range_m, sent.scan.tof_range_m));
+  EXPECT_EQ(got.scan.tof_sensor, sent.scan.tof_sensor);
+  EXPECT_EQ(got.scan.source, sent.scan.source);
+  EXPECT_EQ(got.scan.degraded, sent.scan.degraded);
+  EXPECT_EQ(got.scan.remembered, sent.scan.remembered);
+  EXPECT_DOUBLE_EQ(got.scan.max_speed_mps, sent.scan.max_speed_mps);
+  EXPECT_DOUBLE_EQ(got.scan.reaction_time_s, sent.scan.reaction_time_s);
+  EXPECT_EQ(got.truth.valid, sent.truth.valid);
+  EXPECT_TRUE(SameFloats(got.truth.hazard_range_m, sent.truth.hazard_range_m));
+  for (size_t j = 0; j < sent.sources.size(); ++j) {
+    SCOPED_TRACE(j);
+    EXPECT_EQ(got.sources[j].delivered, sent.sources[j].delivered);
+    EXPECT_EQ(got.sources[j].failed, sent.sources[j].failed);
+    EXPECT_EQ(got.sources[j].fault, sent.sources[j].fault);
+    EXPECT_EQ(got.sources[j].used, sent.sources[j].used);
+    EXPECT_EQ(got.sources[j].last_ok_wall_ns == 0, sent.sources[j].last_ok_wall_ns == 0);
+  }
+  EXPECT_EQ(remote.step_names(), engine_->StepNames());
+  EXPECT_EQ(got.step_ns, sent.step_ns);
+  EXPECT_EQ(remote.latency().count, sink_.latency().count);
+  EXPECT_EQ(remote.cycles_refused(), 0u);
+}
+
+TEST_F(MonitorStreamTest, AnImageThatDoesNotFitTheCameraIsNeverShown) {
+  MonitorPublisher publisher(*participant_, config_, &sink_, &engine_->live(),
+                             engine_->StepNames());
+  RemoteRobot remote(kDomain, kLoopback, "bot", 5.0);
+  // A stranger writes a 3x3 depth image for the left camera with every cycle's stamp, after
+  // the robot's own: the newest of that stamp is the stranger's.
+  hw::ros2::MessageWriter stranger(*participant_, hw::ros2::MessageType::kImage,
+                                   remote.prefix() + "/" + config_.cameras[0].name + "/depth",
+                                   {hw::Ros2Qos::Reliability::kBestEffort, {}, 4});
+  const CycleSnapshot& sent = sink_.Latest();
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  while (std::chrono::steady_clock::now() < until && remote.cycles_refused() == 0) {
+    publisher.View(sent);
+    hw::ros2::ImageMessage bad{sent.timing.start_ns, "left", cv::Mat(3, 3, CV_32FC1, 1.0f)};
+    stranger.Write(bad);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    remote.Latest();
+  }
+  EXPECT_GT(remote.cycles_refused(), 0u);
+  EXPECT_FALSE(remote.Latest().valid);
+}
+
+TEST(MonitorStreamConnectTest, NoRobotOnTheDomainIsAClearError) {
+  try {
+    RemoteRobot remote(kDomain, kLoopback, "nobody", 0.3);
+    FAIL() << "connected to no robot";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nobody/tofguard/monitor/robot_config"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace tofguard::robot
