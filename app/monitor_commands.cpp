@@ -16,6 +16,9 @@
 #include "monitor/offscreen_dashboard.h"
 #include "monitor/session.h"
 #include "monitor/window.h"
+#if TOFGUARD_ROS2
+#include "robot/ros2_monitor_stream.h"
+#endif
 
 namespace tofguard::app {
 
@@ -132,8 +135,57 @@ int SnapshotCommand(const SnapshotOptions& options) {
   return 0;
 }
 
+namespace {
+
+// A robot's monitor stream over DDS: its own config and processing, nothing run here.
+int ConnectCommand(const MonitorCommandOptions& options, const MonitorOptions& display) {
+  const robot::RunOptions& run = options.run;
+  const char* local = !run.config_path.empty()             ? "--config"
+                      : !run.preset.empty()                ? "--preset"
+                      : !run.overrides.empty()             ? "--set"
+                      : !run.scene_path.empty()            ? "--scene"
+                      : !run.replay_dir.empty()            ? "--replay"
+                      : !options.drive.course_path.empty() ? "--drive"
+                      : options.paused                     ? "--paused"
+                      : options.cycles > 0                 ? "--cycles"
+                      : run.threads > 0                    ? "--threads"
+                                                           : nullptr;
+  if (local != nullptr) {
+    throw ConfigError(std::string("--connect shows the robot as it runs, with its own config: ") +
+                      local + " does not apply");
+  }
+  std::cerr << "tofguard monitor: connecting to "
+            << hw::MonitorTopicPrefix(options.remote.robot_name) << " on DDS domain "
+            << options.remote.domain_id << "\n";
+  RemoteSession session(options.remote);
+  WindowSource source;
+  source.input = [&session] { return session.Input(); };
+  source.carry_out = [](const DashboardActions&, ControlsState*) {};
+  source.stop = [] {};
+  WindowOptions window;
+  window.size = options.size;
+  window.frames = options.frames;
+  window.screenshot_path = options.screenshot_path;
+  const int status = RunWindow(source, display, window, "tofguard monitor: " + session.label());
+#if TOFGUARD_ROS2
+  const robot::RemoteRobot& remote = session.remote();
+  std::cout << "tofguard monitor: showed " << remote.cycles_shown() << " cycles of "
+            << session.label() << " (last: cycle " << remote.shown().cycle << "), "
+            << remote.cycles_incomplete() << " incomplete, " << remote.cycles_refused()
+            << " refused\n";
+#endif
+  return status;
+}
+
+}  // namespace
+
 int MonitorCommand(const MonitorCommandOptions& options) {
   const MonitorOptions display = LoadMonitorOptions(options.monitor_config_path);
+  if (options.connect) return ConnectCommand(options, display);
+  if (options.remote.domain_id != 0 || !options.remote.robot_name.empty() ||
+      !options.remote.dds_config.empty()) {
+    throw ConfigError("--domain, --robot and --dds-config apply to --connect");
+  }
   robot::RunOptions run = options.run;
   run.realtime = true;
   const std::unique_ptr<Session> made = MakeSession(run, options.drive);
@@ -222,6 +274,21 @@ Commands::Commands(CLI::App* app) {
       ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}));
   monitor_cmd_->add_option("--screenshot", monitor_.screenshot_path,
                            "Write the last frame to this PNG when the window closes");
+  monitor_cmd_->add_flag("--connect", monitor_.connect,
+                         "Show a headless robot over DDS (its run has ros2.monitor_rate_hz > 0) "
+                         "instead of running one here");
+  monitor_cmd_->add_option("--domain", monitor_.remote.domain_id, "With --connect: DDS domain")
+      ->check(CLI::Range(0, 232));
+  monitor_cmd_->add_option("--robot", monitor_.remote.robot_name,
+                           "With --connect: the robot's ros2.robot_name");
+  monitor_cmd_
+      ->add_option("--dds-config", monitor_.remote.dds_config,
+                   "With --connect: Cyclone DDS XML (default: CYCLONEDDS_URI)")
+      ->check(CLI::ExistingFile);
+  monitor_cmd_
+      ->add_option("--connect-timeout", monitor_.remote.timeout_s,
+                   "With --connect: seconds to wait for the robot")
+      ->check(CLI::Range(0.1, 600.0));
 }
 
 bool Commands::parsed() const { return snapshot_cmd_->parsed() || monitor_cmd_->parsed(); }

@@ -1,9 +1,11 @@
 // The monitor's subcommands, added to the tofguard command line by one call:
 //   tofguard snapshot --out FILE.png [robot options] [--cycles N] [--size WxH]
 //   tofguard monitor [robot options] [--cycles N] [--frames N] [--size WxH] [--screenshot FILE]
+//   tofguard monitor --connect [--domain N] [--robot NAME] [--dds-config FILE] [--frames N] ...
 // Both run the same engine on the simulated robot in this process (on a scene, a recording or
 // a closed-loop drive of a course, --drive) and draw the same dashboard, the first off-screen
-// into a PNG, the second in a window.
+// into a PNG, the second in a window; with --connect the monitor shows a headless robot's
+// monitor stream (ros2.monitor_rate_hz) instead.
 #pragma once
 
 #include <cstdint>
@@ -11,6 +13,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "monitor/remote_session.h"
 #include "robot/simulated_robot.h"
 
 namespace CLI {
@@ -50,6 +53,9 @@ struct MonitorCommandOptions {
   std::string screenshot_path;
   std::string monitor_config_path;
   DriveViewOptions drive;
+  // --connect: a robot's monitor stream over DDS instead of an engine in this process.
+  bool connect = false;
+  monitor::ConnectOptions remote;
 };
 
 // Renders the snapshot PNG; returns the exit status. Throws ConfigError for bad input and

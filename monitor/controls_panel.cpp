@@ -276,7 +276,9 @@ DashboardActions DrawControlsPanel(const DashboardInput& in, ControlsState* c,
                             : std::filesystem::path(path).stem().string();
       };
       ImGui::BeginDisabled(!in.interactive);
-      if (in.replay != nullptr && in.replay->cycles() > 0) {
+      if (!in.remote.empty()) {
+        ImGui::TextWrapped("robot %s (connected: view only)", in.remote.c_str());
+      } else if (in.replay != nullptr && in.replay->cycles() > 0) {
         DrawSeek(in, c, &actions);
       } else if (in.drive) {
         ImGui::Text("course %s (a drive: no scene to switch)",

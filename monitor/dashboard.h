@@ -59,6 +59,8 @@ struct DashboardInput {
   // A closed-loop drive (robot/drive_session.h): the run so far and its course; null otherwise.
   std::shared_ptr<const robot::DriveResult> drive;
   std::shared_ptr<const CourseMap> course_map;
+  // A robot over DDS (monitor --connect): where its data comes from; "" = this process's engine.
+  std::string remote;
 };
 
 enum class CameraImage { kDepth = 0, kUncertainty = 1, kClasses = 2 };

@@ -71,7 +71,24 @@ class GlfwBackend {
 
 int RunWindow(Session* session, EngineRunner* runner, const MonitorOptions& display,
               const WindowOptions& options) {
-  GlfwWindow window(options.size, "tofguard monitor");
+  WindowSource source;
+  source.input = [session, runner] {
+    DashboardInput input = session->Input(session->sink().Latest());
+    input.interactive = true;
+    input.paused = runner->paused();
+    input.finished = runner->finished();
+    return input;
+  };
+  source.carry_out = [session, runner](const DashboardActions& actions, ControlsState* controls) {
+    CarryOut(actions, session, runner, controls);
+  };
+  source.stop = [runner] { runner->Stop(); };
+  return RunWindow(source, display, options);
+}
+
+int RunWindow(const WindowSource& source, const MonitorOptions& display,
+              const WindowOptions& options, const std::string& title) {
+  GlfwWindow window(options.size, title.c_str());
   GuiContext gui;
   GlfwBackend backend(window.get());
   DashboardState state;  // after the GL context: its textures go first
@@ -88,11 +105,7 @@ int RunWindow(Session* session, EngineRunner* runner, const MonitorOptions& disp
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
-    const robot::CycleSnapshot& snapshot = session->sink().Latest();
-    DashboardInput input = session->Input(snapshot);
-    input.interactive = true;
-    input.paused = runner->paused();
-    input.finished = runner->finished();
+    const DashboardInput input = source.input();
     const DashboardActions actions = DrawDashboard(input, &state);
     ImGui::Render();
     int width = 0;
@@ -105,14 +118,14 @@ int RunWindow(Session* session, EngineRunner* runner, const MonitorOptions& disp
     // Every frame, so that the last one is there however the window closes.
     if (!options.screenshot_path.empty()) screenshot = ReadFramebufferBgr(width, height);
     glfwSwapBuffers(window.get());
-    CarryOut(actions, session, runner, &state.controls);
+    source.carry_out(actions, &state.controls);
     if (last) break;
     next_frame += period;
     const auto now = Clock::now();
     if (next_frame < now) next_frame = now;  // fell behind: do not try to catch up
     std::this_thread::sleep_until(next_frame);
   }
-  runner->Stop();
+  source.stop();
   if (!options.screenshot_path.empty() && !screenshot.empty() &&
       !cv::imwrite(options.screenshot_path, screenshot, {cv::IMWRITE_PNG_COMPRESSION, 9})) {
     throw ConfigError(options.screenshot_path + ": cannot write the screenshot");

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -18,6 +19,19 @@ struct WindowOptions {
   std::string screenshot_path;  // PNG of the last frame, written when the window closes
   double fps = 30.0;            // GUI frame rate; the engine runs at its own rate regardless
 };
+
+// What a window shows and who carries out the operator's actions: the engine in this process
+// (a Session and its EngineRunner), or a robot over DDS (monitor --connect).
+struct WindowSource {
+  std::function<DashboardInput()> input;  // this frame's; its snapshot valid until the next call
+  std::function<void(const DashboardActions&, ControlsState*)> carry_out;
+  std::function<void()> stop;  // when the window closes
+};
+
+// Opens the window and runs until it is closed (or `frames` are drawn), then calls stop.
+// Returns the exit status. Throws as the other overload.
+int RunWindow(const WindowSource& source, const MonitorOptions& display,
+              const WindowOptions& options, const std::string& title = "tofguard monitor");
 
 // Opens the window and runs until it is closed (or `frames` are drawn), then stops the
 // runner. Returns the exit status. Throws std::runtime_error if no window can be opened and

@@ -17,6 +17,7 @@
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using tofguard::test::Result;
 using tofguard::test::Shell;
 
@@ -146,5 +147,56 @@ TEST(MonitorCliTest, MonitorShowsADriveLive) {
   ASSERT_EQ(r.status, 0) << r.output;
   ExpectDashboardPng(png, 1024, 640);
 }
+
+#if TOFGUARD_ROS2
+// Two processes as on a robot and an operator's laptop: a headless run publishing its monitor
+// stream, and `monitor --connect` under Xvfb drawing it. The robot drives on box_left, whose box
+// fills much of the left camera's view: its obstacle pixels (red) must be in the window's left
+// camera panel, which only the robot's data can have put there. Domain 47 of its own.
+TEST(MonitorCliTest, MonitorConnectsToAHeadlessRobot) {
+  if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0) GTEST_SKIP() << "no xvfb-run";
+  const std::string bin = TOFGUARD_BINARY;
+  const std::string dds = std::string(TOFGUARD_SOURCE_DIR) + "/config/dds/cyclonedds_loopback.xml";
+  Result r = Shell(bin + " monitor --connect --domain 47 --dds-config " + dds + " --scene " +
+                   Scene("box_left"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("--scene does not apply"));
+  r = Shell(bin + " monitor --robot bot");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("apply to --connect"));
+
+  const std::string png = TempPath("connected.png");
+  const std::string robot = bin + " run --realtime --cycles 60 --no-status --scene " +
+                            Scene("box_left") +
+                            " --set ros2.monitor_rate_hz=10 --set ros2.domain_id=47"
+                            " --set ros2.robot_name=bot --set ros2.dds_config=" +
+                            dds;
+  const std::string monitor = bin + " monitor --connect --domain 47 --robot bot --dds-config " +
+                              dds + " --frames 90 --screenshot " + png;
+  r = Shell("xvfb-run -a -s '-screen 0 1600x1000x24' sh -c '(" + robot + " > /dev/null) & " +
+            monitor + "; status=$?; wait; exit $status'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("cycles of /bot/tofguard/monitor on DDS domain 47"));
+  EXPECT_THAT(r.output, Not(HasSubstr("showed 0 cycles")));
+  const cv::Mat image = cv::imread(png, cv::IMREAD_COLOR);
+  ASSERT_EQ(image.size(), cv::Size(1280, 720));
+  // The camera panels: the left and second quarters of the window, above the legend. Obstacle
+  // pixels are red drawn at the class opacity over the depth colours.
+  auto red_share = [&](int x0) {
+    const cv::Mat panel = image(cv::Rect(x0, 0, 320, 480));
+    int red = 0;
+    for (int y = 0; y < panel.rows; ++y) {
+      for (int x = 0; x < panel.cols; ++x) {
+        const cv::Vec3b bgr = panel.at<cv::Vec3b>(y, x);
+        red += bgr[2] > 150 && bgr[2] > 1.8 * bgr[1] && bgr[2] > 1.8 * bgr[0] ? 1 : 0;
+      }
+    }
+    return static_cast<double>(red) / panel.total();
+  };
+  EXPECT_GT(red_share(0), 0.05) << "the box is not in the left camera's panel";
+  EXPECT_LT(red_share(320), 0.01) << "the right camera sees no box";
+  std::filesystem::remove(png);
+}
+#endif
 
 }  // namespace
