@@ -109,7 +109,7 @@ struct BenchEngine {
               const engine::FloorModels* floor_models, const BenchOptions& options, bool monitor)
       : engine(config, sensors, engine::RunSettings{threads, /*realtime=*/false}, floor_models) {
     if (monitor) {
-      sink = std::make_unique<robot::LatestSnapshotSink>();
+      sink = std::make_unique<robot::LatestSnapshotSink>(0, options.sink_interval);
       engine.AddSink(sink.get());
       if (options.viewer) viewer = options.viewer(config);
     }
@@ -405,11 +405,11 @@ int BenchCommand(const BenchOptions& options) {
   for (const BenchResult& a : results) {
     if (!a.monitor || a.paired.empty()) continue;
     std::printf(
-        "monitor attached, %dx%d, %d thread(s), median of %zu paired ratios: rate %.1f %% of "
+        "%s attached, %dx%d, %d thread(s), median of %zu paired ratios: rate %.1f %% of "
         "headless (%.1f..%.1f), latency p99 %+.1f %% (%+.1f..%+.1f), viewer took %llu "
         "snapshots, sink copied %llu of %llu cycles\n",
-        a.width, a.height, a.threads, a.paired.size(), 100.0 * a.rate_ratio.median,
-        100.0 * a.rate_ratio.min, 100.0 * a.rate_ratio.max,
+        options.viewer_name.c_str(), a.width, a.height, a.threads, a.paired.size(),
+        100.0 * a.rate_ratio.median, 100.0 * a.rate_ratio.min, 100.0 * a.rate_ratio.max,
         100.0 * (a.latency_p99_ratio.median - 1.0), 100.0 * (a.latency_p99_ratio.min - 1.0),
         100.0 * (a.latency_p99_ratio.max - 1.0), static_cast<unsigned long long>(a.viewer_frames),
         static_cast<unsigned long long>(a.sink_copies), static_cast<unsigned long long>(a.cycles));

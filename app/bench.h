@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <functional>
 #include <iosfwd>
 #include <memory>
@@ -43,6 +44,9 @@ struct BenchOptions {
   bool monitor = false;
   double viewer_hz = 60.0;
   robot::SnapshotViewerFactory viewer;
+  std::string viewer_name = "monitor";  // what is attached, in the report
+  // The attached sink copies a cycle at most this often (LatestSnapshotSink).
+  std::chrono::nanoseconds sink_interval = robot::kDefaultMinCopyInterval;
   // Called just before every timed run with its round, its threads and whether it is the
   // attached one (tests).
   std::function<void(int repeat, int threads, bool monitor)> on_timed_run;

@@ -1,6 +1,7 @@
 // tofguard command line. Bad arguments or configuration exit with status 2 and one message
 // naming the file, the key and the problem.
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <optional>
@@ -21,6 +22,9 @@
 #include "app/soak.h"
 #include "core/yaml_reader.h"
 #include "robot/simulated_robot.h"
+#if TOFGUARD_ROS2
+#include "robot/ros2_monitor_stream.h"
+#endif
 #if TOFGUARD_MONITOR
 #include "app/monitor_commands.h"
 #include "monitor/bench_viewer.h"
@@ -128,6 +132,14 @@ int main(int argc, char** argv) {
                       "Also measure with the monitor's snapshot sink and a 60 Hz viewer attached, "
                       "each repeat a headless and an attached run in alternating order");
   bench.viewer = tofguard::monitor::MakeMonitorViewer;
+#endif
+#if TOFGUARD_ROS2
+  double bench_stream_hz = 0.0;
+  bench_cmd
+      ->add_option("--monitor-stream", bench_stream_hz,
+                   "Also measure with the remote monitor's stream attached, publishing HZ times "
+                   "a second on ros2.domain_id to a subscriber in this process (as --monitor)")
+      ->check(CLI::Range(0.1, 60.0));
 #endif
 
   app::CalibrateFloorOptions calibrate;
@@ -296,6 +308,18 @@ int main(int argc, char** argv) {
     }
     if (bench_cmd->parsed()) {
       bench.sizes = app::ParseSizes(sizes);
+#if TOFGUARD_ROS2
+      if (bench_stream_hz > 0.0) {
+        if (bench.monitor) throw ConfigError("bench: --monitor or --monitor-stream, not both");
+        bench.monitor = true;
+        bench.viewer_hz = bench_stream_hz;
+        bench.viewer = robot::MonitorStreamViewer();
+        bench.viewer_name = "monitor stream";
+        // As MonitorStream's sink: a copy only as often as one is published.
+        bench.sink_interval = std::chrono::duration_cast<std::chrono::nanoseconds>(
+            std::chrono::duration<double>(0.9 / bench_stream_hz));
+      }
+#endif
       if (bench_targets) return app::BenchTargetsCommand(bench, std::cout);
       return app::BenchCommand(bench);
     }

@@ -163,12 +163,16 @@ MonitorPublisher::~MonitorPublisher() = default;
 void MonitorPublisher::View(const CycleSnapshot& s) {
   if (!s.valid) return;
   // The processing options in force changed (the operator applied others): the config again.
-  engine::RobotConfig now_config = config_;
-  now_config.processing = s.options;
-  if (std::string yaml = RobotConfigYaml(now_config); yaml != config_yaml_) {
-    config_ = std::move(now_config);
-    config_yaml_ = std::move(yaml);
-    config_writer_.Write(config_yaml_);
+  // Checked once a second: the YAML costs more than the rest of the cycle's messages.
+  if (const int64_t now = WallNow(); now >= next_options_check_ns_) {
+    next_options_check_ns_ = now + 1'000'000'000;
+    engine::RobotConfig now_config = config_;
+    now_config.processing = s.options;
+    if (std::string yaml = RobotConfigYaml(now_config); yaml != config_yaml_) {
+      config_ = std::move(now_config);
+      config_yaml_ = std::move(yaml);
+      config_writer_.Write(config_yaml_);
+    }
   }
   const int64_t stamp = s.timing.start_ns;
   const std::string& laser_frame = config_.ros2.laser_frame_id;
@@ -308,6 +312,30 @@ MonitorStream::MonitorStream(const engine::RobotConfig& config, engine::Engine* 
 MonitorStream::~MonitorStream() { thread_.reset(); }
 
 uint64_t MonitorStream::published() const { return thread_ ? thread_->frames() : 0; }
+
+namespace {
+
+class StreamViewer final : public SnapshotViewer {
+ public:
+  explicit StreamViewer(const engine::RobotConfig& config)
+      : participant_(config.ros2.domain_id, config.ros2.dds_config),
+        publisher_(participant_, config, nullptr, nullptr, {}),
+        subscriber_(config.ros2.domain_id, config.ros2.dds_config, config.ros2.robot_name, 5.0) {}
+  void View(const CycleSnapshot& snapshot) override { publisher_.View(snapshot); }
+
+ private:
+  hw::ros2::Participant participant_;
+  MonitorPublisher publisher_;
+  RemoteRobot subscriber_;
+};
+
+}  // namespace
+
+SnapshotViewerFactory MonitorStreamViewer() {
+  return [](const engine::RobotConfig& config) -> std::unique_ptr<SnapshotViewer> {
+    return std::make_unique<StreamViewer>(config);
+  };
+}
 
 // --- the operator's side -----------------------------------------------------------------------
 

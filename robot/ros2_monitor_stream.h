@@ -63,6 +63,7 @@ class MonitorPublisher final : public SnapshotViewer {
   hw::ros2::MessageWriter config_writer_;
   hw::ros2::MessageWriter scan_, laser_, tof_, truth_, status_;
   std::string config_yaml_;  // as last sent
+  int64_t next_options_check_ns_ = 0;
   hw::ros2::ScanMessage scan_message_;
   hw::ros2::StatusMessage status_message_;
   uint64_t published_ = 0;
@@ -84,6 +85,11 @@ class MonitorStream {
   std::unique_ptr<MonitorPublisher> publisher_;
   std::unique_ptr<SnapshotViewerThread> thread_;
 };
+
+// For the bench's attached runs: a viewer that publishes each snapshot as MonitorStream does, on
+// config.ros2's domain, with a RemoteRobot of its own subscribed (and never taking) so that
+// every message is delivered to one matched reader, as when an operator is connected.
+SnapshotViewerFactory MonitorStreamViewer();
 
 // The operator's side: the robot's config, and its cycles joined from the stream.
 class RemoteRobot {
