@@ -231,7 +231,7 @@ void Engine::AcquireCamera(CycleSlot& s, int i) {
   if (delivered && (frame.flags & kFrameExposureOverlap)) {
     gr.overlapped_frames.fetch_add(1, std::memory_order_relaxed);
   }
-  gr.CountFault(fault, "camera ", config_.cameras[i].name);
+  gr.CountFault(fault, static_cast<int>(i), "camera ", config_.cameras[i].name);
   s.frame_fault[i] = fault;
   s.frame_ok[i] = fault == nodes::InputFault::kOk;
 }
@@ -326,7 +326,7 @@ void Engine::AcquireLaser(CycleSlot& s) {
   if (fault == nodes::InputFault::kMissing || fault == nodes::InputFault::kWrongSize) {
     gr.acquire_failures.fetch_add(1, std::memory_order_relaxed);
   }
-  gr.CountFault(fault, "", config_.laser.name);
+  gr.CountFault(fault, kMaxCameras, "", config_.laser.name);
   s.laser_fault = fault;
   s.laser_ok = fault == nodes::InputFault::kOk;
   // NaN beams are reported blocked by the merge, never free.

@@ -203,23 +203,26 @@ struct Engine::Graph {
   std::vector<nodes::InputHistory> camera_history;
   nodes::InputHistory laser_history;
   std::array<std::atomic<uint64_t>, nodes::kInputFaultCount> input_faults{};
-  std::array<std::atomic<bool>, nodes::kInputFaultCount> logged_fault{};
+  // Per source (cameras by index, the laser last) and fault: logged already.
+  std::array<std::array<std::atomic<bool>, nodes::kInputFaultCount>, kMaxCameras + 1>
+      logged_fault{};
   std::atomic<uint64_t> degraded_scans{0};
   std::atomic<uint64_t> stop_scans{0};
   std::unique_ptr<RecentP99> recent_latency;  // the deliver node's window
   std::atomic<int64_t> worst_reaction_p99_ns{0};
   std::atomic<double> lowest_speed_mps{std::numeric_limits<double>::infinity()};
 
-  // Counts an input that is not used and logs its kind once per run (the message is built only
-  // then: steady state allocates nothing).
-  void CountFault(nodes::InputFault fault, const char* kind, const std::string& name) {
+  // Counts an input that is not used and logs its kind once per run and source (`source`: the
+  // camera's index, kMaxCameras for the laser; the message is built only then: steady state
+  // allocates nothing).
+  void CountFault(nodes::InputFault fault, int source, const char* kind, const std::string& name) {
     if (fault == nodes::InputFault::kOk) return;
     const int k = static_cast<int>(fault);
     input_faults[k].fetch_add(1, std::memory_order_relaxed);
-    if (fault == nodes::InputFault::kRecovering || logged_fault[k].load()) return;
-    LogOnce(&logged_fault[k], std::string(kind) + name + ": input refused (" +
-                                  nodes::InputFaultName(fault) +
-                                  "), its view reported blocked; counted in the run summary");
+    std::atomic<bool>& logged = logged_fault[std::clamp(source, 0, kMaxCameras)][k];
+    if (fault == nodes::InputFault::kRecovering || logged.load()) return;
+    LogOnce(&logged, std::string(kind) + name + ": input refused (" + nodes::InputFaultText(fault) +
+                         "), its view reported blocked; counted in the run summary");
   }
 };
 

@@ -18,7 +18,13 @@ void DrawStats(int camera, const DashboardInput& in) {
   ImGui::Text("%dx%d, %.0f us, %.0f MHz", cfg.intrinsics.width, cfg.intrinsics.height,
               s.frames[camera].integration_s * 1e6, cfg.modulation_hz * 1e-6);
   if (!s.frame_ok[camera]) {
-    ImGui::TextColored(ImVec4(1.0f, 0.3f, 0.3f, 1.0f), "no frame: sector blocked");
+    // Wrapped: the column is narrow, and the reason is what an operator needs.
+    const nodes::InputFault fault = s.sources[camera].fault;  // sensor id = config index
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.3f, 0.3f, 1.0f));
+    ImGui::TextWrapped("no frame (%s): sector blocked", fault == nodes::InputFault::kOk
+                                                            ? "step failed"
+                                                            : nodes::InputFaultText(fault));
+    ImGui::PopStyleColor();
   } else if (s.frames[camera].flags & kFrameExposureOverlap) {
     ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.0f, 1.0f), "exposure overlap");
   } else {

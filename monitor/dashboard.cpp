@@ -29,11 +29,13 @@ cv::Point2f SensorToScreen(const ImagePlacement& p, cv::Point uv) {
           p.screen.y + (xy.y + 0.5f) * p.screen.height / display.height};
 }
 
-DashboardLayout ComputeLayout(cv::Size2f size, int cameras, bool drive) {
-  // Left half: the cameras side by side (in config order) over a drive's course map over the
-  // legends; right half: the top-down view over the rolling plots over health and controls.
+DashboardLayout ComputeLayout(cv::Size2f size, int cameras, bool drive, float status_h) {
+  // The status bar across the top; below it the left half: the cameras side by side (in config
+  // order) over a drive's course map over the legends; the right half: the top-down view over the
+  // rolling plots over health and controls.
   const float w = size.width;
-  const float h = size.height;
+  const float top = std::min(std::round(status_h), size.height);
+  const float h = size.height - top;
   const float left_w = std::round(w * 0.5f);
   const float camera_h = std::round(h * (drive ? 0.50f : 0.68f));
   const float drive_h = drive ? std::round(h * 0.32f) : 0.0f;
@@ -41,19 +43,20 @@ DashboardLayout ComputeLayout(cv::Size2f size, int cameras, bool drive) {
   const float plots_h = std::round(h * 0.22f);
   const float health_w = std::round((w - left_w) * 0.5f);
   DashboardLayout l;
+  l.status = {0, 0, w, top};
   float x = 0.0f;
   for (int c = 0; c < cameras; ++c) {
     const float next = c + 1 == cameras ? left_w : std::round(left_w * (c + 1) / cameras);
-    l.cameras.push_back({x, 0, next - x, camera_h});
+    l.cameras.push_back({x, top, next - x, camera_h});
     x = next;
   }
-  if (drive) l.drive = {0, camera_h, left_w, drive_h};
-  l.legend = {0, camera_h + drive_h, left_w, h - camera_h - drive_h};
-  l.top_down = {left_w, 0, w - left_w, top_down_h};
-  l.plots = {left_w, top_down_h, w - left_w, plots_h};
-  const float bottom_y = top_down_h + plots_h;
-  l.health = {left_w, bottom_y, health_w, h - bottom_y};
-  l.controls = {left_w + health_w, bottom_y, w - left_w - health_w, h - bottom_y};
+  if (drive) l.drive = {0, top + camera_h, left_w, drive_h};
+  l.legend = {0, top + camera_h + drive_h, left_w, h - camera_h - drive_h};
+  l.top_down = {left_w, top, w - left_w, top_down_h};
+  l.plots = {left_w, top + top_down_h, w - left_w, plots_h};
+  const float bottom_y = top + top_down_h + plots_h;
+  l.health = {left_w, bottom_y, health_w, size.height - bottom_y};
+  l.controls = {left_w + health_w, bottom_y, w - left_w - health_w, size.height - bottom_y};
   return l;
 }
 
@@ -150,8 +153,22 @@ std::string Metres(float m, int decimals) {
 DashboardActions DrawDashboard(const DashboardInput& in, DashboardState* state) {
   const ImVec2 display = ImGui::GetIO().DisplaySize;
   const bool drive = in.drive && in.course_map;
-  const DashboardLayout layout = ComputeLayout(cv::Size2f(display.x, display.y),
-                                               static_cast<int>(in.config->cameras.size()), drive);
+  // While the engine runs (here, or on a robot over DDS), a snapshot that is not replaced ages
+  // on the wall clock too.
+  const bool running = (in.interactive || !in.remote.empty()) && !in.paused && !in.finished;
+  const double extra_age_s =
+      running && in.snapshot->valid
+          ? std::max<int64_t>(0, in.now_wall_ns - in.snapshot->out_wall_ns) * 1e-9
+          : 0.0;
+  const HealthModel health = ComputeHealth(*in.snapshot, in.config->rate_hz, extra_age_s);
+  std::vector<std::string> names;
+  for (const CameraConfig& c : in.config->cameras) names.push_back(c.name + " camera");
+  names.push_back(in.config->laser.name);
+  const StatusSummary status = ComputeStatus(health, names, extra_age_s, in.config->rate_hz);
+  const std::string status_text = StatusBarText(status, in);
+  const DashboardLayout layout =
+      ComputeLayout(cv::Size2f(display.x, display.y), static_cast<int>(in.config->cameras.size()),
+                    drive, StatusBarHeight(status_text, display.x));
   ViewState& view = state->view;
   view.placements.clear();
   view.hovered.reset();
@@ -159,11 +176,7 @@ DashboardActions DrawDashboard(const DashboardInput& in, DashboardState* state) 
   state->history.Record(*in.snapshot, in.config->rate_hz);
   if (!state->controls.wizard) state->controls.wizard.emplace(*in.config);
   state->controls.wizard->Feed(*in.snapshot);
-  // While the engine runs, a snapshot that is not replaced ages on the wall clock too.
-  const bool running = in.interactive && !in.paused && !in.finished;
-  const double extra_age_s =
-      running ? std::max<int64_t>(0, in.now_wall_ns - in.snapshot->out_wall_ns) * 1e-9 : 0.0;
-  const HealthModel health = ComputeHealth(*in.snapshot, in.config->rate_hz, extra_age_s);
+  DrawStatusBar(status, status_text, layout.status);
 
   for (int c = 0; c < static_cast<int>(layout.cameras.size()); ++c) {
     BeginPanel(("Camera " + in.config->cameras[c].name + "###camera" + std::to_string(c)).c_str(),

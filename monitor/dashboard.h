@@ -158,8 +158,10 @@ struct DashboardActions {
 };
 
 inline constexpr int kDefaultCameraPanels = 2;
-// Panels laid out on a display of `size` pixels, with `cameras` camera panels side by side.
+// Panels laid out on a display of `size` pixels, with `cameras` camera panels side by side, under
+// a status bar `status_h` pixels high across the top.
 struct DashboardLayout {
+  cv::Rect2f status;
   std::vector<cv::Rect2f> cameras;  // one per camera, left to right in config order
   cv::Rect2f legend;
   cv::Rect2f top_down;
@@ -169,7 +171,7 @@ struct DashboardLayout {
   cv::Rect2f drive;  // a drive's course map, between the cameras and the legend; else empty
 };
 DashboardLayout ComputeLayout(cv::Size2f size, int cameras = kDefaultCameraPanels,
-                              bool drive = false);
+                              bool drive = false, float status_h = 0.0f);
 
 DashboardActions DrawDashboard(const DashboardInput& input, DashboardState* state);
 

@@ -33,7 +33,7 @@ void DrawHealthPanel(const DashboardInput& in, const HealthModel& health) {
   }
   if (ImGui::BeginTable("sources", 5,
                         ImGuiTableFlags_BordersInnerH | ImGuiTableFlags_SizingStretchProp)) {
-    for (const char* h : {"source", "age ms", "rate/expected Hz", "drops", "state"}) {
+    for (const char* h : {"source", "age ms", "Hz / of", "drops", "state"}) {
       ImGui::TableSetupColumn(h);
     }
     ImGui::TableHeadersRow();
@@ -61,17 +61,26 @@ void DrawHealthPanel(const DashboardInput& in, const HealthModel& health) {
       ImGui::TextColored(h.drops > 0 ? kRed : ImGui::GetStyleColorVec4(ImGuiCol_Text), "%llu",
                          static_cast<unsigned long long>(h.drops));
       ImGui::TableSetColumnIndex(4);
-      if (h.reason.empty()) {
-        ImGui::TextColored(colour, "%s", SourceStateName(h.state));
-      } else {
-        ImGui::TextColored(colour, "%s: %s", SourceStateName(h.state), h.reason.c_str());
-      }
+      ImGui::TextColored(colour, "%s", SourceStateName(h.state));
     }
     ImGui::EndTable();
   }
+  // Why each source out is out, wrapped under the table (a table cell would cut it).
+  const int cameras = static_cast<int>(in.config->cameras.size());
+  for (int i = 0; i <= robot::kLaserSource; ++i) {
+    const bool camera = i < robot::kLaserSource;
+    if ((camera && i >= cameras) || health.sources[i].reason.empty()) continue;
+    ImGui::PushStyleColor(ImGuiCol_Text, StateColour(health.sources[i].state));
+    ImGui::TextWrapped("%s: %s",
+                       camera ? in.config->cameras[i].name.c_str() : in.config->laser.name.c_str(),
+                       health.sources[i].reason.c_str());
+    ImGui::PopStyleColor();
+  }
   if (health.degraded) {
-    ImGui::TextColored(kRed, "scan DEGRADED: %d source(s) out, %d beam(s) blocked",
-                       health.sources_out, health.degraded_beams);
+    ImGui::PushStyleColor(ImGuiCol_Text, kRed);
+    ImGui::TextWrapped("scan DEGRADED: %d source(s) out, %d beam(s) blocked", health.sources_out,
+                       health.degraded_beams);
+    ImGui::PopStyleColor();
   } else {
     ImGui::TextUnformatted("scan complete: every source in");
   }

@@ -42,6 +42,11 @@ void DrawDrivePanel(const DashboardInput& input, const GlTexture& course_map);
 // Per source age, rate, drops and state with the reason; whether the scan is degraded; cycle
 // rate, latency, max safe speed.
 void DrawHealthPanel(const DashboardInput& input, const HealthModel& health);
+// The status bar's one text (verdict, reasons, speed, preset and floor methods), its height
+// wrapped to `width`, and the bar itself at `rect`.
+std::string StatusBarText(const StatusSummary& status, const DashboardInput& input);
+float StatusBarHeight(const std::string& text, float width);
+void DrawStatusBar(const StatusSummary& status, const std::string& text, const cv::Rect2f& rect);
 // Rolling plots with p50/p99: cycle rate, end-to-end latency, max speed, each step's time.
 void DrawPlotsPanel(const DashboardInput& input, const MonitorHistory& history);
 // Pause and step, display options, processing options (edit, apply, save, load).

@@ -53,4 +53,19 @@ inline constexpr double kStalePeriods = 2.0;
 // stalled engine makes every source stale), 0 for a paused engine or a still picture.
 HealthModel ComputeHealth(const robot::CycleSnapshot& snapshot, double rate_hz, double extra_age_s);
 
+// The status bar over the dashboard: what the planner gets, read first. STOP when the governed
+// speed is 0, DEGRADED while a source is out, NO DATA when no new cycle came for more than
+// kStalePeriods (a stalled engine, a lost connection), else OK; with the reason per source out.
+enum class ScanVerdict : uint8_t { kOk, kDegraded, kStop, kNoData };
+struct StatusSummary {
+  ScanVerdict verdict = ScanVerdict::kNoData;
+  std::string headline;              // "OK", "DEGRADED", "STOP", "NO DATA"
+  std::vector<std::string> reasons;  // "left camera refused: exposure overlapped another camera's"
+  std::string speed;                 // "max safe speed 0.37 m/s"
+};
+// `names` as HealthModel::InUse() (the cameras', then the laser's); `snapshot_age_s` the wall
+// time since the newest cycle left the graph while it should be running, else 0.
+StatusSummary ComputeStatus(const HealthModel& health, const std::vector<std::string>& names,
+                            double snapshot_age_s, double rate_hz);
+
 }  // namespace tofguard::monitor

@@ -78,6 +78,40 @@ const char* InputFaultName(InputFault fault) {
   return "?";
 }
 
+const char* InputFaultText(InputFault fault) {
+  switch (fault) {
+    case InputFault::kOk:
+      return "ok";
+    case InputFault::kMissing:
+      return "delivered nothing";
+    case InputFault::kWrongSize:
+      return "size differs from the config";
+    case InputFault::kInvalidFlood:
+      return "too many invalid readings";
+    case InputFault::kNoAmplitude:
+      return "no amplitude";
+    case InputFault::kSaturated:
+      return "saturated";
+    case InputFault::kOverlap:
+      return "exposure overlapped another camera's";
+    case InputFault::kFuture:
+      return "stamped in the future";
+    case InputFault::kStale:
+      return "stamp too old";
+    case InputFault::kClockBack:
+      return "clock went back";
+    case InputFault::kFrozen:
+      return "frozen: the same frame again";
+    case InputFault::kLate:
+      return "read out after its deadline";
+    case InputFault::kBadTiming:
+      return "inconsistent time stamps";
+    case InputFault::kRecovering:
+      return "recovering: too few good frames yet";
+  }
+  return "unknown fault";
+}
+
 void InputCheckOptions::Describe(OptionVisitor& v) {
   v.Number("max_invalid_share", max_invalid_share, 0.0, 1.0, unit::kNone,
            "a frame with more invalid pixels is refused");

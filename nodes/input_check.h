@@ -36,6 +36,8 @@ enum class InputFault : uint8_t {
 inline constexpr int kInputFaultCount = 14;
 // "ok", "missing", "wrong_size", ... (snake case, for logs and JSON).
 const char* InputFaultName(InputFault fault);
+// What it means for an operator, in a few words: "exposure overlapped another camera's".
+const char* InputFaultText(InputFault fault);
 
 struct InputCheckOptions {
   double max_invalid_share = 0.5;    // refused above this share of invalid pixels

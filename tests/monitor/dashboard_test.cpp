@@ -9,9 +9,10 @@ namespace {
 TEST(DashboardTest, PanelsTileTheDisplayWithoutOverlapping) {
   for (const cv::Size2f size :
        {cv::Size2f(1280, 720), cv::Size2f(1600, 1000), cv::Size2f(801, 599)}) {
-    const DashboardLayout l = ComputeLayout(size);
-    const std::vector<cv::Rect2f> panels = {l.cameras[0], l.cameras[1], l.legend,  l.top_down,
-                                            l.plots,      l.health,     l.controls};
+    const DashboardLayout l = ComputeLayout(size, 2, false, 28.0f);
+    EXPECT_FLOAT_EQ(l.status.height, 28.0f);
+    const std::vector<cv::Rect2f> panels = {l.status,   l.cameras[0], l.cameras[1], l.legend,
+                                            l.top_down, l.plots,      l.health,     l.controls};
     float area = 0;
     for (size_t i = 0; i < panels.size(); ++i) {
       area += panels[i].area();

@@ -100,7 +100,7 @@ TEST_F(SourceHealthTest, AStoppedCameraIsStaleWithinTwoPeriods) {
     EXPECT_NEAR(right.age_s, (k + 1) * period_s, 1e-6) << "cycle " << kStopAt + k;
     EXPECT_EQ(right.state, k + 1 > kStalePeriods ? SourceState::kStale : SourceState::kRefused)
         << "cycle " << kStopAt + k;
-    EXPECT_EQ(right.reason, "missing");
+    EXPECT_EQ(right.reason, "delivered nothing");
     EXPECT_EQ(right.drops, k + 1);
     // The others go on, and the scan says it is degraded.
     EXPECT_EQ(h.sources[0].state, SourceState::kOk);
@@ -118,6 +118,39 @@ TEST_F(SourceHealthTest, AStalledEngineMakesEverySourceStale) {
     EXPECT_EQ(s.state, SourceState::kStale);
     EXPECT_EQ(s.reason, "no new cycle");
   }
+}
+
+// The status bar over the dashboard: OK, then DEGRADED naming the camera out and why, NO DATA
+// once no new cycle came for two periods, and STOP when the governed speed is 0.
+TEST_F(SourceHealthTest, TheStatusBarSaysWhatThePlannerGetsAndWhy) {
+  const std::vector<std::string> names = {"left camera", "right camera", "laser"};
+  HealthModel h;
+  for (uint64_t k = 0; k < kStopAt; ++k) h = Cycle();
+  StatusSummary s = ComputeStatus(h, names, 0.0, config_.rate_hz);
+  EXPECT_EQ(s.verdict, ScanVerdict::kOk);
+  EXPECT_EQ(s.headline, "OK");
+  EXPECT_TRUE(s.reasons.empty());
+  EXPECT_NE(s.speed.find("max safe speed"), std::string::npos);
+
+  h = Cycle();  // the right camera delivers nothing from here on
+  s = ComputeStatus(h, names, 0.0, config_.rate_hz);
+  EXPECT_EQ(s.verdict, ScanVerdict::kDegraded);
+  ASSERT_GE(s.reasons.size(), 1u);
+  EXPECT_EQ(s.reasons[0], "right camera refused: delivered nothing");
+
+  s = ComputeStatus(h, names, 0.3, config_.rate_hz);
+  EXPECT_EQ(s.verdict, ScanVerdict::kNoData);
+  EXPECT_EQ(s.reasons[0], "no new cycle for 0.3 s");
+
+  h.max_speed_mps = 0.0;
+  s = ComputeStatus(h, names, 0.0, config_.rate_hz);
+  EXPECT_EQ(s.verdict, ScanVerdict::kStop);
+  EXPECT_EQ(s.headline, "STOP");
+  EXPECT_EQ(s.reasons[0], "right camera refused: delivered nothing");
+
+  EXPECT_EQ(
+      ComputeStatus(ComputeHealth(robot::CycleSnapshot(), 10.0, 0.0), names, 0.0, 10.0).verdict,
+      ScanVerdict::kNoData);
 }
 
 }  // namespace
