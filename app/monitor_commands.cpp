@@ -114,6 +114,9 @@ int SnapshotCommand(const SnapshotOptions& options) {
   }
   const robot::CycleSnapshot& snapshot = session.sink().Latest();
   renderer.state().view.pinned = pin;
+  renderer.state().controls.select_tab = options.tab == "processing" ? ControlsTab::kProcessing
+                                         : options.tab == "floor" ? ControlsTab::kFloorCalibration
+                                                                  : ControlsTab::kRun;
   const cv::Mat image = renderer.Render(session.Input(snapshot));
   bool written = false;
   try {
@@ -251,6 +254,10 @@ Commands::Commands(CLI::App* app) {
                                           "With --replay: draw the cycle recorded with this seq");
   snapshot_cmd_->add_option("--cycles", snapshot_.cycles, "Cycles to run before drawing the last")
       ->check(CLI::Range(uint64_t{1}, uint64_t{1000000}))
+      ->capture_default_str();
+  snapshot_cmd_
+      ->add_option("--tab", snapshot_.tab, "The controls' tab to show: run, processing or floor")
+      ->check(CLI::IsMember({"run", "processing", "floor"}))
       ->capture_default_str();
   snapshot_cmd_->add_option(
       "--pin", snapshot_.pin,

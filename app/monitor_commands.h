@@ -42,6 +42,7 @@ struct SnapshotOptions {
   bool seq_given = false;
   uint64_t seq = 0;
   DriveViewOptions drive;
+  std::string tab = "run";  // the controls' tab shown: run, processing, floor
 };
 
 struct MonitorCommandOptions {

@@ -168,7 +168,7 @@ void FloorWizard(const DashboardInput& in, ControlsState* c, DashboardActions* a
     auto row = [&](const char* name, auto&& cell) {
       ImGui::TableNextRow();
       ImGui::TableSetColumnIndex(0);
-      ImGui::TextUnformatted(name);
+      ImGui::TextWrapped("%s", name);
       for (int i = 0; i < cameras; ++i) {
         ImGui::TableSetColumnIndex(i + 1);
         cell(w.results()[i], in.config->cameras[i]);
@@ -176,33 +176,35 @@ void FloorWizard(const DashboardInput& in, ControlsState* c, DashboardActions* a
     };
     using Result = robot::CameraCalibrationResult;
     row("valid pixels",
-        [](const Result& r, auto&) { ImGui::Text("%.1f %%", 100 * r.valid_share); });
+        [](const Result& r, auto&) { ImGui::TextWrapped("%.1f %%", 100 * r.valid_share); });
     row("residual RMS",
-        [](const Result& r, auto&) { ImGui::Text("%.1f mm", 1e3 * r.residual_rms_m); });
+        [](const Result& r, auto&) { ImGui::TextWrapped("%.1f mm", 1e3 * r.residual_rms_m); });
     row("floor pitch", [](const Result& r, const CameraConfig& cam) {
-      ImGui::Text("%+.2f deg (mount %.1f)", r.pitch_deg, cam.mount.pitch_rad * 57.29578);
+      ImGui::TextWrapped("%+.2f deg (mount %.1f)", r.pitch_deg, cam.mount.pitch_rad * 57.29578);
     });
     row("floor roll", [](const Result& r, const CameraConfig& cam) {
-      ImGui::Text("%+.2f deg (mount %.1f)", r.roll_deg, cam.mount.roll_rad * 57.29578);
+      ImGui::TextWrapped("%+.2f deg (mount %.1f)", r.roll_deg, cam.mount.roll_rad * 57.29578);
     });
     row("floor height", [](const Result& r, const CameraConfig& cam) {
-      ImGui::Text("%+.1f cm (mount %.2f m)", 1e2 * r.height_m, cam.mount.z_m);
+      ImGui::TextWrapped("%+.1f cm (mount %.2f m)", 1e2 * r.height_m, cam.mount.z_m);
     });
     for (int k : {static_cast<int>(PixelClass::kFloor), static_cast<int>(PixelClass::kObstacle),
                   static_cast<int>(PixelClass::kNegative)}) {
       const std::string name = std::string(kClassShort[k]) + " before/after";
       row(name.c_str(),
-          [k](const Result& r, auto&) { ImGui::Text("%d / %d", r.before[k], r.after[k]); });
+          [k](const Result& r, auto&) { ImGui::TextWrapped("%d / %d", r.before[k], r.after[k]); });
     }
     row("verdict", [](const Result& r, auto&) {
-      ImGui::TextColored(r.pass ? ImVec4(0.5f, 1.0f, 0.5f, 1.0f) : ImVec4(1.0f, 0.4f, 0.4f, 1.0f),
-                         "%s", r.verdict.c_str());
+      ImGui::PushStyleColor(
+          ImGuiCol_Text, r.pass ? ImVec4(0.5f, 1.0f, 0.5f, 1.0f) : ImVec4(1.0f, 0.4f, 0.4f, 1.0f));
+      ImGui::TextWrapped("%s", r.verdict.c_str());
+      ImGui::PopStyleColor();
     });
     ImGui::EndTable();
   }
   ImGui::InputText("model file", &c->floor_model_path);
   if (ImGui::Button(w.pass() ? "Commit" : "Commit anyway")) actions->commit_floor = true;
-  ImGui::SameLine();
+  SameLineIfFits("Discard");
   if (ImGui::Button("Discard")) w.Discard();
 }
 
@@ -244,8 +246,14 @@ DashboardActions DrawControlsPanel(const DashboardInput& in, ControlsState* c,
     c->edit_loaded = true;
   }
   ImGui::PushItemWidth(ImGui::GetContentRegionAvail().x * 0.5f);
+  // A tab asked for from outside (a snapshot, a test) is selected once.
+  auto tab_flags = [c](ControlsTab tab) {
+    if (c->select_tab != tab) return ImGuiTabItemFlags_None;
+    c->select_tab.reset();
+    return ImGuiTabItemFlags_SetSelected;
+  };
   if (ImGui::BeginTabBar("controls")) {
-    if (ImGui::BeginTabItem("Run")) {
+    if (ImGui::BeginTabItem("Run", nullptr, tab_flags(ControlsTab::kRun))) {
       ImGui::BeginDisabled(!in.interactive || in.finished);
       if (ImGui::Button(in.paused ? "Resume" : "Pause")) actions.toggle_pause = true;
       ImGui::SameLine();
@@ -294,16 +302,16 @@ DashboardActions DrawControlsPanel(const DashboardInput& in, ControlsState* c,
       ImGui::EndDisabled();
       ImGui::EndTabItem();
     }
-    if (ImGui::BeginTabItem("Processing")) {
+    if (ImGui::BeginTabItem("Processing", nullptr, tab_flags(ControlsTab::kProcessing))) {
       ImGui::BeginDisabled(!in.interactive);
       PresetSelector(in, c);
       const engine::ProcessingOptions* preset = c->preset_options ? &*c->preset_options : nullptr;
       if (preset != nullptr) {
         const size_t changed = DifferingOptions(c->edit, *preset).size();
         ImGui::TextDisabled("%zu option(s) differ from preset %s", changed, c->preset.c_str());
-        ImGui::SameLine();
+        SameLineIfFits("reset all");
         if (ImGui::SmallButton("reset all")) ResetAll(*preset, &c->edit);
-        ImGui::SameLine();
+        SameLineIfFits("apply preset");
         if (ImGui::SmallButton("apply preset")) {
           ResetAll(*preset, &c->edit);
           actions.apply = c->edit;
@@ -311,17 +319,18 @@ DashboardActions DrawControlsPanel(const DashboardInput& in, ControlsState* c,
       }
       ProcessingWidgets(*in.config, preset, &c->edit);
       if (ImGui::Button("Apply")) actions.apply = c->edit;
-      ImGui::SameLine();
+      SameLineIfFits("Revert");
       if (ImGui::Button("Revert")) c->edit = in.engine_options;
-      ImGui::SameLine();
+      SameLineIfFits("Save");
       if (ImGui::Button("Save")) actions.save_options = true;
-      ImGui::SameLine();
+      SameLineIfFits("Load");
       if (ImGui::Button("Load")) actions.load_options = true;
       ImGui::InputText("file", &c->options_path);
       ImGui::EndDisabled();
       ImGui::EndTabItem();
     }
-    if (c->wizard && ImGui::BeginTabItem("Floor calibration")) {
+    if (c->wizard && ImGui::BeginTabItem("Floor calibration", nullptr,
+                                         tab_flags(ControlsTab::kFloorCalibration))) {
       ImGui::BeginDisabled(!in.interactive);
       FloorWizard(in, c, &actions);
       ImGui::EndDisabled();

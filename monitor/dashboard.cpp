@@ -133,6 +133,13 @@ ImU32 ToU32(Rgba c, float alpha) {
                   static_cast<int>(std::lround(c.a * std::clamp(alpha, 0.0f, 1.0f))));
 }
 
+void SameLineIfFits(const char* label) {
+  const ImGuiStyle& style = ImGui::GetStyle();
+  const float width = ImGui::CalcTextSize(label).x + 2.0f * style.FramePadding.x;
+  const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+  if (ImGui::GetItemRectMax().x + style.ItemSpacing.x + width <= right) ImGui::SameLine();
+}
+
 void Swatch(Rgba c, const char* label) {
   const float h = ImGui::GetTextLineHeight();
   const ImVec2 p = ImGui::GetCursorScreenPos();

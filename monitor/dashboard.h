@@ -94,8 +94,11 @@ struct ViewState {
   std::optional<PixelRef> pinned;          // clicked; click again to release
 };
 
+enum class ControlsTab { kRun, kProcessing, kFloorCalibration };
+
 // The run controls' edits, kept until applied.
 struct ControlsState {
+  std::optional<ControlsTab> select_tab;  // shown from the next frame on
   engine::ProcessingOptions edit;
   bool edit_loaded = false;  // edit holds the engine's options (loaded on first draw)
   std::string options_path = "processing_options.yaml";

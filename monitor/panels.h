@@ -17,6 +17,9 @@ namespace tofguard::monitor {
 void BeginPanel(const char* title, const cv::Rect2f& rect);
 
 ImU32 ToU32(Rgba c, float alpha = 1.0f);
+// ImGui::SameLine() when a button labelled `label` still fits on the line, else nothing (the
+// button goes on the next line rather than past the window's edge).
+void SameLineIfFits(const char* label);
 // A filled square of the line's height followed by a label, on the current line.
 void Swatch(Rgba c, const char* label);
 // A text that fits a fixed number of decimals or says what is missing ("-" for NaN, "none" for

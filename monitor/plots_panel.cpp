@@ -1,4 +1,5 @@
 // Rolling plots of the last minute: cycle rate, latency, max speed and every step's time.
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -12,14 +13,28 @@ float SeriesValue(void* data, int i) {
   return static_cast<const RollingSeries*>(data)->value(static_cast<size_t>(i));
 }
 
-// One plot: a title line with the newest value and p50/p99 over the window, then the curve.
+// Three significant digits in fixed notation (no "1.56e+03").
+std::string Sig3(float v) {
+  char s[32];
+  const float a = std::fabs(v);
+  std::snprintf(s, sizeof s,
+                a >= 100.0f  ? "%.0f"
+                : a >= 10.0f ? "%.1f"
+                : a >= 1.0f  ? "%.2f"
+                             : "%.3f",
+                static_cast<double>(v));
+  return s;
+}
+
+// One plot: a title line with the newest value, a line with p50/p99 over the window (not over
+// the curve), then the curve.
 void Plot(const char* id, const char* title, const char* unit, const RollingSeries& series,
           float height) {
   const SeriesPercentiles p = series.Percentiles();
   const float now = series.size() > 0 ? series.value(series.size() - 1) : 0.0f;
-  ImGui::Text("%s %.3g %s", title, now, unit);
-  char overlay[64];
-  std::snprintf(overlay, sizeof(overlay), "p50 %.3g  p99 %.3g", p.p50, p.p99);
+  ImGui::TextWrapped("%s %s %s", title, Sig3(now).c_str(), unit);
+  ImGui::TextDisabled("p50 %s  p99 %s", Sig3(p.p50).c_str(), Sig3(p.p99).c_str());
+  const char* overlay = nullptr;
   // From zero (or the minimum, if below), with headroom over the maximum.
   const float lo = p.min < 0.0f ? p.min : 0.0f;
   const float hi = p.max > lo ? p.max * 1.1f : lo + 1.0f;
@@ -36,7 +51,7 @@ void DrawPlotsPanel(const DashboardInput& in, const MonitorHistory& history) {
     ImGui::TextUnformatted("waiting for the first cycle");
     return;
   }
-  const float height = ImGui::GetTextLineHeight() * 2.2f;
+  const float height = ImGui::GetTextLineHeight() * 1.6f;
   ImGui::TextDisabled("last %.0f s (%zu cycles)", h->latency_ms.span_s(), h->latency_ms.size());
   if (ImGui::BeginTable("plots", 3, ImGuiTableFlags_SizingStretchSame)) {
     ImGui::TableNextColumn();
