@@ -52,6 +52,8 @@ inline constexpr Rgba kLaserColor{235, 235, 235, 255};
 inline constexpr Rgba kTruthColor{255, 60, 200, 255};
 // A stale or refused source's points, and the merged scan's blocked placeholders.
 inline constexpr Rgba kStaleColor{110, 110, 110, 255};
+// The governor's detection distance ahead of the robot, dashed in the top-down view.
+inline constexpr Rgba kDetectionColor{255, 80, 80, 230};
 Rgba SourceColor(BeamSource source);
 
 }  // namespace tofguard::monitor

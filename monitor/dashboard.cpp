@@ -206,7 +206,7 @@ DashboardActions DrawDashboard(const DashboardInput& in, DashboardState* state) 
   DrawLegendPanel(in, view);
   ImGui::End();
   BeginPanel("Top-down, robot frame###topdown", layout.top_down);
-  DrawTopDownPanel(in, view, health);
+  DrawTopDownPanel(in, &view, health);
   ImGui::End();
   BeginPanel("Last minute###plots", layout.plots);
   DrawPlotsPanel(in, state->history);

@@ -92,6 +92,10 @@ struct ViewState {
   std::vector<ImagePlacement> placements;  // this frame's
   std::optional<PixelRef> hovered;         // this frame's
   std::optional<PixelRef> pinned;          // clicked; click again to release
+  // The top-down view's zoom (mouse wheel) and pan (drag, base-frame metres); a double-click
+  // resets both.
+  float top_down_zoom = 1.0f;
+  cv::Point2d top_down_pan_m;
 };
 
 enum class ControlsTab { kRun, kProcessing, kFloorCalibration };

@@ -16,7 +16,7 @@ OffscreenDashboard::OffscreenDashboard(cv::Size size, const MonitorOptions& disp
 }
 
 cv::Mat OffscreenDashboard::Render(const DashboardInput& input, int frames,
-                                   std::optional<cv::Point2f> mouse) {
+                                   std::optional<cv::Point2f> mouse, float wheel) {
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize =
       ImVec2(static_cast<float>(context_.width()), static_cast<float>(context_.height()));
@@ -24,6 +24,7 @@ cv::Mat OffscreenDashboard::Render(const DashboardInput& input, int frames,
   io.DeltaTime = 1.0f / 30.0f;
   io.MousePos = mouse ? ImVec2(mouse->x, mouse->y) : ImVec2(-FLT_MAX, -FLT_MAX);
   for (int f = 0; f < frames; ++f) {
+    io.MouseWheel = f == 0 ? wheel : 0.0f;
     ImGui_ImplOpenGL3_NewFrame();
     ImGui::NewFrame();
     DrawDashboard(input, &state_);

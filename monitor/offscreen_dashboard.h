@@ -20,9 +20,9 @@ class OffscreenDashboard {
 
   // Draws `frames` dashboard frames for `input` (the first lays out, later ones are settled)
   // with the mouse at `mouse` (display pixels; none = no mouse) and returns the last as 8-bit
-  // BGR, top row first.
+  // BGR, top row first. `wheel` is the mouse wheel's turn in the first frame (notches, + away).
   cv::Mat Render(const DashboardInput& input, int frames = 2,
-                 std::optional<cv::Point2f> mouse = std::nullopt);
+                 std::optional<cv::Point2f> mouse = std::nullopt, float wheel = 0.0f);
   // The state after the last Render(): where the images were drawn, the display options.
   DashboardState& state() { return state_; }
 

@@ -218,5 +218,27 @@ TEST(SnapshotTest, ADriveIsDrawnOnItsCourseMap) {
   EXPECT_EQ(ComputeLayout(size, 2).drive.area(), 0.0f);
 }
 
+// The top-down view zooms about the point under the mouse: three notches of the wheel over it
+// enlarge the view 1.2^3 times and leave that point where it was.
+TEST(SnapshotTest, TheTopDownViewZoomsAboutTheMouse) {
+  robot::RunOptions run;
+  run.realtime = false;
+  Session session(run);
+  ASSERT_EQ(session.Cycles()(2), 2u);
+  const cv::Size size(1280, 720);
+  OffscreenDashboard renderer(size, MonitorOptions());
+  renderer.Render(session.Input(session.sink().Latest()));
+  EXPECT_FLOAT_EQ(renderer.state().view.top_down_zoom, 1.0f);
+  // A point of the canvas off its centre: 900, 250 lies in the top-down panel's canvas.
+  const cv::Point2f mouse(900, 250);
+  renderer.Render(session.Input(session.sink().Latest()), 2, mouse, 3.0f);
+  EXPECT_NEAR(renderer.state().view.top_down_zoom, 1.728f, 1e-4);
+  const cv::Point2d pan = renderer.state().view.top_down_pan_m;
+  EXPECT_GT(std::hypot(pan.x, pan.y), 0.05) << "zoomed about the mouse, not the origin";
+  // The wheel elsewhere (over a camera image) leaves the view alone.
+  renderer.Render(session.Input(session.sink().Latest()), 2, cv::Point2f(100, 150), 3.0f);
+  EXPECT_NEAR(renderer.state().view.top_down_zoom, 1.728f, 1e-4);
+}
+
 }  // namespace
 }  // namespace tofguard::monitor
