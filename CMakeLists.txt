@@ -134,6 +134,17 @@ list(FILTER app_sources EXCLUDE REGEX "/(main|alloc_hook|monitor_commands)\\.cpp
 add_library(tofguard_app STATIC ${app_sources})
 target_link_libraries(tofguard_app PUBLIC tofguard_robot nlohmann_json::nlohmann_json
                       CLI11::CLI11)
+# `tofguard --version`: the project's version, the commit (git describe, at every build) and the
+# build type, in generated/app/build_info.h.
+set(build_info_header ${CMAKE_BINARY_DIR}/generated/app/build_info.h)
+add_custom_target(tofguard_build_info
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${build_info_header}
+                          -DVERSION=${PROJECT_VERSION} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+                          -P ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake
+                  BYPRODUCTS ${build_info_header}
+                  COMMENT "" VERBATIM)
+add_dependencies(tofguard_app tofguard_build_info)
+target_include_directories(tofguard_app PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 add_executable(tofguard app/main.cpp app/alloc_hook.cpp)
 target_link_libraries(tofguard PRIVATE tofguard_app TBB::tbb)
@@ -205,7 +216,8 @@ if(TOFGUARD_BUILD_TESTS)
   endif()
   foreach(area app monitor)
     if(TARGET tests_${area})
-      target_compile_definitions(tests_${area} PRIVATE TOFGUARD_BINARY="$<TARGET_FILE:tofguard>")
+      target_compile_definitions(tests_${area} PRIVATE TOFGUARD_BINARY="$<TARGET_FILE:tofguard>"
+                                 TOFGUARD_PROJECT_VERSION="${PROJECT_VERSION}")
       add_dependencies(tests_${area} tofguard)
     endif()
   endforeach()

@@ -20,6 +20,7 @@
 #include "app/run_command.h"
 #include "app/size_option.h"
 #include "app/soak.h"
+#include "app/version.h"
 #include "core/yaml_reader.h"
 #include "robot/simulated_robot.h"
 #if TOFGUARD_ROS2
@@ -34,6 +35,24 @@ namespace tofguard::app {
 namespace {
 
 constexpr int kUsageError = 2;
+
+// The first argument that is no option names the command; one that names none is refused with
+// the list, rather than CLI11's "A subcommand is required". Returns false after printing.
+bool CheckCommandName(const CLI::App& cli, int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.starts_with("-")) continue;  // the root takes flags only (--help, --version)
+    std::string names;
+    for (const CLI::App* command : cli.get_subcommands({})) {
+      if (command->check_name(arg)) return true;
+      names += (names.empty() ? "" : ", ") + command->get_name();
+    }
+    std::fprintf(stderr, "tofguard: unknown command '%s'; commands: %s\n", arg.c_str(),
+                 names.c_str());
+    return false;
+  }
+  return true;
+}
 
 std::vector<std::pair<int, int>> ParseSizes(const std::vector<std::string>& sizes) {
   std::vector<std::pair<int, int>> out;
@@ -50,8 +69,11 @@ using namespace tofguard::app;
 int main(int argc, char** argv) {
   CLI::App cli{
       "tofguard: 3D collision avoidance from two tilted time-of-flight cameras and a 2D laser.\n"
-      "Merges obstacles, drops and the laser scan into one virtual laser scan per cycle."};
+      "Merges obstacles, drops and the laser scan into one virtual laser scan per cycle.",
+      "tofguard"};
   cli.require_subcommand(1);
+  cli.set_version_flag("--version", app::VersionLine(),
+                       "Print the version, the commit and the build type");
 
   robot::RunOptions run;
   CLI::App* run_cmd = cli.add_subcommand(
@@ -268,11 +290,15 @@ int main(int argc, char** argv) {
   soak_cmd->add_option("--threads", soak.threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 256));
 
+  // No command: the usage, as an error (nothing was done).
+  if (argc < 2) {
+    std::fputs(cli.help().c_str(), stderr);
+    return kUsageError;
+  }
+  if (!CheckCommandName(cli, argc, argv)) return kUsageError;
   try {
     cli.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return cli.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
+  } catch (const CLI::Success& e) {  // --help, --help-all, --version
     return cli.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "tofguard: %s\nRun 'tofguard --help' for usage.\n", e.what());

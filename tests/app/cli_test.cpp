@@ -283,6 +283,28 @@ TEST(CliTest, PresetSelectsTheThesisSet) {
   EXPECT_THAT(unknown.output, HasSubstr("preset 'Q' is not known"));
 }
 
+TEST(CliTest, VersionNamesTheReleaseTheCommitAndTheBuildType) {
+  const Result r = Tofguard("--version");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, ContainsRegex("^tofguard " TOFGUARD_PROJECT_VERSION
+                                      " \\(commit [0-9a-z-]+, [A-Za-z ]+\\)\n$"));
+}
+
+TEST(CliTest, AnUnknownCommandIsNamedWithTheCommandsThereAre) {
+  const Result r = Tofguard("frobnicate --cycles 3");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("tofguard: unknown command 'frobnicate'; commands: run, bench, "
+                                  "calibrate-floor"));
+  EXPECT_THAT(r.output, HasSubstr("soak"));
+}
+
+TEST(CliTest, NoCommandPrintsTheUsage) {
+  const Result r = Tofguard("");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("Usage: "));
+  EXPECT_THAT(r.output, HasSubstr("evaluate"));
+}
+
 TEST(CliTest, BadArgumentExitsWith2) {
   EXPECT_EQ(Tofguard("run --cycles many").status, 2);
   EXPECT_EQ(Tofguard("run --no-such-flag").status, 2);
