@@ -168,10 +168,13 @@ CLI::App* AddDriveCommand(CLI::App* cli, DriveCommandOptions* o) {
       ->check(CLI::ExistingFile);
   c->add_flag("--matrix", o->matrix,
               "Every course under laser only, A and the default preset, memory off and on");
-  c->add_option("--courses", o->courses, "With --matrix: course names or files (default: all)");
+  c->add_option("--courses", o->courses, "With --matrix: course names or files (default: all)")
+      ->type_name("NAME");
   c->add_option("--course-dir", o->course_dir, "Where course names are looked up")
+      ->type_name("DIR")
       ->capture_default_str();
-  c->add_option("--preset", o->drive.preset, "Processing preset (default: the robot config's)");
+  c->add_option("--preset", o->drive.preset, "Processing preset (default: the robot config's)")
+      ->type_name("NAME");
   c->add_flag("--laser-only", o->drive.laser_only, "The planner on the laser's scan alone");
   c->add_option("--memory", o->memory, "Obstacle memory on or off (default: the preset's)")
       ->check(CLI::IsMember({"on", "off"}));
@@ -182,11 +185,14 @@ CLI::App* AddDriveCommand(CLI::App* cli, DriveCommandOptions* o) {
   c->add_option("--drive-config", o->drive.drive_config_path,
                 "Planner, motion, odometry and contact settings (default: config/drive.yaml)")
       ->check(CLI::ExistingFile);
-  c->add_option("--set", o->drive.overrides, "Override one robot config option, KEY=VALUE");
-  c->add_option("--json", o->json_path, "Write the run (or the matrix) as JSON to FILE");
-  c->add_option("--plot", o->plot_path,
-                "Draw the course, path and contacts top-down into FILE.png");
-  c->add_option("--record", o->drive.record_dir, "Record the run's sensor data into DIR");
+  c->add_option("--set", o->drive.overrides, "Override one robot config option, KEY=VALUE")
+      ->type_name("KEY=VALUE");
+  c->add_option("--json", o->json_path, "Write the run (or the matrix) as JSON to FILE")
+      ->type_name("FILE");
+  c->add_option("--plot", o->plot_path, "Draw the course, path and contacts top-down into FILE.png")
+      ->type_name("FILE");
+  c->add_option("--record", o->drive.record_dir, "Record the run's sensor data into DIR")
+      ->type_name("DIR");
   c->add_option("--threads", o->drive.threads, "Engine worker threads")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();

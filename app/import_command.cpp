@@ -46,23 +46,30 @@ CLI::App* AddImportCommand(CLI::App* cli, ImportCommandOptions* options) {
       "import",
       "Make frames and scans of another camera or tool into a recording that every --replay "
       "takes (docs/recording-format.md, Importing)");
-  cmd->add_option("--out", options->out_dir, "The new recording directory DIR")->required();
+  cmd->add_option("--out", options->out_dir, "The new recording directory DIR")
+      ->type_name("DIR")
+      ->required();
   cmd->add_option("--config", options->config_path,
                   "Robot config YAML: the cameras' mounts, the laser, rate and processing "
                   "(default: embedded)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--preset", options->preset,
-                  "Processing preset: A, B, C, drive, slope, safe or a preset file");
-  cmd->add_option("--set", options->overrides, "Override one config option, KEY=VALUE");
+                  "Processing preset: A, B, C, drive, slope, safe or a preset file")
+      ->type_name("NAME");
+  cmd->add_option("--set", options->overrides, "Override one config option, KEY=VALUE")
+      ->type_name("KEY=VALUE");
   cmd->add_option("--camera", options->cameras,
                   "NAME=FOLDER: camera NAME's frames, FOLDER/stamps.csv and its images (one for "
                   "every camera of the robot)")
+      ->type_name("NAME=FOLDER")
       ->required();
   cmd->add_option("--camera-info", options->camera_infos,
-                  "NAME=FILE: a ROS CameraInfo YAML replacing camera NAME's size, K and D");
+                  "NAME=FILE: a ROS CameraInfo YAML replacing camera NAME's size, K and D")
+      ->type_name("NAME=FILE");
   cmd->add_option("--laser", options->laser_csv,
                   "Laser CSV (stamp_ns,ranges); its scans define the cycles (default: no laser, "
-                  "the frames define them)");
+                  "the frames define them)")
+      ->type_name("FILE");
   return cmd;
 }
 

@@ -12,6 +12,7 @@
 #include <oneapi/tbb/info.h>
 
 #include "app/bench.h"
+#include "app/command_line.h"
 #include "app/drive.h"
 #include "app/evaluate.h"
 #include "app/import_command.h"
@@ -96,13 +97,18 @@ int main(int argc, char** argv) {
                     "the engine goes, on the simulated clock)");
   run_cmd->add_option("--threads", run.threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 256));
-  run_cmd->add_option("--json", run.json_path, "Write the summary as JSON to FILE");
-  run_cmd->add_option("--scan-csv", run.scan_csv_path,
-                      "Write one row per cycle: cycle, stamp_ns, the merged range per beam");
+  run_cmd->add_option("--json", run.json_path, "Write the summary as JSON to FILE")
+      ->type_name("FILE");
+  run_cmd
+      ->add_option("--scan-csv", run.scan_csv_path,
+                   "Write one row per cycle: cycle, stamp_ns, the merged range per beam")
+      ->type_name("FILE");
   bool no_status = false;
   run_cmd->add_flag("--no-status", no_status, "No live status line on a terminal");
-  run_cmd->add_option("--record", run.record_dir,
-                      "Record the run into the new directory DIR (docs/recording-format.md)");
+  run_cmd
+      ->add_option("--record", run.record_dir,
+                   "Record the run into the new directory DIR (docs/recording-format.md)")
+      ->type_name("DIR");
   run_cmd
       ->add_option("--record-backlog", run.record_backlog,
                    "Cycles queued for the recording's writer thread")
@@ -126,9 +132,13 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   bench_cmd->add_option("--scene", bench.scene_path, "Scene YAML (default: embedded)")
       ->check(CLI::ExistingFile);
-  bench_cmd->add_option("--presets", bench.presets,
-                        "Presets to measure, e.g. --presets A B C drive (default: the config's)");
-  bench_cmd->add_option("--sizes", sizes, "Sensor sizes WIDTHxHEIGHT")->capture_default_str();
+  bench_cmd
+      ->add_option("--presets", bench.presets,
+                   "Presets to measure, e.g. --presets A B C drive (default: the config's)")
+      ->type_name("NAME");
+  bench_cmd->add_option("--sizes", sizes, "Sensor sizes WIDTHxHEIGHT")
+      ->type_name("WxH")
+      ->capture_default_str();
   bench_cmd->add_option("--threads", bench.threads, "Thread counts to measure")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
@@ -138,13 +148,15 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--repeats", bench.repeats, "Timed runs per point; the median is shown")
       ->check(CLI::Range(1, 101))
       ->capture_default_str();
-  bench_cmd->add_option("--json", bench.json_path, "Write the results as JSON to FILE");
+  bench_cmd->add_option("--json", bench.json_path, "Write the results as JSON to FILE")
+      ->type_name("FILE");
   bench_cmd
       ->add_option("--cameras", bench.cameras,
                    "Cameras per robot: copies of the first fanned across +-30 deg of yaw "
                    "(default: the config's)")
       ->check(CLI::Range(1, 4));
-  bench_cmd->add_option("--set", bench.overrides, "Override one config option, KEY=VALUE");
+  bench_cmd->add_option("--set", bench.overrides, "Override one config option, KEY=VALUE")
+      ->type_name("KEY=VALUE");
   bool bench_targets = false;
   bench_cmd->add_flag("--targets", bench_targets,
                       "Measure the performance targets (every preset, three 224x172 cameras, "
@@ -168,11 +180,14 @@ int main(int argc, char** argv) {
   CLI::App* calibrate_cmd = cli.add_subcommand(
       "calibrate-floor",
       "Average N frames of free floor per pixel into a floor model (thesis 4.5.5.2) and write it");
-  calibrate_cmd->add_option("--out", calibrate.out_path, "Floor model file to write")->required();
+  calibrate_cmd->add_option("--out", calibrate.out_path, "Floor model file to write")
+      ->type_name("FILE")
+      ->required();
   calibrate_cmd->add_option("--config", calibrate.config_path, "Robot config YAML")
       ->check(CLI::ExistingFile);
-  calibrate_cmd->add_option("--preset", calibrate.preset, preset_help);
-  calibrate_cmd->add_option("--set", calibrate.overrides, "Override one config option, KEY=VALUE");
+  calibrate_cmd->add_option("--preset", calibrate.preset, preset_help)->type_name("NAME");
+  calibrate_cmd->add_option("--set", calibrate.overrides, "Override one config option, KEY=VALUE")
+      ->type_name("KEY=VALUE");
   calibrate_cmd
       ->add_option("--scene", calibrate.scene_path,
                    "Scene whose free floor (without its objects and drops) the cameras look at "
@@ -204,14 +219,20 @@ int main(int argc, char** argv) {
       "Run every scene under every preset and judge each against the thesis (docs/evaluation.md)");
   evaluate_cmd->add_option("--config", evaluate.config_path, "Robot config YAML")
       ->check(CLI::ExistingFile);
-  evaluate_cmd->add_option("--set", evaluate.overrides, "Override one config option, KEY=VALUE");
+  evaluate_cmd->add_option("--set", evaluate.overrides, "Override one config option, KEY=VALUE")
+      ->type_name("KEY=VALUE");
   evaluate_cmd->add_option("--scene-dir", evaluate.scene_dir, "Where scene names are looked up")
+      ->type_name("DIR")
       ->capture_default_str();
-  evaluate_cmd->add_option("--scenes", evaluate.scenes,
-                           "Scene names (in --scene-dir) or files (default: all in --scene-dir)");
-  evaluate_cmd->add_option("--presets", evaluate.presets,
-                           "Presets (default: A B C drive slope and the robot's own; with "
-                           "--replay: none besides the recorded options)");
+  evaluate_cmd
+      ->add_option("--scenes", evaluate.scenes,
+                   "Scene names (in --scene-dir) or files (default: all in --scene-dir)")
+      ->type_name("NAME");
+  evaluate_cmd
+      ->add_option("--presets", evaluate.presets,
+                   "Presets (default: A B C drive slope and the robot's own; with "
+                   "--replay: none besides the recorded options)")
+      ->type_name("NAME");
   evaluate_cmd
       ->add_option("--replay", evaluate.replays,
                    "Evaluate these recordings (their robot; against truth.csv when present) "
@@ -223,7 +244,8 @@ int main(int argc, char** argv) {
   evaluate_cmd->add_option("--threads", evaluate.threads, "Engine worker threads")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
-  evaluate_cmd->add_option("--json", evaluate.json_path, "Write everything as JSON to FILE");
+  evaluate_cmd->add_option("--json", evaluate.json_path, "Write everything as JSON to FILE")
+      ->type_name("FILE");
   evaluate_cmd->add_flag(
       "--approach", evaluate.approach,
       "Also drive at the nearest object (or onto the ramp) of each --approach-scenes");
@@ -231,6 +253,7 @@ int main(int argc, char** argv) {
   evaluate_cmd->add_flag("!--no-height-check", evaluate.height_check,
                          "Skip the boxes 1 cm below and above each preset's min object height");
   evaluate_cmd->add_option("--approach-scenes", evaluate.approach_scenes, "Scenes to drive at")
+      ->type_name("NAME")
       ->capture_default_str();
   evaluate_cmd->add_option("--approach-speed", evaluate.approach_speed_mps, "Speed, m/s")
       ->check(CLI::Range(0.01, 2.0))
@@ -259,8 +282,9 @@ int main(int argc, char** argv) {
   sim_cmd->add_flag("--publish", sim.publish, "Publish the sensors on the ros2 topics");
   sim_cmd->add_option("--config", sim.config_path, "Robot config YAML (default: embedded)")
       ->check(CLI::ExistingFile);
-  sim_cmd->add_option("--preset", sim.preset, preset_help);
-  sim_cmd->add_option("--set", sim.overrides, "Override one config option, KEY=VALUE");
+  sim_cmd->add_option("--preset", sim.preset, preset_help)->type_name("NAME");
+  sim_cmd->add_option("--set", sim.overrides, "Override one config option, KEY=VALUE")
+      ->type_name("KEY=VALUE");
   sim_cmd->add_option("--scene", sim.scene_path, "Scene YAML (default: embedded)")
       ->check(CLI::ExistingFile);
   sim_cmd->add_option("--cycles", sim.cycles, "Cycles to publish (default: until Ctrl-C)")
@@ -280,16 +304,21 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 86400.0))
       ->capture_default_str();
   soak_cmd->add_option("--seed", soak.seed, "Seed of the fault schedule")->capture_default_str();
-  soak_cmd->add_option("--json", soak.json_path, "Write the results as JSON to FILE");
-  soak_cmd->add_option("--record", soak.record_dir,
-                       "Record the run into DIR and check that every cycle is on disk or counted");
+  soak_cmd->add_option("--json", soak.json_path, "Write the results as JSON to FILE")
+      ->type_name("FILE");
+  soak_cmd
+      ->add_option("--record", soak.record_dir,
+                   "Record the run into DIR and check that every cycle is on disk or counted")
+      ->type_name("DIR");
   soak_cmd->add_option("--config", soak.config_path, "Robot config YAML (default: embedded)")
       ->check(CLI::ExistingFile);
-  soak_cmd->add_option("--preset", soak.preset, preset_help);
-  soak_cmd->add_option("--set", soak.overrides, "Override one config option, KEY=VALUE");
+  soak_cmd->add_option("--preset", soak.preset, preset_help)->type_name("NAME");
+  soak_cmd->add_option("--set", soak.overrides, "Override one config option, KEY=VALUE")
+      ->type_name("KEY=VALUE");
   soak_cmd->add_option("--threads", soak.threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 256));
 
+  app::FinishCommandLine(&cli);  // the help's look and the numbers' messages, every command
   // No command: the usage, as an error (nothing was done).
   if (argc < 2) {
     std::fputs(cli.help().c_str(), stderr);
@@ -301,7 +330,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {  // --help, --help-all, --version
     return cli.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "tofguard: %s\nRun 'tofguard --help' for usage.\n", e.what());
+    std::string command = "tofguard";
+    for (const CLI::App* sub : cli.get_subcommands()) command += " " + sub->get_name();
+    std::fprintf(stderr, "tofguard: %s\nRun '%s --help' for usage.\n", e.what(), command.c_str());
     return kUsageError;
   }
 

@@ -231,7 +231,7 @@ void AddCommonOptions(CLI::App* command, robot::RunOptions* run, DriveViewOption
       ->check(CLI::ExistingFile);
   command->add_option("--threads", run->threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 256));
-  command->add_option("--size", *size, size_help)->capture_default_str();
+  command->add_option("--size", *size, size_help)->type_name("WxH")->capture_default_str();
   command
       ->add_option("--monitor-config", *monitor_config_path,
                    "Display options YAML (colour ranges; default: as config/monitor/default.yaml)")
@@ -245,7 +245,9 @@ Commands::Commands(CLI::App* app) {
       "snapshot", "Run the simulated robot, then draw the monitor's panels off-screen into a PNG");
   AddCommonOptions(snapshot_cmd_, &snapshot_.run, &snapshot_.drive, &snapshot_size_,
                    &snapshot_.monitor_config_path, "Image size WIDTHxHEIGHT");
-  snapshot_cmd_->add_option("--out", snapshot_.out_path, "The PNG to write")->required();
+  snapshot_cmd_->add_option("--out", snapshot_.out_path, "The PNG to write")
+      ->type_name("FILE")
+      ->required();
   snapshot_cmd_
       ->add_option("--replay", snapshot_.run.replay_dir,
                    "Draw the recording in DIR (its robot and frames) instead of a scene")
@@ -259,9 +261,10 @@ Commands::Commands(CLI::App* app) {
       ->add_option("--tab", snapshot_.tab, "The controls' tab to show: run, processing or floor")
       ->check(CLI::IsMember({"run", "processing", "floor"}))
       ->capture_default_str();
-  snapshot_cmd_->add_option(
-      "--pin", snapshot_.pin,
-      "Read out one pixel, CAMERA,U,V (camera name or index), e.g. left,32,20");
+  snapshot_cmd_
+      ->add_option("--pin", snapshot_.pin,
+                   "Read out one pixel, CAMERA,U,V (camera name or index), e.g. left,32,20")
+      ->type_name("CAMERA,U,V");
 
   monitor_cmd_ = app->add_subcommand(
       "monitor", "Open the operator monitor on the simulated robot or a recording, in real time");
@@ -279,15 +282,18 @@ Commands::Commands(CLI::App* app) {
       ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}));
   monitor_cmd_->add_option("--frames", monitor_.frames, "Close the window after N frames")
       ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}));
-  monitor_cmd_->add_option("--screenshot", monitor_.screenshot_path,
-                           "Write the last frame to this PNG when the window closes");
+  monitor_cmd_
+      ->add_option("--screenshot", monitor_.screenshot_path,
+                   "Write the last frame to this PNG when the window closes")
+      ->type_name("FILE");
   monitor_cmd_->add_flag("--connect", monitor_.connect,
                          "Show a headless robot over DDS (its run has ros2.monitor_rate_hz > 0) "
                          "instead of running one here");
   monitor_cmd_->add_option("--domain", monitor_.remote.domain_id, "With --connect: DDS domain")
       ->check(CLI::Range(0, 232));
   monitor_cmd_->add_option("--robot", monitor_.remote.robot_name,
-                           "With --connect: the robot's ros2.robot_name");
+                           "With --connect: the robot's ros2.robot_name")
+      ->type_name("NAME");
   monitor_cmd_
       ->add_option("--dds-config", monitor_.remote.dds_config,
                    "With --connect: Cyclone DDS XML (default: CYCLONEDDS_URI)")

@@ -305,6 +305,40 @@ TEST(CliTest, NoCommandPrintsTheUsage) {
   EXPECT_THAT(r.output, HasSubstr("evaluate"));
 }
 
+// One message for a number that is none, naming the option, for every numeric option.
+TEST(CliTest, AValueThatIsNoNumberIsNamedWithItsOption) {
+  for (const auto& [args, message] :
+       {std::pair{"run --cycles abc", "--cycles: 'abc' is not a whole number"},
+        std::pair{"run --cycles -3", "--cycles: '-3' is negative"},
+        std::pair{"evaluate --threads 1.5", "--threads: '1.5' is not a whole number"},
+        std::pair{"bench --seconds 1x", "--seconds: '1x' is not a number"},
+        std::pair{"soak --seed many", "--seed: 'many' is not a whole number"}}) {
+    const Result r = Tofguard(args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr(message)) << args;
+  }
+  EXPECT_THAT(Tofguard("run --cycles abc").output, HasSubstr("Run 'tofguard run --help'"));
+}
+
+// Metavariables and defaults in words, not CLI11's type names, ranges and flag defaults.
+TEST(CliTest, HelpShowsMetavariablesAndDefaultsInWords) {
+  for (const char* command :
+       {"run", "bench", "calibrate-floor", "evaluate", "import", "drive", "sim", "soak"}) {
+    const Result r = Tofguard(std::string(command) + " --help");
+    EXPECT_EQ(r.status, 0) << command << ": " << r.output;
+    for (const char* noise : {"UINT", "TEXT", "FLOAT", "{false}", "{true}", "in [", "INT"}) {
+      EXPECT_THAT(r.output, Not(HasSubstr(noise))) << command << ": " << r.output;
+    }
+  }
+  const std::string run = Tofguard("run --help").output;
+  EXPECT_THAT(run, ContainsRegex("--cycles N +Number of cycles to run [^\n]*\\(default 300\\)"));
+  EXPECT_THAT(run, ContainsRegex("--config FILE +Robot config"));
+  EXPECT_THAT(run, ContainsRegex("--json FILE +Write"));
+  EXPECT_THAT(run, ContainsRegex("--set KEY=VALUE \\.\\.\\. +Override"));
+  EXPECT_THAT(Tofguard("evaluate --help").output, ContainsRegex("\n  --no-matrix +Skip"));
+  EXPECT_THAT(Tofguard("bench --help").output, ContainsRegex("WxH \\.\\.\\. +Sensor sizes"));
+}
+
 TEST(CliTest, BadArgumentExitsWith2) {
   EXPECT_EQ(Tofguard("run --cycles many").status, 2);
   EXPECT_EQ(Tofguard("run --no-such-flag").status, 2);
