@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "app/command_line.h"
 #include "app/drive.h"
 #include "core/yaml_reader.h"
 #include "robot/simulated_robot.h"
@@ -188,9 +189,11 @@ CLI::App* AddDriveCommand(CLI::App* cli, DriveCommandOptions* o) {
   c->add_option("--set", o->drive.overrides, "Override one robot config option, KEY=VALUE")
       ->type_name("KEY=VALUE");
   c->add_option("--json", o->json_path, "Write the run (or the matrix) as JSON to FILE")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->check(OutputFile());
   c->add_option("--plot", o->plot_path, "Draw the course, path and contacts top-down into FILE.png")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->check(OutputFile());
   c->add_option("--record", o->drive.record_dir, "Record the run's sensor data into DIR")
       ->type_name("DIR");
   c->add_option("--threads", o->drive.threads, "Engine worker threads")

@@ -98,11 +98,14 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--threads", run.threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 256));
   run_cmd->add_option("--json", run.json_path, "Write the summary as JSON to FILE")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->check(app::OutputFile());
   run_cmd
       ->add_option("--scan-csv", run.scan_csv_path,
-                   "Write one row per cycle: cycle, stamp_ns, the merged range per beam")
-      ->type_name("FILE");
+                   "Write one row per cycle: cycle, stamp_ns, the merged range per beam (-: "
+                   "standard output, the summary then on standard error)")
+      ->type_name("FILE")
+      ->check(app::OutputFile(true));
   bool no_status = false;
   run_cmd->add_flag("--no-status", no_status, "No live status line on a terminal");
   run_cmd
@@ -149,7 +152,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 101))
       ->capture_default_str();
   bench_cmd->add_option("--json", bench.json_path, "Write the results as JSON to FILE")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->check(app::OutputFile());
   bench_cmd
       ->add_option("--cameras", bench.cameras,
                    "Cameras per robot: copies of the first fanned across +-30 deg of yaw "
@@ -182,6 +186,7 @@ int main(int argc, char** argv) {
       "Average N frames of free floor per pixel into a floor model (thesis 4.5.5.2) and write it");
   calibrate_cmd->add_option("--out", calibrate.out_path, "Floor model file to write")
       ->type_name("FILE")
+      ->check(app::OutputFile())
       ->required();
   calibrate_cmd->add_option("--config", calibrate.config_path, "Robot config YAML")
       ->check(CLI::ExistingFile);
@@ -245,7 +250,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   evaluate_cmd->add_option("--json", evaluate.json_path, "Write everything as JSON to FILE")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->check(app::OutputFile());
   evaluate_cmd->add_flag(
       "--approach", evaluate.approach,
       "Also drive at the nearest object (or onto the ramp) of each --approach-scenes");
@@ -305,7 +311,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   soak_cmd->add_option("--seed", soak.seed, "Seed of the fault schedule")->capture_default_str();
   soak_cmd->add_option("--json", soak.json_path, "Write the results as JSON to FILE")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->check(app::OutputFile());
   soak_cmd
       ->add_option("--record", soak.record_dir,
                    "Record the run into DIR and check that every cycle is on disk or counted")

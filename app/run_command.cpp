@@ -275,6 +275,8 @@ int RunCommand(const robot::RunOptions& options) {
       simulated ? robot::MakeSimulatedRobot(config, scene) : robot::SimulatedRobot();
   const engine::Sensors sensors =
       replay ? replay->sensors() : (ros2 ? Ros2Sensors(*ros2) : robot.sensors());
+  // --scan-csv -: the CSV is standard output, so the summary goes to standard error.
+  std::ostream& report = options.scan_csv_path == "-" ? std::cerr : std::cout;
   std::unique_ptr<robot::ScanCsvSink> csv;
   if (!options.scan_csv_path.empty()) {
     csv = std::make_unique<robot::ScanCsvSink>(options.scan_csv_path, config.laser);
@@ -371,10 +373,10 @@ int RunCommand(const robot::RunOptions& options) {
   summary.realtime = realtime;
   summary.stats = engine.Stats();
   summary.detection = score.score();
-  PrintSummary(summary, std::cout);
-  PrintRecordReplay(record_replay, std::cout);
-  PrintRunCost(cost, summary.stats.cycles, std::cout);
-  if (ros2) PrintRos2Sources(*ros2, std::cout);
+  PrintSummary(summary, report);
+  PrintRecordReplay(record_replay, report);
+  PrintRunCost(cost, summary.stats.cycles, report);
+  if (ros2) PrintRos2Sources(*ros2, report);
   if (json_out.is_open()) {
     nlohmann::json json = SummaryJson(summary);
     json["fail_safes_off"] = unsafe;
@@ -387,7 +389,7 @@ int RunCommand(const robot::RunOptions& options) {
     json_out << json.dump(2) << "\n";
     if (!json_out) throw ConfigError(options.json_path + ": write failed");
   }
-  if (!csv_error.empty()) std::cout << "  SCAN CSV INCOMPLETE: " << csv_error << "\n";
+  if (!csv_error.empty()) report << "  SCAN CSV INCOMPLETE: " << csv_error << "\n";
   // The run itself completed; a scan CSV or a recording that failed to write is incomplete.
   if (!csv_error.empty()) return 1;
   return record_replay.recording && !record_replay.recording->error.empty() ? 1 : 0;

@@ -10,8 +10,9 @@
 
 namespace tofguard::robot {
 
-ScanCsvSink::ScanCsvSink(const std::string& path, const LaserConfig& laser) : path_(path) {
-  file_ = std::fopen(path.c_str(), "w");
+ScanCsvSink::ScanCsvSink(const std::string& path, const LaserConfig& laser)
+    : path_(path == "-" ? "standard output" : path), to_stdout_(path == "-") {
+  file_ = to_stdout_ ? stdout : std::fopen(path.c_str(), "w");
   if (file_ == nullptr) {
     throw ConfigError(path + ": cannot open for writing: " + std::strerror(errno));
   }
@@ -23,7 +24,7 @@ ScanCsvSink::ScanCsvSink(const std::string& path, const LaserConfig& laser) : pa
 }
 
 ScanCsvSink::~ScanCsvSink() {
-  if (file_ != nullptr) std::fclose(file_);
+  if (file_ != nullptr && !to_stdout_) std::fclose(file_);
 }
 
 void ScanCsvSink::Consume(const engine::CycleSlot& slot) {
@@ -42,7 +43,7 @@ void ScanCsvSink::Consume(const engine::CycleSlot& slot) {
 
 void ScanCsvSink::Close() {
   if (file_ == nullptr) return;
-  const bool close_failed = std::fclose(file_) != 0;
+  const bool close_failed = (to_stdout_ ? std::fflush(file_) : std::fclose(file_)) != 0;
   file_ = nullptr;
   if (failed_ || close_failed) throw ConfigError(path_ + ": write failed");
 }

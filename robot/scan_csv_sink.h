@@ -13,7 +13,8 @@ namespace tofguard::robot {
 
 class ScanCsvSink : public engine::ScanSink {
  public:
-  // Opens `path` for writing; throws ConfigError naming the file if it cannot.
+  // Opens `path` for writing ("-": standard output, flushed but not closed by Close());
+  // throws ConfigError naming the file if it cannot.
   ScanCsvSink(const std::string& path, const LaserConfig& laser);
   ~ScanCsvSink() override;
   ScanCsvSink(const ScanCsvSink&) = delete;
@@ -25,6 +26,7 @@ class ScanCsvSink : public engine::ScanSink {
 
  private:
   std::string path_;
+  bool to_stdout_ = false;
   std::FILE* file_ = nullptr;
   bool failed_ = false;
 };

@@ -125,6 +125,50 @@ TEST(CliTest, RunWritesTheSummaryJsonAndTheScanCsv) {
   std::filesystem::remove(csv);
 }
 
+// --scan-csv -: clean CSV on standard output, the summary on standard error, no file "-".
+TEST(CliTest, AScanCsvToStandardOutputLeavesTheSummaryOnStandardError) {
+  const std::string dir = TempPath("dash_dir");
+  std::filesystem::create_directory(dir);
+  const std::string err = TempPath("dash_err.txt");
+  const Result r = tofguard::test::Shell("(cd " + dir + " && " + TOFGUARD_BINARY +
+                                         " run --cycles 3 --scan-csv - 2>" + err + ")");
+  ASSERT_EQ(r.status, 0) << r.output << ReadFile(err);
+  std::istringstream rows(r.output);
+  std::string line;
+  int lines = 0;
+  while (std::getline(rows, line)) {
+    ++lines;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 2 + 361 - 1) << "line " << lines;
+  }
+  EXPECT_EQ(lines, 4) << "header plus one row per cycle";
+  EXPECT_THAT(ReadFile(err), HasSubstr("detection vs ground truth"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/-"));
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(err);
+}
+
+// Every --json is checked when the command line is read, before any work: a directory, or a
+// file in a directory that is not there.
+TEST(CliTest, AJsonPathThatCannotBeWrittenIsRefusedUpFront) {
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  const std::string missing = TempPath("no_such_dir") + "/out.json";
+  for (const std::string command :
+       {"run --cycles 100000", "bench", "evaluate", "soak --seconds 60", "drive --matrix"}) {
+    const Result in_dir = Tofguard(command + " --json " + dir);
+    EXPECT_EQ(in_dir.status, 2) << command << ": " << in_dir.output;
+    EXPECT_THAT(in_dir.output, HasSubstr("tofguard: --json: " + dir + ": is a directory"))
+        << command;
+    const Result not_there = Tofguard(command + " --json " + missing);
+    EXPECT_EQ(not_there.status, 2) << command << ": " << not_there.output;
+    EXPECT_THAT(not_there.output,
+                HasSubstr("--json: " + missing + ": cannot write: No such file or directory"))
+        << command;
+  }
+  EXPECT_THAT(Tofguard("run --scan-csv " + dir).output, HasSubstr("--scan-csv: " + dir));
+  EXPECT_THAT(Tofguard("calibrate-floor --out " + missing).output,
+              HasSubstr("--out: " + missing + ": cannot write"));
+}
+
 // A run in which every scan stopped the robot (interfering free-running cameras are refused)
 // reports 0 as its speed, in the summary and the JSON, never the speed eq. 4.1 would allow.
 TEST(CliTest, ARunWhoseEveryScanStoppedReportsSpeedZero) {
