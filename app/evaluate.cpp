@@ -1144,7 +1144,7 @@ int EvaluateCommand(const EvaluateOptions& options) {
   if (!options.replays.empty()) {
     if (!options.scenes.empty() || options.approach) {
       throw ConfigError(
-          "evaluate --replay evaluates recordings; --scenes and --approach do "
+          "evaluate --replay evaluates recordings; --scene and --approach do "
           "not apply");
     }
     nlohmann::json json = {{"replays", nlohmann::json::array()}};

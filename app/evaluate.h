@@ -87,7 +87,7 @@ struct EvaluateOptions {
   bool height_check = true;  // check each preset's minimum object height (CheckMinObjectHeight)
   std::vector<std::string> approach_scenes = {"cube", "tape", "ramp"};
   // Recordings to evaluate instead of the scenes: each under its recorded options and every
-  // --presets entry, scored against its truth.csv when it has one.
+  // --preset entry, scored against its truth.csv when it has one.
   std::vector<std::string> replays;
   double approach_speed_mps = 0.4;  // the thesis's test drive
   double approach_start_m = 1.0;    // object front ahead of the robot front at the start

@@ -57,7 +57,7 @@ bool CheckCommandName(const CLI::App& cli, int argc, char** argv) {
 
 std::vector<std::pair<int, int>> ParseSizes(const std::vector<std::string>& sizes) {
   std::vector<std::pair<int, int>> out;
-  for (const std::string& s : sizes) out.push_back(ParseSize(s, "--sizes", 2, 4096));
+  for (const std::string& s : sizes) out.push_back(ParseSize(s, "--size", 2, 4096));
   return out;
 }
 
@@ -135,11 +135,14 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   bench_cmd->add_option("--scene", bench.scene_path, "Scene YAML (default: embedded)")
       ->check(CLI::ExistingFile);
+  // A repeated option has the singular name everywhere (--preset A B, or --preset A --preset B);
+  // the plural (--presets, --sizes, --scenes, --approach-scenes) is the old spelling, an alias
+  // kept for scripts, which the help does not show (HelpFormatter).
   bench_cmd
-      ->add_option("--presets", bench.presets,
-                   "Presets to measure, e.g. --presets A B C drive (default: the config's)")
+      ->add_option("--preset,--presets", bench.presets,
+                   "Presets to measure, e.g. --preset A B C drive (default: the config's)")
       ->type_name("NAME");
-  bench_cmd->add_option("--sizes", sizes, "Sensor sizes WIDTHxHEIGHT")
+  bench_cmd->add_option("--size,--sizes", sizes, "Sensor sizes WIDTHxHEIGHT")
       ->type_name("WxH")
       ->capture_default_str();
   bench_cmd->add_option("--threads", bench.threads, "Thread counts to measure")
@@ -230,11 +233,11 @@ int main(int argc, char** argv) {
       ->type_name("DIR")
       ->capture_default_str();
   evaluate_cmd
-      ->add_option("--scenes", evaluate.scenes,
+      ->add_option("--scene,--scenes", evaluate.scenes,
                    "Scene names (in --scene-dir) or files (default: all in --scene-dir)")
       ->type_name("NAME");
   evaluate_cmd
-      ->add_option("--presets", evaluate.presets,
+      ->add_option("--preset,--presets", evaluate.presets,
                    "Presets (default: A B C drive slope and the robot's own; with "
                    "--replay: none besides the recorded options)")
       ->type_name("NAME");
@@ -254,11 +257,13 @@ int main(int argc, char** argv) {
       ->check(app::OutputFile());
   evaluate_cmd->add_flag(
       "--approach", evaluate.approach,
-      "Also drive at the nearest object (or onto the ramp) of each --approach-scenes");
+      "Also drive at the nearest object (or onto the ramp) of each --approach-scene");
   evaluate_cmd->add_flag("!--no-matrix", evaluate.matrix, "Skip the scene x preset table");
   evaluate_cmd->add_flag("!--no-height-check", evaluate.height_check,
                          "Skip the boxes 1 cm below and above each preset's min object height");
-  evaluate_cmd->add_option("--approach-scenes", evaluate.approach_scenes, "Scenes to drive at")
+  evaluate_cmd
+      ->add_option("--approach-scene,--approach-scenes", evaluate.approach_scenes,
+                   "Scenes to drive at")
       ->type_name("NAME")
       ->capture_default_str();
   evaluate_cmd->add_option("--approach-speed", evaluate.approach_speed_mps, "Speed, m/s")

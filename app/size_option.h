@@ -1,4 +1,4 @@
-// WIDTHxHEIGHT on the command line (bench --sizes, snapshot/monitor --size): decimal digits
+// WIDTHxHEIGHT on the command line (bench --size, snapshot/monitor --size): decimal digits
 // only, each side within the option's limits.
 #pragma once
 

@@ -383,6 +383,36 @@ TEST(CliTest, HelpShowsMetavariablesAndDefaultsInWords) {
   EXPECT_THAT(Tofguard("bench --help").output, ContainsRegex("WxH \\.\\.\\. +Sensor sizes"));
 }
 
+// A repeated option is singular on every command, --preset A B or --preset A --preset B, as
+// run's --preset A; the old plural still works and is not shown.
+TEST(CliTest, RepeatedOptionsHaveTheSingularNameAndThePluralStillWorks) {
+  const std::string json = TempPath("presets.json");
+  // Singular with two values; the plurals, with the singular repeated after.
+  for (const std::string args :
+       {"--preset A B --scene cube", "--presets A --preset B --scenes cube"}) {
+    const Result r =
+        Tofguard("evaluate --scene-dir " + std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes " +
+                 args + " --cycles 1 --no-height-check --json " + json);
+    ASSERT_EQ(r.status, 0) << args << ": " << r.output;
+    const nlohmann::json j = nlohmann::json::parse(ReadFile(json));
+    ASSERT_EQ(j["results"].size(), 2u) << args;
+    EXPECT_EQ(j["results"][0]["preset"], "A");
+    EXPECT_EQ(j["results"][1]["preset"], "B");
+  }
+  std::filesystem::remove(json);
+  const std::string evaluate = Tofguard("evaluate --help").output;
+  const std::string bench = Tofguard("bench --help").output;
+  EXPECT_THAT(evaluate, HasSubstr("--preset NAME ..."));
+  EXPECT_THAT(evaluate, HasSubstr("--scene NAME ..."));
+  EXPECT_THAT(bench, HasSubstr("--preset NAME ..."));
+  EXPECT_THAT(bench, HasSubstr("--size WxH ..."));
+  for (const std::string& help : {evaluate, bench}) {
+    for (const char* plural : {"--presets", "--scenes", "--sizes"}) {
+      EXPECT_THAT(help, Not(HasSubstr(plural)));
+    }
+  }
+}
+
 TEST(CliTest, BadArgumentExitsWith2) {
   EXPECT_EQ(Tofguard("run --cycles many").status, 2);
   EXPECT_EQ(Tofguard("run --no-such-flag").status, 2);
