@@ -556,7 +556,10 @@ double Yaw(YamlMap& m) { return m.AngleDeg("yaw_deg", 0.0, -360.0, 360.0); }
 }  // namespace
 
 Scene ParseScene(const std::string& yaml_text, const std::string& source) {
-  YamlMap root(ParseYaml(yaml_text, source), source, "");
+  const YAML::Node document = ParseYaml(yaml_text, source);
+  // Nothing but comments (or a truncated copy) is no scene, not a scene of bare floor.
+  if (document.size() == 0) throw ConfigError("scene file " + source + " is empty");
+  YamlMap root(document, source, "");
   SceneSpec spec = ReadSceneSpec(root);
   root.Finish();
   return Scene(std::move(spec));

@@ -40,19 +40,36 @@ void MergeUnder(YAML::Node dst, const YAML::Node& base) {
 // How many presets may stand on each other through `base`: deeper is a loop.
 constexpr int kMaxPresetDepth = 8;
 
-// Puts preset `name` under the robot document: every option the preset sets applies wherever
-// the document does not set it, and then its `base` preset's wherever neither does. The preset
-// is checked on its own first, so that its mistakes are reported against its own file and line.
-void ApplyPreset(const std::string& name, YAML::Node document, int depth = 0) {
-  std::string source;
-  const std::string text = PresetText(name, &source);
+// The text of preset `name`, which `referrer`'s `key` names (a config's `preset`, a preset's
+// `base`): an unknown name or a file that cannot be read is reported at that key's line, unless
+// the name came from the command line (--preset, --set preset=), which has none.
+std::string NamedPresetText(const std::string& name, const YamlMap& referrer,
+                            const std::string& key, bool from_command_line, std::string* source) {
+  try {
+    return PresetText(name, source);
+  } catch (const ConfigError& e) {
+    if (from_command_line) throw;
+    referrer.Fail(key, e.what());
+  }
+}
+
+// Puts the preset of `text` (read from `source`) under the robot document: every option the
+// preset sets applies wherever the document does not set it, and then its `base` preset's
+// wherever neither does. The preset is checked on its own first, so that its mistakes are
+// reported against its own file and line.
+void ApplyPreset(const std::string& text, const std::string& source, YAML::Node document,
+                 int depth = 0) {
   const YAML::Node preset = ParseYaml(text, source);
+  if (preset.size() == 0) throw ConfigError("preset file " + source + " is empty");
   std::string base;
+  std::string base_source;
+  std::string base_text;
   {
     YamlMap p(preset, source, "");
     p.RejectUnknown({"description", "base", "integration_us", "processing", "floor_calibration"});
     p.String("description", "");
     base = p.String("base", "");
+    if (!base.empty()) base_text = NamedPresetText(base, p, "base", false, &base_source);
     CameraConfig camera;
     for (const OptionField& f : ListOptions(camera)) {
       if (f.key == "integration_us") p.Double(f.key, 0.0, f.min, f.max);
@@ -88,7 +105,7 @@ void ApplyPreset(const std::string& name, YAML::Node document, int depth = 0) {
       throw ConfigError(source + ": base preset '" + base + "': more than " +
                         std::to_string(kMaxPresetDepth) + " presets deep (a loop?)");
     }
-    ApplyPreset(base, document, depth + 1);
+    ApplyPreset(base_text, base_source, document, depth + 1);
   }
 }
 
@@ -181,7 +198,15 @@ engine::RobotConfig ParseRobotConfig(const std::string& yaml_text, const std::st
   if (document.IsMap() && document["preset"].IsDefined() && !document["preset"].IsNull()) {
     YamlMap top(document, source, "");
     c.preset = top.String("preset", "");
-    if (!c.preset.empty()) ApplyPreset(c.preset, document);
+    if (!c.preset.empty()) {
+      std::string preset_source;
+      const bool from_command_line =
+          std::any_of(overrides.begin(), overrides.end(),
+                      [](const std::string& setting) { return setting.starts_with("preset="); });
+      const std::string text =
+          NamedPresetText(c.preset, top, "preset", from_command_line, &preset_source);
+      ApplyPreset(text, preset_source, document);
+    }
   }
   if (document.IsMap()) document.remove("preset");
   YamlMap root(document, overrides.empty() ? source : source + " with --set", "");

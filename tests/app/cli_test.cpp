@@ -227,6 +227,33 @@ TEST(CliTest, WrongTypeInSceneExitsWith2) {
   std::filesystem::remove(path);
 }
 
+// A file of nothing but comments is a mistake (a truncated copy, the wrong file), not a scene of
+// bare floor or a preset that changes nothing.
+TEST(CliTest, AnEmptySceneOrPresetFileIsRefusedNamingIt) {
+  const std::string path = WriteFile("empty.yaml", "# to be written\n");
+  const Result scene = Tofguard("run --cycles 1 --scene " + path);
+  EXPECT_EQ(scene.status, 2) << scene.output;
+  EXPECT_THAT(scene.output, HasSubstr("scene file " + path + " is empty"));
+  const Result preset = Tofguard("run --cycles 1 --preset " + path);
+  EXPECT_EQ(preset.status, 2) << preset.output;
+  EXPECT_THAT(preset.output, HasSubstr("preset file " + path + " is empty"));
+  std::filesystem::remove(path);
+}
+
+// A preset named in a file is reported at its line, as every other key of the file.
+TEST(CliTest, AnUnknownPresetInAConfigFileNamesTheFileAndLine) {
+  const std::string robot = WriteFile("preset_z.yaml", "rate_hz: 10\npreset: Z\n");
+  const Result r = Tofguard("run --cycles 1 --config " + robot);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(robot + ":2: preset: preset 'Z' is not known"));
+  const std::string preset = WriteFile("base_q.yaml", "description: d\nbase: Q\n");
+  const Result base = Tofguard("run --cycles 1 --preset " + preset);
+  EXPECT_EQ(base.status, 2) << base.output;
+  EXPECT_THAT(base.output, HasSubstr(preset + ":2: base: preset 'Q' is not known"));
+  std::filesystem::remove(robot);
+  std::filesystem::remove(preset);
+}
+
 TEST(CliTest, MissingFileExitsWith2) {
   const Result r = Tofguard("run --config /nonexistent/robot.yaml");
   EXPECT_EQ(r.status, 2);
