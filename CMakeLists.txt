@@ -181,6 +181,9 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/tofguardConfigVersion.cmake
 install(FILES ${CMAKE_BINARY_DIR}/tofguardConfig.cmake ${CMAKE_BINARY_DIR}/tofguardConfigVersion.cmake
         DESTINATION ${tofguard_cmake_dir})
 install(TARGETS tofguard RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The shipped robots, scenes, courses and presets, where an installed tofguard looks for them
+# (<prefix>/bin/../share/tofguard/config, app/shipped_config.h).
+install(DIRECTORY config/ DESTINATION share/tofguard/config)
 
 if(TOFGUARD_BUILD_TESTS)
   enable_testing()

@@ -29,7 +29,7 @@ void PrintDrive(std::ostream& out, const DriveResult& result);
 // The matrix: every course under laser only, A, the default preset, each camera preset with
 // and without memory (docs/drive.md's table).
 struct DriveMatrixOptions {
-  std::string course_dir = "config/courses";
+  std::string course_dir;            // "" = the shipped config/courses
   std::vector<std::string> courses;  // names or paths; empty = all in course_dir
   DriveOptions base;
   int jobs = 2;  // runs in parallel
@@ -56,7 +56,7 @@ struct DriveCommandOptions {
   std::string preset_cli;
   bool matrix = false;
   std::vector<std::string> courses;  // --matrix: names or paths (default all)
-  std::string course_dir = "config/courses";
+  std::string course_dir;            // "" = the shipped config/courses
   std::string json_path;
   std::string plot_path;
   std::string memory;  // "on", "off", "" = the preset's

@@ -171,9 +171,10 @@ CLI::App* AddDriveCommand(CLI::App* cli, DriveCommandOptions* o) {
               "Every course under laser only, A and the default preset, memory off and on");
   c->add_option("--courses", o->courses, "With --matrix: course names or files (default: all)")
       ->type_name("NAME");
-  c->add_option("--course-dir", o->course_dir, "Where course names are looked up")
-      ->type_name("DIR")
-      ->capture_default_str();
+  c->add_option("--course-dir", o->course_dir,
+                "Where course names are looked up (default: config/courses of the working "
+                "directory, else of the source tree or install the executable is in)")
+      ->type_name("DIR");
   c->add_option("--preset", o->drive.preset, "Processing preset (default: the robot config's)")
       ->type_name("NAME");
   c->add_flag("--laser-only", o->drive.laser_only, "The planner on the laser's scan alone");

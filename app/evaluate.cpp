@@ -11,6 +11,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "app/shipped_config.h"
 #include "core/yaml_reader.h"
 #include "engine/engine.h"
 #include "hw/ground_truth.h"
@@ -554,11 +555,14 @@ ApproachResult ApproachTest(const std::string& scene_path, const std::string& pr
 
 namespace {
 
+// A path (with a '/' or ending in .yaml), not a name.
+bool IsYamlPath(const std::string& name_or_path) {
+  return name_or_path.find('/') != std::string::npos ||
+         (name_or_path.size() > 5 && name_or_path.substr(name_or_path.size() - 5) == ".yaml");
+}
+
 std::string ScenePath(const std::string& name_or_path, const std::string& dir) {
-  if (name_or_path.find('/') != std::string::npos ||
-      (name_or_path.size() > 5 && name_or_path.substr(name_or_path.size() - 5) == ".yaml")) {
-    return name_or_path;
-  }
+  if (IsYamlPath(name_or_path)) return name_or_path;
   return dir + "/" + name_or_path + ".yaml";
 }
 
@@ -1162,10 +1166,18 @@ int EvaluateCommand(const EvaluateOptions& options) {
   return 0;
 }
 
-std::vector<std::string> YamlPaths(const std::vector<std::string>& names, const std::string& dir,
-                                   const std::string& kind) {
+std::vector<std::string> YamlPaths(const std::vector<std::string>& names,
+                                   const std::string& given_dir, const std::string& kind) {
+  // The shipped directory is looked for only when a name needs it.
+  std::string found_dir;
+  const auto dir_of = [&]() -> const std::string& {
+    if (!given_dir.empty()) return given_dir;
+    if (found_dir.empty()) found_dir = FindShippedConfigDir(kind + "s", "--" + kind + "-dir");
+    return found_dir;
+  };
   std::vector<std::string> paths;
   if (names.empty()) {
+    const std::string& dir = dir_of();
     std::error_code error;
     for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
       if (entry.path().extension() == ".yaml") paths.push_back(entry.path().string());
@@ -1176,7 +1188,7 @@ std::vector<std::string> YamlPaths(const std::vector<std::string>& names, const 
     return paths;
   }
   for (const std::string& n : names) {
-    const std::string path = ScenePath(n, dir);
+    const std::string path = IsYamlPath(n) ? n : ScenePath(n, dir_of());
     if (!std::filesystem::is_regular_file(path)) {
       throw ConfigError(path + ": no such " + kind + " file");
     }

@@ -75,8 +75,8 @@ const char* ThesisNote(const std::string& scene, const std::string& preset);  //
 struct EvaluateOptions {
   std::string config_path;             // "" = embedded default robot
   std::vector<std::string> overrides;  // KEY=VALUE on top of config and preset
-  std::string scene_dir = "config/scenes";
-  std::vector<std::string> scenes;  // names in scene_dir or paths to .yaml; empty = all
+  std::string scene_dir;               // "" = the shipped config/scenes (app/shipped_config.h)
+  std::vector<std::string> scenes;     // names in scene_dir or paths to .yaml; empty = all
   // Empty = A, B, C, drive, slope and the robot config's own preset.
   std::vector<std::string> presets;
   uint64_t cycles = 500;  // the full catalog, 5 presets: 100 runs in about a minute
@@ -264,7 +264,8 @@ int EvaluateCommand(const EvaluateOptions& options);
 
 // The YAML files `names` name (a name in `dir`, or a path: with a '/' or ending in .yaml), or
 // every *.yaml in `dir`, sorted, when there are none; `kind` ("scene", "course") names them in
-// errors. Throws ConfigError.
+// errors. `dir` "" is the shipped config/<kind>s, looked for (FindShippedConfigDir) only when
+// a name needs it. Throws ConfigError.
 std::vector<std::string> YamlPaths(const std::vector<std::string>& names, const std::string& dir,
                                    const std::string& kind);
 

@@ -229,9 +229,11 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   evaluate_cmd->add_option("--set", evaluate.overrides, "Override one config option, KEY=VALUE")
       ->type_name("KEY=VALUE");
-  evaluate_cmd->add_option("--scene-dir", evaluate.scene_dir, "Where scene names are looked up")
-      ->type_name("DIR")
-      ->capture_default_str();
+  evaluate_cmd
+      ->add_option("--scene-dir", evaluate.scene_dir,
+                   "Where scene names are looked up (default: config/scenes of the working "
+                   "directory, else of the source tree or install the executable is in)")
+      ->type_name("DIR");
   evaluate_cmd
       ->add_option("--scene,--scenes", evaluate.scenes,
                    "Scene names (in --scene-dir) or files (default: all in --scene-dir)")

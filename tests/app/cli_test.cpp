@@ -15,6 +15,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "app/shipped_config.h"
+#include "core/yaml_reader.h"
 #include "tests/shell_result.h"
 
 namespace {
@@ -438,6 +440,28 @@ TEST(CliTest, RepeatedOptionsHaveTheSingularNameAndThePluralStillWorks) {
       EXPECT_THAT(help, Not(HasSubstr(plural)));
     }
   }
+}
+
+TEST(ShippedConfigTest, NoShippedDirectoryNamesTheDirectoriesTriedAndTheOption) {
+  try {
+    tofguard::app::FindShippedConfigDir("no_such_data", "--scene-dir");
+    FAIL() << "no exception";
+  } catch (const tofguard::ConfigError& e) {
+    EXPECT_THAT(e.what(), ContainsRegex("^cannot find config/no_such_data: tried "
+                                        "config/no_such_data, /[^ ]*/config/no_such_data, "
+                                        "/[^ ]*/share/tofguard/config/no_such_data; give "
+                                        "--scene-dir DIR$"));
+  }
+}
+
+// The shipped scenes are found from any working directory: beside the executable's directory
+// (the build directory in the repository).
+TEST(CliTest, EvaluateFindsTheShippedScenesFromAnotherDirectory) {
+  const Result r = tofguard::test::Shell("cd / && " + std::string(TOFGUARD_BINARY) +
+                                         " evaluate --scene cube --preset A --cycles 1 "
+                                         "--no-height-check 2>&1");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("| cube | A |"));
 }
 
 TEST(CliTest, BadArgumentExitsWith2) {
