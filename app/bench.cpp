@@ -15,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include "app/progress.h"
 #include "bench/reference_pipeline.h"
 #include "core/alloc_count.h"
 #include "core/yaml_reader.h"
@@ -367,9 +368,19 @@ nlohmann::json BenchJson(const std::vector<BenchResult>& results, const BenchMac
   return out;
 }
 
-int BenchCommand(const BenchOptions& options) {
+int BenchCommand(const BenchOptions& given) {
+  BenchOptions options = given;
+  const uint64_t runs = options.presets.size() * options.sizes.size() * options.threads.size() *
+                        options.repeats * (options.monitor ? 2 : 1);
+  uint64_t started = 0;
+  Progress progress("bench", "timed runs");
+  options.on_timed_run = [&](int repeat, int threads, bool monitor) {
+    progress.Update(started++, runs);
+    if (given.on_timed_run) given.on_timed_run(repeat, threads, monitor);
+  };
   const BenchMachine before = MachineNow();
   const std::vector<BenchResult> results = RunBench(options);
+  progress.Finish();
   const BenchMachine after = MachineNow();
   std::printf(
       "tofguard bench: engine throughput, frames replayed from memory (median of %d rounds)\n"

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "app/evaluate.h"
+#include "app/progress.h"
 #include "core/yaml_reader.h"
 
 namespace tofguard::app {
@@ -111,6 +112,9 @@ std::vector<DriveResult> RunDriveMatrix(const DriveMatrixOptions& options) {
   std::vector<DriveResult> results(runs.size());
   std::vector<std::string> errors(runs.size());
   std::atomic<size_t> next{0};
+  std::atomic<uint64_t> done{0};
+  Progress progress("drive --matrix", "runs");
+  progress.Update(0, runs.size());
   auto worker = [&] {
     for (size_t i = next++; i < runs.size(); i = next++) {
       try {
@@ -118,11 +122,13 @@ std::vector<DriveResult> RunDriveMatrix(const DriveMatrixOptions& options) {
       } catch (const std::exception& e) {
         errors[i] = runs[i].course_path + ": " + e.what();
       }
+      progress.Update(++done, runs.size());
     }
   };
   std::vector<std::thread> threads;
   for (int k = 0; k < std::max(1, options.jobs); ++k) threads.emplace_back(worker);
   for (std::thread& t : threads) t.join();
+  progress.Finish();
   for (const std::string& e : errors) {
     if (!e.empty()) throw ConfigError(e);
   }

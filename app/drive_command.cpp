@@ -12,6 +12,7 @@
 
 #include "app/command_line.h"
 #include "app/drive.h"
+#include "app/progress.h"
 #include "core/yaml_reader.h"
 #include "robot/simulated_robot.h"
 
@@ -242,7 +243,21 @@ int DriveCommand(DriveCommandOptions o) {
   }
   if (o.drive.course_path.empty())
     throw ConfigError("drive: --course FILE (or --matrix) is needed");
-  const DriveResult r = RunDrive(o.drive);
+  // The drive, with its simulated time against the course's limit as the progress: the ETA is
+  // the most it can take (a drive ends sooner at its goal).
+  DriveResult r;
+  {
+    robot::DriveSession session(o.drive);
+    Progress progress("drive", "s of the course's time limit");
+    const auto limit_s = static_cast<uint64_t>(std::ceil(session.course().time_limit_s));
+    while (session.Step()) {
+      const std::vector<DriveSample>& samples = session.result().samples;
+      const double t_s = samples.empty() ? 0.0 : samples.back().t_s;
+      progress.Update(std::min(limit_s, static_cast<uint64_t>(t_s)), limit_s);
+    }
+    progress.Finish();
+    r = session.result();
+  }
   PrintDrive(std::cout, r);
   write_json(DriveJson(r));
   if (!o.plot_path.empty()) {

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "app/progress.h"
 #include "app/shipped_config.h"
 #include "core/yaml_reader.h"
 #include "engine/engine.h"
@@ -607,25 +608,37 @@ EvaluateReport Evaluate(const EvaluateOptions& options) {
   report.default_preset =
       robot::LoadCommandConfig(options.config_path, "", options.overrides).preset;
   const std::vector<std::string> presets = PresetList(options, report.default_preset);
-  if (options.matrix) {
-    for (const std::string& path : ScenePaths(options.scenes, options.scene_dir)) {
-      for (const std::string& preset : presets) {
-        report.combos.push_back(EvaluateCombo(path, preset, options));
-      }
-    }
-    if (options.height_check) {
-      for (const std::string& preset : presets) {
-        report.heights.push_back(CheckMinObjectHeight(preset, options));
-      }
+  const std::vector<std::string> scenes =
+      options.matrix ? ScenePaths(options.scenes, options.scene_dir) : std::vector<std::string>();
+  const std::vector<std::string> approach_scenes =
+      options.approach ? ScenePaths(options.approach_scenes, options.scene_dir)
+                       : std::vector<std::string>();
+  // A run: a scene under a preset, a preset's height check, an approach.
+  const uint64_t runs =
+      (scenes.size() + approach_scenes.size() + (options.matrix && options.height_check)) *
+      presets.size();
+  uint64_t done = 0;
+  Progress progress("evaluate", "runs");
+  progress.Update(done, runs);
+  for (const std::string& path : scenes) {
+    for (const std::string& preset : presets) {
+      report.combos.push_back(EvaluateCombo(path, preset, options));
+      progress.Update(++done, runs);
     }
   }
-  if (options.approach) {
-    for (const std::string& path : ScenePaths(options.approach_scenes, options.scene_dir)) {
-      for (const std::string& preset : presets) {
-        report.approaches.push_back(ApproachTest(path, preset, options));
-      }
+  if (options.matrix && options.height_check) {
+    for (const std::string& preset : presets) {
+      report.heights.push_back(CheckMinObjectHeight(preset, options));
+      progress.Update(++done, runs);
     }
   }
+  for (const std::string& path : approach_scenes) {
+    for (const std::string& preset : presets) {
+      report.approaches.push_back(ApproachTest(path, preset, options));
+      progress.Update(++done, runs);
+    }
+  }
+  progress.Finish();
   report.wall_s = SecondsSince(start);
   return report;
 }
@@ -1085,8 +1098,12 @@ int EvaluateReplays(const EvaluateOptions& options, std::ostream& out, nlohmann:
   std::snprintf(line, sizeof line, "  %-32s %-10s %6s %10s %8s %10s %10s  %s\n", "recording",
                 "options", "scans", "hazard/sc", "hit %", "missed/sc", "false/sc", "verdict");
   out << line;
+  const uint64_t runs = options.replays.size() * presets.size();
+  uint64_t done = 0;
+  Progress progress("evaluate", "runs");
   for (const std::string& dir : options.replays) {
     for (const std::string& preset : presets) {
+      progress.Update(done++, runs);
       const std::string name = preset.empty() ? "recorded" : preset;
       std::unique_ptr<robot::Replay> replay;
       try {

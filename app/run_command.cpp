@@ -13,6 +13,7 @@
 #include <optional>
 #include <sstream>
 
+#include "app/progress.h"
 #include "app/recording_run.h"
 #include "app/ros2_commands.h"
 #include "app/stop_signal.h"
@@ -405,6 +406,7 @@ int CalibrateFloorCommand(const CalibrateFloorOptions& options) {
   robot::FloorCalibrationReport report;
   engine::FloorModels models;
   std::string source_name;
+  Progress progress("calibrate-floor", "frames");
   if (!options.replay_dir.empty()) {
     if (!options.scene_path.empty() || options.with_objects) {
       throw ConfigError(
@@ -432,7 +434,8 @@ int CalibrateFloorCommand(const CalibrateFloorOptions& options) {
     }
     std::vector<hw::TofCamera*> cameras;
     for (const auto& camera : replay->cameras) cameras.push_back(camera.get());
-    models = robot::CalibrateFloor(config, cameras, frames, &report, first);
+    models = robot::CalibrateFloor(config, cameras, frames, &report, first, nullptr,
+                                   [&](int done, int total) { progress.Update(done, total); });
     source_name = "recording " + options.replay_dir + ", seq " +
                   std::to_string(replay->index->seq(first)) + ".." +
                   std::to_string(replay->index->seq(first + frames - 1));
@@ -443,9 +446,11 @@ int CalibrateFloorCommand(const CalibrateFloorOptions& options) {
     if (!options.with_objects) {
       scene = std::make_shared<const hw::Scene>(robot::FreeFloorOf(*scene));
     }
-    models = robot::CalibrateOnFloor(config, scene, options.frames, &report);
+    models = robot::CalibrateOnFloor(config, scene, options.frames, &report,
+                                     [&](int done, int total) { progress.Update(done, total); });
     source_name = scene->name();
   }
+  progress.Finish();
   // Free and flat floor in view? The same rule as the monitor's wizard.
   bool pass = true;
   std::ostringstream judged;

@@ -105,7 +105,8 @@ namespace {
 
 // n frames of one camera through the engine's preprocessing into a model.
 nodes::FloorModel CalibrateCamera(const engine::RobotConfig& config, int i, hw::TofCamera* camera,
-                                  int n, uint64_t first_cycle, const hw::TriggerChain& chain) {
+                                  int n, uint64_t first_cycle, const hw::TriggerChain& chain,
+                                  const std::function<void()>& on_frame) {
   const CameraConfig& cam = config.cameras[i];
   const engine::ProcessingOptions& p = config.processing;
   if (camera == nullptr) throw ConfigError("calibrate-floor: camera " + cam.name + " missing");
@@ -133,6 +134,7 @@ nodes::FloorModel CalibrateCamera(const engine::RobotConfig& config, int i, hw::
     engine::Preprocess(frame, unambiguous_m, p, nullptr, &scratch, &result);
     calibrator.Add(result.distance_m, result.dl_m, p.uncertainty.threshold_m);
     calibrator.AddAmplitude(frame.amplitude);
+    on_frame();
   }
   return calibrator.Finish();
 }
@@ -142,19 +144,25 @@ nodes::FloorModel CalibrateCamera(const engine::RobotConfig& config, int i, hw::
 engine::FloorModels CalibrateFloor(const engine::RobotConfig& config,
                                    const std::vector<hw::TofCamera*>& cameras, int frames,
                                    FloorCalibrationReport* report, uint64_t first_cycle,
-                                   const std::vector<hw::TofCamera*>* card_cameras) {
+                                   const std::vector<hw::TofCamera*>* card_cameras,
+                                   const FrameProgress& on_frame) {
   const int n = frames > 0 ? frames : config.floor_calibration.frames;
   const hw::TriggerChain chain(config.trigger, config.rate_hz, engine::IntegrationTimes(config));
   const int count = static_cast<int>(config.cameras.size());
+  const int total = n * count * (card_cameras != nullptr ? 2 : 1);
+  int done = 0;
+  const std::function<void()> frame_done = [&] {
+    if (on_frame) on_frame(++done, total);
+  };
   engine::FloorModels models(count);
   if (report != nullptr) report->cameras.assign(count, {});
   for (int i = 0; i < count; ++i) {
     const CameraConfig& cam = config.cameras[i];
-    models[i] = CalibrateCamera(config, i, cameras[i], n, first_cycle, chain);
+    models[i] = CalibrateCamera(config, i, cameras[i], n, first_cycle, chain, frame_done);
     nodes::AmplitudeSlopeEstimate amplitude;
     if (card_cameras != nullptr) {
       const nodes::FloorModel card =
-          CalibrateCamera(config, i, (*card_cameras)[i], n, first_cycle + n, chain);
+          CalibrateCamera(config, i, (*card_cameras)[i], n, first_cycle + n, chain, frame_done);
       amplitude = nodes::EstimateAmplitudeSlope(models[i], card);
       models[i].amplitude_slope_m = amplitude.slope_m;
     }

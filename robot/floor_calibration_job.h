@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -73,12 +74,16 @@ void JudgeFloorModel(const nodes::FloorModel& model, const CameraConfig& camera,
 // flat floor. With card_cameras (the same cameras, mounted the same, looking at the same floor
 // under a darker card), as many frames of those follow, and each model gets the camera's
 // amplitude slope from the two (nodes::EstimateAmplitudeSlope; 0 where it could not be
-// estimated, which the report shows). Throws ConfigError if a camera delivers no frame.
+// estimated, which the report shows). `on_frame`, if set, is called after every frame averaged
+// with the frames done and the total (all cameras, cards included), for a progress line.
+// Throws ConfigError if a camera delivers no frame.
+using FrameProgress = std::function<void(int done, int total)>;
 engine::FloorModels CalibrateFloor(const engine::RobotConfig& config,
                                    const std::vector<hw::TofCamera*>& cameras, int frames,
                                    FloorCalibrationReport* report,
                                    uint64_t first_cycle = 1ull << 40,
-                                   const std::vector<hw::TofCamera*>* card_cameras = nullptr);
+                                   const std::vector<hw::TofCamera*>* card_cameras = nullptr,
+                                   const FrameProgress& on_frame = {});
 
 // One line per camera: frames, invalid pixels, mean / max deviation from the mount geometry.
 std::string FormatFloorCalibrationReport(const FloorCalibrationReport& report);

@@ -108,16 +108,19 @@ hw::Scene CardOf(const hw::Scene& free_floor, double card_reflectivity) {
 
 engine::FloorModels CalibrateOnFloor(const engine::RobotConfig& config,
                                      const std::shared_ptr<const hw::Scene>& free_floor, int frames,
-                                     FloorCalibrationReport* report) {
+                                     FloorCalibrationReport* report,
+                                     const FrameProgress& on_frame) {
   SimulatedRobot robot = MakeSimulatedRobot(config, free_floor);
   if (config.floor_calibration.card_reflectivity <= 0.0) {
-    return CalibrateFloor(config, robot.camera_pointers(), frames, report);
+    return CalibrateFloor(config, robot.camera_pointers(), frames, report, 1ull << 40, nullptr,
+                          on_frame);
   }
   SimulatedRobot card =
       MakeSimulatedRobot(config, std::make_shared<const hw::Scene>(CardOf(
                                      *free_floor, config.floor_calibration.card_reflectivity)));
   const std::vector<hw::TofCamera*> card_cameras = card.camera_pointers();
-  return CalibrateFloor(config, robot.camera_pointers(), frames, report, 1ull << 40, &card_cameras);
+  return CalibrateFloor(config, robot.camera_pointers(), frames, report, 1ull << 40, &card_cameras,
+                        on_frame);
 }
 
 std::optional<engine::FloorModels> PrepareFloorModels(const engine::RobotConfig& config,

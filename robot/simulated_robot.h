@@ -67,10 +67,11 @@ engine::RobotConfig LoadCommandConfig(const std::string& config_path, const std:
 
 // Calibrates both simulated cameras of `config` on `free_floor` (CalibrateFloor, frames as
 // there), and, with floor_calibration.card_reflectivity > 0, on the same floor under that card
-// for the amplitude slope.
+// for the amplitude slope. `on_frame` as CalibrateFloor's.
 engine::FloorModels CalibrateOnFloor(const engine::RobotConfig& config,
                                      const std::shared_ptr<const hw::Scene>& free_floor, int frames,
-                                     FloorCalibrationReport* report);
+                                     FloorCalibrationReport* report,
+                                     const FrameProgress& on_frame = {});
 
 // The floor models the engine needs for `config`: loaded from floor_calibration.file when set
 // (and checked against the cameras), else, if a camera's floor method is "calibrated",
