@@ -45,10 +45,11 @@ nlohmann::json TimingJson(const TimingSummary& t, double scale) {
           {"max", t.max_s * scale}};
 }
 
-// One live line on a terminal, refreshed twice a second until stopped.
+// One live line on a terminal, refreshed twice a second until stopped, as wide as the terminal.
 class StatusLine {
  public:
-  StatusLine(const engine::Engine& engine, bool enabled) : engine_(engine) {
+  StatusLine(const engine::Engine& engine, uint64_t total_cycles, bool enabled)
+      : engine_(engine), total_cycles_(total_cycles), width_(TerminalWidth(STDERR_FILENO)) {
     if (enabled) ticker_.emplace(std::chrono::milliseconds(500), false, [this] { Print(); });
   }
   ~StatusLine() { Stop(); }
@@ -70,20 +71,21 @@ class StatusLine {
     const double rate = dt > 0 ? (cycles - last_cycles_) / dt : 0.0;
     last_cycles_ = cycles;
     last_ = now;
-    const float nearest = live.nearest_m.load();
-    char nearest_text[32] = "none";
-    if (std::isfinite(nearest))
-      std::snprintf(nearest_text, sizeof(nearest_text), "%.2f m", nearest);
-    std::fprintf(stderr,
-                 "\r\033[Kcycle %llu  %.1f Hz  latency %.1f ms  nearest %s  max speed %.2f m/s  "
-                 "dropped %llu",
-                 static_cast<unsigned long long>(cycles), rate, live.last_latency_ns.load() * 1e-6,
-                 nearest_text, live.max_speed_mps.load(),
-                 static_cast<unsigned long long>(live.dropped.load()));
+    LiveStatus status;
+    status.cycles = cycles;
+    status.total_cycles = total_cycles_;
+    status.rate_hz = rate;
+    status.latency_ms = live.last_latency_ns.load() * 1e-6;
+    status.nearest_m = live.nearest_m.load();
+    status.max_speed_mps = live.max_speed_mps.load();
+    status.dropped = live.dropped.load();
+    std::fprintf(stderr, "\r%s\033[K", StatusText(status, width_).c_str());
     std::fflush(stderr);
   }
 
   const engine::Engine& engine_;
+  const uint64_t total_cycles_;
+  const int width_;
   uint64_t last_cycles_ = 0;
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
   std::optional<Periodic> ticker_;  // last: ticks only once the members above exist
@@ -112,6 +114,33 @@ void PrintRunCost(const RunCost& cost, uint64_t cycles, std::ostream& out) {
 }
 
 }  // namespace
+
+std::string StatusText(const LiveStatus& s, int width) {
+  std::ostringstream line;
+  line << std::fixed << "cycle " << s.cycles;
+  if (s.total_cycles > 0) {
+    line << " of " << s.total_cycles;
+    if (s.rate_hz > 0.0 && s.cycles < s.total_cycles) {
+      line << ", " << TimeLeft((s.total_cycles - s.cycles) / s.rate_hz) << " left";
+    }
+  }
+  line << std::setprecision(1) << "  " << s.rate_hz << " Hz  latency " << s.latency_ms
+       << " ms  nearest ";
+  if (std::isfinite(s.nearest_m)) {
+    line << std::setprecision(2) << s.nearest_m << " m";
+  } else {
+    line << "none";
+  }
+  line << std::setprecision(2) << "  max speed " << s.max_speed_mps << " m/s  dropped "
+       << s.dropped;
+  return FitToWidth(line.str(), width);
+}
+
+std::string RunHeader(const RunSummary& s) {
+  return "tofguard run: " + s.scene_name + " (" + s.config_source +
+         (s.preset.empty() ? "" : ", preset " + s.preset) + "), " + std::to_string(s.threads) +
+         " thread(s), " + (s.realtime ? "real-time" : "fast") + "\n";
+}
 
 nlohmann::json SummaryJson(const RunSummary& s) {
   nlohmann::json input_faults = nlohmann::json::object();
@@ -176,10 +205,7 @@ nlohmann::json SummaryJson(const RunSummary& s) {
 
 void PrintSummary(const RunSummary& s, std::ostream& out) {
   const engine::RunStats& st = s.stats;
-  out << std::fixed;
-  out << "tofguard run: " << s.scene_name << " (" << s.config_source
-      << (s.preset.empty() ? "" : ", preset " + s.preset) << "), " << s.threads << " thread(s), "
-      << (s.realtime ? "real-time" : "fast") << "\n";
+  out << std::fixed << RunHeader(s);
   out << "  floor test";
   for (const std::string& m : s.floor_methods) out << " " << m;
   if (!s.floor_model.empty()) out << "  (floor model: " << s.floor_model << ")";
@@ -327,6 +353,22 @@ int RunCommand(const robot::RunOptions& options) {
               << (config.ros2.robot_name.empty() ? "" : " --robot " + config.ros2.robot_name)
               << "\n";
   }
+  RunSummary summary;
+  summary.config_source = config.source;
+  summary.preset = config.preset;
+  for (size_t i = 0; i < config.cameras.size(); ++i) {
+    summary.floor_methods.push_back(config.cameras[i].name + ":" +
+                                    nodes::FloorMethodName(config.processing.floor_method[i]));
+  }
+  summary.floor_model = floor_note;
+  summary.floor_features = features;
+  summary.scene_name =
+      replay ? "replay of " + replay->dir
+             : (scene ? scene->name() : "ROS 2 domain " + std::to_string(config.ros2.domain_id));
+  summary.threads = engine.threads();
+  summary.realtime = realtime;
+  // A real-time run takes its time: what runs is said at the start, not only in the summary.
+  if (realtime) report << RunHeader(summary) << std::flush;
   RecordReplayReport record_replay;
   RunCost cost;
   record_replay.replay = replay.get();
@@ -338,10 +380,11 @@ int RunCommand(const robot::RunOptions& options) {
       ~Detach() { stop.Attach(nullptr); }
     } detach{stop};
     stop.Attach(&engine);
-    StatusLine status(engine, options.status_line && isatty(STDERR_FILENO));
+    const uint64_t cycles = RunCycles(options, replay.get());
+    StatusLine status(engine, cycles, options.status_line && isatty(STDERR_FILENO));
     const uint64_t allocations_before = AllocationCount();
     const double cpu_before = ProcessCpuSeconds();
-    engine.Run(RunCycles(options, replay.get()));
+    engine.Run(cycles);
     cost.cpu_s = ProcessCpuSeconds() - cpu_before;
     cost.allocations = AllocationCount() - allocations_before;
     record_replay.stop_signal = stop.signal();
@@ -358,20 +401,6 @@ int RunCommand(const robot::RunOptions& options) {
   }
   if (recorder) record_replay.recording = recorder->Close();
 
-  RunSummary summary;
-  summary.config_source = config.source;
-  summary.preset = config.preset;
-  for (size_t i = 0; i < config.cameras.size(); ++i) {
-    summary.floor_methods.push_back(config.cameras[i].name + ":" +
-                                    nodes::FloorMethodName(config.processing.floor_method[i]));
-  }
-  summary.floor_model = floor_note;
-  summary.floor_features = features;
-  summary.scene_name =
-      replay ? "replay of " + replay->dir
-             : (scene ? scene->name() : "ROS 2 domain " + std::to_string(config.ros2.domain_id));
-  summary.threads = engine.threads();
-  summary.realtime = realtime;
   summary.stats = engine.Stats();
   summary.detection = score.score();
   PrintSummary(summary, report);

@@ -34,6 +34,22 @@ struct RunSummary {
 };
 
 nlohmann::json SummaryJson(const RunSummary& summary);
+// The summary's first line: scene, config, preset, threads, real-time or fast.
+std::string RunHeader(const RunSummary& summary);
+
+// What the live status line shows (engine::LiveStatus, read twice a second).
+struct LiveStatus {
+  uint64_t cycles = 0;
+  uint64_t total_cycles = 0;  // 0 = not known
+  double rate_hz = 0.0;       // since the last reading
+  double latency_ms = 0.0;
+  float nearest_m = 0.0f;  // +inf = none
+  double max_speed_mps = 0.0;
+  uint64_t dropped = 0;
+};
+// "cycle 120 of 300, 18 s left  10.0 Hz  latency 1.2 ms  nearest 0.52 m  max speed 0.50 m/s
+// dropped 0", cut to a terminal `width` columns wide (the cycle and time left first).
+std::string StatusText(const LiveStatus& status, int width);
 void PrintSummary(const RunSummary& summary, std::ostream& out);
 
 // Runs the job; returns the process exit status. Throws ConfigError on bad input.

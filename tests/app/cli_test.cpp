@@ -464,6 +464,25 @@ TEST(CliTest, EvaluateFindsTheShippedScenesFromAnotherDirectory) {
   EXPECT_THAT(r.output, HasSubstr("| cube | A |"));
 }
 
+// A real-time run says what runs when it starts (and again in its summary); a fast one only in
+// its summary.
+TEST(CliTest, ARealTimeRunPrintsItsHeaderAtTheStart) {
+  const auto headers = [](const std::string& output) {
+    size_t n = 0;
+    for (size_t at = output.find("tofguard run: "); at != std::string::npos;
+         at = output.find("tofguard run: ", at + 1)) {
+      ++n;
+    }
+    return n;
+  };
+  const Result realtime = Tofguard("run --realtime --cycles 2");
+  ASSERT_EQ(realtime.status, 0) << realtime.output;
+  EXPECT_EQ(headers(realtime.output), 2u) << realtime.output;
+  EXPECT_THAT(realtime.output, ContainsRegex("^tofguard run: default \\([^\n]*real-time\n"));
+  const Result fast = Tofguard("run --cycles 2");
+  EXPECT_EQ(headers(fast.output), 1u) << fast.output;
+}
+
 TEST(CliTest, BadArgumentExitsWith2) {
   EXPECT_EQ(Tofguard("run --cycles many").status, 2);
   EXPECT_EQ(Tofguard("run --no-such-flag").status, 2);
