@@ -93,6 +93,19 @@ TEST(MonitorCliTest, SnapshotRefusesBadArguments) {
   EXPECT_THAT(r.output, HasSubstr("no camera 'middle'"));
 }
 
+// The help of both as of every command: metavariables and defaults in words.
+TEST(MonitorCliTest, HelpShowsMetavariablesAndDefaultsInWords) {
+  for (const char* command : {"snapshot", "monitor"}) {
+    const Result r = tofguard::test::Tofguard(std::string(command) + " --help");
+    EXPECT_EQ(r.status, 0) << command << ": " << r.output;
+    for (const char* noise : {"UINT", "TEXT", "FLOAT", "{false}", "in [", "INT"}) {
+      EXPECT_THAT(r.output, ::testing::Not(HasSubstr(noise))) << command << ": " << r.output;
+    }
+    EXPECT_THAT(r.output, ::testing::ContainsRegex(
+                              "--size WxH +[A-Za-z]+ size WIDTHxHEIGHT \\(default 1280x720\\)"));
+  }
+}
+
 TEST(MonitorCliTest, MonitorWithoutADisplaySaysWhatToDo) {
   const Result r = Shell("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(TOFGUARD_BINARY) +
                          " monitor --frames 1");
