@@ -205,7 +205,8 @@ nlohmann::json SummaryJson(const RunSummary& s) {
 
 void PrintSummary(const RunSummary& s, std::ostream& out) {
   const engine::RunStats& st = s.stats;
-  out << std::fixed << RunHeader(s);
+  out << std::fixed;
+  if (!s.header_printed) out << RunHeader(s);
   out << "  floor test";
   for (const std::string& m : s.floor_methods) out << " " << m;
   if (!s.floor_model.empty()) out << "  (floor model: " << s.floor_model << ")";
@@ -368,7 +369,10 @@ int RunCommand(const robot::RunOptions& options) {
   summary.threads = engine.threads();
   summary.realtime = realtime;
   // A real-time run takes its time: what runs is said at the start, not only in the summary.
-  if (realtime) report << RunHeader(summary) << std::flush;
+  if (realtime) {
+    report << RunHeader(summary) << std::flush;
+    summary.header_printed = true;
+  }
   RecordReplayReport record_replay;
   RunCost cost;
   record_replay.replay = replay.get();

@@ -16,6 +16,7 @@
 namespace tofguard::app {
 
 struct RunSummary {
+  bool header_printed = false;  // a real-time run said what runs at its start already
   std::string config_source;
   std::string preset;
   std::vector<std::string> floor_methods;  // "name:method" per camera

@@ -464,8 +464,8 @@ TEST(CliTest, EvaluateFindsTheShippedScenesFromAnotherDirectory) {
   EXPECT_THAT(r.output, HasSubstr("| cube | A |"));
 }
 
-// A real-time run says what runs when it starts (and again in its summary); a fast one only in
-// its summary.
+// A real-time run says what runs when it starts, and its summary does not say it again; a fast
+// run says it in its summary.
 TEST(CliTest, ARealTimeRunPrintsItsHeaderAtTheStart) {
   const auto headers = [](const std::string& output) {
     size_t n = 0;
@@ -477,7 +477,7 @@ TEST(CliTest, ARealTimeRunPrintsItsHeaderAtTheStart) {
   };
   const Result realtime = Tofguard("run --realtime --cycles 2");
   ASSERT_EQ(realtime.status, 0) << realtime.output;
-  EXPECT_EQ(headers(realtime.output), 2u) << realtime.output;
+  EXPECT_EQ(headers(realtime.output), 1u) << "said once, at the start\n" << realtime.output;
   EXPECT_THAT(realtime.output, ContainsRegex("^tofguard run: default \\([^\n]*real-time\n"));
   const Result fast = Tofguard("run --cycles 2");
   EXPECT_EQ(headers(fast.output), 1u) << fast.output;
