@@ -114,6 +114,8 @@ int SnapshotCommand(const SnapshotOptions& options) {
   }
   const robot::CycleSnapshot& snapshot = session.sink().Latest();
   renderer.state().view.pinned = pin;
+  renderer.state().view.select_robot_tab =
+      options.view == "3d" ? RobotPanelTab::k3d : RobotPanelTab::kTopDown;
   renderer.state().controls.select_tab = options.tab == "processing" ? ControlsTab::kProcessing
                                          : options.tab == "floor" ? ControlsTab::kFloorCalibration
                                                                   : ControlsTab::kRun;
@@ -261,6 +263,9 @@ Commands::Commands(CLI::App* app) {
       ->add_option("--tab", snapshot_.tab, "The controls' tab to show: run, processing or floor")
       ->check(CLI::IsMember({"run", "processing", "floor"}))
       ->capture_default_str();
+  snapshot_cmd_->add_option("--view", snapshot_.view, "The robot panel's view: top-down or 3d")
+      ->check(CLI::IsMember({"top-down", "3d"}))
+      ->capture_default_str();
   snapshot_cmd_
       ->add_option("--pin", snapshot_.pin,
                    "Read out one pixel, CAMERA,U,V (camera name or index), e.g. left,32,20")
@@ -291,8 +296,9 @@ Commands::Commands(CLI::App* app) {
                          "instead of running one here");
   monitor_cmd_->add_option("--domain", monitor_.remote.domain_id, "With --connect: DDS domain")
       ->check(CLI::Range(0, 232));
-  monitor_cmd_->add_option("--robot", monitor_.remote.robot_name,
-                           "With --connect: the robot's ros2.robot_name")
+  monitor_cmd_
+      ->add_option("--robot", monitor_.remote.robot_name,
+                   "With --connect: the robot's ros2.robot_name")
       ->type_name("NAME");
   monitor_cmd_
       ->add_option("--dds-config", monitor_.remote.dds_config,

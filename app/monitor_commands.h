@@ -42,7 +42,8 @@ struct SnapshotOptions {
   bool seq_given = false;
   uint64_t seq = 0;
   DriveViewOptions drive;
-  std::string tab = "run";  // the controls' tab shown: run, processing, floor
+  std::string tab = "run";        // the controls' tab shown: run, processing, floor
+  std::string view = "top-down";  // the robot panel's view: top-down or 3d
 };
 
 struct MonitorCommandOptions {

@@ -81,7 +81,9 @@ void DrawCameraPanel(int camera, const DashboardInput& in, const CameraTextures&
     }
     const CameraImage kind = static_cast<CameraImage>(k);
     ImGui::BeginGroup();  // new lines start at the cell, not at the window's edge
-    ImGui::TextUnformatted(kImageLabels[k]);
+    ImGui::TextUnformatted(k == 0 && view->display.first_image == FirstImage::kAmplitude
+                               ? "amplitude (log)"
+                               : kImageLabels[k]);
     const ImVec2 p0 = ImGui::GetCursorScreenPos();
     const ImVec2 p1(p0.x + size.x, p0.y + size.y);
     ImGui::PushID(k);

@@ -54,16 +54,51 @@ constexpr std::array<const char*, kPixelClassCount> kClassNames = {"no return", 
 Rgba TurboAt(double t) { return Turbo()[LutIndex(t)]; }
 Rgba ViridisAt(double t) { return Viridis()[LutIndex(t)]; }
 
-Rgba DepthColor(float distance_m, double min_m, double max_m) {
-  if (!std::isfinite(distance_m)) return kNoReadingColor;
-  return TurboAt((distance_m - min_m) / (max_m - min_m));
+Rgba RampAt(Ramp ramp, double t) {
+  switch (ramp) {
+    case Ramp::kTurbo:
+      return TurboAt(t);
+    case Ramp::kViridis:
+      return ViridisAt(t);
+    case Ramp::kGrey: {
+      // From a dark grey, not black, so that the nearest depth is not taken for a dark pixel,
+      // and never the no-reading grey itself (128 is skipped).
+      int g = 20 + static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * 235.0));
+      if (g == 128) g = 129;
+      return Rgba{static_cast<uint8_t>(g), static_cast<uint8_t>(g), static_cast<uint8_t>(g), 255};
+    }
+  }
+  return TurboAt(t);
 }
 
-void ColorizeDepth(const cv::Mat_<float>& distance_m, double min_m, double max_m, RgbaImage* out) {
+Rgba DepthColor(float distance_m, double min_m, double max_m, Ramp ramp) {
+  if (!std::isfinite(distance_m)) return kNoReadingColor;
+  return RampAt(ramp, (distance_m - min_m) / (max_m - min_m));
+}
+
+Rgba AmplitudeColor(float amplitude, double min, double max) {
+  if (!(amplitude > 0.0f) || !std::isfinite(amplitude)) return kNoReadingColor;
+  const double t = std::log(amplitude / min) / std::log(max / min);
+  int g = static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * 255.0));
+  if (g == 128) g = 129;
+  return Rgba{static_cast<uint8_t>(g), static_cast<uint8_t>(g), static_cast<uint8_t>(g), 255};
+}
+
+void ColorizeAmplitude(const cv::Mat_<float>& amplitude, double min, double max, RgbaImage* out) {
+  out->create(amplitude.size());
+  for (int v = 0; v < amplitude.rows; ++v) {
+    for (int u = 0; u < amplitude.cols; ++u) {
+      (*out)(v, u) = Vec(AmplitudeColor(amplitude(v, u), min, max));
+    }
+  }
+}
+
+void ColorizeDepth(const cv::Mat_<float>& distance_m, double min_m, double max_m, RgbaImage* out,
+                   Ramp ramp) {
   out->create(distance_m.size());
   for (int v = 0; v < distance_m.rows; ++v) {
     for (int u = 0; u < distance_m.cols; ++u) {
-      (*out)(v, u) = Vec(DepthColor(distance_m(v, u), min_m, max_m));
+      (*out)(v, u) = Vec(DepthColor(distance_m(v, u), min_m, max_m, ramp));
     }
   }
 }

@@ -27,10 +27,19 @@ inline constexpr Rgba kNoReadingColor{128, 128, 128, 255};
 // dL above the threshold, in the dL view and the classification alike.
 inline constexpr Rgba kUnreliableColor{255, 150, 0, 255};
 
-// Turbo (OpenCV's 256-entry table) over [min_m, max_m]: 0 at min_m, 255 at max_m, clamped at
-// both ends; NaN and infinite distances are kNoReadingColor.
-Rgba DepthColor(float distance_m, double min_m, double max_m);
-void ColorizeDepth(const cv::Mat_<float>& distance_m, double min_m, double max_m, RgbaImage* out);
+// The depth ramps: OpenCV's turbo or viridis (256 entries) or a grey ramp.
+enum class Ramp : uint8_t { kTurbo, kViridis, kGrey };
+Rgba RampAt(Ramp ramp, double t);
+
+// `ramp` (default turbo) over [min_m, max_m]: its first colour at min_m, its last at max_m,
+// clamped at both ends; NaN and infinite distances are kNoReadingColor.
+Rgba DepthColor(float distance_m, double min_m, double max_m, Ramp ramp = Ramp::kTurbo);
+void ColorizeDepth(const cv::Mat_<float>& distance_m, double min_m, double max_m, RgbaImage* out,
+                   Ramp ramp = Ramp::kTurbo);
+// Amplitude in grey on a log scale, black at min and below, white at max and above; none (0,
+// negative or NaN) is kNoReadingColor.
+Rgba AmplitudeColor(float amplitude, double min, double max);
+void ColorizeAmplitude(const cv::Mat_<float>& amplitude, double min, double max, RgbaImage* out);
 
 // Viridis over [0, threshold_m] for reliable pixels; above the threshold kUnreliableColor; NaN
 // is kNoReadingColor.

@@ -278,6 +278,24 @@ DashboardActions DrawControlsPanel(const DashboardInput& in, ControlsState* c,
         display->depth_max_m = range[1];
       }
       SliderDouble("top-down range", &display->top_down_range_m, 0.5, 8.0, "%.1f m");
+      // What the cameras' first image shows, and in which colours: one line for both.
+      const float half =
+          0.5f * (ImGui::GetContentRegionAvail().x - ImGui::CalcTextSize("image colours").x -
+                  4.0f * ImGui::GetStyle().ItemInnerSpacing.x);
+      int first = static_cast<int>(display->first_image);
+      ImGui::SetNextItemWidth(half);
+      if (ImGui::Combo("image", &first, kFirstImageNames, IM_ARRAYSIZE(kFirstImageNames))) {
+        display->first_image = static_cast<FirstImage>(first);
+      }
+      if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip("a camera's first image: depth in the colour map, or amplitude in grey");
+      }
+      ImGui::SameLine();
+      int map = static_cast<int>(display->depth_colormap);
+      ImGui::SetNextItemWidth(half);
+      if (ImGui::Combo("colours", &map, kDepthColormapNames, IM_ARRAYSIZE(kDepthColormapNames))) {
+        display->depth_colormap = static_cast<DepthColormap>(map);
+      }
       // The simulated scene: choosing one restarts the sensors and the engine between cycles.
       auto scene_name = [](const std::string& path) {
         return path.empty() ? std::string("default (embedded)")

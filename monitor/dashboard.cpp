@@ -69,6 +69,10 @@ void UploadTextures(const DashboardInput& in, const MonitorOptions& display,
   if (textures->valid && s.seq == textures->seq &&
       display.depth_min_m == textures->display.depth_min_m &&
       display.depth_max_m == textures->display.depth_max_m &&
+      display.depth_colormap == textures->display.depth_colormap &&
+      display.first_image == textures->display.first_image &&
+      display.amplitude_min == textures->display.amplitude_min &&
+      display.amplitude_max == textures->display.amplitude_max &&
       threshold == textures->dl_threshold_m) {
     return;
   }
@@ -111,7 +115,13 @@ void MakeCameraImages(const robot::CycleSnapshot& s, const RobotView& robot,
   for (int c = 0; c < std::min(s.camera_count(), kMaxCameras); ++c) {
     const ImageOrientation o = robot.cameras[c].orientation;
     auto& shown = images->shown[c];
-    ColorizeDepth(s.frames[c].distance_m, display.depth_min_m, display.depth_max_m, &sensor);
+    if (display.first_image == FirstImage::kAmplitude) {
+      ColorizeAmplitude(s.frames[c].amplitude, display.amplitude_min, display.amplitude_max,
+                        &sensor);
+    } else {
+      ColorizeDepth(s.frames[c].distance_m, display.depth_min_m, display.depth_max_m, &sensor,
+                    static_cast<Ramp>(display.depth_colormap));
+    }
     OrientImage(sensor, o, &shown[static_cast<int>(CameraImage::kDepth)]);
     ColorizeUncertainty(s.results[c].dl_m, threshold, &sensor);
     OrientImage(sensor, o, &shown[static_cast<int>(CameraImage::kUncertainty)]);
@@ -205,8 +215,23 @@ DashboardActions DrawDashboard(const DashboardInput& in, DashboardState* state) 
   BeginPanel("Legend and pixel read-out###legend", layout.legend);
   DrawLegendPanel(in, view);
   ImGui::End();
-  BeginPanel("Top-down, robot frame###topdown", layout.top_down);
-  DrawTopDownPanel(in, &view, health);
+  BeginPanel("Robot frame###topdown", layout.top_down);
+  auto tab_flags = [&view](RobotPanelTab tab) {
+    if (view.select_robot_tab != tab) return ImGuiTabItemFlags_None;
+    view.select_robot_tab.reset();
+    return ImGuiTabItemFlags_SetSelected;
+  };
+  if (ImGui::BeginTabBar("robot_views")) {
+    if (ImGui::BeginTabItem("Top-down", nullptr, tab_flags(RobotPanelTab::kTopDown))) {
+      DrawTopDownPanel(in, &view, health);
+      ImGui::EndTabItem();
+    }
+    if (ImGui::BeginTabItem("3D points", nullptr, tab_flags(RobotPanelTab::k3d))) {
+      Draw3dPanel(in, &view);
+      ImGui::EndTabItem();
+    }
+    ImGui::EndTabBar();
+  }
   ImGui::End();
   BeginPanel("Last minute###plots", layout.plots);
   DrawPlotsPanel(in, state->history);

@@ -86,6 +86,18 @@ struct PixelRef {
   friend bool operator==(const PixelRef&, const PixelRef&) = default;
 };
 
+// The 3D view's orbit camera: looking at a point `target_x_m` ahead of the base origin on the
+// floor from `distance_m` away, `yaw_deg` around the vertical from behind-left, `pitch_deg`
+// above the floor.
+struct View3dState {
+  double yaw_deg = 200.0;
+  double pitch_deg = 35.0;
+  double distance_m = 2.2;
+  double target_x_m = 0.6;
+};
+
+enum class RobotPanelTab { kTopDown, k3d };
+
 // State of the panels that show things.
 struct ViewState {
   MonitorOptions display;
@@ -96,6 +108,8 @@ struct ViewState {
   // resets both.
   float top_down_zoom = 1.0f;
   cv::Point2d top_down_pan_m;
+  View3dState view3d;
+  std::optional<RobotPanelTab> select_robot_tab;  // shown from the next frame on
 };
 
 enum class ControlsTab { kRun, kProcessing, kFloorCalibration };

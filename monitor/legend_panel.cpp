@@ -11,8 +11,8 @@ namespace tofguard::monitor {
 namespace {
 
 // A horizontal colour bar of `width` over [lo, hi] metres with labelled ticks every `step`.
-template <typename Ramp>
-void ColourBar(Ramp ramp, double lo, double hi, double step, float width) {
+template <typename RampFn>
+void ColourBar(RampFn ramp, double lo, double hi, double step, float width) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const float bar_h = ImGui::GetTextLineHeight();
   const ImVec2 p = ImGui::GetCursorScreenPos();
@@ -51,8 +51,16 @@ double TickStep(double span) {
 void DrawLegends(const DashboardInput& in, const ViewState& view, float width) {
   const MonitorOptions& d = view.display;
   const float bar_w = std::max(80.0f, width - 40.0f);
-  ImGui::Text("Depth, fixed range %.2f to %.2f m (clamped)", d.depth_min_m, d.depth_max_m);
-  ColourBar(TurboAt, d.depth_min_m, d.depth_max_m, TickStep(d.depth_max_m - d.depth_min_m), bar_w);
+  if (d.first_image == FirstImage::kAmplitude) {
+    ImGui::TextWrapped("Amplitude, grey on a log scale: black %.*f, white %.*f raw units",
+                       d.amplitude_min < 1.0 ? 3 : 0, d.amplitude_min,
+                       d.amplitude_max < 1.0 ? 3 : 0, d.amplitude_max);
+  } else {
+    ImGui::Text("Depth, fixed range %.2f to %.2f m (clamped)", d.depth_min_m, d.depth_max_m);
+    const Ramp ramp = static_cast<Ramp>(d.depth_colormap);
+    ColourBar([ramp](double t) { return RampAt(ramp, t); }, d.depth_min_m, d.depth_max_m,
+              TickStep(d.depth_max_m - d.depth_min_m), bar_w);
+  }
   Swatch(kNoReadingColor, "no reading");
   const double threshold = in.snapshot->valid ? in.snapshot->options.uncertainty.threshold_m
                                               : in.engine_options.uncertainty.threshold_m;

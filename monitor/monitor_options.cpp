@@ -13,6 +13,15 @@ void MonitorOptions::Describe(OptionVisitor& v) {
            "classification over depth; 1 = the classes alone");
   v.Number("top_down_range_m", top_down_range_m, 0.5, 50.0, unit::kMetres,
            "ahead of the robot's origin in the top-down view");
+  v.Enum("depth_colormap", depth_colormap, kDepthColormapNames,
+         "the depth image's colours: turbo, viridis or grey");
+  v.Enum("first_image", first_image, kFirstImageNames,
+         "a camera panel's first image: depth or amplitude (grey)");
+  v.Number("amplitude_min", amplitude_min, 1e-3, 1e6, unit::kNone,
+           "amplitude shown black (raw units; log scale)");
+  v.Number("amplitude_max", amplitude_max, 1e-3, 1e9, unit::kNone,
+           "amplitude shown white (raw units; log scale)");
+  v.Rule(amplitude_max > amplitude_min, "amplitude_max", "must be greater than amplitude_min");
 }
 
 std::string MonitorOptions::Validate() const { return ValidateOptions(*this, ""); }

@@ -36,6 +36,8 @@ void DrawLegendPanel(const DashboardInput& input, const ViewState& view);
 // the merged scan by winning source, the detection distance and the simulator's hazards.
 // A source that is not in use (refused or stale) has its points in kStaleColor, and so have
 // the merged scan's blocked placeholders.
+// The classified points in 3D with the footprint and the virtual scan; drag orbits.
+void Draw3dPanel(const DashboardInput& input, ViewState* view);
 void DrawTopDownPanel(const DashboardInput& input, ViewState* view, const HealthModel& health);
 // A drive's course from above (x forward to the right): the course map, the path so far (the
 // truth and the odometry's), the robot now and every second, the camera detections and the

@@ -1,6 +1,7 @@
 // The monitor's colours are fixed functions of the value: the same depth, the same colour.
 #include "monitor/colormap.h"
 
+#include <limits>
 #include <set>
 #include <tuple>
 
@@ -71,6 +72,35 @@ TEST(ColormapTest, EachSourceHasItsOwnColour) {
   EXPECT_EQ(SourceColor(CameraSource(1)), CameraColor(1));
   EXPECT_NE(CameraColor(0), CameraColor(1));
   EXPECT_NE(CameraColor(0), kLaserColor);
+}
+
+// Amplitude in grey on a log scale between fixed ends: a decade is the same step of grey
+// wherever it lies, and no reading keeps its own grey.
+TEST(ColormapTest, AmplitudeIsGreyOnALogScale) {
+  EXPECT_EQ(AmplitudeColor(1.0f, 1.0, 1000.0), (Rgba{0, 0, 0, 255}));
+  EXPECT_EQ(AmplitudeColor(5000.0f, 1.0, 1000.0), (Rgba{255, 255, 255, 255}));
+  const Rgba ten = AmplitudeColor(10.0f, 1.0, 1000.0);
+  const Rgba hundred = AmplitudeColor(100.0f, 1.0, 1000.0);
+  EXPECT_EQ(ten.r, 85);
+  EXPECT_EQ(hundred.r, 170);
+  EXPECT_EQ(ten.r, ten.g);
+  for (float none : {0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN()}) {
+    EXPECT_EQ(AmplitudeColor(none, 1.0, 1000.0), kNoReadingColor);
+  }
+  for (int i = 0; i <= 1000; ++i) {
+    EXPECT_NE(AmplitudeColor(1.0f + i, 1.0, 1000.0), kNoReadingColor) << i;
+    EXPECT_NE(RampAt(Ramp::kGrey, i / 1000.0), kNoReadingColor) << i;
+  }
+}
+
+// Every depth ramp runs from its first colour at min to its last at max.
+TEST(ColormapTest, EachDepthRampSpansTheFixedRange) {
+  for (const Ramp ramp : {Ramp::kTurbo, Ramp::kViridis, Ramp::kGrey}) {
+    EXPECT_EQ(DepthColor(0.0f, 0.0, 1.5, ramp), RampAt(ramp, 0.0));
+    EXPECT_EQ(DepthColor(3.0f, 0.0, 1.5, ramp), RampAt(ramp, 1.0));
+    EXPECT_NE(RampAt(ramp, 0.0), RampAt(ramp, 1.0));
+  }
+  EXPECT_EQ(DepthColor(0.75f, 0.0, 1.5, Ramp::kViridis), ViridisAt(0.5));
 }
 
 }  // namespace

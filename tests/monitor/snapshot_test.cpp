@@ -240,5 +240,52 @@ TEST(SnapshotTest, TheTopDownViewZoomsAboutTheMouse) {
   EXPECT_NEAR(renderer.state().view.top_down_zoom, 1.728f, 1e-4);
 }
 
+// The 3D view: the default scene's cube, in front of the left camera, stands in the robot panel
+// as obstacle-red points.
+TEST(SnapshotTest, The3dViewShowsTheClassifiedPoints) {
+  robot::RunOptions run;
+  run.realtime = false;
+  Session session(run);
+  ASSERT_EQ(session.Cycles()(3), 3u);
+  const cv::Size size(1280, 720);
+  OffscreenDashboard renderer(size, MonitorOptions());
+  auto red_in_robot_panel = [&](RobotPanelTab tab) {
+    renderer.state().view.select_robot_tab = tab;
+    const cv::Mat image = renderer.Render(session.Input(session.sink().Latest()));
+    const cv::Mat panel = image(cv::Rect(640, 0, 640, 330));
+    int red = 0;
+    for (int y = 0; y < panel.rows; ++y) {
+      for (int x = 0; x < panel.cols; ++x)
+        red += panel.at<cv::Vec3b>(y, x) == cv::Vec3b(30, 30, 225);
+    }
+    return red;
+  };
+  EXPECT_GT(red_in_robot_panel(RobotPanelTab::k3d), 100);
+  EXPECT_LT(red_in_robot_panel(RobotPanelTab::kTopDown), 20)
+      << "the top-down view has no class colours";
+}
+
+// With first_image: amplitude, a camera's first image is its amplitude in grey, pixel for pixel.
+TEST(SnapshotTest, TheFirstImageCanBeTheAmplitude) {
+  robot::RunOptions run;
+  run.realtime = false;
+  Session session(run);
+  ASSERT_EQ(session.Cycles()(2), 2u);
+  MonitorOptions display;
+  display.first_image = FirstImage::kAmplitude;
+  OffscreenDashboard renderer(cv::Size(1280, 720), display);
+  const robot::CycleSnapshot& s = session.sink().Latest();
+  const cv::Mat image = renderer.Render(session.Input(s));
+  const ImagePlacement& first = Placement(renderer.state(), 1, CameraImage::kDepth);
+  const cv::Mat_<float>& amplitude = s.frames[1].amplitude;
+  for (int v = 0; v < amplitude.rows; v += 7) {
+    for (int u = 0; u < amplitude.cols; u += 7) {
+      ASSERT_EQ(ColourAt(image, first, {u, v}),
+                AmplitudeColor(amplitude(v, u), display.amplitude_min, display.amplitude_max))
+          << u << "," << v;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tofguard::monitor
