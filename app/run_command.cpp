@@ -48,8 +48,13 @@ nlohmann::json TimingJson(const TimingSummary& t, double scale) {
 // One live line on a terminal, refreshed twice a second until stopped, as wide as the terminal.
 class StatusLine {
  public:
-  StatusLine(const engine::Engine& engine, uint64_t total_cycles, bool enabled)
-      : engine_(engine), total_cycles_(total_cycles), width_(TerminalWidth(STDERR_FILENO)) {
+  // `sources`: the cameras' names in config order, then the laser's.
+  StatusLine(const engine::Engine& engine, std::vector<std::string> sources, uint64_t total_cycles,
+             bool enabled)
+      : engine_(engine),
+        sources_(std::move(sources)),
+        total_cycles_(total_cycles),
+        width_(TerminalWidth(STDERR_FILENO)) {
     if (enabled) ticker_.emplace(std::chrono::milliseconds(500), false, [this] { Print(); });
   }
   ~StatusLine() { Stop(); }
@@ -79,11 +84,20 @@ class StatusLine {
     status.nearest_m = live.nearest_m.load();
     status.max_speed_mps = live.max_speed_mps.load();
     status.dropped = live.dropped.load();
+    for (size_t i = 0; i < sources_.size(); ++i) {
+      const size_t k = i + 1 == sources_.size() ? kMaxCameras : i;  // the laser last
+      if (!live.out[k].load()) continue;
+      const auto fault = static_cast<nodes::InputFault>(live.fault[k].load());
+      status.out.push_back(
+          sources_[i] + ": " +
+          (fault == nodes::InputFault::kOk ? "step failed" : nodes::InputFaultName(fault)));
+    }
     std::fprintf(stderr, "\r%s\033[K", StatusText(status, width_).c_str());
     std::fflush(stderr);
   }
 
   const engine::Engine& engine_;
+  const std::vector<std::string> sources_;
   const uint64_t total_cycles_;
   const int width_;
   uint64_t last_cycles_ = 0;
@@ -117,6 +131,11 @@ void PrintRunCost(const RunCost& cost, uint64_t cycles, std::ostream& out) {
 
 std::string StatusText(const LiveStatus& s, int width) {
   std::ostringstream line;
+  if (!s.out.empty() || (s.cycles > 0 && s.max_speed_mps <= 0.0)) {
+    line << (s.max_speed_mps <= 0.0 ? "STOP" : "DEGRADED");
+    for (size_t i = 0; i < s.out.size(); ++i) line << (i ? ", " : " ") << s.out[i];
+    line << " | ";
+  }
   line << std::fixed << "cycle " << s.cycles;
   if (s.total_cycles > 0) {
     line << " of " << s.total_cycles;
@@ -385,7 +404,10 @@ int RunCommand(const robot::RunOptions& options) {
     } detach{stop};
     stop.Attach(&engine);
     const uint64_t cycles = RunCycles(options, replay.get());
-    StatusLine status(engine, cycles, options.status_line && isatty(STDERR_FILENO));
+    std::vector<std::string> sources;
+    for (const CameraConfig& c : config.cameras) sources.push_back(c.name);
+    sources.push_back(config.laser.name);
+    StatusLine status(engine, sources, cycles, options.status_line && isatty(STDERR_FILENO));
     const uint64_t allocations_before = AllocationCount();
     const double cpu_before = ProcessCpuSeconds();
     engine.Run(cycles);

@@ -47,9 +47,13 @@ struct LiveStatus {
   float nearest_m = 0.0f;  // +inf = none
   double max_speed_mps = 0.0;
   uint64_t dropped = 0;
+  // The newest cycle's sources out, "left: overlap" (name: nodes::InputFaultName); with any,
+  // the line starts with DEGRADED, or STOP when max_speed_mps is 0.
+  std::vector<std::string> out;
 };
 // "cycle 120 of 300, 18 s left  10.0 Hz  latency 1.2 ms  nearest 0.52 m  max speed 0.50 m/s
-// dropped 0", cut to a terminal `width` columns wide (the cycle and time left first).
+// dropped 0", after "STOP left: overlap, right: overlap | " while a source is out; cut to a
+// terminal `width` columns wide (the verdict, then the cycle and time left first).
 std::string StatusText(const LiveStatus& status, int width);
 void PrintSummary(const RunSummary& summary, std::ostream& out);
 

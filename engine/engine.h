@@ -186,6 +186,10 @@ struct LiveStatus {
   std::atomic<int64_t> last_latency_ns{0};
   std::atomic<float> nearest_m{kInf};
   std::atomic<float> max_speed_mps{0.0f};
+  // The newest cycle's sources, cameras by config index and the laser at kMaxCameras: out
+  // (not used) and why (nodes::InputFault; kOk when a step failed on a good input).
+  std::array<std::atomic<bool>, kMaxCameras + 1> out{};
+  std::array<std::atomic<uint8_t>, kMaxCameras + 1> fault{};
 };
 
 class Engine {

@@ -390,6 +390,12 @@ void Engine::DeliverNode(CycleSlot& s) {
   live_.nearest_m.store(nearest, std::memory_order_relaxed);
   live_.last_latency_ns.store(latency_ns, std::memory_order_relaxed);
   live_.max_speed_mps.store(static_cast<float>(s.scan.max_speed_mps), std::memory_order_relaxed);
+  for (int c = 0; c < s.camera_count(); ++c) {
+    live_.out[c].store(!s.frame_ok[c], std::memory_order_relaxed);
+    live_.fault[c].store(static_cast<uint8_t>(s.frame_fault[c]), std::memory_order_relaxed);
+  }
+  live_.out[kMaxCameras].store(!s.laser_ok, std::memory_order_relaxed);
+  live_.fault[kMaxCameras].store(static_cast<uint8_t>(s.laser_fault), std::memory_order_relaxed);
   live_.cycles.fetch_add(1, std::memory_order_relaxed);
 }
 

@@ -49,4 +49,17 @@ TEST(RunStatusTest, WithoutACountOrARateThereIsNoTimeLeft) {
 }
 
 }  // namespace
+// Faults first: a source out puts DEGRADED and its reason before everything else, a stop STOP,
+// and both survive the cut to a narrow terminal.
+TEST(RunStatusTest, ASourceOutComesFirstWithItsReason) {
+  LiveStatus s = At120Of300();
+  s.out = {"left: overlap", "right: overlap"};
+  EXPECT_THAT(StatusText(s, 200), StartsWith("DEGRADED left: overlap, right: overlap | cycle 120"));
+  s.max_speed_mps = 0.0;
+  EXPECT_THAT(StatusText(s, 60), StartsWith("STOP left: overlap, right: overlap | cycle"));
+  EXPECT_LE(StatusText(s, 60).size(), 60u);
+  s.out.clear();
+  EXPECT_THAT(StatusText(s, 200), StartsWith("STOP | cycle 120"));
+}
+
 }  // namespace tofguard::app
