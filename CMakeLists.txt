@@ -121,10 +121,11 @@ if(TOFGUARD_MONITOR)
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
   find_package(glfw3 REQUIRED)
   find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+  find_package(PNG REQUIRED)  # a snapshot's text chunks (monitor/png_file.h)
   file(GLOB monitor_sources CONFIGURE_DEPENDS monitor/*.cpp)
   add_library(tofguard_monitor STATIC ${monitor_sources})
   target_link_libraries(tofguard_monitor PUBLIC tofguard_robot PkgConfig::IMGUI glfw
-                        OpenGL::OpenGL OpenGL::EGL ${CMAKE_DL_LIBS})
+                        OpenGL::OpenGL OpenGL::EGL PNG::PNG ${CMAKE_DL_LIBS})
 endif()
 
 # app/: the command line. Its verbs are a library for the tests; the executable adds main, the

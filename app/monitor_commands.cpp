@@ -12,8 +12,10 @@
 
 #include "app/robot_options.h"
 #include "app/size_option.h"
+#include "app/version.h"
 #include "core/yaml_reader.h"
 #include "monitor/offscreen_dashboard.h"
+#include "monitor/png_file.h"
 #include "monitor/session.h"
 #include "monitor/window.h"
 #if TOFGUARD_ROS2
@@ -120,13 +122,6 @@ int SnapshotCommand(const SnapshotOptions& options) {
                                          : options.tab == "floor" ? ControlsTab::kFloorCalibration
                                                                   : ControlsTab::kRun;
   const cv::Mat image = renderer.Render(session.Input(snapshot));
-  bool written = false;
-  try {
-    written = cv::imwrite(options.out_path, image, {cv::IMWRITE_PNG_COMPRESSION, 9});
-  } catch (const cv::Exception& e) {
-    throw ConfigError(options.out_path + ": cannot write the PNG: " + e.what());
-  }
-  if (!written) throw ConfigError(options.out_path + ": cannot write the PNG");
   std::string source =
       options.run.scene_path.empty() ? "the default scene" : options.run.scene_path;
   if (session.replay() != nullptr) {
@@ -135,6 +130,20 @@ int SnapshotCommand(const SnapshotOptions& options) {
   } else if (session.drive() != nullptr) {
     source = "the drive on " + options.drive.course_path;
   }
+  // What made the picture, inside it (PNG text chunks), as the status bar shows it.
+  const engine::RobotConfig& config = session.config();
+  std::string floor;
+  for (size_t c = 0; c < config.cameras.size(); ++c) {
+    floor += (c ? ", " : "") + config.cameras[c].name + " " +
+             nodes::FloorMethodName(snapshot.options.floor_method[c]);
+  }
+  WritePng(options.out_path, image,
+           {{"Software", VersionLine()},
+            {"tofguard.source", source},
+            {"tofguard.cycle", std::to_string(snapshot.cycle)},
+            {"tofguard.config", config.source},
+            {"tofguard.preset", config.preset},
+            {"tofguard.floor", floor}});
   std::cout << "tofguard snapshot: " << options.out_path << " (" << image.cols << "x" << image.rows
             << "), cycle " << snapshot.cycle << " of " << source << "\n";
   return 0;

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "monitor/panels.h"
 #include "monitor/pixel_readout.h"
@@ -31,8 +32,17 @@ void ColourBar(RampFn ramp, double lo, double hi, double step, float width) {
     const float x = x0 + static_cast<float>((value - lo) / (hi - lo)) * width;
     dl->AddLine(ImVec2(x, p.y + bar_h), ImVec2(x, p.y + bar_h + 4.0f),
                 IM_COL32(220, 220, 220, 255));
+    // As many decimals as the step has, trailing zeros dropped: 1.25, not 1.2; 1, not 1.00.
     char label[16];
-    std::snprintf(label, sizeof(label), step < 0.1 ? "%.2f" : "%.2g", value);
+    const int decimals =
+        step < 0.1 ? 2 : (std::abs(step * 10.0 - std::round(step * 10.0)) > 1e-9 ? 2 : 1);
+    std::snprintf(label, sizeof(label), "%.*f", decimals, value);
+    for (char* end = label + std::strlen(label) - 1; end > label && std::strchr(label, '.');) {
+      if (*end != '0' && *end != '.') break;
+      const bool dot = *end == '.';
+      *end-- = '\0';
+      if (dot) break;
+    }
     const float tw = ImGui::CalcTextSize(label).x;
     dl->AddText(ImVec2(std::clamp(x - tw * 0.5f, p.x, x0 + width - tw + 8.0f), p.y + bar_h + 4.0f),
                 IM_COL32(230, 230, 230, 255), label);

@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libtbb-dev libeigen3-dev libopencv-dev
   libimgui-dev libstb-dev libglfw3-dev libegl-dev libgl-dev libopengl-dev libegl-mesa0
-  libgl1-mesa-dri fonts-dejavu-core
+  libgl1-mesa-dri fonts-dejavu-core libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   xvfb xauth
   cyclonedds-dev cyclonedds-tools libfastrtps-dev libfastcdr-dev iproute2

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "monitor/png_file.h"
 #include "tests/shell_result.h"
 
 namespace {
@@ -48,8 +49,21 @@ void ExpectDashboardPng(const std::string& path, int width, int height) {
 TEST(MonitorCliTest, SnapshotWritesAPngOfTheRequestedSize) {
   const std::string png = TempPath("snapshot.png");
   const Result r = Shell(std::string(TOFGUARD_BINARY) + " snapshot --out " + png +
-                         " --cycles 2 --size 800x600 --scene " + Scene("box_left"));
+                         " --cycles 2 --size 800x600 --preset A --scene " + Scene("box_left"));
   ASSERT_EQ(r.status, 0) << r.output;
+  // What made it travels inside it: PNG text chunks.
+  const tofguard::monitor::PngText text = tofguard::monitor::ReadPngText(png);
+  auto value = [&](const std::string& key) {
+    for (const auto& [k, v] : text) {
+      if (k == key) return v;
+    }
+    return std::string("(none)");
+  };
+  EXPECT_EQ(value("tofguard.preset"), "A");
+  EXPECT_EQ(value("tofguard.floor"), "left calibrated, right calibrated");
+  EXPECT_EQ(value("tofguard.cycle"), "1");
+  EXPECT_THAT(value("tofguard.source"), HasSubstr("box_left"));
+  EXPECT_THAT(value("Software"), HasSubstr("tofguard "));
   ExpectDashboardPng(png, 800, 600);
 }
 
