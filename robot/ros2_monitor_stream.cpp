@@ -427,12 +427,22 @@ void RemoteRobot::TakeConfig() {
   std::string newest;
   config_reader_.Take(std::function<void(std::string &&)>([&](std::string&& s) { newest = s; }));
   if (newest.empty() || newest == config_yaml_) return;
-  engine::RobotConfig parsed = ParseRobotConfig(newest, prefix_ + "/robot_config");
-  if (!config_yaml_.empty()) {
-    // Only the processing options change while a robot runs; the rest was read at the start.
-    config_.processing = parsed.processing;
+  if (config_yaml_.empty()) {
+    config_ = ParseRobotConfig(newest, prefix_ + "/robot_config");  // the first: its errors say why
   } else {
-    config_ = std::move(parsed);
+    // Only the processing options change while a robot runs; the rest was read at the start. A
+    // config that does not parse, or names other cameras, keeps the one in use.
+    try {
+      engine::RobotConfig parsed = ParseRobotConfig(newest, prefix_ + "/robot_config");
+      if (parsed.processing.floor_method.size() != config_.cameras.size()) {
+        ++refused_;
+        return;
+      }
+      config_.processing = parsed.processing;
+    } catch (const ConfigError&) {
+      ++refused_;
+      return;
+    }
   }
   config_yaml_ = std::move(newest);
   last_message_wall_ns_ = WallNow();

@@ -115,7 +115,8 @@ class RemoteRobot {
   uint64_t cycles_shown() const { return snapshot_.seq; }
   // Cycles whose status came but some other message did not (lost, best effort).
   uint64_t cycles_incomplete() const { return incomplete_; }
-  // Cycles refused because a message does not fit the robot (a size, a camera index).
+  // Cycles refused because a message does not fit the robot (a size, a camera index), and
+  // configs after the first that do not parse or name other cameras.
   uint64_t cycles_refused() const { return refused_; }
   // Steady clock of the last message of any kind, 0 = none yet.
   int64_t last_message_wall_ns() const { return last_message_wall_ns_; }

@@ -145,6 +145,25 @@ TEST_F(MonitorStreamTest, AnImageThatDoesNotFitTheCameraIsNeverShown) {
   EXPECT_FALSE(remote.Latest().valid);
 }
 
+// A config that does not parse, arriving after the robot's, leaves the one in use.
+TEST_F(MonitorStreamTest, ABrokenConfigLaterKeepsTheOneInUse) {
+  MonitorPublisher publisher(*participant_, config_, &sink_, &engine_->live(),
+                             engine_->StepNames());
+  RemoteRobot remote(kDomain, kLoopback, "bot", 5.0);
+  hw::ros2::MessageWriter stranger(
+      *participant_, hw::ros2::MessageType::kString, remote.prefix() + "/robot_config",
+      {hw::Ros2Qos::Reliability::kReliable, hw::Ros2Qos::Durability::kTransientLocal, 1});
+  stranger.Write(std::string("cameras: [unclosed"));
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  while (std::chrono::steady_clock::now() < until && remote.cycles_refused() == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    remote.Latest();
+  }
+  EXPECT_EQ(remote.cycles_refused(), 1u);
+  EXPECT_EQ(remote.config().cameras.size(), config_.cameras.size());
+  EXPECT_TRUE(Receive(&publisher, sink_.Latest(), &remote).valid) << "it goes on";
+}
+
 TEST(MonitorStreamConnectTest, NoRobotOnTheDomainIsAClearError) {
   try {
     RemoteRobot remote(kDomain, kLoopback, "nobody", 0.3);
