@@ -50,9 +50,14 @@ bool NumberWidget(const char* label, const OptionField& f) {
 }
 
 // One option's widget, chosen by its kind, with its tooltip.
-void OptionWidget(const OptionControl& c) {
+void OptionWidget(const OptionControl& c, float reserve_w) {
   const OptionField& f = c.field;
   const std::string label = c.label + "##" + f.key;
+  // The widget gives way to its label, so that a long option name is never cut.
+  const float label_w =
+      ImGui::CalcTextSize(c.label.c_str()).x + ImGui::GetStyle().ItemInnerSpacing.x;
+  const float width = ImGui::GetContentRegionAvail().x - label_w - reserve_w;
+  ImGui::SetNextItemWidth(std::max(width, 4.0f * ImGui::GetFontSize()));
   switch (f.kind) {
     case OptionField::Kind::kNumber:
     case OptionField::Kind::kInteger:
@@ -97,11 +102,16 @@ void ProcessingWidgets(const engine::RobotConfig& robot, const engine::Processin
     if (!open) continue;
     const bool differs = preset != nullptr && !c.field.Equals(preset_fields[i]);
     if (differs) ImGui::PushStyleColor(ImGuiCol_FrameBg, kChanged);
-    OptionWidget(c);
+    // Room for the reset button after a differing option's label.
+    const ImGuiStyle& style = ImGui::GetStyle();
+    const float reset_w =
+        differs ? ImGui::CalcTextSize("reset").x + 2.0f * style.FramePadding.x + style.ItemSpacing.x
+                : 0.0f;
+    OptionWidget(c, reset_w);
     if (!differs) continue;
     ImGui::PopStyleColor();
     ImGui::SameLine();
-    if (ImGui::SmallButton(("reset##" + c.field.key).c_str())) c.field.CopyFrom(preset_fields[i]);
+    if (ImGui::Button(("reset##" + c.field.key).c_str())) c.field.CopyFrom(preset_fields[i]);
     if (ImGui::IsItemHovered()) {
       ImGui::SetTooltip("back to the preset's value (%s)", c.field.key.c_str());
     }
@@ -328,9 +338,9 @@ DashboardActions DrawControlsPanel(const DashboardInput& in, ControlsState* c,
         const size_t changed = DifferingOptions(c->edit, *preset).size();
         ImGui::TextDisabled("%zu option(s) differ from preset %s", changed, c->preset.c_str());
         SameLineIfFits("reset all");
-        if (ImGui::SmallButton("reset all")) ResetAll(*preset, &c->edit);
+        if (ImGui::Button("reset all")) ResetAll(*preset, &c->edit);
         SameLineIfFits("apply preset");
-        if (ImGui::SmallButton("apply preset")) {
+        if (ImGui::Button("apply preset")) {
           ResetAll(*preset, &c->edit);
           actions.apply = c->edit;
         }

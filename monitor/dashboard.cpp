@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "monitor/colormap.h"
+#include "monitor/gui_context.h"
 #include "monitor/panels.h"
 #include "monitor/source_health.h"
 
@@ -169,6 +170,11 @@ std::string Metres(float m, int decimals) {
 
 DashboardActions DrawDashboard(const DashboardInput& in, DashboardState* state) {
   const ImVec2 display = ImGui::GetIO().DisplaySize;
+  // Text that scales with the window: a smaller font in a small one, a larger in a large one.
+  ImGui::PushFont(DashboardFont(display.x, display.y));
+  struct PopFont {
+    ~PopFont() { ImGui::PopFont(); }
+  } pop_font;
   const bool drive = in.drive && in.course_map;
   // While the engine runs (here, or on a robot over DDS), a snapshot that is not replaced ages
   // on the wall clock too.

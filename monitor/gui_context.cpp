@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 
@@ -13,7 +14,8 @@ namespace {
 
 // Debian's fonts-dejavu-core; without it ImGui's built-in bitmap font is used.
 constexpr const char* kFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-constexpr float kFontSizePx = 15.0f;
+// The default first, then the sizes for small and large windows (DashboardFont).
+constexpr float kFontSizesPx[] = {15.0f, 12.0f, 19.0f};
 
 }  // namespace
 
@@ -24,10 +26,14 @@ GuiContext::GuiContext() {
   io.IniFilename = nullptr;  // the layout is fixed; nothing to remember between runs
   io.LogFilename = nullptr;
   std::error_code error;
-  if (std::filesystem::exists(kFontPath, error)) {
-    io.Fonts->AddFontFromFileTTF(kFontPath, kFontSizePx);
-  } else {
-    io.Fonts->AddFontDefault();
+  for (const float size : kFontSizesPx) {
+    if (std::filesystem::exists(kFontPath, error)) {
+      io.Fonts->AddFontFromFileTTF(kFontPath, size);
+    } else {
+      ImFontConfig config;
+      config.SizePixels = size;
+      io.Fonts->AddFontDefault(&config);
+    }
   }
   ImGui::StyleColorsDark();
   ImGuiStyle& style = ImGui::GetStyle();
@@ -39,6 +45,13 @@ GuiContext::GuiContext() {
     ImGui::DestroyContext();
     throw std::runtime_error("Dear ImGui's OpenGL 3 renderer did not start");
   }
+}
+
+ImFont* DashboardFont(float width, float height) {
+  ImFontAtlas& atlas = *ImGui::GetIO().Fonts;
+  if (atlas.Fonts.Size < 3) return ImGui::GetFont();
+  const float scale = std::min(width / 1280.0f, height / 720.0f);
+  return atlas.Fonts[scale < 0.85f ? 1 : scale > 1.3f ? 2 : 0];
 }
 
 GuiContext::~GuiContext() {

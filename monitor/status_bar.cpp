@@ -3,6 +3,8 @@
 // each camera's floor method), wrapped to the window's width so that nothing is cut.
 #include <imgui.h>
 
+#include <algorithm>
+
 #include "monitor/panels.h"
 #include "nodes/floor_classifier.h"
 
@@ -46,7 +48,9 @@ std::string StatusBarText(const StatusSummary& status, const DashboardInput& in)
 
 float StatusBarHeight(const std::string& text, float width) {
   const float wrap = width - 2.0f * kPadding;
-  return ImGui::CalcTextSize(text.c_str(), nullptr, false, wrap).y + 2.0f * kPadding;
+  // Never below ImGui's smallest window, which the bar would keep and lay over the panels.
+  return std::max(ImGui::CalcTextSize(text.c_str(), nullptr, false, wrap).y + 2.0f * kPadding,
+                  ImGui::GetStyle().WindowMinSize.y);
 }
 
 void DrawStatusBar(const StatusSummary& status, const std::string& text, const cv::Rect2f& rect) {

@@ -21,16 +21,26 @@ struct Quad {
 
 }  // namespace
 
-std::vector<CutText> FindCutText(const ImDrawData& data, const ImFont& font) {
+std::vector<CutText> FindCutText(const ImDrawData& data, const ImFontAtlas& fonts) {
   // A glyph's quad starts with its (U0, V0) corner: that is how a glyph is told from a shape
   // (shapes use the atlas's white pixel or its baked lines). A quad whose corner lies inside a
   // glyph's texture rectangle but not at its corner is a glyph ImGui cut to a clip rectangle on
   // the CPU (a button's or a cell's label).
-  std::map<std::pair<float, float>, const ImFontGlyph*> glyphs;
-  for (const ImFontGlyph& g : font.Glyphs) glyphs[{g.U0, g.V0}] = &g;
-  auto inside_glyph = [&font](const ImVec2& uv) {
-    for (const ImFontGlyph& g : font.Glyphs) {
-      if (uv.x >= g.U0 && uv.x <= g.U1 && uv.y >= g.V0 && uv.y <= g.V1 && g.U1 > g.U0) return true;
+  struct Glyph {
+    const ImFontGlyph* glyph;
+    float font_size;
+  };
+  std::map<std::pair<float, float>, Glyph> glyphs;
+  for (const ImFont* font : fonts.Fonts) {
+    for (const ImFontGlyph& g : font->Glyphs) glyphs[{g.U0, g.V0}] = {&g, font->FontSize};
+  }
+  auto inside_glyph = [&fonts](const ImVec2& uv) {
+    for (const ImFont* font : fonts.Fonts) {
+      for (const ImFontGlyph& g : font->Glyphs) {
+        if (uv.x >= g.U0 && uv.x <= g.U1 && uv.y >= g.V0 && uv.y <= g.V1 && g.U1 > g.U0) {
+          return true;
+        }
+      }
     }
     return false;
   };
@@ -66,19 +76,19 @@ std::vector<CutText> FindCutText(const ImDrawData& data, const ImFont& font) {
           continue;
         }
         const ImVec4& clip = cmd.ClipRect;
-        const ImFontGlyph& glyph = *g->second;
+        const ImFontGlyph& glyph = *g->second.glyph;
         // Narrower than the glyph: cut on the right on the CPU; or partly outside its clip
         // rectangle (wholly outside is not drawn: a scrolled-away line, culled by ImGui).
         const bool trimmed =
             box.width < (glyph.X1 - glyph.X0) - 0.5f || box.height < (glyph.Y1 - glyph.Y0) - 0.5f;
         const bool inside_any = x1 > clip.x && x0 < clip.z && y1 > clip.y && y0 < clip.w;
         if (trimmed || (inside_any && (x0 < clip.x - kTolerancePx || x1 > clip.z + kTolerancePx))) {
-          cut.push_back({owner, box, false});
+          cut.push_back({owner, box, false, glyph.Codepoint});
         }
         // Three dots in a row closer than a space: ImGui's ellipsis.
         if (glyph.Codepoint == '.') {
           if (!dots.empty() && (std::abs(dots.back().box.y - y0) > 0.5f ||
-                                x0 - dots.back().box.br().x > 0.5f * font.FontSize)) {
+                                x0 - dots.back().box.br().x > 0.5f * g->second.font_size)) {
             dots.clear();
           }
           dots.push_back({box});

@@ -10,7 +10,7 @@
 #include <opencv2/core.hpp>
 
 struct ImDrawData;
-struct ImFont;
+struct ImFontAtlas;
 
 namespace tofguard::monitor {
 
@@ -18,8 +18,10 @@ struct CutText {
   std::string window;  // the ImGui window that drew it
   cv::Rect2f where;    // the glyph(s), display pixels
   bool ellipsis = false;
+  unsigned codepoint = 0;  // the glyph's, 0 when ImGui trimmed its left side
 };
 
-std::vector<CutText> FindCutText(const ImDrawData& data, const ImFont& font);
+// `fonts`: the atlas the frame drew with (ImGui::GetIO().Fonts), every font of it.
+std::vector<CutText> FindCutText(const ImDrawData& data, const ImFontAtlas& fonts);
 
 }  // namespace tofguard::monitor

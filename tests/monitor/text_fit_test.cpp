@@ -17,8 +17,9 @@ std::string Describe(const std::vector<CutText>& cut) {
   std::string s;
   for (const CutText& c : cut) {
     char line[160];
-    std::snprintf(line, sizeof line, "  %s at (%.0f, %.0f) %.0fx%.0f%s\n", c.window.c_str(),
+    std::snprintf(line, sizeof line, "  %s at (%.0f, %.0f) %.0fx%.0f '%c'%s\n", c.window.c_str(),
                   c.where.x, c.where.y, c.where.width, c.where.height,
+                  c.codepoint >= 32 && c.codepoint < 127 ? static_cast<char>(c.codepoint) : '?',
                   c.ellipsis ? " (ellipsis)" : "");
     s += line;
   }
@@ -41,6 +42,11 @@ void ExpectNothingCut(const std::vector<std::string>& overrides) {
       SCOPED_TRACE("tab " + std::to_string(static_cast<int>(tab)));
       renderer.state().controls.select_tab = tab;
       renderer.Render(in, 3);
+      if (tab == ControlsTab::kProcessing) {
+        // An option the operator changed has a reset button after its label.
+        renderer.state().controls.edit.floor.unreliable_negative_threshold += 0.05;
+        renderer.Render(in, 2);
+      }
       if (tab == ControlsTab::kFloorCalibration) {
         // The wizard's verdict table: calibrate on the next cycles, as its button does.
         renderer.state().controls.wizard->Start(3);
@@ -51,7 +57,7 @@ void ExpectNothingCut(const std::vector<std::string>& overrides) {
           renderer.Render(in, 2);
         }
       }
-      const std::vector<CutText> cut = FindCutText(*ImGui::GetDrawData(), *ImGui::GetFont());
+      const std::vector<CutText> cut = FindCutText(*ImGui::GetDrawData(), *ImGui::GetIO().Fonts);
       EXPECT_TRUE(cut.empty()) << cut.size() << " cut:\n" << Describe(cut);
     }
   }
@@ -71,7 +77,7 @@ TEST(TextFitTest, ALabelWiderThanItsWindowAndAShortenedHeaderAreFound) {
   ImGui::TextUnformatted("a label far wider than its window");
   ImGui::End();
   ImGui::Render();
-  std::vector<CutText> cut = FindCutText(*ImGui::GetDrawData(), *ImGui::GetFont());
+  std::vector<CutText> cut = FindCutText(*ImGui::GetDrawData(), *ImGui::GetIO().Fonts);
   ASSERT_FALSE(cut.empty());
   EXPECT_EQ(cut[0].window, "narrow");
   EXPECT_FALSE(cut[0].ellipsis);
@@ -88,7 +94,7 @@ TEST(TextFitTest, ALabelWiderThanItsWindowAndAShortenedHeaderAreFound) {
   }
   ImGui::End();
   ImGui::Render();
-  cut = FindCutText(*ImGui::GetDrawData(), *ImGui::GetFont());
+  cut = FindCutText(*ImGui::GetDrawData(), *ImGui::GetIO().Fonts);
   ASSERT_FALSE(cut.empty());
   EXPECT_TRUE(cut.back().ellipsis) << Describe(cut);
 }
