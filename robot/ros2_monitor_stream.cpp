@@ -11,6 +11,7 @@
 
 #include "core/yaml_reader.h"
 #include "robot/config_file.h"
+#include "robot/ros2_robot.h"
 
 namespace tofguard::robot {
 
@@ -149,7 +150,12 @@ MonitorPublisher::MonitorPublisher(const hw::ros2::Participant& participant,
       truth_(participant, MessageType::kScan,
              hw::MonitorTopicPrefix(config.ros2.robot_name) + "/truth", kDataQos),
       status_(participant, MessageType::kStatus,
-              hw::MonitorTopicPrefix(config.ros2.robot_name) + "/status", kDataQos) {
+              hw::MonitorTopicPrefix(config.ros2.robot_name) + "/status", kDataQos),
+      points_(participant, MessageType::kPoints,
+              hw::MonitorTopicPrefix(config.ros2.robot_name) + "/points", kDataQos) {
+  for (const CameraConfig& c : config.cameras) {
+    geometry_.push_back(ComputePixelGeometry(c.intrinsics, c.mount));
+  }
   const std::string prefix = hw::MonitorTopicPrefix(config.ros2.robot_name);
   for (const CameraConfig& c : config.cameras) {
     cameras_.push_back(std::make_unique<Camera>(participant, prefix, c.name));
@@ -198,6 +204,13 @@ void MonitorPublisher::View(const CycleSnapshot& s) {
   tof.intensities.assign(s.scan.tof_sensor.begin(), s.scan.tof_sensor.end());
   tof_.Write(tof);
   if (s.truth.valid) truth_.Write(ScanOf(stamp, laser_frame, s.scan, s.truth.hazard_range_m));
+  points_message_.stamp_ns = stamp;
+  points_message_.frame_id = laser_frame;
+  ClassifiedPoints(config_.laser, geometry_, s.options.projection.max_height_m,
+                   std::span(s.frame_ok.data(), static_cast<size_t>(cameras)),
+                   std::span(s.results.data(), static_cast<size_t>(cameras)),
+                   &points_message_.points);
+  points_.Write(points_message_);
 
   StatusMessage& m = status_message_;
   m.stamp_ns = stamp;

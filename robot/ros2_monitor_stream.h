@@ -15,6 +15,8 @@
 //   P/laser             LaserScan: the laser as scanned
 //   P/tof               LaserScan: the nearest ToF obstacle per beam, intensity its camera (-1)
 //   P/truth             LaserScan: the simulator's hazards (a simulated robot only)
+//   P/points            sensor_msgs/PointCloud2: the obstacle and drop points, laser frame, as
+//                       /tofguard/points
 //   P/status            diagnostic_msgs/DiagnosticArray: one status per cycle, level OK, WARN
 //                       (degraded) or ERROR (stop), the cycle's figures as key=value; written
 //                       last
@@ -61,7 +63,9 @@ class MonitorPublisher final : public SnapshotViewer {
   std::vector<std::string> step_names_;
   std::vector<std::unique_ptr<Camera>> cameras_;
   hw::ros2::MessageWriter config_writer_;
-  hw::ros2::MessageWriter scan_, laser_, tof_, truth_, status_;
+  hw::ros2::MessageWriter scan_, laser_, tof_, truth_, status_, points_;
+  std::vector<PixelGeometry> geometry_;  // per camera, for the points
+  hw::ros2::PointsMessage points_message_;
   std::string config_yaml_;  // as last sent
   int64_t next_options_check_ns_ = 0;
   hw::ros2::ScanMessage scan_message_;

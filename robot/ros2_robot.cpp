@@ -93,17 +93,22 @@ Ros2Sink::Ros2Sink(const hw::ros2::Participant& participant, const engine::Robot
 
 Ros2Sink::~Ros2Sink() = default;
 
-void Ros2Sink::AddPoints(const engine::CycleSlot& slot) {
-  cloud_.clear();
-  const Eigen::Vector3d laser_origin = config_.laser.mount.Translation();
-  const double yaw = config_.laser.mount.yaw_rad;
+void ClassifiedPoints(const LaserConfig& laser, std::span<const PixelGeometry> geometry,
+                      double max_height_m, std::span<const bool> frame_ok,
+                      std::span<const CameraResult> results,
+                      std::vector<hw::ros2::CloudPoint>* out) {
+  out->clear();
+  const Eigen::Vector3d laser_origin = laser.mount.Translation();
+  const double yaw = laser.mount.yaw_rad;
   const double cy = std::cos(yaw), sy = std::sin(yaw);
-  const double max_height = slot.options.projection.max_height_m;
-  for (int c = 0; c < slot.camera_count(); ++c) {
-    if (!slot.frame_ok[c]) continue;
-    const CameraResult& r = slot.results[c];
+  for (size_t c = 0; c < results.size() && c < geometry.size() && c < frame_ok.size(); ++c) {
+    if (!frame_ok[c]) continue;
+    const CameraResult& r = results[c];
     const cv::Mat_<float>& d = r.range_corrected ? r.projected_m : r.distance_m;
-    const PixelGeometry& g = geometry_[c];
+    const PixelGeometry& g = geometry[c];
+    if (r.classes.rows != g.height || r.classes.cols != g.width || d.size() != r.classes.size()) {
+      continue;
+    }
     for (int v = 0; v < g.height; ++v) {
       const uint8_t* cls = r.classes[v];
       for (int u = 0; u < g.width; ++u) {
@@ -114,7 +119,7 @@ void Ros2Sink::AddPoints(const engine::CycleSlot& slot) {
         const double range = k == PixelClass::kObstacle ? d(v, u) : g.floor_range_m(v, u);
         if (!std::isfinite(range)) continue;
         const Eigen::Vector3d p = g.origin_m + range * Eigen::Vector3d(ray[0], ray[1], ray[2]);
-        if (p.z() > max_height) continue;
+        if (p.z() > max_height_m) continue;
         const Eigen::Vector3d q = p - laser_origin;
         hw::ros2::CloudPoint point;
         point.x = static_cast<float>(cy * q.x() + sy * q.y());
@@ -122,10 +127,15 @@ void Ros2Sink::AddPoints(const engine::CycleSlot& slot) {
         point.z = static_cast<float>(q.z());
         point.pixel_class = cls[u];
         point.camera = static_cast<uint8_t>(c);
-        cloud_.push_back(point);
+        out->push_back(point);
       }
     }
   }
+}
+
+void Ros2Sink::AddPoints(const engine::CycleSlot& slot) {
+  ClassifiedPoints(config_.laser, geometry_, slot.options.projection.max_height_m,
+                   std::span(slot.frame_ok.data(), slot.camera_count()), slot.results, &cloud_);
 }
 
 void Ros2Sink::Consume(const engine::CycleSlot& slot) {

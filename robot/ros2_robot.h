@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,14 @@
 #include "hw/ros2/ros2_sensors.h"
 
 namespace tofguard::robot {
+
+// The obstacle and drop points of a cycle, laser frame (x forward, z up from the laser), for
+// PointCloud2: an obstacle pixel at its (corrected) range along its ray, a drop pixel at the floor
+// point it expected (the drop's edge), nothing above `max_height_m`. `geometry` per camera.
+void ClassifiedPoints(const LaserConfig& laser, std::span<const PixelGeometry> geometry,
+                      double max_height_m, std::span<const bool> frame_ok,
+                      std::span<const CameraResult> results,
+                      std::vector<hw::ros2::CloudPoint>* out);
 
 class Ros2Robot {
  public:

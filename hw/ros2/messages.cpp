@@ -21,6 +21,8 @@ const dds_topic_descriptor_t* Descriptor(MessageType type) {
       return &std_msgs_msg_dds__String__desc;
     case MessageType::kStatus:
       return &diagnostic_msgs_msg_dds__DiagnosticArray__desc;
+    case MessageType::kPoints:
+      return &sensor_msgs_msg_dds__PointCloud2__desc;
   }
   throw std::logic_error("unknown message type");
 }
@@ -102,6 +104,43 @@ void MessageWriter::Write(const StatusMessage& m) {
   diagnostic_msgs_msg_dds__DiagnosticArray_ msg{};
   SetHeader(&msg.header_, m.stamp_ns, kNone);
   BorrowSeq(&msg.status_, &status, 1);
+  ros2::Write(*endpoint_, &msg);
+}
+
+void MessageWriter::Write(const PointsMessage& m) {
+  Expect(type_, MessageType::kPoints, *endpoint_);
+  constexpr uint8_t kFloat32 = 7;  // sensor_msgs/PointField datatypes
+  constexpr uint8_t kUint8 = 2;
+  constexpr uint32_t kPointStep = 16;
+  static const std::string kNames[5] = {"x", "y", "z", "class", "camera"};
+  sensor_msgs_msg_dds__PointField_ fields[5]{};
+  const uint32_t offsets[5] = {0, 4, 8, 12, 13};
+  const uint8_t types[5] = {kFloat32, kFloat32, kFloat32, kUint8, kUint8};
+  for (int i = 0; i < 5; ++i) {
+    fields[i].name_ = Borrow(kNames[i]);
+    fields[i].offset_ = offsets[i];
+    fields[i].datatype_ = types[i];
+    fields[i].count_ = 1;
+  }
+  bytes_.assign(m.points.size() * kPointStep, 0);
+  for (size_t i = 0; i < m.points.size(); ++i) {
+    uint8_t* p = bytes_.data() + i * kPointStep;
+    std::memcpy(p + 0, &m.points[i].x, 4);
+    std::memcpy(p + 4, &m.points[i].y, 4);
+    std::memcpy(p + 8, &m.points[i].z, 4);
+    p[12] = m.points[i].pixel_class;
+    p[13] = m.points[i].camera;
+  }
+  sensor_msgs_msg_dds__PointCloud2_ msg{};
+  SetHeader(&msg.header_, m.stamp_ns, m.frame_id);
+  msg.height_ = 1;
+  msg.width_ = static_cast<uint32_t>(m.points.size());
+  BorrowSeq(&msg.fields_, fields, 5);
+  msg.is_bigendian_ = std::endian::native == std::endian::big;
+  msg.point_step_ = kPointStep;
+  msg.row_step_ = kPointStep * msg.width_;
+  BorrowSeq(&msg.data_, bytes_.data(), bytes_.size());
+  msg.is_dense_ = true;
   ros2::Write(*endpoint_, &msg);
 }
 
@@ -192,6 +231,36 @@ int MessageReader::Take(const std::function<void(StatusMessage&&)>& f) {
         m.message = Text(s.message_);
         for (uint32_t i = 0; i < s.values_._length; ++i) {
           m.values.emplace_back(Text(s.values_._buffer[i].key_), Text(s.values_._buffer[i].value_));
+        }
+        f(std::move(m));
+        ++handed;
+      });
+  return handed;
+}
+
+int MessageReader::Take(const std::function<void(PointsMessage&&)>& f) {
+  Expect(type_, MessageType::kPoints, *endpoint_);
+  int handed = 0;
+  TakeEach<sensor_msgs_msg_dds__PointCloud2_>(
+      endpoint_->handle(), [&](const sensor_msgs_msg_dds__PointCloud2_& msg) {
+        const bool native = (msg.is_bigendian_ != 0) == (std::endian::native == std::endian::big);
+        const uint64_t bytes = static_cast<uint64_t>(msg.width_) * msg.height_ * 16;
+        if (!native || msg.point_step_ != 16 || msg.fields_._length != 5 ||
+            msg.data_._length < bytes) {
+          ++refused_;
+          return;
+        }
+        PointsMessage m;
+        m.stamp_ns = HeaderNs(msg.header_);
+        m.frame_id = Text(msg.header_.frame_id_);
+        m.points.resize(static_cast<size_t>(bytes / 16));
+        for (size_t k = 0; k < m.points.size(); ++k) {
+          const uint8_t* p = msg.data_._buffer + k * 16;
+          std::memcpy(&m.points[k].x, p + 0, 4);
+          std::memcpy(&m.points[k].y, p + 4, 4);
+          std::memcpy(&m.points[k].z, p + 8, 4);
+          m.points[k].pixel_class = p[12];
+          m.points[k].camera = p[13];
         }
         f(std::move(m));
         ++handed;

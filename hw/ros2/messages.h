@@ -38,6 +38,21 @@ struct ScanMessage {
   std::vector<float> intensities;
 };
 
+// One point of a classified cloud: metres in the message's frame.
+struct CloudPoint {
+  float x = 0.0f, y = 0.0f, z = 0.0f;
+  uint8_t pixel_class = 0;  // PixelClass: kObstacle or kNegative (a drop's edge)
+  uint8_t camera = 0;       // index in the config's cameras
+};
+
+// sensor_msgs/PointCloud2 of CloudPoints: x, y, z float32, class and camera uint8, 16 bytes a
+// point, one row.
+struct PointsMessage {
+  int64_t stamp_ns = 0;
+  std::string frame_id;
+  std::vector<CloudPoint> points;
+};
+
 // diagnostic_msgs/DiagnosticArray with one status.
 struct StatusMessage {
   int64_t stamp_ns = 0;
@@ -47,7 +62,7 @@ struct StatusMessage {
   std::vector<std::pair<std::string, std::string>> values;
 };
 
-enum class MessageType { kImage, kScan, kString, kStatus };
+enum class MessageType { kImage, kScan, kString, kStatus, kPoints };
 
 class MessageWriter {
  public:
@@ -61,11 +76,13 @@ class MessageWriter {
   void Write(const ScanMessage& m);
   void Write(const std::string& data);
   void Write(const StatusMessage& m);
+  void Write(const PointsMessage& m);
   const Endpoint& endpoint() const { return *endpoint_; }
 
  private:
   MessageType type_;
   std::unique_ptr<Endpoint> endpoint_;
+  std::vector<uint8_t> bytes_;  // a cloud's, reused
 };
 
 class MessageReader {
@@ -80,6 +97,8 @@ class MessageReader {
   int Take(const std::function<void(ScanMessage&&)>& f);
   int Take(const std::function<void(std::string&&)>& f);
   int Take(const std::function<void(StatusMessage&&)>& f);
+  // Clouds of any other layout than PointsMessage's are refused.
+  int Take(const std::function<void(PointsMessage&&)>& f);
   uint64_t refused() const { return refused_; }
   const Endpoint& endpoint() const { return *endpoint_; }
 

@@ -9,14 +9,6 @@
 
 namespace tofguard::hw::ros2 {
 
-namespace {
-
-constexpr uint8_t kFloat32 = 7;  // sensor_msgs/PointField datatypes
-constexpr uint8_t kUint8 = 2;
-constexpr uint32_t kPointStep = 16;
-
-}  // namespace
-
 Ros2Outputs::Ros2Outputs(const Participant& participant, const Ros2Options& options)
     : options_(options),
       scan_(participant, &sensor_msgs_msg_dds__LaserScan__desc, options.scan.topic,
@@ -26,9 +18,8 @@ Ros2Outputs::Ros2Outputs(const Participant& participant, const Ros2Options& opti
       diagnostics_(participant, &diagnostic_msgs_msg_dds__DiagnosticArray__desc,
                    options.diagnostics.topic, options.diagnostics.qos, Endpoint::Kind::kWriter) {
   if (!options.points.topic.empty()) {
-    points_ = std::make_unique<Endpoint>(participant, &sensor_msgs_msg_dds__PointCloud2__desc,
-                                         options.points.topic, options.points.qos,
-                                         Endpoint::Kind::kWriter);
+    points_ = std::make_unique<MessageWriter>(participant, MessageType::kPoints,
+                                              options.points.topic, options.points.qos);
   }
 }
 
@@ -62,36 +53,10 @@ void Ros2Outputs::PublishScan(const VirtualScan& scan, int64_t stamp_ns,
 void Ros2Outputs::PublishPoints(std::span<const CloudPoint> points, int64_t stamp_ns,
                                 const std::string& frame_id) {
   if (!points_) return;
-  static const std::string kNames[5] = {"x", "y", "z", "class", "camera"};
-  sensor_msgs_msg_dds__PointField_ fields[5]{};
-  const uint32_t offsets[5] = {0, 4, 8, 12, 13};
-  const uint8_t types[5] = {kFloat32, kFloat32, kFloat32, kUint8, kUint8};
-  for (int i = 0; i < 5; ++i) {
-    fields[i].name_ = Borrow(kNames[i]);
-    fields[i].offset_ = offsets[i];
-    fields[i].datatype_ = types[i];
-    fields[i].count_ = 1;
-  }
-  cloud_bytes_.assign(points.size() * kPointStep, 0);
-  for (size_t i = 0; i < points.size(); ++i) {
-    uint8_t* p = cloud_bytes_.data() + i * kPointStep;
-    std::memcpy(p + 0, &points[i].x, 4);
-    std::memcpy(p + 4, &points[i].y, 4);
-    std::memcpy(p + 8, &points[i].z, 4);
-    p[12] = points[i].pixel_class;
-    p[13] = points[i].camera;
-  }
-  sensor_msgs_msg_dds__PointCloud2_ m{};
-  SetHeader(&m.header_, stamp_ns, frame_id);
-  m.height_ = 1;
-  m.width_ = static_cast<uint32_t>(points.size());
-  BorrowSeq(&m.fields_, fields, 5);
-  m.is_bigendian_ = std::endian::native == std::endian::big;
-  m.point_step_ = kPointStep;
-  m.row_step_ = kPointStep * m.width_;
-  BorrowSeq(&m.data_, cloud_bytes_.data(), cloud_bytes_.size());
-  m.is_dense_ = true;
-  Write(*points_, &m);
+  cloud_.stamp_ns = stamp_ns;
+  cloud_.frame_id = frame_id;
+  cloud_.points.assign(points.begin(), points.end());
+  points_->Write(cloud_);
 }
 
 void Ros2Outputs::PublishSpeedLimit(double speed_mps, int64_t stamp_ns,

@@ -15,17 +15,11 @@
 #include "core/robot_model.h"
 #include "core/types.h"
 #include "hw/ros2/dds.h"
+#include "hw/ros2/messages.h"
 #include "hw/ros2/ros2_sensors.h"
 #include "hw/ros2_options.h"
 
 namespace tofguard::hw::ros2 {
-
-// One point of the classified cloud: laser frame, metres.
-struct CloudPoint {
-  float x = 0.0f, y = 0.0f, z = 0.0f;
-  uint8_t pixel_class = 0;  // PixelClass: kObstacle or kNegative (a drop's edge)
-  uint8_t camera = 0;       // index in the config's cameras
-};
 
 // diagnostic_msgs/DiagnosticStatus levels.
 enum class DiagnosticLevel : uint8_t { kOk = 0, kWarn = 1, kError = 2, kStale = 3 };
@@ -64,11 +58,11 @@ class Ros2Outputs {
  private:
   Ros2Options options_;
   Endpoint scan_;
-  std::unique_ptr<Endpoint> points_;
+  std::unique_ptr<MessageWriter> points_;
   Endpoint speed_limit_;
   Endpoint diagnostics_;
-  std::vector<uint8_t> cloud_bytes_;  // reused between clouds
-  std::vector<float> ranges_;         // reused between scans
+  PointsMessage cloud_;        // reused between clouds
+  std::vector<float> ranges_;  // reused between scans
 };
 
 // The messages of a simulated robot's drivers: per camera its CameraInfo (from the configured

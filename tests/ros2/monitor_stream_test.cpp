@@ -73,6 +73,9 @@ TEST_F(MonitorStreamTest, TheRemoteSideShowsTheCycleThePublisherWrote) {
   MonitorPublisher publisher(*participant_, config_, &sink_, &engine_->live(),
                              engine_->StepNames());
   RemoteRobot remote(kDomain, kLoopback, "bot", 5.0);
+  hw::ros2::MessageReader points(*participant_, hw::ros2::MessageType::kPoints,
+                                 "/bot/tofguard/monitor/points",
+                                 {hw::Ros2Qos::Reliability::kBestEffort, {}, 4});
   EXPECT_EQ(remote.config().cameras.size(), config_.cameras.size());
   EXPECT_EQ(remote.config().preset, config_.preset);
   EXPECT_EQ(remote.prefix(), "/bot/tofguard/monitor");
@@ -121,6 +124,17 @@ TEST_F(MonitorStreamTest, TheRemoteSideShowsTheCycleThePublisherWrote) {
   EXPECT_EQ(got.step_ns, sent.step_ns);
   EXPECT_EQ(remote.latency().count, sink_.latency().count);
   EXPECT_EQ(remote.cycles_refused(), 0u);
+  // The classified points, as /tofguard/points has them: the cube's obstacle pixels among them.
+  hw::ros2::PointsMessage cloud;
+  points.Take(std::function<void(hw::ros2::PointsMessage &&)>(
+      [&](hw::ros2::PointsMessage&& m) { cloud = std::move(m); }));
+  EXPECT_EQ(cloud.stamp_ns, sent.timing.start_ns);
+  EXPECT_EQ(cloud.frame_id, config_.ros2.laser_frame_id);
+  int obstacles = 0;
+  for (const hw::ros2::CloudPoint& p : cloud.points) {
+    obstacles += p.pixel_class == static_cast<uint8_t>(PixelClass::kObstacle);
+  }
+  EXPECT_GT(obstacles, 100);
 }
 
 TEST_F(MonitorStreamTest, AnImageThatDoesNotFitTheCameraIsNeverShown) {
