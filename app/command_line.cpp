@@ -6,7 +6,6 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <regex>
 #include <sstream>
 
 namespace tofguard::app {
@@ -116,19 +115,50 @@ std::string Metavariable(const CLI::Option* option) {
   return "VALUE";
 }
 
+namespace {
+
+// [+-]?[0-9]+
+bool IsWholeNumber(const std::string& s) {
+  const size_t start = !s.empty() && (s[0] == '+' || s[0] == '-') ? 1 : 0;
+  return s.size() > start && std::all_of(s.begin() + static_cast<std::ptrdiff_t>(start), s.end(),
+                                         [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// [+-]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][+-]?[0-9]+)?: decimal, no inf or nan.
+bool IsDecimalNumber(const std::string& s) {
+  size_t i = !s.empty() && (s[0] == '+' || s[0] == '-') ? 1 : 0;
+  auto digits = [&] {
+    const size_t from = i;
+    while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i;
+    return i - from;
+  };
+  size_t mantissa = digits();
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == s.size();
+}
+
+}  // namespace
+
 void FinishCommandLine(CLI::App* app) {
   app->formatter(std::make_shared<HelpFormatter>());
   for (CLI::Option* option : app->get_options([](CLI::Option*) { return true; })) {
     if (option->get_type_size() == 0) continue;
     std::vector<std::string> validators;
     const std::string base = BaseTypeName(option, &validators);
-    static const std::regex whole("[+-]?[0-9]+");
-    static const std::regex number("[+-]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][+-]?[0-9]+)?");
     if (IsWholeNumberType(base)) {
       const bool negative_allowed = base == "INT";
       option->transform(CLI::Validator(
           [negative_allowed](std::string& value) -> std::string {
-            if (!std::regex_match(value, whole)) return "'" + value + "' is not a whole number";
+            if (!IsWholeNumber(value)) return "'" + value + "' is not a whole number";
             if (!negative_allowed && value.front() == '-') return "'" + value + "' is negative";
             return "";
           },
@@ -136,7 +166,7 @@ void FinishCommandLine(CLI::App* app) {
     } else if (base == "FLOAT") {
       option->transform(CLI::Validator(
           [](std::string& value) -> std::string {
-            return std::regex_match(value, number) ? "" : "'" + value + "' is not a number";
+            return IsDecimalNumber(value) ? "" : "'" + value + "' is not a number";
           },
           ""));
     }
