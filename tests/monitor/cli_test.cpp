@@ -193,15 +193,20 @@ TEST(MonitorCliTest, MonitorConnectsToAHeadlessRobot) {
   EXPECT_THAT(r.output, HasSubstr("apply to --connect"));
 
   const std::string png = TempPath("connected.png");
-  const std::string robot = bin + " run --realtime --cycles 60 --no-status --scene " +
+  // The robot runs until the monitor is done (then SIGTERM ends it with its summary); the monitor
+  // waits for it as long as a sanitized start-up may take.
+  const std::string robot = bin + " run --realtime --cycles 3000 --no-status --scene " +
                             Scene("box_left") +
                             " --set ros2.monitor_rate_hz=10 --set ros2.domain_id=47"
                             " --set ros2.robot_name=bot --set ros2.dds_config=" +
                             dds;
-  const std::string monitor = bin + " monitor --connect --domain 47 --robot bot --dds-config " +
+  const std::string monitor = bin +
+                              " monitor --connect --domain 47 --robot bot --connect-timeout 60"
+                              " --dds-config " +
                               dds + " --frames 90 --screenshot " + png;
-  r = Shell("xvfb-run -a -s '-screen 0 1600x1000x24' sh -c '(" + robot + " > /dev/null) & " +
-            monitor + "; status=$?; wait; exit $status'");
+  r = Shell("xvfb-run -a -s '-screen 0 1600x1000x24' sh -c '" + robot +
+            " > /dev/null & robot=$!; " + monitor +
+            "; status=$?; kill $robot; wait $robot; exit $status'");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("cycles of /bot/tofguard/monitor on DDS domain 47"));
   EXPECT_THAT(r.output, Not(HasSubstr("showed 0 cycles")));
