@@ -39,6 +39,14 @@ const engine::RobotConfig& RemoteSession::config() const { return *config_; }
 
 #else
 
+}  // namespace tofguard::monitor
+
+namespace tofguard::robot {
+class RemoteRobot {};  // no DDS in this build: the session never has one
+}  // namespace tofguard::robot
+
+namespace tofguard::monitor {
+
 RemoteSession::RemoteSession(const ConnectOptions&) {
   throw ConfigError("--connect: this tofguard is built without ROS 2 (TOFGUARD_ROS2=OFF)");
 }
