@@ -204,4 +204,15 @@ CLI::Validator OutputFile(bool dash_is_stdout) {
       "FILE");
 }
 
+CLI::Option* AddSetOption(CLI::App* command, std::vector<std::string>* overrides) {
+  return command->add_option("--set", *overrides, "Override one config option, KEY=VALUE")
+      ->type_name("KEY=VALUE");
+}
+
+CLI::Option* AddJsonOption(CLI::App* command, std::string* path, const std::string& what) {
+  return command->add_option("--json", *path, "Write " + what + " as JSON to FILE")
+      ->type_name("FILE")
+      ->check(OutputFile());
+}
+
 }  // namespace tofguard::app

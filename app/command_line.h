@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -40,5 +41,10 @@ std::string OutputFileProblem(const std::string& path);
 // The check of an output file option (--json FILE): the path and OutputFileProblem at parse
 // time, "--json: /tmp: is a directory". With dash_is_stdout, "-" (standard output) passes.
 CLI::Validator OutputFile(bool dash_is_stdout = false);
+
+// Options several commands share, spelled once: --set KEY=VALUE (repeatable) and --json FILE,
+// checked up front with OutputFile. `what` ends "Write ... as JSON to FILE".
+CLI::Option* AddSetOption(CLI::App* command, std::vector<std::string>* overrides);
+CLI::Option* AddJsonOption(CLI::App* command, std::string* path, const std::string& what);
 
 }  // namespace tofguard::app

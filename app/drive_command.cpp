@@ -188,11 +188,8 @@ CLI::App* AddDriveCommand(CLI::App* cli, DriveCommandOptions* o) {
   c->add_option("--drive-config", o->drive.drive_config_path,
                 "Planner, motion, odometry and contact settings (default: config/drive.yaml)")
       ->check(CLI::ExistingFile);
-  c->add_option("--set", o->drive.overrides, "Override one robot config option, KEY=VALUE")
-      ->type_name("KEY=VALUE");
-  c->add_option("--json", o->json_path, "Write the run (or the matrix) as JSON to FILE")
-      ->type_name("FILE")
-      ->check(OutputFile());
+  app::AddSetOption(c, &o->drive.overrides);
+  app::AddJsonOption(c, &o->json_path, "the run (or the matrix)");
   c->add_option("--plot", o->plot_path, "Draw the course, path and contacts top-down into FILE.png")
       ->type_name("FILE")
       ->check(OutputFile());

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/command_line.h"
 #include "core/yaml_reader.h"
 #include "robot/recording_import.h"
 #include "robot/simulated_robot.h"
@@ -56,8 +57,7 @@ CLI::App* AddImportCommand(CLI::App* cli, ImportCommandOptions* options) {
   cmd->add_option("--preset", options->preset,
                   "Processing preset: A, B, C, drive, slope, safe or a preset file")
       ->type_name("NAME");
-  cmd->add_option("--set", options->overrides, "Override one config option, KEY=VALUE")
-      ->type_name("KEY=VALUE");
+  app::AddSetOption(cmd, &options->overrides);
   cmd->add_option("--camera", options->cameras,
                   "NAME=FOLDER: camera NAME's frames, FOLDER/stamps.csv and its images (one for "
                   "every camera of the robot)")

@@ -1,7 +1,6 @@
 // tofguard command line. Bad arguments or configuration exit with status 2 and one message
 // naming the file, the key and the problem.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <optional>
@@ -97,9 +96,7 @@ int main(int argc, char** argv) {
                     "the engine goes, on the simulated clock)");
   run_cmd->add_option("--threads", run.threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 256));
-  run_cmd->add_option("--json", run.json_path, "Write the summary as JSON to FILE")
-      ->type_name("FILE")
-      ->check(app::OutputFile());
+  app::AddJsonOption(run_cmd, &run.json_path, "the summary");
   run_cmd
       ->add_option("--scan-csv", run.scan_csv_path,
                    "Write one row per cycle: cycle, stamp_ns, the merged range per beam (-: "
@@ -154,16 +151,13 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--repeats", bench.repeats, "Timed runs per point; the median is shown")
       ->check(CLI::Range(1, 101))
       ->capture_default_str();
-  bench_cmd->add_option("--json", bench.json_path, "Write the results as JSON to FILE")
-      ->type_name("FILE")
-      ->check(app::OutputFile());
+  app::AddJsonOption(bench_cmd, &bench.json_path, "the results");
   bench_cmd
       ->add_option("--cameras", bench.cameras,
                    "Cameras per robot: copies of the first fanned across +-30 deg of yaw "
                    "(default: the config's)")
       ->check(CLI::Range(1, 4));
-  bench_cmd->add_option("--set", bench.overrides, "Override one config option, KEY=VALUE")
-      ->type_name("KEY=VALUE");
+  app::AddSetOption(bench_cmd, &bench.overrides);
   bool bench_targets = false;
   bench_cmd->add_flag("--targets", bench_targets,
                       "Measure the performance targets (every preset, three 224x172 cameras, "
@@ -194,8 +188,7 @@ int main(int argc, char** argv) {
   calibrate_cmd->add_option("--config", calibrate.config_path, "Robot config YAML")
       ->check(CLI::ExistingFile);
   calibrate_cmd->add_option("--preset", calibrate.preset, preset_help)->type_name("NAME");
-  calibrate_cmd->add_option("--set", calibrate.overrides, "Override one config option, KEY=VALUE")
-      ->type_name("KEY=VALUE");
+  app::AddSetOption(calibrate_cmd, &calibrate.overrides);
   calibrate_cmd
       ->add_option("--scene", calibrate.scene_path,
                    "Scene whose free floor (without its objects and drops) the cameras look at "
@@ -227,8 +220,7 @@ int main(int argc, char** argv) {
       "Run every scene under every preset and judge each against the thesis (docs/evaluation.md)");
   evaluate_cmd->add_option("--config", evaluate.config_path, "Robot config YAML")
       ->check(CLI::ExistingFile);
-  evaluate_cmd->add_option("--set", evaluate.overrides, "Override one config option, KEY=VALUE")
-      ->type_name("KEY=VALUE");
+  app::AddSetOption(evaluate_cmd, &evaluate.overrides);
   evaluate_cmd
       ->add_option("--scene-dir", evaluate.scene_dir,
                    "Where scene names are looked up (default: config/scenes of the working "
@@ -254,9 +246,7 @@ int main(int argc, char** argv) {
   evaluate_cmd->add_option("--threads", evaluate.threads, "Engine worker threads")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
-  evaluate_cmd->add_option("--json", evaluate.json_path, "Write everything as JSON to FILE")
-      ->type_name("FILE")
-      ->check(app::OutputFile());
+  app::AddJsonOption(evaluate_cmd, &evaluate.json_path, "everything");
   evaluate_cmd->add_flag(
       "--approach", evaluate.approach,
       "Also drive at the nearest object (or onto the ramp) of each --approach-scene");
@@ -296,8 +286,7 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--config", sim.config_path, "Robot config YAML (default: embedded)")
       ->check(CLI::ExistingFile);
   sim_cmd->add_option("--preset", sim.preset, preset_help)->type_name("NAME");
-  sim_cmd->add_option("--set", sim.overrides, "Override one config option, KEY=VALUE")
-      ->type_name("KEY=VALUE");
+  app::AddSetOption(sim_cmd, &sim.overrides);
   sim_cmd->add_option("--scene", sim.scene_path, "Scene YAML (default: embedded)")
       ->check(CLI::ExistingFile);
   sim_cmd->add_option("--cycles", sim.cycles, "Cycles to publish (default: until Ctrl-C)")
@@ -317,9 +306,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 86400.0))
       ->capture_default_str();
   soak_cmd->add_option("--seed", soak.seed, "Seed of the fault schedule")->capture_default_str();
-  soak_cmd->add_option("--json", soak.json_path, "Write the results as JSON to FILE")
-      ->type_name("FILE")
-      ->check(app::OutputFile());
+  app::AddJsonOption(soak_cmd, &soak.json_path, "the results");
   soak_cmd
       ->add_option("--record", soak.record_dir,
                    "Record the run into DIR and check that every cycle is on disk or counted")
@@ -327,8 +314,7 @@ int main(int argc, char** argv) {
   soak_cmd->add_option("--config", soak.config_path, "Robot config YAML (default: embedded)")
       ->check(CLI::ExistingFile);
   soak_cmd->add_option("--preset", soak.preset, preset_help)->type_name("NAME");
-  soak_cmd->add_option("--set", soak.overrides, "Override one config option, KEY=VALUE")
-      ->type_name("KEY=VALUE");
+  app::AddSetOption(soak_cmd, &soak.overrides);
   soak_cmd->add_option("--threads", soak.threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 256));
 
@@ -386,9 +372,7 @@ int main(int argc, char** argv) {
         bench.viewer_hz = bench_stream_hz;
         bench.viewer = robot::MonitorStreamViewer();
         bench.viewer_name = "monitor stream";
-        // As MonitorStream's sink: a copy only as often as one is published.
-        bench.sink_interval = std::chrono::duration_cast<std::chrono::nanoseconds>(
-            std::chrono::duration<double>(0.9 / bench_stream_hz));
+        bench.sink_interval = robot::MonitorCopyInterval(bench_stream_hz);
       }
 #endif
       if (bench_targets) return app::BenchTargetsCommand(bench, std::cout);
