@@ -39,6 +39,12 @@ int LutIndex(double t) { return static_cast<int>(std::lround(std::clamp(t, 0.0, 
 
 cv::Vec4b Vec(Rgba c) { return {c.r, c.g, c.b, c.a}; }
 
+// Grey level g in [0, 255], never the no-reading grey itself (128 becomes 129).
+Rgba Grey(int g) {
+  const auto v = static_cast<uint8_t>(g == 128 ? 129 : g);
+  return Rgba{v, v, v, 255};
+}
+
 constexpr std::array<Rgba, kPixelClassCount> kClassColors = {{
     {40, 40, 40, 255},    // kNoReturn: near black
     kUnreliableColor,     // kUnreliable
@@ -60,13 +66,9 @@ Rgba RampAt(Ramp ramp, double t) {
       return TurboAt(t);
     case Ramp::kViridis:
       return ViridisAt(t);
-    case Ramp::kGrey: {
-      // From a dark grey, not black, so that the nearest depth is not taken for a dark pixel,
-      // and never the no-reading grey itself (128 is skipped).
-      int g = 20 + static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * 235.0));
-      if (g == 128) g = 129;
-      return Rgba{static_cast<uint8_t>(g), static_cast<uint8_t>(g), static_cast<uint8_t>(g), 255};
-    }
+    case Ramp::kGrey:
+      // From a dark grey, not black, so that the nearest depth is not taken for a dark pixel.
+      return Grey(20 + static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * 235.0)));
   }
   return TurboAt(t);
 }
@@ -79,9 +81,7 @@ Rgba DepthColor(float distance_m, double min_m, double max_m, Ramp ramp) {
 Rgba AmplitudeColor(float amplitude, double min, double max) {
   if (!(amplitude > 0.0f) || !std::isfinite(amplitude)) return kNoReadingColor;
   const double t = std::log(amplitude / min) / std::log(max / min);
-  int g = static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * 255.0));
-  if (g == 128) g = 129;
-  return Rgba{static_cast<uint8_t>(g), static_cast<uint8_t>(g), static_cast<uint8_t>(g), 255};
+  return Grey(static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * 255.0)));
 }
 
 void ColorizeAmplitude(const cv::Mat_<float>& amplitude, double min, double max, RgbaImage* out) {

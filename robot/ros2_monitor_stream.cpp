@@ -139,26 +139,17 @@ MonitorPublisher::MonitorPublisher(const hw::ros2::Participant& participant,
       sink_(sink),
       live_(live),
       step_names_(std::move(step_names)),
-      config_writer_(participant, MessageType::kString,
-                     hw::MonitorTopicPrefix(config.ros2.robot_name) + "/robot_config", kConfigQos),
-      scan_(participant, MessageType::kScan,
-            hw::MonitorTopicPrefix(config.ros2.robot_name) + "/scan", kDataQos),
-      laser_(participant, MessageType::kScan,
-             hw::MonitorTopicPrefix(config.ros2.robot_name) + "/laser", kDataQos),
-      tof_(participant, MessageType::kScan, hw::MonitorTopicPrefix(config.ros2.robot_name) + "/tof",
-           kDataQos),
-      truth_(participant, MessageType::kScan,
-             hw::MonitorTopicPrefix(config.ros2.robot_name) + "/truth", kDataQos),
-      status_(participant, MessageType::kStatus,
-              hw::MonitorTopicPrefix(config.ros2.robot_name) + "/status", kDataQos),
-      points_(participant, MessageType::kPoints,
-              hw::MonitorTopicPrefix(config.ros2.robot_name) + "/points", kDataQos) {
+      prefix_(hw::MonitorTopicPrefix(config.ros2.robot_name)),
+      config_writer_(participant, MessageType::kString, prefix_ + "/robot_config", kConfigQos),
+      scan_(participant, MessageType::kScan, prefix_ + "/scan", kDataQos),
+      laser_(participant, MessageType::kScan, prefix_ + "/laser", kDataQos),
+      tof_(participant, MessageType::kScan, prefix_ + "/tof", kDataQos),
+      truth_(participant, MessageType::kScan, prefix_ + "/truth", kDataQos),
+      status_(participant, MessageType::kStatus, prefix_ + "/status", kDataQos),
+      points_(participant, MessageType::kPoints, prefix_ + "/points", kDataQos) {
   for (const CameraConfig& c : config.cameras) {
+    cameras_.push_back(std::make_unique<Camera>(participant, prefix_, c.name));
     geometry_.push_back(ComputePixelGeometry(c.intrinsics, c.mount));
-  }
-  const std::string prefix = hw::MonitorTopicPrefix(config.ros2.robot_name);
-  for (const CameraConfig& c : config.cameras) {
-    cameras_.push_back(std::make_unique<Camera>(participant, prefix, c.name));
   }
   config_yaml_ = RobotConfigYaml(config_);
   config_writer_.Write(config_yaml_);
@@ -303,15 +294,17 @@ void MonitorPublisher::View(const CycleSnapshot& s) {
   ++published_;
 }
 
+std::chrono::nanoseconds MonitorCopyInterval(double hz) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(0.9 / hz));
+}
+
 MonitorStream::MonitorStream(const engine::RobotConfig& config, engine::Engine* engine) {
   try {
     participant_ =
         std::make_unique<hw::ros2::Participant>(config.ros2.domain_id, config.ros2.dds_config);
     const double hz = config.ros2.monitor_rate_hz;
-    // Copies only as often as they are published (the sink's other copies are for a GUI).
-    sink_ = std::make_unique<LatestSnapshotSink>(
-        0, std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::duration<double>(0.9 / hz)));
+    sink_ = std::make_unique<LatestSnapshotSink>(0, MonitorCopyInterval(hz));
     publisher_ = std::make_unique<MonitorPublisher>(*participant_, config, sink_.get(),
                                                     &engine->live(), engine->StepNames());
     engine->AddSink(sink_.get());

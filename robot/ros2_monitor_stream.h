@@ -26,6 +26,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -62,6 +63,7 @@ class MonitorPublisher final : public SnapshotViewer {
   const engine::LiveStatus* live_;
   std::vector<std::string> step_names_;
   std::vector<std::unique_ptr<Camera>> cameras_;
+  std::string prefix_;  // hw::MonitorTopicPrefix of the robot
   hw::ros2::MessageWriter config_writer_;
   hw::ros2::MessageWriter scan_, laser_, tof_, truth_, status_, points_;
   std::vector<PixelGeometry> geometry_;  // per camera, for the points
@@ -72,6 +74,10 @@ class MonitorPublisher final : public SnapshotViewer {
   hw::ros2::StatusMessage status_message_;
   uint64_t published_ = 0;
 };
+
+// How often the stream's sink copies a cycle out of the engine when `hz` are published a second:
+// a little more often than one is sent, never for nothing.
+std::chrono::nanoseconds MonitorCopyInterval(double hz);
 
 // The robot's side: a participant on config.ros2's domain, a snapshot sink on the engine copying
 // at most ros2.monitor_rate_hz cycles a second, and a thread publishing them. The engine never

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <memory>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -218,40 +219,43 @@ TEST(SnapshotTest, ADriveIsDrawnOnItsCourseMap) {
   EXPECT_EQ(ComputeLayout(size, 2).drive.area(), 0.0f);
 }
 
+// A session on the default scene, fast, after `cycles` cycles.
+std::unique_ptr<Session> DefaultSceneAfter(uint64_t cycles) {
+  robot::RunOptions run;
+  run.realtime = false;
+  auto session = std::make_unique<Session>(run);
+  EXPECT_EQ(session->Cycles()(cycles), cycles);
+  return session;
+}
+
 // The top-down view zooms about the point under the mouse: three notches of the wheel over it
 // enlarge the view 1.2^3 times and leave that point where it was.
 TEST(SnapshotTest, TheTopDownViewZoomsAboutTheMouse) {
-  robot::RunOptions run;
-  run.realtime = false;
-  Session session(run);
-  ASSERT_EQ(session.Cycles()(2), 2u);
+  const std::unique_ptr<Session> session = DefaultSceneAfter(2);
   const cv::Size size(1280, 720);
   OffscreenDashboard renderer(size, MonitorOptions());
-  renderer.Render(session.Input(session.sink().Latest()));
+  renderer.Render(session->Input(session->sink().Latest()));
   EXPECT_FLOAT_EQ(renderer.state().view.top_down_zoom, 1.0f);
   // A point of the canvas off its centre: 900, 250 lies in the top-down panel's canvas.
   const cv::Point2f mouse(900, 250);
-  renderer.Render(session.Input(session.sink().Latest()), 2, mouse, 3.0f);
+  renderer.Render(session->Input(session->sink().Latest()), 2, mouse, 3.0f);
   EXPECT_NEAR(renderer.state().view.top_down_zoom, 1.728f, 1e-4);
   const cv::Point2d pan = renderer.state().view.top_down_pan_m;
   EXPECT_GT(std::hypot(pan.x, pan.y), 0.05) << "zoomed about the mouse, not the origin";
   // The wheel elsewhere (over a camera image) leaves the view alone.
-  renderer.Render(session.Input(session.sink().Latest()), 2, cv::Point2f(100, 150), 3.0f);
+  renderer.Render(session->Input(session->sink().Latest()), 2, cv::Point2f(100, 150), 3.0f);
   EXPECT_NEAR(renderer.state().view.top_down_zoom, 1.728f, 1e-4);
 }
 
 // The 3D view: the default scene's cube, in front of the left camera, stands in the robot panel
 // as obstacle-red points.
 TEST(SnapshotTest, The3dViewShowsTheClassifiedPoints) {
-  robot::RunOptions run;
-  run.realtime = false;
-  Session session(run);
-  ASSERT_EQ(session.Cycles()(3), 3u);
+  const std::unique_ptr<Session> session = DefaultSceneAfter(3);
   const cv::Size size(1280, 720);
   OffscreenDashboard renderer(size, MonitorOptions());
   auto red_in_robot_panel = [&](RobotPanelTab tab) {
     renderer.state().view.select_robot_tab = tab;
-    const cv::Mat image = renderer.Render(session.Input(session.sink().Latest()));
+    const cv::Mat image = renderer.Render(session->Input(session->sink().Latest()));
     const cv::Mat panel = image(cv::Rect(640, 0, 640, 330));
     int red = 0;
     for (int y = 0; y < panel.rows; ++y) {
@@ -267,15 +271,12 @@ TEST(SnapshotTest, The3dViewShowsTheClassifiedPoints) {
 
 // With first_image: amplitude, a camera's first image is its amplitude in grey, pixel for pixel.
 TEST(SnapshotTest, TheFirstImageCanBeTheAmplitude) {
-  robot::RunOptions run;
-  run.realtime = false;
-  Session session(run);
-  ASSERT_EQ(session.Cycles()(2), 2u);
+  const std::unique_ptr<Session> session = DefaultSceneAfter(2);
   MonitorOptions display;
   display.first_image = FirstImage::kAmplitude;
   OffscreenDashboard renderer(cv::Size(1280, 720), display);
-  const robot::CycleSnapshot& s = session.sink().Latest();
-  const cv::Mat image = renderer.Render(session.Input(s));
+  const robot::CycleSnapshot& s = session->sink().Latest();
+  const cv::Mat image = renderer.Render(session->Input(s));
   const ImagePlacement& first = Placement(renderer.state(), 1, CameraImage::kDepth);
   const cv::Mat_<float>& amplitude = s.frames[1].amplitude;
   for (int v = 0; v < amplitude.rows; v += 7) {
