@@ -102,6 +102,8 @@ struct Measured {
   double allocations_per_cycle = -1.0;
   uint64_t viewer_frames = 0;
   uint64_t sink_copies = 0;
+  double viewer_cpu_ms_per_s = 0.0;
+  double copy_ms_per_s = 0.0;
 };
 
 // One engine of a bench point, headless or with the monitor's sink and viewer attached.
@@ -110,7 +112,8 @@ struct BenchEngine {
               const engine::FloorModels* floor_models, const BenchOptions& options, bool monitor)
       : engine(config, sensors, engine::RunSettings{threads, /*realtime=*/false}, floor_models) {
     if (monitor) {
-      sink = std::make_unique<robot::LatestSnapshotSink>(0, options.sink_interval);
+      sink = std::make_unique<robot::LatestSnapshotSink>(
+          0, options.sink_interval, options.sink_decimates ? config.ros2.monitor_max_pixels : 0);
       engine.AddSink(sink.get());
       if (options.viewer) viewer = options.viewer(config);
     }
@@ -121,6 +124,7 @@ struct BenchEngine {
     if (sink) thread.emplace(sink.get(), viewer.get(), viewer_hz);
     engine.ResetStats();
     const uint64_t copies_before = sink ? sink->copies() : 0;
+    const int64_t copy_ns_before = sink ? sink->copy_ns() : 0;
     const uint64_t allocations_before = AllocationCount();
     engine.Run(cycles);
     const uint64_t allocations = AllocationCount() - allocations_before;
@@ -133,8 +137,16 @@ struct BenchEngine {
     if (AllocationCountingAvailable()) {
       m.allocations_per_cycle = static_cast<double>(allocations) / stats.cycles;
     }
-    if (thread) m.viewer_frames = thread->frames();
-    if (sink) m.sink_copies = sink->copies() - copies_before;
+    const double seconds = m.rate > 0.0 ? static_cast<double>(m.cycles) / m.rate : 0.0;
+    const auto per_s = [&](int64_t ns) { return seconds > 0.0 ? ns * 1e-6 / seconds : 0.0; };
+    if (thread) {
+      m.viewer_frames = thread->frames();
+      m.viewer_cpu_ms_per_s = per_s(thread->cpu_ns());
+    }
+    if (sink) {
+      m.sink_copies = sink->copies() - copies_before;
+      m.copy_ms_per_s = per_s(sink->copy_ns() - copy_ns_before);
+    }
     return m;
   }
   engine::Engine engine;
@@ -280,6 +292,8 @@ std::vector<BenchResult> RunBench(const BenchOptions& options) {
         result.monitor = v.monitor;
         result.viewer_frames = median.viewer_frames;
         result.sink_copies = median.sink_copies;
+        result.viewer_cpu_ms_per_s = median.viewer_cpu_ms_per_s;
+        result.copy_ms_per_s = median.copy_ms_per_s;
         result.load_average_1min = have_load ? load[0] : -1.0;
         results.push_back(result);
       }
@@ -333,6 +347,8 @@ nlohmann::json BenchJson(const std::vector<BenchResult>& results, const BenchMac
                         {"monitor", r.monitor},
                         {"viewer_frames", r.viewer_frames},
                         {"sink_copies", r.sink_copies},
+                        {"viewer_cpu_ms_per_s", r.viewer_cpu_ms_per_s},
+                        {"copy_ms_per_s", r.copy_ms_per_s},
                         {"speedup_vs_1_thread", SpeedupOf(r)},
                         {"load_average_1min", r.load_average_1min}});
     if (!r.speedups.empty()) {
@@ -424,6 +440,13 @@ int BenchCommand(const BenchOptions& given) {
         100.0 * (a.latency_p99_ratio.median - 1.0), 100.0 * (a.latency_p99_ratio.min - 1.0),
         100.0 * (a.latency_p99_ratio.max - 1.0), static_cast<unsigned long long>(a.viewer_frames),
         static_cast<unsigned long long>(a.sink_copies), static_cast<unsigned long long>(a.cycles));
+    // What it used, less noisy than the rates: the viewer thread's CPU and the copies, over
+    // the engine's threads' time.
+    std::printf(
+        "  its CPU: viewer thread %.2f ms/s, sink copies %.2f ms/s, %.2f %% of %d "
+        "thread(s)\n",
+        a.viewer_cpu_ms_per_s, a.copy_ms_per_s,
+        (a.viewer_cpu_ms_per_s + a.copy_ms_per_s) / (10.0 * a.threads), a.threads);
     for (size_t r = 0; r < a.paired.size(); ++r) {
       const PairedRun& p = a.paired[r];
       std::printf(

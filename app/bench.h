@@ -47,6 +47,8 @@ struct BenchOptions {
   std::string viewer_name = "monitor";  // what is attached, in the report
   // The attached sink copies a cycle at most this often (LatestSnapshotSink).
   std::chrono::nanoseconds sink_interval = robot::kDefaultMinCopyInterval;
+  // ... and decimates its images as the monitor stream does (ros2.monitor_max_pixels).
+  bool sink_decimates = false;
   // Called just before every timed run with its round, its threads and whether it is the
   // attached one (tests).
   std::function<void(int repeat, int threads, bool monitor)> on_timed_run;
@@ -82,6 +84,10 @@ struct BenchResult {
   bool monitor = false;                 // measured with the monitor attached
   uint64_t viewer_frames = 0;           // monitor: new snapshots the viewer took (median run)
   uint64_t sink_copies = 0;             // monitor: cycles the sink copied (median run)
+  // monitor, median run: the viewer thread's CPU time and the sink's copies (on the engine's
+  // delivery node), per second of the run.
+  double viewer_cpu_ms_per_s = 0.0;
+  double copy_ms_per_s = 0.0;
   // Monitor rows: the pairs, one per repeat, and the verdict over them.
   std::vector<PairedRun> paired;
   RatioSummary rate_ratio;

@@ -373,6 +373,7 @@ int main(int argc, char** argv) {
         bench.viewer = robot::MonitorStreamViewer();
         bench.viewer_name = "monitor stream";
         bench.sink_interval = robot::MonitorCopyInterval(bench_stream_hz);
+        bench.sink_decimates = true;
       }
 #endif
       if (bench_targets) return app::BenchTargetsCommand(bench, std::cout);

@@ -107,6 +107,9 @@ void Ros2Options::Describe(OptionVisitor& v) {
          "must be a ROS 2 name (letters, digits, _) or \"\"");
   v.Number("monitor_rate_hz", monitor_rate_hz, 0.0, 60.0, unit::kHertz,
            "publish what the monitor shows for tofguard monitor --connect; 0 = off");
+  v.Int("monitor_max_pixels", monitor_max_pixels, 0, 100'000'000, "px",
+        "the stream sends every n-th pixel of larger images, n the smallest that leaves at most "
+        "this many; 0 = all");
 }
 
 std::string MonitorTopicPrefix(const std::string& robot_name) {

@@ -88,6 +88,11 @@ struct Ros2Options {
   // watched too.
   std::string robot_name = "";
   double monitor_rate_hz = 0.0;
+  // Larger camera images go out with every n-th pixel of each row and column, the smallest n
+  // that leaves at most this many, so that the engine's copy and the bandwidth stay small: 240 x
+  // 180 is about what a dashboard's camera panel shows; a 224 x 172 head goes out whole, a 640 x
+  // 480 one as 214 x 160. 0 = every pixel.
+  int monitor_max_pixels = 240 * 180;
 
   void Describe(OptionVisitor& v);
   // The camera topics for camera i of `names` (the configured ones, else the defaults).

@@ -11,12 +11,27 @@ namespace {
 constexpr std::array<const char*, kCameraImageCount> kImageLabels = {
     "depth", "dL (range uncertainty)", "classification"};
 
-void DrawStats(int camera, const DashboardInput& in) {
+// The camera's figures in the cell ending at `right` (screen x): the size, the integration time
+// and the modulation on one line where they fit, else on the next.
+void DrawStats(int camera, const DashboardInput& in, float right) {
   const robot::CycleSnapshot& s = *in.snapshot;
   const CameraConfig& cfg = in.config->cameras[camera];
   const CameraResult& r = s.results[camera];
-  ImGui::Text("%dx%d, %.0f us, %.0f MHz", cfg.intrinsics.width, cfg.intrinsics.height,
-              s.frames[camera].integration_s * 1e6, cfg.modulation_hz * 1e-6);
+  char piece[3][32];
+  std::snprintf(piece[0], sizeof piece[0], "%dx%d,", cfg.intrinsics.width, cfg.intrinsics.height);
+  std::snprintf(piece[1], sizeof piece[1], "%.0f us,", s.frames[camera].integration_s * 1e6);
+  std::snprintf(piece[2], sizeof piece[2], "%.0f MHz", cfg.modulation_hz * 1e-6);
+  for (int k = 0; k < 3; ++k) {
+    const float spacing = ImGui::CalcTextSize(" ").x;
+    if (k > 0 && ImGui::GetItemRectMax().x + spacing + ImGui::CalcTextSize(piece[k]).x <= right) {
+      ImGui::SameLine(0.0f, spacing);
+    }
+    ImGui::TextUnformatted(piece[k]);
+  }
+  // The remote stream sent every n-th pixel: the images show blocks of n x n.
+  if (const int step = camera < kMaxCameras ? s.image_step[camera] : 1; step > 1) {
+    ImGui::Text("sent: 1 px of %dx%d", step, step);
+  }
   if (!s.frame_ok[camera]) {
     // Wrapped: the column is narrow, and the reason is what an operator needs.
     const nodes::InputFault fault = s.sources[camera].fault;  // sensor id = config index
@@ -75,7 +90,7 @@ void DrawCameraPanel(int camera, const DashboardInput& in, const CameraTextures&
     ImGui::SetCursorScreenPos(cell);
     if (k == 3) {
       ImGui::BeginGroup();
-      DrawStats(camera, in);
+      DrawStats(camera, in, cell.x + cell_w);
       ImGui::EndGroup();
       continue;
     }

@@ -2,13 +2,81 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <utility>
 
 namespace tofguard::robot {
 
+int ImageStep(int cols, int rows, int max_pixels) {
+  if (max_pixels <= 0) return 1;
+  int step = 1;
+  const auto kept = [&](int s) {
+    return static_cast<int64_t>((cols + s - 1) / s) * ((rows + s - 1) / s);
+  };
+  while (kept(step) > max_pixels && step < std::max(cols, rows)) ++step;
+  return step;
+}
+
 namespace {
 
-void CopyFrame(const TofFrame& from, TofFrame* to) {
+// Every step-th element of each step-th row, for pixels of type T.
+template <typename T>
+void DecimateRows(const cv::Mat& in, int step, cv::Mat* out) {
+  for (int v = 0; v < out->rows; ++v) {
+    const T* from = in.ptr<T>(v * step);
+    T* to = out->ptr<T>(v);
+    for (int u = 0; u < out->cols; ++u) to[u] = from[u * step];
+  }
+}
+
+template <typename T>
+void ExpandRows(const cv::Mat& in, int step, cv::Mat* out) {
+  for (int v = 0; v < out->rows; ++v) {
+    const T* from = in.ptr<T>(v / step);
+    T* to = out->ptr<T>(v);
+    for (int u = 0; u < out->cols; ++u) to[u] = from[u / step];
+  }
+}
+
+}  // namespace
+
+void DecimateImage(const cv::Mat& in, int step, cv::Mat* out) {
+  if (step <= 1) {
+    in.copyTo(*out);
+    return;
+  }
+  out->create((in.rows + step - 1) / step, (in.cols + step - 1) / step, in.type());
+  switch (in.elemSize()) {
+    case 1:
+      return DecimateRows<uint8_t>(in, step, out);
+    case 4:
+      return DecimateRows<uint32_t>(in, step, out);
+    case 12:
+      return DecimateRows<cv::Vec3f>(in, step, out);
+    default:
+      CV_Error(cv::Error::StsUnsupportedFormat, "DecimateImage: 1, 4 or 12 bytes a pixel");
+  }
+}
+
+void ExpandImage(const cv::Mat& in, int step, cv::Size size, cv::Mat* out) {
+  CV_Assert(step >= 1 && in.rows == (size.height + step - 1) / step &&
+            in.cols == (size.width + step - 1) / step);
+  out->create(size, in.type());
+  switch (in.elemSize()) {
+    case 1:
+      return ExpandRows<uint8_t>(in, step, out);
+    case 4:
+      return ExpandRows<uint32_t>(in, step, out);
+    case 12:
+      return ExpandRows<cv::Vec3f>(in, step, out);
+    default:
+      CV_Error(cv::Error::StsUnsupportedFormat, "ExpandImage: 1, 4 or 12 bytes a pixel");
+  }
+}
+
+namespace {
+
+void CopyFrame(const TofFrame& from, int step, TofFrame* to) {
   to->sensor_id = from.sensor_id;
   to->cycle = from.cycle;
   to->trigger_ns = from.trigger_ns;
@@ -17,24 +85,24 @@ void CopyFrame(const TofFrame& from, TofFrame* to) {
   to->ready_ns = from.ready_ns;
   to->integration_s = from.integration_s;
   to->flags = from.flags;
-  from.distance_m.copyTo(to->distance_m);
-  from.amplitude.copyTo(to->amplitude);
-  from.intensity.copyTo(to->intensity);
+  DecimateImage(from.distance_m, step, &to->distance_m);
+  DecimateImage(from.amplitude, step, &to->amplitude);
+  DecimateImage(from.intensity, step, &to->intensity);
 }
 
-void CopyResult(const CameraResult& from, CameraResult* to) {
+void CopyResult(const CameraResult& from, int step, CameraResult* to) {
   to->sensor_id = from.sensor_id;
   to->cycle = from.cycle;
-  from.distance_m.copyTo(to->distance_m);
-  from.dl_m.copyTo(to->dl_m);
-  from.classes.copyTo(to->classes);
+  DecimateImage(from.distance_m, step, &to->distance_m);
+  DecimateImage(from.dl_m, step, &to->dl_m);
+  DecimateImage(from.classes, step, &to->classes);
   to->beam_range_m.assign(from.beam_range_m.begin(), from.beam_range_m.end());
   to->class_count = from.class_count;
 }
 
 }  // namespace
 
-void CopyCycle(const engine::CycleSlot& slot, CycleSnapshot* out) {
+void CopyCycle(const engine::CycleSlot& slot, CycleSnapshot* out, int max_image_pixels) {
   out->valid = true;
   out->cycle = slot.cycle;
   out->timing = slot.timing;
@@ -42,8 +110,12 @@ void CopyCycle(const engine::CycleSlot& slot, CycleSnapshot* out) {
   out->frames.resize(slot.frames.size());
   out->results.resize(slot.results.size());
   for (int i = 0; i < slot.camera_count(); ++i) {
-    CopyFrame(slot.frames[i], &out->frames[i]);
-    CopyResult(slot.results[i], &out->results[i]);
+    const cv::Mat& d = slot.frames[i].distance_m;
+    // A camera that has not delivered yet has no image, and so no step but 1.
+    const int step = d.empty() ? 1 : ImageStep(d.cols, d.rows, max_image_pixels);
+    if (i < kMaxCameras) out->image_step[i] = step;
+    CopyFrame(slot.frames[i], step, &out->frames[i]);
+    CopyResult(slot.results[i], step, &out->results[i]);
   }
   out->frame_ok = slot.frame_ok;
   out->laser.cycle = slot.laser.cycle;
@@ -92,11 +164,13 @@ double LatestSnapshotSink::RateWindow::RateHz() const {
 }
 
 LatestSnapshotSink::LatestSnapshotSink(uint64_t first_seq,
-                                       std::chrono::nanoseconds min_copy_interval)
+                                       std::chrono::nanoseconds min_copy_interval,
+                                       int max_image_pixels)
     : writing_(&buffers_[0]),
       reading_(&buffers_[1]),
       ready_(&buffers_[2]),
       min_copy_interval_ns_(min_copy_interval.count()),
+      max_image_pixels_(max_image_pixels),
       delivered_(first_seq) {}
 
 void LatestSnapshotSink::Consume(const engine::CycleSlot& slot) {
@@ -133,7 +207,10 @@ void LatestSnapshotSink::Consume(const engine::CycleSlot& slot) {
   if (!copy) return;
   copies_.store(copies + 1, std::memory_order_relaxed);
   last_copy_wall_ns_ = now;
-  CopyCycle(slot, writing_);
+  const int64_t copy_start = SteadyNowNs();
+  CopyCycle(slot, writing_, max_image_pixels_);
+  copy_ns_.store(copy_ns_.load(std::memory_order_relaxed) + SteadyNowNs() - copy_start,
+                 std::memory_order_relaxed);
   writing_->seq = delivered_;
   writing_->sources = health_;
   writing_->cycle_rate_hz = cycle_rate_.RateHz();
@@ -167,6 +244,9 @@ SnapshotViewerThread::SnapshotViewerThread(LatestSnapshotSink* sink, SnapshotVie
             if (viewer != nullptr) viewer->View(s);
             frames_.fetch_add(1);
           }
+          timespec cpu{};
+          clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu);
+          cpu_ns_.store(int64_t{cpu.tv_sec} * 1'000'000'000 + cpu.tv_nsec);
           next += period;
           const auto now = std::chrono::steady_clock::now();
           if (next < now) next = now;  // fell behind: do not catch up in a burst

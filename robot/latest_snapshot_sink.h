@@ -76,22 +76,43 @@ struct CycleSnapshot {
       std::vector<int64_t>(engine::StepTimeCount(engine::kDefaultCameraCount), 0);
   std::array<SourceHealth, kMaxCameras + 1> sources;  // cameras by sensor id; kLaserSource
   double cycle_rate_hz = 0.0;                         // over the last few cycles, wall clock
+  // Per camera: the images hold every image_step-th pixel of each row and column (ImageStep), 1
+  // = all of them. The remote monitor's stream sends large images so.
+  std::array<int, kMaxCameras> image_step = [] {
+    std::array<int, kMaxCameras> a;
+    a.fill(1);
+    return a;
+  }();
 
   int camera_count() const { return static_cast<int>(frames.size()); }
 };
 
+// The smallest step s >= 1 for which every s-th pixel of a cols x rows image, ceil(cols / s) x
+// ceil(rows / s) of them, is at most max_pixels; 1 for max_pixels <= 0 (every pixel).
+int ImageStep(int cols, int rows, int max_pixels);
+// Pixel (step v, step u) of `in` as pixel (v, u) of *out (ceil(rows / step) x ceil(cols / step),
+// created only when that size or the type differ); 1, 4 or 12 bytes a pixel (mono8, 32FC1,
+// 32FC3), step >= 1.
+void DecimateImage(const cv::Mat& in, int step, cv::Mat* out);
+// The inverse for display: pixel (v, u) of *out (`size`) is pixel (v / step, u / step) of `in`,
+// which must be DecimateImage's size for `size`.
+void ExpandImage(const cv::Mat& in, int step, cv::Size size, cv::Mat* out);
+
 // Copies the slot's data into *out (seq, health and rates are the sink's and left alone),
-// reusing out's buffers.
-void CopyCycle(const engine::CycleSlot& slot, CycleSnapshot* out);
+// reusing out's buffers; each camera's images decimated to at most max_image_pixels
+// (ImageStep; <= 0: all of them).
+void CopyCycle(const engine::CycleSlot& slot, CycleSnapshot* out, int max_image_pixels = 0);
 
 inline constexpr std::chrono::nanoseconds kDefaultMinCopyInterval = std::chrono::milliseconds(5);
 
 class LatestSnapshotSink : public engine::ScanSink {
  public:
   // seq of the first cycle delivered is first_seq + 1. A cycle is copied for the viewer at most
-  // once per min_copy_interval, besides the first and the last of every Run() (see above).
+  // once per min_copy_interval, besides the first and the last of every Run() (see above), its
+  // images decimated to at most max_image_pixels each (CopyCycle).
   explicit LatestSnapshotSink(uint64_t first_seq = 0,
-                              std::chrono::nanoseconds min_copy_interval = kDefaultMinCopyInterval);
+                              std::chrono::nanoseconds min_copy_interval = kDefaultMinCopyInterval,
+                              int max_image_pixels = 0);
   LatestSnapshotSink(const LatestSnapshotSink&) = delete;
   LatestSnapshotSink& operator=(const LatestSnapshotSink&) = delete;
 
@@ -103,8 +124,10 @@ class LatestSnapshotSink : public engine::ScanSink {
   const CycleSnapshot& Latest();
   // End-to-end latency of every cycle seen; thread-safe.
   TimingSummary latency() const { return latency_.Summary(); }
-  // Cycles copied for the viewer so far (at most the cycles delivered); thread-safe.
+  // Cycles copied for the viewer so far (at most the cycles delivered), and the time those
+  // copies took the engine's delivery node (steady clock); thread-safe.
   uint64_t copies() const { return copies_.load(std::memory_order_relaxed); }
+  int64_t copy_ns() const { return copy_ns_.load(std::memory_order_relaxed); }
 
  private:
   // Wall stamps of the last kWindow events, for a rate.
@@ -124,7 +147,9 @@ class LatestSnapshotSink : public engine::ScanSink {
   bool fresh_ = false;
 
   const int64_t min_copy_interval_ns_;
+  const int max_image_pixels_;
   std::atomic<uint64_t> copies_{0};  // written on the engine side only
+  std::atomic<int64_t> copy_ns_{0};  // likewise
 
   // Engine side only.
   uint64_t delivered_ = 0;
@@ -154,12 +179,14 @@ class SnapshotViewerThread {
   ~SnapshotViewerThread();
   SnapshotViewerThread(const SnapshotViewerThread&) = delete;
   SnapshotViewerThread& operator=(const SnapshotViewerThread&) = delete;
-  // New snapshots handed on so far.
+  // New snapshots handed on so far, and the CPU time the thread has used (its own clock).
   uint64_t frames() const { return frames_.load(); }
+  int64_t cpu_ns() const { return cpu_ns_.load(); }
 
  private:
   std::atomic<bool> stop_{false};
   std::atomic<uint64_t> frames_{0};
+  std::atomic<int64_t> cpu_ns_{0};
   std::thread thread_;  // last: starts when the rest is ready
 };
 

@@ -89,6 +89,12 @@ std::string Indexed(const char* what, size_t i, const char* field) {
   return std::string(what) + "." + std::to_string(i) + "." + field;
 }
 
+// The step camera c's images were sent with (CycleSnapshot::image_step): 1 when not given.
+int64_t ImageStepOf(const StatusFields& f, int c) {
+  const std::string key = Indexed("camera", c, "image_step");
+  return f.Has(key) ? f.Int(key) : 1;
+}
+
 // Per beam one character: the BeamSource, degraded and remembered as bits.
 char BeamCode(const VirtualScan& s, size_t i) {
   int code = i < s.source.size() ? static_cast<int>(s.source[i]) & 7 : 0;
@@ -149,8 +155,10 @@ MonitorPublisher::MonitorPublisher(const hw::ros2::Participant& participant,
       points_(participant, MessageType::kPoints, prefix_ + "/points", kDataQos) {
   for (const CameraConfig& c : config.cameras) {
     cameras_.push_back(std::make_unique<Camera>(participant, prefix_, c.name));
-    geometry_.push_back(ComputePixelGeometry(c.intrinsics, c.mount));
+    full_geometry_.push_back(ComputePixelGeometry(c.intrinsics, c.mount));
   }
+  geometry_ = full_geometry_;
+  geometry_step_.assign(geometry_.size(), 1);
   config_yaml_ = RobotConfigYaml(config_);
   config_writer_.Write(config_yaml_);
 }
@@ -177,6 +185,17 @@ void MonitorPublisher::View(const CycleSnapshot& s) {
   for (int c = 0; c < cameras; ++c) {
     Camera& cam = *cameras_[c];
     const std::string frame = config_.cameras[c].name + "_optical_frame";
+    if (const int step = s.image_step[c]; step != geometry_step_[c]) {
+      const PixelGeometry& full = full_geometry_[c];
+      PixelGeometry& g = geometry_[c];
+      g = full;
+      DecimateImage(full.ray, step, &g.ray);
+      DecimateImage(full.azimuth_rad, step, &g.azimuth_rad);
+      DecimateImage(full.floor_range_m, step, &g.floor_range_m);
+      g.width = g.ray.cols;
+      g.height = g.ray.rows;
+      geometry_step_[c] = step;
+    }
     const cv::Mat images[kCameraImageCount] = {s.frames[c].distance_m, s.frames[c].amplitude,
                                                s.frames[c].intensity,  s.results[c].distance_m,
                                                s.results[c].dl_m,      s.results[c].classes};
@@ -258,6 +277,7 @@ void MonitorPublisher::View(const CycleSnapshot& s) {
     f.Float(Indexed("camera", c, "frame_offset_m"), r.frame_offset_m);
     f.Int(Indexed("camera", c, "floor_fallback"), r.floor_fallback ? 1 : 0);
     f.Int(Indexed("camera", c, "source_failed"), r.source_failed ? 1 : 0);
+    f.Int(Indexed("camera", c, "image_step"), s.image_step[c]);
     std::string counts;
     for (int k = 0; k < kPixelClassCount; ++k) {
       counts += (k ? "," : "") + std::to_string(r.class_count[k]);
@@ -304,7 +324,8 @@ MonitorStream::MonitorStream(const engine::RobotConfig& config, engine::Engine* 
     participant_ =
         std::make_unique<hw::ros2::Participant>(config.ros2.domain_id, config.ros2.dds_config);
     const double hz = config.ros2.monitor_rate_hz;
-    sink_ = std::make_unique<LatestSnapshotSink>(0, MonitorCopyInterval(hz));
+    sink_ = std::make_unique<LatestSnapshotSink>(0, MonitorCopyInterval(hz),
+                                                 config.ros2.monitor_max_pixels);
     publisher_ = std::make_unique<MonitorPublisher>(*participant_, config, sink_.get(),
                                                     &engine->live(), engine->StepNames());
     engine->AddSink(sink_.get());
@@ -522,11 +543,14 @@ bool RemoteRobot::WellFormed(int64_t stamp, const StatusFields& f, int cameras, 
     const Camera& cam = *cameras_[c];
     if (cam.beams_received.at(stamp).ranges_m.size() != beams) return false;
     const CameraIntrinsics& in = config_.cameras[c].intrinsics;
+    const int64_t step = ImageStepOf(f, c);
+    if (step < 1 || step > std::max(in.width, in.height)) return false;
+    const int s = static_cast<int>(step);
     for (int k = 0; k < kCameraImageCount; ++k) {
       const auto it = cam.received[k].find(stamp);
       if (it == cam.received[k].end()) continue;
       const cv::Mat& m = it->second.image;
-      if (m.cols != in.width || m.rows != in.height ||
+      if (m.cols != (in.width + s - 1) / s || m.rows != (in.height + s - 1) / s ||
           m.type() != (k == kCameraImageCount - 1 ? CV_8UC1 : CV_32FC1)) {
         return false;
       }
@@ -652,9 +676,17 @@ RemoteRobot::Assembly RemoteRobot::Assemble(const StatusMessage& status) {
       if (comma == std::string::npos) break;
       pos = comma + 1;
     }
+    // Sent decimated: each pixel shown as the block it stands for, at the camera's size.
+    const int step = static_cast<int>(ImageStepOf(f, c));
+    s.image_step[c] = step;
+    const CameraIntrinsics& in = config_.cameras[c].intrinsics;
     auto image = [&](int k) -> cv::Mat {
       const auto it = cam.received[k].find(stamp);
-      return it == cam.received[k].end() ? cv::Mat() : it->second.image;
+      if (it == cam.received[k].end()) return cv::Mat();
+      if (step == 1) return it->second.image;
+      cv::Mat full;
+      ExpandImage(it->second.image, step, cv::Size(in.width, in.height), &full);
+      return full;
     };
     fr.distance_m = image(0);
     fr.amplitude = image(1);

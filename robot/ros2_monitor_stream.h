@@ -66,7 +66,10 @@ class MonitorPublisher final : public SnapshotViewer {
   std::string prefix_;  // hw::MonitorTopicPrefix of the robot
   hw::ros2::MessageWriter config_writer_;
   hw::ros2::MessageWriter scan_, laser_, tof_, truth_, status_, points_;
-  std::vector<PixelGeometry> geometry_;  // per camera, for the points
+  // Per camera, for the points: the full image's geometry, and that of the pixels the snapshot
+  // holds (CycleSnapshot::image_step) with its step.
+  std::vector<PixelGeometry> full_geometry_, geometry_;
+  std::vector<int> geometry_step_;
   hw::ros2::PointsMessage points_message_;
   std::string config_yaml_;  // as last sent
   int64_t next_options_check_ns_ = 0;

@@ -152,7 +152,8 @@ TEST(LatestSnapshotSinkTest, CopiesOncePerIntervalAndTheLastOfTheRun) {
 
 TEST(LatestSnapshotSinkTest, InFastModeCopiesFewCyclesYetShowsTheLastDelivered) {
   RobotConfig config = LoadRobotConfig("");
-  config.processing.floor_method.assign(config.processing.floor_method.size(), nodes::FloorMethod::kSimple);  // no floor model needed
+  config.processing.floor_method.assign(config.processing.floor_method.size(),
+                                        nodes::FloorMethod::kSimple);  // no floor model needed
   SimulatedRobot robot = MakeSimulatedRobot(
       config, LoadScene(std::string(TOFGUARD_SOURCE_DIR) + "/config/scenes/flat_floor.yaml"));
   Engine engine(config, robot.sensors(), RunSettings{2, /*realtime=*/false});
@@ -179,4 +180,45 @@ TEST(LatestSnapshotSinkTest, InFastModeCopiesFewCyclesYetShowsTheLastDelivered) 
 }
 
 }  // namespace
+// The remote stream's decimation (ros2.monitor_max_pixels): the smallest step that fits.
+TEST(ImageStepTest, IsTheSmallestStepThatLeavesAtMostTheLimit) {
+  EXPECT_EQ(ImageStep(640, 480, 0), 1) << "0: every pixel";
+  EXPECT_EQ(ImageStep(64, 48, 240 * 180), 1);
+  EXPECT_EQ(ImageStep(224, 172, 240 * 180), 1);
+  EXPECT_EQ(ImageStep(640, 480, 240 * 180), 3);  // 214 x 160
+  EXPECT_EQ(ImageStep(640, 480, 320 * 240), 2);
+  EXPECT_EQ(ImageStep(641, 481, 320 * 240), 3) << "ceil: 321 x 241 is too many";
+  EXPECT_EQ(ImageStep(64, 48, 1), 64) << "one pixel";
+}
+
+TEST(ImageStepTest, DecimateKeepsEveryStepthPixelAndExpandShowsItAsItsBlock) {
+  cv::Mat_<float> depth(5, 7);
+  cv::Mat_<uint8_t> classes(5, 7);
+  for (int v = 0; v < 5; ++v) {
+    for (int u = 0; u < 7; ++u) {
+      depth(v, u) = static_cast<float>(10 * v + u);
+      classes(v, u) = static_cast<uint8_t>(v * 7 + u);
+    }
+  }
+  cv::Mat small_depth, small_classes, rays;
+  DecimateImage(depth, 3, &small_depth);
+  DecimateImage(classes, 3, &small_classes);
+  ASSERT_EQ(small_depth.size(), cv::Size(3, 2));  // columns 0 3 6, rows 0 3
+  EXPECT_EQ(small_depth.at<float>(1, 2), 36.0f);
+  EXPECT_EQ(small_classes.at<uint8_t>(1, 1), 3 * 7 + 3);
+  cv::Mat_<cv::Vec3f> ray(5, 7, cv::Vec3f(0.0f, 0.0f, 1.0f));
+  ray(3, 6) = cv::Vec3f(1.0f, 2.0f, 3.0f);
+  DecimateImage(ray, 3, &rays);
+  EXPECT_EQ(rays.at<cv::Vec3f>(1, 2), cv::Vec3f(1.0f, 2.0f, 3.0f));
+  cv::Mat shown;
+  ExpandImage(small_depth, 3, depth.size(), &shown);
+  ASSERT_EQ(shown.size(), depth.size());
+  EXPECT_EQ(shown.at<float>(4, 6), 36.0f);
+  EXPECT_EQ(shown.at<float>(2, 2), 0.0f);
+  EXPECT_EQ(shown.at<float>(3, 5), 33.0f);
+  cv::Mat copy;
+  DecimateImage(depth, 1, &copy);
+  EXPECT_EQ(cv::norm(copy, depth, cv::NORM_INF), 0.0) << "step 1: the whole image";
+}
+
 }  // namespace tofguard::robot

@@ -58,6 +58,7 @@ class MonitorStreamTest : public ::testing::Test {
     engine_ = std::make_unique<engine::Engine>(
         config_, robot_.sensors(), engine::RunSettings{1, false}, models ? &*models : nullptr);
     engine_->AddSink(&sink_);
+    engine_->AddSink(&small_sink_);
     engine_->Run(5);
     participant_ = std::make_unique<hw::ros2::Participant>(kDomain, kLoopback);
   }
@@ -65,6 +66,8 @@ class MonitorStreamTest : public ::testing::Test {
   engine::RobotConfig config_;
   SimulatedRobot robot_;
   LatestSnapshotSink sink_;
+  // As the stream's sink with ros2.monitor_max_pixels 300: 64 x 48 images go out as 16 x 12.
+  LatestSnapshotSink small_sink_{0, kDefaultMinCopyInterval, 300};
   std::unique_ptr<engine::Engine> engine_;
   std::unique_ptr<hw::ros2::Participant> participant_;
 };
@@ -135,6 +138,40 @@ TEST_F(MonitorStreamTest, TheRemoteSideShowsTheCycleThePublisherWrote) {
     obstacles += p.pixel_class == static_cast<uint8_t>(PixelClass::kObstacle);
   }
   EXPECT_GT(obstacles, 100);
+}
+
+// Large images go out as every n-th pixel; the monitor shows each as the n x n block it stands
+// for, at the camera's size, and says so.
+TEST_F(MonitorStreamTest, ADecimatedImageIsShownAtTheCamerasSize) {
+  MonitorPublisher publisher(*participant_, config_, &small_sink_, &engine_->live(),
+                             engine_->StepNames());
+  RemoteRobot remote(kDomain, kLoopback, "bot", 5.0);
+  const CycleSnapshot& full = sink_.Latest();
+  const CycleSnapshot& sent = small_sink_.Latest();
+  ASSERT_EQ(sent.cycle, full.cycle);
+  const CycleSnapshot& got = Receive(&publisher, sent, &remote);
+  ASSERT_TRUE(got.valid);
+  EXPECT_EQ(remote.cycles_refused(), 0u);
+  for (int c = 0; c < sent.camera_count(); ++c) {
+    SCOPED_TRACE(c);
+    EXPECT_EQ(sent.image_step[c], 4);
+    EXPECT_EQ(sent.frames[c].distance_m.size(), cv::Size(16, 12));
+    EXPECT_EQ(got.image_step[c], 4);
+    const cv::Mat_<float>& depth = got.frames[c].distance_m;
+    const cv::Mat_<uint8_t>& classes = got.results[c].classes;
+    ASSERT_EQ(depth.size(), full.frames[c].distance_m.size());
+    ASSERT_EQ(classes.size(), full.results[c].classes.size());
+    int differ = 0;
+    for (int v = 0; v < depth.rows; ++v) {
+      for (int u = 0; u < depth.cols; ++u) {
+        const int v0 = v / 4 * 4, u0 = u / 4 * 4;
+        differ += std::memcmp(&depth(v, u), &full.frames[c].distance_m(v0, u0), 4) != 0;
+        differ += classes(v, u) != full.results[c].classes(v0, u0);
+      }
+    }
+    EXPECT_EQ(differ, 0);
+    EXPECT_EQ(got.results[c].class_count, full.results[c].class_count) << "the robot's counts";
+  }
 }
 
 TEST_F(MonitorStreamTest, AnImageThatDoesNotFitTheCameraIsNeverShown) {
