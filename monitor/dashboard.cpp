@@ -40,8 +40,8 @@ DashboardLayout ComputeLayout(cv::Size2f size, int cameras, bool drive, float st
   const float left_w = std::round(w * 0.5f);
   const float camera_h = std::round(h * (drive ? 0.50f : 0.68f));
   const float drive_h = drive ? std::round(h * 0.32f) : 0.0f;
-  const float top_down_h = std::round(h * 0.46f);
-  const float plots_h = std::round(h * 0.22f);
+  const float top_down_h = std::round(h * 0.43f);
+  const float plots_h = std::round(h * 0.25f);  // 17 compact plots at 1280 x 720
   const float health_w = std::round((w - left_w) * 0.5f);
   DashboardLayout l;
   l.status = {0, 0, w, top};
@@ -239,7 +239,13 @@ DashboardActions DrawDashboard(const DashboardInput& in, DashboardState* state) 
     ImGui::EndTabBar();
   }
   ImGui::End();
-  BeginPanel("Last minute###plots", layout.plots);
+  // The window the plots span in the title, where it costs no line of the panel.
+  char plots_title[96] = "Last minute###plots";
+  if (const HistorySeries* h = state->history.series()) {
+    std::snprintf(plots_title, sizeof plots_title, "Last minute: %.0f s, %zu cycles###plots",
+                  h->latency_ms.span_s(), h->latency_ms.size());
+  }
+  BeginPanel(plots_title, layout.plots);
   DrawPlotsPanel(in, state->history);
   ImGui::End();
   BeginPanel("Health###health", layout.health);

@@ -1,9 +1,10 @@
 // No text of the dashboard is cut at the window sizes an operator uses, running and with both
 // cameras refused (the fault an operator must be able to read): every glyph lies inside the
-// rectangle it is clipped to and no label is shortened to an ellipsis.
+// rectangle it is clipped to, no label is shortened to an ellipsis, and every plot is in view.
 #include "monitor/text_fit.h"
 
 #include <imgui.h>
+#include <imgui_internal.h>
 
 #include <gtest/gtest.h>
 
@@ -59,6 +60,10 @@ void ExpectNothingCut(const std::vector<std::string>& overrides) {
       }
       const std::vector<CutText> cut = FindCutText(*ImGui::GetDrawData(), *ImGui::GetIO().Fonts);
       EXPECT_TRUE(cut.empty()) << cut.size() << " cut:\n" << Describe(cut);
+      // Every plot in view: the panel has nothing to scroll to (a snapshot cannot scroll).
+      const ImGuiWindow* plots = ImGui::FindWindowByName("###plots");
+      ASSERT_NE(plots, nullptr);
+      EXPECT_LE(plots->ScrollMax.y, 0.0f) << "the plots panel scrolls";
     }
   }
 }
