@@ -503,6 +503,14 @@ int BenchTargetsCommand(const BenchOptions& base, std::ostream& out) {
   presets.threads = {1, 2};
   presets.monitor = false;
   presets.cameras = 0;
+  // Progress over the timed runs of both benches and the three kernel sizes.
+  const auto runs_of = [](const BenchOptions& o) {
+    return static_cast<uint64_t>(o.presets.size() * o.sizes.size() * o.threads.size() * o.repeats);
+  };
+  // The three heads below are one preset, size and thread count.
+  uint64_t done = 0, total = runs_of(presets) + static_cast<uint64_t>(base.repeats) + 3;
+  Progress progress("bench --targets", "steps");
+  presets.on_timed_run = [&](int, int, bool) { progress.Update(done++, total); };
   const std::vector<BenchResult> rows = RunBench(presets);
   // Three modern heads: 224x172 with the trigger timings of a sensor that reads out in 4 ms (so
   // that three fit the chain), on one thread. Frames are replayed as fast as the engine goes,
@@ -516,14 +524,17 @@ int BenchTargetsCommand(const BenchOptions& base, std::ostream& out) {
   heads.cameras = 3;
   heads.overrides.insert(heads.overrides.end(),
                          {"trigger.phase_readout_ms=1", "trigger.readout_ms=4"});
+  heads.on_timed_run = presets.on_timed_run;
   const std::vector<BenchResult> three = RunBench(heads);
   // The default chain against the reference kernel, at every size.
   std::vector<bench::ChainAgainstReference> kernels;
   for (const auto& [w, h] : std::vector<std::pair<int, int>>{{64, 48}, {224, 172}, {640, 480}}) {
     bench::DefaultChain chain(w, h);
     const int rounds = w * h <= 64 * 48 ? 2000 : (w * h <= 224 * 172 ? 300 : 60);
+    progress.Update(done++, total);
     kernels.push_back(bench::MeasureChainAgainstReference(&chain, rounds));
   }
+  progress.Finish();
   const BenchMachine after = MachineNow();
 
   out << "| preset | 64x48, 2 threads, cycles/s | 640x480, 2 threads, cycles/s | 2-thread speedup "

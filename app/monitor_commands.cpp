@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "app/command_line.h"
 #include "app/robot_options.h"
 #include "app/size_option.h"
 #include "app/version.h"
@@ -258,7 +259,8 @@ Commands::Commands(CLI::App* app) {
                    &snapshot_.monitor_config_path, "Image size WIDTHxHEIGHT");
   snapshot_cmd_->add_option("--out", snapshot_.out_path, "The PNG to write")
       ->type_name("FILE")
-      ->required();
+      ->required()
+      ->check(OutputFile());
   snapshot_cmd_
       ->add_option("--replay", snapshot_.run.replay_dir,
                    "Draw the recording in DIR (its robot and frames) instead of a scene")
@@ -299,7 +301,8 @@ Commands::Commands(CLI::App* app) {
   monitor_cmd_
       ->add_option("--screenshot", monitor_.screenshot_path,
                    "Write the last frame to this PNG when the window closes")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->check(OutputFile());
   monitor_cmd_->add_flag("--connect", monitor_.connect,
                          "Show a headless robot over DDS (its run has ros2.monitor_rate_hz > 0) "
                          "instead of running one here");

@@ -105,6 +105,16 @@ TEST(MonitorCliTest, SnapshotRefusesBadArguments) {
             " --cycles 1 --pin middle,3,3");
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.output, HasSubstr("no camera 'middle'"));
+  // The PNG's path is checked before the run, the window's before it opens (no display needed).
+  const std::string missing = TempPath("no_such_dir") + "/x.png";
+  r = Shell(std::string(TOFGUARD_BINARY) + " snapshot --cycles 1000000 --out " + missing);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("--out: " + missing + ": cannot write: No such file"));
+  r = Shell("DISPLAY= " + std::string(TOFGUARD_BINARY) + " monitor --screenshot " +
+            std::filesystem::temp_directory_path().string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("--screenshot: "));
+  EXPECT_THAT(r.output, HasSubstr(": is a directory"));
 }
 
 // The help of both as of every command: metavariables and defaults in words.
