@@ -1,11 +1,13 @@
 #include "robot/ros2_monitor_stream.h"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string_view>
 #include <thread>
 #include <unordered_map>
 
@@ -32,26 +34,43 @@ const hw::Ros2Qos kConfigQos{hw::Ros2Qos::Reliability::kReliable,
 constexpr size_t kCyclesKept = 8;  // per topic on the monitor's side
 
 // The cycle's figures as the status message's key=value pairs, and back. Numbers are written
-// to round-trip exactly (%.17g for doubles, %.9g for floats).
+// to round-trip exactly (%.17g for doubles, %.9g for floats). Written over the pairs of the last
+// message, so that a publish allocates nothing once the strings have their sizes; Done() drops
+// what this message did not write.
 class Fields {
  public:
   explicit Fields(std::vector<std::pair<std::string, std::string>>* out) : out_(out) {}
-  void Add(const std::string& key, std::string value) { out_->emplace_back(key, std::move(value)); }
-  void Int(const std::string& key, int64_t v) { Add(key, std::to_string(v)); }
-  void Uint(const std::string& key, uint64_t v) { Add(key, std::to_string(v)); }
-  void Double(const std::string& key, double v) {
-    char s[40];
-    std::snprintf(s, sizeof s, "%.17g", v);
-    Add(key, s);
+  void Add(std::string_view key, std::string_view value) {
+    if (n_ < out_->size()) {
+      (*out_)[n_].first.assign(key);
+      (*out_)[n_].second.assign(value);
+    } else {
+      out_->emplace_back(key, value);
+    }
+    ++n_;
   }
-  void Float(const std::string& key, float v) {
-    char s[32];
-    std::snprintf(s, sizeof s, "%.9g", static_cast<double>(v));
-    Add(key, s);
+  void Int(std::string_view key, int64_t v) { Add(key, Number(v)); }
+  void Uint(std::string_view key, uint64_t v) { Add(key, Number(v)); }
+  void Double(std::string_view key, double v) {
+    std::snprintf(number_, sizeof number_, "%.17g", v);
+    Add(key, number_);
   }
+  void Float(std::string_view key, float v) {
+    std::snprintf(number_, sizeof number_, "%.9g", static_cast<double>(v));
+    Add(key, number_);
+  }
+  void Done() { out_->resize(n_); }
 
  private:
+  template <typename T>
+  std::string_view Number(T v) {
+    const auto end = std::to_chars(number_, number_ + sizeof number_, v).ptr;
+    return std::string_view(number_, static_cast<size_t>(end - number_));
+  }
+
   std::vector<std::pair<std::string, std::string>>* out_;
+  size_t n_ = 0;
+  char number_[40];
 };
 
 }  // namespace
@@ -85,8 +104,17 @@ class StatusFields {
 
 namespace {
 
-std::string Indexed(const char* what, size_t i, const char* field) {
-  return std::string(what) + "." + std::to_string(i) + "." + field;
+// "what.i.field" without an allocation: the publisher writes some 50 such keys a cycle.
+struct Key {
+  char text[64];
+  operator std::string_view() const { return text; }
+  operator std::string() const { return text; }
+};
+
+Key Indexed(const char* what, size_t i, const char* field) {
+  Key k;
+  std::snprintf(k.text, sizeof k.text, "%s.%zu.%s", what, i, field);
+  return k;
 }
 
 // The step camera c's images were sent with (CycleSnapshot::image_step): 1 when not given.
@@ -103,16 +131,17 @@ char BeamCode(const VirtualScan& s, size_t i) {
   return static_cast<char>('0' + code);
 }
 
-ScanMessage ScanOf(int64_t stamp_ns, const std::string& frame_id, const VirtualScan& geometry,
-                   const std::vector<float>& ranges) {
-  ScanMessage m;
-  m.stamp_ns = stamp_ns;
-  m.frame_id = frame_id;
-  m.angle_min_rad = geometry.angle_min_rad;
-  m.angle_increment_rad = geometry.angle_increment_rad;
-  m.range_max_m = geometry.range_max_m;
-  m.ranges_m = ranges;
-  return m;
+// *m as a scan of `ranges` with the virtual scan's geometry, its buffers reused.
+ScanMessage& ScanOf(int64_t stamp_ns, const std::string& frame_id, const VirtualScan& geometry,
+                    const std::vector<float>& ranges, ScanMessage* m) {
+  m->stamp_ns = stamp_ns;
+  m->frame_id = frame_id;
+  m->angle_min_rad = geometry.angle_min_rad;
+  m->angle_increment_rad = geometry.angle_increment_rad;
+  m->range_max_m = geometry.range_max_m;
+  m->ranges_m.assign(ranges.begin(), ranges.end());
+  m->intensities.clear();
+  return *m;
 }
 
 const char* const kCameraImages[] = {"depth",    "amplitude",   "intensity",
@@ -135,6 +164,8 @@ struct MonitorPublisher::Camera {
   }
   std::vector<std::unique_ptr<MessageWriter>> images;
   MessageWriter beams;
+  std::array<ImageMessage, kCameraImageCount> image_messages;
+  ScanMessage beams_message;
 };
 
 MonitorPublisher::MonitorPublisher(const hw::ros2::Participant& participant,
@@ -155,8 +186,13 @@ MonitorPublisher::MonitorPublisher(const hw::ros2::Participant& participant,
       points_(participant, MessageType::kPoints, prefix_ + "/points", kDataQos) {
   for (const CameraConfig& c : config.cameras) {
     cameras_.push_back(std::make_unique<Camera>(participant, prefix_, c.name));
+    for (ImageMessage& m : cameras_.back()->image_messages) m.frame_id = c.name + "_optical_frame";
     full_geometry_.push_back(ComputePixelGeometry(c.intrinsics, c.mount));
   }
+  for (const std::string& name : step_names_) step_keys_.push_back("step." + name);
+  options_fields_ = ListOptions(config_.processing);
+  seen_options_ = config_.processing;
+  seen_fields_ = ListOptions(seen_options_);
   geometry_ = full_geometry_;
   geometry_step_.assign(geometry_.size(), 1);
   config_yaml_ = RobotConfigYaml(config_);
@@ -165,12 +201,27 @@ MonitorPublisher::MonitorPublisher(const hw::ros2::Participant& participant,
 
 MonitorPublisher::~MonitorPublisher() = default;
 
+bool MonitorPublisher::OptionsChanged(const engine::ProcessingOptions& options) {
+  // A camera count of its own: lists of other lengths (rebuilt, which allocates; never while a
+  // robot runs).
+  if (options.floor_method.size() != seen_options_.floor_method.size()) {
+    seen_options_ = options;
+    seen_fields_ = ListOptions(seen_options_);
+    return true;
+  }
+  seen_options_ = options;  // same sizes: copied in place
+  if (seen_fields_.size() != options_fields_.size()) return true;
+  for (size_t i = 0; i < seen_fields_.size(); ++i) {
+    if (!seen_fields_[i].Equals(options_fields_[i])) return true;
+  }
+  return false;
+}
+
 void MonitorPublisher::View(const CycleSnapshot& s) {
   if (!s.valid) return;
   // The processing options in force changed (the operator applied others): the config again.
-  // Checked once a second: the YAML costs more than the rest of the cycle's messages.
-  if (const int64_t now = WallNow(); now >= next_options_check_ns_) {
-    next_options_check_ns_ = now + 1'000'000'000;
+  // Compared field by field (no allocation); the YAML only when one differs.
+  if (OptionsChanged(s.options)) {
     engine::RobotConfig now_config = config_;
     now_config.processing = s.options;
     if (std::string yaml = RobotConfigYaml(now_config); yaml != config_yaml_) {
@@ -178,13 +229,13 @@ void MonitorPublisher::View(const CycleSnapshot& s) {
       config_yaml_ = std::move(yaml);
       config_writer_.Write(config_yaml_);
     }
+    options_fields_ = ListOptions(config_.processing);
   }
   const int64_t stamp = s.timing.start_ns;
   const std::string& laser_frame = config_.ros2.laser_frame_id;
   const int cameras = std::min<int>(s.camera_count(), static_cast<int>(cameras_.size()));
   for (int c = 0; c < cameras; ++c) {
     Camera& cam = *cameras_[c];
-    const std::string frame = config_.cameras[c].name + "_optical_frame";
     if (const int step = s.image_step[c]; step != geometry_step_[c]) {
       const PixelGeometry& full = full_geometry_[c];
       PixelGeometry& g = geometry_[c];
@@ -201,19 +252,24 @@ void MonitorPublisher::View(const CycleSnapshot& s) {
                                                s.results[c].dl_m,      s.results[c].classes};
     for (int k = 0; k < kCameraImageCount; ++k) {
       if (images[k].empty()) continue;  // a camera that delivered nothing yet
-      ImageMessage m{stamp, frame, images[k].isContinuous() ? images[k] : images[k].clone()};
+      ImageMessage& m = cam.image_messages[k];
+      m.stamp_ns = stamp;
+      m.image = images[k].isContinuous() ? images[k] : images[k].clone();
       cam.images[k]->Write(m);
     }
-    cam.beams.Write(ScanOf(stamp, laser_frame, s.scan, s.results[c].beam_range_m));
+    cam.beams.Write(
+        ScanOf(stamp, laser_frame, s.scan, s.results[c].beam_range_m, &cam.beams_message));
   }
-  scan_message_ = ScanOf(stamp, laser_frame, s.scan, s.scan.range_m);
+  ScanOf(stamp, laser_frame, s.scan, s.scan.range_m, &scan_message_);
   scan_message_.intensities.assign(s.scan.degraded.begin(), s.scan.degraded.end());
   scan_.Write(scan_message_);
-  laser_.Write(ScanOf(stamp, laser_frame, s.scan, s.laser.ranges_m));
-  ScanMessage tof = ScanOf(stamp, laser_frame, s.scan, s.scan.tof_range_m);
-  tof.intensities.assign(s.scan.tof_sensor.begin(), s.scan.tof_sensor.end());
-  tof_.Write(tof);
-  if (s.truth.valid) truth_.Write(ScanOf(stamp, laser_frame, s.scan, s.truth.hazard_range_m));
+  laser_.Write(ScanOf(stamp, laser_frame, s.scan, s.laser.ranges_m, &laser_message_));
+  ScanOf(stamp, laser_frame, s.scan, s.scan.tof_range_m, &tof_message_);
+  tof_message_.intensities.assign(s.scan.tof_sensor.begin(), s.scan.tof_sensor.end());
+  tof_.Write(tof_message_);
+  if (s.truth.valid) {
+    truth_.Write(ScanOf(stamp, laser_frame, s.scan, s.truth.hazard_range_m, &truth_message_));
+  }
   points_message_.stamp_ns = stamp;
   points_message_.frame_id = laser_frame;
   ClassifiedPoints(config_.laser, geometry_, s.options.projection.max_height_m,
@@ -228,7 +284,6 @@ void MonitorPublisher::View(const CycleSnapshot& s) {
   const bool stop = s.scan.max_speed_mps <= 0.0;
   m.level = stop ? 2 : (s.scan.degraded_any ? 1 : 0);
   m.message = stop ? "STOP" : (s.scan.degraded_any ? "DEGRADED" : "ok");
-  m.values.clear();
   Fields f(&m.values);
   const int64_t now = WallNow();
   f.Uint("cycle", s.cycle);
@@ -260,9 +315,9 @@ void MonitorPublisher::View(const CycleSnapshot& s) {
   f.Double("scan.max_speed_mps", s.scan.max_speed_mps);
   f.Int("scan.degraded_any", s.scan.degraded_any ? 1 : 0);
   f.Int("scan.sources_out", s.scan.sources_out);
-  std::string beams(s.scan.range_m.size(), '0');
-  for (size_t i = 0; i < beams.size(); ++i) beams[i] = BeamCode(s.scan, i);
-  f.Add("scan.beams", beams);
+  beam_codes_.resize(s.scan.range_m.size());
+  for (size_t i = 0; i < beam_codes_.size(); ++i) beam_codes_[i] = BeamCode(s.scan, i);
+  f.Add("scan.beams", beam_codes_);
   f.Int("scan.has_degraded", s.scan.degraded.empty() ? 0 : 1);
   f.Int("scan.has_remembered", s.scan.remembered.empty() ? 0 : 1);
   for (int c = 0; c < cameras; ++c) {
@@ -278,11 +333,13 @@ void MonitorPublisher::View(const CycleSnapshot& s) {
     f.Int(Indexed("camera", c, "floor_fallback"), r.floor_fallback ? 1 : 0);
     f.Int(Indexed("camera", c, "source_failed"), r.source_failed ? 1 : 0);
     f.Int(Indexed("camera", c, "image_step"), s.image_step[c]);
-    std::string counts;
+    char counts[kPixelClassCount * 12];
+    size_t used = 0;
     for (int k = 0; k < kPixelClassCount; ++k) {
-      counts += (k ? "," : "") + std::to_string(r.class_count[k]);
+      used += static_cast<size_t>(std::snprintf(counts + used, sizeof counts - used, "%s%d",
+                                                k ? "," : "", r.class_count[k]));
     }
-    f.Add(Indexed("camera", c, "class_count"), counts);
+    f.Add(Indexed("camera", c, "class_count"), std::string_view(counts, used));
   }
   for (size_t j = 0; j < s.sources.size(); ++j) {
     const SourceHealth& h = s.sources[j];
@@ -299,7 +356,7 @@ void MonitorPublisher::View(const CycleSnapshot& s) {
     f.Add(Indexed("source", j, "fault_name"), nodes::InputFaultName(h.fault));
   }
   for (size_t k = 0; k < step_names_.size() && k < s.step_ns.size(); ++k) {
-    f.Int("step." + step_names_[k], s.step_ns[k]);
+    f.Int(step_keys_[k], s.step_ns[k]);
   }
   if (sink_ != nullptr) {
     const TimingSummary l = sink_->latency();
@@ -310,6 +367,7 @@ void MonitorPublisher::View(const CycleSnapshot& s) {
     f.Double("latency.max_s", l.max_s);
   }
   if (live_ != nullptr) f.Uint("engine_dropped", live_->dropped.load());
+  f.Done();
   status_.Write(m);
   ++published_;
 }

@@ -72,8 +72,15 @@ class MonitorPublisher final : public SnapshotViewer {
   std::vector<int> geometry_step_;
   hw::ros2::PointsMessage points_message_;
   std::string config_yaml_;  // as last sent
-  int64_t next_options_check_ns_ = 0;
-  hw::ros2::ScanMessage scan_message_;
+  // Whether `options` differ from config_'s: copied into seen_options_ and compared field by
+  // field (options_fields_ and seen_fields_ point into config_.processing and seen_options_).
+  bool OptionsChanged(const engine::ProcessingOptions& options);
+  engine::ProcessingOptions seen_options_;
+  std::vector<OptionField> options_fields_, seen_fields_;
+  std::vector<std::string> step_keys_;  // "step." + the step's name
+  // Reused from publish to publish, so that a publish allocates little besides DDS's own.
+  hw::ros2::ScanMessage scan_message_, laser_message_, tof_message_, truth_message_;
+  std::string beam_codes_;
   hw::ros2::StatusMessage status_message_;
   uint64_t published_ = 0;
 };

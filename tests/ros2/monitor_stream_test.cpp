@@ -174,6 +174,26 @@ TEST_F(MonitorStreamTest, ADecimatedImageIsShownAtTheCamerasSize) {
   }
 }
 
+// Options applied on the robot reach the monitor: the config goes out again when one differs.
+TEST_F(MonitorStreamTest, ChangedProcessingOptionsSendTheConfigAgain) {
+  MonitorPublisher publisher(*participant_, config_, &sink_, &engine_->live(),
+                             engine_->StepNames());
+  RemoteRobot remote(kDomain, kLoopback, "bot", 5.0);
+  ASSERT_TRUE(Receive(&publisher, sink_.Latest(), &remote).valid);
+  ASSERT_EQ(remote.config().processing.smoothing.kernel, 5);
+  CycleSnapshot changed = sink_.Latest();
+  changed.options.smoothing.kernel = 3;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (std::chrono::steady_clock::now() < until &&
+         remote.config().processing.smoothing.kernel != 3) {
+    publisher.View(changed);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    remote.Latest();
+  }
+  EXPECT_EQ(remote.config().processing.smoothing.kernel, 3);
+  EXPECT_EQ(remote.cycles_refused(), 0u);
+}
+
 TEST_F(MonitorStreamTest, AnImageThatDoesNotFitTheCameraIsNeverShown) {
   MonitorPublisher publisher(*participant_, config_, &sink_, &engine_->live(),
                              engine_->StepNames());
