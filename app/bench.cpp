@@ -446,7 +446,7 @@ int BenchCommand(const BenchOptions& given) {
         "  its CPU: viewer thread %.2f ms/s, sink copies %.2f ms/s, %.2f %% of %d "
         "thread(s)\n",
         a.viewer_cpu_ms_per_s, a.copy_ms_per_s,
-        (a.viewer_cpu_ms_per_s + a.copy_ms_per_s) / (10.0 * a.threads), a.threads);
+        100.0 * (a.viewer_cpu_ms_per_s + a.copy_ms_per_s) / (1000.0 * a.threads), a.threads);
     for (size_t r = 0; r < a.paired.size(); ++r) {
       const PairedRun& p = a.paired[r];
       std::printf(

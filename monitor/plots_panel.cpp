@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "monitor/panels.h"
@@ -28,18 +29,25 @@ std::string Sig3(float v) {
   return s;
 }
 
+// A curve's vertical range: from zero (or the minimum, if below), with headroom over the maximum.
+std::pair<float, float> CurveRange(const SeriesPercentiles& p) {
+  const float lo = p.min < 0.0f ? p.min : 0.0f;
+  return {lo, p.max > lo ? p.max * 1.1f : lo + 1.0f};
+}
+
+float Newest(const RollingSeries& series) {
+  return series.size() > 0 ? series.value(series.size() - 1) : 0.0f;
+}
+
 // One plot: a title line with the newest value, a line with p50/p99 over the window (not over
 // the curve), then the curve.
 void Plot(const char* id, const char* title, const char* unit, const RollingSeries& series,
           float height) {
   const SeriesPercentiles p = series.Percentiles();
-  const float now = series.size() > 0 ? series.value(series.size() - 1) : 0.0f;
-  ImGui::TextWrapped("%s %s %s", title, Sig3(now).c_str(), unit);
+  ImGui::TextWrapped("%s %s %s", title, Sig3(Newest(series)).c_str(), unit);
   ImGui::TextDisabled("p50 %s  p99 %s", Sig3(p.p50).c_str(), Sig3(p.p99).c_str());
   const char* overlay = nullptr;
-  // From zero (or the minimum, if below), with headroom over the maximum.
-  const float lo = p.min < 0.0f ? p.min : 0.0f;
-  const float hi = p.max > lo ? p.max * 1.1f : lo + 1.0f;
+  const auto [lo, hi] = CurveRange(p);
   ImGui::PlotLines(id, SeriesValue, const_cast<RollingSeries*>(&series),
                    static_cast<int>(series.size()), 0, overlay, lo, hi,
                    ImVec2(ImGui::GetContentRegionAvail().x, height));
@@ -68,14 +76,20 @@ std::vector<PlotEntry> Entries(const DashboardInput& in, const HistorySeries& h)
 // title, the newest value, the p99 and a line-high curve, in as many column groups as fit.
 void CompactPlots(const std::vector<PlotEntry>& entries) {
   const ImGuiStyle& style = ImGui::GetStyle();
-  // Each column as wide as its widest text.
+  // Each entry's texts once, and each column as wide as its widest text.
+  struct Row {
+    SeriesPercentiles p;
+    std::string value, p99;
+  };
+  std::vector<Row> texts;
   float title_w = 0.0f, value_w = 0.0f, p99_w = 0.0f;
   for (const PlotEntry& e : entries) {
-    const SeriesPercentiles p = e.series->Percentiles();
-    const float now = e.series->size() > 0 ? e.series->value(e.series->size() - 1) : 0.0f;
+    Row t{e.series->Percentiles(), Sig3(Newest(*e.series)) + " " + e.unit, ""};
+    t.p99 = "p99 " + Sig3(t.p.p99);
     title_w = std::max(title_w, ImGui::CalcTextSize(e.title.c_str()).x);
-    value_w = std::max(value_w, ImGui::CalcTextSize((Sig3(now) + " " + e.unit).c_str()).x);
-    p99_w = std::max(p99_w, ImGui::CalcTextSize(("p99 " + Sig3(p.p99)).c_str()).x);
+    value_w = std::max(value_w, ImGui::CalcTextSize(t.value.c_str()).x);
+    p99_w = std::max(p99_w, ImGui::CalcTextSize(t.p99.c_str()).x);
+    texts.push_back(std::move(t));
   }
   const float curve_min = ImGui::CalcTextSize("000").x;
   const float group_w = title_w + value_w + p99_w + curve_min + 4.0f * style.CellPadding.x * 2.0f;
@@ -104,17 +118,15 @@ void CompactPlots(const std::vector<PlotEntry>& entries) {
       const size_t k = static_cast<size_t>(g * rows + r);  // down each group, then across
       if (k >= entries.size()) break;
       const PlotEntry& e = entries[k];
-      const SeriesPercentiles p = e.series->Percentiles();
-      const float now = e.series->size() > 0 ? e.series->value(e.series->size() - 1) : 0.0f;
+      const Row& t = texts[k];
       ImGui::TableSetColumnIndex(4 * g);
       ImGui::TextUnformatted(e.title.c_str());
       ImGui::TableSetColumnIndex(4 * g + 1);
-      ImGui::Text("%s %s", Sig3(now).c_str(), e.unit);
+      ImGui::TextUnformatted(t.value.c_str());
       ImGui::TableSetColumnIndex(4 * g + 2);
-      ImGui::TextDisabled("p99 %s", Sig3(p.p99).c_str());
+      ImGui::TextDisabled("%s", t.p99.c_str());
       ImGui::TableSetColumnIndex(4 * g + 3);
-      const float lo = p.min < 0.0f ? p.min : 0.0f;
-      const float hi = p.max > lo ? p.max * 1.1f : lo + 1.0f;
+      const auto [lo, hi] = CurveRange(t.p);
       ImGui::PlotLines(e.id.c_str(), SeriesValue, const_cast<RollingSeries*>(e.series),
                        static_cast<int>(e.series->size()), 0, nullptr, lo, hi,
                        ImVec2(ImGui::GetContentRegionAvail().x, height));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <string>
 #include <utility>
 
 namespace tofguard::robot {
@@ -19,22 +20,19 @@ int ImageStep(int cols, int rows, int max_pixels) {
 
 namespace {
 
-// Every step-th element of each step-th row, for pixels of type T.
-template <typename T>
-void DecimateRows(const cv::Mat& in, int step, cv::Mat* out) {
-  for (int v = 0; v < out->rows; ++v) {
-    const T* from = in.ptr<T>(v * step);
-    T* to = out->ptr<T>(v);
-    for (int u = 0; u < out->cols; ++u) to[u] = from[u * step];
-  }
-}
-
-template <typename T>
-void ExpandRows(const cv::Mat& in, int step, cv::Mat* out) {
-  for (int v = 0; v < out->rows; ++v) {
-    const T* from = in.ptr<T>(v / step);
-    T* to = out->ptr<T>(v);
-    for (int u = 0; u < out->cols; ++u) to[u] = from[u / step];
+// f.template operator()<T>() for T the pixel type of `image`: mono8, 32FC1, or the 32FC3 rays
+// of a PixelGeometry (one type per element size; the copies below only move bytes).
+template <typename F>
+void ForPixelType(const cv::Mat& image, const char* what, F&& f) {
+  switch (image.elemSize()) {
+    case 1:
+      return f.template operator()<uint8_t>();
+    case 4:
+      return f.template operator()<uint32_t>();
+    case 12:
+      return f.template operator()<cv::Vec3f>();
+    default:
+      CV_Error(cv::Error::StsUnsupportedFormat, std::string(what) + ": 1, 4 or 12 bytes a pixel");
   }
 }
 
@@ -46,32 +44,26 @@ void DecimateImage(const cv::Mat& in, int step, cv::Mat* out) {
     return;
   }
   out->create((in.rows + step - 1) / step, (in.cols + step - 1) / step, in.type());
-  switch (in.elemSize()) {
-    case 1:
-      return DecimateRows<uint8_t>(in, step, out);
-    case 4:
-      return DecimateRows<uint32_t>(in, step, out);
-    case 12:
-      return DecimateRows<cv::Vec3f>(in, step, out);
-    default:
-      CV_Error(cv::Error::StsUnsupportedFormat, "DecimateImage: 1, 4 or 12 bytes a pixel");
-  }
+  ForPixelType(in, "DecimateImage", [&]<typename T>() {
+    for (int v = 0; v < out->rows; ++v) {
+      const T* from = in.ptr<T>(v * step);
+      T* to = out->ptr<T>(v);
+      for (int u = 0; u < out->cols; ++u) to[u] = from[u * step];
+    }
+  });
 }
 
 void ExpandImage(const cv::Mat& in, int step, cv::Size size, cv::Mat* out) {
   CV_Assert(step >= 1 && in.rows == (size.height + step - 1) / step &&
             in.cols == (size.width + step - 1) / step);
   out->create(size, in.type());
-  switch (in.elemSize()) {
-    case 1:
-      return ExpandRows<uint8_t>(in, step, out);
-    case 4:
-      return ExpandRows<uint32_t>(in, step, out);
-    case 12:
-      return ExpandRows<cv::Vec3f>(in, step, out);
-    default:
-      CV_Error(cv::Error::StsUnsupportedFormat, "ExpandImage: 1, 4 or 12 bytes a pixel");
-  }
+  ForPixelType(in, "ExpandImage", [&]<typename T>() {
+    for (int v = 0; v < out->rows; ++v) {
+      const T* from = in.ptr<T>(v / step);
+      T* to = out->ptr<T>(v);
+      for (int u = 0; u < out->cols; ++u) to[u] = from[u / step];
+    }
+  });
 }
 
 namespace {
